@@ -1,0 +1,111 @@
+cmake_minimum_required(VERSION 3.20)
+project(flatflight VERSION 0.1.0 LANGUAGES CXX)
+
+option(FLATFLIGHT_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(FLATFLIGHT_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(FLATFLIGHT_BUILD_APP "Build the flatflight command-line program" ON)
+option(FLATFLIGHT_BUILD_PYTHON "Build the pybind11 Python module" OFF)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+
+include(GNUInstallDirs)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+
+function(flatflight_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+                                           -Wno-sign-conversion)
+endfunction()
+
+# --- flatflight::core: pure math and control, no I/O -------------------------------------------
+add_library(flatflight_core
+  src/core/rotation.cpp
+  src/core/trajectories.cpp
+  src/core/vehicle_params.cpp
+  src/core/flatness_map.cpp
+  src/core/control_model.cpp
+  src/core/lqr.cpp
+  src/core/tracking_controller.cpp
+  src/core/pid_controller.cpp
+  src/core/controller_params.cpp
+  src/core/command_limits.cpp
+  src/core/feasibility.cpp)
+add_library(flatflight::core ALIAS flatflight_core)
+set_target_properties(flatflight_core PROPERTIES EXPORT_NAME core OUTPUT_NAME flatflight_core)
+target_compile_features(flatflight_core PUBLIC cxx_std_20)
+target_include_directories(flatflight_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(flatflight_core PUBLIC Eigen3::Eigen)
+flatflight_warnings(flatflight_core)
+
+# --- flatflight::sim: the plant (rigid body, rotors, attitude loop, environment) --------------
+add_library(flatflight_sim
+  src/sim/rigid_body.cpp
+  src/sim/airframe.cpp
+  src/sim/mixer.cpp
+  src/sim/attitude_controller.cpp
+  src/sim/environment.cpp
+  src/sim/motion_capture.cpp
+  src/sim/scenario.cpp
+  src/sim/simulator.cpp)
+add_library(flatflight::sim ALIAS flatflight_sim)
+set_target_properties(flatflight_sim PROPERTIES EXPORT_NAME sim OUTPUT_NAME flatflight_sim)
+target_link_libraries(flatflight_sim PUBLIC flatflight_core)
+flatflight_warnings(flatflight_sim)
+
+# --- flatflight::io: configuration and file formats -------------------------------------------
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(fmt REQUIRED)
+add_library(flatflight_io
+  src/io/config.cpp
+  src/io/output_file.cpp
+  src/io/flight_report.cpp)
+add_library(flatflight::io ALIAS flatflight_io)
+set_target_properties(flatflight_io PROPERTIES EXPORT_NAME io OUTPUT_NAME flatflight_io)
+target_link_libraries(flatflight_io PUBLIC flatflight_sim nlohmann_json::nlohmann_json
+                                     PRIVATE yaml-cpp fmt::fmt)
+flatflight_warnings(flatflight_io)
+
+if(FLATFLIGHT_BUILD_APP)
+  find_package(CLI11 CONFIG REQUIRED)
+  add_executable(flatflight app/main.cpp app/commands.cpp)
+  target_link_libraries(flatflight PRIVATE flatflight_io CLI11::CLI11 fmt::fmt)
+  target_compile_definitions(flatflight PRIVATE
+    FLATFLIGHT_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/python/flatflight_plot.py")
+  flatflight_warnings(flatflight)
+  install(TARGETS flatflight RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
+
+if(FLATFLIGHT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+if(FLATFLIGHT_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
+
+if(FLATFLIGHT_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
+
+# --- install and package config so that find_package(flatflight) works -------------------------
+include(CMakePackageConfigHelpers)
+install(TARGETS flatflight_core flatflight_sim flatflight_io EXPORT flatflightTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/flatflight DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT flatflightTargets NAMESPACE flatflight::
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/flatflight)
+configure_package_config_file(cmake/flatflightConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/flatflightConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/flatflight)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/flatflightConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/flatflightConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/flatflightConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/flatflight)

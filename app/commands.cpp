@@ -1,0 +1,162 @@
+#include "commands.h"
+
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+
+#include "flatflight/core/errors.h"
+#include "flatflight/core/feasibility.h"
+#include "flatflight/core/tracking_controller.h"
+#include "flatflight/io/config.h"
+#include "flatflight/io/flight_report.h"
+#include "flatflight/io/output_file.h"
+
+namespace flatflight::app {
+namespace {
+
+io::Config load(const CommonOptions& o, HeadingProfile::Mode heading) {
+  io::ConfigDefaults d;
+  d.heading = heading;
+  return io::load_config(o.config_path, o.overrides, d);
+}
+
+const char* heading_name(const io::Config& c) {
+  switch (c.trajectory.heading().mode) {
+    case HeadingProfile::Mode::kRotating:
+      return "rotating";
+    case HeadingProfile::Mode::kRate:
+      return "rate";
+    case HeadingProfile::Mode::kConstant:
+      break;
+  }
+  return "constant";
+}
+
+struct Flight {
+  sim::FlightResult result;
+  std::string title;
+};
+
+Flight fly_once(const io::Config& c) {
+  const auto trajectory = io::make_trajectory(c.trajectory);
+  const auto controller = io::make_controller(c, *trajectory);
+  const sim::Simulator simulator(c.vehicle, c.scenario, c.simulation);
+  Flight f;
+  f.result = simulator.run(*controller, *trajectory);
+  f.title = fmt::format("flight: scenario {}, controller {}, heading {}, {:.1f} s (errors from {:.1f} s)",
+                        c.scenario.name, io::to_string(c.controller.type), heading_name(c),
+                        c.simulation.duration_s, c.simulation.metrics_start_s);
+  return f;
+}
+
+int plot(const std::string& args) {
+  // The plotting script sits beside the program (build tree) or in share/ (installed).
+  namespace fs = std::filesystem;
+  const char* env = std::getenv("FLATFLIGHT_PLOT_SCRIPT");
+  std::string script = env ? env : FLATFLIGHT_PLOT_SCRIPT;
+  if (!fs::exists(script)) throw Error("--plot: the plotting script '" + script + "' is missing");
+  const std::string cmd = "python3 '" + script + "' " + args;
+  const int rc = std::system(cmd.c_str());
+  if (rc != 0) throw Error("--plot: the plotting script failed (" + cmd + ")");
+  return 0;
+}
+
+}  // namespace
+
+int run_reference(const CommonOptions& o, const std::optional<std::string>& out_file) {
+  const io::Config c = load(o, HeadingProfile::Mode::kConstant);
+  const auto trajectory = io::make_trajectory(c.trajectory);
+  const double period = trajectory->period_s();
+  const double duration =
+      c.reference.duration_s > 0.0 ? c.reference.duration_s : (period > 0.0 ? period : 10.0);
+  const VehicleParams v = c.vehicle.controller_view({});
+  check_feasible(*trajectory, v, 0.0, duration, 1.0 / c.reference.rate_hz);
+  const std::string csv = io::reference_csv(*trajectory, v, c.reference.rate_hz, duration);
+  if (out_file) io::write_file_atomically(*out_file, csv);
+  else std::fwrite(csv.data(), 1, csv.size(), stdout);
+  return 0;
+}
+
+int run_gains(const CommonOptions& o) {
+  const io::Config c = load(o, HeadingProfile::Mode::kRotating);
+  std::cout << io::gains_text(design_tracking_lqr(c.controller.lqr));
+  return 0;
+}
+
+int run_config(const CommonOptions& o) {
+  std::cout << io::dump_config(load(o, HeadingProfile::Mode::kRotating));
+  return 0;
+}
+
+int run_fly(const CommonOptions& o, const std::string& out_dir, bool with_plot) {
+  const io::Config c = load(o, HeadingProfile::Mode::kRotating);
+  const Flight f = fly_once(c);
+  io::ensure_directory(out_dir);
+  io::write_file_atomically(out_dir + "/log.csv", io::flight_log_csv(f.result.log));
+  const auto j = io::summary_json(f.result.summary, c.scenario.name,
+                                  io::to_string(c.controller.type), heading_name(c),
+                                  f.result.diverged, f.result.message);
+  io::write_file_atomically(out_dir + "/summary.json", j.dump(2) + "\n");
+  io::write_file_atomically(out_dir + "/config.yaml", io::dump_config(c));
+  std::cout << io::summary_table(f.result.summary, f.title);
+  std::cout << "wrote " << out_dir << "/log.csv, summary.json, config.yaml\n";
+  if (f.result.diverged) {
+    std::cerr << "flatflight fly: " << f.result.message << " (log written up to that time)\n";
+    return kExitDiverged;
+  }
+  if (with_plot) plot("fly '" + out_dir + "'");
+  return 0;
+}
+
+int run_compare(const CommonOptions& o, const std::string& out_dir, bool with_plot) {
+  const io::Config base = load(o, HeadingProfile::Mode::kRotating);
+  const io::ControllerType types[] = {io::ControllerType::kFlatness, io::ControllerType::kLqrNoFF,
+                                      io::ControllerType::kPid, io::ControllerType::kSmallAngle};
+  nlohmann::json rows = nlohmann::json::array();
+  std::string csv =
+      "controller,rms_north_m,rms_east_m,rms_down_m,rms_3d_m,max_3d_m,rms_heading_rad,"
+      "saturated_fraction,diverged\n";
+  std::string table = fmt::format("compare: scenario {}, heading {}, {:.1f} s (errors from {:.1f} s)\n",
+                                  base.scenario.name, heading_name(base),
+                                  base.simulation.duration_s, base.simulation.metrics_start_s);
+  table += fmt::format("  {:<12}{:>10}{:>10}{:>10}{:>10}{:>10}{:>12}{:>10}{:>9}\n", "controller",
+                       "rms N [m]", "rms E [m]", "rms D [m]", "rms 3d", "max 3d", "rms psi",
+                       "ratio", "status");
+  io::ensure_directory(out_dir);
+  double flatness_rms = 0.0;
+  for (const auto type : types) {
+    io::Config c = base;
+    c.controller.type = type;
+    c.controller.lqr.feed_forward = type != io::ControllerType::kLqrNoFF;
+    c.controller.lqr.inverse_map = type == io::ControllerType::kSmallAngle
+                                       ? ControllerParams::InverseMap::kSmallAngleZeroYaw
+                                       : ControllerParams::InverseMap::kExact;
+    const Flight f = fly_once(c);
+    const auto& s = f.result.summary;
+    if (type == io::ControllerType::kFlatness) flatness_rms = s.rms_error_m.norm3d;
+    const std::string name = io::to_string(type);
+    io::write_file_atomically(out_dir + "/log_" + name + ".csv", io::flight_log_csv(f.result.log));
+    rows.push_back(io::summary_json(s, c.scenario.name, name, heading_name(c), f.result.diverged,
+                                    f.result.message));
+    csv += fmt::format("{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{}\n", name,
+                       s.rms_error_m.north, s.rms_error_m.east, s.rms_error_m.down,
+                       s.rms_error_m.norm3d, s.max_abs_error_m.norm3d, s.rms_heading_error_rad,
+                       s.saturated_fraction, f.result.diverged ? 1 : 0);
+    table += fmt::format("  {:<12}{:>10.4f}{:>10.4f}{:>10.4f}{:>10.4f}{:>10.4f}{:>12.4f}{:>10.2f}{:>9}\n",
+                         name, s.rms_error_m.north, s.rms_error_m.east, s.rms_error_m.down,
+                         s.rms_error_m.norm3d, s.max_abs_error_m.norm3d, s.rms_heading_error_rad,
+                         s.rms_error_m.norm3d / std::max(flatness_rms, 1e-12),
+                         f.result.diverged ? "diverged" : "ok");
+  }
+  table += "  (ratio: rms 3d error over the flatness controller's)\n";
+  io::write_file_atomically(out_dir + "/compare.csv", csv);
+  io::write_file_atomically(out_dir + "/compare.json", rows.dump(2) + "\n");
+  std::cout << table << "wrote " << out_dir << "/compare.csv, compare.json, log_*.csv\n";
+  if (with_plot) plot("compare '" + out_dir + "'");
+  return 0;
+}
+
+}  // namespace flatflight::app

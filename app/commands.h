@@ -1,0 +1,25 @@
+#pragma once
+// The `flatflight` subcommands. Each returns the process exit code and throws flatflight::Error
+// for bad input (main turns it into a message and exit code 1).
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace flatflight::app {
+
+struct CommonOptions {
+  std::optional<std::string> config_path;
+  std::vector<std::string> overrides;
+};
+
+int run_reference(const CommonOptions& o, const std::optional<std::string>& out_file);
+int run_gains(const CommonOptions& o);
+int run_config(const CommonOptions& o);
+int run_fly(const CommonOptions& o, const std::string& out_dir, bool plot);
+int run_compare(const CommonOptions& o, const std::string& out_dir, bool plot);
+
+/// Exit code of a flight that diverged (its partial log is still written).
+constexpr int kExitDiverged = 3;
+
+}  // namespace flatflight::app

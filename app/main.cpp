@@ -1,0 +1,64 @@
+// flatflight: differential-flatness trajectory tracking for multirotors (command line).
+
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include "commands.h"
+#include "flatflight/core/errors.h"
+
+int main(int argc, char** argv) {
+  using namespace flatflight::app;
+  CLI::App app{"flatflight: fly multirotors along trajectories with differential flatness"};
+  app.require_subcommand(1);
+
+  CommonOptions common;
+  auto add_common = [&](CLI::App* sub) {
+    sub->add_option("--config", common.config_path, "YAML configuration file")
+        ->check(CLI::ExistingFile);
+    sub->add_option("--set", common.overrides,
+                    "override a value: section.key=value (repeatable), e.g. trajectory.lap_s=12");
+  };
+
+  std::optional<std::string> reference_out;
+  auto* reference = app.add_subcommand(
+      "reference", "write the feed-forward profile (the data of the paper's Fig. 4) as CSV");
+  add_common(reference);
+  reference->add_option("--out", reference_out, "write to FILE instead of standard output");
+
+  auto* gains = app.add_subcommand("gains", "print the LQR gain and closed-loop eigenvalues");
+  add_common(gains);
+
+  auto* config = app.add_subcommand("config", "print the effective configuration as YAML");
+  add_common(config);
+
+  std::string fly_out = "out/fly";
+  bool fly_plot = false;
+  auto* fly = app.add_subcommand("fly", "fly one simulated flight (default: the paper's experiment)");
+  add_common(fly);
+  fly->add_option("--out", fly_out, "output directory")->capture_default_str();
+  fly->add_flag("--plot", fly_plot, "also write PNG figures into the output directory");
+
+  std::string compare_out = "out/compare";
+  bool compare_plot = false;
+  auto* compare = app.add_subcommand(
+      "compare", "fly the flatness controller and the baselines on the same scenario");
+  add_common(compare);
+  compare->add_option("--out", compare_out, "output directory")->capture_default_str();
+  compare->add_flag("--plot", compare_plot, "also write an overlay figure of every controller");
+
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (*reference) return run_reference(common, reference_out);
+    if (*gains) return run_gains(common);
+    if (*config) return run_config(common);
+    if (*fly) return run_fly(common, fly_out, fly_plot);
+    if (*compare) return run_compare(common, compare_out, compare_plot);
+  } catch (const flatflight::Error& e) {
+    std::cerr << "flatflight: error: " << e.what() << "\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "flatflight: unexpected error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,41 @@
+#pragma once
+// Parameters of the paper's LQR-with-integrator tracking controller (eqs. 30-36).
+
+#include <string>
+
+#include "flatflight/core/types.h"
+
+namespace flatflight {
+
+/// Diagonal LQR weights of eq. (35) on z = (x~, integral of D x~), D picking (pn, pe, pd, psi),
+/// and on u~ = (u_p [m/s^2], u_psi [rad/s]). The paper gives no weights; these defaults put the
+/// closed-loop position poles near 1.1-3 rad/s, about a decade below a typical 15-20 rad/s
+/// attitude loop, so the paper's assumption of a perfect attitude loop holds approximately.
+struct ControllerParams {
+  Vec3 q_position = Vec3(16.0, 16.0, 25.0);        ///< weight on position error [1/m^2]
+  Vec3 q_velocity = Vec3(2.0, 2.0, 2.0);           ///< weight on velocity error [s^2/m^2]
+  double q_heading = 9.0;                          ///< weight on heading error [1/rad^2]
+  Vec3 q_position_integral = Vec3(4.0, 4.0, 6.0);  ///< weight on integrated position [1/(m s)^2]
+  double q_heading_integral = 1.0;                 ///< weight on integrated heading [1/(rad s)^2]
+  Vec3 r_acceleration = Vec3(1.0, 1.0, 1.0);       ///< weight on u~_p [s^4/m^2]
+  double r_yaw_rate = 1.0;                         ///< weight on u~_psi [s^2/rad^2]
+  /// Anti-windup clamp on each integrated position error [m s] and heading error [rad s].
+  Vec3 integrator_limit_position = Vec3(0.5, 0.5, 0.5);
+  double integrator_limit_heading = 0.5;
+  /// When false, u_r is replaced by the hover input (0, 0, -g, 0): the "LQR without
+  /// feed-forward" baseline.
+  bool feed_forward = true;
+  /// Which inverse map turns u into (T, phi, theta, r).
+  enum class InverseMap {
+    kExact,             ///< eqs. (18)-(23), any heading and tilt (the paper's method)
+    kSmallAngleZeroYaw  ///< phi = u_e/g, theta = -u_n/g, T = -m u_d, r = u_psi: the limitation
+                        ///< the paper attributes to Cowling et al. (heading assumed zero)
+  };
+  InverseMap inverse_map = InverseMap::kExact;
+
+  /// Empty when valid, otherwise a message naming the field, its value and the rule.
+  std::string validate() const;
+  void check() const;
+};
+
+}  // namespace flatflight

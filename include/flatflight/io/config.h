@@ -1,0 +1,84 @@
+#pragma once
+// The YAML configuration: sections vehicle, trajectory, controller, scenario, environment,
+// simulation and reference. Every value is validated; an unknown key is an error; any value can
+// be overridden by "section.key=value" strings (the command line's --set). See docs/config.md.
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "flatflight/core/controller_params.h"
+#include "flatflight/core/pid_controller.h"
+#include "flatflight/core/position_controller.h"
+#include "flatflight/core/trajectories.h"
+#include "flatflight/sim/scenario.h"
+#include "flatflight/sim/simulator.h"
+
+namespace flatflight::io {
+
+struct TrajectoryConfig {
+  enum class Type { kFigureEight, kCircle, kHover };
+  Type type = Type::kFigureEight;
+  FigureEightParams figure_eight;
+  CircleParams circle;
+  HoverParams hover;
+  const HeadingProfile& heading() const;
+};
+
+enum class ControllerType {
+  kFlatness,    ///< the paper's LQR + flatness feed-forward + exact inverse map
+  kLqrNoFF,     ///< same LQR, hover input instead of the feed-forward
+  kPid,         ///< PID position controller, no feed-forward
+  kSmallAngle,  ///< LQR + feed-forward through a small-angle, zero-yaw inverse map
+};
+const char* to_string(ControllerType t);
+/// Parses "flatness", "lqr_no_ff", "pid", "small_angle"; nullopt otherwise.
+std::optional<ControllerType> parse_controller_type(const std::string& s);
+
+struct ControllerConfig {
+  ControllerType type = ControllerType::kFlatness;
+  ControllerParams lqr;
+  PidParams pid;
+};
+
+struct ReferenceConfig {
+  double rate_hz = 100.0;    ///< sampling rate of `flatflight reference` [Hz]
+  double duration_s = 0.0;   ///< 0: one period of the trajectory (hover: 10 s)
+};
+
+struct Config {
+  sim::VehicleModel vehicle = sim::default_hexacopter();
+  TrajectoryConfig trajectory;
+  ControllerConfig controller;
+  sim::ScenarioParams scenario = sim::scenario_preset("paper");
+  sim::SimulationParams simulation;
+  ReferenceConfig reference;
+};
+
+/// What differs between the commands when the user says nothing.
+struct ConfigDefaults {
+  HeadingProfile::Mode heading = HeadingProfile::Mode::kRotating;
+};
+
+/// Loads the YAML text (empty: all defaults), applies the overrides ("a.b=value", the value
+/// parsed as YAML) and validates. Throws ConfigError naming the key, the value and what is
+/// allowed. `source` names the text in messages (a file path).
+Config parse_config(const std::string& yaml_text, const std::vector<std::string>& overrides,
+                    const ConfigDefaults& defaults = {}, const std::string& source = "config");
+
+/// Reads the file (ConfigError if unreadable), then parse_config.
+Config load_config(const std::optional<std::string>& path,
+                   const std::vector<std::string>& overrides, const ConfigDefaults& defaults = {});
+
+/// Builds the configured trajectory.
+std::unique_ptr<Trajectory> make_trajectory(const TrajectoryConfig& c);
+
+/// Builds the configured controller for the trajectory (which must outlive it), with the
+/// vehicle as the controller believes it (scenario mismatch applied).
+std::unique_ptr<PositionController> make_controller(const Config& c, const Trajectory& trajectory);
+
+/// The config as YAML text, every value explicit (for `flatflight config` and run records).
+std::string dump_config(const Config& c);
+
+}  // namespace flatflight::io

@@ -1,0 +1,107 @@
+#pragma once
+// One closed-loop flight: the position controller (100 Hz, motion-capture measurements) ->
+// on-board attitude controller (500 Hz) -> mixer -> motors -> rigid body (RK4 at 1 kHz), with
+// the scenario's drag, wind, sensor noise, latency and model mismatch.
+
+#include <chrono>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "flatflight/core/position_controller.h"
+#include "flatflight/core/trajectory.h"
+#include "flatflight/core/vehicle_params.h"
+#include "flatflight/sim/airframe.h"
+#include "flatflight/sim/attitude_controller.h"
+#include "flatflight/sim/rigid_body.h"
+#include "flatflight/sim/scenario.h"
+
+namespace flatflight::sim {
+
+/// The physical vehicle.
+struct VehicleModel {
+  RigidBodyParams body;
+  AirframeParams airframe;
+  AttitudeControllerParams attitude;
+  double max_tilt_rad = 35.0 * kDegToRad;   ///< tilt limit of the position controller [rad]
+  double max_yaw_rate_radps = 3.0;          ///< yaw-rate limit [rad/s]
+  std::string validate() const;
+  /// What the position controller believes, with the scenario's mass mismatch applied.
+  VehicleParams controller_view(const ModelMismatchParams& mismatch) const;
+};
+
+/// The default hexacopter: hexa_x, 0.3 m arms, see RigidBodyParams and AirframeParams.
+VehicleModel default_hexacopter();
+
+struct SimulationParams {
+  double physics_rate_hz = 1000.0;  ///< RK4 rate [Hz]
+  double control_rate_hz = 100.0;   ///< position-controller rate [Hz]
+  double duration_s = 30.0;         ///< flight length [s]
+  double metrics_start_s = 5.0;     ///< errors are counted from this time on [s]
+  std::uint64_t seed = 1;           ///< seed for wind and sensor noise
+  double divergence_limit_m = 5.0;  ///< stop when the position error exceeds this [m]
+  bool force = false;               ///< fly even when the pre-flight feasibility check fails
+  std::string validate() const;
+};
+
+/// One logged sample at the control rate.
+struct LogRow {
+  double t_s = 0.0;
+  ControlState x_ref = ControlState::Zero();  ///< reference (p, v, psi wrapped)
+  ControlState x = ControlState::Zero();      ///< true state (p, v, psi wrapped)
+  EulerAngles attitude;                       ///< true attitude
+  Vec3 omega_b_radps = Vec3::Zero();
+  AttitudeCommand command;
+  RotorVector rotor_speed_radps;
+  Vec4 error = Vec4::Zero();  ///< (north, east, down [m], heading [rad]) true minus reference
+  std::uint32_t flags = 0;
+  bool mixer_saturated = false;
+};
+
+struct AxisStats {
+  double north = 0.0, east = 0.0, down = 0.0, norm3d = 0.0;
+};
+
+struct FlightSummary {
+  AxisStats rms_error_m;
+  AxisStats max_abs_error_m;
+  double rms_heading_error_rad = 0.0;
+  double max_abs_heading_error_rad = 0.0;
+  double max_speed_mps = 0.0;
+  double max_tilt_rad = 0.0;
+  double thrust_min_N = 0.0, thrust_max_N = 0.0;
+  double saturated_fraction = 0.0;  ///< fraction of control steps with any command saturation
+  double wall_time_s = 0.0;
+  double realtime_factor = 0.0;
+  double flown_s = 0.0;
+  std::size_t samples = 0;  ///< samples counted in the statistics
+};
+
+struct FlightResult {
+  std::vector<LogRow> log;
+  FlightSummary summary;
+  bool diverged = false;
+  std::string message;  ///< why the flight stopped early (empty when it completed)
+};
+
+/// Statistics of the log rows with t >= metrics_start_s.
+FlightSummary summarize(const std::vector<LogRow>& log, double metrics_start_s);
+
+class Simulator {
+ public:
+  /// Validates everything (ConfigError).
+  Simulator(const VehicleModel& vehicle, const ScenarioParams& scenario,
+            const SimulationParams& sim);
+
+  /// Flies the controller along the trajectory, starting on the reference at t = 0 (position,
+  /// velocity, attitude and body rates from the flatness map). Unless sim.force, refuses an
+  /// infeasible trajectory first (InfeasibleTrajectoryError naming the time and limit).
+  FlightResult run(PositionController& controller, const Trajectory& trajectory) const;
+
+ private:
+  VehicleModel vehicle_;
+  ScenarioParams scenario_;
+  SimulationParams sim_;
+};
+
+}  // namespace flatflight::sim

@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# Installs every package flatflight needs to build, test and plot, from Debian 12's archive.
+# Run as root (or with sudo). Idempotent.
+set -euo pipefail
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+PACKAGES=(
+  build-essential cmake ninja-build pkg-config
+  libeigen3-dev        # linear algebra (Riccati, dynamics)
+  libyaml-cpp-dev      # configuration files
+  libcli11-dev         # command line
+  nlohmann-json3-dev   # summary.json and compare output
+  libfmt-dev           # formatting of numbers and messages
+  libgtest-dev libgmock-dev googletest  # unit tests
+  libbenchmark-dev     # benchmarks
+  pybind11-dev python3-dev python3-numpy  # Python module
+  python3-matplotlib python3-pytest python3-yaml  # figures and Python tests
+  clang-format
+)
+missing=()
+for p in "${PACKAGES[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ "${#missing[@]}" -gt 0 ]; then
+  $SUDO apt-get update -qq
+  $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi

@@ -1,0 +1,46 @@
+#include "flatflight/core/command_limits.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "flatflight/core/position_controller.h"
+
+namespace flatflight {
+
+LimitedAcceleration limit_thrust_acceleration(const Vec3& u_p, const VehicleParams& v) {
+  LimitedAcceleration out;
+  const double a_min = v.min_thrust_N / v.mass_kg;
+  const double a_max = v.max_thrust_N / v.mass_kg;
+  // Upward component (NED: up is -down). The thrust must point up by at least cos(max_tilt).
+  double up = -u_p.z();
+  Eigen::Vector2d horizontal = u_p.head<2>();
+  const double min_up = a_min * std::cos(v.max_tilt_rad);
+  if (up < min_up) {
+    up = min_up;
+    out.flags |= kThrustSaturated;
+  }
+  const double max_h = up * std::tan(v.max_tilt_rad);
+  const double h = horizontal.norm();
+  if (h > max_h) {
+    horizontal *= max_h / h;
+    out.flags |= kTiltSaturated;
+  }
+  Vec3 limited(horizontal.x(), horizontal.y(), -up);
+  const double norm = limited.norm();
+  if (norm > a_max) {
+    // Keep altitude first: shrink the horizontal part, then the vertical part if still too much.
+    const double up_kept = std::min(up, a_max);
+    const double h_room = std::sqrt(std::max(0.0, a_max * a_max - up_kept * up_kept));
+    const double h_now = horizontal.norm();
+    if (h_now > h_room && h_now > 0.0) horizontal *= h_room / h_now;
+    limited = Vec3(horizontal.x(), horizontal.y(), -up_kept);
+    out.flags |= kThrustSaturated;
+  } else if (norm < a_min) {
+    limited *= a_min / std::max(norm, 1e-12);
+    out.flags |= kThrustSaturated;
+  }
+  out.u_p_mps2 = limited;
+  return out;
+}
+
+}  // namespace flatflight

@@ -1,0 +1,102 @@
+#include "flatflight/core/flatness_map.h"
+
+#include <cmath>
+
+#include "flatflight/core/rotation.h"
+
+namespace flatflight {
+
+const char* to_string(MapStatus status) {
+  switch (status) {
+    case MapStatus::kOk:
+      return "ok";
+    case MapStatus::kFreeFall:
+      return "free fall: the commanded thrust acceleration is zero, so the thrust direction "
+             "(roll and pitch) is undefined";
+    case MapStatus::kRollSingular:
+      return "roll at +-90 deg: pitch is undefined";
+  }
+  return "unknown";
+}
+
+ControlState reference_state(const FlatOutput& y) {
+  ControlState x;
+  x << y.p_ned_m, y.v_ned_mps, y.psi_rad;
+  return x;
+}
+
+ControlInput reference_input(const FlatOutput& y, double g) {
+  ControlInput u;
+  u << y.a_ned_mps2 - Vec3(0.0, 0.0, g), y.psi_rate_radps;
+  return u;
+}
+
+Vec3 thrust_acceleration(double thrust_N, double roll, double pitch, double psi, double mass) {
+  return rotation_ib({roll, pitch, psi}) * Vec3(0.0, 0.0, -thrust_N / mass);
+}
+
+namespace {
+// w = -Rz(psi)^T u_p / ||u_p||.
+Vec3 tilt_direction(const Vec3& u_p, double psi, double norm) {
+  return -(rotation_z(psi).transpose() * u_p) / norm;
+}
+}  // namespace
+
+ThrustAttitude thrust_attitude_from_acceleration(const Vec3& u_p, double psi, double mass) {
+  ThrustAttitude out;
+  const double norm = u_p.norm();
+  out.thrust_N = mass * norm;
+  if (!(norm >= kFreeFallAccel_mps2)) {
+    out.status = MapStatus::kFreeFall;
+    return out;
+  }
+  const Vec3 w = tilt_direction(u_p, psi, norm);
+  const double cos_roll = std::hypot(w.x(), w.z());
+  if (cos_roll < kMinCosRoll) {
+    out.status = MapStatus::kRollSingular;
+    return out;
+  }
+  out.roll_rad = std::atan2(-w.y(), cos_roll);
+  out.pitch_rad = std::atan2(w.x(), w.z());
+  return out;
+}
+
+TiltRates tilt_rates(const Vec3& u_p, const Vec3& u_p_dot, double psi, double psi_rate) {
+  const double norm = u_p.norm();
+  const Vec3 n = -u_p / norm;
+  const Vec3 n_dot = -(u_p_dot / norm - u_p * (u_p.dot(u_p_dot) / (norm * norm * norm)));
+  const double c = std::cos(psi), s = std::sin(psi);
+  Mat3 dRzT;  // d/dpsi of Rz(psi)^T
+  dRzT << -s, c, 0.0, -c, -s, 0.0, 0.0, 0.0, 0.0;
+  const Vec3 w = rotation_z(psi).transpose() * n;
+  const Vec3 w_dot = psi_rate * (dRzT * n) + rotation_z(psi).transpose() * n_dot;
+  const double xz2 = w.x() * w.x() + w.z() * w.z();
+  TiltRates r;
+  r.roll_rate_radps = -w_dot.y() / std::sqrt(xz2);
+  r.pitch_rate_radps = (w.z() * w_dot.x() - w.x() * w_dot.z()) / xz2;
+  return r;
+}
+
+double yaw_rate_command(double psi_rate, double roll, double pitch, double pitch_rate) {
+  return psi_rate * std::cos(pitch) * std::cos(roll) - pitch_rate * std::sin(roll);
+}
+
+FeedForward feed_forward(const FlatOutput& y, double mass, double g) {
+  FeedForward ff;
+  const Vec3 u_p = y.a_ned_mps2 - Vec3(0.0, 0.0, g);
+  const ThrustAttitude ta = thrust_attitude_from_acceleration(u_p, y.psi_rad, mass);
+  ff.status = ta.status;
+  ff.command.thrust_N = ta.thrust_N;
+  if (ta.status != MapStatus::kOk) return ff;
+  ff.command.roll_rad = ta.roll_rad;
+  ff.command.pitch_rad = ta.pitch_rad;
+  ff.tilt_rates = tilt_rates(u_p, y.j_ned_mps3, y.psi_rad, y.psi_rate_radps);
+  ff.command.yaw_rate_radps =
+      yaw_rate_command(y.psi_rate_radps, ta.roll_rad, ta.pitch_rad, ff.tilt_rates.pitch_rate_radps);
+  ff.omega_b_radps = body_rates_from_euler_rates(
+      {ta.roll_rad, ta.pitch_rad, y.psi_rad},
+      Vec3(ff.tilt_rates.roll_rate_radps, ff.tilt_rates.pitch_rate_radps, y.psi_rate_radps));
+  return ff;
+}
+
+}  // namespace flatflight

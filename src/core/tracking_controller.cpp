@@ -1,0 +1,124 @@
+#include "flatflight/core/tracking_controller.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "flatflight/core/command_limits.h"
+#include "flatflight/core/control_model.h"
+#include "flatflight/core/rotation.h"
+
+namespace flatflight {
+
+Eigen::MatrixXd lqr_state_weight(const ControllerParams& p) {
+  Eigen::VectorXd q(11);
+  q << p.q_position, p.q_velocity, p.q_heading, p.q_position_integral, p.q_heading_integral;
+  return q.asDiagonal();
+}
+
+Eigen::MatrixXd lqr_input_weight(const ControllerParams& p) {
+  Eigen::VectorXd r(4);
+  r << p.r_acceleration, p.r_yaw_rate;
+  return r.asDiagonal();
+}
+
+LqrResult design_tracking_lqr(const ControllerParams& p) {
+  const AugmentedModel m =
+      augment_with_integrator(paper_control_model(), integrated_states_selector());
+  return linear_quadratic_regulator(m.A_bar, m.B_bar, lqr_state_weight(p), lqr_input_weight(p));
+}
+
+TrackingController::TrackingController(const VehicleParams& vehicle, const ControllerParams& params,
+                                       const Trajectory& trajectory)
+    : vehicle_(vehicle), params_(params), trajectory_(trajectory) {
+  vehicle_.check();
+  params_.check();
+  design_ = design_tracking_lqr(params_);
+  K1_ = design_.K.leftCols(7);
+  K2_ = design_.K.rightCols(4);
+  integral_limit_ << params_.integrator_limit_position, params_.integrator_limit_heading;
+  reset();
+}
+
+void TrackingController::reset() {
+  integral_.setZero();
+  has_prev_ = false;
+  prev_saturated_ = false;
+  last_command_ = AttitudeCommand{vehicle_.mass_kg * vehicle_.gravity_mps2, 0.0, 0.0, 0.0};
+}
+
+ControlOutput TrackingController::step(double t_s, const ControlState& x) {
+  ControlOutput out;
+  const FlatOutput y = trajectory_.sample(t_s);
+  const double g = vehicle_.gravity_mps2;
+  out.x_ref = reference_state(y);
+  out.error = x - out.x_ref;
+  out.error(6) = wrap_angle(out.error(6));
+
+  const double dt = has_prev_ ? std::max(0.0, t_s - t_prev_s_) : 0.0;
+  t_prev_s_ = t_s;
+  has_prev_ = true;
+  // Conditional integration: no integration while the previous command was saturated.
+  if (!prev_saturated_) {
+    Vec4 De;
+    De << out.error.head<3>(), out.error(6);
+    integral_ = (integral_ + De * dt).cwiseMax(-integral_limit_).cwiseMin(integral_limit_);
+  }
+
+  // Feed-forward u_r (eqs. 27-28) and its tilt rates for the yaw-rate command (eq. 23).
+  double ff_pitch_rate = 0.0;
+  if (params_.feed_forward) {
+    out.u_ref = reference_input(y, g);
+    const Vec3 u_r = out.u_ref.head<3>();
+    const ThrustAttitude ref_att =
+        thrust_attitude_from_acceleration(u_r, y.psi_rad, vehicle_.mass_kg);
+    if (ref_att.status == MapStatus::kOk) {
+      ff_pitch_rate =
+          tilt_rates(u_r, y.j_ned_mps3, y.psi_rad, y.psi_rate_radps).pitch_rate_radps;
+    } else {
+      out.flags |= kReferenceSingular;
+    }
+  } else {
+    out.u_ref << 0.0, 0.0, -g, 0.0;
+  }
+
+  // Eq. (36): u~ = -K1 x~ - K2 integral(D x~); u = u_r + u~.
+  out.u = out.u_ref - K1_ * out.error - K2_ * integral_;
+  const LimitedAcceleration lim = limit_thrust_acceleration(out.u.head<3>(), vehicle_);
+  out.u.head<3>() = lim.u_p_mps2;
+  out.flags |= lim.flags;
+
+  if (params_.inverse_map == ControllerParams::InverseMap::kSmallAngleZeroYaw) {
+    // Cowling-style small-angle map, heading assumed zero: the baseline the paper improves on.
+    out.command.thrust_N =
+        std::clamp(-vehicle_.mass_kg * out.u(2), vehicle_.min_thrust_N, vehicle_.max_thrust_N);
+    out.command.roll_rad = std::clamp(out.u(1) / g, -vehicle_.max_tilt_rad, vehicle_.max_tilt_rad);
+    out.command.pitch_rad = std::clamp(-out.u(0) / g, -vehicle_.max_tilt_rad, vehicle_.max_tilt_rad);
+    out.command.yaw_rate_radps =
+        std::clamp(out.u(3), -vehicle_.max_yaw_rate_radps, vehicle_.max_yaw_rate_radps);
+    prev_saturated_ = out.saturated();
+    last_command_ = out.command;
+    return out;
+  }
+  const ThrustAttitude att =
+      thrust_attitude_from_acceleration(lim.u_p_mps2, x(6), vehicle_.mass_kg);
+  if (att.status != MapStatus::kOk) {
+    out.flags |= kFreeFallCommand;
+    out.command = last_command_;
+    out.command.thrust_N = vehicle_.min_thrust_N;
+  } else {
+    out.command.thrust_N = std::clamp(att.thrust_N, vehicle_.min_thrust_N, vehicle_.max_thrust_N);
+    out.command.roll_rad = att.roll_rad;
+    out.command.pitch_rad = att.pitch_rad;
+    double r = yaw_rate_command(out.u(3), att.roll_rad, att.pitch_rad, ff_pitch_rate);
+    if (std::abs(r) > vehicle_.max_yaw_rate_radps) {
+      r = std::copysign(vehicle_.max_yaw_rate_radps, r);
+      out.flags |= kYawRateSaturated;
+    }
+    out.command.yaw_rate_radps = r;
+  }
+  prev_saturated_ = out.saturated();
+  last_command_ = out.command;
+  return out;
+}
+
+}  // namespace flatflight

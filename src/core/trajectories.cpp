@@ -1,0 +1,139 @@
+#include "flatflight/core/trajectories.h"
+
+#include <array>
+#include <cmath>
+
+#include "flatflight/core/errors.h"
+
+namespace flatflight {
+namespace {
+
+// k-th derivative (k = 0..4) of cos(c t) and sin(c t): c^k cos(c t + k pi/2), c^k sin(...).
+std::array<double, 5> cos_derivatives(double c, double t) {
+  std::array<double, 5> d{};
+  double ck = 1.0;
+  for (int k = 0; k < 5; ++k) {
+    d[k] = ck * std::cos(c * t + k * kPi / 2.0);
+    ck *= c;
+  }
+  return d;
+}
+
+std::array<double, 5> sin_derivatives(double c, double t) {
+  std::array<double, 5> d{};
+  double ck = 1.0;
+  for (int k = 0; k < 5; ++k) {
+    d[k] = ck * std::sin(c * t + k * kPi / 2.0);
+    ck *= c;
+  }
+  return d;
+}
+
+bool finite_positive(double v) { return std::isfinite(v) && v > 0.0; }
+
+std::string validate_heading(const HeadingProfile& h, const char* prefix) {
+  if (!std::isfinite(h.psi0_rad)) return std::string(prefix) + "psi0_rad must be finite";
+  if (!std::isfinite(h.rate_radps)) return std::string(prefix) + "rate_radps must be finite";
+  return {};
+}
+
+void apply_heading(FlatOutput& y, double psi0, double rate, double t) {
+  y.psi_rad = psi0 + rate * t;
+  y.psi_rate_radps = rate;
+  y.psi_accel_radps2 = 0.0;
+}
+
+double heading_rate(const HeadingProfile& h, double rotating_rate) {
+  switch (h.mode) {
+    case HeadingProfile::Mode::kConstant:
+      return 0.0;
+    case HeadingProfile::Mode::kRotating:
+      return rotating_rate;
+    case HeadingProfile::Mode::kRate:
+      return h.rate_radps;
+  }
+  return 0.0;
+}
+
+void throw_if(const std::string& message, const char* what) {
+  if (!message.empty()) throw ConfigError(std::string(what) + ": " + message);
+}
+
+}  // namespace
+
+std::string FigureEightParams::validate() const {
+  if (!std::isfinite(alpha_m)) return "alpha_m must be finite";
+  if (!std::isfinite(beta_m)) return "beta_m must be finite";
+  if (!std::isfinite(gamma_m)) return "gamma_m must be finite";
+  if (!std::isfinite(eta_m)) return "eta_m must be finite";
+  if (!finite_positive(lap_s)) return "lap_s must be a finite number > 0";
+  return validate_heading(heading, "heading.");
+}
+
+FigureEight::FigureEight(const FigureEightParams& params) : params_(params) {
+  throw_if(params.validate(), "figure eight");
+  omega_ = 4.0 * kPi / params.lap_s;
+  heading_rate_ = heading_rate(params.heading, omega_ / 2.0);
+}
+
+FlatOutput FigureEight::sample(double t) const {
+  const auto cn = cos_derivatives(omega_ / 2.0, t);
+  const auto se = sin_derivatives(omega_, t);
+  const double a = params_.alpha_m, b = params_.beta_m, g = params_.gamma_m;
+  FlatOutput y;
+  y.t_s = t;
+  y.p_ned_m = {a * cn[0], b * se[0], -g * se[0] - params_.eta_m};
+  y.v_ned_mps = {a * cn[1], b * se[1], -g * se[1]};
+  y.a_ned_mps2 = {a * cn[2], b * se[2], -g * se[2]};
+  y.j_ned_mps3 = {a * cn[3], b * se[3], -g * se[3]};
+  y.s_ned_mps4 = {a * cn[4], b * se[4], -g * se[4]};
+  apply_heading(y, params_.heading.psi0_rad, heading_rate_, t);
+  return y;
+}
+
+std::string CircleParams::validate() const {
+  if (!center_ned_m.allFinite()) return "center_ned_m must be finite";
+  if (!finite_positive(radius_m)) return "radius_m must be a finite number > 0";
+  if (!finite_positive(period_s)) return "period_s must be a finite number > 0";
+  return validate_heading(heading, "heading.");
+}
+
+Circle::Circle(const CircleParams& params) : params_(params) {
+  throw_if(params.validate(), "circle");
+  rate_ = 2.0 * kPi / params.period_s;
+  heading_rate_ = heading_rate(params.heading, rate_);
+}
+
+FlatOutput Circle::sample(double t) const {
+  const auto c = cos_derivatives(rate_, t);
+  const auto s = sin_derivatives(rate_, t);
+  const double r = params_.radius_m;
+  FlatOutput y;
+  y.t_s = t;
+  y.p_ned_m = params_.center_ned_m + Vec3(r * c[0], r * s[0], 0.0);
+  y.v_ned_mps = {r * c[1], r * s[1], 0.0};
+  y.a_ned_mps2 = {r * c[2], r * s[2], 0.0};
+  y.j_ned_mps3 = {r * c[3], r * s[3], 0.0};
+  y.s_ned_mps4 = {r * c[4], r * s[4], 0.0};
+  apply_heading(y, params_.heading.psi0_rad, heading_rate_, t);
+  return y;
+}
+
+std::string HoverParams::validate() const {
+  if (!p_ned_m.allFinite()) return "p_ned_m must be finite";
+  if (heading.mode == HeadingProfile::Mode::kRotating)
+    return "heading 'rotating' is not defined for hover; use 'constant' or 'rate'";
+  return validate_heading(heading, "heading.");
+}
+
+Hover::Hover(const HoverParams& params) : params_(params) { throw_if(params.validate(), "hover"); }
+
+FlatOutput Hover::sample(double t) const {
+  FlatOutput y;
+  y.t_s = t;
+  y.p_ned_m = params_.p_ned_m;
+  apply_heading(y, params_.heading.psi0_rad, heading_rate(params_.heading, 0.0), t);
+  return y;
+}
+
+}  // namespace flatflight

@@ -1,0 +1,591 @@
+#include "flatflight/io/config.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "flatflight/core/errors.h"
+#include "flatflight/core/tracking_controller.h"
+
+namespace flatflight::io {
+namespace {
+
+[[noreturn]] void fail(const std::string& key, const std::string& value, const std::string& rule) {
+  throw ConfigError(key + " = '" + value + "' is not allowed: " + rule);
+}
+
+std::string scalar_text(const YAML::Node& n) {
+  if (n.IsScalar()) return n.Scalar();
+  YAML::Emitter e;
+  e << YAML::Flow << n;
+  return e.c_str();
+}
+
+// A map of the YAML tree at a dotted path; remembers which keys were read so that the rest can
+// be reported as unknown.
+class Section {
+ public:
+  Section(const YAML::Node& node, std::string path) : node_(node), path_(std::move(path)) {
+    if (node_ && !node_.IsNull() && !node_.IsMap())
+      fail(path_.empty() ? "config" : path_, scalar_text(node_), "must be a section (a map of keys)");
+  }
+
+  std::string key(const std::string& k) const { return path_.empty() ? k : path_ + "." + k; }
+
+  bool has(const std::string& k) {
+    known_.insert(k);
+    return node_ && node_.IsMap() && node_[k] && !node_[k].IsNull();
+  }
+
+  YAML::Node raw(const std::string& k) { return has(k) ? node_[k] : YAML::Node(); }
+
+  Section sub(const std::string& k) {
+    known_.insert(k);
+    return Section(node_ && node_.IsMap() ? node_[k] : YAML::Node(), key(k));
+  }
+
+  void number(const std::string& k, double& out) {
+    if (!has(k)) return;
+    out = parse_number(node_[k], key(k));
+  }
+
+  void vec3(const std::string& k, Vec3& out) {
+    if (!has(k)) return;
+    const YAML::Node n = node_[k];
+    if (!n.IsSequence() || n.size() != 3) fail(key(k), scalar_text(n), "must be a list of 3 numbers");
+    for (std::size_t i = 0; i < 3; ++i)
+      out(static_cast<int>(i)) = parse_number(n[i], key(k) + "[" + std::to_string(i) + "]");
+  }
+
+  void boolean(const std::string& k, bool& out) {
+    if (!has(k)) return;
+    const YAML::Node n = node_[k];
+    const std::string t = n.IsScalar() ? n.Scalar() : scalar_text(n);
+    if (t == "true") out = true;
+    else if (t == "false") out = false;
+    else fail(key(k), t, "must be true or false");
+  }
+
+  void text(const std::string& k, std::string& out) {
+    if (!has(k)) return;
+    const YAML::Node n = node_[k];
+    if (!n.IsScalar()) fail(key(k), scalar_text(n), "must be a single word");
+    out = n.Scalar();
+  }
+
+  void seed(const std::string& k, std::uint64_t& out) {
+    if (!has(k)) return;
+    const YAML::Node n = node_[k];
+    const std::string t = n.IsScalar() ? n.Scalar() : scalar_text(n);
+    std::uint64_t v = 0;
+    const auto r = std::from_chars(t.data(), t.data() + t.size(), v);
+    if (t.empty() || r.ec != std::errc() || r.ptr != t.data() + t.size())
+      fail(key(k), t, "must be a whole number >= 0");
+    out = v;
+  }
+
+  // Every key of the map must have been read.
+  void finish() const {
+    if (!node_ || !node_.IsMap()) return;
+    for (const auto& kv : node_) {
+      const std::string k = kv.first.as<std::string>();
+      if (!known_.count(k)) {
+        std::string allowed;
+        for (const auto& a : known_) allowed += (allowed.empty() ? "" : ", ") + a;
+        throw ConfigError("unknown key '" + key(k) + "'; allowed keys" +
+                          (path_.empty() ? "" : " in '" + path_ + "'") + ": " + allowed);
+      }
+    }
+  }
+
+  static double parse_number(const YAML::Node& n, const std::string& key) {
+    const std::string t = n.IsScalar() ? n.Scalar() : scalar_text(n);
+    double v = 0.0;
+    const auto r = std::from_chars(t.data(), t.data() + t.size(), v);
+    if (!n.IsScalar() || t.empty() || r.ec != std::errc() || r.ptr != t.data() + t.size() ||
+        !std::isfinite(v))
+      fail(key, t, "must be a finite number");
+    return v;
+  }
+
+ private:
+  YAML::Node node_;
+  std::string path_;
+  std::set<std::string> known_;
+};
+
+void check(const std::string& message, const std::string& prefix) {
+  if (!message.empty()) throw ConfigError(prefix + message);
+}
+
+void parse_vehicle(Section s, sim::VehicleModel& v) {
+  s.number("mass_kg", v.body.mass_kg);
+  s.number("gravity_mps2", v.body.gravity_mps2);
+  s.number("Jx_kgm2", v.body.Jx_kgm2);
+  s.number("Jy_kgm2", v.body.Jy_kgm2);
+  s.number("Jz_kgm2", v.body.Jz_kgm2);
+  s.number("Jxz_kgm2", v.body.Jxz_kgm2);
+  std::string airframe = "hexa_x";
+  double arm = 0.3;
+  s.text("airframe", airframe);
+  s.number("arm_length_m", arm);
+  if (!(arm > 0.0)) fail(s.key("arm_length_m"), std::to_string(arm), "must be > 0");
+  v.airframe.rotors = sim::rotor_layout(airframe, arm);
+  if (s.has("rotors")) {
+    const YAML::Node list = s.raw("rotors");
+    if (!list.IsSequence())
+      fail(s.key("rotors"), scalar_text(list), "must be a list of {position_b_m, spin}");
+    v.airframe.rotors.clear();
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      Section r(list[i], s.key("rotors") + "[" + std::to_string(i) + "]");
+      sim::Rotor rotor;
+      double spin = 1.0;
+      r.vec3("position_b_m", rotor.position_b_m);
+      r.number("spin", spin);
+      if (spin != 1.0 && spin != -1.0) fail(r.key("spin"), std::to_string(spin), "must be 1 or -1");
+      rotor.spin = static_cast<int>(spin);
+      r.finish();
+      v.airframe.rotors.push_back(rotor);
+    }
+  }
+  s.number("kf_N_per_radps2", v.airframe.kf_N_per_radps2);
+  s.number("km_Nm_per_radps2", v.airframe.km_Nm_per_radps2);
+  s.number("motor_tau_s", v.airframe.motor_tau_s);
+  s.number("min_speed_radps", v.airframe.min_speed_radps);
+  s.number("max_speed_radps", v.airframe.max_speed_radps);
+  double tilt_deg = v.max_tilt_rad / kDegToRad;
+  s.number("max_tilt_deg", tilt_deg);
+  if (!(tilt_deg > 0.0 && tilt_deg < 90.0))
+    fail(s.key("max_tilt_deg"), std::to_string(tilt_deg), "must be in (0, 90)");
+  v.max_tilt_rad = tilt_deg * kDegToRad;
+  s.number("max_yaw_rate_radps", v.max_yaw_rate_radps);
+  Section a = s.sub("attitude");
+  a.number("rate_hz", v.attitude.rate_hz);
+  a.number("bandwidth_radps", v.attitude.bandwidth_radps);
+  a.number("damping", v.attitude.damping);
+  a.number("yaw_rate_bandwidth_radps", v.attitude.yaw_rate_bandwidth_radps);
+  a.finish();
+  s.finish();
+  check(v.validate(), "vehicle.");
+}
+
+void parse_trajectory(Section s, TrajectoryConfig& t, const ConfigDefaults& d) {
+  std::string type = "figure_eight";
+  s.text("type", type);
+  if (type == "figure_eight") t.type = TrajectoryConfig::Type::kFigureEight;
+  else if (type == "circle") t.type = TrajectoryConfig::Type::kCircle;
+  else if (type == "hover") t.type = TrajectoryConfig::Type::kHover;
+  else fail(s.key("type"), type, "use one of figure_eight, circle, hover");
+
+  HeadingProfile h;
+  h.mode = t.type == TrajectoryConfig::Type::kHover ? HeadingProfile::Mode::kConstant : d.heading;
+  std::string mode;
+  s.text("heading", mode);
+  if (mode == "constant") h.mode = HeadingProfile::Mode::kConstant;
+  else if (mode == "rotating") h.mode = HeadingProfile::Mode::kRotating;
+  else if (mode == "rate") h.mode = HeadingProfile::Mode::kRate;
+  else if (!mode.empty()) fail(s.key("heading"), mode, "use one of constant, rotating, rate");
+  s.number("psi0_rad", h.psi0_rad);
+  s.number("heading_rate_radps", h.rate_radps);
+  if (s.has("heading_rate_radps") && h.mode != HeadingProfile::Mode::kRate)
+    fail(s.key("heading_rate_radps"), std::to_string(h.rate_radps),
+         "only used with trajectory.heading=rate");
+
+  auto& f = t.figure_eight;
+  s.number("alpha_m", f.alpha_m);
+  s.number("beta_m", f.beta_m);
+  s.number("gamma_m", f.gamma_m);
+  s.number("eta_m", f.eta_m);
+  s.number("lap_s", f.lap_s);
+  f.heading = h;
+  auto& c = t.circle;
+  s.vec3("center_ned_m", c.center_ned_m);
+  s.number("radius_m", c.radius_m);
+  s.number("period_s", c.period_s);
+  c.heading = h;
+  s.vec3("position_ned_m", t.hover.p_ned_m);
+  t.hover.heading = h;
+  s.finish();
+  switch (t.type) {
+    case TrajectoryConfig::Type::kFigureEight:
+      check(f.validate(), "trajectory.");
+      break;
+    case TrajectoryConfig::Type::kCircle:
+      check(c.validate(), "trajectory.");
+      break;
+    case TrajectoryConfig::Type::kHover:
+      check(t.hover.validate(), "trajectory.");
+      break;
+  }
+}
+
+void parse_controller(Section s, ControllerConfig& c) {
+  std::string type = to_string(c.type);
+  s.text("type", type);
+  const auto parsed = parse_controller_type(type);
+  if (!parsed) fail(s.key("type"), type, "use one of flatness, lqr_no_ff, pid, small_angle");
+  c.type = *parsed;
+  auto& p = c.lqr;
+  s.vec3("q_position", p.q_position);
+  s.vec3("q_velocity", p.q_velocity);
+  s.number("q_heading", p.q_heading);
+  s.vec3("q_position_integral", p.q_position_integral);
+  s.number("q_heading_integral", p.q_heading_integral);
+  s.vec3("r_acceleration", p.r_acceleration);
+  s.number("r_yaw_rate", p.r_yaw_rate);
+  s.vec3("integrator_limit_position", p.integrator_limit_position);
+  s.number("integrator_limit_heading", p.integrator_limit_heading);
+  p.feed_forward = c.type != ControllerType::kLqrNoFF;
+  p.inverse_map = c.type == ControllerType::kSmallAngle
+                      ? ControllerParams::InverseMap::kSmallAngleZeroYaw
+                      : ControllerParams::InverseMap::kExact;
+  Section pid = s.sub("pid");
+  pid.vec3("kp", c.pid.kp);
+  pid.vec3("ki", c.pid.ki);
+  pid.vec3("kd", c.pid.kd);
+  pid.number("k_heading", c.pid.k_heading);
+  pid.vec3("integrator_limit", c.pid.integrator_limit);
+  pid.finish();
+  s.finish();
+  check(p.validate(), "controller.");
+  check(c.pid.validate(), "controller.pid.");
+}
+
+void parse_environment(Section s, sim::ScenarioParams& sc) {
+  Section d = s.sub("drag");
+  d.boolean("enabled", sc.drag.enabled);
+  d.vec3("rotor_drag_b_Nspm", sc.drag.rotor_drag_b_Nspm);
+  d.number("body_cda_m2", sc.drag.body_cda_m2);
+  d.number("air_density_kgpm3", sc.drag.air_density_kgpm3);
+  d.finish();
+  Section w = s.sub("wind");
+  w.boolean("enabled", sc.wind.enabled);
+  w.vec3("mean_ned_mps", sc.wind.mean_ned_mps);
+  w.number("gust_sigma_mps", sc.wind.gust_sigma_mps);
+  w.number("gust_tau_s", sc.wind.gust_tau_s);
+  w.finish();
+  Section m = s.sub("motion_capture");
+  m.boolean("enabled", sc.motion_capture.enabled);
+  m.number("position_sigma_m", sc.motion_capture.position_sigma_m);
+  m.number("velocity_sigma_mps", sc.motion_capture.velocity_sigma_mps);
+  m.number("attitude_sigma_rad", sc.motion_capture.attitude_sigma_rad);
+  m.number("latency_s", sc.motion_capture.latency_s);
+  m.finish();
+  Section mm = s.sub("mismatch");
+  mm.number("mass_fraction", sc.mismatch.mass_fraction);
+  mm.number("kf_fraction", sc.mismatch.kf_fraction);
+  mm.finish();
+  s.finish();
+  check(sc.validate(), "environment.");
+}
+
+void parse_simulation(Section s, sim::SimulationParams& p, const TrajectoryConfig& t) {
+  const double period = make_trajectory(t)->period_s();
+  p.duration_s = period > 0.0 ? 2.0 * period : 30.0;  // two laps
+  double laps = 0.0;
+  s.number("laps", laps);
+  if (s.has("laps")) {
+    if (!(laps > 0.0 && period > 0.0))
+      fail(s.key("laps"), std::to_string(laps), "must be > 0, for a trajectory with a period");
+    p.duration_s = laps * period;
+  }
+  s.number("duration_s", p.duration_s);
+  if (s.has("laps") && s.has("duration_s"))
+    fail(s.key("duration_s"), std::to_string(p.duration_s), "give laps or duration_s, not both");
+  s.number("physics_rate_hz", p.physics_rate_hz);
+  s.number("control_rate_hz", p.control_rate_hz);
+  s.number("metrics_start_s", p.metrics_start_s);
+  s.seed("seed", p.seed);
+  s.number("divergence_limit_m", p.divergence_limit_m);
+  s.boolean("force", p.force);
+  s.finish();
+  check(p.validate(), "simulation.");
+}
+
+// Sets root[a][b]...[z] = value, creating sections on the way.
+void set_path(YAML::Node node, const std::vector<std::string>& parts, std::size_t i,
+              const YAML::Node& value, const std::string& full) {
+  const std::string& k = parts[i];
+  if (i + 1 == parts.size()) {
+    node[k] = value;
+    return;
+  }
+  if (!node[k] || node[k].IsNull()) node[k] = YAML::Node(YAML::NodeType::Map);
+  YAML::Node child = node[k];
+  if (!child.IsMap())
+    throw ConfigError("--set " + full + ": '" + k + "' holds a value, not a section");
+  set_path(child, parts, i + 1, value, full);
+}
+
+void apply_override(YAML::Node& root, const std::string& o) {
+  const auto eq = o.find('=');
+  if (eq == std::string::npos || eq == 0 || eq + 1 == o.size())
+    throw ConfigError("--set '" + o + "' is not allowed: use section.key=value");
+  const std::string path = o.substr(0, eq), value = o.substr(eq + 1);
+  std::vector<std::string> parts;
+  std::stringstream ss(path);
+  for (std::string part; std::getline(ss, part, '.');) {
+    if (part.empty()) throw ConfigError("--set '" + o + "': empty key in '" + path + "'");
+    parts.push_back(part);
+  }
+  YAML::Node v;
+  try {
+    v = YAML::Load(value);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError("--set " + path + " = '" + value + "' is not valid YAML: " + e.msg);
+  }
+  set_path(root, parts, 0, v, path);
+}
+
+}  // namespace
+
+const HeadingProfile& TrajectoryConfig::heading() const {
+  switch (type) {
+    case Type::kCircle:
+      return circle.heading;
+    case Type::kHover:
+      return hover.heading;
+    case Type::kFigureEight:
+      break;
+  }
+  return figure_eight.heading;
+}
+
+const char* to_string(ControllerType t) {
+  switch (t) {
+    case ControllerType::kFlatness:
+      return "flatness";
+    case ControllerType::kLqrNoFF:
+      return "lqr_no_ff";
+    case ControllerType::kPid:
+      return "pid";
+    case ControllerType::kSmallAngle:
+      return "small_angle";
+  }
+  return "?";
+}
+
+std::optional<ControllerType> parse_controller_type(const std::string& s) {
+  for (auto t : {ControllerType::kFlatness, ControllerType::kLqrNoFF, ControllerType::kPid,
+                 ControllerType::kSmallAngle})
+    if (s == to_string(t)) return t;
+  return std::nullopt;
+}
+
+Config parse_config(const std::string& text, const std::vector<std::string>& overrides,
+                    const ConfigDefaults& defaults, const std::string& source) {
+  YAML::Node root;
+  try {
+    root = text.empty() ? YAML::Node(YAML::NodeType::Map) : YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(source + ": not valid YAML: " + e.what());
+  }
+  if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+  if (!root.IsMap()) throw ConfigError(source + ": the top level must be a map of sections");
+  for (const auto& o : overrides) apply_override(root, o);
+
+  Config c;
+  Section top(root, "");
+  std::string scenario = "paper";
+  top.text("scenario", scenario);
+  c.scenario = sim::scenario_preset(scenario);
+  parse_vehicle(top.sub("vehicle"), c.vehicle);
+  parse_trajectory(top.sub("trajectory"), c.trajectory, defaults);
+  parse_controller(top.sub("controller"), c.controller);
+  parse_environment(top.sub("environment"), c.scenario);
+  parse_simulation(top.sub("simulation"), c.simulation, c.trajectory);
+  Section ref = top.sub("reference");
+  ref.number("rate_hz", c.reference.rate_hz);
+  ref.number("duration_s", c.reference.duration_s);
+  ref.finish();
+  if (!(c.reference.rate_hz > 0.0 && c.reference.rate_hz <= 1e5))
+    fail("reference.rate_hz", std::to_string(c.reference.rate_hz), "must be in (0, 1e5]");
+  if (!(c.reference.duration_s >= 0.0 && c.reference.duration_s <= 1e5))
+    fail("reference.duration_s", std::to_string(c.reference.duration_s),
+         "must be in [0, 1e5] (0: one lap)");
+  top.finish();
+  return c;
+}
+
+Config load_config(const std::optional<std::string>& path, const std::vector<std::string>& overrides,
+                   const ConfigDefaults& defaults) {
+  std::string text;
+  if (path) {
+    std::ifstream in(*path);
+    if (!in) throw ConfigError("--config " + *path + ": cannot read the file");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    text = ss.str();
+  }
+  return parse_config(text, overrides, defaults, path ? *path : "config");
+}
+
+std::unique_ptr<Trajectory> make_trajectory(const TrajectoryConfig& c) {
+  switch (c.type) {
+    case TrajectoryConfig::Type::kCircle:
+      return std::make_unique<Circle>(c.circle);
+    case TrajectoryConfig::Type::kHover:
+      return std::make_unique<Hover>(c.hover);
+    case TrajectoryConfig::Type::kFigureEight:
+      break;
+  }
+  return std::make_unique<FigureEight>(c.figure_eight);
+}
+
+std::unique_ptr<PositionController> make_controller(const Config& c, const Trajectory& t) {
+  const VehicleParams believed = c.vehicle.controller_view(c.scenario.mismatch);
+  if (c.controller.type == ControllerType::kPid)
+    return std::make_unique<PidPositionController>(believed, c.controller.pid, t);
+  return std::make_unique<TrackingController>(believed, c.controller.lqr, t);
+}
+
+namespace {
+void emit_vec(YAML::Emitter& e, const char* k, const Vec3& v) {
+  e << YAML::Key << k << YAML::Value << YAML::Flow << YAML::BeginSeq << v.x() << v.y() << v.z()
+    << YAML::EndSeq;
+}
+template <class T>
+void emit(YAML::Emitter& e, const char* k, const T& v) {
+  e << YAML::Key << k << YAML::Value << v;
+}
+const char* heading_name(HeadingProfile::Mode m) {
+  switch (m) {
+    case HeadingProfile::Mode::kRotating:
+      return "rotating";
+    case HeadingProfile::Mode::kRate:
+      return "rate";
+    case HeadingProfile::Mode::kConstant:
+      break;
+  }
+  return "constant";
+}
+}  // namespace
+
+std::string dump_config(const Config& c) {
+  YAML::Emitter e;
+  e.SetDoublePrecision(17);
+  e << YAML::BeginMap;
+  emit(e, "scenario", c.scenario.name);
+  e << YAML::Key << "vehicle" << YAML::Value << YAML::BeginMap;
+  const auto& v = c.vehicle;
+  emit(e, "mass_kg", v.body.mass_kg);
+  emit(e, "gravity_mps2", v.body.gravity_mps2);
+  emit(e, "Jx_kgm2", v.body.Jx_kgm2);
+  emit(e, "Jy_kgm2", v.body.Jy_kgm2);
+  emit(e, "Jz_kgm2", v.body.Jz_kgm2);
+  emit(e, "Jxz_kgm2", v.body.Jxz_kgm2);
+  e << YAML::Key << "rotors" << YAML::Value << YAML::BeginSeq;
+  for (const auto& r : v.airframe.rotors) {
+    e << YAML::Flow << YAML::BeginMap;
+    emit_vec(e, "position_b_m", r.position_b_m);
+    emit(e, "spin", r.spin);
+    e << YAML::EndMap;
+  }
+  e << YAML::EndSeq;
+  emit(e, "kf_N_per_radps2", v.airframe.kf_N_per_radps2);
+  emit(e, "km_Nm_per_radps2", v.airframe.km_Nm_per_radps2);
+  emit(e, "motor_tau_s", v.airframe.motor_tau_s);
+  emit(e, "min_speed_radps", v.airframe.min_speed_radps);
+  emit(e, "max_speed_radps", v.airframe.max_speed_radps);
+  emit(e, "max_tilt_deg", v.max_tilt_rad / kDegToRad);
+  emit(e, "max_yaw_rate_radps", v.max_yaw_rate_radps);
+  e << YAML::Key << "attitude" << YAML::Value << YAML::BeginMap;
+  emit(e, "rate_hz", v.attitude.rate_hz);
+  emit(e, "bandwidth_radps", v.attitude.bandwidth_radps);
+  emit(e, "damping", v.attitude.damping);
+  emit(e, "yaw_rate_bandwidth_radps", v.attitude.yaw_rate_bandwidth_radps);
+  e << YAML::EndMap << YAML::EndMap;
+
+  const auto& t = c.trajectory;
+  e << YAML::Key << "trajectory" << YAML::Value << YAML::BeginMap;
+  const char* type = t.type == TrajectoryConfig::Type::kCircle  ? "circle"
+                     : t.type == TrajectoryConfig::Type::kHover ? "hover"
+                                                                : "figure_eight";
+  emit(e, "type", type);
+  emit(e, "heading", heading_name(t.heading().mode));
+  emit(e, "psi0_rad", t.heading().psi0_rad);
+  if (t.heading().mode == HeadingProfile::Mode::kRate)
+    emit(e, "heading_rate_radps", t.heading().rate_radps);
+  if (t.type == TrajectoryConfig::Type::kFigureEight) {
+    emit(e, "alpha_m", t.figure_eight.alpha_m);
+    emit(e, "beta_m", t.figure_eight.beta_m);
+    emit(e, "gamma_m", t.figure_eight.gamma_m);
+    emit(e, "eta_m", t.figure_eight.eta_m);
+    emit(e, "lap_s", t.figure_eight.lap_s);
+  } else if (t.type == TrajectoryConfig::Type::kCircle) {
+    emit_vec(e, "center_ned_m", t.circle.center_ned_m);
+    emit(e, "radius_m", t.circle.radius_m);
+    emit(e, "period_s", t.circle.period_s);
+  } else {
+    emit_vec(e, "position_ned_m", t.hover.p_ned_m);
+  }
+  e << YAML::EndMap;
+
+  const auto& p = c.controller.lqr;
+  e << YAML::Key << "controller" << YAML::Value << YAML::BeginMap;
+  emit(e, "type", to_string(c.controller.type));
+  emit_vec(e, "q_position", p.q_position);
+  emit_vec(e, "q_velocity", p.q_velocity);
+  emit(e, "q_heading", p.q_heading);
+  emit_vec(e, "q_position_integral", p.q_position_integral);
+  emit(e, "q_heading_integral", p.q_heading_integral);
+  emit_vec(e, "r_acceleration", p.r_acceleration);
+  emit(e, "r_yaw_rate", p.r_yaw_rate);
+  emit_vec(e, "integrator_limit_position", p.integrator_limit_position);
+  emit(e, "integrator_limit_heading", p.integrator_limit_heading);
+  e << YAML::Key << "pid" << YAML::Value << YAML::BeginMap;
+  emit_vec(e, "kp", c.controller.pid.kp);
+  emit_vec(e, "ki", c.controller.pid.ki);
+  emit_vec(e, "kd", c.controller.pid.kd);
+  emit(e, "k_heading", c.controller.pid.k_heading);
+  emit_vec(e, "integrator_limit", c.controller.pid.integrator_limit);
+  e << YAML::EndMap << YAML::EndMap;
+
+  const auto& sc = c.scenario;
+  e << YAML::Key << "environment" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "drag" << YAML::Value << YAML::BeginMap;
+  emit(e, "enabled", sc.drag.enabled);
+  emit_vec(e, "rotor_drag_b_Nspm", sc.drag.rotor_drag_b_Nspm);
+  emit(e, "body_cda_m2", sc.drag.body_cda_m2);
+  emit(e, "air_density_kgpm3", sc.drag.air_density_kgpm3);
+  e << YAML::EndMap;
+  e << YAML::Key << "wind" << YAML::Value << YAML::BeginMap;
+  emit(e, "enabled", sc.wind.enabled);
+  emit_vec(e, "mean_ned_mps", sc.wind.mean_ned_mps);
+  emit(e, "gust_sigma_mps", sc.wind.gust_sigma_mps);
+  emit(e, "gust_tau_s", sc.wind.gust_tau_s);
+  e << YAML::EndMap;
+  e << YAML::Key << "motion_capture" << YAML::Value << YAML::BeginMap;
+  emit(e, "enabled", sc.motion_capture.enabled);
+  emit(e, "position_sigma_m", sc.motion_capture.position_sigma_m);
+  emit(e, "velocity_sigma_mps", sc.motion_capture.velocity_sigma_mps);
+  emit(e, "attitude_sigma_rad", sc.motion_capture.attitude_sigma_rad);
+  emit(e, "latency_s", sc.motion_capture.latency_s);
+  e << YAML::EndMap;
+  e << YAML::Key << "mismatch" << YAML::Value << YAML::BeginMap;
+  emit(e, "mass_fraction", sc.mismatch.mass_fraction);
+  emit(e, "kf_fraction", sc.mismatch.kf_fraction);
+  e << YAML::EndMap << YAML::EndMap;
+
+  const auto& s = c.simulation;
+  e << YAML::Key << "simulation" << YAML::Value << YAML::BeginMap;
+  emit(e, "physics_rate_hz", s.physics_rate_hz);
+  emit(e, "control_rate_hz", s.control_rate_hz);
+  emit(e, "duration_s", s.duration_s);
+  emit(e, "metrics_start_s", s.metrics_start_s);
+  emit(e, "seed", s.seed);
+  emit(e, "divergence_limit_m", s.divergence_limit_m);
+  emit(e, "force", s.force);
+  e << YAML::EndMap;
+  e << YAML::Key << "reference" << YAML::Value << YAML::BeginMap;
+  emit(e, "rate_hz", c.reference.rate_hz);
+  emit(e, "duration_s", c.reference.duration_s);
+  e << YAML::EndMap << YAML::EndMap;
+  return std::string(e.c_str()) + "\n";
+}
+
+}  // namespace flatflight::io

@@ -1,0 +1,136 @@
+#include "flatflight/io/flight_report.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <sstream>
+
+#include "flatflight/core/errors.h"
+#include "flatflight/core/flatness_map.h"
+#include "flatflight/core/rotation.h"
+
+namespace flatflight::io {
+
+const char* const kReferenceColumns =
+    "t_s,pn_m,pe_m,pd_m,vn_mps,ve_mps,vd_mps,psi_rad,thrust_N,roll_rad,pitch_rad,yaw_rate_radps";
+
+std::string reference_csv(const Trajectory& trajectory, const VehicleParams& v, double rate_hz,
+                          double duration_s) {
+  std::string out = std::string(kReferenceColumns) + "\n";
+  const long n = std::lround(duration_s * rate_hz);
+  for (long i = 0; i <= n; ++i) {
+    const double t = static_cast<double>(i) / rate_hz;
+    const FlatOutput y = trajectory.sample(t);
+    const FeedForward ff = feed_forward(y, v.mass_kg, v.gravity_mps2);
+    if (ff.status != MapStatus::kOk)
+      throw InfeasibleTrajectoryError(fmt::format("trajectory singular at t = {} s: {}", t,
+                                                  to_string(ff.status)));
+    out += fmt::format("{:.4f},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n",
+                       t, y.p_ned_m.x(), y.p_ned_m.y(), y.p_ned_m.z(), y.v_ned_mps.x(),
+                       y.v_ned_mps.y(), y.v_ned_mps.z(), wrap_angle(y.psi_rad), ff.command.thrust_N,
+                       ff.command.roll_rad, ff.command.pitch_rad, ff.command.yaw_rate_radps);
+  }
+  return out;
+}
+
+std::string flight_log_csv(const std::vector<sim::LogRow>& log) {
+  std::string out =
+      "t_s,pn_ref_m,pe_ref_m,pd_ref_m,vn_ref_mps,ve_ref_mps,vd_ref_mps,psi_ref_rad,"
+      "pn_m,pe_m,pd_m,vn_mps,ve_mps,vd_mps,psi_rad,roll_rad,pitch_rad,p_radps,q_radps,r_radps,"
+      "thrust_cmd_N,roll_cmd_rad,pitch_cmd_rad,yaw_rate_cmd_radps";
+  const Eigen::Index rotors = log.empty() ? 0 : log.front().rotor_speed_radps.size();
+  for (Eigen::Index i = 0; i < rotors; ++i) out += fmt::format(",rotor{}_radps", i + 1);
+  out += ",err_n_m,err_e_m,err_d_m,err_psi_rad,flags,mixer_saturated\n";
+  for (const auto& r : log) {
+    out += fmt::format("{:.4f}", r.t_s);
+    for (int i = 0; i < 7; ++i) out += fmt::format(",{:.9g}", r.x_ref(i));
+    for (int i = 0; i < 7; ++i) out += fmt::format(",{:.9g}", r.x(i));
+    out += fmt::format(",{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}", r.attitude.roll_rad,
+                       r.attitude.pitch_rad, r.omega_b_radps.x(), r.omega_b_radps.y(),
+                       r.omega_b_radps.z());
+    out += fmt::format(",{:.9g},{:.9g},{:.9g},{:.9g}", r.command.thrust_N, r.command.roll_rad,
+                       r.command.pitch_rad, r.command.yaw_rate_radps);
+    for (Eigen::Index i = 0; i < r.rotor_speed_radps.size(); ++i)
+      out += fmt::format(",{:.6g}", r.rotor_speed_radps(i));
+    out += fmt::format(",{:.9g},{:.9g},{:.9g},{:.9g},{},{}\n", r.error(0), r.error(1), r.error(2),
+                       r.error(3), r.flags, r.mixer_saturated ? 1 : 0);
+  }
+  return out;
+}
+
+namespace {
+nlohmann::json axes(const sim::AxisStats& a) {
+  return {{"north", a.north}, {"east", a.east}, {"down", a.down}, {"3d", a.norm3d}};
+}
+}  // namespace
+
+nlohmann::json summary_json(const sim::FlightSummary& s, const std::string& scenario,
+                            const std::string& controller, const std::string& heading,
+                            bool diverged, const std::string& message) {
+  nlohmann::json j;
+  j["scenario"] = scenario;
+  j["controller"] = controller;
+  j["heading"] = heading;
+  j["rms_error_m"] = axes(s.rms_error_m);
+  j["max_abs_error_m"] = axes(s.max_abs_error_m);
+  j["rms_heading_error_rad"] = s.rms_heading_error_rad;
+  j["max_abs_heading_error_rad"] = s.max_abs_heading_error_rad;
+  j["max_speed_mps"] = s.max_speed_mps;
+  j["max_tilt_rad"] = s.max_tilt_rad;
+  j["thrust_N"] = {{"min", s.thrust_min_N}, {"max", s.thrust_max_N}};
+  j["saturated_fraction"] = s.saturated_fraction;
+  j["wall_time_s"] = s.wall_time_s;
+  j["realtime_factor"] = s.realtime_factor;
+  j["flown_s"] = s.flown_s;
+  j["samples"] = s.samples;
+  j["diverged"] = diverged;
+  if (!message.empty()) j["message"] = message;
+  return j;
+}
+
+std::string summary_table(const sim::FlightSummary& s, const std::string& title) {
+  std::string out = title + "\n";
+  out += fmt::format("  {:<26}{:>10}{:>10}{:>10}{:>10}\n", "position error [m]", "north", "east",
+                     "down", "3d");
+  out += fmt::format("  {:<26}{:>10.4f}{:>10.4f}{:>10.4f}{:>10.4f}\n", "rms", s.rms_error_m.north,
+                     s.rms_error_m.east, s.rms_error_m.down, s.rms_error_m.norm3d);
+  out += fmt::format("  {:<26}{:>10.4f}{:>10.4f}{:>10.4f}{:>10.4f}\n", "max |error|",
+                     s.max_abs_error_m.north, s.max_abs_error_m.east, s.max_abs_error_m.down,
+                     s.max_abs_error_m.norm3d);
+  out += fmt::format("  {:<26}{:>10.4f} rms, {:.4f} max\n", "heading error [rad]",
+                     s.rms_heading_error_rad, s.max_abs_heading_error_rad);
+  out += fmt::format("  {:<26}{:>10.3f}\n", "max speed [m/s]", s.max_speed_mps);
+  out += fmt::format("  {:<26}{:>10.2f}\n", "max tilt [deg]", s.max_tilt_rad / kDegToRad);
+  out += fmt::format("  {:<26}{:>10.2f} .. {:.2f}\n", "thrust command [N]", s.thrust_min_N,
+                     s.thrust_max_N);
+  out += fmt::format("  {:<26}{:>10.3f}\n", "saturated fraction", s.saturated_fraction);
+  out += fmt::format("  {:<26}{:>10.1f} s in {:.3f} s wall ({:.0f}x real time)\n", "flown",
+                     s.flown_s, s.wall_time_s, s.realtime_factor);
+  return out;
+}
+
+std::string gains_text(const LqrResult& r) {
+  std::ostringstream s;
+  const char* cols[] = {"pn", "pe", "pd", "vn", "ve", "vd", "psi", "int_pn", "int_pe", "int_pd",
+                        "int_psi"};
+  const char* rows[] = {"u_n", "u_e", "u_d", "u_psi"};
+  s << "LQR gain K (u~ = -K z, z = (x~, integral of D x~)), " << r.K.rows() << " x " << r.K.cols()
+    << ":\n" << fmt::format("{:>8}", "");
+  for (Eigen::Index j = 0; j < r.K.cols(); ++j) s << fmt::format("{:>9}", cols[j]);
+  s << "\n";
+  for (Eigen::Index i = 0; i < r.K.rows(); ++i) {
+    s << fmt::format("{:>8}", rows[i]);
+    for (Eigen::Index j = 0; j < r.K.cols(); ++j) s << fmt::format("{:>9.4f}", r.K(i, j));
+    s << "\n";
+  }
+  s << "closed-loop eigenvalues of A_bar - B_bar K:\n";
+  for (Eigen::Index i = 0; i < r.closed_loop_eigenvalues.size(); ++i) {
+    const auto l = r.closed_loop_eigenvalues(i);
+    s << fmt::format("  {:>10.5f} {:+.5f}i\n", l.real(), l.imag());
+  }
+  s << fmt::format("relative Riccati residual: {:.3e} ({} sign iterations, {} refinements)\n",
+                   r.relative_residual, r.sign_iterations, r.newton_refinements);
+  return s.str();
+}
+
+}  // namespace flatflight::io

@@ -1,0 +1,73 @@
+#include "flatflight/sim/mixer.h"
+
+#include <Eigen/QR>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "flatflight/core/assert.h"
+
+namespace flatflight::sim {
+namespace {
+
+// Largest s in [0, 1] with lo <= base + s d <= hi element-wise (base assumed inside).
+double largest_scale(const RotorVector& base, const RotorVector& d, double lo, double hi) {
+  double s = 1.0;
+  for (Eigen::Index i = 0; i < base.size(); ++i) {
+    if (d(i) > 0.0) s = std::min(s, (hi - base(i)) / d(i));
+    else if (d(i) < 0.0) s = std::min(s, (lo - base(i)) / d(i));
+  }
+  return std::max(0.0, s);
+}
+
+}  // namespace
+
+Mixer::Mixer(const AirframeParams& a, double kf_believed)
+    : n_(static_cast<int>(a.rotors.size())), kf_(kf_believed) {
+  FF_DEMAND(n_ >= 4 && n_ <= kMaxRotors && kf_believed > 0.0);
+  f_min_ = kf_ * a.min_speed_radps * a.min_speed_radps;
+  f_max_ = kf_ * a.max_speed_radps * a.max_speed_radps;
+  A_.resize(4, n_);
+  const double km_over_kf = a.km_Nm_per_radps2 / a.kf_N_per_radps2;
+  for (int i = 0; i < n_; ++i) {
+    const auto& r = a.rotors[static_cast<size_t>(i)];
+    A_.col(i) << 1.0, -r.position_b_m.y(), r.position_b_m.x(), -r.spin * km_over_kf;
+  }
+  const Eigen::MatrixXd A = A_;
+  const Eigen::MatrixXd pinv = A.completeOrthogonalDecomposition().pseudoInverse();
+  A_pinv_ = pinv;
+}
+
+Eigen::Vector4d Mixer::wrench_from_thrusts(const RotorVector& f) const { return A_ * f; }
+
+MixerOutput Mixer::mix(double thrust_N, const Vec3& M) const {
+  MixerOutput out;
+  const RotorVector f_T = A_pinv_.col(0) * thrust_N;
+  const RotorVector f_rp = A_pinv_.col(1) * M.x() + A_pinv_.col(2) * M.y();
+  const RotorVector f_y = A_pinv_.col(3) * M.z();
+  // Collective first: clamp the uniform part into the band.
+  RotorVector f = f_T.cwiseMax(f_min_).cwiseMin(f_max_);
+  if ((f - f_T).cwiseAbs().maxCoeff() > 1e-12) out.saturated = true;
+  out.rp_scale = largest_scale(f, f_rp, f_min_, f_max_);
+  f += out.rp_scale * f_rp;
+  out.yaw_scale = largest_scale(f, f_y, f_min_, f_max_);
+  f += out.yaw_scale * f_y;
+  if (out.rp_scale < 1.0 - 1e-12 || out.yaw_scale < 1.0 - 1e-12) out.saturated = true;
+  out.speed_cmd_radps = (f.cwiseMax(f_min_).cwiseMin(f_max_) / kf_).cwiseSqrt();
+  return out;
+}
+
+Eigen::Vector4d rotor_wrench(const AirframeParams& a, const RotorVector& w) {
+  Eigen::Vector4d wrench = Eigen::Vector4d::Zero();
+  for (Eigen::Index i = 0; i < w.size(); ++i) {
+    const auto& r = a.rotors[static_cast<size_t>(i)];
+    const double f = a.kf_N_per_radps2 * w(i) * w(i);
+    wrench(0) += f;
+    wrench(1) += -r.position_b_m.y() * f;
+    wrench(2) += r.position_b_m.x() * f;
+    wrench(3) += -r.spin * a.km_Nm_per_radps2 * w(i) * w(i);
+  }
+  return wrench;
+}
+
+}  // namespace flatflight::sim

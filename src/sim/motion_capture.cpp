@@ -1,0 +1,56 @@
+#include "flatflight/sim/motion_capture.h"
+
+#include <cmath>
+#include <sstream>
+
+namespace flatflight::sim {
+
+std::string MotionCaptureParams::validate() const {
+  std::ostringstream s;
+  const struct {
+    const char* name;
+    double v;
+  } items[] = {{"position_sigma_m", position_sigma_m},
+               {"velocity_sigma_mps", velocity_sigma_mps},
+               {"attitude_sigma_rad", attitude_sigma_rad},
+               {"latency_s", latency_s}};
+  for (const auto& it : items)
+    if (!(std::isfinite(it.v) && it.v >= 0.0)) {
+      s << it.name << " = " << it.v << " is not allowed: must be >= 0";
+      return s.str();
+    }
+  if (latency_s > 1.0) {
+    s << "latency_s = " << latency_s << " is not allowed: must be <= 1 s";
+    return s.str();
+  }
+  return {};
+}
+
+MotionCapture::MotionCapture(const MotionCaptureParams& p, double dt, std::uint64_t seed)
+    : p_(p), rng_(seed) {
+  delay_steps_ = p_.enabled ? static_cast<std::size_t>(std::lround(p_.latency_s / dt)) : 0;
+  buffer_.resize(delay_steps_ + 1);
+}
+
+void MotionCapture::push(const Measurement& truth) {
+  head_ = (head_ + 1) % buffer_.size();
+  buffer_[head_] = truth;
+  if (count_ < buffer_.size()) ++count_;
+}
+
+Measurement MotionCapture::read() {
+  // Before the buffer has filled, the oldest stored sample stands in for the delayed one.
+  const std::size_t back = std::min(delay_steps_, count_ == 0 ? 0 : count_ - 1);
+  Measurement m = buffer_[(head_ + buffer_.size() - back) % buffer_.size()];
+  if (!p_.enabled) return m;
+  for (int i = 0; i < 3; ++i) m.x(i) += p_.position_sigma_m * normal_(rng_);
+  for (int i = 3; i < 6; ++i) m.x(i) += p_.velocity_sigma_mps * normal_(rng_);
+  m.attitude.roll_rad += p_.attitude_sigma_rad * normal_(rng_);
+  m.attitude.pitch_rad += p_.attitude_sigma_rad * normal_(rng_);
+  const double dpsi = p_.attitude_sigma_rad * normal_(rng_);
+  m.attitude.yaw_rad = wrap_angle(m.attitude.yaw_rad + dpsi);
+  m.x(6) = wrap_angle(m.x(6) + dpsi);
+  return m;
+}
+
+}  // namespace flatflight::sim

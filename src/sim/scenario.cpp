@@ -1,0 +1,48 @@
+#include "flatflight/sim/scenario.h"
+
+#include <cmath>
+#include <sstream>
+
+#include "flatflight/core/errors.h"
+
+namespace flatflight::sim {
+
+std::string ModelMismatchParams::validate() const {
+  std::ostringstream s;
+  if (!(std::isfinite(mass_fraction) && std::abs(mass_fraction) < 0.5)) {
+    s << "mass_fraction = " << mass_fraction << " is not allowed: must be in (-0.5, 0.5)";
+    return s.str();
+  }
+  if (!(std::isfinite(kf_fraction) && std::abs(kf_fraction) < 0.5)) {
+    s << "kf_fraction = " << kf_fraction << " is not allowed: must be in (-0.5, 0.5)";
+    return s.str();
+  }
+  return {};
+}
+
+std::string ScenarioParams::validate() const {
+  if (auto m = drag.validate(); !m.empty()) return "drag." + m;
+  if (auto m = wind.validate(); !m.empty()) return "wind." + m;
+  if (auto m = motion_capture.validate(); !m.empty()) return "motion_capture." + m;
+  if (auto m = mismatch.validate(); !m.empty()) return "mismatch." + m;
+  return {};
+}
+
+ScenarioParams scenario_preset(const std::string& name) {
+  ScenarioParams s;
+  s.name = name;
+  if (name == "ideal") return s;
+  if (name != "paper")
+    throw ConfigError("scenario = '" + name + "' is not allowed: use 'paper' or 'ideal'");
+  s.drag.enabled = true;
+  s.wind.enabled = true;
+  s.wind.mean_ned_mps = Vec3(0.1, 0.0, 0.0);
+  s.wind.gust_sigma_mps = 0.15;
+  s.wind.gust_tau_s = 2.0;
+  s.motion_capture.enabled = true;
+  s.mismatch.mass_fraction = -0.05 / 1.05;  // plant 5% heavier than believed
+  s.mismatch.kf_fraction = 0.05 / 0.95;     // plant constant 5% below the mixer's belief
+  return s;
+}
+
+}  // namespace flatflight::sim

@@ -1,0 +1,294 @@
+#include "flatflight/sim/simulator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "flatflight/core/errors.h"
+#include "flatflight/core/feasibility.h"
+#include "flatflight/core/flatness_map.h"
+#include "flatflight/core/rotation.h"
+#include "flatflight/sim/environment.h"
+#include "flatflight/sim/mixer.h"
+#include "flatflight/sim/motion_capture.h"
+
+namespace flatflight::sim {
+namespace {
+
+struct PlantState {
+  RigidBodyState body;
+  RotorVector rotor_speed_radps;
+};
+
+struct PlantDerivative {
+  RigidBodyDerivative body;
+  RotorVector rotor_accel;
+};
+
+PlantState add(const PlantState& s, const PlantDerivative& d, double h) {
+  PlantState o;
+  o.body.p_ned_m = s.body.p_ned_m + h * d.body.p_dot;
+  o.body.v_ned_mps = s.body.v_ned_mps + h * d.body.v_dot;
+  const Eigen::Vector4d q =
+      Eigen::Vector4d(s.body.q_ib.w(), s.body.q_ib.x(), s.body.q_ib.y(), s.body.q_ib.z()) +
+      h * d.body.q_dot;
+  o.body.q_ib = Eigen::Quaterniond(q(0), q(1), q(2), q(3));
+  o.body.omega_b_radps = s.body.omega_b_radps + h * d.body.omega_dot;
+  o.rotor_speed_radps = s.rotor_speed_radps + h * d.rotor_accel;
+  return o;
+}
+
+class Plant {
+ public:
+  Plant(const VehicleModel& v, const ScenarioParams& sc)
+      : v_(v), sc_(sc), G_(gamma_terms(v.body)) {}
+
+  PlantDerivative derivative(const PlantState& s, const RotorVector& speed_cmd,
+                             const Vec3& wind) const {
+    PlantDerivative d;
+    const Eigen::Vector4d wrench = rotor_wrench(v_.airframe, s.rotor_speed_radps);
+    const Mat3 R_ib = s.body.q_ib.toRotationMatrix();
+    const Vec3 drag = drag_force_ned(sc_.drag, s.body.v_ned_mps, wind, R_ib);
+    d.body = rigid_body_derivative(v_.body, G_, s.body, wrench(0), drag, wrench.tail<3>());
+    d.rotor_accel = (speed_cmd - s.rotor_speed_radps) / v_.airframe.motor_tau_s;
+    return d;
+  }
+
+  void rk4(PlantState& s, const RotorVector& cmd, const Vec3& wind, double h) const {
+    const PlantDerivative k1 = derivative(s, cmd, wind);
+    const PlantDerivative k2 = derivative(add(s, k1, h / 2), cmd, wind);
+    const PlantDerivative k3 = derivative(add(s, k2, h / 2), cmd, wind);
+    const PlantDerivative k4 = derivative(add(s, k3, h), cmd, wind);
+    PlantDerivative sum;
+    sum.body.p_dot = k1.body.p_dot + 2 * k2.body.p_dot + 2 * k3.body.p_dot + k4.body.p_dot;
+    sum.body.v_dot = k1.body.v_dot + 2 * k2.body.v_dot + 2 * k3.body.v_dot + k4.body.v_dot;
+    sum.body.q_dot = k1.body.q_dot + 2 * k2.body.q_dot + 2 * k3.body.q_dot + k4.body.q_dot;
+    sum.body.omega_dot =
+        k1.body.omega_dot + 2 * k2.body.omega_dot + 2 * k3.body.omega_dot + k4.body.omega_dot;
+    sum.rotor_accel = k1.rotor_accel + 2 * k2.rotor_accel + 2 * k3.rotor_accel + k4.rotor_accel;
+    s = add(s, sum, h / 6);
+    s.body.q_ib.normalize();
+    s.rotor_speed_radps = s.rotor_speed_radps.cwiseMax(v_.airframe.min_speed_radps)
+                              .cwiseMin(v_.airframe.max_speed_radps);
+  }
+
+ private:
+  const VehicleModel& v_;
+  const ScenarioParams& sc_;
+  GammaTerms G_;
+};
+
+void throw_if(const std::string& m, const char* what) {
+  if (!m.empty()) throw ConfigError(std::string(what) + m);
+}
+
+}  // namespace
+
+std::string VehicleModel::validate() const {
+  if (auto m = body.validate(); !m.empty()) return m;
+  if (auto m = airframe.validate(); !m.empty()) return m;
+  if (auto m = attitude.validate(); !m.empty()) return "attitude." + m;
+  if (airframe.max_thrust_N() <= body.mass_kg * body.gravity_mps2) {
+    std::ostringstream s;
+    s << "max_speed_radps = " << airframe.max_speed_radps << " gives a largest thrust of "
+      << airframe.max_thrust_N() << " N, which does not lift the weight of "
+      << body.mass_kg * body.gravity_mps2 << " N";
+    return s.str();
+  }
+  VehicleParams view = controller_view({});
+  return view.validate();
+}
+
+VehicleParams VehicleModel::controller_view(const ModelMismatchParams& mismatch) const {
+  VehicleParams v;
+  v.mass_kg = body.mass_kg * (1.0 + mismatch.mass_fraction);
+  v.gravity_mps2 = body.gravity_mps2;
+  // The firmware's belief of the thrust it can make, from the (mismatched) mixer constant.
+  v.max_thrust_N = airframe.max_thrust_N() * (1.0 + mismatch.kf_fraction);
+  v.min_thrust_N = airframe.min_thrust_N() * (1.0 + mismatch.kf_fraction);
+  v.max_tilt_rad = max_tilt_rad;
+  v.max_yaw_rate_radps = max_yaw_rate_radps;
+  return v;
+}
+
+VehicleModel default_hexacopter() {
+  VehicleModel v;
+  v.airframe.rotors = rotor_layout("hexa_x", 0.3);
+  return v;
+}
+
+std::string SimulationParams::validate() const {
+  std::ostringstream s;
+  auto positive = [&](const char* name, double v) {
+    if (std::isfinite(v) && v > 0.0) return true;
+    s << name << " = " << v << " is not allowed: must be > 0";
+    return false;
+  };
+  if (!positive("physics_rate_hz", physics_rate_hz) ||
+      !positive("control_rate_hz", control_rate_hz) || !positive("duration_s", duration_s) ||
+      !positive("divergence_limit_m", divergence_limit_m))
+    return s.str();
+  if (!(std::isfinite(metrics_start_s) && metrics_start_s >= 0.0 && metrics_start_s < duration_s)) {
+    s << "metrics_start_s = " << metrics_start_s << " is not allowed: must be in [0, duration_s)";
+    return s.str();
+  }
+  const double ratio = physics_rate_hz / control_rate_hz;
+  if (std::abs(ratio - std::round(ratio)) > 1e-9 || ratio < 1.0) {
+    s << "control_rate_hz = " << control_rate_hz
+      << " is not allowed: physics_rate_hz must be a whole multiple of it";
+    return s.str();
+  }
+  if (duration_s * physics_rate_hz > 1e8) {
+    s << "duration_s = " << duration_s << " is not allowed: more than 1e8 physics steps";
+    return s.str();
+  }
+  return {};
+}
+
+Simulator::Simulator(const VehicleModel& vehicle, const ScenarioParams& scenario,
+                     const SimulationParams& sim)
+    : vehicle_(vehicle), scenario_(scenario), sim_(sim) {
+  throw_if(vehicle_.validate(), "vehicle: ");
+  throw_if(scenario_.validate(), "scenario: ");
+  throw_if(sim_.validate(), "simulation: ");
+  const double ratio = sim_.physics_rate_hz / vehicle_.attitude.rate_hz;
+  if (std::abs(ratio - std::round(ratio)) > 1e-9 || ratio < 1.0) {
+    std::ostringstream s;
+    s << "vehicle: attitude.rate_hz = " << vehicle_.attitude.rate_hz
+      << " is not allowed: simulation.physics_rate_hz must be a whole multiple of it";
+    throw ConfigError(s.str());
+  }
+}
+
+FlightSummary summarize(const std::vector<LogRow>& log, double t0) {
+  FlightSummary s;
+  double sn = 0, se = 0, sd = 0, s3 = 0, sh = 0;
+  std::size_t saturated = 0;
+  s.thrust_min_N = log.empty() ? 0.0 : log.front().command.thrust_N;
+  s.thrust_max_N = s.thrust_min_N;
+  for (const LogRow& r : log) {
+    if (r.t_s < t0 - 1e-9) continue;
+    ++s.samples;
+    const Vec3 e = r.error.head<3>();
+    sn += e.x() * e.x();
+    se += e.y() * e.y();
+    sd += e.z() * e.z();
+    s3 += e.squaredNorm();
+    sh += r.error(3) * r.error(3);
+    s.max_abs_error_m.north = std::max(s.max_abs_error_m.north, std::abs(e.x()));
+    s.max_abs_error_m.east = std::max(s.max_abs_error_m.east, std::abs(e.y()));
+    s.max_abs_error_m.down = std::max(s.max_abs_error_m.down, std::abs(e.z()));
+    s.max_abs_error_m.norm3d = std::max(s.max_abs_error_m.norm3d, e.norm());
+    s.max_abs_heading_error_rad = std::max(s.max_abs_heading_error_rad, std::abs(r.error(3)));
+    s.max_speed_mps = std::max(s.max_speed_mps, r.x.segment<3>(3).norm());
+    const double tilt =
+        std::acos(std::clamp(std::cos(r.attitude.roll_rad) * std::cos(r.attitude.pitch_rad), -1.0, 1.0));
+    s.max_tilt_rad = std::max(s.max_tilt_rad, tilt);
+    s.thrust_min_N = std::min(s.thrust_min_N, r.command.thrust_N);
+    s.thrust_max_N = std::max(s.thrust_max_N, r.command.thrust_N);
+    if ((r.flags & (kThrustSaturated | kTiltSaturated | kYawRateSaturated)) || r.mixer_saturated)
+      ++saturated;
+  }
+  if (s.samples > 0) {
+    const double n = static_cast<double>(s.samples);
+    s.rms_error_m = {std::sqrt(sn / n), std::sqrt(se / n), std::sqrt(sd / n), std::sqrt(s3 / n)};
+    s.rms_heading_error_rad = std::sqrt(sh / n);
+    s.saturated_fraction = static_cast<double>(saturated) / n;
+  }
+  return s;
+}
+
+FlightResult Simulator::run(PositionController& controller, const Trajectory& trajectory) const {
+  const auto wall_start = std::chrono::steady_clock::now();
+  const double dt = 1.0 / sim_.physics_rate_hz;
+  const long steps = std::lround(sim_.duration_s * sim_.physics_rate_hz);
+  const long control_div = std::lround(sim_.physics_rate_hz / sim_.control_rate_hz);
+  const long attitude_div = std::lround(sim_.physics_rate_hz / vehicle_.attitude.rate_hz);
+  const VehicleParams believed = vehicle_.controller_view(scenario_.mismatch);
+  if (!sim_.force)
+    check_feasible(trajectory, believed, 0.0, sim_.duration_s, 1.0 / sim_.control_rate_hz);
+
+  const Plant plant(vehicle_, scenario_);
+  const double kf_believed =
+      vehicle_.airframe.kf_N_per_radps2 * (1.0 + scenario_.mismatch.kf_fraction);
+  const Mixer mixer(vehicle_.airframe, kf_believed);  // the firmware's belief of kf
+  const AttitudeController attitude(vehicle_.attitude, vehicle_.body.Jx_kgm2,
+                                    vehicle_.body.Jy_kgm2, vehicle_.body.Jz_kgm2);
+  WindModel wind(scenario_.wind, sim_.seed);
+  MotionCapture mocap(scenario_.motion_capture, dt, sim_.seed ^ 0x9E3779B97F4A7C15ull);
+
+  // Start on the reference: position, velocity, attitude and body rates of the flatness map.
+  const FlatOutput y0 = trajectory.sample(0.0);
+  const FeedForward ff0 = feed_forward(y0, vehicle_.body.mass_kg, vehicle_.body.gravity_mps2);
+  PlantState s;
+  s.body.p_ned_m = y0.p_ned_m;
+  s.body.v_ned_mps = y0.v_ned_mps;
+  const Mat3 R0 = rotation_ib({ff0.command.roll_rad, ff0.command.pitch_rad, y0.psi_rad});
+  s.body.q_ib = Eigen::Quaterniond(R0);
+  s.body.omega_b_radps = ff0.omega_b_radps;
+  const Mixer true_mixer(vehicle_.airframe, vehicle_.airframe.kf_N_per_radps2);
+  s.rotor_speed_radps = true_mixer.mix(ff0.command.thrust_N, Vec3::Zero()).speed_cmd_radps;
+
+  FlightResult result;
+  result.log.reserve(static_cast<std::size_t>(steps / control_div + 1));
+  controller.reset();
+  AttitudeCommand command{ff0.command};
+  RotorVector speed_cmd = s.rotor_speed_radps;
+  bool mixer_saturated = false;
+  ControlOutput last_out;
+  long k = 0;
+  for (; k <= steps; ++k) {
+    const double t = static_cast<double>(k) * dt;
+    const EulerAngles e = euler_from_rotation(s.body.q_ib.toRotationMatrix());
+    Measurement truth;
+    truth.x << s.body.p_ned_m, s.body.v_ned_mps, e.yaw_rad;
+    truth.attitude = e;
+    mocap.push(truth);
+    if (k % control_div == 0) {
+      const Measurement m = mocap.read();
+      last_out = controller.step(t, m.x);
+      command = last_out.command;
+      LogRow row;
+      row.t_s = t;
+      row.x_ref = last_out.x_ref;
+      row.x_ref(6) = wrap_angle(row.x_ref(6));
+      row.x = truth.x;
+      row.attitude = e;
+      row.omega_b_radps = s.body.omega_b_radps;
+      row.command = command;
+      row.rotor_speed_radps = s.rotor_speed_radps;
+      row.error << truth.x.head<3>() - last_out.x_ref.head<3>(),
+          wrap_angle(truth.x(6) - last_out.x_ref(6));
+      row.flags = last_out.flags;
+      row.mixer_saturated = mixer_saturated;
+      result.log.push_back(row);
+      if (!row.x.allFinite() || row.error.head<3>().norm() > sim_.divergence_limit_m) {
+        std::ostringstream msg;
+        msg << "flight diverged at t = " << t << " s: position error "
+            << row.error.head<3>().norm() << " m exceeds simulation.divergence_limit_m = "
+            << sim_.divergence_limit_m << " m";
+        result.diverged = true;
+        result.message = msg.str();
+        break;
+      }
+    }
+    if (k == steps) break;
+    if (k % attitude_div == 0) {
+      const Vec3 M = attitude.moments(command, e, s.body.omega_b_radps);
+      const MixerOutput mo = mixer.mix(command.thrust_N, M);
+      speed_cmd = mo.speed_cmd_radps;
+      mixer_saturated = mo.saturated;
+    }
+    const Vec3 w = wind.advance(dt);
+    plant.rk4(s, speed_cmd, w, dt);
+  }
+  result.summary = summarize(result.log, sim_.metrics_start_s);
+  result.summary.flown_s = result.log.empty() ? 0.0 : result.log.back().t_s;
+  result.summary.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  result.summary.realtime_factor =
+      result.summary.flown_s / std::max(result.summary.wall_time_s, 1e-9);
+  return result;
+}
+
+}  // namespace flatflight::sim
