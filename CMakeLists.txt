@@ -11,6 +11,13 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
+# Link-time optimisation lets the plant's small per-step functions inline across files.
+include(CheckIPOSupported)
+check_ipo_supported(RESULT FLATFLIGHT_IPO OUTPUT FLATFLIGHT_IPO_MSG LANGUAGES CXX)
+if(FLATFLIGHT_IPO AND CMAKE_BUILD_TYPE STREQUAL "Release")
+  set(CMAKE_INTERPROCEDURAL_OPTIMIZATION ON)
+endif()
+
 include(GNUInstallDirs)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
@@ -50,6 +57,7 @@ add_library(flatflight_sim
   src/sim/environment.cpp
   src/sim/motion_capture.cpp
   src/sim/scenario.cpp
+  src/sim/plant.cpp
   src/sim/simulator.cpp)
 add_library(flatflight::sim ALIAS flatflight_sim)
 set_target_properties(flatflight_sim PROPERTIES EXPORT_NAME sim OUTPUT_NAME flatflight_sim)

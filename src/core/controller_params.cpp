@@ -39,6 +39,13 @@ std::string ControllerParams::validate() const {
   if (auto m = check_nonneg("integrator_limit_heading", integrator_limit_heading, false);
       !m.empty())
     return m;
+  for (const auto& [name, lead] : {std::pair{"tilt_lead_s", tilt_lead_s},
+                                    std::pair{"thrust_lead_s", thrust_lead_s}})
+    if (!(std::isfinite(lead) && lead >= 0.0 && lead <= 1.0)) {
+      std::ostringstream s;
+      s << name << " = " << lead << " is not allowed: must be in [0, 1] s";
+      return s.str();
+    }
   return {};
 }
 

@@ -67,13 +67,16 @@ ControlOutput TrackingController::step(double t_s, const ControlState& x) {
   // Feed-forward u_r (eqs. 27-28) and its tilt rates for the yaw-rate command (eq. 23).
   double ff_pitch_rate = 0.0;
   if (params_.feed_forward) {
-    out.u_ref = reference_input(y, g);
+    FlatOutput y_ff = params_.tilt_lead_s > 0.0 ? trajectory_.sample(t_s + params_.tilt_lead_s) : y;
+    if (params_.thrust_lead_s != params_.tilt_lead_s)
+      y_ff.a_ned_mps2.z() = trajectory_.sample(t_s + params_.thrust_lead_s).a_ned_mps2.z();
+    out.u_ref = reference_input(y_ff, g);
     const Vec3 u_r = out.u_ref.head<3>();
     const ThrustAttitude ref_att =
-        thrust_attitude_from_acceleration(u_r, y.psi_rad, vehicle_.mass_kg);
+        thrust_attitude_from_acceleration(u_r, y_ff.psi_rad, vehicle_.mass_kg);
     if (ref_att.status == MapStatus::kOk) {
       ff_pitch_rate =
-          tilt_rates(u_r, y.j_ned_mps3, y.psi_rad, y.psi_rate_radps).pitch_rate_radps;
+          tilt_rates(u_r, y_ff.j_ned_mps3, y_ff.psi_rad, y_ff.psi_rate_radps).pitch_rate_radps;
     } else {
       out.flags |= kReferenceSingular;
     }

@@ -9,24 +9,15 @@ namespace flatflight {
 namespace {
 
 // k-th derivative (k = 0..4) of cos(c t) and sin(c t): c^k cos(c t + k pi/2), c^k sin(...).
+// The phase shift by k pi/2 cycles (cos, -sin, -cos, sin), so one cos and one sin suffice.
 std::array<double, 5> cos_derivatives(double c, double t) {
-  std::array<double, 5> d{};
-  double ck = 1.0;
-  for (int k = 0; k < 5; ++k) {
-    d[k] = ck * std::cos(c * t + k * kPi / 2.0);
-    ck *= c;
-  }
-  return d;
+  const double co = std::cos(c * t), si = std::sin(c * t), c2 = c * c;
+  return {co, -c * si, -c2 * co, c2 * c * si, c2 * c2 * co};
 }
 
 std::array<double, 5> sin_derivatives(double c, double t) {
-  std::array<double, 5> d{};
-  double ck = 1.0;
-  for (int k = 0; k < 5; ++k) {
-    d[k] = ck * std::sin(c * t + k * kPi / 2.0);
-    ck *= c;
-  }
-  return d;
+  const double co = std::cos(c * t), si = std::sin(c * t), c2 = c * c;
+  return {si, c * co, -c2 * si, -c2 * c * co, c2 * c2 * si};
 }
 
 bool finite_positive(double v) { return std::isfinite(v) && v > 0.0; }

@@ -223,7 +223,7 @@ void parse_trajectory(Section s, TrajectoryConfig& t, const ConfigDefaults& d) {
   }
 }
 
-void parse_controller(Section s, ControllerConfig& c) {
+void parse_controller(Section s, ControllerConfig& c, const sim::VehicleModel& v) {
   std::string type = to_string(c.type);
   s.text("type", type);
   const auto parsed = parse_controller_type(type);
@@ -239,6 +239,11 @@ void parse_controller(Section s, ControllerConfig& c) {
   s.number("r_yaw_rate", p.r_yaw_rate);
   s.vec3("integrator_limit_position", p.integrator_limit_position);
   s.number("integrator_limit_heading", p.integrator_limit_heading);
+  p.tilt_lead_s = 2.0 * v.attitude.damping / v.attitude.bandwidth_radps;
+  p.thrust_lead_s = v.airframe.motor_tau_s;
+  for (const char* k : {"tilt_lead_s", "thrust_lead_s"})
+    if (s.has(k) && scalar_text(s.raw(k)) != "auto")
+      s.number(k, std::string(k) == "tilt_lead_s" ? p.tilt_lead_s : p.thrust_lead_s);
   p.feed_forward = c.type != ControllerType::kLqrNoFF;
   p.inverse_map = c.type == ControllerType::kSmallAngle
                       ? ControllerParams::InverseMap::kSmallAngleZeroYaw
@@ -395,7 +400,7 @@ Config parse_config(const std::string& text, const std::vector<std::string>& ove
   c.scenario = sim::scenario_preset(scenario);
   parse_vehicle(top.sub("vehicle"), c.vehicle);
   parse_trajectory(top.sub("trajectory"), c.trajectory, defaults);
-  parse_controller(top.sub("controller"), c.controller);
+  parse_controller(top.sub("controller"), c.controller, c.vehicle);
   parse_environment(top.sub("environment"), c.scenario);
   parse_simulation(top.sub("simulation"), c.simulation, c.trajectory);
   Section ref = top.sub("reference");
@@ -537,6 +542,8 @@ std::string dump_config(const Config& c) {
   emit(e, "r_yaw_rate", p.r_yaw_rate);
   emit_vec(e, "integrator_limit_position", p.integrator_limit_position);
   emit(e, "integrator_limit_heading", p.integrator_limit_heading);
+  emit(e, "tilt_lead_s", p.tilt_lead_s);
+  emit(e, "thrust_lead_s", p.thrust_lead_s);
   e << YAML::Key << "pid" << YAML::Value << YAML::BeginMap;
   emit_vec(e, "kp", c.controller.pid.kp);
   emit_vec(e, "ki", c.controller.pid.ki);

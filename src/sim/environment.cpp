@@ -55,9 +55,12 @@ WindModel::WindModel(const WindParams& p, std::uint64_t seed) : p_(p), rng_(seed
 
 Vec3 WindModel::advance(double dt) {
   if (!p_.enabled) return wind_;
-  const double a = std::exp(-dt / p_.gust_tau_s);
-  const double b = p_.gust_sigma_mps * std::sqrt(1.0 - a * a);
-  for (int i = 0; i < 3; ++i) gust_(i) = a * gust_(i) + b * normal_(rng_);
+  if (dt != cached_dt_) {
+    cached_dt_ = dt;
+    decay_ = std::exp(-dt / p_.gust_tau_s);
+    drive_ = p_.gust_sigma_mps * std::sqrt(1.0 - decay_ * decay_);
+  }
+  for (int i = 0; i < 3; ++i) gust_(i) = decay_ * gust_(i) + drive_ * normal_(rng_);
   wind_ = p_.mean_ned_mps + gust_;
   return wind_;
 }

@@ -32,16 +32,19 @@ MotionCapture::MotionCapture(const MotionCaptureParams& p, double dt, std::uint6
   buffer_.resize(delay_steps_ + 1);
 }
 
-void MotionCapture::push(const Measurement& truth) {
+void MotionCapture::push(const Vec3& p, const Vec3& v, const Eigen::Quaterniond& q) {
   head_ = (head_ + 1) % buffer_.size();
-  buffer_[head_] = truth;
+  buffer_[head_] = Sample{p, v, q};
   if (count_ < buffer_.size()) ++count_;
 }
 
 Measurement MotionCapture::read() {
   // Before the buffer has filled, the oldest stored sample stands in for the delayed one.
   const std::size_t back = std::min(delay_steps_, count_ == 0 ? 0 : count_ - 1);
-  Measurement m = buffer_[(head_ + buffer_.size() - back) % buffer_.size()];
+  const Sample& s = buffer_[(head_ + buffer_.size() - back) % buffer_.size()];
+  Measurement m;
+  m.attitude = euler_from_rotation(s.q.toRotationMatrix());
+  m.x << s.p, s.v, m.attitude.yaw_rad;
   if (!p_.enabled) return m;
   for (int i = 0; i < 3; ++i) m.x(i) += p_.position_sigma_m * normal_(rng_);
   for (int i = 3; i < 6; ++i) m.x(i) += p_.velocity_sigma_mps * normal_(rng_);

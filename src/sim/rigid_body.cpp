@@ -53,11 +53,11 @@ Eigen::Vector4d quaternion_derivative(const Eigen::Quaterniond& q, const Vec3& w
 }
 
 RigidBodyDerivative rigid_body_derivative(const RigidBodyParams& p, const GammaTerms& G,
-                                          const RigidBodyState& s, double thrust_N,
-                                          const Vec3& force_ned_N, const Vec3& moments_b_Nm) {
+                                          const RigidBodyState& s, const Mat3& R_ib,
+                                          double thrust_N, const Vec3& force_ned_N,
+                                          const Vec3& moments_b_Nm) {
   RigidBodyDerivative d;
   d.p_dot = s.v_ned_mps;
-  const Mat3 R_ib = s.q_ib.toRotationMatrix();
   d.v_dot = R_ib * Vec3(0.0, 0.0, -thrust_N / p.mass_kg) + force_ned_N / p.mass_kg +
             Vec3(0.0, 0.0, p.gravity_mps2);
   d.q_dot = quaternion_derivative(s.q_ib, s.omega_b_radps);

@@ -11,72 +11,10 @@
 #include "flatflight/sim/environment.h"
 #include "flatflight/sim/mixer.h"
 #include "flatflight/sim/motion_capture.h"
+#include "flatflight/sim/plant.h"
 
 namespace flatflight::sim {
 namespace {
-
-struct PlantState {
-  RigidBodyState body;
-  RotorVector rotor_speed_radps;
-};
-
-struct PlantDerivative {
-  RigidBodyDerivative body;
-  RotorVector rotor_accel;
-};
-
-PlantState add(const PlantState& s, const PlantDerivative& d, double h) {
-  PlantState o;
-  o.body.p_ned_m = s.body.p_ned_m + h * d.body.p_dot;
-  o.body.v_ned_mps = s.body.v_ned_mps + h * d.body.v_dot;
-  const Eigen::Vector4d q =
-      Eigen::Vector4d(s.body.q_ib.w(), s.body.q_ib.x(), s.body.q_ib.y(), s.body.q_ib.z()) +
-      h * d.body.q_dot;
-  o.body.q_ib = Eigen::Quaterniond(q(0), q(1), q(2), q(3));
-  o.body.omega_b_radps = s.body.omega_b_radps + h * d.body.omega_dot;
-  o.rotor_speed_radps = s.rotor_speed_radps + h * d.rotor_accel;
-  return o;
-}
-
-class Plant {
- public:
-  Plant(const VehicleModel& v, const ScenarioParams& sc)
-      : v_(v), sc_(sc), G_(gamma_terms(v.body)) {}
-
-  PlantDerivative derivative(const PlantState& s, const RotorVector& speed_cmd,
-                             const Vec3& wind) const {
-    PlantDerivative d;
-    const Eigen::Vector4d wrench = rotor_wrench(v_.airframe, s.rotor_speed_radps);
-    const Mat3 R_ib = s.body.q_ib.toRotationMatrix();
-    const Vec3 drag = drag_force_ned(sc_.drag, s.body.v_ned_mps, wind, R_ib);
-    d.body = rigid_body_derivative(v_.body, G_, s.body, wrench(0), drag, wrench.tail<3>());
-    d.rotor_accel = (speed_cmd - s.rotor_speed_radps) / v_.airframe.motor_tau_s;
-    return d;
-  }
-
-  void rk4(PlantState& s, const RotorVector& cmd, const Vec3& wind, double h) const {
-    const PlantDerivative k1 = derivative(s, cmd, wind);
-    const PlantDerivative k2 = derivative(add(s, k1, h / 2), cmd, wind);
-    const PlantDerivative k3 = derivative(add(s, k2, h / 2), cmd, wind);
-    const PlantDerivative k4 = derivative(add(s, k3, h), cmd, wind);
-    PlantDerivative sum;
-    sum.body.p_dot = k1.body.p_dot + 2 * k2.body.p_dot + 2 * k3.body.p_dot + k4.body.p_dot;
-    sum.body.v_dot = k1.body.v_dot + 2 * k2.body.v_dot + 2 * k3.body.v_dot + k4.body.v_dot;
-    sum.body.q_dot = k1.body.q_dot + 2 * k2.body.q_dot + 2 * k3.body.q_dot + k4.body.q_dot;
-    sum.body.omega_dot =
-        k1.body.omega_dot + 2 * k2.body.omega_dot + 2 * k3.body.omega_dot + k4.body.omega_dot;
-    sum.rotor_accel = k1.rotor_accel + 2 * k2.rotor_accel + 2 * k3.rotor_accel + k4.rotor_accel;
-    s = add(s, sum, h / 6);
-    s.body.q_ib.normalize();
-    s.rotor_speed_radps = s.rotor_speed_radps.cwiseMax(v_.airframe.min_speed_radps)
-                              .cwiseMin(v_.airframe.max_speed_radps);
-  }
-
- private:
-  const VehicleModel& v_;
-  const ScenarioParams& sc_;
-  GammaTerms G_;
-};
 
 void throw_if(const std::string& m, const char* what) {
   if (!m.empty()) throw ConfigError(std::string(what) + m);
@@ -208,7 +146,7 @@ FlightResult Simulator::run(PositionController& controller, const Trajectory& tr
   if (!sim_.force)
     check_feasible(trajectory, believed, 0.0, sim_.duration_s, 1.0 / sim_.control_rate_hz);
 
-  const Plant plant(vehicle_, scenario_);
+  const Plant plant(vehicle_.body, vehicle_.airframe, scenario_.drag);
   const double kf_believed =
       vehicle_.airframe.kf_N_per_radps2 * (1.0 + scenario_.mismatch.kf_fraction);
   const Mixer mixer(vehicle_.airframe, kf_believed);  // the firmware's belief of kf
@@ -220,31 +158,39 @@ FlightResult Simulator::run(PositionController& controller, const Trajectory& tr
   // Start on the reference: position, velocity, attitude and body rates of the flatness map.
   const FlatOutput y0 = trajectory.sample(0.0);
   const FeedForward ff0 = feed_forward(y0, vehicle_.body.mass_kg, vehicle_.body.gravity_mps2);
-  PlantState s;
-  s.body.p_ned_m = y0.p_ned_m;
-  s.body.v_ned_mps = y0.v_ned_mps;
-  const Mat3 R0 = rotation_ib({ff0.command.roll_rad, ff0.command.pitch_rad, y0.psi_rad});
-  s.body.q_ib = Eigen::Quaterniond(R0);
-  s.body.omega_b_radps = ff0.omega_b_radps;
+  PlantState s0;
+  s0.body.p_ned_m = y0.p_ned_m;
+  s0.body.v_ned_mps = y0.v_ned_mps;
+  s0.body.q_ib = Eigen::Quaterniond(
+      rotation_ib({ff0.command.roll_rad, ff0.command.pitch_rad, y0.psi_rad}));
+  s0.body.omega_b_radps = ff0.omega_b_radps;
   const Mixer true_mixer(vehicle_.airframe, vehicle_.airframe.kf_N_per_radps2);
-  s.rotor_speed_radps = true_mixer.mix(ff0.command.thrust_N, Vec3::Zero()).speed_cmd_radps;
+  s0.rotor_speed_radps = true_mixer.mix(ff0.command.thrust_N, Vec3::Zero()).speed_cmd_radps;
+  PlantVector x = pack(s0);
 
   FlightResult result;
   result.log.reserve(static_cast<std::size_t>(steps / control_div + 1));
   controller.reset();
   AttitudeCommand command{ff0.command};
-  RotorVector speed_cmd = s.rotor_speed_radps;
+  RotorSlots speed_cmd = plant.slots(s0.rotor_speed_radps);
+  const int n_rotors = plant.rotor_count();
+  Vec3 wind_now = wind.current();
   bool mixer_saturated = false;
   ControlOutput last_out;
   long k = 0;
   for (; k <= steps; ++k) {
     const double t = static_cast<double>(k) * dt;
-    const EulerAngles e = euler_from_rotation(s.body.q_ib.toRotationMatrix());
-    Measurement truth;
-    truth.x << s.body.p_ned_m, s.body.v_ned_mps, e.yaw_rad;
-    truth.attitude = e;
-    mocap.push(truth);
-    if (k % control_div == 0) {
+    const Vec3 p = x.segment<3>(0), v = x.segment<3>(3);
+    const Eigen::Quaterniond q(x(6), x(7), x(8), x(9));
+    const Vec3 omega = x.segment<3>(10);
+    mocap.push(p, v, q);
+    const bool control_tick = k % control_div == 0;
+    const bool attitude_tick = k % attitude_div == 0 && k != steps;
+    EulerAngles e;
+    if (control_tick || attitude_tick) e = euler_from_rotation(q.toRotationMatrix());
+    if (control_tick) {
+      Measurement truth;
+      truth.x << p, v, e.yaw_rad;
       const Measurement m = mocap.read();
       last_out = controller.step(t, m.x);
       command = last_out.command;
@@ -254,9 +200,9 @@ FlightResult Simulator::run(PositionController& controller, const Trajectory& tr
       row.x_ref(6) = wrap_angle(row.x_ref(6));
       row.x = truth.x;
       row.attitude = e;
-      row.omega_b_radps = s.body.omega_b_radps;
+      row.omega_b_radps = omega;
       row.command = command;
-      row.rotor_speed_radps = s.rotor_speed_radps;
+      row.rotor_speed_radps = x.segment(13, n_rotors);
       row.error << truth.x.head<3>() - last_out.x_ref.head<3>(),
           wrap_angle(truth.x(6) - last_out.x_ref(6));
       row.flags = last_out.flags;
@@ -273,14 +219,16 @@ FlightResult Simulator::run(PositionController& controller, const Trajectory& tr
       }
     }
     if (k == steps) break;
-    if (k % attitude_div == 0) {
-      const Vec3 M = attitude.moments(command, e, s.body.omega_b_radps);
+    if (attitude_tick) {
+      const Vec3 M = attitude.moments(command, e, omega);
       const MixerOutput mo = mixer.mix(command.thrust_N, M);
-      speed_cmd = mo.speed_cmd_radps;
+      speed_cmd = plant.slots(mo.speed_cmd_radps);
       mixer_saturated = mo.saturated;
     }
-    const Vec3 w = wind.advance(dt);
-    plant.rk4(s, speed_cmd, w, dt);
+    // Gusts change over seconds: advancing them at the control rate is exact for the
+    // Gauss-Markov process and holds them in between.
+    if (control_tick) wind_now = wind.advance(1.0 / sim_.control_rate_hz);
+    plant.step(x, speed_cmd, wind_now, dt);
   }
   result.summary = summarize(result.log, sim_.metrics_start_s);
   result.summary.flown_s = result.log.empty() ? 0.0 : result.log.back().t_s;

@@ -25,6 +25,13 @@ struct ControllerParams {
   /// When false, u_r is replaced by the hover input (0, 0, -g, 0): the "LQR without
   /// feed-forward" baseline.
   bool feed_forward = true;
+  /// Inner-loop lag compensation, beyond the paper (0 = the paper's method, which assumes a
+  /// perfect attitude loop): the tilt part of u_r (horizontal acceleration, heading rate) is
+  /// taken from the trajectory tilt_lead_s ahead and the vertical part thrust_lead_s ahead,
+  /// so that the commands arrive when the lagging attitude loop and motors deliver them. A
+  /// second-order attitude loop lags by about 2 zeta / w_n; the motors by their time constant.
+  double tilt_lead_s = 0.0;    ///< [s]
+  double thrust_lead_s = 0.0;  ///< [s]
   /// Which inverse map turns u into (T, phi, theta, r).
   enum class InverseMap {
     kExact,             ///< eqs. (18)-(23), any heading and tilt (the paper's method)

@@ -47,6 +47,7 @@ class WindModel {
   std::mt19937_64 rng_;
   std::normal_distribution<double> normal_{0.0, 1.0};
   Vec3 gust_ = Vec3::Zero();
+  double cached_dt_ = -1.0, decay_ = 0.0, drive_ = 0.0;  ///< discretisation of the last dt
   Vec3 wind_ = Vec3::Zero();
 };
 

@@ -2,6 +2,7 @@
 // Motion-capture measurement of the controller's 7-state (and attitude): white Gaussian noise on
 // position, velocity and attitude (seeded), delivered after a fixed latency.
 
+#include <Eigen/Geometry>
 #include <cstdint>
 #include <random>
 #include <string>
@@ -34,14 +35,18 @@ class MotionCapture {
  public:
   /// physics_dt_s: the period at which push() is called.
   MotionCapture(const MotionCaptureParams& p, double physics_dt_s, std::uint64_t seed);
-  /// Stores the true state of this physics step.
-  void push(const Measurement& truth);
+  /// Stores the true state of this physics step (converted to a Measurement only on read).
+  void push(const Vec3& p_ned_m, const Vec3& v_ned_mps, const Eigen::Quaterniond& q_ib);
   /// The measurement the controller sees now: the state latency_s ago, plus noise.
   Measurement read();
 
  private:
   MotionCaptureParams p_;
-  std::vector<Measurement> buffer_;  ///< ring buffer, sized once at construction
+  struct Sample {
+    Vec3 p, v;
+    Eigen::Quaterniond q;
+  };
+  std::vector<Sample> buffer_;  ///< ring buffer, sized once at construction
   std::size_t head_ = 0;
   std::size_t count_ = 0;
   std::size_t delay_steps_ = 0;

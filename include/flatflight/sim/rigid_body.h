@@ -52,9 +52,10 @@ struct RigidBodyDerivative {
 };
 
 /// Time derivative with collective thrust [N] along body -z, extra inertial force [N] (drag,
-/// wind) and body moments [N m].
+/// wind) and body moments [N m]. R_ib: the rotation of s.q_ib (passed in, computed once).
 RigidBodyDerivative rigid_body_derivative(const RigidBodyParams& p, const GammaTerms& G,
-                                          const RigidBodyState& s, double thrust_N,
+                                          const RigidBodyState& s, const Mat3& R_ib,
+                                          double thrust_N,
                                           const Vec3& force_ned_N, const Vec3& moments_b_Nm);
 
 /// Quaternion kinematics q' = 1/2 q (x) (0, omega), as (w, x, y, z).

@@ -1,0 +1,52 @@
+#pragma once
+// The plant: rigid body (rigid_body.h) + rotors with first-order motors (airframe.h) + drag
+// (environment.h), stepped by classical fixed-step RK4. The state is packed in one fixed-size
+// vector so that a step never allocates:
+//   [p_ned (3), v_ned (3), q_ib (w, x, y, z) (4), omega_b (3), rotor speeds (kMaxRotors)]
+// (rotor slots past the airframe's count stay zero).
+
+#include <Eigen/Core>
+
+#include "flatflight/sim/airframe.h"
+#include "flatflight/sim/environment.h"
+#include "flatflight/sim/rigid_body.h"
+
+namespace flatflight::sim {
+
+constexpr int kPlantStateSize = 13 + kMaxRotors;
+using PlantVector = Eigen::Matrix<double, kPlantStateSize, 1>;
+using RotorSlots = Eigen::Matrix<double, kMaxRotors, 1>;
+
+struct PlantState {
+  RigidBodyState body;
+  RotorVector rotor_speed_radps;  ///< one entry per rotor [rad/s]
+};
+
+PlantVector pack(const PlantState& s);
+PlantState unpack(const PlantVector& x, int rotor_count);
+
+class Plant {
+ public:
+  Plant(const RigidBodyParams& body, const AirframeParams& airframe, const DragParams& drag);
+
+  /// x' for commanded rotor speeds (clamped to the motor limits) and wind [m/s, NED].
+  PlantVector derivative(const PlantVector& x, const RotorSlots& speed_cmd_radps,
+                         const Vec3& wind_ned_mps) const;
+  /// One RK4 step of h [s]; renormalises the quaternion and clamps rotor speeds.
+  void step(PlantVector& x, const RotorSlots& speed_cmd_radps, const Vec3& wind_ned_mps,
+            double h_s) const;
+  /// Pads a per-rotor vector into the fixed slots.
+  RotorSlots slots(const RotorVector& per_rotor) const;
+  int rotor_count() const { return n_; }
+
+ private:
+  RigidBodyParams body_;
+  DragParams drag_;
+  GammaTerms G_;
+  int n_;
+  double tau_, w_min_, w_max_;
+  Eigen::Matrix<double, 4, kMaxRotors> W_;  ///< wrench per squared rotor speed
+  RotorSlots active_;                       ///< 1 for present rotors, 0 for empty slots
+};
+
+}  // namespace flatflight::sim
