@@ -1,1 +1,31 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
 
+function(flatflight_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE flatflight_io GTest::gtest GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  flatflight_warnings(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+flatflight_test(core_tests
+  core/rotation_test.cpp
+  core/trajectories_test.cpp
+  core/flatness_map_test.cpp
+  core/lqr_test.cpp
+  core/feasibility_test.cpp)
+# Counts heap allocations by replacing operator new: kept in its own binary.
+flatflight_test(core_allocation_tests core/tracking_controller_test.cpp)
+flatflight_test(sim_tests
+  sim/rigid_body_test.cpp
+  sim/mixer_test.cpp
+  sim/attitude_controller_test.cpp
+  sim/environment_test.cpp
+  sim/closed_loop_test.cpp)
+flatflight_test(io_tests io/config_test.cpp io/flight_report_test.cpp)
+
+if(FLATFLIGHT_BUILD_APP)
+  add_test(NAME cli_tests COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh
+                                  $<TARGET_FILE:flatflight>)
+endif()

@@ -10,6 +10,7 @@
 
 #include "flatflight/core/errors.h"
 #include "flatflight/core/tracking_controller.h"
+#include "flatflight/sim/attitude_controller.h"
 
 namespace flatflight::io {
 namespace {
@@ -239,7 +240,7 @@ void parse_controller(Section s, ControllerConfig& c, const sim::VehicleModel& v
   s.number("r_yaw_rate", p.r_yaw_rate);
   s.vec3("integrator_limit_position", p.integrator_limit_position);
   s.number("integrator_limit_heading", p.integrator_limit_heading);
-  p.tilt_lead_s = 2.0 * v.attitude.damping / v.attitude.bandwidth_radps;
+  p.tilt_lead_s = sim::design_attitude_gains(v.attitude, v.airframe.motor_tau_s).lag_s();
   p.thrust_lead_s = v.airframe.motor_tau_s;
   for (const char* k : {"tilt_lead_s", "thrust_lead_s"})
     if (s.has(k) && scalar_text(s.raw(k)) != "auto")
@@ -301,6 +302,7 @@ void parse_simulation(Section s, sim::SimulationParams& p, const TrajectoryConfi
   s.number("duration_s", p.duration_s);
   if (s.has("laps") && s.has("duration_s"))
     fail(s.key("duration_s"), std::to_string(p.duration_s), "give laps or duration_s, not both");
+  p.metrics_start_s = std::min(5.0, 0.25 * p.duration_s);  // a settling start, shorter if short
   s.number("physics_rate_hz", p.physics_rate_hz);
   s.number("control_rate_hz", p.control_rate_hz);
   s.number("metrics_start_s", p.metrics_start_s);

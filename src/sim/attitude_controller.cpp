@@ -2,6 +2,9 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <complex>
+
+#include "flatflight/core/assert.h"
 #include <sstream>
 
 namespace flatflight::sim {
@@ -25,12 +28,41 @@ std::string AttitudeControllerParams::validate() const {
   return {};
 }
 
-AttitudeController::AttitudeController(const AttitudeControllerParams& p, double Jx, double Jy,
-                                       double Jz)
-    : J_(Jx, Jy, Jz),
-      k_angle_(p.bandwidth_radps / (2.0 * p.damping)),
-      k_rate_(2.0 * p.damping * p.bandwidth_radps),
-      k_yaw_(p.yaw_rate_bandwidth_radps) {}
+AttitudeGains design_attitude_gains(const AttitudeControllerParams& p, double tau) {
+  const double z = p.damping, B = p.bandwidth_radps;
+  auto gains = [&](double w) {
+    AttitudeGains g;
+    g.k_angle = w / (2.0 * z);
+    g.k_rate = 2.0 * z * w;
+    return g;
+  };
+  auto gain_at_bandwidth = [&](double w) {
+    const AttitudeGains g = gains(w);
+    const std::complex<double> s(0.0, B);
+    const double K = g.k_rate * g.k_angle;
+    return std::abs(K / (tau * s * s * s + s * s + g.k_rate * s + K));
+  };
+  // |H(jB)| grows with w; search w in (0, w_max) with w_max at the stability limit k_a = 1/tau.
+  double lo = 0.05 * B, hi = tau > 0.0 ? 0.999 * 2.0 * z / tau : 20.0 * B;
+  const double target = 1.0 / std::sqrt(2.0);
+  if (gain_at_bandwidth(lo) > target || gain_at_bandwidth(hi) < target) return AttitudeGains{};
+  for (int i = 0; i < 100; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (gain_at_bandwidth(mid) < target ? lo : hi) = mid;
+  }
+  AttitudeGains g = gains(0.5 * (lo + hi));
+  g.ok = true;
+  return g;
+}
+
+AttitudeController::AttitudeController(const AttitudeControllerParams& p, double tau, double Jx,
+                                       double Jy, double Jz)
+    : J_(Jx, Jy, Jz), k_yaw_(p.yaw_rate_bandwidth_radps) {
+  const AttitudeGains g = design_attitude_gains(p, tau);
+  FF_DEMAND(g.ok);
+  k_angle_ = g.k_angle;
+  k_rate_ = g.k_rate;
+}
 
 Vec3 AttitudeController::moments(const AttitudeCommand& cmd, const EulerAngles& e,
                                  const Vec3& w) const {

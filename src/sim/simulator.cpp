@@ -26,6 +26,13 @@ std::string VehicleModel::validate() const {
   if (auto m = body.validate(); !m.empty()) return m;
   if (auto m = airframe.validate(); !m.empty()) return m;
   if (auto m = attitude.validate(); !m.empty()) return "attitude." + m;
+  if (!design_attitude_gains(attitude, airframe.motor_tau_s).ok) {
+    std::ostringstream s;
+    s << "attitude.bandwidth_radps = " << attitude.bandwidth_radps
+      << " is not allowed: the motors (motor_tau_s = " << airframe.motor_tau_s
+      << ") cannot give the tilt loop that bandwidth at damping " << attitude.damping;
+    return s.str();
+  }
   if (airframe.max_thrust_N() <= body.mass_kg * body.gravity_mps2) {
     std::ostringstream s;
     s << "max_speed_radps = " << airframe.max_speed_radps << " gives a largest thrust of "
@@ -150,7 +157,8 @@ FlightResult Simulator::run(PositionController& controller, const Trajectory& tr
   const double kf_believed =
       vehicle_.airframe.kf_N_per_radps2 * (1.0 + scenario_.mismatch.kf_fraction);
   const Mixer mixer(vehicle_.airframe, kf_believed);  // the firmware's belief of kf
-  const AttitudeController attitude(vehicle_.attitude, vehicle_.body.Jx_kgm2,
+  const AttitudeController attitude(vehicle_.attitude, vehicle_.airframe.motor_tau_s,
+                                    vehicle_.body.Jx_kgm2,
                                     vehicle_.body.Jy_kgm2, vehicle_.body.Jz_kgm2);
   WindModel wind(scenario_.wind, sim_.seed);
   MotionCapture mocap(scenario_.motion_capture, dt, sim_.seed ^ 0x9E3779B97F4A7C15ull);

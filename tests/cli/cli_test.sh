@@ -1,0 +1,81 @@
+#!/usr/bin/env bash
+# End-to-end tests of the flatflight program: outputs, exit codes, messages, and that a failed
+# run leaves no half-written file. Prints "N passed, N failed".
+set -u
+BIN="$1"
+TMP=$(mktemp -d)
+trap 'rm -rf "$TMP"' EXIT
+pass=0
+fail=0
+ok() { pass=$((pass + 1)); echo "ok   - $1"; }
+bad() { fail=$((fail + 1)); echo "FAIL - $1"; }
+
+# expect_error NAME NEEDLE ARGS... : non-zero exit, message on stderr containing NEEDLE.
+expect_error() {
+  local name="$1" needle="$2"
+  shift 2
+  local err rc
+  err=$("$BIN" "$@" 2>&1 >/dev/null)
+  rc=$?
+  if [ "$rc" -ne 0 ] && grep -qF -- "$needle" <<<"$err"; then ok "$name"; else
+    bad "$name (rc=$rc, stderr: $err)"; fi
+}
+
+# reference: header, row count, Fig. 4 range.
+out=$("$BIN" reference)
+[ "$(head -1 <<<"$out")" = "t_s,pn_m,pe_m,pd_m,vn_mps,ve_mps,vd_mps,psi_rad,thrust_N,roll_rad,pitch_rad,yaw_rate_radps" ] \
+  && ok "reference header" || bad "reference header"
+[ "$(wc -l <<<"$out")" -eq 1502 ] && ok "reference: one lap at 100 Hz" || bad "reference rows $(wc -l <<<"$out")"
+awk -F, 'NR>1 { if ($10 > 0.0873 || $10 < -0.0873 || $11 > 0.0873 || $11 < -0.0873) bad=1; if ($8 != 0) bad=1 }
+         END { exit bad }' <<<"$out" && ok "reference: roll, pitch within 5 deg, psi = 0" || bad "reference range"
+"$BIN" reference --out "$TMP/ref.csv" && cmp -s "$TMP/ref.csv" <(printf '%s\n' "$out") \
+  && ok "reference --out equals stdout" || bad "reference --out"
+"$BIN" reference --set trajectory.heading=rotating | awk -F, 'NR>2 && $8 != 0 { moved=1 } END { exit !moved }' \
+  && ok "reference with rotating heading" || bad "reference rotating"
+
+# gains
+"$BIN" gains | grep -q "closed-loop eigenvalues" && ok "gains prints eigenvalues" || bad "gains"
+
+# Bad input: clear message, non-zero exit, no output file.
+expect_error "zero mass" "vehicle.mass_kg = 0" reference --set vehicle.mass_kg=0 --out "$TMP/m.csv"
+expect_error "negative mass" "must be > 0" fly --set vehicle.mass_kg=-1 --out "$TMP/neg"
+expect_error "NaN" "must be a finite number" reference --set trajectory.alpha_m=.nan
+expect_error "text for a number" "trajectory.lap_s = 'abc'" reference --set trajectory.lap_s=abc
+expect_error "unknown key" "unknown key 'trajectory.speed'" reference --set trajectory.speed=3
+printf 'vehicle:\n  mass_kg: 1.5\n  colour: red\n' >"$TMP/bad.yaml"
+expect_error "unknown key in a file" "unknown key 'vehicle.colour'" gains --config "$TMP/bad.yaml"
+expect_error "more thrust than the vehicle has" "max_thrust_N" reference --set trajectory.lap_s=2 \
+  --set trajectory.alpha_m=0 --set trajectory.beta_m=0 --set trajectory.gamma_m=-1 --out "$TMP/thrust.csv"
+expect_error "infeasible tilt names the time" "t = " reference --set trajectory.lap_s=4 --out "$TMP/tilt.csv"
+expect_error "free fall" "free fall" reference --set trajectory.alpha_m=0 --set trajectory.beta_m=0 \
+  --set trajectory.lap_s=4 --set trajectory.gamma_m=0.99362 --set reference.rate_hz=1000 \
+  --set vehicle.min_speed_radps=0 --out "$TMP/ff.csv"
+expect_error "fly refuses an infeasible trajectory" "trajectory infeasible at t =" fly \
+  --set trajectory.lap_s=4 --out "$TMP/fly_bad"
+for f in m.csv thrust.csv tilt.csv ff.csv; do
+  [ ! -e "$TMP/$f" ] && ok "no $f after failure" || bad "$f was written"
+done
+[ ! -e "$TMP/neg" ] && [ ! -e "$TMP/fly_bad" ] && ok "no run directory after a refused flight" || bad "run dir written"
+[ -z "$(find "$TMP" -name '*.partial')" ] && ok "no partial files" || bad "partial files left"
+"$BIN" reference --bogus >/dev/null 2>&1 && bad "unknown flag accepted" || ok "unknown flag rejected"
+
+# fly: outputs and determinism.
+"$BIN" fly --out "$TMP/f1" >/dev/null && "$BIN" fly --out "$TMP/f2" >/dev/null
+[ -s "$TMP/f1/log.csv" ] && [ -s "$TMP/f1/summary.json" ] && ok "fly writes log.csv and summary.json" || bad "fly outputs"
+cmp -s "$TMP/f1/log.csv" "$TMP/f2/log.csv" && ok "same config and seed: same log" || bad "determinism"
+grep -q '"rms_error_m"' "$TMP/f1/summary.json" && grep -q '"realtime_factor"' "$TMP/f1/summary.json" \
+  && ok "summary.json keys" || bad "summary keys"
+"$BIN" fly --config "$TMP/f1/config.yaml" --out "$TMP/f3" >/dev/null && cmp -s "$TMP/f1/log.csv" "$TMP/f3/log.csv" \
+  && ok "the written config.yaml reproduces the flight" || bad "config.yaml replay"
+rc=0
+"$BIN" fly --set trajectory.lap_s=2.5 --set simulation.force=true --set simulation.divergence_limit_m=0.5 \
+  --out "$TMP/div" >/dev/null 2>"$TMP/div.err" || rc=$?
+[ "$rc" -eq 3 ] && grep -q "diverged" "$TMP/div.err" && [ -s "$TMP/div/log.csv" ] \
+  && ok "diverging flight: exit 3, message, partial log" || bad "diverging flight (rc=$rc)"
+
+# compare
+"$BIN" compare --out "$TMP/cmp" >"$TMP/cmp.txt" && grep -q lqr_no_ff "$TMP/cmp.txt" && [ -s "$TMP/cmp/compare.csv" ] \
+  && [ "$(wc -l <"$TMP/cmp/compare.csv")" -eq 5 ] && ok "compare table and csv" || bad "compare"
+
+echo "$pass passed, $fail failed"
+[ "$fail" -eq 0 ]

@@ -1,0 +1,166 @@
+#include "flatflight/core/tracking_controller.h"
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+#include <random>
+
+#include "flatflight/core/errors.h"
+#include "flatflight/core/pid_controller.h"
+#include "flatflight/core/rotation.h"
+#include "flatflight/core/trajectories.h"
+#include "support/matchers.h"
+
+// Counts every heap allocation made by this test binary.
+namespace {
+std::atomic<long> g_allocations{0};
+}
+void* operator new(std::size_t n) {
+  ++g_allocations;
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace flatflight {
+namespace {
+using testing::AllNear;
+
+FigureEight rotating_eight() {
+  FigureEightParams p;
+  p.heading.mode = HeadingProfile::Mode::kRotating;
+  return FigureEight(p);
+}
+
+TEST(TrackingController, StepDoesNotAllocate) {
+  const FigureEight traj = rotating_eight();
+  TrackingController c(VehicleParams{}, ControllerParams{}, traj);
+  PidParams pid;
+  PidPositionController b(VehicleParams{}, pid, traj);
+  ControlState x = reference_state(traj.sample(0.0));
+  const long before = g_allocations.load();
+  double sum = 0.0;
+  for (int i = 0; i < 2000; ++i) {
+    x(0) += 1e-4;
+    sum += c.step(i * 0.01, x).command.thrust_N + b.step(i * 0.01, x).command.thrust_N;
+  }
+  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_GT(sum, 0.0);
+}
+
+TEST(TrackingController, OnTheReferenceItCommandsTheFeedForward) {
+  const FigureEight traj = rotating_eight();
+  ControllerParams p;  // no lead: the paper's method
+  const VehicleParams v;
+  TrackingController c(v, p, traj);
+  for (double t : {0.0, 3.0, 7.7}) {
+    const FlatOutput y = traj.sample(t);
+    const ControlOutput out = c.step(t, reference_state(y));
+    const FeedForward ff = feed_forward(y, v.mass_kg, v.gravity_mps2);
+    EXPECT_NEAR(out.command.thrust_N, ff.command.thrust_N, 1e-9);
+    EXPECT_NEAR(out.command.roll_rad, ff.command.roll_rad, 1e-12);
+    EXPECT_NEAR(out.command.pitch_rad, ff.command.pitch_rad, 1e-12);
+    EXPECT_NEAR(out.command.yaw_rate_radps, ff.command.yaw_rate_radps, 1e-12);
+    EXPECT_TRUE(AllNear(out.error, ControlState::Zero(), 1e-15));
+  }
+}
+
+TEST(TrackingController, FeedbackPushesTowardsTheReference) {
+  HoverParams hp;
+  const Hover traj(hp);
+  TrackingController c(VehicleParams{}, ControllerParams{}, traj);
+  ControlState x = reference_state(traj.sample(0.0));
+  x(0) -= 0.5;  // half a metre south of the target: accelerate north, i.e. pitch nose down
+  EXPECT_LT(c.step(0.0, x).command.pitch_rad, 0.0);
+  c.reset();
+  x = reference_state(traj.sample(0.0));
+  x(2) += 0.5;  // too low: more thrust than hover
+  EXPECT_GT(c.step(0.0, x).command.thrust_N, VehicleParams{}.mass_kg * 9.80665);
+}
+
+TEST(TrackingController, HeadingErrorIsWrappedAcrossPi) {
+  HoverParams hp;
+  hp.heading.psi0_rad = kPi - 0.01;
+  const Hover traj(hp);
+  TrackingController c(VehicleParams{}, ControllerParams{}, traj);
+  ControlState x = reference_state(traj.sample(0.0));
+  x(6) = -kPi + 0.01;  // 0.02 rad past the reference, across the wrap
+  const ControlOutput out = c.step(0.0, x);
+  EXPECT_NEAR(out.error(6), 0.02, 1e-12);
+  EXPECT_LT(out.command.yaw_rate_radps, 0.0);
+  EXPECT_GT(out.command.yaw_rate_radps, -0.2);
+  // Many turns of unwrapped measurement give the same command.
+  x(6) += 20 * kPi;
+  c.reset();
+  EXPECT_NEAR(c.step(0.0, x).error(6), 0.02, 1e-9);
+}
+
+TEST(TrackingController, IntegratorIsClampedAndFrozenWhenSaturated) {
+  HoverParams hp;
+  const Hover traj(hp);
+  ControllerParams p;
+  TrackingController c(VehicleParams{}, p, traj);
+  ControlState x = reference_state(traj.sample(0.0));
+  x(0) += 0.05;  // small steady error, unsaturated
+  for (int i = 0; i < 10000; ++i) c.step(i * 0.01, x);
+  EXPECT_NEAR(std::abs(c.integrator()(0)), p.integrator_limit_position(0), 1e-12);
+  // A huge error saturates tilt: the integrator must not move.
+  c.reset();
+  x(0) += 50.0;
+  c.step(0.0, x);
+  const ControlOutput out = c.step(0.01, x);
+  EXPECT_TRUE(out.flags & kTiltSaturated);
+  const double held = c.integrator()(0);
+  c.step(0.02, x);
+  EXPECT_EQ(c.integrator()(0), held);
+}
+
+TEST(TrackingController, NeverEmitsNaNAndRespectsLimits) {
+  const FigureEight traj = rotating_eight();
+  const VehicleParams v;
+  TrackingController c(v, ControllerParams{}, traj);
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> big(0.0, 30.0);
+  for (int i = 0; i < 20000; ++i) {
+    ControlState x;
+    for (int k = 0; k < 7; ++k) x(k) = big(rng);
+    const ControlOutput out = c.step(i * 0.01, x);
+    ASSERT_TRUE(std::isfinite(out.command.thrust_N) && std::isfinite(out.command.roll_rad) &&
+                std::isfinite(out.command.pitch_rad) && std::isfinite(out.command.yaw_rate_radps));
+    EXPECT_LE(out.command.thrust_N, v.max_thrust_N + 1e-9);
+    EXPECT_GE(out.command.thrust_N, v.min_thrust_N - 1e-9);
+    EXPECT_LE(std::acos(std::cos(out.command.roll_rad) * std::cos(out.command.pitch_rad)),
+              v.max_tilt_rad + 1e-9);
+    EXPECT_LE(std::abs(out.command.yaw_rate_radps), v.max_yaw_rate_radps + 1e-12);
+  }
+}
+
+TEST(TrackingController, FreeFallCommandIsDetected) {
+  HoverParams hp;
+  const Hover traj(hp);
+  VehicleParams v;
+  v.min_thrust_N = 0.0;  // lets the limiter pass a zero thrust request through
+  TrackingController c(v, ControllerParams{}, traj);
+  ControlState x = reference_state(traj.sample(0.0));
+  x(5) = -20.0;  // climbing so fast that the feedback asks for no thrust at all
+  const ControlOutput out = c.step(0.0, x);
+  EXPECT_TRUE(out.flags & kFreeFallCommand);
+  EXPECT_TRUE(std::isfinite(out.command.roll_rad));
+  EXPECT_EQ(out.command.thrust_N, 0.0);
+}
+
+TEST(TrackingController, BadParametersAreRejected) {
+  const FigureEight traj = rotating_eight();
+  VehicleParams v;
+  v.mass_kg = -1.0;
+  EXPECT_TRUE(testing::ThrowsWithMessage<ConfigError>(
+      [&] { TrackingController(v, ControllerParams{}, traj); }, "mass_kg"));
+  ControllerParams p;
+  p.r_yaw_rate = 0.0;
+  EXPECT_TRUE(testing::ThrowsWithMessage<ConfigError>(
+      [&] { TrackingController(VehicleParams{}, p, traj); }, "r_yaw_rate"));
+}
+
+}  // namespace
+}  // namespace flatflight

@@ -1,0 +1,78 @@
+#include "flatflight/sim/attitude_controller.h"
+
+#include <cmath>
+
+#include "flatflight/sim/mixer.h"
+#include "flatflight/sim/plant.h"
+#include "flatflight/sim/simulator.h"
+#include "support/matchers.h"
+
+namespace flatflight::sim {
+namespace {
+
+// Amplitude ratio of the roll response to a small sinusoidal roll command at w [rad/s], with
+// the whole inner loop in it: attitude controller at its rate, mixer, motors, rigid body.
+double roll_gain(const VehicleModel& v, double w) {
+  const Plant plant(v.body, v.airframe, DragParams{});
+  const Mixer mixer(v.airframe, v.airframe.kf_N_per_radps2);
+  const AttitudeController att(v.attitude, v.airframe.motor_tau_s, v.body.Jx_kgm2,
+                               v.body.Jy_kgm2, v.body.Jz_kgm2);
+  const double T = v.body.mass_kg * v.body.gravity_mps2, amp = 2.0 * kDegToRad, dt = 1e-3;
+  PlantState s;
+  s.rotor_speed_radps = mixer.mix(T, Vec3::Zero()).speed_cmd_radps;
+  PlantVector x = pack(s);
+  RotorSlots cmd = plant.slots(s.rotor_speed_radps);
+  const int div = static_cast<int>(std::lround(1.0 / (v.attitude.rate_hz * dt)));
+  const double settle = 3.0, periods = 6.0, t_end = settle + periods * 2 * kPi / w;
+  double sc = 0, ss = 0;
+  int count = 0;
+  for (int k = 0; k * dt < t_end; ++k) {
+    const double t = k * dt;
+    const EulerAngles e =
+        euler_from_rotation(Eigen::Quaterniond(x(6), x(7), x(8), x(9)).toRotationMatrix());
+    if (k % div == 0) {
+      const AttitudeCommand c{T, amp * std::sin(w * t), 0.0, 0.0};
+      cmd = plant.slots(mixer.mix(T, att.moments(c, e, x.segment<3>(10))).speed_cmd_radps);
+    }
+    if (t >= settle) {
+      sc += e.roll_rad * std::cos(w * t);
+      ss += e.roll_rad * std::sin(w * t);
+      ++count;
+    }
+    plant.step(x, cmd, Vec3::Zero(), dt);
+  }
+  return 2.0 * std::hypot(sc, ss) / count / amp;
+}
+
+TEST(AttitudeController, StepResponseHasTheConfiguredBandwidth) {
+  for (double bw : {10.0, 15.0, 25.0}) {
+    VehicleModel v = default_hexacopter();
+    v.attitude.bandwidth_radps = bw;
+    // Find the -3 dB frequency by bisection on the measured gain.
+    double lo = 0.3 * bw, hi = 3.0 * bw;
+    ASSERT_GT(roll_gain(v, lo), 1 / std::sqrt(2.0));
+    ASSERT_LT(roll_gain(v, hi), 1 / std::sqrt(2.0));
+    for (int i = 0; i < 12; ++i) {
+      const double mid = std::sqrt(lo * hi);
+      (roll_gain(v, mid) > 1 / std::sqrt(2.0) ? lo : hi) = mid;
+    }
+    const double w3db = std::sqrt(lo * hi);
+    EXPECT_NEAR(w3db / bw, 1.0, 0.2) << "configured " << bw << " rad/s, measured " << w3db;
+  }
+}
+
+TEST(AttitudeController, RollStepSettlesOnTheCommand) {
+  const VehicleModel v = default_hexacopter();
+  const AttitudeController att(v.attitude, v.airframe.motor_tau_s, v.body.Jx_kgm2,
+                               v.body.Jy_kgm2, v.body.Jz_kgm2);
+  // Moments point towards the commanded attitude and against the body rate.
+  const Vec3 M = att.moments({15.0, 0.1, -0.1, 0.5}, EulerAngles{}, Vec3::Zero());
+  EXPECT_GT(M.x(), 0.0);
+  EXPECT_LT(M.y(), 0.0);
+  EXPECT_GT(M.z(), 0.0);
+  const Vec3 D = att.moments({15.0, 0.0, 0.0, 0.0}, EulerAngles{}, Vec3(1.0, 0.0, 0.0));
+  EXPECT_LT(D.x(), 0.0);
+}
+
+}  // namespace
+}  // namespace flatflight::sim

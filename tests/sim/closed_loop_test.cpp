@@ -1,0 +1,126 @@
+// Closed-loop acceptance: the paper's experiment in simulation, its baselines, and failure modes.
+
+#include <gtest/gtest.h>
+
+#include "flatflight/core/errors.h"
+#include "flatflight/io/config.h"
+#include "support/matchers.h"
+
+namespace flatflight::sim {
+namespace {
+
+// The paper's hardware bounds (Figs. 6 and 9) and the ideal-model bound of the issue.
+constexpr double kPaperConstantHeadingBound_m = 0.10;
+constexpr double kPaperRotatingHeadingBound_m = 0.15;
+constexpr double kIdealBound_m = 0.005;
+
+FlightResult fly(const std::vector<std::string>& overrides) {
+  const io::Config c = io::parse_config("", overrides);
+  const auto traj = io::make_trajectory(c.trajectory);
+  const auto ctrl = io::make_controller(c, *traj);
+  return Simulator(c.vehicle, c.scenario, c.simulation).run(*ctrl, *traj);
+}
+
+double max_axis(const AxisStats& a) { return std::max({a.north, a.east, a.down}); }
+
+TEST(ClosedLoop, PaperScenarioConstantHeadingWithinPaperBound) {
+  const FlightResult r = fly({"trajectory.heading=constant"});
+  ASSERT_FALSE(r.diverged) << r.message;
+  EXPECT_LE(max_axis(r.summary.max_abs_error_m), kPaperConstantHeadingBound_m);
+  EXPECT_GT(r.summary.rms_error_m.norm3d, 0.0);
+}
+
+TEST(ClosedLoop, PaperScenarioRotatingHeadingWithinPaperBound) {
+  const FlightResult r = fly({});
+  ASSERT_FALSE(r.diverged) << r.message;
+  EXPECT_LE(max_axis(r.summary.max_abs_error_m), kPaperRotatingHeadingBound_m);
+  EXPECT_LE(r.summary.max_abs_heading_error_rad, 0.1);
+}
+
+TEST(ClosedLoop, IdealScenarioWithinFiveMillimetres) {
+  for (const char* heading : {"constant", "rotating"}) {
+    const FlightResult r = fly({"scenario=ideal", std::string("trajectory.heading=") + heading});
+    ASSERT_FALSE(r.diverged) << r.message;
+    EXPECT_LE(max_axis(r.summary.max_abs_error_m), kIdealBound_m) << heading;
+  }
+}
+
+// Largest heading error within 0.3 s of a +-pi wrap of the reference, and elsewhere.
+std::pair<double, double> heading_errors_near_and_away_from_wraps(const FlightResult& r, int& wraps) {
+  std::vector<double> wrap_times;
+  for (std::size_t i = 1; i < r.log.size(); ++i)
+    if (std::abs(r.log[i].x_ref(6) - r.log[i - 1].x_ref(6)) > kPi) wrap_times.push_back(r.log[i].t_s);
+  wraps = static_cast<int>(wrap_times.size());
+  double near = 0.0, away = 0.0;
+  for (const LogRow& row : r.log) {
+    if (row.t_s < 5.0) continue;
+    bool close = false;
+    for (double tw : wrap_times) close |= std::abs(row.t_s - tw) < 0.3;
+    (close ? near : away) = std::max(close ? near : away, std::abs(row.error(3)));
+  }
+  return {near, away};
+}
+
+TEST(ClosedLoop, HeadingTrackedThroughManyTurnsWithoutSpikeAtTheWrap) {
+  // 1.2 rad/s for 60 s: more than 11 full turns, crossing +-pi 11 times.
+  const std::vector<std::string> spin = {"trajectory.type=hover", "trajectory.heading=rate",
+                                         "trajectory.heading_rate_radps=1.2",
+                                         "simulation.duration_s=60"};
+  std::vector<std::string> ideal = spin;
+  ideal.push_back("scenario=ideal");
+  const FlightResult r = fly(ideal);
+  ASSERT_FALSE(r.diverged) << r.message;
+  int wraps = 0;
+  const auto [near, away] = heading_errors_near_and_away_from_wraps(r, wraps);
+  EXPECT_GE(wraps, 10);
+  EXPECT_LE(std::max(near, away), 1e-3);
+  EXPECT_LE(max_axis(r.summary.max_abs_error_m), kIdealBound_m);
+  // With noise and disturbances: no larger error at the wraps than between them.
+  const FlightResult p = fly(spin);
+  ASSERT_FALSE(p.diverged) << p.message;
+  const auto [near_p, away_p] = heading_errors_near_and_away_from_wraps(p, wraps);
+  EXPECT_LE(near_p, 1.5 * away_p + 1e-3);
+  EXPECT_LE(std::max(near_p, away_p), 0.05);
+}
+
+TEST(ClosedLoop, BaselinesAreWorseWherePhysicsSaysTheyMustBe) {
+  const double flat = fly({}).summary.rms_error_m.norm3d;
+  const double no_ff = fly({"controller.type=lqr_no_ff"}).summary.rms_error_m.norm3d;
+  const double pid = fly({"controller.type=pid"}).summary.rms_error_m.norm3d;
+  EXPECT_GE(no_ff, 3.0 * flat);
+  EXPECT_GE(pid, 3.0 * flat);
+  // The small-angle, zero-yaw map is fine at zero heading and fails once the heading turns.
+  const FlightResult small_const = fly({"controller.type=small_angle", "trajectory.heading=constant"});
+  EXPECT_LE(max_axis(small_const.summary.max_abs_error_m), kPaperConstantHeadingBound_m);
+  const FlightResult small_rot = fly({"controller.type=small_angle"});
+  EXPECT_TRUE(small_rot.diverged || small_rot.summary.rms_error_m.norm3d >= 3.0 * flat);
+}
+
+TEST(ClosedLoop, SameSeedSameNumbersOtherSeedOtherNumbers) {
+  const FlightResult a = fly({}), b = fly({});
+  ASSERT_EQ(a.log.size(), b.log.size());
+  for (std::size_t i = 0; i < a.log.size(); ++i) ASSERT_EQ(a.log[i].x, b.log[i].x);
+  const FlightResult c = fly({"simulation.seed=2"});
+  EXPECT_NE(a.summary.rms_error_m.norm3d, c.summary.rms_error_m.norm3d);
+}
+
+TEST(ClosedLoop, InfeasibleTrajectoryIsRefusedUnlessForced) {
+  EXPECT_TRUE(flatflight::testing::ThrowsWithMessage<InfeasibleTrajectoryError>(
+      [] { fly({"trajectory.lap_s=4"}); }, "max_tilt_rad"));
+  // Forced: it flies (saturating), and either survives or stops with a message.
+  const FlightResult r = fly({"trajectory.lap_s=4", "simulation.force=true"});
+  EXPECT_GT(r.summary.saturated_fraction, 0.0);
+  EXPECT_TRUE(!r.diverged || r.message.find("diverged") != std::string::npos);
+}
+
+TEST(ClosedLoop, DivergingFlightStopsWithAMessageAndKeepsItsLog) {
+  const FlightResult r = fly({"trajectory.lap_s=2.5", "simulation.force=true",
+                              "simulation.divergence_limit_m=0.5"});
+  ASSERT_TRUE(r.diverged);
+  EXPECT_NE(r.message.find("divergence_limit_m"), std::string::npos);
+  EXPECT_FALSE(r.log.empty());
+  EXPECT_LT(r.log.back().t_s, 5.0);
+}
+
+}  // namespace
+}  // namespace flatflight::sim

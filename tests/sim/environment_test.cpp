@@ -1,0 +1,71 @@
+#include "flatflight/sim/environment.h"
+
+#include "flatflight/core/rotation.h"
+#include "flatflight/sim/motion_capture.h"
+#include "support/matchers.h"
+
+namespace flatflight::sim {
+namespace {
+
+TEST(Drag, OpposesTheAirRelativeVelocity) {
+  DragParams d;
+  d.enabled = true;
+  const Mat3 R = rotation_ib({0.1, -0.2, 1.0});
+  for (const Vec3& v : {Vec3(1, 0, 0), Vec3(0.3, -2, 0.5), Vec3(0, 0, 1)}) {
+    const Vec3 F = drag_force_ned(d, v, Vec3(0.2, 0.1, 0.0), R);
+    EXPECT_LT(F.dot(v - Vec3(0.2, 0.1, 0.0)), 0.0);
+  }
+  // Moving with the wind: no drag.
+  EXPECT_LE(drag_force_ned(d, Vec3(1, 2, 0), Vec3(1, 2, 0), R).norm(), 1e-15);
+  d.enabled = false;
+  EXPECT_EQ(drag_force_ned(d, Vec3(5, 0, 0), Vec3::Zero(), R).norm(), 0.0);
+}
+
+TEST(Wind, GustsHaveTheConfiguredStatisticsAndAreSeeded) {
+  WindParams p;
+  p.enabled = true;
+  p.mean_ned_mps = Vec3(1.0, -0.5, 0.0);
+  p.gust_sigma_mps = 0.4;
+  p.gust_tau_s = 0.5;
+  WindModel a(p, 42), b(p, 42), c(p, 43);
+  Vec3 sum = Vec3::Zero(), sq = Vec3::Zero();
+  const int n = 200000;
+  bool differs = false;
+  for (int i = 0; i < n; ++i) {
+    const Vec3 wa = a.advance(0.01), wb = b.advance(0.01), wc = c.advance(0.01);
+    ASSERT_EQ(wa, wb);
+    differs |= (wa != wc);
+    sum += wa;
+    sq += (wa - p.mean_ned_mps).cwiseAbs2();
+  }
+  EXPECT_TRUE(differs);
+  // n dt / tau = 4000 correlation times: the sample mean is within ~3 sigma/sqrt(2000).
+  EXPECT_TRUE(flatflight::testing::AllNear(sum / n, p.mean_ned_mps, 0.04));
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(std::sqrt(sq(i) / n), p.gust_sigma_mps, 0.04);
+}
+
+TEST(MotionCapture, DeliversTheStateAfterTheLatency) {
+  MotionCaptureParams p;
+  p.enabled = true;
+  p.position_sigma_m = p.velocity_sigma_mps = p.attitude_sigma_rad = 0.0;
+  p.latency_s = 0.02;
+  MotionCapture m(p, 1e-3, 1);
+  for (int k = 0; k <= 100; ++k) m.push(Vec3(k, 0, 0), Vec3::Zero(), Eigen::Quaterniond::Identity());
+  EXPECT_DOUBLE_EQ(m.read().x(0), 80.0);
+}
+
+TEST(MotionCapture, NoiseHasTheConfiguredSpread) {
+  MotionCaptureParams p;
+  p.enabled = true;
+  p.latency_s = 0.0;
+  p.position_sigma_m = 0.01;
+  MotionCapture m(p, 1e-3, 9);
+  m.push(Vec3::Zero(), Vec3::Zero(), Eigen::Quaterniond::Identity());
+  double sq = 0;
+  const int n = 50000;
+  for (int i = 0; i < n; ++i) sq += std::pow(m.read().x(1), 2);
+  EXPECT_NEAR(std::sqrt(sq / n), 0.01, 0.0005);
+}
+
+}  // namespace
+}  // namespace flatflight::sim
