@@ -6,6 +6,7 @@
 #include <Eigen/SVD>
 #include <cmath>
 #include <sstream>
+#include <vector>
 
 #include "flatflight/core/errors.h"
 
@@ -41,16 +42,29 @@ void check_stabilizable(const MatrixXd& A, const MatrixXd& B) {
   const Eigen::Index n = A.rows(), m = B.cols();
   Eigen::EigenSolver<MatrixXd> es(A, false);
   const double scale = std::max(1.0, A.norm() + B.norm());
+  std::vector<std::complex<double>> tested;
   for (Eigen::Index i = 0; i < n; ++i) {
     const std::complex<double> lambda = es.eigenvalues()(i);
     if (lambda.real() < -kStabilizableTol * scale) continue;
+    // A repeated eigenvalue (the integrators of the paper's model: eleven zeros) needs one test.
+    bool seen = false;
+    for (const auto& l : tested) seen |= std::abs(l - lambda) <= 1e-9 * scale;
+    if (seen) continue;
+    tested.push_back(lambda);
     // PBH test: rank [A - lambda I, B] = n for every eigenvalue with Re >= 0.
-    Eigen::MatrixXcd M(n, n + m);
-    M.leftCols(n) = A.cast<std::complex<double>>();
-    M.leftCols(n).diagonal().array() -= lambda;
-    M.rightCols(m) = B.cast<std::complex<double>>();
-    Eigen::JacobiSVD<Eigen::MatrixXcd> svd(M);
-    if (svd.singularValues()(n - 1) < kStabilizableTol * scale) {
+    double smallest = 0.0;
+    if (std::abs(lambda.imag()) <= 1e-12 * scale) {
+      MatrixXd M(n, n + m);
+      M << A - lambda.real() * MatrixXd::Identity(n, n), B;
+      smallest = Eigen::JacobiSVD<MatrixXd>(M).singularValues()(n - 1);
+    } else {
+      Eigen::MatrixXcd M(n, n + m);
+      M.leftCols(n) = A.cast<std::complex<double>>();
+      M.leftCols(n).diagonal().array() -= lambda;
+      M.rightCols(m) = B.cast<std::complex<double>>();
+      smallest = Eigen::JacobiSVD<Eigen::MatrixXcd>(M).singularValues()(n - 1);
+    }
+    if (smallest < kStabilizableTol * scale) {
       std::ostringstream s;
       s << "(A, B) is not stabilizable: the mode with eigenvalue " << lambda.real()
         << (lambda.imag() >= 0 ? "+" : "") << lambda.imag()

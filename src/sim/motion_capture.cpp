@@ -33,7 +33,7 @@ MotionCapture::MotionCapture(const MotionCaptureParams& p, double dt, std::uint6
 }
 
 void MotionCapture::push(const Vec3& p, const Vec3& v, const Eigen::Quaterniond& q) {
-  head_ = (head_ + 1) % buffer_.size();
+  if (++head_ == buffer_.size()) head_ = 0;
   buffer_[head_] = Sample{p, v, q};
   if (count_ < buffer_.size()) ++count_;
 }

@@ -69,12 +69,12 @@ PlantVector Plant::derivative(const PlantVector& x, const RotorSlots& cmd,
   xd.segment<3>(3) = d.v_dot;
   xd.segment<4>(6) = d.q_dot;
   xd.segment<3>(10) = d.omega_dot;
-  xd.segment<kMaxRotors>(13) =
-      (cmd.cwiseMax(w_min_).cwiseMin(w_max_).cwiseProduct(active_) - w) / tau_;
+  xd.segment<kMaxRotors>(13) = (cmd - w) / tau_;
   return xd;
 }
 
-void Plant::step(PlantVector& x, const RotorSlots& cmd, const Vec3& wind, double h) const {
+void Plant::step(PlantVector& x, const RotorSlots& speed_cmd, const Vec3& wind, double h) const {
+  const RotorSlots cmd = speed_cmd.cwiseMax(w_min_).cwiseMin(w_max_).cwiseProduct(active_);
   const PlantVector k1 = derivative(x, cmd, wind);
   const PlantVector k2 = derivative(x + (h / 2) * k1, cmd, wind);
   const PlantVector k3 = derivative(x + (h / 2) * k2, cmd, wind);

@@ -58,7 +58,7 @@ RigidBodyDerivative rigid_body_derivative(const RigidBodyParams& p, const GammaT
                                           const Vec3& moments_b_Nm) {
   RigidBodyDerivative d;
   d.p_dot = s.v_ned_mps;
-  d.v_dot = R_ib * Vec3(0.0, 0.0, -thrust_N / p.mass_kg) + force_ned_N / p.mass_kg +
+  d.v_dot = R_ib.col(2) * (-thrust_N / p.mass_kg) + force_ned_N / p.mass_kg +
             Vec3(0.0, 0.0, p.gravity_mps2);
   d.q_dot = quaternion_derivative(s.q_ib, s.omega_b_radps);
   d.omega_dot = angular_acceleration(G, p.Jy_kgm2, s.omega_b_radps, moments_b_Nm);

@@ -185,15 +185,18 @@ FlightResult Simulator::run(PositionController& controller, const Trajectory& tr
   Vec3 wind_now = wind.current();
   bool mixer_saturated = false;
   ControlOutput last_out;
-  long k = 0;
-  for (; k <= steps; ++k) {
+  long control_phase = 0, attitude_phase = 0;
+  for (long k = 0; k <= steps; ++k) {
     const double t = static_cast<double>(k) * dt;
     const Vec3 p = x.segment<3>(0), v = x.segment<3>(3);
     const Eigen::Quaterniond q(x(6), x(7), x(8), x(9));
     const Vec3 omega = x.segment<3>(10);
     mocap.push(p, v, q);
-    const bool control_tick = k % control_div == 0;
-    const bool attitude_tick = k % attitude_div == 0 && k != steps;
+    // Counters instead of k % div: a division per physics step is measurable here.
+    const bool control_tick = control_phase == 0;
+    const bool attitude_tick = attitude_phase == 0 && k != steps;
+    if (++control_phase == control_div) control_phase = 0;
+    if (++attitude_phase == attitude_div) attitude_phase = 0;
     EulerAngles e;
     if (control_tick || attitude_tick) e = euler_from_rotation(q.toRotationMatrix());
     if (control_tick) {

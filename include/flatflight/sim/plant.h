@@ -29,10 +29,12 @@ class Plant {
  public:
   Plant(const RigidBodyParams& body, const AirframeParams& airframe, const DragParams& drag);
 
-  /// x' for commanded rotor speeds (clamped to the motor limits) and wind [m/s, NED].
+  /// x' for commanded rotor speeds [rad/s] (already inside the motor limits, zero in empty
+  /// slots) and wind [m/s, NED].
   PlantVector derivative(const PlantVector& x, const RotorSlots& speed_cmd_radps,
                          const Vec3& wind_ned_mps) const;
-  /// One RK4 step of h [s]; renormalises the quaternion and clamps rotor speeds.
+  /// One RK4 step of h [s]; clamps the command to the motor limits, renormalises the quaternion
+  /// and clamps rotor speeds.
   void step(PlantVector& x, const RotorSlots& speed_cmd_radps, const Vec3& wind_ned_mps,
             double h_s) const;
   /// Pads a per-rotor vector into the fixed slots.

@@ -1,0 +1,15 @@
+#!/usr/bin/env bash
+# Builds flatflight and reproduces the paper's experiment: the figure eight with the rotating
+# heading (Figs. 5-9) and the constant heading (Fig. 6), the baselines side by side, the LQR
+# gains and the feed-forward profile of Fig. 4. Everything lands in out/.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DFLATFLIGHT_BUILD_PYTHON=ON >/dev/null
+cmake --build build -j "$(nproc)"
+mkdir -p out
+./build/flatflight gains
+./build/flatflight reference --out out/reference.csv
+./build/flatflight fly --out out/paper_rotating --plot
+./build/flatflight fly --set trajectory.heading=constant --out out/paper_constant --plot
+./build/flatflight compare --out out/compare --plot
+echo "figures and data in out/"
