@@ -82,8 +82,10 @@ if(FLATFLIGHT_BUILD_APP)
   find_package(CLI11 CONFIG REQUIRED)
   add_executable(flatflight app/main.cpp app/commands.cpp)
   target_link_libraries(flatflight PRIVATE flatflight_io CLI11::CLI11 fmt::fmt)
+  set(FLATFLIGHT_PYTHON "/usr/bin/python3" CACHE FILEPATH "Python interpreter with numpy")
   target_compile_definitions(flatflight PRIVATE
-    FLATFLIGHT_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/python/flatflight_plot.py")
+    FLATFLIGHT_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/python/flatflight_plot.py"
+    FLATFLIGHT_PYTHON="${FLATFLIGHT_PYTHON}")
   flatflight_warnings(flatflight)
   install(TARGETS flatflight RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()

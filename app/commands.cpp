@@ -58,7 +58,8 @@ int plot(const std::string& args) {
   const char* env = std::getenv("FLATFLIGHT_PLOT_SCRIPT");
   std::string script = env ? env : FLATFLIGHT_PLOT_SCRIPT;
   if (!fs::exists(script)) throw Error("--plot: the plotting script '" + script + "' is missing");
-  const std::string cmd = "python3 '" + script + "' " + args;
+  std::cout.flush();
+  const std::string cmd = std::string(FLATFLIGHT_PYTHON) + " '" + script + "' " + args;
   const int rc = std::system(cmd.c_str());
   if (rc != 0) throw Error("--plot: the plotting script failed (" + cmd + ")");
   return 0;

@@ -1,0 +1,22 @@
+# The Python module `flatflight` (pybind11 + numpy), built against Debian's python3.
+set(FLATFLIGHT_PYTHON "/usr/bin/python3" CACHE FILEPATH "Python interpreter with numpy")
+set(Python_EXECUTABLE ${FLATFLIGHT_PYTHON})
+set(PYBIND11_FINDPYTHON ON)
+find_package(Python 3 REQUIRED COMPONENTS Interpreter Development.Module NumPy)
+find_package(pybind11 CONFIG REQUIRED)
+
+set(FLATFLIGHT_PY_DIR ${CMAKE_BINARY_DIR}/python/flatflight)
+pybind11_add_module(_flatflight bindings.cpp)
+target_link_libraries(_flatflight PRIVATE flatflight_io)
+set_target_properties(_flatflight PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${FLATFLIGHT_PY_DIR})
+add_custom_command(TARGET _flatflight POST_BUILD
+  COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/flatflight/__init__.py
+          ${CMAKE_CURRENT_SOURCE_DIR}/flatflight/plot.py ${FLATFLIGHT_PY_DIR}/)
+
+if(FLATFLIGHT_BUILD_TESTS)
+  add_test(NAME python_tests
+    COMMAND ${FLATFLIGHT_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+  set_tests_properties(python_tests PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;FLATFLIGHT_BIN=$<TARGET_FILE:flatflight>;FLATFLIGHT_SOURCE=${CMAKE_SOURCE_DIR}"
+    TIMEOUT 900)
+endif()

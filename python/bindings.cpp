@@ -1,0 +1,352 @@
+// pybind11 bindings of flatflight: trajectories, flatness and inverse maps, LQR, the tracking
+// controller and the simulator. C++ flatflight::Error subclasses become Python exceptions with
+// the same messages. Units are in every name and docstring (see docs/notation.md).
+
+#include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <memory>
+
+#include "flatflight/core/errors.h"
+#include "flatflight/core/feasibility.h"
+#include "flatflight/core/flatness_map.h"
+#include "flatflight/core/lqr.h"
+#include "flatflight/core/rotation.h"
+#include "flatflight/core/tracking_controller.h"
+#include "flatflight/core/trajectories.h"
+#include "flatflight/io/config.h"
+#include "flatflight/io/flight_report.h"
+
+namespace py = pybind11;
+using namespace flatflight;
+
+namespace {
+
+HeadingProfile heading_from(const std::string& mode, double psi0, double rate) {
+  HeadingProfile h;
+  h.psi0_rad = psi0;
+  h.rate_radps = rate;
+  if (mode == "constant") h.mode = HeadingProfile::Mode::kConstant;
+  else if (mode == "rotating") h.mode = HeadingProfile::Mode::kRotating;
+  else if (mode == "rate") h.mode = HeadingProfile::Mode::kRate;
+  else
+    throw ConfigError("heading = '" + mode + "' is not allowed: use one of constant, rotating, rate");
+  return h;
+}
+
+py::dict flat_output_dict(const FlatOutput& y) {
+  py::dict d;
+  d["t_s"] = y.t_s;
+  d["p_ned_m"] = y.p_ned_m;
+  d["v_ned_mps"] = y.v_ned_mps;
+  d["a_ned_mps2"] = y.a_ned_mps2;
+  d["j_ned_mps3"] = y.j_ned_mps3;
+  d["s_ned_mps4"] = y.s_ned_mps4;
+  d["psi_rad"] = y.psi_rad;
+  d["psi_rate_radps"] = y.psi_rate_radps;
+  d["psi_accel_radps2"] = y.psi_accel_radps2;
+  return d;
+}
+
+// Samples at every time of a 1-D array: vectors become (N, 3) arrays, scalars (N,).
+py::dict sample_many(const Trajectory& traj, py::array_t<double, py::array::c_style | py::array::forcecast> t) {
+  if (t.ndim() != 1) throw ConfigError("t_s must be a number or a 1-D array of times");
+  const py::ssize_t n = t.shape(0);
+  auto vec = [n] { return py::array_t<double>({n, py::ssize_t{3}}); };
+  py::array_t<double> p = vec(), v = vec(), a = vec(), j = vec(), s = vec();
+  py::array_t<double> psi(n), psid(n), psidd(n);
+  auto P = p.mutable_unchecked<2>(), V = v.mutable_unchecked<2>(), A = a.mutable_unchecked<2>(),
+       J = j.mutable_unchecked<2>(), S = s.mutable_unchecked<2>();
+  auto Q = psi.mutable_unchecked<1>(), Qd = psid.mutable_unchecked<1>(), Qdd = psidd.mutable_unchecked<1>();
+  auto T = t.unchecked<1>();
+  for (py::ssize_t i = 0; i < n; ++i) {
+    const FlatOutput y = traj.sample(T(i));
+    for (int k = 0; k < 3; ++k) {
+      P(i, k) = y.p_ned_m(k);
+      V(i, k) = y.v_ned_mps(k);
+      A(i, k) = y.a_ned_mps2(k);
+      J(i, k) = y.j_ned_mps3(k);
+      S(i, k) = y.s_ned_mps4(k);
+    }
+    Q(i) = y.psi_rad;
+    Qd(i) = y.psi_rate_radps;
+    Qdd(i) = y.psi_accel_radps2;
+  }
+  py::dict d;
+  d["t_s"] = t;
+  d["p_ned_m"] = p;
+  d["v_ned_mps"] = v;
+  d["a_ned_mps2"] = a;
+  d["j_ned_mps3"] = j;
+  d["s_ned_mps4"] = s;
+  d["psi_rad"] = psi;
+  d["psi_rate_radps"] = psid;
+  d["psi_accel_radps2"] = psidd;
+  return d;
+}
+
+FlatOutput flat_output_from(const py::dict& d) {
+  FlatOutput y;
+  auto vec = [&](const char* k, Vec3& out) {
+    if (d.contains(k)) out = d[k].cast<Vec3>();
+  };
+  auto num = [&](const char* k, double& out) {
+    if (d.contains(k)) out = d[k].cast<double>();
+  };
+  num("t_s", y.t_s);
+  vec("p_ned_m", y.p_ned_m);
+  vec("v_ned_mps", y.v_ned_mps);
+  vec("a_ned_mps2", y.a_ned_mps2);
+  vec("j_ned_mps3", y.j_ned_mps3);
+  vec("s_ned_mps4", y.s_ned_mps4);
+  num("psi_rad", y.psi_rad);
+  num("psi_rate_radps", y.psi_rate_radps);
+  num("psi_accel_radps2", y.psi_accel_radps2);
+  return y;
+}
+
+py::dict command_dict(const AttitudeCommand& c) {
+  py::dict d;
+  d["thrust_N"] = c.thrust_N;
+  d["roll_rad"] = c.roll_rad;
+  d["pitch_rad"] = c.pitch_rad;
+  d["yaw_rate_radps"] = c.yaw_rate_radps;
+  return d;
+}
+
+py::dict lqr_dict(const LqrResult& r) {
+  py::dict d;
+  d["K"] = r.K;
+  d["S"] = r.S;
+  d["closed_loop_eigenvalues"] = r.closed_loop_eigenvalues;
+  d["relative_residual"] = r.relative_residual;
+  d["sign_iterations"] = r.sign_iterations;
+  d["newton_refinements"] = r.newton_refinements;
+  return d;
+}
+
+// A configured controller with the trajectory it follows (kept alive together).
+struct ConfiguredController {
+  io::Config config;
+  std::unique_ptr<Trajectory> trajectory;
+  std::unique_ptr<PositionController> controller;
+};
+
+std::shared_ptr<ConfiguredController> make_configured(const std::string& yaml,
+                                                      const std::vector<std::string>& overrides) {
+  auto c = std::make_shared<ConfiguredController>();
+  c->config = io::parse_config(yaml, overrides);
+  c->trajectory = io::make_trajectory(c->config.trajectory);
+  c->controller = io::make_controller(c->config, *c->trajectory);
+  return c;
+}
+
+py::dict step_dict(const ControlOutput& o) {
+  py::dict d = command_dict(o.command);
+  d["x_ref"] = o.x_ref;
+  d["error"] = o.error;
+  d["u_ref"] = o.u_ref;
+  d["u"] = o.u;
+  d["flags"] = o.flags;
+  d["saturated"] = o.saturated();
+  return d;
+}
+
+py::dict log_arrays(const std::vector<sim::LogRow>& log) {
+  const auto n = static_cast<py::ssize_t>(log.size());
+  const py::ssize_t rotors = log.empty() ? 0 : log.front().rotor_speed_radps.size();
+  py::array_t<double> t(n), x_ref({n, py::ssize_t{7}}), x({n, py::ssize_t{7}}),
+      att({n, py::ssize_t{3}}), omega({n, py::ssize_t{3}}), cmd({n, py::ssize_t{4}}),
+      rotor({n, rotors}), err({n, py::ssize_t{4}});
+  py::array_t<std::uint32_t> flags(n);
+  auto T = t.mutable_unchecked<1>();
+  auto XR = x_ref.mutable_unchecked<2>(), X = x.mutable_unchecked<2>(), AT = att.mutable_unchecked<2>(),
+       W = omega.mutable_unchecked<2>(), C = cmd.mutable_unchecked<2>(), R = rotor.mutable_unchecked<2>(),
+       E = err.mutable_unchecked<2>();
+  auto F = flags.mutable_unchecked<1>();
+  for (py::ssize_t i = 0; i < n; ++i) {
+    const sim::LogRow& r = log[static_cast<std::size_t>(i)];
+    T(i) = r.t_s;
+    for (int k = 0; k < 7; ++k) XR(i, k) = r.x_ref(k), X(i, k) = r.x(k);
+    AT(i, 0) = r.attitude.roll_rad, AT(i, 1) = r.attitude.pitch_rad, AT(i, 2) = r.attitude.yaw_rad;
+    for (int k = 0; k < 3; ++k) W(i, k) = r.omega_b_radps(k);
+    C(i, 0) = r.command.thrust_N, C(i, 1) = r.command.roll_rad, C(i, 2) = r.command.pitch_rad,
+    C(i, 3) = r.command.yaw_rate_radps;
+    for (py::ssize_t k = 0; k < rotors; ++k) R(i, k) = r.rotor_speed_radps(k);
+    for (int k = 0; k < 4; ++k) E(i, k) = r.error(k);
+    F(i) = r.flags;
+  }
+  py::dict d;
+  d["t_s"] = t;
+  d["x_ref"] = x_ref;
+  d["x"] = x;
+  d["attitude_rad"] = att;
+  d["omega_b_radps"] = omega;
+  d["command"] = cmd;
+  d["rotor_speed_radps"] = rotor;
+  d["error"] = err;
+  d["flags"] = flags;
+  return d;
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_flatflight, m) {
+  m.doc() = "flatflight: differential-flatness trajectory tracking for multirotors (C++ core)";
+
+  static py::exception<Error> error(m, "Error", PyExc_ValueError);
+  static py::exception<ConfigError> config_error(m, "ConfigError", error.ptr());
+  static py::exception<InfeasibleTrajectoryError> infeasible(m, "InfeasibleTrajectoryError",
+                                                             error.ptr());
+  static py::exception<LqrError> lqr_error(m, "LqrError", error.ptr());
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const ConfigError& e) {
+      config_error(e.what());
+    } catch (const InfeasibleTrajectoryError& e) {
+      infeasible(e.what());
+    } catch (const LqrError& e) {
+      lqr_error(e.what());
+    } catch (const Error& e) {
+      error(e.what());
+    }
+  });
+
+  py::class_<Trajectory, std::shared_ptr<Trajectory>>(m, "Trajectory",
+      "A trajectory of the flat outputs (NED position [m], heading [rad]) and derivatives.")
+      .def("sample", [](const Trajectory& t, double t_s) { return flat_output_dict(t.sample(t_s)); },
+           py::arg("t_s"),
+           "Flat outputs at time t_s [s]: dict of p_ned_m, v_ned_mps, a_ned_mps2, j_ned_mps3, "
+           "s_ned_mps4 (3-vectors), psi_rad, psi_rate_radps, psi_accel_radps2.")
+      .def("sample", &sample_many, py::arg("t_s"),
+           "Samples at a 1-D numpy array of times [s]: vectors as (N, 3) arrays, scalars (N,).")
+      .def_property_readonly("period_s", &Trajectory::period_s, "one lap [s] (0 for hover)");
+
+  py::class_<FigureEight, Trajectory, std::shared_ptr<FigureEight>>(m, "FigureEight",
+      "The paper's figure eight, eq. (29), with omega = 4 pi / lap_s.")
+      .def(py::init([](double alpha_m, double beta_m, double gamma_m, double eta_m, double lap_s,
+                       const std::string& heading, double psi0_rad, double heading_rate_radps) {
+             FigureEightParams p;
+             p.alpha_m = alpha_m, p.beta_m = beta_m, p.gamma_m = gamma_m, p.eta_m = eta_m;
+             p.lap_s = lap_s;
+             p.heading = heading_from(heading, psi0_rad, heading_rate_radps);
+             return std::make_shared<FigureEight>(p);
+           }),
+           py::arg("alpha_m") = 1.0, py::arg("beta_m") = 0.75, py::arg("gamma_m") = 0.5,
+           py::arg("eta_m") = 1.0, py::arg("lap_s") = 15.0, py::arg("heading") = "constant",
+           py::arg("psi0_rad") = 0.0, py::arg("heading_rate_radps") = 0.0)
+      .def_property_readonly("omega_radps", &FigureEight::omega_radps);
+
+  py::class_<Circle, Trajectory, std::shared_ptr<Circle>>(m, "Circle", "Horizontal circle.")
+      .def(py::init([](const Vec3& center_ned_m, double radius_m, double period_s,
+                       const std::string& heading, double psi0_rad, double heading_rate_radps) {
+             CircleParams p;
+             p.center_ned_m = center_ned_m, p.radius_m = radius_m, p.period_s = period_s;
+             p.heading = heading_from(heading, psi0_rad, heading_rate_radps);
+             return std::make_shared<Circle>(p);
+           }),
+           py::arg("center_ned_m") = Vec3(0, 0, -1), py::arg("radius_m") = 1.0,
+           py::arg("period_s") = 10.0, py::arg("heading") = "constant", py::arg("psi0_rad") = 0.0,
+           py::arg("heading_rate_radps") = 0.0);
+
+  py::class_<Hover, Trajectory, std::shared_ptr<Hover>>(m, "Hover", "Hover at a point.")
+      .def(py::init([](const Vec3& p_ned_m, const std::string& heading, double psi0_rad,
+                       double heading_rate_radps) {
+             HoverParams p;
+             p.p_ned_m = p_ned_m;
+             p.heading = heading_from(heading, psi0_rad, heading_rate_radps);
+             return std::make_shared<Hover>(p);
+           }),
+           py::arg("p_ned_m") = Vec3(0, 0, -1), py::arg("heading") = "constant",
+           py::arg("psi0_rad") = 0.0, py::arg("heading_rate_radps") = 0.0);
+
+  m.def("reference_state", [](const py::dict& y) { return ControlState(reference_state(flat_output_from(y))); },
+        py::arg("y"), "Eq. (13): x_r = (pn, pe, pd [m], vn, ve, vd [m/s], psi [rad]).");
+  m.def("reference_input",
+        [](const py::dict& y, double g) { return ControlInput(reference_input(flat_output_from(y), g)); },
+        py::arg("y"), py::arg("gravity_mps2") = 9.80665,
+        "Eqs. (27)-(28): u_r = (a - g e3 [m/s^2], psi' [rad/s]).");
+  m.def("thrust_acceleration", &thrust_acceleration, py::arg("thrust_N"), py::arg("roll_rad"),
+        py::arg("pitch_rad"), py::arg("psi_rad"), py::arg("mass_kg"),
+        "Eq. (15): inertial thrust acceleration [m/s^2, NED].");
+  m.def("thrust_attitude_from_acceleration",
+        [](const Vec3& u_p, double psi, double mass) {
+          const ThrustAttitude a = thrust_attitude_from_acceleration(u_p, psi, mass);
+          py::dict d;
+          d["thrust_N"] = a.thrust_N;
+          d["roll_rad"] = a.roll_rad;
+          d["pitch_rad"] = a.pitch_rad;
+          d["status"] = a.status == MapStatus::kOk ? "ok" : to_string(a.status);
+          return d;
+        },
+        py::arg("u_p_mps2"), py::arg("psi_rad"), py::arg("mass_kg"),
+        "Inverse map f_p^-1 (eqs. 18-22 derived from eq. 5): thrust [N], roll, pitch [rad], "
+        "status ('ok' or the singularity).");
+  m.def("yaw_rate_command", &yaw_rate_command, py::arg("psi_rate_radps"), py::arg("roll_rad"),
+        py::arg("pitch_rad"), py::arg("pitch_rate_radps"), "Eq. (23): yaw-rate command r [rad/s].");
+  m.def("feed_forward",
+        [](const py::dict& y, double mass, double g) {
+          const FeedForward ff = feed_forward(flat_output_from(y), mass, g);
+          py::dict d = command_dict(ff.command);
+          d["roll_rate_radps"] = ff.tilt_rates.roll_rate_radps;
+          d["pitch_rate_radps"] = ff.tilt_rates.pitch_rate_radps;
+          d["omega_b_radps"] = ff.omega_b_radps;
+          d["status"] = ff.status == MapStatus::kOk ? "ok" : to_string(ff.status);
+          return d;
+        },
+        py::arg("y"), py::arg("mass_kg"), py::arg("gravity_mps2") = 9.80665,
+        "Full feed-forward of a flat output: (T [N], phi, theta [rad], r [rad/s]), tilt rates "
+        "and body rates [rad/s].");
+  m.def("wrap_angle", &wrap_angle, py::arg("angle_rad"), "Wraps to (-pi, pi].");
+
+  m.def("lqr",
+        [](const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
+           const Eigen::MatrixXd& R) { return lqr_dict(linear_quadratic_regulator(A, B, Q, R)); },
+        py::arg("A"), py::arg("B"), py::arg("Q"), py::arg("R"),
+        "Continuous-time LQR: dict of K, S, closed_loop_eigenvalues, relative_residual.");
+  m.def("_design_gains",
+        [](const std::string& yaml, const std::vector<std::string>& overrides) {
+          return lqr_dict(design_tracking_lqr(io::parse_config(yaml, overrides).controller.lqr));
+        },
+        py::arg("yaml"), py::arg("overrides"));
+  m.def("_config_yaml",
+        [](const std::string& yaml, const std::vector<std::string>& overrides) {
+          return io::dump_config(io::parse_config(yaml, overrides));
+        },
+        py::arg("yaml"), py::arg("overrides"));
+
+  py::class_<ConfiguredController, std::shared_ptr<ConfiguredController>>(m, "_Controller")
+      .def(py::init(&make_configured), py::arg("yaml"), py::arg("overrides"))
+      .def("step",
+           [](ConfiguredController& c, double t_s, const ControlState& x) {
+             return step_dict(c.controller->step(t_s, x));
+           },
+           py::arg("t_s"), py::arg("x"))
+      .def("reset", [](ConfiguredController& c) { c.controller->reset(); });
+
+  m.def("_fly",
+        [](const std::string& yaml, const std::vector<std::string>& overrides) {
+          const io::Config c = io::parse_config(yaml, overrides);
+          const auto traj = io::make_trajectory(c.trajectory);
+          const auto ctrl = io::make_controller(c, *traj);
+          sim::FlightResult r;
+          {
+            py::gil_scoped_release release;
+            r = sim::Simulator(c.vehicle, c.scenario, c.simulation).run(*ctrl, *traj);
+          }
+          const std::string heading = c.trajectory.heading().mode == HeadingProfile::Mode::kRotating
+                                          ? "rotating"
+                                          : c.trajectory.heading().mode == HeadingProfile::Mode::kRate
+                                                ? "rate"
+                                                : "constant";
+          const std::string summary =
+              io::summary_json(r.summary, c.scenario.name, io::to_string(c.controller.type),
+                               heading, r.diverged, r.message)
+                  .dump();
+          return py::make_tuple(log_arrays(r.log), summary);
+        },
+        py::arg("yaml"), py::arg("overrides"));
+}

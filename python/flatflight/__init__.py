@@ -1,0 +1,99 @@
+"""flatflight: differential-flatness trajectory tracking for multirotors.
+
+Frames and units follow docs/notation.md: NED inertial frame, FRD body frame, ZYX Euler angles,
+SI units in every name (``_m``, ``_mps``, ``_rad``, ``_radps``, ``_N``, ``_s``).
+
+A configuration is a dict with the sections of the YAML file (vehicle, trajectory, controller,
+scenario, environment, simulation), a path to a YAML file, or None for the defaults (the
+paper's experiment); ``overrides`` are ``"section.key=value"`` strings as for ``--set``.
+"""
+
+import json
+import os
+
+from ._flatflight import (  # noqa: F401
+    Circle,
+    ConfigError,
+    Error,
+    FigureEight,
+    Hover,
+    InfeasibleTrajectoryError,
+    LqrError,
+    Trajectory,
+    feed_forward,
+    lqr,
+    reference_input,
+    reference_state,
+    thrust_acceleration,
+    thrust_attitude_from_acceleration,
+    wrap_angle,
+    yaw_rate_command,
+)
+from . import _flatflight
+
+__all__ = [
+    "Circle", "ConfigError", "Error", "FigureEight", "Hover", "InfeasibleTrajectoryError",
+    "LqrError", "Trajectory", "TrackingController", "config_yaml", "design_gains",
+    "feed_forward", "fly", "lqr", "reference_input", "reference_state", "thrust_acceleration",
+    "thrust_attitude_from_acceleration", "wrap_angle", "yaw_rate_command",
+]
+
+
+def _yaml_text(config):
+    """YAML text of a config given as None, a dict, or a path to a YAML file."""
+    if config is None:
+        return ""
+    if isinstance(config, dict):
+        return json.dumps(config)  # JSON is YAML
+    if isinstance(config, (str, os.PathLike)):
+        try:
+            with open(config, encoding="utf-8") as f:
+                return f.read()
+        except OSError as e:
+            raise ConfigError(f"--config {config}: cannot read the file ({e.strerror})") from None
+    raise ConfigError(f"config must be None, a dict or a YAML file path, not {type(config).__name__}")
+
+
+def config_yaml(config=None, overrides=()):
+    """The effective configuration, every value explicit, as YAML text."""
+    return _flatflight._config_yaml(_yaml_text(config), list(overrides))
+
+
+def design_gains(config=None, overrides=()):
+    """The paper's 11-state LQR (eqs. 32-35) for the configured weights.
+
+    Returns a dict: K (4 x 11, u~ = -K z), S (11 x 11 Riccati solution),
+    closed_loop_eigenvalues [1/s] and relative_residual.
+    """
+    return _flatflight._design_gains(_yaml_text(config), list(overrides))
+
+
+class TrackingController:
+    """The configured position controller (flatness by default) with its trajectory.
+
+    ``step(t_s, x)`` takes the time [s] and the measured 7-state x = (pn, pe, pd [m],
+    vn, ve, vd [m/s], psi [rad]) and returns a dict with thrust_N, roll_rad, pitch_rad,
+    yaw_rate_radps, x_ref, error, u_ref, u, flags and saturated.
+    """
+
+    def __init__(self, config=None, overrides=()):
+        self._c = _flatflight._Controller(_yaml_text(config), list(overrides))
+
+    def step(self, t_s, x):
+        return self._c.step(float(t_s), x)
+
+    def reset(self):
+        self._c.reset()
+
+
+def fly(config=None, overrides=()):
+    """Flies one simulated flight.
+
+    Returns (log, summary): log is a dict of numpy arrays sampled at the control rate
+    (t_s (N,); x_ref, x (N, 7); attitude_rad (N, 3) as roll, pitch, yaw; omega_b_radps (N, 3);
+    command (N, 4) as thrust_N, roll_rad, pitch_rad, yaw_rate_radps; rotor_speed_radps
+    (N, rotors); error (N, 4) as north, east, down [m], heading [rad]; flags (N,)), and summary
+    is the dict written to summary.json.
+    """
+    log, summary = _flatflight._fly(_yaml_text(config), list(overrides))
+    return log, json.loads(summary)

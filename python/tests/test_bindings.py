@@ -1,0 +1,181 @@
+"""The Python module against the C++ library: same numbers, same messages, and figures."""
+
+import json
+import math
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import flatflight
+
+BIN = os.environ.get("FLATFLIGHT_BIN", "build/flatflight")
+SOURCE = os.environ.get("FLATFLIGHT_SOURCE", ".")
+SAME = 1e-12  # "the same numbers": identical up to printing round-off
+
+
+def run_cli(*args, check=True):
+    return subprocess.run([BIN, *args], capture_output=True, text=True, check=check)
+
+
+def test_trajectory_scalar_and_array_sampling_agree():
+    f = flatflight.FigureEight(heading="rotating")
+    t = np.linspace(0.0, 15.0, 301)
+    many = f.sample(t)
+    assert many["p_ned_m"].shape == (301, 3) and many["psi_rad"].shape == (301,)
+    for i in (0, 17, 300):
+        one = f.sample(float(t[i]))
+        for key in ("p_ned_m", "v_ned_mps", "a_ned_mps2", "j_ned_mps3", "s_ned_mps4"):
+            np.testing.assert_allclose(many[key][i], one[key], rtol=0, atol=0)
+        assert many["psi_rad"][i] == one["psi_rad"]
+    assert f.omega_radps == pytest.approx(4 * math.pi / 15, abs=1e-15)
+
+
+def test_eq29_matches_the_formula():
+    f = flatflight.FigureEight()
+    w, t = 4 * math.pi / 15, 2.7
+    p = f.sample(t)["p_ned_m"]
+    assert abs(p[0] - math.cos(w * t / 2)) < SAME
+    assert abs(p[1] - 0.75 * math.sin(w * t)) < SAME
+    assert abs(p[2] + 0.5 * math.sin(w * t) + 1.0) < SAME
+
+
+def test_reference_profile_equals_the_cli_csv():
+    out = run_cli("reference").stdout.strip().splitlines()
+    header = out[0].split(",")
+    rows = np.array([[float(v) for v in line.split(",")] for line in out[1:]])
+    f = flatflight.FigureEight()
+    for i in (0, 123, 777, 1500):
+        y = f.sample(float(rows[i, 0]))
+        ff = flatflight.feed_forward(y, 1.5)
+        got = dict(zip(header, rows[i]))
+        # The CSV prints 9 significant digits.
+        for key in ("thrust_N", "roll_rad", "pitch_rad", "yaw_rate_radps"):
+            assert got[key] == pytest.approx(ff[key], rel=1e-8, abs=1e-12)
+
+
+def test_inverse_map_round_trip_and_the_singularity():
+    rng = np.random.default_rng(3)
+    for _ in range(500):
+        psi, phi, theta = rng.uniform(-3.1, 3.1), rng.uniform(-1.2, 1.2), rng.uniform(-0.3, 0.3)
+        u = flatflight.thrust_acceleration(20.0, phi, theta, psi, 1.5)
+        back = flatflight.thrust_attitude_from_acceleration(u, psi, 1.5)
+        assert back["status"] == "ok"
+        assert abs(back["roll_rad"] - phi) < 1e-9 and abs(back["pitch_rad"] - theta) < 1e-9
+        assert abs(back["thrust_N"] - 20.0) < 1e-9
+    ff = flatflight.thrust_attitude_from_acceleration(np.zeros(3), 0.0, 1.5)
+    assert "free fall" in ff["status"]
+    assert not any(math.isnan(ff[k]) for k in ("roll_rad", "pitch_rad", "thrust_N"))
+
+
+def test_lqr_double_integrator_and_errors():
+    A = np.array([[0.0, 1.0], [0.0, 0.0]])
+    B = np.array([[0.0], [1.0]])
+    r = flatflight.lqr(A, B, np.eye(2), np.eye(1))
+    assert r["K"][0, 0] == pytest.approx(1.0, abs=1e-12)
+    assert r["K"][0, 1] == pytest.approx(math.sqrt(3.0), abs=1e-12)
+    with pytest.raises(flatflight.LqrError, match="positive semidefinite"):
+        flatflight.lqr(A, B, -np.eye(2), np.eye(1))
+    with pytest.raises(flatflight.LqrError, match="not stabilizable"):
+        flatflight.lqr(np.eye(2), np.array([[1.0], [0.0]]), np.eye(2), np.eye(1))
+
+
+def test_design_gains_equals_the_cli():
+    g = flatflight.design_gains()
+    assert g["K"].shape == (4, 11)
+    assert max(g["closed_loop_eigenvalues"].real) < 0
+    text = run_cli("gains").stdout
+    row = next(line for line in text.splitlines() if line.strip().startswith("u_n"))
+    printed = [float(v) for v in row.split()[1:]]
+    np.testing.assert_allclose(printed, g["K"][0], atol=5e-5)  # printed with 4 decimals
+
+
+def test_controller_step_is_the_feed_forward_on_the_reference():
+    c = flatflight.TrackingController(overrides=["controller.tilt_lead_s=0",
+                                                 "controller.thrust_lead_s=0",
+                                                 "environment.mismatch.mass_fraction=0"])
+    f = flatflight.FigureEight(heading="rotating")
+    for t in (0.0, 4.0, 9.5):
+        y = f.sample(t)
+        out = c.step(t, flatflight.reference_state(y))
+        ff = flatflight.feed_forward(y, 1.5)
+        for key in ("thrust_N", "roll_rad", "pitch_rad", "yaw_rate_radps"):
+            assert abs(out[key] - ff[key]) < 1e-9, key
+        assert np.max(np.abs(out["error"])) < SAME
+
+
+def test_fly_matches_the_cli_to_round_off(tmp_path):
+    log, summary = flatflight.fly(None, ["simulation.duration_s=8", "simulation.metrics_start_s=2"])
+    run_cli("fly", "--set", "simulation.duration_s=8", "--set", "simulation.metrics_start_s=2",
+            "--out", str(tmp_path))
+    with open(tmp_path / "summary.json", encoding="utf-8") as f:
+        cli = json.load(f)
+    for axis in ("north", "east", "down", "3d"):
+        assert summary["rms_error_m"][axis] == pytest.approx(cli["rms_error_m"][axis], abs=SAME)
+        assert summary["max_abs_error_m"][axis] == pytest.approx(cli["max_abs_error_m"][axis], abs=SAME)
+    csv = np.genfromtxt(tmp_path / "log.csv", delimiter=",", names=True)
+    np.testing.assert_allclose(csv["pn_m"], log["x"][:, 0], rtol=1e-8, atol=1e-12)
+    np.testing.assert_allclose(csv["err_e_m"], log["error"][:, 1], rtol=1e-8, atol=1e-12)
+    assert log["rotor_speed_radps"].shape == (len(log["t_s"]), 6)
+    assert summary["scenario"] == "paper" and summary["controller"] == "flatness"
+
+
+def test_fly_from_a_dict_and_from_a_yaml_file(tmp_path):
+    cfg = {"scenario": "ideal", "simulation": {"duration_s": 6}}
+    _, a = flatflight.fly(cfg)
+    path = tmp_path / "c.yaml"
+    path.write_text("scenario: ideal\nsimulation:\n  duration_s: 6\n")
+    _, b = flatflight.fly(str(path))
+    assert a["rms_error_m"] == b["rms_error_m"]
+    assert a["max_abs_error_m"]["3d"] < 0.005
+
+
+@pytest.mark.parametrize("overrides, message", [
+    (["vehicle.mass_kg=0"], "vehicle.mass_kg = 0 is not allowed: must be > 0"),
+    (["trajectory.lap_s=abc"], "trajectory.lap_s = 'abc' is not allowed: must be a finite number"),
+    (["trajectory.spin=1"], "unknown key 'trajectory.spin'"),
+])
+def test_config_errors_carry_the_cpp_message(overrides, message):
+    with pytest.raises(flatflight.ConfigError) as err:
+        flatflight.fly(None, overrides)
+    assert message in str(err.value)
+    cli = run_cli("fly", *[a for o in overrides for a in ("--set", o)], "--out", "/tmp/ff_unused",
+                  check=False)
+    assert cli.returncode == 1 and message in cli.stderr
+
+
+def test_infeasible_trajectory_raises_with_the_cpp_message():
+    with pytest.raises(flatflight.InfeasibleTrajectoryError, match="max_tilt_rad") as err:
+        flatflight.fly(None, ["trajectory.lap_s=4"])
+    cli = run_cli("fly", "--set", "trajectory.lap_s=4", "--out", "/tmp/ff_unused", check=False)
+    assert str(err.value) in cli.stderr
+    with pytest.raises(flatflight.ConfigError, match="heading"):
+        flatflight.FigureEight(heading="sideways")
+    with pytest.raises(flatflight.Error):  # the common base
+        flatflight.FigureEight(lap_s=-1)
+
+
+def test_fly_plot_writes_every_figure(tmp_path):
+    res = run_cli("fly", "--plot", "--out", str(tmp_path))
+    assert "wrote" in res.stdout
+    for name in ("fig4_commands.png", "fig5_path_3d.png", "fig6_errors.png", "fig8_heading.png",
+                 "rotors_thrust.png"):
+        p = tmp_path / name
+        assert p.exists() and p.stat().st_size > 10_000, name
+        assert p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_compare_plot_writes_the_overlay(tmp_path):
+    run_cli("compare", "--plot", "--out", str(tmp_path))
+    p = tmp_path / "compare_errors.png"
+    assert p.exists() and p.stat().st_size > 10_000
+
+
+def test_the_example_runs(tmp_path):
+    script = os.path.join(SOURCE, "examples", "design_and_fly.py")
+    res = subprocess.run([sys.executable, script, str(tmp_path)], capture_output=True, text=True,
+                         check=True)
+    assert "ideal" in res.stdout and "paper" in res.stdout
+    assert (tmp_path / "example_errors.png").stat().st_size > 10_000
