@@ -24,6 +24,10 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 function(flatflight_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
                                            -Wno-sign-conversion)
+  # Installed static libraries must link into projects built without LTO too.
+  if(CMAKE_INTERPROCEDURAL_OPTIMIZATION)
+    target_compile_options(${target} PRIVATE -ffat-lto-objects)
+  endif()
 endfunction()
 
 # --- flatflight::core: pure math and control, no I/O -------------------------------------------

@@ -46,9 +46,10 @@ Flight fly_once(const io::Config& c) {
   const sim::Simulator simulator(c.vehicle, c.scenario, c.simulation);
   Flight f;
   f.result = simulator.run(*controller, *trajectory);
-  f.title = fmt::format("flight: scenario {}, controller {}, heading {}, {:.1f} s (errors from {:.1f} s)",
-                        c.scenario.name, io::to_string(c.controller.type), heading_name(c),
-                        c.simulation.duration_s, c.simulation.metrics_start_s);
+  f.title =
+      fmt::format("flight: scenario {}, controller {}, heading {}, {:.1f} s (errors from {:.1f} s)",
+                  c.scenario.name, io::to_string(c.controller.type), heading_name(c),
+                  c.simulation.duration_s, c.simulation.metrics_start_s);
   return f;
 }
 
@@ -76,14 +77,20 @@ int run_reference(const CommonOptions& o, const std::optional<std::string>& out_
   const VehicleParams v = c.vehicle.controller_view({});
   check_feasible(*trajectory, v, 0.0, duration, 1.0 / c.reference.rate_hz);
   const std::string csv = io::reference_csv(*trajectory, v, c.reference.rate_hz, duration);
-  if (out_file) io::write_file_atomically(*out_file, csv);
-  else std::fwrite(csv.data(), 1, csv.size(), stdout);
+  if (out_file)
+    io::write_file_atomically(*out_file, csv);
+  else
+    std::fwrite(csv.data(), 1, csv.size(), stdout);
   return 0;
 }
 
-int run_gains(const CommonOptions& o) {
+int run_gains(const CommonOptions& o, bool json) {
   const io::Config c = load(o, HeadingProfile::Mode::kRotating);
-  std::cout << io::gains_text(design_tracking_lqr(c.controller.lqr));
+  const LqrResult r = design_tracking_lqr(c.controller.lqr);
+  if (json)
+    std::cout << io::gains_json(r).dump(2) << "\n";
+  else
+    std::cout << io::gains_text(r);
   return 0;
 }
 
@@ -97,9 +104,9 @@ int run_fly(const CommonOptions& o, const std::string& out_dir, bool with_plot) 
   const Flight f = fly_once(c);
   io::ensure_directory(out_dir);
   io::write_file_atomically(out_dir + "/log.csv", io::flight_log_csv(f.result.log));
-  const auto j = io::summary_json(f.result.summary, c.scenario.name,
-                                  io::to_string(c.controller.type), heading_name(c),
-                                  f.result.diverged, f.result.message);
+  const auto j =
+      io::summary_json(f.result.summary, c.scenario.name, io::to_string(c.controller.type),
+                       heading_name(c), f.result.diverged, f.result.message);
   io::write_file_atomically(out_dir + "/summary.json", j.dump(2) + "\n");
   io::write_file_atomically(out_dir + "/config.yaml", io::dump_config(c));
   std::cout << io::summary_table(f.result.summary, f.title);
@@ -120,9 +127,9 @@ int run_compare(const CommonOptions& o, const std::string& out_dir, bool with_pl
   std::string csv =
       "controller,rms_north_m,rms_east_m,rms_down_m,rms_3d_m,max_3d_m,rms_heading_rad,"
       "saturated_fraction,diverged\n";
-  std::string table = fmt::format("compare: scenario {}, heading {}, {:.1f} s (errors from {:.1f} s)\n",
-                                  base.scenario.name, heading_name(base),
-                                  base.simulation.duration_s, base.simulation.metrics_start_s);
+  std::string table = fmt::format(
+      "compare: scenario {}, heading {}, {:.1f} s (errors from {:.1f} s)\n", base.scenario.name,
+      heading_name(base), base.simulation.duration_s, base.simulation.metrics_start_s);
   table += fmt::format("  {:<12}{:>10}{:>10}{:>10}{:>10}{:>10}{:>12}{:>10}{:>9}\n", "controller",
                        "rms N [m]", "rms E [m]", "rms D [m]", "rms 3d", "max 3d", "rms psi",
                        "ratio", "status");
@@ -146,11 +153,12 @@ int run_compare(const CommonOptions& o, const std::string& out_dir, bool with_pl
                        s.rms_error_m.north, s.rms_error_m.east, s.rms_error_m.down,
                        s.rms_error_m.norm3d, s.max_abs_error_m.norm3d, s.rms_heading_error_rad,
                        s.saturated_fraction, f.result.diverged ? 1 : 0);
-    table += fmt::format("  {:<12}{:>10.4f}{:>10.4f}{:>10.4f}{:>10.4f}{:>10.4f}{:>12.4f}{:>10.2f}{:>9}\n",
-                         name, s.rms_error_m.north, s.rms_error_m.east, s.rms_error_m.down,
-                         s.rms_error_m.norm3d, s.max_abs_error_m.norm3d, s.rms_heading_error_rad,
-                         s.rms_error_m.norm3d / std::max(flatness_rms, 1e-12),
-                         f.result.diverged ? "diverged" : "ok");
+    table += fmt::format(
+        "  {:<12}{:>10.4f}{:>10.4f}{:>10.4f}{:>10.4f}{:>10.4f}{:>12.4f}{:>10.2f}{:>9}\n", name,
+        s.rms_error_m.north, s.rms_error_m.east, s.rms_error_m.down, s.rms_error_m.norm3d,
+        s.max_abs_error_m.norm3d, s.rms_heading_error_rad,
+        s.rms_error_m.norm3d / std::max(flatness_rms, 1e-12),
+        f.result.diverged ? "diverged" : "ok");
   }
   table += "  (ratio: rms 3d error over the flatness controller's)\n";
   io::write_file_atomically(out_dir + "/compare.csv", csv);

@@ -14,7 +14,7 @@ struct CommonOptions {
 };
 
 int run_reference(const CommonOptions& o, const std::optional<std::string>& out_file);
-int run_gains(const CommonOptions& o);
+int run_gains(const CommonOptions& o, bool json);
 int run_config(const CommonOptions& o);
 int run_fly(const CommonOptions& o, const std::string& out_dir, bool plot);
 int run_compare(const CommonOptions& o, const std::string& out_dir, bool plot);

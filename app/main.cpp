@@ -25,15 +25,18 @@ int main(int argc, char** argv) {
   add_common(reference);
   reference->add_option("--out", reference_out, "write to FILE instead of standard output");
 
+  bool gains_json = false;
   auto* gains = app.add_subcommand("gains", "print the LQR gain and closed-loop eigenvalues");
   add_common(gains);
+  gains->add_flag("--json", gains_json, "print K, S and the eigenvalues as JSON, full precision");
 
   auto* config = app.add_subcommand("config", "print the effective configuration as YAML");
   add_common(config);
 
   std::string fly_out = "out/fly";
   bool fly_plot = false;
-  auto* fly = app.add_subcommand("fly", "fly one simulated flight (default: the paper's experiment)");
+  auto* fly =
+      app.add_subcommand("fly", "fly one simulated flight (default: the paper's experiment)");
   add_common(fly);
   fly->add_option("--out", fly_out, "output directory")->capture_default_str();
   fly->add_flag("--plot", fly_plot, "also write PNG figures into the output directory");
@@ -49,7 +52,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   try {
     if (*reference) return run_reference(common, reference_out);
-    if (*gains) return run_gains(common);
+    if (*gains) return run_gains(common, gains_json);
     if (*config) return run_config(common);
     if (*fly) return run_fly(common, fly_out, fly_plot);
     if (*compare) return run_compare(common, compare_out, compare_plot);

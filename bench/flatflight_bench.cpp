@@ -1,7 +1,8 @@
 // Speed targets of flatflight, measured (never asserted in unit tests):
 //   tracking-controller step <= 1 us; 11-state Riccati solve + gain <= 100 us;
 //   the default 30 s flight (1 kHz physics) >= 2000 x real time.
-// Run: build/bench/flatflight_bench --benchmark_repetitions=9 --benchmark_report_aggregates_only=true
+// Run: build/bench/flatflight_bench --benchmark_repetitions=9
+// --benchmark_report_aggregates_only=true
 
 #include <benchmark/benchmark.h>
 

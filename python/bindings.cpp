@@ -28,11 +28,15 @@ HeadingProfile heading_from(const std::string& mode, double psi0, double rate) {
   HeadingProfile h;
   h.psi0_rad = psi0;
   h.rate_radps = rate;
-  if (mode == "constant") h.mode = HeadingProfile::Mode::kConstant;
-  else if (mode == "rotating") h.mode = HeadingProfile::Mode::kRotating;
-  else if (mode == "rate") h.mode = HeadingProfile::Mode::kRate;
+  if (mode == "constant")
+    h.mode = HeadingProfile::Mode::kConstant;
+  else if (mode == "rotating")
+    h.mode = HeadingProfile::Mode::kRotating;
+  else if (mode == "rate")
+    h.mode = HeadingProfile::Mode::kRate;
   else
-    throw ConfigError("heading = '" + mode + "' is not allowed: use one of constant, rotating, rate");
+    throw ConfigError("heading = '" + mode +
+                      "' is not allowed: use one of constant, rotating, rate");
   return h;
 }
 
@@ -51,7 +55,8 @@ py::dict flat_output_dict(const FlatOutput& y) {
 }
 
 // Samples at every time of a 1-D array: vectors become (N, 3) arrays, scalars (N,).
-py::dict sample_many(const Trajectory& traj, py::array_t<double, py::array::c_style | py::array::forcecast> t) {
+py::dict sample_many(const Trajectory& traj,
+                     py::array_t<double, py::array::c_style | py::array::forcecast> t) {
   if (t.ndim() != 1) throw ConfigError("t_s must be a number or a 1-D array of times");
   const py::ssize_t n = t.shape(0);
   auto vec = [n] { return py::array_t<double>({n, py::ssize_t{3}}); };
@@ -59,7 +64,8 @@ py::dict sample_many(const Trajectory& traj, py::array_t<double, py::array::c_st
   py::array_t<double> psi(n), psid(n), psidd(n);
   auto P = p.mutable_unchecked<2>(), V = v.mutable_unchecked<2>(), A = a.mutable_unchecked<2>(),
        J = j.mutable_unchecked<2>(), S = s.mutable_unchecked<2>();
-  auto Q = psi.mutable_unchecked<1>(), Qd = psid.mutable_unchecked<1>(), Qdd = psidd.mutable_unchecked<1>();
+  auto Q = psi.mutable_unchecked<1>(), Qd = psid.mutable_unchecked<1>(),
+       Qdd = psidd.mutable_unchecked<1>();
   auto T = t.unchecked<1>();
   for (py::ssize_t i = 0; i < n; ++i) {
     const FlatOutput y = traj.sample(T(i));
@@ -162,8 +168,9 @@ py::dict log_arrays(const std::vector<sim::LogRow>& log) {
       rotor({n, rotors}), err({n, py::ssize_t{4}});
   py::array_t<std::uint32_t> flags(n);
   auto T = t.mutable_unchecked<1>();
-  auto XR = x_ref.mutable_unchecked<2>(), X = x.mutable_unchecked<2>(), AT = att.mutable_unchecked<2>(),
-       W = omega.mutable_unchecked<2>(), C = cmd.mutable_unchecked<2>(), R = rotor.mutable_unchecked<2>(),
+  auto XR = x_ref.mutable_unchecked<2>(), X = x.mutable_unchecked<2>(),
+       AT = att.mutable_unchecked<2>(), W = omega.mutable_unchecked<2>(),
+       C = cmd.mutable_unchecked<2>(), R = rotor.mutable_unchecked<2>(),
        E = err.mutable_unchecked<2>();
   auto F = flags.mutable_unchecked<1>();
   for (py::ssize_t i = 0; i < n; ++i) {
@@ -173,7 +180,7 @@ py::dict log_arrays(const std::vector<sim::LogRow>& log) {
     AT(i, 0) = r.attitude.roll_rad, AT(i, 1) = r.attitude.pitch_rad, AT(i, 2) = r.attitude.yaw_rad;
     for (int k = 0; k < 3; ++k) W(i, k) = r.omega_b_radps(k);
     C(i, 0) = r.command.thrust_N, C(i, 1) = r.command.roll_rad, C(i, 2) = r.command.pitch_rad,
-    C(i, 3) = r.command.yaw_rate_radps;
+         C(i, 3) = r.command.yaw_rate_radps;
     for (py::ssize_t k = 0; k < rotors; ++k) R(i, k) = r.rotor_speed_radps(k);
     for (int k = 0; k < 4; ++k) E(i, k) = r.error(k);
     F(i) = r.flags;
@@ -215,18 +222,20 @@ PYBIND11_MODULE(_flatflight, m) {
     }
   });
 
-  py::class_<Trajectory, std::shared_ptr<Trajectory>>(m, "Trajectory",
+  py::class_<Trajectory, std::shared_ptr<Trajectory>>(
+      m, "Trajectory",
       "A trajectory of the flat outputs (NED position [m], heading [rad]) and derivatives.")
-      .def("sample", [](const Trajectory& t, double t_s) { return flat_output_dict(t.sample(t_s)); },
-           py::arg("t_s"),
-           "Flat outputs at time t_s [s]: dict of p_ned_m, v_ned_mps, a_ned_mps2, j_ned_mps3, "
-           "s_ned_mps4 (3-vectors), psi_rad, psi_rate_radps, psi_accel_radps2.")
+      .def(
+          "sample", [](const Trajectory& t, double t_s) { return flat_output_dict(t.sample(t_s)); },
+          py::arg("t_s"),
+          "Flat outputs at time t_s [s]: dict of p_ned_m, v_ned_mps, a_ned_mps2, j_ned_mps3, "
+          "s_ned_mps4 (3-vectors), psi_rad, psi_rate_radps, psi_accel_radps2.")
       .def("sample", &sample_many, py::arg("t_s"),
            "Samples at a 1-D numpy array of times [s]: vectors as (N, 3) arrays, scalars (N,).")
       .def_property_readonly("period_s", &Trajectory::period_s, "one lap [s] (0 for hover)");
 
-  py::class_<FigureEight, Trajectory, std::shared_ptr<FigureEight>>(m, "FigureEight",
-      "The paper's figure eight, eq. (29), with omega = 4 pi / lap_s.")
+  py::class_<FigureEight, Trajectory, std::shared_ptr<FigureEight>>(
+      m, "FigureEight", "The paper's figure eight, eq. (29), with omega = 4 pi / lap_s.")
       .def(py::init([](double alpha_m, double beta_m, double gamma_m, double eta_m, double lap_s,
                        const std::string& heading, double psi0_rad, double heading_rate_radps) {
              FigureEightParams p;
@@ -263,90 +272,101 @@ PYBIND11_MODULE(_flatflight, m) {
            py::arg("p_ned_m") = Vec3(0, 0, -1), py::arg("heading") = "constant",
            py::arg("psi0_rad") = 0.0, py::arg("heading_rate_radps") = 0.0);
 
-  m.def("reference_state", [](const py::dict& y) { return ControlState(reference_state(flat_output_from(y))); },
-        py::arg("y"), "Eq. (13): x_r = (pn, pe, pd [m], vn, ve, vd [m/s], psi [rad]).");
-  m.def("reference_input",
-        [](const py::dict& y, double g) { return ControlInput(reference_input(flat_output_from(y), g)); },
-        py::arg("y"), py::arg("gravity_mps2") = 9.80665,
-        "Eqs. (27)-(28): u_r = (a - g e3 [m/s^2], psi' [rad/s]).");
+  m.def(
+      "reference_state",
+      [](const py::dict& y) { return ControlState(reference_state(flat_output_from(y))); },
+      py::arg("y"), "Eq. (13): x_r = (pn, pe, pd [m], vn, ve, vd [m/s], psi [rad]).");
+  m.def(
+      "reference_input",
+      [](const py::dict& y, double g) {
+        return ControlInput(reference_input(flat_output_from(y), g));
+      },
+      py::arg("y"), py::arg("gravity_mps2") = 9.80665,
+      "Eqs. (27)-(28): u_r = (a - g e3 [m/s^2], psi' [rad/s]).");
   m.def("thrust_acceleration", &thrust_acceleration, py::arg("thrust_N"), py::arg("roll_rad"),
         py::arg("pitch_rad"), py::arg("psi_rad"), py::arg("mass_kg"),
         "Eq. (15): inertial thrust acceleration [m/s^2, NED].");
-  m.def("thrust_attitude_from_acceleration",
-        [](const Vec3& u_p, double psi, double mass) {
-          const ThrustAttitude a = thrust_attitude_from_acceleration(u_p, psi, mass);
-          py::dict d;
-          d["thrust_N"] = a.thrust_N;
-          d["roll_rad"] = a.roll_rad;
-          d["pitch_rad"] = a.pitch_rad;
-          d["status"] = a.status == MapStatus::kOk ? "ok" : to_string(a.status);
-          return d;
-        },
-        py::arg("u_p_mps2"), py::arg("psi_rad"), py::arg("mass_kg"),
-        "Inverse map f_p^-1 (eqs. 18-22 derived from eq. 5): thrust [N], roll, pitch [rad], "
-        "status ('ok' or the singularity).");
+  m.def(
+      "thrust_attitude_from_acceleration",
+      [](const Vec3& u_p, double psi, double mass) {
+        const ThrustAttitude a = thrust_attitude_from_acceleration(u_p, psi, mass);
+        py::dict d;
+        d["thrust_N"] = a.thrust_N;
+        d["roll_rad"] = a.roll_rad;
+        d["pitch_rad"] = a.pitch_rad;
+        d["status"] = a.status == MapStatus::kOk ? "ok" : to_string(a.status);
+        return d;
+      },
+      py::arg("u_p_mps2"), py::arg("psi_rad"), py::arg("mass_kg"),
+      "Inverse map f_p^-1 (eqs. 18-22 derived from eq. 5): thrust [N], roll, pitch [rad], "
+      "status ('ok' or the singularity).");
   m.def("yaw_rate_command", &yaw_rate_command, py::arg("psi_rate_radps"), py::arg("roll_rad"),
         py::arg("pitch_rad"), py::arg("pitch_rate_radps"), "Eq. (23): yaw-rate command r [rad/s].");
-  m.def("feed_forward",
-        [](const py::dict& y, double mass, double g) {
-          const FeedForward ff = feed_forward(flat_output_from(y), mass, g);
-          py::dict d = command_dict(ff.command);
-          d["roll_rate_radps"] = ff.tilt_rates.roll_rate_radps;
-          d["pitch_rate_radps"] = ff.tilt_rates.pitch_rate_radps;
-          d["omega_b_radps"] = ff.omega_b_radps;
-          d["status"] = ff.status == MapStatus::kOk ? "ok" : to_string(ff.status);
-          return d;
-        },
-        py::arg("y"), py::arg("mass_kg"), py::arg("gravity_mps2") = 9.80665,
-        "Full feed-forward of a flat output: (T [N], phi, theta [rad], r [rad/s]), tilt rates "
-        "and body rates [rad/s].");
+  m.def(
+      "feed_forward",
+      [](const py::dict& y, double mass, double g) {
+        const FeedForward ff = feed_forward(flat_output_from(y), mass, g);
+        py::dict d = command_dict(ff.command);
+        d["roll_rate_radps"] = ff.tilt_rates.roll_rate_radps;
+        d["pitch_rate_radps"] = ff.tilt_rates.pitch_rate_radps;
+        d["omega_b_radps"] = ff.omega_b_radps;
+        d["status"] = ff.status == MapStatus::kOk ? "ok" : to_string(ff.status);
+        return d;
+      },
+      py::arg("y"), py::arg("mass_kg"), py::arg("gravity_mps2") = 9.80665,
+      "Full feed-forward of a flat output: (T [N], phi, theta [rad], r [rad/s]), tilt rates "
+      "and body rates [rad/s].");
   m.def("wrap_angle", &wrap_angle, py::arg("angle_rad"), "Wraps to (-pi, pi].");
 
-  m.def("lqr",
-        [](const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
-           const Eigen::MatrixXd& R) { return lqr_dict(linear_quadratic_regulator(A, B, Q, R)); },
-        py::arg("A"), py::arg("B"), py::arg("Q"), py::arg("R"),
-        "Continuous-time LQR: dict of K, S, closed_loop_eigenvalues, relative_residual.");
-  m.def("_design_gains",
-        [](const std::string& yaml, const std::vector<std::string>& overrides) {
-          return lqr_dict(design_tracking_lqr(io::parse_config(yaml, overrides).controller.lqr));
-        },
-        py::arg("yaml"), py::arg("overrides"));
-  m.def("_config_yaml",
-        [](const std::string& yaml, const std::vector<std::string>& overrides) {
-          return io::dump_config(io::parse_config(yaml, overrides));
-        },
-        py::arg("yaml"), py::arg("overrides"));
+  m.def(
+      "lqr",
+      [](const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
+         const Eigen::MatrixXd& R) { return lqr_dict(linear_quadratic_regulator(A, B, Q, R)); },
+      py::arg("A"), py::arg("B"), py::arg("Q"), py::arg("R"),
+      "Continuous-time LQR: dict of K, S, closed_loop_eigenvalues, relative_residual.");
+  m.def(
+      "_design_gains",
+      [](const std::string& yaml, const std::vector<std::string>& overrides) {
+        return lqr_dict(design_tracking_lqr(io::parse_config(yaml, overrides).controller.lqr));
+      },
+      py::arg("yaml"), py::arg("overrides"));
+  m.def(
+      "_config_yaml",
+      [](const std::string& yaml, const std::vector<std::string>& overrides) {
+        return io::dump_config(io::parse_config(yaml, overrides));
+      },
+      py::arg("yaml"), py::arg("overrides"));
 
   py::class_<ConfiguredController, std::shared_ptr<ConfiguredController>>(m, "_Controller")
       .def(py::init(&make_configured), py::arg("yaml"), py::arg("overrides"))
-      .def("step",
-           [](ConfiguredController& c, double t_s, const ControlState& x) {
-             return step_dict(c.controller->step(t_s, x));
-           },
-           py::arg("t_s"), py::arg("x"))
+      .def(
+          "step",
+          [](ConfiguredController& c, double t_s, const ControlState& x) {
+            return step_dict(c.controller->step(t_s, x));
+          },
+          py::arg("t_s"), py::arg("x"))
       .def("reset", [](ConfiguredController& c) { c.controller->reset(); });
 
-  m.def("_fly",
-        [](const std::string& yaml, const std::vector<std::string>& overrides) {
-          const io::Config c = io::parse_config(yaml, overrides);
-          const auto traj = io::make_trajectory(c.trajectory);
-          const auto ctrl = io::make_controller(c, *traj);
-          sim::FlightResult r;
-          {
-            py::gil_scoped_release release;
-            r = sim::Simulator(c.vehicle, c.scenario, c.simulation).run(*ctrl, *traj);
-          }
-          const std::string heading = c.trajectory.heading().mode == HeadingProfile::Mode::kRotating
-                                          ? "rotating"
-                                          : c.trajectory.heading().mode == HeadingProfile::Mode::kRate
-                                                ? "rate"
-                                                : "constant";
-          const std::string summary =
-              io::summary_json(r.summary, c.scenario.name, io::to_string(c.controller.type),
-                               heading, r.diverged, r.message)
-                  .dump();
-          return py::make_tuple(log_arrays(r.log), summary);
-        },
-        py::arg("yaml"), py::arg("overrides"));
+  m.def(
+      "_fly",
+      [](const std::string& yaml, const std::vector<std::string>& overrides) {
+        const io::Config c = io::parse_config(yaml, overrides);
+        const auto traj = io::make_trajectory(c.trajectory);
+        const auto ctrl = io::make_controller(c, *traj);
+        sim::FlightResult r;
+        {
+          py::gil_scoped_release release;
+          r = sim::Simulator(c.vehicle, c.scenario, c.simulation).run(*ctrl, *traj);
+        }
+        const std::string heading =
+            c.trajectory.heading().mode == HeadingProfile::Mode::kRotating ? "rotating"
+            : c.trajectory.heading().mode == HeadingProfile::Mode::kRate   ? "rate"
+                                                                           : "constant";
+        const std::string summary =
+            io::summary_json(r.summary, c.scenario.name, io::to_string(c.controller.type), heading,
+                             r.diverged, r.message)
+                .dump();
+        return py::make_tuple(log_arrays(r.log), summary);
+      },
+      py::arg("yaml"), py::arg("overrides"));
 }

@@ -29,3 +29,6 @@ if(FLATFLIGHT_BUILD_APP)
   add_test(NAME cli_tests COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh
                                   $<TARGET_FILE:flatflight>)
 endif()
+
+add_test(NAME install_and_find_package
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})

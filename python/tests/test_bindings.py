@@ -51,9 +51,11 @@ def test_reference_profile_equals_the_cli_csv():
         y = f.sample(float(rows[i, 0]))
         ff = flatflight.feed_forward(y, 1.5)
         got = dict(zip(header, rows[i]))
-        # The CSV prints 9 significant digits.
+        # The CSV prints 17 significant digits: the same doubles.
         for key in ("thrust_N", "roll_rad", "pitch_rad", "yaw_rate_radps"):
-            assert got[key] == pytest.approx(ff[key], rel=1e-8, abs=1e-12)
+            assert abs(got[key] - ff[key]) <= SAME * max(1.0, abs(ff[key])), key
+        for k, key in enumerate(("pn_m", "pe_m", "pd_m")):
+            assert abs(got[key] - y["p_ned_m"][k]) <= SAME
 
 
 def test_inverse_map_round_trip_and_the_singularity():
@@ -86,10 +88,12 @@ def test_design_gains_equals_the_cli():
     g = flatflight.design_gains()
     assert g["K"].shape == (4, 11)
     assert max(g["closed_loop_eigenvalues"].real) < 0
-    text = run_cli("gains").stdout
-    row = next(line for line in text.splitlines() if line.strip().startswith("u_n"))
-    printed = [float(v) for v in row.split()[1:]]
-    np.testing.assert_allclose(printed, g["K"][0], atol=5e-5)  # printed with 4 decimals
+    cli = json.loads(run_cli("gains", "--json").stdout)
+    np.testing.assert_allclose(np.array(cli["K"]), g["K"], rtol=0, atol=SAME)
+    np.testing.assert_allclose(np.array(cli["S"]), g["S"], rtol=0, atol=SAME)
+    eig = np.array(cli["closed_loop_eigenvalues"])
+    np.testing.assert_allclose(np.sort_complex(eig[:, 0] + 1j * eig[:, 1]),
+                               np.sort_complex(g["closed_loop_eigenvalues"]), atol=SAME)
 
 
 def test_controller_step_is_the_feed_forward_on_the_reference():

@@ -29,8 +29,8 @@ std::string ControllerParams::validate() const {
                           {"integrator_limit_position", &integrator_limit_position, false}};
   for (const auto& item : vectors)
     for (int i = 0; i < 3; ++i)
-      if (auto m = check_nonneg((std::string(item.name) + axes[i]).c_str(), (*item.v)(i),
-                                item.strict);
+      if (auto m =
+              check_nonneg((std::string(item.name) + axes[i]).c_str(), (*item.v)(i), item.strict);
           !m.empty())
         return m;
   if (auto m = check_nonneg("q_heading", q_heading, false); !m.empty()) return m;
@@ -39,8 +39,8 @@ std::string ControllerParams::validate() const {
   if (auto m = check_nonneg("integrator_limit_heading", integrator_limit_heading, false);
       !m.empty())
     return m;
-  for (const auto& [name, lead] : {std::pair{"tilt_lead_s", tilt_lead_s},
-                                    std::pair{"thrust_lead_s", thrust_lead_s}})
+  for (const auto& [name, lead] :
+       {std::pair{"tilt_lead_s", tilt_lead_s}, std::pair{"thrust_lead_s", thrust_lead_s}})
     if (!(std::isfinite(lead) && lead >= 0.0 && lead <= 1.0)) {
       std::ostringstream s;
       s << name << " = " << lead << " is not allowed: must be in [0, 1] s";

@@ -14,8 +14,9 @@ std::string FeasibilityViolation::message() const {
   s << "trajectory infeasible at t = " << t_s << " s: ";
   if (limit == "free fall" || limit == "roll singularity") {
     s << limit << " (" << value << ")";
-    s << (limit == "free fall" ? ": the reference needs zero thrust, so its attitude is undefined"
-                               : ": the reference needs a roll of +-90 deg, where pitch is undefined");
+    s << (limit == "free fall"
+              ? ": the reference needs zero thrust, so its attitude is undefined"
+              : ": the reference needs a roll of +-90 deg, where pitch is undefined");
   } else {
     s << "it needs " << limit << " " << value << " but the vehicle allows " << allowed;
   }
@@ -23,8 +24,8 @@ std::string FeasibilityViolation::message() const {
 }
 
 std::optional<FeasibilityViolation> find_infeasibility(const Trajectory& trajectory,
-                                                       const VehicleParams& v, double t0,
-                                                       double t1, double dt) {
+                                                       const VehicleParams& v, double t0, double t1,
+                                                       double dt) {
   FF_DEMAND(dt > 0.0 && t1 >= t0);
   const long n = static_cast<long>(std::floor((t1 - t0) / dt + 1e-9));
   for (long i = 0; i <= n; ++i) {

@@ -15,8 +15,8 @@ namespace {
 
 using Eigen::MatrixXd;
 
-constexpr double kSymmetryTol = 1e-10;   // relative asymmetry allowed in Q and R
-constexpr double kDefiniteTol = 1e-12;   // relative eigenvalue margin for (semi)definiteness
+constexpr double kSymmetryTol = 1e-10;  // relative asymmetry allowed in Q and R
+constexpr double kDefiniteTol = 1e-12;  // relative eigenvalue margin for (semi)definiteness
 constexpr double kStabilizableTol = 1e-9;
 constexpr double kSignTol = 1e-13;
 constexpr int kMaxSignIterations = 100;
@@ -81,7 +81,7 @@ MatrixXd solve_lyapunov(const MatrixXd& Ac, const MatrixXd& C) {
   MatrixXd L = MatrixXd::Zero(n * n, n * n);
   for (Eigen::Index i = 0; i < n; ++i)
     for (Eigen::Index j = 0; j < n; ++j) {
-      L.block(i * n, j * n, n, n) += Ac(j, i) * I;  // (A' (x) I) term from X A_c
+      L.block(i * n, j * n, n, n) += Ac(j, i) * I;                // (A' (x) I) term from X A_c
       if (i == j) L.block(i * n, j * n, n, n) += Ac.transpose();  // (I (x) A') term
     }
   const Eigen::VectorXd rhs = -Eigen::Map<const Eigen::VectorXd>(C.data(), n * n);

@@ -15,7 +15,8 @@ std::string PidParams::validate() const {
     const char* name;
     const Vec3* v;
   };
-  const Item items[] = {{"kp", &kp}, {"ki", &ki}, {"kd", &kd}, {"integrator_limit", &integrator_limit}};
+  const Item items[] = {
+      {"kp", &kp}, {"ki", &ki}, {"kd", &kd}, {"integrator_limit", &integrator_limit}};
   for (const auto& item : items)
     for (int i = 0; i < 3; ++i)
       if (!(std::isfinite((*item.v)(i)) && (*item.v)(i) >= 0.0)) {
@@ -62,7 +63,8 @@ ControlOutput PidPositionController::step(double t_s, const ControlState& x) {
   const Vec3 e_p = -out.error.head<3>();
   const Vec3 e_v = -out.error.segment<3>(3);
   if (!prev_saturated_)
-    integral_ = (integral_ + e_p * dt).cwiseMax(-params_.integrator_limit)
+    integral_ = (integral_ + e_p * dt)
+                    .cwiseMax(-params_.integrator_limit)
                     .cwiseMin(params_.integrator_limit);
   out.u_ref << 0.0, 0.0, -vehicle_.gravity_mps2, 0.0;
   const Vec3 u_p = out.u_ref.head<3>() + params_.kp.cwiseProduct(e_p) +
@@ -70,7 +72,8 @@ ControlOutput PidPositionController::step(double t_s, const ControlState& x) {
   const LimitedAcceleration lim = limit_thrust_acceleration(u_p, vehicle_);
   out.flags |= lim.flags;
   out.u << lim.u_p_mps2, -params_.k_heading * out.error(6);
-  const ThrustAttitude att = thrust_attitude_from_acceleration(lim.u_p_mps2, x(6), vehicle_.mass_kg);
+  const ThrustAttitude att =
+      thrust_attitude_from_acceleration(lim.u_p_mps2, x(6), vehicle_.mass_kg);
   if (att.status != MapStatus::kOk) {
     out.flags |= kFreeFallCommand;
     out.command = last_command_;

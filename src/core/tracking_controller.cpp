@@ -95,7 +95,8 @@ ControlOutput TrackingController::step(double t_s, const ControlState& x) {
     out.command.thrust_N =
         std::clamp(-vehicle_.mass_kg * out.u(2), vehicle_.min_thrust_N, vehicle_.max_thrust_N);
     out.command.roll_rad = std::clamp(out.u(1) / g, -vehicle_.max_tilt_rad, vehicle_.max_tilt_rad);
-    out.command.pitch_rad = std::clamp(-out.u(0) / g, -vehicle_.max_tilt_rad, vehicle_.max_tilt_rad);
+    out.command.pitch_rad =
+        std::clamp(-out.u(0) / g, -vehicle_.max_tilt_rad, vehicle_.max_tilt_rad);
     out.command.yaw_rate_radps =
         std::clamp(out.u(3), -vehicle_.max_yaw_rate_radps, vehicle_.max_yaw_rate_radps);
     prev_saturated_ = out.saturated();

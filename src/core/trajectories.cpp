@@ -22,9 +22,9 @@ std::array<double, 5> sin_derivatives(double c, double t) {
 
 bool finite_positive(double v) { return std::isfinite(v) && v > 0.0; }
 
-std::string validate_heading(const HeadingProfile& h, const char* prefix) {
-  if (!std::isfinite(h.psi0_rad)) return std::string(prefix) + "psi0_rad must be finite";
-  if (!std::isfinite(h.rate_radps)) return std::string(prefix) + "rate_radps must be finite";
+std::string validate_heading(const HeadingProfile& h) {
+  if (!std::isfinite(h.psi0_rad)) return "heading.psi0_rad must be finite";
+  if (!std::isfinite(h.rate_radps)) return "heading.rate_radps must be finite";
   return {};
 }
 
@@ -58,7 +58,7 @@ std::string FigureEightParams::validate() const {
   if (!std::isfinite(gamma_m)) return "gamma_m must be finite";
   if (!std::isfinite(eta_m)) return "eta_m must be finite";
   if (!finite_positive(lap_s)) return "lap_s must be a finite number > 0";
-  return validate_heading(heading, "heading.");
+  return validate_heading(heading);
 }
 
 FigureEight::FigureEight(const FigureEightParams& params) : params_(params) {
@@ -86,7 +86,7 @@ std::string CircleParams::validate() const {
   if (!center_ned_m.allFinite()) return "center_ned_m must be finite";
   if (!finite_positive(radius_m)) return "radius_m must be a finite number > 0";
   if (!finite_positive(period_s)) return "period_s must be a finite number > 0";
-  return validate_heading(heading, "heading.");
+  return validate_heading(heading);
 }
 
 Circle::Circle(const CircleParams& params) : params_(params) {
@@ -114,7 +114,7 @@ std::string HoverParams::validate() const {
   if (!p_ned_m.allFinite()) return "p_ned_m must be finite";
   if (heading.mode == HeadingProfile::Mode::kRotating)
     return "heading 'rotating' is not defined for hover; use 'constant' or 'rate'";
-  return validate_heading(heading, "heading.");
+  return validate_heading(heading);
 }
 
 Hover::Hover(const HoverParams& params) : params_(params) { throw_if(params.validate(), "hover"); }

@@ -32,7 +32,8 @@ class Section {
  public:
   Section(const YAML::Node& node, std::string path) : node_(node), path_(std::move(path)) {
     if (node_ && !node_.IsNull() && !node_.IsMap())
-      fail(path_.empty() ? "config" : path_, scalar_text(node_), "must be a section (a map of keys)");
+      fail(path_.empty() ? "config" : path_, scalar_text(node_),
+           "must be a section (a map of keys)");
   }
 
   std::string key(const std::string& k) const { return path_.empty() ? k : path_ + "." + k; }
@@ -57,7 +58,8 @@ class Section {
   void vec3(const std::string& k, Vec3& out) {
     if (!has(k)) return;
     const YAML::Node n = node_[k];
-    if (!n.IsSequence() || n.size() != 3) fail(key(k), scalar_text(n), "must be a list of 3 numbers");
+    if (!n.IsSequence() || n.size() != 3)
+      fail(key(k), scalar_text(n), "must be a list of 3 numbers");
     for (std::size_t i = 0; i < 3; ++i)
       out(static_cast<int>(i)) = parse_number(n[i], key(k) + "[" + std::to_string(i) + "]");
   }
@@ -66,9 +68,12 @@ class Section {
     if (!has(k)) return;
     const YAML::Node n = node_[k];
     const std::string t = n.IsScalar() ? n.Scalar() : scalar_text(n);
-    if (t == "true") out = true;
-    else if (t == "false") out = false;
-    else fail(key(k), t, "must be true or false");
+    if (t == "true")
+      out = true;
+    else if (t == "false")
+      out = false;
+    else
+      fail(key(k), t, "must be true or false");
   }
 
   void text(const std::string& k, std::string& out) {
@@ -177,19 +182,27 @@ void parse_vehicle(Section s, sim::VehicleModel& v) {
 void parse_trajectory(Section s, TrajectoryConfig& t, const ConfigDefaults& d) {
   std::string type = "figure_eight";
   s.text("type", type);
-  if (type == "figure_eight") t.type = TrajectoryConfig::Type::kFigureEight;
-  else if (type == "circle") t.type = TrajectoryConfig::Type::kCircle;
-  else if (type == "hover") t.type = TrajectoryConfig::Type::kHover;
-  else fail(s.key("type"), type, "use one of figure_eight, circle, hover");
+  if (type == "figure_eight")
+    t.type = TrajectoryConfig::Type::kFigureEight;
+  else if (type == "circle")
+    t.type = TrajectoryConfig::Type::kCircle;
+  else if (type == "hover")
+    t.type = TrajectoryConfig::Type::kHover;
+  else
+    fail(s.key("type"), type, "use one of figure_eight, circle, hover");
 
   HeadingProfile h;
   h.mode = t.type == TrajectoryConfig::Type::kHover ? HeadingProfile::Mode::kConstant : d.heading;
   std::string mode;
   s.text("heading", mode);
-  if (mode == "constant") h.mode = HeadingProfile::Mode::kConstant;
-  else if (mode == "rotating") h.mode = HeadingProfile::Mode::kRotating;
-  else if (mode == "rate") h.mode = HeadingProfile::Mode::kRate;
-  else if (!mode.empty()) fail(s.key("heading"), mode, "use one of constant, rotating, rate");
+  if (mode == "constant")
+    h.mode = HeadingProfile::Mode::kConstant;
+  else if (mode == "rotating")
+    h.mode = HeadingProfile::Mode::kRotating;
+  else if (mode == "rate")
+    h.mode = HeadingProfile::Mode::kRate;
+  else if (!mode.empty())
+    fail(s.key("heading"), mode, "use one of constant, rotating, rate");
   s.number("psi0_rad", h.psi0_rad);
   s.number("heading_rate_radps", h.rate_radps);
   if (s.has("heading_rate_radps") && h.mode != HeadingProfile::Mode::kRate)
@@ -418,8 +431,8 @@ Config parse_config(const std::string& text, const std::vector<std::string>& ove
   return c;
 }
 
-Config load_config(const std::optional<std::string>& path, const std::vector<std::string>& overrides,
-                   const ConfigDefaults& defaults) {
+Config load_config(const std::optional<std::string>& path,
+                   const std::vector<std::string>& overrides, const ConfigDefaults& defaults) {
   std::string text;
   if (path) {
     std::ifstream in(*path);

@@ -16,19 +16,23 @@ const char* const kReferenceColumns =
 
 std::string reference_csv(const Trajectory& trajectory, const VehicleParams& v, double rate_hz,
                           double duration_s) {
-  std::string out = std::string(kReferenceColumns) + "\n";
+  std::string out = kReferenceColumns;
+  out += '\n';
   const long n = std::lround(duration_s * rate_hz);
   for (long i = 0; i <= n; ++i) {
     const double t = static_cast<double>(i) / rate_hz;
     const FlatOutput y = trajectory.sample(t);
     const FeedForward ff = feed_forward(y, v.mass_kg, v.gravity_mps2);
     if (ff.status != MapStatus::kOk)
-      throw InfeasibleTrajectoryError(fmt::format("trajectory singular at t = {} s: {}", t,
-                                                  to_string(ff.status)));
-    out += fmt::format("{:.4f},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n",
-                       t, y.p_ned_m.x(), y.p_ned_m.y(), y.p_ned_m.z(), y.v_ned_mps.x(),
-                       y.v_ned_mps.y(), y.v_ned_mps.z(), wrap_angle(y.psi_rad), ff.command.thrust_N,
-                       ff.command.roll_rad, ff.command.pitch_rad, ff.command.yaw_rate_radps);
+      throw InfeasibleTrajectoryError(
+          fmt::format("trajectory singular at t = {} s: {}", t, to_string(ff.status)));
+    // 17 significant digits: the CSV reproduces the library's doubles exactly.
+    out += fmt::format(
+        "{:.4f},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:."
+        "17g}\n",
+        t, y.p_ned_m.x(), y.p_ned_m.y(), y.p_ned_m.z(), y.v_ned_mps.x(), y.v_ned_mps.y(),
+        y.v_ned_mps.z(), wrap_angle(y.psi_rad), ff.command.thrust_N, ff.command.roll_rad,
+        ff.command.pitch_rad, ff.command.yaw_rate_radps);
   }
   return out;
 }
@@ -111,11 +115,12 @@ std::string summary_table(const sim::FlightSummary& s, const std::string& title)
 
 std::string gains_text(const LqrResult& r) {
   std::ostringstream s;
-  const char* cols[] = {"pn", "pe", "pd", "vn", "ve", "vd", "psi", "int_pn", "int_pe", "int_pd",
-                        "int_psi"};
+  const char* cols[] = {"pn",  "pe",     "pd",     "vn",     "ve",     "vd",
+                        "psi", "int_pn", "int_pe", "int_pd", "int_psi"};
   const char* rows[] = {"u_n", "u_e", "u_d", "u_psi"};
   s << "LQR gain K (u~ = -K z, z = (x~, integral of D x~)), " << r.K.rows() << " x " << r.K.cols()
-    << ":\n" << fmt::format("{:>8}", "");
+    << ":\n"
+    << fmt::format("{:>8}", "");
   for (Eigen::Index j = 0; j < r.K.cols(); ++j) s << fmt::format("{:>9}", cols[j]);
   s << "\n";
   for (Eigen::Index i = 0; i < r.K.rows(); ++i) {
@@ -131,6 +136,25 @@ std::string gains_text(const LqrResult& r) {
   s << fmt::format("relative Riccati residual: {:.3e} ({} sign iterations, {} refinements)\n",
                    r.relative_residual, r.sign_iterations, r.newton_refinements);
   return s.str();
+}
+
+nlohmann::json gains_json(const LqrResult& r) {
+  auto rows = [](const Eigen::MatrixXd& M) {
+    nlohmann::json j = nlohmann::json::array();
+    for (Eigen::Index i = 0; i < M.rows(); ++i) {
+      nlohmann::json row = nlohmann::json::array();
+      for (Eigen::Index k = 0; k < M.cols(); ++k) row.push_back(M(i, k));
+      j.push_back(row);
+    }
+    return j;
+  };
+  nlohmann::json eig = nlohmann::json::array();
+  for (Eigen::Index i = 0; i < r.closed_loop_eigenvalues.size(); ++i)
+    eig.push_back({r.closed_loop_eigenvalues(i).real(), r.closed_loop_eigenvalues(i).imag()});
+  return {{"K", rows(r.K)},
+          {"S", rows(r.S)},
+          {"closed_loop_eigenvalues", eig},
+          {"relative_residual", r.relative_residual}};
 }
 
 }  // namespace flatflight::io

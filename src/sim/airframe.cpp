@@ -56,12 +56,18 @@ const char* rotor_layout_names() {
 std::vector<Rotor> rotor_layout(const std::string& preset, double arm) {
   int n = 0;
   bool x = false;
-  if (preset == "quad_plus") n = 4;
-  else if (preset == "quad_x") n = 4, x = true;
-  else if (preset == "hexa_plus") n = 6;
-  else if (preset == "hexa_x") n = 6, x = true;
-  else if (preset == "octo_plus") n = 8;
-  else if (preset == "octo_x") n = 8, x = true;
+  if (preset == "quad_plus")
+    n = 4;
+  else if (preset == "quad_x")
+    n = 4, x = true;
+  else if (preset == "hexa_plus")
+    n = 6;
+  else if (preset == "hexa_x")
+    n = 6, x = true;
+  else if (preset == "octo_plus")
+    n = 8;
+  else if (preset == "octo_x")
+    n = 8, x = true;
   else
     throw ConfigError("vehicle.airframe = '" + preset + "' is not allowed: use one of " +
                       rotor_layout_names());

@@ -3,9 +3,9 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <complex>
+#include <sstream>
 
 #include "flatflight/core/assert.h"
-#include <sstream>
 
 namespace flatflight::sim {
 

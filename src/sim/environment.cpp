@@ -9,7 +9,8 @@ std::string DragParams::validate() const {
   std::ostringstream s;
   for (int i = 0; i < 3; ++i)
     if (!(std::isfinite(rotor_drag_b_Nspm(i)) && rotor_drag_b_Nspm(i) >= 0.0)) {
-      s << "rotor_drag_b_Nspm[" << i << "] = " << rotor_drag_b_Nspm(i) << " is not allowed: must be >= 0";
+      s << "rotor_drag_b_Nspm[" << i << "] = " << rotor_drag_b_Nspm(i)
+        << " is not allowed: must be >= 0";
       return s.str();
     }
   if (!(std::isfinite(body_cda_m2) && body_cda_m2 >= 0.0)) {

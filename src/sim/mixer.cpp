@@ -14,8 +14,10 @@ namespace {
 double largest_scale(const RotorVector& base, const RotorVector& d, double lo, double hi) {
   double s = 1.0;
   for (Eigen::Index i = 0; i < base.size(); ++i) {
-    if (d(i) > 0.0) s = std::min(s, (hi - base(i)) / d(i));
-    else if (d(i) < 0.0) s = std::min(s, (lo - base(i)) / d(i));
+    if (d(i) > 0.0)
+      s = std::min(s, (hi - base(i)) / d(i));
+    else if (d(i) < 0.0)
+      s = std::min(s, (lo - base(i)) / d(i));
   }
   return std::max(0.0, s);
 }

@@ -51,8 +51,7 @@ RotorSlots Plant::slots(const RotorVector& per_rotor) const {
   return s;
 }
 
-PlantVector Plant::derivative(const PlantVector& x, const RotorSlots& cmd,
-                              const Vec3& wind) const {
+PlantVector Plant::derivative(const PlantVector& x, const RotorSlots& cmd, const Vec3& wind) const {
   RigidBodyState s;
   s.p_ned_m = x.segment<3>(0);
   s.v_ned_mps = x.segment<3>(3);

@@ -126,8 +126,8 @@ FlightSummary summarize(const std::vector<LogRow>& log, double t0) {
     s.max_abs_error_m.norm3d = std::max(s.max_abs_error_m.norm3d, e.norm());
     s.max_abs_heading_error_rad = std::max(s.max_abs_heading_error_rad, std::abs(r.error(3)));
     s.max_speed_mps = std::max(s.max_speed_mps, r.x.segment<3>(3).norm());
-    const double tilt =
-        std::acos(std::clamp(std::cos(r.attitude.roll_rad) * std::cos(r.attitude.pitch_rad), -1.0, 1.0));
+    const double tilt = std::acos(
+        std::clamp(std::cos(r.attitude.roll_rad) * std::cos(r.attitude.pitch_rad), -1.0, 1.0));
     s.max_tilt_rad = std::max(s.max_tilt_rad, tilt);
     s.thrust_min_N = std::min(s.thrust_min_N, r.command.thrust_N);
     s.thrust_max_N = std::max(s.thrust_max_N, r.command.thrust_N);
@@ -158,8 +158,8 @@ FlightResult Simulator::run(PositionController& controller, const Trajectory& tr
       vehicle_.airframe.kf_N_per_radps2 * (1.0 + scenario_.mismatch.kf_fraction);
   const Mixer mixer(vehicle_.airframe, kf_believed);  // the firmware's belief of kf
   const AttitudeController attitude(vehicle_.attitude, vehicle_.airframe.motor_tau_s,
-                                    vehicle_.body.Jx_kgm2,
-                                    vehicle_.body.Jy_kgm2, vehicle_.body.Jz_kgm2);
+                                    vehicle_.body.Jx_kgm2, vehicle_.body.Jy_kgm2,
+                                    vehicle_.body.Jz_kgm2);
   WindModel wind(scenario_.wind, sim_.seed);
   MotionCapture mocap(scenario_.motion_capture, dt, sim_.seed ^ 0x9E3779B97F4A7C15ull);
 
@@ -169,8 +169,8 @@ FlightResult Simulator::run(PositionController& controller, const Trajectory& tr
   PlantState s0;
   s0.body.p_ned_m = y0.p_ned_m;
   s0.body.v_ned_mps = y0.v_ned_mps;
-  s0.body.q_ib = Eigen::Quaterniond(
-      rotation_ib({ff0.command.roll_rad, ff0.command.pitch_rad, y0.psi_rad}));
+  s0.body.q_ib =
+      Eigen::Quaterniond(rotation_ib({ff0.command.roll_rad, ff0.command.pitch_rad, y0.psi_rad}));
   s0.body.omega_b_radps = ff0.omega_b_radps;
   const Mixer true_mixer(vehicle_.airframe, vehicle_.airframe.kf_N_per_radps2);
   s0.rotor_speed_radps = true_mixer.mix(ff0.command.thrust_N, Vec3::Zero()).speed_cmd_radps;
@@ -221,9 +221,8 @@ FlightResult Simulator::run(PositionController& controller, const Trajectory& tr
       result.log.push_back(row);
       if (!row.x.allFinite() || row.error.head<3>().norm() > sim_.divergence_limit_m) {
         std::ostringstream msg;
-        msg << "flight diverged at t = " << t << " s: position error "
-            << row.error.head<3>().norm() << " m exceeds simulation.divergence_limit_m = "
-            << sim_.divergence_limit_m << " m";
+        msg << "flight diverged at t = " << t << " s: position error " << row.error.head<3>().norm()
+            << " m exceeds simulation.divergence_limit_m = " << sim_.divergence_limit_m << " m";
         result.diverged = true;
         result.message = msg.str();
         break;

@@ -30,8 +30,9 @@ TEST(InverseMap, RoundTripOverHeadingsAndTiltsUpTo80Deg) {
     EXPECT_NEAR(back.roll_rad, phi, kRoundTripTol);
     EXPECT_NEAR(back.pitch_rad, theta, kRoundTripTol);
     // And the other way: f_p(f_p^-1(u_p, psi), psi) = u_p (NOTES item 3).
-    EXPECT_TRUE(AllNear(thrust_acceleration(back.thrust_N, back.roll_rad, back.pitch_rad, psi, kMass),
-                        u_p, kRoundTripTol));
+    EXPECT_TRUE(
+        AllNear(thrust_acceleration(back.thrust_N, back.roll_rad, back.pitch_rad, psi, kMass), u_p,
+                kRoundTripTol));
     ++checked;
   }
 }

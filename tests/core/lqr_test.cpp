@@ -26,7 +26,8 @@ void expect_valid(const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q, const
   EXPECT_LT(r.closed_loop_eigenvalues.real().maxCoeff(), 0.0);
   // The reported eigenvalues are those of A - B K.
   Eigen::EigenSolver<MatrixXd> es(A - B * r.K);
-  EXPECT_NEAR(es.eigenvalues().real().maxCoeff(), r.closed_loop_eigenvalues.real().maxCoeff(), 1e-9);
+  EXPECT_NEAR(es.eigenvalues().real().maxCoeff(), r.closed_loop_eigenvalues.real().maxCoeff(),
+              1e-9);
 }
 
 TEST(Lqr, DoubleIntegratorAnalyticGain) {
@@ -105,8 +106,8 @@ TEST(Lqr, RejectsBadProblemsWithTheirReason) {
       [&] { linear_quadratic_regulator(Aosc, B, MatrixXd::Zero(2, 2), R); }, "imaginary axis"));
   MatrixXd Anan = A;
   Anan(0, 0) = std::nan("");
-  EXPECT_TRUE(ThrowsWithMessage<LqrError>([&] { linear_quadratic_regulator(Anan, B, Q, R); },
-                                          "finite"));
+  EXPECT_TRUE(
+      ThrowsWithMessage<LqrError>([&] { linear_quadratic_regulator(Anan, B, Q, R); }, "finite"));
 }
 
 }  // namespace

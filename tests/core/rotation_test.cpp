@@ -45,7 +45,8 @@ TEST(Rotation, EulerRatesRoundTrip) {
   for (int i = 0; i < 1000; ++i) {
     const EulerAngles e{u(rng), h(rng), u(rng)};
     const Vec3 w(u(rng), u(rng), u(rng));
-    EXPECT_TRUE(AllNear(body_rates_from_euler_rates(e, euler_rates_from_body_rates(e, w)), w, 1e-9));
+    EXPECT_TRUE(
+        AllNear(body_rates_from_euler_rates(e, euler_rates_from_body_rates(e, w)), w, 1e-9));
   }
 }
 
@@ -55,8 +56,10 @@ TEST(Rotation, EulerRatesMatchFiniteDifferenceOfRotation) {
   const Vec3 w(0.5, -0.2, 0.9);
   const Vec3 d = euler_rates_from_body_rates(e, w);
   const double h = 1e-6;
-  const Mat3 Rp = rotation_ib({e.roll_rad + h * d.x(), e.pitch_rad + h * d.y(), e.yaw_rad + h * d.z()});
-  const Mat3 Rm = rotation_ib({e.roll_rad - h * d.x(), e.pitch_rad - h * d.y(), e.yaw_rad - h * d.z()});
+  const Mat3 Rp =
+      rotation_ib({e.roll_rad + h * d.x(), e.pitch_rad + h * d.y(), e.yaw_rad + h * d.z()});
+  const Mat3 Rm =
+      rotation_ib({e.roll_rad - h * d.x(), e.pitch_rad - h * d.y(), e.yaw_rad - h * d.z()});
   EXPECT_TRUE(AllNear((Rp - Rm) / (2 * h), rotation_ib(e) * skew(w), 1e-8));
 }
 

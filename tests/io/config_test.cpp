@@ -22,10 +22,10 @@ TEST(Config, DefaultsAreThePapersExperiment) {
 }
 
 TEST(Config, OverridesSetAnyValue) {
-  const Config c = parse_config("", {"trajectory.lap_s=12", "trajectory.heading=constant",
-                                     "vehicle.mass_kg=2.0", "controller.q_position=[1, 2, 3]",
-                                     "scenario=ideal", "vehicle.airframe=quad_x",
-                                     "simulation.seed=77"});
+  const Config c =
+      parse_config("", {"trajectory.lap_s=12", "trajectory.heading=constant", "vehicle.mass_kg=2.0",
+                        "controller.q_position=[1, 2, 3]", "scenario=ideal",
+                        "vehicle.airframe=quad_x", "simulation.seed=77"});
   EXPECT_EQ(c.trajectory.figure_eight.lap_s, 12.0);
   EXPECT_EQ(c.simulation.duration_s, 24.0);
   EXPECT_EQ(c.trajectory.heading().mode, HeadingProfile::Mode::kConstant);
@@ -68,9 +68,13 @@ TEST(Config, BadInputNamesTheKeyTheValueAndTheRule) {
   const BadCase cases[] = {
       {{"vehicle.mass_kg=0"}, "", "mass_kg = 0"},
       {{"vehicle.mass_kg=-1.5"}, "", "must be > 0"},
-      {{"vehicle.mass_kg=.nan"}, "", "vehicle.mass_kg = '.nan' is not allowed: must be a finite number"},
+      {{"vehicle.mass_kg=.nan"},
+       "",
+       "vehicle.mass_kg = '.nan' is not allowed: must be a finite number"},
       {{"vehicle.mass_kg=nan"}, "", "vehicle.mass_kg = 'nan'"},
-      {{"trajectory.lap_s=fast"}, "", "trajectory.lap_s = 'fast' is not allowed: must be a finite number"},
+      {{"trajectory.lap_s=fast"},
+       "",
+       "trajectory.lap_s = 'fast' is not allowed: must be a finite number"},
       {{"trajectory.lapse=3"}, "", "unknown key 'trajectory.lapse'"},
       {{}, "vehicel:\n  mass_kg: 1\n", "unknown key 'vehicel'"},
       {{"trajectory.heading=sideways"}, "", "constant, rotating, rate"},
@@ -89,7 +93,8 @@ TEST(Config, BadInputNamesTheKeyTheValueAndTheRule) {
       {{}, "vehicle: {mass_kg: 1\n", "not valid YAML"},
   };
   for (const auto& c : cases)
-    EXPECT_TRUE(ThrowsWithMessage<ConfigError>([&] { parse_config(c.yaml, c.overrides); }, c.needle))
+    EXPECT_TRUE(
+        ThrowsWithMessage<ConfigError>([&] { parse_config(c.yaml, c.overrides); }, c.needle))
         << (c.overrides.empty() ? c.yaml : c.overrides.front());
 }
 

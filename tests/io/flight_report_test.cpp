@@ -60,11 +60,12 @@ TEST(SummaryJson, HasTheDocumentedKeys) {
   sim::FlightSummary s;
   s.rms_error_m = {0.1, 0.2, 0.3, 0.4};
   const auto j = summary_json(s, "paper", "flatness", "rotating", false, "");
-  for (const char* k : {"rms_error_m", "max_abs_error_m", "rms_heading_error_rad", "max_speed_mps",
-                        "max_tilt_rad", "thrust_N", "saturated_fraction", "wall_time_s",
-                        "realtime_factor"})
+  for (const char* k :
+       {"rms_error_m", "max_abs_error_m", "rms_heading_error_rad", "max_speed_mps", "max_tilt_rad",
+        "thrust_N", "saturated_fraction", "wall_time_s", "realtime_factor"})
     EXPECT_TRUE(j.contains(k)) << k;
-  for (const char* axis : {"north", "east", "down", "3d"}) EXPECT_TRUE(j["rms_error_m"].contains(axis));
+  for (const char* axis : {"north", "east", "down", "3d"})
+    EXPECT_TRUE(j["rms_error_m"].contains(axis));
   EXPECT_EQ(j["rms_error_m"]["3d"], 0.4);
   EXPECT_TRUE(j["thrust_N"].contains("min") && j["thrust_N"].contains("max"));
 }

@@ -15,8 +15,8 @@ namespace {
 double roll_gain(const VehicleModel& v, double w) {
   const Plant plant(v.body, v.airframe, DragParams{});
   const Mixer mixer(v.airframe, v.airframe.kf_N_per_radps2);
-  const AttitudeController att(v.attitude, v.airframe.motor_tau_s, v.body.Jx_kgm2,
-                               v.body.Jy_kgm2, v.body.Jz_kgm2);
+  const AttitudeController att(v.attitude, v.airframe.motor_tau_s, v.body.Jx_kgm2, v.body.Jy_kgm2,
+                               v.body.Jz_kgm2);
   const double T = v.body.mass_kg * v.body.gravity_mps2, amp = 2.0 * kDegToRad, dt = 1e-3;
   PlantState s;
   s.rotor_speed_radps = mixer.mix(T, Vec3::Zero()).speed_cmd_radps;
@@ -63,8 +63,8 @@ TEST(AttitudeController, StepResponseHasTheConfiguredBandwidth) {
 
 TEST(AttitudeController, RollStepSettlesOnTheCommand) {
   const VehicleModel v = default_hexacopter();
-  const AttitudeController att(v.attitude, v.airframe.motor_tau_s, v.body.Jx_kgm2,
-                               v.body.Jy_kgm2, v.body.Jz_kgm2);
+  const AttitudeController att(v.attitude, v.airframe.motor_tau_s, v.body.Jx_kgm2, v.body.Jy_kgm2,
+                               v.body.Jz_kgm2);
   // Moments point towards the commanded attitude and against the body rate.
   const Vec3 M = att.moments({15.0, 0.1, -0.1, 0.5}, EulerAngles{}, Vec3::Zero());
   EXPECT_GT(M.x(), 0.0);

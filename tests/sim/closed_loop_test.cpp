@@ -46,10 +46,12 @@ TEST(ClosedLoop, IdealScenarioWithinFiveMillimetres) {
 }
 
 // Largest heading error within 0.3 s of a +-pi wrap of the reference, and elsewhere.
-std::pair<double, double> heading_errors_near_and_away_from_wraps(const FlightResult& r, int& wraps) {
+std::pair<double, double> heading_errors_near_and_away_from_wraps(const FlightResult& r,
+                                                                  int& wraps) {
   std::vector<double> wrap_times;
   for (std::size_t i = 1; i < r.log.size(); ++i)
-    if (std::abs(r.log[i].x_ref(6) - r.log[i - 1].x_ref(6)) > kPi) wrap_times.push_back(r.log[i].t_s);
+    if (std::abs(r.log[i].x_ref(6) - r.log[i - 1].x_ref(6)) > kPi)
+      wrap_times.push_back(r.log[i].t_s);
   wraps = static_cast<int>(wrap_times.size());
   double near = 0.0, away = 0.0;
   for (const LogRow& row : r.log) {
@@ -90,7 +92,8 @@ TEST(ClosedLoop, BaselinesAreWorseWherePhysicsSaysTheyMustBe) {
   EXPECT_GE(no_ff, 3.0 * flat);
   EXPECT_GE(pid, 3.0 * flat);
   // The small-angle, zero-yaw map is fine at zero heading and fails once the heading turns.
-  const FlightResult small_const = fly({"controller.type=small_angle", "trajectory.heading=constant"});
+  const FlightResult small_const =
+      fly({"controller.type=small_angle", "trajectory.heading=constant"});
   EXPECT_LE(max_axis(small_const.summary.max_abs_error_m), kPaperConstantHeadingBound_m);
   const FlightResult small_rot = fly({"controller.type=small_angle"});
   EXPECT_TRUE(small_rot.diverged || small_rot.summary.rms_error_m.norm3d >= 3.0 * flat);
@@ -114,8 +117,8 @@ TEST(ClosedLoop, InfeasibleTrajectoryIsRefusedUnlessForced) {
 }
 
 TEST(ClosedLoop, DivergingFlightStopsWithAMessageAndKeepsItsLog) {
-  const FlightResult r = fly({"trajectory.lap_s=2.5", "simulation.force=true",
-                              "simulation.divergence_limit_m=0.5"});
+  const FlightResult r =
+      fly({"trajectory.lap_s=2.5", "simulation.force=true", "simulation.divergence_limit_m=0.5"});
   ASSERT_TRUE(r.diverged);
   EXPECT_NE(r.message.find("divergence_limit_m"), std::string::npos);
   EXPECT_FALSE(r.log.empty());

@@ -50,7 +50,8 @@ TEST(MotionCapture, DeliversTheStateAfterTheLatency) {
   p.position_sigma_m = p.velocity_sigma_mps = p.attitude_sigma_rad = 0.0;
   p.latency_s = 0.02;
   MotionCapture m(p, 1e-3, 1);
-  for (int k = 0; k <= 100; ++k) m.push(Vec3(k, 0, 0), Vec3::Zero(), Eigen::Quaterniond::Identity());
+  for (int k = 0; k <= 100; ++k)
+    m.push(Vec3(k, 0, 0), Vec3::Zero(), Eigen::Quaterniond::Identity());
   EXPECT_DOUBLE_EQ(m.read().x(0), 80.0);
 }
 

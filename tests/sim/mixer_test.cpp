@@ -72,8 +72,8 @@ TEST(Airframe, PresetsAreBalanced) {
     EXPECT_TRUE(AllNear(sum, Vec3::Zero(), 1e-12)) << preset;
     EXPECT_EQ(spin, 0) << preset;
   }
-  EXPECT_TRUE(flatflight::testing::ThrowsWithMessage<ConfigError>(
-      [] { rotor_layout("tri", 0.3); }, "hexa_x"));
+  EXPECT_TRUE(flatflight::testing::ThrowsWithMessage<ConfigError>([] { rotor_layout("tri", 0.3); },
+                                                                  "hexa_x"));
 }
 
 }  // namespace

@@ -5,11 +5,11 @@
 #include <cstdio>
 #include <cstdlib>
 
-#define FF_DEMAND(cond)                                                                   \
-  do {                                                                                    \
-    if (!(cond)) {                                                                        \
+#define FF_DEMAND(cond)                                                                    \
+  do {                                                                                     \
+    if (!(cond)) {                                                                         \
       std::fprintf(stderr, "flatflight: internal assumption failed: %s at %s:%d\n", #cond, \
-                   __FILE__, __LINE__);                                                   \
-      std::abort();                                                                       \
-    }                                                                                     \
+                   __FILE__, __LINE__);                                                    \
+      std::abort();                                                                        \
+    }                                                                                      \
   } while (false)

@@ -81,9 +81,9 @@ double yaw_rate_command(double psi_rate_radps, double roll_rad, double pitch_rad
 
 /// Full feed-forward of a flat output: the commands, Euler angles and body rates that fly it.
 struct FeedForward {
-  AttitudeCommand command;                 ///< (T, phi, theta, r)
-  TiltRates tilt_rates;                    ///< phi', theta' [rad/s]
-  Vec3 omega_b_radps = Vec3::Zero();       ///< body rates (p, q, r) [rad/s]
+  AttitudeCommand command;            ///< (T, phi, theta, r)
+  TiltRates tilt_rates;               ///< phi', theta' [rad/s]
+  Vec3 omega_b_radps = Vec3::Zero();  ///< body rates (p, q, r) [rad/s]
   MapStatus status = MapStatus::kOk;
 };
 FeedForward feed_forward(const FlatOutput& y, double mass_kg, double gravity_mps2);

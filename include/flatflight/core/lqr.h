@@ -13,12 +13,12 @@
 namespace flatflight {
 
 struct LqrResult {
-  Eigen::MatrixXd K;                    ///< optimal gain, m x n
-  Eigen::MatrixXd S;                    ///< stabilizing Riccati solution, n x n, symmetric
+  Eigen::MatrixXd K;                         ///< optimal gain, m x n
+  Eigen::MatrixXd S;                         ///< stabilizing Riccati solution, n x n, symmetric
   Eigen::VectorXcd closed_loop_eigenvalues;  ///< eigenvalues of A - B K
-  double relative_residual = 0.0;       ///< ||A'S + SA - SBR^-1B'S + Q||_F / ||S||_F
-  int sign_iterations = 0;              ///< Newton iterations of the sign function
-  int newton_refinements = 0;           ///< Kleinman polishing steps taken
+  double relative_residual = 0.0;            ///< ||A'S + SA - SBR^-1B'S + Q||_F / ||S||_F
+  int sign_iterations = 0;                   ///< Newton iterations of the sign function
+  int newton_refinements = 0;                ///< Kleinman polishing steps taken
 };
 
 /// Solves the CARE and returns the LQR gain. Throws LqrError naming the broken condition when:

@@ -12,19 +12,19 @@ namespace flatflight {
 /// Bit flags describing what happened in one controller step.
 enum ControlFlags : std::uint32_t {
   kControlOk = 0,
-  kThrustSaturated = 1u << 0,  ///< thrust clamped to [min_thrust_N, max_thrust_N]
-  kTiltSaturated = 1u << 1,    ///< tilt clamped to max_tilt_rad
-  kYawRateSaturated = 1u << 2, ///< yaw rate clamped to max_yaw_rate_radps
-  kFreeFallCommand = 1u << 3,  ///< the feedback asked for (near) zero thrust: attitude held
-  kReferenceSingular = 1u << 4 ///< the reference itself is singular (free fall or roll 90 deg)
+  kThrustSaturated = 1u << 0,   ///< thrust clamped to [min_thrust_N, max_thrust_N]
+  kTiltSaturated = 1u << 1,     ///< tilt clamped to max_tilt_rad
+  kYawRateSaturated = 1u << 2,  ///< yaw rate clamped to max_yaw_rate_radps
+  kFreeFallCommand = 1u << 3,   ///< the feedback asked for (near) zero thrust: attitude held
+  kReferenceSingular = 1u << 4  ///< the reference itself is singular (free fall or roll 90 deg)
 };
 
 struct ControlOutput {
-  AttitudeCommand command;                ///< sent to the on-board attitude controller
-  ControlState x_ref = ControlState::Zero();   ///< reference state x_r
-  ControlState error = ControlState::Zero();   ///< x - x_r, heading wrapped to (-pi, pi]
-  ControlInput u_ref = ControlInput::Zero();   ///< feed-forward input u_r
-  ControlInput u = ControlInput::Zero();       ///< total input after limits
+  AttitudeCommand command;                    ///< sent to the on-board attitude controller
+  ControlState x_ref = ControlState::Zero();  ///< reference state x_r
+  ControlState error = ControlState::Zero();  ///< x - x_r, heading wrapped to (-pi, pi]
+  ControlInput u_ref = ControlInput::Zero();  ///< feed-forward input u_r
+  ControlInput u = ControlInput::Zero();      ///< total input after limits
   std::uint32_t flags = kControlOk;
   bool saturated() const { return (flags & (kThrustSaturated | kTiltSaturated)) != 0; }
 };

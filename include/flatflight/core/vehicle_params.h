@@ -12,12 +12,12 @@ namespace flatflight {
 /// numbers). 1.5 kg take-off mass; six 10-inch rotors at about 7 N each give 42 N, a
 /// thrust-to-weight ratio of 2.85; 35 deg tilt limit as in typical indoor firmware settings.
 struct VehicleParams {
-  double mass_kg = 1.5;                       ///< take-off mass [kg]
-  double gravity_mps2 = 9.80665;              ///< gravity, +down [m/s^2]
-  double max_thrust_N = 42.0;                 ///< largest collective thrust [N]
-  double min_thrust_N = 1.0;                  ///< smallest collective thrust commanded [N]
-  double max_tilt_rad = 35.0 * kDegToRad;     ///< largest angle between body -z and up [rad]
-  double max_yaw_rate_radps = 3.0;            ///< largest yaw-rate command [rad/s]
+  double mass_kg = 1.5;                    ///< take-off mass [kg]
+  double gravity_mps2 = 9.80665;           ///< gravity, +down [m/s^2]
+  double max_thrust_N = 42.0;              ///< largest collective thrust [N]
+  double min_thrust_N = 1.0;               ///< smallest collective thrust commanded [N]
+  double max_tilt_rad = 35.0 * kDegToRad;  ///< largest angle between body -z and up [rad]
+  double max_yaw_rate_radps = 3.0;         ///< largest yaw-rate command [rad/s]
 
   /// Empty when valid, otherwise a message naming the field, its value and the rule.
   std::string validate() const;

@@ -43,8 +43,8 @@ struct ControllerConfig {
 };
 
 struct ReferenceConfig {
-  double rate_hz = 100.0;    ///< sampling rate of `flatflight reference` [Hz]
-  double duration_s = 0.0;   ///< 0: one period of the trajectory (hover: 10 s)
+  double rate_hz = 100.0;   ///< sampling rate of `flatflight reference` [Hz]
+  double duration_s = 0.0;  ///< 0: one period of the trajectory (hover: 10 s)
 };
 
 struct Config {

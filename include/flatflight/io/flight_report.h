@@ -5,9 +5,9 @@
 #include <string>
 #include <vector>
 
+#include "flatflight/core/lqr.h"
 #include "flatflight/core/trajectory.h"
 #include "flatflight/core/vehicle_params.h"
-#include "flatflight/core/lqr.h"
 #include "flatflight/sim/simulator.h"
 
 namespace flatflight::io {
@@ -33,5 +33,9 @@ std::string summary_table(const sim::FlightSummary& s, const std::string& title)
 
 /// The LQR design as text: gain, closed-loop eigenvalues, residual.
 std::string gains_text(const LqrResult& r);
+
+/// The LQR design as JSON (full precision): K (rows), S (rows), closed_loop_eigenvalues
+/// (pairs of real, imaginary), relative_residual.
+nlohmann::json gains_json(const LqrResult& r);
 
 }  // namespace flatflight::io

@@ -26,12 +26,12 @@ struct Rotor {
 /// 900 rad/s (8600 rpm): kf = 7 / 900^2; km / kf = 0.016 m (typical of APC-style props);
 /// motor time constant 30 ms (brushless with ~1 kg-class props).
 struct AirframeParams {
-  std::vector<Rotor> rotors;          ///< 4 to kMaxRotors rotors
-  double kf_N_per_radps2 = 8.642e-6;  ///< thrust coefficient [N/(rad/s)^2]
-  double km_Nm_per_radps2 = 1.383e-7; ///< drag-torque coefficient [N m/(rad/s)^2]
-  double motor_tau_s = 0.03;          ///< first-order motor time constant [s]
-  double min_speed_radps = 100.0;     ///< idle speed [rad/s]
-  double max_speed_radps = 900.0;     ///< top speed [rad/s]
+  std::vector<Rotor> rotors;           ///< 4 to kMaxRotors rotors
+  double kf_N_per_radps2 = 8.642e-6;   ///< thrust coefficient [N/(rad/s)^2]
+  double km_Nm_per_radps2 = 1.383e-7;  ///< drag-torque coefficient [N m/(rad/s)^2]
+  double motor_tau_s = 0.03;           ///< first-order motor time constant [s]
+  double min_speed_radps = 100.0;      ///< idle speed [rad/s]
+  double max_speed_radps = 900.0;      ///< top speed [rad/s]
   std::string validate() const;
   /// Largest collective thrust [N] with every rotor at top speed.
   double max_thrust_N() const;

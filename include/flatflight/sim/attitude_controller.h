@@ -22,9 +22,9 @@ namespace flatflight::sim {
 /// Defaults: 15 rad/s tilt bandwidth and 6 rad/s yaw-rate bandwidth at 500 Hz, typical of
 /// hobby-grade flight controllers of the MikroKopter class.
 struct AttitudeControllerParams {
-  double rate_hz = 500.0;               ///< update rate [Hz]
-  double bandwidth_radps = 15.0;        ///< roll/pitch closed-loop natural frequency [rad/s]
-  double damping = 0.70710678118654752; ///< roll/pitch damping ratio
+  double rate_hz = 500.0;                 ///< update rate [Hz]
+  double bandwidth_radps = 15.0;          ///< roll/pitch closed-loop natural frequency [rad/s]
+  double damping = 0.70710678118654752;   ///< roll/pitch damping ratio
   double yaw_rate_bandwidth_radps = 6.0;  ///< yaw-rate loop bandwidth [rad/s]
   std::string validate() const;
 };

@@ -3,8 +3,8 @@
 //
 //   [T; l; m; n] = A f,   A(:, i) = (1, -y_i, x_i, -s_i km/kf),   f_i = kf w_i^2.
 //
-// Moments of a rotor thrust -f_i e3 at r_i = (x_i, y_i, z_i): r_i x (-f_i e3) = (-y_i f_i, x_i f_i, 0).
-// The request is met by the pseudo-inverse of A. When a rotor would leave [f_min, f_max], the
+// Moments of a rotor thrust -f_i e3 at r_i = (x_i, y_i, z_i): r_i x (-f_i e3) = (-y_i f_i, x_i f_i,
+// 0). The request is met by the pseudo-inverse of A. When a rotor would leave [f_min, f_max], the
 // collective thrust is kept first, then roll and pitch (scaled down together), and yaw takes
 // what room is left.
 

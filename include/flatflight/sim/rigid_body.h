@@ -18,11 +18,11 @@ namespace flatflight::sim {
 /// point-mass model of six 0.1 kg motor+prop sets on 0.3 m arms plus a 0.9 kg central body:
 /// Jx = Jy ~ 0.027 + 0.003, Jz ~ 0.054 + 0.004 kg m^2.
 struct RigidBodyParams {
-  double mass_kg = 1.5;        ///< [kg]
-  double Jx_kgm2 = 0.030;      ///< [kg m^2]
-  double Jy_kgm2 = 0.030;      ///< [kg m^2]
-  double Jz_kgm2 = 0.058;      ///< [kg m^2]
-  double Jxz_kgm2 = 0.0;       ///< product of inertia [kg m^2]
+  double mass_kg = 1.5;           ///< [kg]
+  double Jx_kgm2 = 0.030;         ///< [kg m^2]
+  double Jy_kgm2 = 0.030;         ///< [kg m^2]
+  double Jz_kgm2 = 0.058;         ///< [kg m^2]
+  double Jxz_kgm2 = 0.0;          ///< product of inertia [kg m^2]
   double gravity_mps2 = 9.80665;  ///< [m/s^2]
   std::string validate() const;
 };
@@ -38,10 +38,10 @@ Vec3 angular_acceleration(const GammaTerms& G, double Jy_kgm2, const Vec3& omega
                           const Vec3& moments_b_Nm);
 
 struct RigidBodyState {
-  Vec3 p_ned_m = Vec3::Zero();                                ///< position, NED [m]
-  Vec3 v_ned_mps = Vec3::Zero();                              ///< velocity, NED [m/s]
-  Eigen::Quaterniond q_ib = Eigen::Quaterniond::Identity();   ///< body -> inertial
-  Vec3 omega_b_radps = Vec3::Zero();                          ///< body rates (p, q, r) [rad/s]
+  Vec3 p_ned_m = Vec3::Zero();                               ///< position, NED [m]
+  Vec3 v_ned_mps = Vec3::Zero();                             ///< velocity, NED [m/s]
+  Eigen::Quaterniond q_ib = Eigen::Quaterniond::Identity();  ///< body -> inertial
+  Vec3 omega_b_radps = Vec3::Zero();                         ///< body rates (p, q, r) [rad/s]
 };
 
 struct RigidBodyDerivative {
@@ -55,8 +55,8 @@ struct RigidBodyDerivative {
 /// wind) and body moments [N m]. R_ib: the rotation of s.q_ib (passed in, computed once).
 RigidBodyDerivative rigid_body_derivative(const RigidBodyParams& p, const GammaTerms& G,
                                           const RigidBodyState& s, const Mat3& R_ib,
-                                          double thrust_N,
-                                          const Vec3& force_ned_N, const Vec3& moments_b_Nm);
+                                          double thrust_N, const Vec3& force_ned_N,
+                                          const Vec3& moments_b_Nm);
 
 /// Quaternion kinematics q' = 1/2 q (x) (0, omega), as (w, x, y, z).
 Eigen::Vector4d quaternion_derivative(const Eigen::Quaterniond& q, const Vec3& omega_b_radps);

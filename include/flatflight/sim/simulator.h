@@ -23,8 +23,8 @@ struct VehicleModel {
   RigidBodyParams body;
   AirframeParams airframe;
   AttitudeControllerParams attitude;
-  double max_tilt_rad = 35.0 * kDegToRad;   ///< tilt limit of the position controller [rad]
-  double max_yaw_rate_radps = 3.0;          ///< yaw-rate limit [rad/s]
+  double max_tilt_rad = 35.0 * kDegToRad;  ///< tilt limit of the position controller [rad]
+  double max_yaw_rate_radps = 3.0;         ///< yaw-rate limit [rad/s]
   std::string validate() const;
   /// What the position controller believes, with the scenario's mass mismatch applied.
   VehicleParams controller_view(const ModelMismatchParams& mismatch) const;
