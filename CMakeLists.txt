@@ -42,6 +42,7 @@ add_library(flatflight_core
   src/core/pid_controller.cpp
   src/core/controller_params.cpp
   src/core/command_limits.cpp
+  src/core/validation.cpp
   src/core/feasibility.cpp)
 add_library(flatflight::core ALIAS flatflight_core)
 set_target_properties(flatflight_core PROPERTIES EXPORT_NAME core OUTPUT_NAME flatflight_core)

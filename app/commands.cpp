@@ -23,17 +23,7 @@ io::Config load(const CommonOptions& o, HeadingProfile::Mode heading) {
   return io::load_config(o.config_path, o.overrides, d);
 }
 
-const char* heading_name(const io::Config& c) {
-  switch (c.trajectory.heading().mode) {
-    case HeadingProfile::Mode::kRotating:
-      return "rotating";
-    case HeadingProfile::Mode::kRate:
-      return "rate";
-    case HeadingProfile::Mode::kConstant:
-      break;
-  }
-  return "constant";
-}
+const char* heading_name(const io::Config& c) { return to_string(c.trajectory.heading().mode); }
 
 struct Flight {
   sim::FlightResult result;

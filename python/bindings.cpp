@@ -25,19 +25,11 @@ using namespace flatflight;
 namespace {
 
 HeadingProfile heading_from(const std::string& mode, double psi0, double rate) {
-  HeadingProfile h;
-  h.psi0_rad = psi0;
-  h.rate_radps = rate;
-  if (mode == "constant")
-    h.mode = HeadingProfile::Mode::kConstant;
-  else if (mode == "rotating")
-    h.mode = HeadingProfile::Mode::kRotating;
-  else if (mode == "rate")
-    h.mode = HeadingProfile::Mode::kRate;
-  else
+  const auto parsed = parse_heading_mode(mode);
+  if (!parsed)
     throw ConfigError("heading = '" + mode +
                       "' is not allowed: use one of constant, rotating, rate");
-  return h;
+  return HeadingProfile{*parsed, psi0, rate};
 }
 
 py::dict flat_output_dict(const FlatOutput& y) {
@@ -358,10 +350,7 @@ PYBIND11_MODULE(_flatflight, m) {
           py::gil_scoped_release release;
           r = sim::Simulator(c.vehicle, c.scenario, c.simulation).run(*ctrl, *traj);
         }
-        const std::string heading =
-            c.trajectory.heading().mode == HeadingProfile::Mode::kRotating ? "rotating"
-            : c.trajectory.heading().mode == HeadingProfile::Mode::kRate   ? "rate"
-                                                                           : "constant";
+        const std::string heading = to_string(c.trajectory.heading().mode);
         const std::string summary =
             io::summary_json(r.summary, c.scenario.name, io::to_string(c.controller.type), heading,
                              r.diverged, r.message)

@@ -43,4 +43,26 @@ LimitedAcceleration limit_thrust_acceleration(const Vec3& u_p, const VehiclePara
   return out;
 }
 
+AttitudeCommand attitude_command(const Vec3& u_p, double psi, double u_psi, double pitch_rate,
+                                 const VehicleParams& v, const AttitudeCommand& last,
+                                 std::uint32_t& flags) {
+  const ThrustAttitude att = thrust_attitude_from_acceleration(u_p, psi, v.mass_kg);
+  AttitudeCommand c;
+  if (att.status != MapStatus::kOk) {
+    flags |= kFreeFallCommand;
+    c = last;
+    c.thrust_N = v.min_thrust_N;
+    return c;
+  }
+  c.thrust_N = std::clamp(att.thrust_N, v.min_thrust_N, v.max_thrust_N);
+  c.roll_rad = att.roll_rad;
+  c.pitch_rad = att.pitch_rad;
+  c.yaw_rate_radps = yaw_rate_command(u_psi, att.roll_rad, att.pitch_rad, pitch_rate);
+  if (std::abs(c.yaw_rate_radps) > v.max_yaw_rate_radps) {
+    c.yaw_rate_radps = std::copysign(v.max_yaw_rate_radps, c.yaw_rate_radps);
+    flags |= kYawRateSaturated;
+  }
+  return c;
+}
+
 }  // namespace flatflight

@@ -2,34 +2,18 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 
 #include "flatflight/core/command_limits.h"
 #include "flatflight/core/errors.h"
 #include "flatflight/core/rotation.h"
+#include "flatflight/core/validation.h"
 
 namespace flatflight {
 
 std::string PidParams::validate() const {
-  struct Item {
-    const char* name;
-    const Vec3* v;
-  };
-  const Item items[] = {
-      {"kp", &kp}, {"ki", &ki}, {"kd", &kd}, {"integrator_limit", &integrator_limit}};
-  for (const auto& item : items)
-    for (int i = 0; i < 3; ++i)
-      if (!(std::isfinite((*item.v)(i)) && (*item.v)(i) >= 0.0)) {
-        std::ostringstream s;
-        s << item.name << "[" << i << "] = " << (*item.v)(i) << " is not allowed: must be >= 0";
-        return s.str();
-      }
-  if (!(std::isfinite(k_heading) && k_heading > 0.0)) {
-    std::ostringstream s;
-    s << "k_heading = " << k_heading << " is not allowed: must be > 0";
-    return s.str();
-  }
-  return {};
+  return first_error({check_nonnegative("kp", kp), check_nonnegative("ki", ki),
+                      check_nonnegative("kd", kd), check_positive("k_heading", k_heading),
+                      check_nonnegative("integrator_limit", integrator_limit)});
 }
 
 void PidParams::check() const {
@@ -72,19 +56,8 @@ ControlOutput PidPositionController::step(double t_s, const ControlState& x) {
   const LimitedAcceleration lim = limit_thrust_acceleration(u_p, vehicle_);
   out.flags |= lim.flags;
   out.u << lim.u_p_mps2, -params_.k_heading * out.error(6);
-  const ThrustAttitude att =
-      thrust_attitude_from_acceleration(lim.u_p_mps2, x(6), vehicle_.mass_kg);
-  if (att.status != MapStatus::kOk) {
-    out.flags |= kFreeFallCommand;
-    out.command = last_command_;
-    out.command.thrust_N = vehicle_.min_thrust_N;
-  } else {
-    out.command.thrust_N = std::clamp(att.thrust_N, vehicle_.min_thrust_N, vehicle_.max_thrust_N);
-    out.command.roll_rad = att.roll_rad;
-    out.command.pitch_rad = att.pitch_rad;
-    out.command.yaw_rate_radps =
-        std::clamp(out.u(3), -vehicle_.max_yaw_rate_radps, vehicle_.max_yaw_rate_radps);
-  }
+  out.command =
+      attitude_command(lim.u_p_mps2, x(6), out.u(3), 0.0, vehicle_, last_command_, out.flags);
   prev_saturated_ = out.saturated();
   last_command_ = out.command;
   return out;

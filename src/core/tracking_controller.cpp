@@ -103,23 +103,8 @@ ControlOutput TrackingController::step(double t_s, const ControlState& x) {
     last_command_ = out.command;
     return out;
   }
-  const ThrustAttitude att =
-      thrust_attitude_from_acceleration(lim.u_p_mps2, x(6), vehicle_.mass_kg);
-  if (att.status != MapStatus::kOk) {
-    out.flags |= kFreeFallCommand;
-    out.command = last_command_;
-    out.command.thrust_N = vehicle_.min_thrust_N;
-  } else {
-    out.command.thrust_N = std::clamp(att.thrust_N, vehicle_.min_thrust_N, vehicle_.max_thrust_N);
-    out.command.roll_rad = att.roll_rad;
-    out.command.pitch_rad = att.pitch_rad;
-    double r = yaw_rate_command(out.u(3), att.roll_rad, att.pitch_rad, ff_pitch_rate);
-    if (std::abs(r) > vehicle_.max_yaw_rate_radps) {
-      r = std::copysign(vehicle_.max_yaw_rate_radps, r);
-      out.flags |= kYawRateSaturated;
-    }
-    out.command.yaw_rate_radps = r;
-  }
+  out.command = attitude_command(lim.u_p_mps2, x(6), out.u(3), ff_pitch_rate, vehicle_,
+                                 last_command_, out.flags);
   prev_saturated_ = out.saturated();
   last_command_ = out.command;
   return out;

@@ -52,6 +52,25 @@ void throw_if(const std::string& message, const char* what) {
 
 }  // namespace
 
+const char* to_string(HeadingProfile::Mode mode) {
+  switch (mode) {
+    case HeadingProfile::Mode::kRotating:
+      return "rotating";
+    case HeadingProfile::Mode::kRate:
+      return "rate";
+    case HeadingProfile::Mode::kConstant:
+      break;
+  }
+  return "constant";
+}
+
+std::optional<HeadingProfile::Mode> parse_heading_mode(const std::string& name) {
+  for (auto m : {HeadingProfile::Mode::kConstant, HeadingProfile::Mode::kRotating,
+                 HeadingProfile::Mode::kRate})
+    if (name == to_string(m)) return m;
+  return std::nullopt;
+}
+
 std::string FigureEightParams::validate() const {
   if (!std::isfinite(alpha_m)) return "alpha_m must be finite";
   if (!std::isfinite(beta_m)) return "beta_m must be finite";

@@ -1,33 +1,26 @@
 #include "flatflight/core/vehicle_params.h"
 
 #include <cmath>
-#include <sstream>
 
 #include "flatflight/core/errors.h"
+#include "flatflight/core/validation.h"
 
 namespace flatflight {
-namespace {
-std::string bad(const char* field, double value, const char* rule) {
-  std::ostringstream s;
-  s << field << " = " << value << " is not allowed: " << rule;
-  return s.str();
-}
-}  // namespace
 
 std::string VehicleParams::validate() const {
-  if (!(std::isfinite(mass_kg) && mass_kg > 0.0)) return bad("mass_kg", mass_kg, "must be > 0");
-  if (!(std::isfinite(gravity_mps2) && gravity_mps2 > 0.0))
-    return bad("gravity_mps2", gravity_mps2, "must be > 0");
-  if (!(std::isfinite(min_thrust_N) && min_thrust_N >= 0.0))
-    return bad("min_thrust_N", min_thrust_N, "must be >= 0");
-  if (!(std::isfinite(max_thrust_N) && max_thrust_N > min_thrust_N))
-    return bad("max_thrust_N", max_thrust_N, "must be > min_thrust_N");
-  if (max_thrust_N <= mass_kg * gravity_mps2)
-    return bad("max_thrust_N", max_thrust_N, "must exceed the weight mass_kg * gravity_mps2");
-  if (!(std::isfinite(max_tilt_rad) && max_tilt_rad > 0.0 && max_tilt_rad < kPi / 2.0))
-    return bad("max_tilt_rad", max_tilt_rad, "must be in (0, pi/2)");
-  if (!(std::isfinite(max_yaw_rate_radps) && max_yaw_rate_radps > 0.0))
-    return bad("max_yaw_rate_radps", max_yaw_rate_radps, "must be > 0");
+  if (auto m = first_error({check_positive("mass_kg", mass_kg),
+                            check_positive("gravity_mps2", gravity_mps2),
+                            check_nonnegative("min_thrust_N", min_thrust_N),
+                            check_range("max_tilt_rad", max_tilt_rad, 1e-9, kPi / 2.0 - 1e-9,
+                                        "must be in (0, pi/2)"),
+                            check_positive("max_yaw_rate_radps", max_yaw_rate_radps)});
+      !m.empty())
+    return m;
+  if (!(max_thrust_N > min_thrust_N))
+    return rule_broken("max_thrust_N", max_thrust_N, "must be > min_thrust_N");
+  if (!(max_thrust_N > mass_kg * gravity_mps2))
+    return rule_broken("max_thrust_N", max_thrust_N,
+                       "must exceed the weight mass_kg * gravity_mps2");
   return {};
 }
 

@@ -195,14 +195,11 @@ void parse_trajectory(Section s, TrajectoryConfig& t, const ConfigDefaults& d) {
   h.mode = t.type == TrajectoryConfig::Type::kHover ? HeadingProfile::Mode::kConstant : d.heading;
   std::string mode;
   s.text("heading", mode);
-  if (mode == "constant")
-    h.mode = HeadingProfile::Mode::kConstant;
-  else if (mode == "rotating")
-    h.mode = HeadingProfile::Mode::kRotating;
-  else if (mode == "rate")
-    h.mode = HeadingProfile::Mode::kRate;
-  else if (!mode.empty())
-    fail(s.key("heading"), mode, "use one of constant, rotating, rate");
+  if (!mode.empty()) {
+    const auto parsed = parse_heading_mode(mode);
+    if (!parsed) fail(s.key("heading"), mode, "use one of constant, rotating, rate");
+    h.mode = *parsed;
+  }
   s.number("psi0_rad", h.psi0_rad);
   s.number("heading_rate_radps", h.rate_radps);
   if (s.has("heading_rate_radps") && h.mode != HeadingProfile::Mode::kRate)
@@ -472,17 +469,6 @@ template <class T>
 void emit(YAML::Emitter& e, const char* k, const T& v) {
   e << YAML::Key << k << YAML::Value << v;
 }
-const char* heading_name(HeadingProfile::Mode m) {
-  switch (m) {
-    case HeadingProfile::Mode::kRotating:
-      return "rotating";
-    case HeadingProfile::Mode::kRate:
-      return "rate";
-    case HeadingProfile::Mode::kConstant:
-      break;
-  }
-  return "constant";
-}
 }  // namespace
 
 std::string dump_config(const Config& c) {
@@ -526,7 +512,7 @@ std::string dump_config(const Config& c) {
                      : t.type == TrajectoryConfig::Type::kHover ? "hover"
                                                                 : "figure_eight";
   emit(e, "type", type);
-  emit(e, "heading", heading_name(t.heading().mode));
+  emit(e, "heading", to_string(t.heading().mode));
   emit(e, "psi0_rad", t.heading().psi0_rad);
   if (t.heading().mode == HeadingProfile::Mode::kRate)
     emit(e, "heading_rate_radps", t.heading().rate_radps);

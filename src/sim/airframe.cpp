@@ -4,41 +4,28 @@
 #include <sstream>
 
 #include "flatflight/core/errors.h"
+#include "flatflight/core/validation.h"
 
 namespace flatflight::sim {
 
 std::string AirframeParams::validate() const {
-  std::ostringstream s;
-  if (rotors.size() < 4 || rotors.size() > static_cast<size_t>(kMaxRotors)) {
-    s << "rotors: " << rotors.size() << " rotors is not allowed: need 4 to " << kMaxRotors;
-    return s.str();
-  }
+  if (rotors.size() < 4 || rotors.size() > static_cast<size_t>(kMaxRotors))
+    return "rotors: " + std::to_string(rotors.size()) + " rotors is not allowed: need 4 to " +
+           std::to_string(kMaxRotors);
   for (size_t i = 0; i < rotors.size(); ++i) {
-    if (!rotors[i].position_b_m.allFinite()) {
-      s << "rotors[" << i << "].position_b_m must be finite";
-      return s.str();
-    }
-    if (rotors[i].spin != 1 && rotors[i].spin != -1) {
-      s << "rotors[" << i << "].spin = " << rotors[i].spin << " is not allowed: must be +1 or -1";
-      return s.str();
-    }
+    const std::string name = "rotors[" + std::to_string(i) + "]";
+    if (!rotors[i].position_b_m.allFinite()) return name + ".position_b_m must be finite";
+    if (rotors[i].spin != 1 && rotors[i].spin != -1)
+      return rule_broken(name + ".spin", rotors[i].spin, "must be +1 or -1");
   }
-  auto positive = [&](const char* name, double v) {
-    if (std::isfinite(v) && v > 0.0) return true;
-    s << name << " = " << v << " is not allowed: must be > 0";
-    return false;
-  };
-  if (!positive("kf_N_per_radps2", kf_N_per_radps2) ||
-      !positive("km_Nm_per_radps2", km_Nm_per_radps2) || !positive("motor_tau_s", motor_tau_s) ||
-      !positive("max_speed_radps", max_speed_radps))
-    return s.str();
-  if (!(std::isfinite(min_speed_radps) && min_speed_radps >= 0.0 &&
-        min_speed_radps < max_speed_radps)) {
-    s << "min_speed_radps = " << min_speed_radps
-      << " is not allowed: must be >= 0 and < max_speed_radps";
-    return s.str();
-  }
-  return {};
+  if (auto m = first_error({check_positive("kf_N_per_radps2", kf_N_per_radps2),
+                            check_positive("km_Nm_per_radps2", km_Nm_per_radps2),
+                            check_positive("motor_tau_s", motor_tau_s),
+                            check_positive("max_speed_radps", max_speed_radps)});
+      !m.empty())
+    return m;
+  return check_range("min_speed_radps", min_speed_radps, 0.0, max_speed_radps * (1.0 - 1e-12),
+                     "must be >= 0 and < max_speed_radps");
 }
 
 double AirframeParams::max_thrust_N() const {

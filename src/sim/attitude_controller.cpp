@@ -3,28 +3,24 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <complex>
-#include <sstream>
 
 #include "flatflight/core/assert.h"
+#include "flatflight/core/validation.h"
 
 namespace flatflight::sim {
 
 std::string AttitudeControllerParams::validate() const {
-  std::ostringstream s;
-  auto positive = [&](const char* name, double v) {
-    if (std::isfinite(v) && v > 0.0) return true;
-    s << name << " = " << v << " is not allowed: must be > 0";
-    return false;
-  };
-  if (!positive("rate_hz", rate_hz) || !positive("bandwidth_radps", bandwidth_radps) ||
-      !positive("damping", damping) ||
-      !positive("yaw_rate_bandwidth_radps", yaw_rate_bandwidth_radps))
-    return s.str();
-  if (bandwidth_radps * 4.0 > 2.0 * kPi * rate_hz) {
-    s << "bandwidth_radps = " << bandwidth_radps << " is not allowed: must be below "
-      << 2.0 * kPi * rate_hz / 4.0 << " (a quarter of the loop's sampling rate in rad/s)";
-    return s.str();
-  }
+  if (auto m = first_error({check_positive("rate_hz", rate_hz),
+                            check_positive("bandwidth_radps", bandwidth_radps),
+                            check_positive("damping", damping),
+                            check_positive("yaw_rate_bandwidth_radps", yaw_rate_bandwidth_radps)});
+      !m.empty())
+    return m;
+  const double limit = 2.0 * kPi * rate_hz / 4.0;
+  if (bandwidth_radps > limit)
+    return rule_broken("bandwidth_radps", bandwidth_radps,
+                       "must be below " + std::to_string(limit) +
+                           " (a quarter of the loop's sampling rate in rad/s)");
   return {};
 }
 

@@ -1,41 +1,21 @@
 #include "flatflight/sim/environment.h"
 
 #include <cmath>
-#include <sstream>
+
+#include "flatflight/core/validation.h"
 
 namespace flatflight::sim {
 
 std::string DragParams::validate() const {
-  std::ostringstream s;
-  for (int i = 0; i < 3; ++i)
-    if (!(std::isfinite(rotor_drag_b_Nspm(i)) && rotor_drag_b_Nspm(i) >= 0.0)) {
-      s << "rotor_drag_b_Nspm[" << i << "] = " << rotor_drag_b_Nspm(i)
-        << " is not allowed: must be >= 0";
-      return s.str();
-    }
-  if (!(std::isfinite(body_cda_m2) && body_cda_m2 >= 0.0)) {
-    s << "body_cda_m2 = " << body_cda_m2 << " is not allowed: must be >= 0";
-    return s.str();
-  }
-  if (!(std::isfinite(air_density_kgpm3) && air_density_kgpm3 > 0.0)) {
-    s << "air_density_kgpm3 = " << air_density_kgpm3 << " is not allowed: must be > 0";
-    return s.str();
-  }
-  return {};
+  return first_error({check_nonnegative("rotor_drag_b_Nspm", rotor_drag_b_Nspm),
+                      check_nonnegative("body_cda_m2", body_cda_m2),
+                      check_positive("air_density_kgpm3", air_density_kgpm3)});
 }
 
 std::string WindParams::validate() const {
-  std::ostringstream s;
   if (!mean_ned_mps.allFinite()) return "mean_ned_mps must be finite";
-  if (!(std::isfinite(gust_sigma_mps) && gust_sigma_mps >= 0.0)) {
-    s << "gust_sigma_mps = " << gust_sigma_mps << " is not allowed: must be >= 0";
-    return s.str();
-  }
-  if (!(std::isfinite(gust_tau_s) && gust_tau_s > 0.0)) {
-    s << "gust_tau_s = " << gust_tau_s << " is not allowed: must be > 0";
-    return s.str();
-  }
-  return {};
+  return first_error({check_nonnegative("gust_sigma_mps", gust_sigma_mps),
+                      check_positive("gust_tau_s", gust_tau_s)});
 }
 
 Vec3 drag_force_ned(const DragParams& p, const Vec3& v, const Vec3& wind, const Mat3& R_ib) {

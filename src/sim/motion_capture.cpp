@@ -1,29 +1,16 @@
 #include "flatflight/sim/motion_capture.h"
 
 #include <cmath>
-#include <sstream>
+
+#include "flatflight/core/validation.h"
 
 namespace flatflight::sim {
 
 std::string MotionCaptureParams::validate() const {
-  std::ostringstream s;
-  const struct {
-    const char* name;
-    double v;
-  } items[] = {{"position_sigma_m", position_sigma_m},
-               {"velocity_sigma_mps", velocity_sigma_mps},
-               {"attitude_sigma_rad", attitude_sigma_rad},
-               {"latency_s", latency_s}};
-  for (const auto& it : items)
-    if (!(std::isfinite(it.v) && it.v >= 0.0)) {
-      s << it.name << " = " << it.v << " is not allowed: must be >= 0";
-      return s.str();
-    }
-  if (latency_s > 1.0) {
-    s << "latency_s = " << latency_s << " is not allowed: must be <= 1 s";
-    return s.str();
-  }
-  return {};
+  return first_error({check_nonnegative("position_sigma_m", position_sigma_m),
+                      check_nonnegative("velocity_sigma_mps", velocity_sigma_mps),
+                      check_nonnegative("attitude_sigma_rad", attitude_sigma_rad),
+                      check_range("latency_s", latency_s, 0.0, 1.0, "must be in [0, 1] s")});
 }
 
 MotionCapture::MotionCapture(const MotionCaptureParams& p, double dt, std::uint64_t seed)

@@ -1,25 +1,19 @@
 #include "flatflight/sim/rigid_body.h"
 
 #include <cmath>
-#include <sstream>
+
+#include "flatflight/core/validation.h"
 
 namespace flatflight::sim {
 
 std::string RigidBodyParams::validate() const {
-  std::ostringstream s;
-  auto positive = [&](const char* name, double v) {
-    if (std::isfinite(v) && v > 0.0) return true;
-    s << name << " = " << v << " is not allowed: must be > 0";
-    return false;
-  };
-  if (!positive("mass_kg", mass_kg) || !positive("Jx_kgm2", Jx_kgm2) ||
-      !positive("Jy_kgm2", Jy_kgm2) || !positive("Jz_kgm2", Jz_kgm2) ||
-      !positive("gravity_mps2", gravity_mps2))
-    return s.str();
-  if (!std::isfinite(Jxz_kgm2) || Jx_kgm2 * Jz_kgm2 - Jxz_kgm2 * Jxz_kgm2 <= 0.0) {
-    s << "Jxz_kgm2 = " << Jxz_kgm2 << " is not allowed: need Jx Jz - Jxz^2 > 0";
-    return s.str();
-  }
+  if (auto m = first_error({check_positive("mass_kg", mass_kg), check_positive("Jx_kgm2", Jx_kgm2),
+                            check_positive("Jy_kgm2", Jy_kgm2), check_positive("Jz_kgm2", Jz_kgm2),
+                            check_positive("gravity_mps2", gravity_mps2)});
+      !m.empty())
+    return m;
+  if (!std::isfinite(Jxz_kgm2) || Jx_kgm2 * Jz_kgm2 - Jxz_kgm2 * Jxz_kgm2 <= 0.0)
+    return rule_broken("Jxz_kgm2", Jxz_kgm2, "need Jx Jz - Jxz^2 > 0");
   return {};
 }
 

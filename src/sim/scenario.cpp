@@ -1,23 +1,16 @@
 #include "flatflight/sim/scenario.h"
 
 #include <cmath>
-#include <sstream>
 
 #include "flatflight/core/errors.h"
+#include "flatflight/core/validation.h"
 
 namespace flatflight::sim {
 
 std::string ModelMismatchParams::validate() const {
-  std::ostringstream s;
-  if (!(std::isfinite(mass_fraction) && std::abs(mass_fraction) < 0.5)) {
-    s << "mass_fraction = " << mass_fraction << " is not allowed: must be in (-0.5, 0.5)";
-    return s.str();
-  }
-  if (!(std::isfinite(kf_fraction) && std::abs(kf_fraction) < 0.5)) {
-    s << "kf_fraction = " << kf_fraction << " is not allowed: must be in (-0.5, 0.5)";
-    return s.str();
-  }
-  return {};
+  const char* rule = "must be in (-0.5, 0.5)";
+  return first_error({check_range("mass_fraction", mass_fraction, -0.4999, 0.4999, rule),
+                      check_range("kf_fraction", kf_fraction, -0.4999, 0.4999, rule)});
 }
 
 std::string ScenarioParams::validate() const {

@@ -8,6 +8,7 @@
 #include "flatflight/core/feasibility.h"
 #include "flatflight/core/flatness_map.h"
 #include "flatflight/core/rotation.h"
+#include "flatflight/core/validation.h"
 #include "flatflight/sim/environment.h"
 #include "flatflight/sim/mixer.h"
 #include "flatflight/sim/motion_capture.h"
@@ -63,30 +64,20 @@ VehicleModel default_hexacopter() {
 }
 
 std::string SimulationParams::validate() const {
-  std::ostringstream s;
-  auto positive = [&](const char* name, double v) {
-    if (std::isfinite(v) && v > 0.0) return true;
-    s << name << " = " << v << " is not allowed: must be > 0";
-    return false;
-  };
-  if (!positive("physics_rate_hz", physics_rate_hz) ||
-      !positive("control_rate_hz", control_rate_hz) || !positive("duration_s", duration_s) ||
-      !positive("divergence_limit_m", divergence_limit_m))
-    return s.str();
-  if (!(std::isfinite(metrics_start_s) && metrics_start_s >= 0.0 && metrics_start_s < duration_s)) {
-    s << "metrics_start_s = " << metrics_start_s << " is not allowed: must be in [0, duration_s)";
-    return s.str();
-  }
+  if (auto m = first_error({check_positive("physics_rate_hz", physics_rate_hz),
+                            check_positive("control_rate_hz", control_rate_hz),
+                            check_positive("duration_s", duration_s),
+                            check_positive("divergence_limit_m", divergence_limit_m)});
+      !m.empty())
+    return m;
+  if (!(std::isfinite(metrics_start_s) && metrics_start_s >= 0.0 && metrics_start_s < duration_s))
+    return rule_broken("metrics_start_s", metrics_start_s, "must be in [0, duration_s)");
   const double ratio = physics_rate_hz / control_rate_hz;
-  if (std::abs(ratio - std::round(ratio)) > 1e-9 || ratio < 1.0) {
-    s << "control_rate_hz = " << control_rate_hz
-      << " is not allowed: physics_rate_hz must be a whole multiple of it";
-    return s.str();
-  }
-  if (duration_s * physics_rate_hz > 1e8) {
-    s << "duration_s = " << duration_s << " is not allowed: more than 1e8 physics steps";
-    return s.str();
-  }
+  if (std::abs(ratio - std::round(ratio)) > 1e-9 || ratio < 1.0)
+    return rule_broken("control_rate_hz", control_rate_hz,
+                       "physics_rate_hz must be a whole multiple of it");
+  if (duration_s * physics_rate_hz > 1e8)
+    return rule_broken("duration_s", duration_s, "more than 1e8 physics steps");
   return {};
 }
 

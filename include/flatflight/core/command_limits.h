@@ -4,6 +4,7 @@
 
 #include <cstdint>
 
+#include "flatflight/core/flatness_map.h"
 #include "flatflight/core/types.h"
 #include "flatflight/core/vehicle_params.h"
 
@@ -17,5 +18,14 @@ struct LimitedAcceleration {
 /// Clamps u_p so that its tilt from straight up is at most max_tilt_rad and its magnitude lies
 /// in [min_thrust_N, max_thrust_N] / mass_kg. Never yields a zero vector when min_thrust_N > 0.
 LimitedAcceleration limit_thrust_acceleration(const Vec3& u_p_mps2, const VehicleParams& v);
+
+/// The inverse maps of eqs. (18)-(23) applied to a limited thrust acceleration at the measured
+/// heading psi_rad: thrust, roll, pitch, and the yaw rate for the heading rate u_psi_radps with
+/// the feed-forward pitch rate (0 when there is none). The yaw rate is clamped to
+/// max_yaw_rate_radps (flag kYawRateSaturated). Where the map is singular (u_p ~ 0) the last
+/// attitude is held at min_thrust_N and kFreeFallCommand is flagged: never NaN.
+AttitudeCommand attitude_command(const Vec3& u_p_mps2, double psi_rad, double u_psi_radps,
+                                 double pitch_rate_radps, const VehicleParams& v,
+                                 const AttitudeCommand& last, std::uint32_t& flags);
 
 }  // namespace flatflight

@@ -1,7 +1,7 @@
 #pragma once
 // Trajectories of the flat outputs: the paper's figure eight (eq. 29), a circle and a hover.
 
-#include <memory>
+#include <optional>
 #include <string>
 
 #include "flatflight/core/trajectory.h"
@@ -19,6 +19,11 @@ struct HeadingProfile {
   double psi0_rad = 0.0;    ///< heading at t = 0 [rad]
   double rate_radps = 0.0;  ///< used when mode == kRate [rad/s]
 };
+
+/// "constant", "rotating" or "rate".
+const char* to_string(HeadingProfile::Mode mode);
+/// Parses to_string's names; nullopt for anything else.
+std::optional<HeadingProfile::Mode> parse_heading_mode(const std::string& name);
 
 /// Eq. (29): pn = alpha cos(omega t / 2), pe = beta sin(omega t), pd = -gamma sin(omega t) - eta,
 /// with omega = 4 pi / lap_s so that one lap (the period of pn) lasts lap_s (NOTES.md item 5).
