@@ -1,5 +1,7 @@
 #include "flatflight/sim/plant.h"
 
+#include <cmath>
+
 #include "flatflight/core/assert.h"
 
 namespace flatflight::sim {
@@ -51,36 +53,51 @@ RotorSlots Plant::slots(const RotorVector& per_rotor) const {
   return s;
 }
 
-PlantVector Plant::derivative(const PlantVector& x, const RotorSlots& cmd, const Vec3& wind) const {
+Plant::BodyVector Plant::body_derivative(const BodyVector& xb, const RotorSlots& w,
+                                         const Vec3& wind) const {
   RigidBodyState s;
-  s.p_ned_m = x.segment<3>(0);
-  s.v_ned_mps = x.segment<3>(3);
-  s.q_ib = Eigen::Quaterniond(x(6), x(7), x(8), x(9));
-  s.omega_b_radps = x.segment<3>(10);
-  const RotorSlots w = x.segment<kMaxRotors>(13);
+  s.p_ned_m = xb.segment<3>(0);
+  s.v_ned_mps = xb.segment<3>(3);
+  s.q_ib = Eigen::Quaterniond(xb(6), xb(7), xb(8), xb(9));
+  s.omega_b_radps = xb.segment<3>(10);
   const Eigen::Vector4d wrench = W_ * w.cwiseAbs2();
   const Mat3 R_ib = s.q_ib.toRotationMatrix();
   const Vec3 drag = drag_force_ned(drag_, s.v_ned_mps, wind, R_ib);
   const RigidBodyDerivative d =
       rigid_body_derivative(body_, G_, s, R_ib, wrench(0), drag, wrench.tail<3>());
+  BodyVector xd;
+  xd << d.p_dot, d.v_dot, d.q_dot, d.omega_dot;
+  return xd;
+}
+
+PlantVector Plant::derivative(const PlantVector& x, const RotorSlots& cmd, const Vec3& wind) const {
+  const RotorSlots w = x.segment<kMaxRotors>(13);
   PlantVector xd;
-  xd.segment<3>(0) = d.p_dot;
-  xd.segment<3>(3) = d.v_dot;
-  xd.segment<4>(6) = d.q_dot;
-  xd.segment<3>(10) = d.omega_dot;
+  xd.head<13>() = body_derivative(x.head<13>(), w, wind);
   xd.segment<kMaxRotors>(13) = (cmd - w) / tau_;
   return xd;
 }
 
 void Plant::step(PlantVector& x, const RotorSlots& speed_cmd, const Vec3& wind, double h) const {
   const RotorSlots cmd = speed_cmd.cwiseMax(w_min_).cwiseMin(w_max_).cwiseProduct(active_);
-  const PlantVector k1 = derivative(x, cmd, wind);
-  const PlantVector k2 = derivative(x + (h / 2) * k1, cmd, wind);
-  const PlantVector k3 = derivative(x + (h / 2) * k2, cmd, wind);
-  const PlantVector k4 = derivative(x + h * k3, cmd, wind);
-  x += (h / 6) * (k1 + 2 * k2 + 2 * k3 + k4);
+  // The motors are linear with a command held over the step: their exact solution
+  // w(t) = cmd + (w0 - cmd) exp(-t / tau) feeds the rigid body's RK4 stages.
+  if (h != cached_h_) {
+    cached_h_ = h;
+    decay_half_ = std::exp(-0.5 * h / tau_);
+    decay_full_ = std::exp(-h / tau_);
+  }
+  const RotorSlots w0 = x.segment<kMaxRotors>(13);
+  const RotorSlots w_half = cmd + (w0 - cmd) * decay_half_;
+  const RotorSlots w_full = cmd + (w0 - cmd) * decay_full_;
+  const BodyVector xb = x.head<13>();
+  const BodyVector k1 = body_derivative(xb, w0, wind);
+  const BodyVector k2 = body_derivative(xb + (h / 2) * k1, w_half, wind);
+  const BodyVector k3 = body_derivative(xb + (h / 2) * k2, w_half, wind);
+  const BodyVector k4 = body_derivative(xb + h * k3, w_full, wind);
+  x.head<13>() += (h / 6) * (k1 + 2 * k2 + 2 * k3 + k4);
   x.segment<4>(6).normalize();
-  x.segment(13, n_) = x.segment(13, n_).cwiseMax(w_min_).cwiseMin(w_max_);
+  x.segment<kMaxRotors>(13) = w_full;
 }
 
 }  // namespace flatflight::sim

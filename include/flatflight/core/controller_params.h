@@ -9,13 +9,13 @@ namespace flatflight {
 
 /// Diagonal LQR weights of eq. (35) on z = (x~, integral of D x~), D picking (pn, pe, pd, psi),
 /// and on u~ = (u_p [m/s^2], u_psi [rad/s]). The paper gives no weights; these defaults put the
-/// closed-loop position poles near 1.1-3 rad/s, about a decade below a typical 15-20 rad/s
-/// attitude loop, so the paper's assumption of a perfect attitude loop holds approximately.
+/// closed-loop poles between 0.34 and 3 rad/s, well below a typical 15-20 rad/s attitude loop,
+/// so the paper's assumption of a perfect attitude loop holds approximately.
 struct ControllerParams {
   Vec3 q_position = Vec3(16.0, 16.0, 25.0);        ///< weight on position error [1/m^2]
   Vec3 q_velocity = Vec3(2.0, 2.0, 2.0);           ///< weight on velocity error [s^2/m^2]
   double q_heading = 9.0;                          ///< weight on heading error [1/rad^2]
-  Vec3 q_position_integral = Vec3(4.0, 4.0, 6.0);  ///< weight on integrated position [1/(m s)^2]
+  Vec3 q_position_integral = Vec3(9.0, 9.0, 36.0);  ///< weight on integrated position [1/(m s)^2]
   double q_heading_integral = 1.0;                 ///< weight on integrated heading [1/(rad s)^2]
   Vec3 r_acceleration = Vec3(1.0, 1.0, 1.0);       ///< weight on u~_p [s^4/m^2]
   double r_yaw_rate = 1.0;                         ///< weight on u~_psi [s^2/rad^2]

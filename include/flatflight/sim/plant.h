@@ -1,7 +1,8 @@
 #pragma once
 // The plant: rigid body (rigid_body.h) + rotors with first-order motors (airframe.h) + drag
-// (environment.h), stepped by classical fixed-step RK4. The state is packed in one fixed-size
-// vector so that a step never allocates:
+// (environment.h). A step integrates the rigid body by classical fixed-step RK4, with the motor
+// speeds at the stage times taken from the motors' exact solution under the held command. The
+// state is packed in one fixed-size vector so that a step never allocates:
 //   [p_ned (3), v_ned (3), q_ib (w, x, y, z) (4), omega_b (3), rotor speeds (kMaxRotors)]
 // (rotor slots past the airframe's count stay zero).
 
@@ -33,8 +34,8 @@ class Plant {
   /// slots) and wind [m/s, NED].
   PlantVector derivative(const PlantVector& x, const RotorSlots& speed_cmd_radps,
                          const Vec3& wind_ned_mps) const;
-  /// One RK4 step of h [s]; clamps the command to the motor limits, renormalises the quaternion
-  /// and clamps rotor speeds.
+  /// One step of h [s]: clamps the command to the motor limits, advances the motors exactly and
+  /// the rigid body by RK4, and renormalises the quaternion. Not thread-safe (caches exp(-h/tau)).
   void step(PlantVector& x, const RotorSlots& speed_cmd_radps, const Vec3& wind_ned_mps,
             double h_s) const;
   /// Pads a per-rotor vector into the fixed slots.
@@ -42,6 +43,10 @@ class Plant {
   int rotor_count() const { return n_; }
 
  private:
+  using BodyVector = Eigen::Matrix<double, 13, 1>;
+  BodyVector body_derivative(const BodyVector& xb, const RotorSlots& rotor_speed_radps,
+                             const Vec3& wind_ned_mps) const;
+
   RigidBodyParams body_;
   DragParams drag_;
   GammaTerms G_;
@@ -49,6 +54,7 @@ class Plant {
   double tau_, w_min_, w_max_;
   Eigen::Matrix<double, 4, kMaxRotors> W_;  ///< wrench per squared rotor speed
   RotorSlots active_;                       ///< 1 for present rotors, 0 for empty slots
+  mutable double cached_h_ = -1.0, decay_half_ = 0.0, decay_full_ = 0.0;
 };
 
 }  // namespace flatflight::sim
