@@ -44,7 +44,7 @@ double roll_gain(const VehicleModel& v, double w) {
   return 2.0 * std::hypot(sc, ss) / count / amp;
 }
 
-TEST(AttitudeController, StepResponseHasTheConfiguredBandwidth) {
+TEST(AttitudeController, MeasuredMinus3dBBandwidthIsTheConfiguredOne) {
   for (double bw : {10.0, 15.0, 25.0}) {
     VehicleModel v = default_hexacopter();
     v.attitude.bandwidth_radps = bw;
@@ -58,6 +58,45 @@ TEST(AttitudeController, StepResponseHasTheConfiguredBandwidth) {
     }
     const double w3db = std::sqrt(lo * hi);
     EXPECT_NEAR(w3db / bw, 1.0, 0.2) << "configured " << bw << " rad/s, measured " << w3db;
+  }
+}
+
+// 10-90% rise time [s] of the roll response to a small roll step, and its final value.
+std::pair<double, double> roll_step(const VehicleModel& v, double step_rad) {
+  const Plant plant(v.body, v.airframe, DragParams{});
+  const Mixer mixer(v.airframe, v.airframe.kf_N_per_radps2);
+  const AttitudeController att(v.attitude, v.airframe.motor_tau_s, v.body.Jx_kgm2, v.body.Jy_kgm2,
+                               v.body.Jz_kgm2);
+  const double T = v.body.mass_kg * v.body.gravity_mps2, dt = 1e-3;
+  PlantState s;
+  s.rotor_speed_radps = mixer.mix(T, Vec3::Zero()).speed_cmd_radps;
+  PlantVector x = pack(s);
+  RotorSlots cmd = plant.slots(s.rotor_speed_radps);
+  const int div = static_cast<int>(std::lround(1.0 / (v.attitude.rate_hz * dt)));
+  double t10 = -1, t90 = -1, roll = 0;
+  for (int k = 0; k < 2000; ++k) {
+    const EulerAngles e =
+        euler_from_rotation(Eigen::Quaterniond(x(6), x(7), x(8), x(9)).toRotationMatrix());
+    roll = e.roll_rad;
+    if (t10 < 0 && roll >= 0.1 * step_rad) t10 = k * dt;
+    if (t90 < 0 && roll >= 0.9 * step_rad) t90 = k * dt;
+    if (k % div == 0)
+      cmd = plant.slots(
+          mixer.mix(T, att.moments({T, step_rad, 0.0, 0.0}, e, x.segment<3>(10))).speed_cmd_radps);
+    plant.step(x, cmd, Vec3::Zero(), dt);
+  }
+  return {t90 - t10, roll};
+}
+
+TEST(AttitudeController, StepResponseRiseTimeMatchesTheBandwidth) {
+  // A loop with -3 dB bandwidth B rises (10-90%) in about 2.2 / B (2.15 / B for the
+  // second-order loop with damping 0.707); the step settles on the command.
+  for (double bw : {10.0, 15.0, 25.0}) {
+    VehicleModel v = default_hexacopter();
+    v.attitude.bandwidth_radps = bw;
+    const auto [rise, final_roll] = roll_step(v, 3.0 * kDegToRad);
+    EXPECT_NEAR(rise * bw / 2.15, 1.0, 0.2) << "bandwidth " << bw << ": rise " << rise << " s";
+    EXPECT_NEAR(final_roll, 3.0 * kDegToRad, 0.01 * 3.0 * kDegToRad);
   }
 }
 
