@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "flatflight/core/errors.h"
@@ -100,8 +101,8 @@ FlightSummary summarize(const std::vector<LogRow>& log, double t0) {
   FlightSummary s;
   double sn = 0, se = 0, sd = 0, s3 = 0, sh = 0;
   std::size_t saturated = 0;
-  s.thrust_min_N = log.empty() ? 0.0 : log.front().command.thrust_N;
-  s.thrust_max_N = s.thrust_min_N;
+  s.thrust_min_N = std::numeric_limits<double>::infinity();
+  s.thrust_max_N = -std::numeric_limits<double>::infinity();
   for (const LogRow& r : log) {
     if (r.t_s < t0 - 1e-9) continue;
     ++s.samples;
@@ -125,6 +126,7 @@ FlightSummary summarize(const std::vector<LogRow>& log, double t0) {
     if ((r.flags & (kThrustSaturated | kTiltSaturated | kYawRateSaturated)) || r.mixer_saturated)
       ++saturated;
   }
+  if (s.samples == 0) s.thrust_min_N = s.thrust_max_N = 0.0;
   if (s.samples > 0) {
     const double n = static_cast<double>(s.samples);
     s.rms_error_m = {std::sqrt(sn / n), std::sqrt(se / n), std::sqrt(sd / n), std::sqrt(s3 / n)};

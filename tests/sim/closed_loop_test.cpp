@@ -127,3 +127,25 @@ TEST(ClosedLoop, DivergingFlightStopsWithAMessageAndKeepsItsLog) {
 
 }  // namespace
 }  // namespace flatflight::sim
+
+namespace flatflight::sim {
+namespace {
+
+TEST(Summary, CountsOnlyRowsFromTheMetricsStart) {
+  std::vector<LogRow> log(4);
+  const double thrust[] = {50.0, 10.0, 12.0, 11.0};
+  for (int i = 0; i < 4; ++i) {
+    log[i].t_s = i;
+    log[i].command.thrust_N = thrust[i];
+    log[i].error << (i == 0 ? 9.0 : 0.1), 0.0, 0.0, 0.0;
+  }
+  const FlightSummary s = summarize(log, 1.0);
+  EXPECT_EQ(s.samples, 3u);
+  EXPECT_EQ(s.thrust_min_N, 10.0);
+  EXPECT_EQ(s.thrust_max_N, 12.0);
+  EXPECT_NEAR(s.rms_error_m.north, 0.1, 1e-15);
+  EXPECT_NEAR(s.max_abs_error_m.norm3d, 0.1, 1e-15);
+}
+
+}  // namespace
+}  // namespace flatflight::sim
