@@ -63,6 +63,30 @@ std::pair<double, double> heading_errors_near_and_away_from_wraps(const FlightRe
   return {near, away};
 }
 
+TEST(ClosedLoop, PaperBoundHoldsForEverySeed) {
+  // The disturbances are random: the bound must not depend on one lucky seed.
+  for (int seed = 1; seed <= 8; ++seed) {
+    const std::string set_seed = "simulation.seed=" + std::to_string(seed);
+    const FlightResult rot = fly({set_seed});
+    const FlightResult con = fly({set_seed, "trajectory.heading=constant"});
+    ASSERT_FALSE(rot.diverged || con.diverged) << seed;
+    EXPECT_LE(max_axis(rot.summary.max_abs_error_m), kPaperRotatingHeadingBound_m) << seed;
+    EXPECT_LE(max_axis(con.summary.max_abs_error_m), kPaperConstantHeadingBound_m) << seed;
+  }
+}
+
+TEST(ClosedLoop, AnyAirframeAndAProductOfInertiaFly) {
+  // The rotor count enters only through the thrust sum (the paper's eq. 8): every preset flies.
+  for (const char* airframe : {"quad_plus", "quad_x", "hexa_plus", "octo_plus", "octo_x"}) {
+    const FlightResult r = fly({std::string("vehicle.airframe=") + airframe, "scenario=ideal"});
+    ASSERT_FALSE(r.diverged) << airframe;
+    EXPECT_LE(max_axis(r.summary.max_abs_error_m), kIdealBound_m) << airframe;
+  }
+  const FlightResult jxz = fly({"vehicle.Jxz_kgm2=0.004", "scenario=ideal"});
+  ASSERT_FALSE(jxz.diverged);
+  EXPECT_LE(max_axis(jxz.summary.max_abs_error_m), kIdealBound_m);
+}
+
 TEST(ClosedLoop, HeadingTrackedThroughManyTurnsWithoutSpikeAtTheWrap) {
   // 1.2 rad/s for 60 s: more than 11 full turns, crossing +-pi 11 times.
   const std::vector<std::string> spin = {"trajectory.type=hover", "trajectory.heading=rate",
