@@ -17,7 +17,8 @@ std::string ControllerParams::validate() const {
        check_nonnegative("integrator_limit_position", integrator_limit_position),
        check_nonnegative("integrator_limit_heading", integrator_limit_heading),
        check_range("tilt_lead_s", tilt_lead_s, 0.0, 1.0, "must be in [0, 1] s"),
-       check_range("thrust_lead_s", thrust_lead_s, 0.0, 1.0, "must be in [0, 1] s")});
+       check_range("thrust_lead_s", thrust_lead_s, 0.0, 1.0, "must be in [0, 1] s"),
+       check_nonnegative("drag_compensation_b_per_s", drag_compensation_b_per_s)});
 }
 
 void ControllerParams::check() const {

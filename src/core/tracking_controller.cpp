@@ -71,9 +71,16 @@ ControlOutput TrackingController::step(double t_s, const ControlState& x) {
     if (params_.thrust_lead_s != params_.tilt_lead_s)
       y_ff.a_ned_mps2.z() = trajectory_.sample(t_s + params_.thrust_lead_s).a_ned_mps2.z();
     out.u_ref = reference_input(y_ff, g);
+    ThrustAttitude ref_att =
+        thrust_attitude_from_acceleration(out.u_ref.head<3>(), y_ff.psi_rad, vehicle_.mass_kg);
+    if (ref_att.status == MapStatus::kOk && !params_.drag_compensation_b_per_s.isZero()) {
+      const Mat3 R = rotation_ib({ref_att.roll_rad, ref_att.pitch_rad, y_ff.psi_rad});
+      out.u_ref.head<3>() +=
+          R * params_.drag_compensation_b_per_s.cwiseProduct(R.transpose() * y_ff.v_ned_mps);
+      ref_att =
+          thrust_attitude_from_acceleration(out.u_ref.head<3>(), y_ff.psi_rad, vehicle_.mass_kg);
+    }
     const Vec3 u_r = out.u_ref.head<3>();
-    const ThrustAttitude ref_att =
-        thrust_attitude_from_acceleration(u_r, y_ff.psi_rad, vehicle_.mass_kg);
     if (ref_att.status == MapStatus::kOk) {
       ff_pitch_rate =
           tilt_rates(u_r, y_ff.j_ned_mps3, y_ff.psi_rad, y_ff.psi_rate_radps).pitch_rate_radps;

@@ -249,6 +249,7 @@ void parse_controller(Section s, ControllerConfig& c, const sim::VehicleModel& v
   s.vec3("r_acceleration", p.r_acceleration);
   s.number("r_yaw_rate", p.r_yaw_rate);
   s.vec3("integrator_limit_position", p.integrator_limit_position);
+  s.vec3("drag_compensation_b_per_s", p.drag_compensation_b_per_s);
   s.number("integrator_limit_heading", p.integrator_limit_heading);
   p.tilt_lead_s = sim::design_attitude_gains(v.attitude, v.airframe.motor_tau_s).lag_s();
   p.thrust_lead_s = v.airframe.motor_tau_s;
@@ -543,6 +544,7 @@ std::string dump_config(const Config& c) {
   emit(e, "r_yaw_rate", p.r_yaw_rate);
   emit_vec(e, "integrator_limit_position", p.integrator_limit_position);
   emit(e, "integrator_limit_heading", p.integrator_limit_heading);
+  emit_vec(e, "drag_compensation_b_per_s", p.drag_compensation_b_per_s);
   emit(e, "tilt_lead_s", p.tilt_lead_s);
   emit(e, "thrust_lead_s", p.thrust_lead_s);
   e << YAML::Key << "pid" << YAML::Value << YAML::BeginMap;

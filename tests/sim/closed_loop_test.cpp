@@ -87,6 +87,19 @@ TEST(ClosedLoop, AnyAirframeAndAProductOfInertiaFly) {
   EXPECT_LE(max_axis(jxz.summary.max_abs_error_m), kIdealBound_m);
 }
 
+TEST(ClosedLoop, DragCompensationCancelsKnownRotorDrag) {
+  // Drag on, nothing else: the plant's rotor drag is 0.3 N/(m/s) horizontal, 0.1 vertical on
+  // 1.5 kg; told so, the feed-forward removes most of the error it causes.
+  const std::vector<std::string> drag_only = {"scenario=ideal", "environment.drag.enabled=true",
+                                              "environment.drag.body_cda_m2=0"};
+  std::vector<std::string> compensated = drag_only;
+  compensated.push_back("controller.drag_compensation_b_per_s=[0.2, 0.2, 0.0666667]");
+  const double without = fly(drag_only).summary.rms_error_m.norm3d;
+  const double with = fly(compensated).summary.rms_error_m.norm3d;
+  EXPECT_GT(without, 0.005);
+  EXPECT_LE(with, without / 5.0);
+}
+
 TEST(ClosedLoop, HeadingTrackedThroughManyTurnsWithoutSpikeAtTheWrap) {
   // 1.2 rad/s for 60 s: more than 11 full turns, crossing +-pi 11 times.
   const std::vector<std::string> spin = {"trajectory.type=hover", "trajectory.heading=rate",

@@ -12,13 +12,13 @@ namespace flatflight {
 /// closed-loop poles between 0.34 and 3 rad/s, well below a typical 15-20 rad/s attitude loop,
 /// so the paper's assumption of a perfect attitude loop holds approximately.
 struct ControllerParams {
-  Vec3 q_position = Vec3(16.0, 16.0, 25.0);        ///< weight on position error [1/m^2]
-  Vec3 q_velocity = Vec3(2.0, 2.0, 2.0);           ///< weight on velocity error [s^2/m^2]
-  double q_heading = 9.0;                          ///< weight on heading error [1/rad^2]
+  Vec3 q_position = Vec3(16.0, 16.0, 25.0);         ///< weight on position error [1/m^2]
+  Vec3 q_velocity = Vec3(2.0, 2.0, 2.0);            ///< weight on velocity error [s^2/m^2]
+  double q_heading = 9.0;                           ///< weight on heading error [1/rad^2]
   Vec3 q_position_integral = Vec3(9.0, 9.0, 36.0);  ///< weight on integrated position [1/(m s)^2]
-  double q_heading_integral = 1.0;                 ///< weight on integrated heading [1/(rad s)^2]
-  Vec3 r_acceleration = Vec3(1.0, 1.0, 1.0);       ///< weight on u~_p [s^4/m^2]
-  double r_yaw_rate = 1.0;                         ///< weight on u~_psi [s^2/rad^2]
+  double q_heading_integral = 1.0;                  ///< weight on integrated heading [1/(rad s)^2]
+  Vec3 r_acceleration = Vec3(1.0, 1.0, 1.0);        ///< weight on u~_p [s^4/m^2]
+  double r_yaw_rate = 1.0;                          ///< weight on u~_psi [s^2/rad^2]
   /// Anti-windup clamp on each integrated position error [m s] and heading error [rad s].
   Vec3 integrator_limit_position = Vec3(0.5, 0.5, 0.5);
   double integrator_limit_heading = 0.5;
@@ -32,6 +32,11 @@ struct ControllerParams {
   /// second-order attitude loop lags by about 2 zeta / w_n; the motors by their time constant.
   double tilt_lead_s = 0.0;    ///< [s]
   double thrust_lead_s = 0.0;  ///< [s]
+  /// Rotor-drag compensation, beyond the paper (0 = off): the controller's estimate of the
+  /// mass-normalised linear rotor drag diag(d) in the body frame [1/s]. The feed-forward then
+  /// also cancels the drag of the reference velocity: u_r += R d R^T v_r, with R the attitude of
+  /// the drag-free feed-forward (Faessler et al. 2018, first-order form).
+  Vec3 drag_compensation_b_per_s = Vec3::Zero();
   /// Which inverse map turns u into (T, phi, theta, r).
   enum class InverseMap {
     kExact,             ///< eqs. (18)-(23), any heading and tilt (the paper's method)
