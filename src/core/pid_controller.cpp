@@ -37,6 +37,11 @@ void PidPositionController::reset() {
 
 ControlOutput PidPositionController::step(double t_s, const ControlState& x) {
   ControlOutput out;
+  if (!x.allFinite() || !std::isfinite(t_s)) {
+    out.command = last_command_;
+    out.flags = kInvalidMeasurement;
+    return out;
+  }
   const FlatOutput y = trajectory_.sample(t_s);
   out.x_ref << y.p_ned_m, y.v_ned_mps, y.psi_rad;
   out.error = x - out.x_ref;

@@ -48,6 +48,11 @@ void TrackingController::reset() {
 
 ControlOutput TrackingController::step(double t_s, const ControlState& x) {
   ControlOutput out;
+  if (!x.allFinite() || !std::isfinite(t_s)) {
+    out.command = last_command_;
+    out.flags = kInvalidMeasurement;
+    return out;
+  }
   const FlatOutput y = trajectory_.sample(t_s);
   const double g = vehicle_.gravity_mps2;
   out.x_ref = reference_state(y);

@@ -136,6 +136,26 @@ TEST(TrackingController, NeverEmitsNaNAndRespectsLimits) {
   }
 }
 
+TEST(TrackingController, NonFiniteMeasurementHoldsTheLastCommand) {
+  const FigureEight traj = rotating_eight();
+  TrackingController c(VehicleParams{}, ControllerParams{}, traj);
+  PidPositionController pid(VehicleParams{}, PidParams{}, traj);
+  ControlState x = reference_state(traj.sample(0.0));
+  const AttitudeCommand good = c.step(0.0, x).command;
+  pid.step(0.0, x);
+  x(3) = std::nan("");
+  for (PositionController* ctrl :
+       {static_cast<PositionController*>(&c), static_cast<PositionController*>(&pid)}) {
+    const ControlOutput out = ctrl->step(0.01, x);
+    EXPECT_TRUE(out.flags & kInvalidMeasurement);
+    EXPECT_TRUE(std::isfinite(out.command.thrust_N) && std::isfinite(out.command.roll_rad));
+  }
+  EXPECT_EQ(c.step(0.02, x).command.thrust_N, good.thrust_N);
+  EXPECT_TRUE(c.integrator().allFinite());
+  // It recovers on the next finite measurement.
+  EXPECT_FALSE(c.step(0.04, reference_state(traj.sample(0.04))).flags & kInvalidMeasurement);
+}
+
 TEST(TrackingController, FreeFallCommandIsDetected) {
   HoverParams hp;
   const Hover traj(hp);

@@ -12,11 +12,12 @@ namespace flatflight {
 /// Bit flags describing what happened in one controller step.
 enum ControlFlags : std::uint32_t {
   kControlOk = 0,
-  kThrustSaturated = 1u << 0,   ///< thrust clamped to [min_thrust_N, max_thrust_N]
-  kTiltSaturated = 1u << 1,     ///< tilt clamped to max_tilt_rad
-  kYawRateSaturated = 1u << 2,  ///< yaw rate clamped to max_yaw_rate_radps
-  kFreeFallCommand = 1u << 3,   ///< the feedback asked for (near) zero thrust: attitude held
-  kReferenceSingular = 1u << 4  ///< the reference itself is singular (free fall or roll 90 deg)
+  kThrustSaturated = 1u << 0,    ///< thrust clamped to [min_thrust_N, max_thrust_N]
+  kTiltSaturated = 1u << 1,      ///< tilt clamped to max_tilt_rad
+  kYawRateSaturated = 1u << 2,   ///< yaw rate clamped to max_yaw_rate_radps
+  kFreeFallCommand = 1u << 3,    ///< the feedback asked for (near) zero thrust: attitude held
+  kReferenceSingular = 1u << 4,  ///< the reference itself is singular (free fall or roll 90 deg)
+  kInvalidMeasurement = 1u << 5  ///< the measured state had NaN or Inf: last command held
 };
 
 struct ControlOutput {
@@ -33,7 +34,8 @@ class PositionController {
  public:
   virtual ~PositionController() = default;
   /// One control step at time t_s [s] with the measured state x (heading may be wrapped or not).
-  /// Never allocates and never returns NaN for finite inputs.
+  /// Never allocates and never returns NaN: a non-finite x or t_s holds the last command and
+  /// sets kInvalidMeasurement.
   virtual ControlOutput step(double t_s, const ControlState& x) = 0;
   /// Clears integrators and the memory of the previous step.
   virtual void reset() = 0;
