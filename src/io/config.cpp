@@ -139,7 +139,6 @@ void parse_vehicle(Section s, sim::VehicleModel& v) {
   double arm = 0.3;
   s.text("airframe", airframe);
   s.number("arm_length_m", arm);
-  if (!(arm > 0.0)) fail(s.key("arm_length_m"), std::to_string(arm), "must be > 0");
   v.airframe.rotors = sim::rotor_layout(airframe, arm);
   if (s.has("rotors")) {
     const YAML::Node list = s.raw("rotors");
