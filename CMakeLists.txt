@@ -34,6 +34,7 @@ endfunction()
 add_library(flatflight_core
   src/core/rotation.cpp
   src/core/trajectories.cpp
+  src/core/min_snap_trajectory.cpp
   src/core/vehicle_params.cpp
   src/core/flatness_map.cpp
   src/core/control_model.cpp

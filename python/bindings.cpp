@@ -13,6 +13,7 @@
 #include "flatflight/core/feasibility.h"
 #include "flatflight/core/flatness_map.h"
 #include "flatflight/core/lqr.h"
+#include "flatflight/core/min_snap_trajectory.h"
 #include "flatflight/core/rotation.h"
 #include "flatflight/core/tracking_controller.h"
 #include "flatflight/core/trajectories.h"
@@ -263,6 +264,27 @@ PYBIND11_MODULE(_flatflight, m) {
            }),
            py::arg("p_ned_m") = Vec3(0, 0, -1), py::arg("heading") = "constant",
            py::arg("psi0_rad") = 0.0, py::arg("heading_rate_radps") = 0.0);
+
+  py::class_<MinSnapTrajectory, Trajectory, std::shared_ptr<MinSnapTrajectory>>(
+      m, "MinSnapTrajectory",
+      "Minimum-snap path through NED waypoints [m], at rest at both ends; segment times [s] "
+      "given, or distance / speed_mps [m/s].")
+      .def(py::init([](const std::vector<Vec3>& waypoints_ned_m,
+                       const std::vector<double>& segment_s, double speed_mps,
+                       const std::string& heading, double psi0_rad, double heading_rate_radps) {
+             WaypointParams p;
+             p.waypoints_ned_m = waypoints_ned_m;
+             p.segment_s = segment_s;
+             p.speed_mps = speed_mps;
+             p.heading = heading_from(heading, psi0_rad, heading_rate_radps);
+             return std::make_shared<MinSnapTrajectory>(p);
+           }),
+           py::arg("waypoints_ned_m"), py::arg("segment_s") = std::vector<double>{},
+           py::arg("speed_mps") = 0.5, py::arg("heading") = "constant", py::arg("psi0_rad") = 0.0,
+           py::arg("heading_rate_radps") = 0.0)
+      .def_property_readonly("knot_times_s", &MinSnapTrajectory::knot_times_s,
+                             "times the waypoints are reached [s]")
+      .def("snap_cost", &MinSnapTrajectory::snap_cost, "integral of squared snap [m^2/s^7]");
 
   m.def(
       "reference_state",

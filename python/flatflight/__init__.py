@@ -19,6 +19,7 @@ from ._flatflight import (  # noqa: F401
     Hover,
     InfeasibleTrajectoryError,
     LqrError,
+    MinSnapTrajectory,
     Trajectory,
     feed_forward,
     lqr,
@@ -33,9 +34,9 @@ from . import _flatflight
 
 __all__ = [
     "Circle", "ConfigError", "Error", "FigureEight", "Hover", "InfeasibleTrajectoryError",
-    "LqrError", "Trajectory", "TrackingController", "config_yaml", "design_gains",
-    "feed_forward", "fly", "lqr", "reference_input", "reference_state", "thrust_acceleration",
-    "thrust_attitude_from_acceleration", "wrap_angle", "yaw_rate_command",
+    "LqrError", "MinSnapTrajectory", "Trajectory", "TrackingController", "config_yaml",
+    "design_gains", "feed_forward", "fly", "lqr", "reference_input", "reference_state",
+    "thrust_acceleration", "thrust_attitude_from_acceleration", "wrap_angle", "yaw_rate_command",
 ]
 
 

@@ -33,6 +33,22 @@ def test_trajectory_scalar_and_array_sampling_agree():
     assert f.omega_radps == pytest.approx(4 * math.pi / 15, abs=1e-15)
 
 
+def test_min_snap_waypoints_match_the_cli_reference():
+    pts = [[0.0, 0.0, -1.0], [1.0, 0.0, -1.5], [1.0, 1.0, -1.0]]
+    traj = flatflight.MinSnapTrajectory(pts, segment_s=[2.0, 3.0])
+    assert traj.knot_times_s == [0.0, 2.0, 5.0]
+    np.testing.assert_allclose(traj.sample(2.0)["p_ned_m"], pts[1], atol=1e-9)
+    np.testing.assert_allclose(traj.sample(5.0)["v_ned_mps"], np.zeros(3), atol=1e-9)
+    out = run_cli("reference", "--set", "trajectory.type=waypoints",
+                  "--set", "trajectory.waypoints_ned_m=[[0,0,-1],[1,0,-1.5],[1,1,-1]]",
+                  "--set", "trajectory.segment_s=[2,3]").stdout.strip().splitlines()
+    row = [float(v) for v in out[1 + 137].split(",")]
+    y = traj.sample(row[0])
+    assert max(abs(row[1 + k] - y["p_ned_m"][k]) for k in range(3)) <= SAME
+    with pytest.raises(flatflight.ConfigError, match="one per segment"):
+        flatflight.MinSnapTrajectory(pts, segment_s=[1.0])
+
+
 def test_eq29_matches_the_formula():
     f = flatflight.FigureEight()
     w, t = 4 * math.pi / 15, 2.7

@@ -187,11 +187,15 @@ void parse_trajectory(Section s, TrajectoryConfig& t, const ConfigDefaults& d) {
     t.type = TrajectoryConfig::Type::kCircle;
   else if (type == "hover")
     t.type = TrajectoryConfig::Type::kHover;
+  else if (type == "waypoints")
+    t.type = TrajectoryConfig::Type::kWaypoints;
   else
-    fail(s.key("type"), type, "use one of figure_eight, circle, hover");
+    fail(s.key("type"), type, "use one of figure_eight, circle, hover, waypoints");
 
   HeadingProfile h;
-  h.mode = t.type == TrajectoryConfig::Type::kHover ? HeadingProfile::Mode::kConstant : d.heading;
+  const bool periodic =
+      t.type == TrajectoryConfig::Type::kFigureEight || t.type == TrajectoryConfig::Type::kCircle;
+  h.mode = periodic ? d.heading : HeadingProfile::Mode::kConstant;
   std::string mode;
   s.text("heading", mode);
   if (!mode.empty()) {
@@ -219,6 +223,34 @@ void parse_trajectory(Section s, TrajectoryConfig& t, const ConfigDefaults& d) {
   c.heading = h;
   s.vec3("position_ned_m", t.hover.p_ned_m);
   t.hover.heading = h;
+  auto& w = t.waypoints;
+  if (s.has("waypoints_ned_m")) {
+    const YAML::Node list = s.raw("waypoints_ned_m");
+    if (!list.IsSequence())
+      fail(s.key("waypoints_ned_m"), scalar_text(list), "must be a list of [n, e, d] points");
+    w.waypoints_ned_m.clear();
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const std::string key = s.key("waypoints_ned_m") + "[" + std::to_string(i) + "]";
+      if (!list[i].IsSequence() || list[i].size() != 3)
+        fail(key, scalar_text(list[i]), "must be a list of 3 numbers");
+      Vec3 p;
+      for (std::size_t k = 0; k < 3; ++k)
+        p(static_cast<int>(k)) =
+            Section::parse_number(list[i][k], key + "[" + std::to_string(k) + "]");
+      w.waypoints_ned_m.push_back(p);
+    }
+  }
+  if (s.has("segment_s")) {
+    const YAML::Node list = s.raw("segment_s");
+    if (!list.IsSequence())
+      fail(s.key("segment_s"), scalar_text(list), "must be a list of numbers");
+    w.segment_s.clear();
+    for (std::size_t i = 0; i < list.size(); ++i)
+      w.segment_s.push_back(
+          Section::parse_number(list[i], s.key("segment_s") + "[" + std::to_string(i) + "]"));
+  }
+  s.number("speed_mps", w.speed_mps);
+  w.heading = h;
   s.finish();
   switch (t.type) {
     case TrajectoryConfig::Type::kFigureEight:
@@ -229,6 +261,9 @@ void parse_trajectory(Section s, TrajectoryConfig& t, const ConfigDefaults& d) {
       break;
     case TrajectoryConfig::Type::kHover:
       check(t.hover.validate(), "trajectory.");
+      break;
+    case TrajectoryConfig::Type::kWaypoints:
+      check(w.validate(), "trajectory.");
       break;
   }
 }
@@ -301,7 +336,10 @@ void parse_environment(Section s, sim::ScenarioParams& sc) {
 
 void parse_simulation(Section s, sim::SimulationParams& p, const TrajectoryConfig& t) {
   const double period = make_trajectory(t)->period_s();
-  p.duration_s = period > 0.0 ? 2.0 * period : 30.0;  // two laps
+  // Two laps of a periodic trajectory; a waypoint path once, then 5 s at the last point.
+  p.duration_s = t.type == TrajectoryConfig::Type::kWaypoints ? period + 5.0
+                 : period > 0.0                               ? 2.0 * period
+                                                              : 30.0;
   double laps = 0.0;
   s.number("laps", laps);
   if (s.has("laps")) {
@@ -366,6 +404,8 @@ const HeadingProfile& TrajectoryConfig::heading() const {
       return circle.heading;
     case Type::kHover:
       return hover.heading;
+    case Type::kWaypoints:
+      return waypoints.heading;
     case Type::kFigureEight:
       break;
   }
@@ -447,6 +487,8 @@ std::unique_ptr<Trajectory> make_trajectory(const TrajectoryConfig& c) {
       return std::make_unique<Circle>(c.circle);
     case TrajectoryConfig::Type::kHover:
       return std::make_unique<Hover>(c.hover);
+    case TrajectoryConfig::Type::kWaypoints:
+      return std::make_unique<MinSnapTrajectory>(c.waypoints);
     case TrajectoryConfig::Type::kFigureEight:
       break;
   }
@@ -508,9 +550,10 @@ std::string dump_config(const Config& c) {
 
   const auto& t = c.trajectory;
   e << YAML::Key << "trajectory" << YAML::Value << YAML::BeginMap;
-  const char* type = t.type == TrajectoryConfig::Type::kCircle  ? "circle"
-                     : t.type == TrajectoryConfig::Type::kHover ? "hover"
-                                                                : "figure_eight";
+  const char* type = t.type == TrajectoryConfig::Type::kCircle      ? "circle"
+                     : t.type == TrajectoryConfig::Type::kHover     ? "hover"
+                     : t.type == TrajectoryConfig::Type::kWaypoints ? "waypoints"
+                                                                    : "figure_eight";
   emit(e, "type", type);
   emit(e, "heading", to_string(t.heading().mode));
   emit(e, "psi0_rad", t.heading().psi0_rad);
@@ -526,6 +569,14 @@ std::string dump_config(const Config& c) {
     emit_vec(e, "center_ned_m", t.circle.center_ned_m);
     emit(e, "radius_m", t.circle.radius_m);
     emit(e, "period_s", t.circle.period_s);
+  } else if (t.type == TrajectoryConfig::Type::kWaypoints) {
+    e << YAML::Key << "waypoints_ned_m" << YAML::Value << YAML::BeginSeq;
+    for (const Vec3& p : t.waypoints.waypoints_ned_m)
+      e << YAML::Flow << YAML::BeginSeq << p.x() << p.y() << p.z() << YAML::EndSeq;
+    e << YAML::EndSeq;
+    if (!t.waypoints.segment_s.empty())
+      e << YAML::Key << "segment_s" << YAML::Value << YAML::Flow << t.waypoints.segment_s;
+    emit(e, "speed_mps", t.waypoints.speed_mps);
   } else {
     emit_vec(e, "position_ned_m", t.hover.p_ned_m);
   }

@@ -48,6 +48,28 @@ TEST(Config, FileValuesAndOverridesCombine) {
   EXPECT_TRUE(c.scenario.drag.enabled);
 }
 
+TEST(Config, WaypointTrajectory) {
+  const Config c = parse_config(
+      "trajectory:\n  type: waypoints\n  waypoints_ned_m: [[0, 0, -1], [2, 0, -1], [2, 2, -2]]\n"
+      "  segment_s: [3, 4]\n",
+      {});
+  ASSERT_EQ(c.trajectory.type, TrajectoryConfig::Type::kWaypoints);
+  EXPECT_EQ(c.trajectory.waypoints.waypoints_ned_m.size(), 3u);
+  EXPECT_EQ(c.trajectory.heading().mode, HeadingProfile::Mode::kConstant);
+  EXPECT_EQ(c.simulation.duration_s, 7.0 + 5.0);
+  EXPECT_EQ(dump_config(parse_config(dump_config(c), {})), dump_config(c));
+  EXPECT_TRUE(ThrowsWithMessage<ConfigError>(
+      [] {
+        parse_config("", {"trajectory.type=waypoints", "trajectory.waypoints_ned_m=[[0, 0]]"});
+      },
+      "trajectory.waypoints_ned_m[0] = '[0, 0]' is not allowed: must be a list of 3 numbers"));
+  EXPECT_TRUE(ThrowsWithMessage<ConfigError>(
+      [] {
+        parse_config("", {"trajectory.type=waypoints", "trajectory.waypoints_ned_m=[[0, 0, -1]]"});
+      },
+      "need at least 2"));
+}
+
 TEST(Config, DumpParsesBackToTheSameConfig) {
   const Config a = parse_config("", {"trajectory.heading=rate", "trajectory.heading_rate_radps=0.2",
                                      "vehicle.Jxz_kgm2=0.002", "controller.type=pid"});

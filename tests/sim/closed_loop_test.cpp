@@ -100,6 +100,26 @@ TEST(ClosedLoop, DragCompensationCancelsKnownRotorDrag) {
   EXPECT_LE(with, without / 5.0);
 }
 
+TEST(ClosedLoop, MinimumSnapWaypointPathIsFlown) {
+  const std::vector<std::string> box = {"trajectory.type=waypoints", "trajectory.speed_mps=0.6",
+                                        "trajectory.heading=rate",
+                                        "trajectory.heading_rate_radps=0.3"};
+  std::vector<std::string> ideal = box;
+  ideal.push_back("scenario=ideal");
+  const FlightResult r = fly(ideal);
+  ASSERT_FALSE(r.diverged) << r.message;
+  EXPECT_LE(max_axis(r.summary.max_abs_error_m), kIdealBound_m);
+  const FlightResult p = fly(box);
+  ASSERT_FALSE(p.diverged) << p.message;
+  EXPECT_LE(max_axis(p.summary.max_abs_error_m), kPaperRotatingHeadingBound_m);
+  // Too fast for a 35 deg tilt limit: refused before the flight.
+  EXPECT_TRUE(flatflight::testing::ThrowsWithMessage<InfeasibleTrajectoryError>(
+      [] {
+        fly({"trajectory.type=waypoints", "trajectory.speed_mps=3"});
+      },
+      "max_tilt_rad"));
+}
+
 TEST(ClosedLoop, HeadingTrackedThroughManyTurnsWithoutSpikeAtTheWrap) {
   // 1.2 rad/s for 60 s: more than 11 full turns, crossing +-pi 11 times.
   const std::vector<std::string> spin = {"trajectory.type=hover", "trajectory.heading=rate",

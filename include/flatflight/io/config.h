@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "flatflight/core/controller_params.h"
+#include "flatflight/core/min_snap_trajectory.h"
 #include "flatflight/core/pid_controller.h"
 #include "flatflight/core/position_controller.h"
 #include "flatflight/core/trajectories.h"
@@ -18,11 +19,12 @@
 namespace flatflight::io {
 
 struct TrajectoryConfig {
-  enum class Type { kFigureEight, kCircle, kHover };
+  enum class Type { kFigureEight, kCircle, kHover, kWaypoints };
   Type type = Type::kFigureEight;
   FigureEightParams figure_eight;
   CircleParams circle;
   HoverParams hover;
+  WaypointParams waypoints;
   const HeadingProfile& heading() const;
 };
 
