@@ -48,13 +48,17 @@ def _save(fig, path):
 
 
 def plot_commands(log, summary, config, path):
-    """Fig. 4: roll and pitch commands [deg] and speed [m/s] along one lap."""
-    lap = float(config["trajectory"].get("lap_s", config["trajectory"].get("period_s", 15.0)))
+    """Fig. 4: roll and pitch commands [deg] and speed [m/s] along one lap (or the flight)."""
+    traj = config["trajectory"]
+    lap = traj.get("lap_s", traj.get("period_s"))
     t = log["t_s"]
-    start = float(config["simulation"]["metrics_start_s"])
-    sel = (t >= start) & (t <= start + lap)
-    if not sel.any():
+    if lap is None:  # hover, waypoints: the whole flight
         sel = np.ones_like(t, dtype=bool)
+    else:
+        start = float(config["simulation"]["metrics_start_s"])
+        sel = (t >= start) & (t <= start + float(lap))
+        if not sel.any():
+            sel = np.ones_like(t, dtype=bool)
     fig, ax = plt.subplots(figsize=(8, 4.5))
     ax.plot(t[sel], np.degrees(log["roll_cmd_rad"][sel]), label="roll command [deg]")
     ax.plot(t[sel], np.degrees(log["pitch_cmd_rad"][sel]), label="pitch command [deg]")
