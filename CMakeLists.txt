@@ -40,6 +40,7 @@ add_library(flatflight_core
   src/core/control_model.cpp
   src/core/lqr.cpp
   src/core/tracking_controller.cpp
+  src/core/position_controller.cpp
   src/core/pid_controller.cpp
   src/core/controller_params.cpp
   src/core/command_limits.cpp

@@ -30,28 +30,17 @@ PidPositionController::PidPositionController(const VehicleParams& vehicle, const
 
 void PidPositionController::reset() {
   integral_.setZero();
-  has_prev_ = false;
-  prev_saturated_ = false;
-  last_command_ = AttitudeCommand{vehicle_.mass_kg * vehicle_.gravity_mps2, 0.0, 0.0, 0.0};
+  memory_.reset(AttitudeCommand{vehicle_.mass_kg * vehicle_.gravity_mps2, 0.0, 0.0, 0.0});
 }
 
 ControlOutput PidPositionController::step(double t_s, const ControlState& x) {
+  if (!StepMemory::valid(t_s, x)) return memory_.held();
   ControlOutput out;
-  if (!x.allFinite() || !std::isfinite(t_s)) {
-    out.command = last_command_;
-    out.flags = kInvalidMeasurement;
-    return out;
-  }
-  const FlatOutput y = trajectory_.sample(t_s);
-  out.x_ref << y.p_ned_m, y.v_ned_mps, y.psi_rad;
-  out.error = x - out.x_ref;
-  out.error(6) = wrap_angle(out.error(6));
-  const double dt = has_prev_ ? std::max(0.0, t_s - t_prev_s_) : 0.0;
-  t_prev_s_ = t_s;
-  has_prev_ = true;
+  StepMemory::track(trajectory_.sample(t_s), x, out);
+  const double dt = memory_.advance(t_s);
   const Vec3 e_p = -out.error.head<3>();
   const Vec3 e_v = -out.error.segment<3>(3);
-  if (!prev_saturated_)
+  if (memory_.integrating())
     integral_ = (integral_ + e_p * dt)
                     .cwiseMax(-params_.integrator_limit)
                     .cwiseMin(params_.integrator_limit);
@@ -61,10 +50,9 @@ ControlOutput PidPositionController::step(double t_s, const ControlState& x) {
   const LimitedAcceleration lim = limit_thrust_acceleration(u_p, vehicle_);
   out.flags |= lim.flags;
   out.u << lim.u_p_mps2, -params_.k_heading * out.error(6);
-  out.command =
-      attitude_command(lim.u_p_mps2, x(6), out.u(3), 0.0, vehicle_, last_command_, out.flags);
-  prev_saturated_ = out.saturated();
-  last_command_ = out.command;
+  out.command = attitude_command(lim.u_p_mps2, x(6), out.u(3), 0.0, vehicle_,
+                                 memory_.last_command(), out.flags);
+  memory_.finish(out);
   return out;
 }
 

@@ -41,29 +41,18 @@ TrackingController::TrackingController(const VehicleParams& vehicle, const Contr
 
 void TrackingController::reset() {
   integral_.setZero();
-  has_prev_ = false;
-  prev_saturated_ = false;
-  last_command_ = AttitudeCommand{vehicle_.mass_kg * vehicle_.gravity_mps2, 0.0, 0.0, 0.0};
+  memory_.reset(AttitudeCommand{vehicle_.mass_kg * vehicle_.gravity_mps2, 0.0, 0.0, 0.0});
 }
 
 ControlOutput TrackingController::step(double t_s, const ControlState& x) {
+  if (!StepMemory::valid(t_s, x)) return memory_.held();
   ControlOutput out;
-  if (!x.allFinite() || !std::isfinite(t_s)) {
-    out.command = last_command_;
-    out.flags = kInvalidMeasurement;
-    return out;
-  }
   const FlatOutput y = trajectory_.sample(t_s);
   const double g = vehicle_.gravity_mps2;
-  out.x_ref = reference_state(y);
-  out.error = x - out.x_ref;
-  out.error(6) = wrap_angle(out.error(6));
-
-  const double dt = has_prev_ ? std::max(0.0, t_s - t_prev_s_) : 0.0;
-  t_prev_s_ = t_s;
-  has_prev_ = true;
+  StepMemory::track(y, x, out);  // x_r of eq. (13) and x~ = x - x_r
+  const double dt = memory_.advance(t_s);
   // Conditional integration: no integration while the previous command was saturated.
-  if (!prev_saturated_) {
+  if (memory_.integrating()) {
     Vec4 De;
     De << out.error.head<3>(), out.error(6);
     integral_ = (integral_ + De * dt).cwiseMax(-integral_limit_).cwiseMin(integral_limit_);
@@ -111,14 +100,12 @@ ControlOutput TrackingController::step(double t_s, const ControlState& x) {
         std::clamp(-out.u(0) / g, -vehicle_.max_tilt_rad, vehicle_.max_tilt_rad);
     out.command.yaw_rate_radps =
         std::clamp(out.u(3), -vehicle_.max_yaw_rate_radps, vehicle_.max_yaw_rate_radps);
-    prev_saturated_ = out.saturated();
-    last_command_ = out.command;
+    memory_.finish(out);
     return out;
   }
   out.command = attitude_command(lim.u_p_mps2, x(6), out.u(3), ff_pitch_rate, vehicle_,
-                                 last_command_, out.flags);
-  prev_saturated_ = out.saturated();
-  last_command_ = out.command;
+                                 memory_.last_command(), out.flags);
+  memory_.finish(out);
   return out;
 }
 

@@ -34,10 +34,7 @@ class PidPositionController final : public PositionController {
   PidParams params_;
   const Trajectory& trajectory_;
   Vec3 integral_ = Vec3::Zero();
-  double t_prev_s_ = 0.0;
-  bool has_prev_ = false;
-  bool prev_saturated_ = false;
-  AttitudeCommand last_command_;
+  StepMemory memory_;
 };
 
 }  // namespace flatflight

@@ -2,8 +2,10 @@
 // Interface shared by the flatness tracking controller and the baselines: measured 7-state and
 // time in, attitude-controller command out.
 
+#include <cmath>
 #include <cstdint>
 
+#include "flatflight/core/flat_output.h"
 #include "flatflight/core/flatness_map.h"
 #include "flatflight/core/types.h"
 
@@ -28,6 +30,33 @@ struct ControlOutput {
   ControlInput u = ControlInput::Zero();      ///< total input after limits
   std::uint32_t flags = kControlOk;
   bool saturated() const { return (flags & (kThrustSaturated | kTiltSaturated)) != 0; }
+};
+
+/// What a position controller remembers between steps: the previous time (for dt), whether
+/// the previous command saturated (integrators freeze then) and the last command (held on a
+/// non-finite measurement).
+class StepMemory {
+ public:
+  void reset(const AttitudeCommand& hold);
+  /// False for a non-finite time or state; then `held()` is the step's output.
+  static bool valid(double t_s, const ControlState& x) {
+    return std::isfinite(t_s) && x.allFinite();
+  }
+  ControlOutput held() const;
+  /// Fills out.x_ref from the flat output and out.error = x - x_ref, heading wrapped.
+  static void track(const FlatOutput& y, const ControlState& x, ControlOutput& out);
+  /// Time since the previous step [s] (0 on the first step or when time runs backwards).
+  double advance(double t_s);
+  bool integrating() const { return !prev_saturated_; }
+  const AttitudeCommand& last_command() const { return last_command_; }
+  /// Records the step's output.
+  void finish(const ControlOutput& out);
+
+ private:
+  double t_prev_s_ = 0.0;
+  bool has_prev_ = false;
+  bool prev_saturated_ = false;
+  AttitudeCommand last_command_;
 };
 
 class PositionController {

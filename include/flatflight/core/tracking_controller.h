@@ -43,10 +43,7 @@ class TrackingController final : public PositionController {
   Eigen::Matrix<double, 4, 4> K2_;  ///< gain on the integral of D x~
   Vec4 integral_ = Vec4::Zero();
   Vec4 integral_limit_;
-  double t_prev_s_ = 0.0;
-  bool has_prev_ = false;
-  bool prev_saturated_ = false;
-  AttitudeCommand last_command_;
+  StepMemory memory_;
 };
 
 }  // namespace flatflight

@@ -1,0 +1,40 @@
+#include "flatflight/core/position_controller.h"
+
+#include <algorithm>
+
+#include "flatflight/core/rotation.h"
+
+namespace flatflight {
+
+void StepMemory::reset(const AttitudeCommand& hold) {
+  has_prev_ = false;
+  prev_saturated_ = false;
+  last_command_ = hold;
+}
+
+ControlOutput StepMemory::held() const {
+  ControlOutput out;
+  out.command = last_command_;
+  out.flags = kInvalidMeasurement;
+  return out;
+}
+
+void StepMemory::track(const FlatOutput& y, const ControlState& x, ControlOutput& out) {
+  out.x_ref << y.p_ned_m, y.v_ned_mps, y.psi_rad;
+  out.error = x - out.x_ref;
+  out.error(6) = wrap_angle(out.error(6));
+}
+
+double StepMemory::advance(double t_s) {
+  const double dt = has_prev_ ? std::max(0.0, t_s - t_prev_s_) : 0.0;
+  t_prev_s_ = t_s;
+  has_prev_ = true;
+  return dt;
+}
+
+void StepMemory::finish(const ControlOutput& out) {
+  prev_saturated_ = out.saturated();
+  last_command_ = out.command;
+}
+
+}  // namespace flatflight
