@@ -49,7 +49,12 @@ int main(int argc, char** argv) {
   compare->add_option("--out", compare_out, "output directory")->capture_default_str();
   compare->add_flag("--plot", compare_plot, "also write an overlay figure of every controller");
 
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // Help and version exit 0; every usage error exits 2 (CLI11's own codes vary).
+    return app.exit(e) == 0 ? 0 : 2;
+  }
   try {
     if (*reference) return run_reference(common, reference_out);
     if (*gains) return run_gains(common, gains_json);

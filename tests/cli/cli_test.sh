@@ -57,7 +57,11 @@ for f in m.csv thrust.csv tilt.csv ff.csv; do
 done
 [ ! -e "$TMP/neg" ] && [ ! -e "$TMP/fly_bad" ] && ok "no run directory after a refused flight" || bad "run dir written"
 [ -z "$(find "$TMP" -name '*.partial')" ] && ok "no partial files" || bad "partial files left"
-"$BIN" reference --bogus >/dev/null 2>&1 && bad "unknown flag accepted" || ok "unknown flag rejected"
+rc=0; "$BIN" reference --bogus >/dev/null 2>&1 || rc=$?
+[ "$rc" -eq 2 ] && ok "unknown flag: exit 2" || bad "unknown flag (rc=$rc)"
+rc=0; "$BIN" >/dev/null 2>&1 || rc=$?
+[ "$rc" -eq 2 ] && ok "no subcommand: exit 2" || bad "no subcommand (rc=$rc)"
+"$BIN" fly --help >/dev/null && ok "help exits 0" || bad "help exit code"
 
 # fly: outputs and determinism.
 "$BIN" fly --out "$TMP/f1" >/dev/null && "$BIN" fly --out "$TMP/f2" >/dev/null
