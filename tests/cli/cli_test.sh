@@ -71,6 +71,9 @@ grep -q '"rms_error_m"' "$TMP/f1/summary.json" && grep -q '"realtime_factor"' "$
   && ok "summary.json keys" || bad "summary keys"
 "$BIN" fly --config "$TMP/f1/config.yaml" --out "$TMP/f3" >/dev/null && cmp -s "$TMP/f1/log.csv" "$TMP/f3/log.csv" \
   && ok "the written config.yaml reproduces the flight" || bad "config.yaml replay"
+SRC="$(cd "$(dirname "$0")/../.." && pwd)"
+"$BIN" fly --config "$SRC/config/paper.yaml" --out "$TMP/f4" >/dev/null && cmp -s "$TMP/f1/log.csv" "$TMP/f4/log.csv" \
+  && ok "config/paper.yaml is the default flight" || bad "config/paper.yaml differs from the defaults"
 rc=0
 "$BIN" fly --set trajectory.lap_s=2.5 --set simulation.force=true --set simulation.divergence_limit_m=0.5 \
   --out "$TMP/div" >/dev/null 2>"$TMP/div.err" || rc=$?
