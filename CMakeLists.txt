@@ -71,6 +71,13 @@ set_target_properties(flatflight_sim PROPERTIES EXPORT_NAME sim OUTPUT_NAME flat
 target_link_libraries(flatflight_sim PUBLIC flatflight_core)
 flatflight_warnings(flatflight_sim)
 
+# --- flatflight::bridge: links to real autopilots (message encoding only, no I/O) --------------
+add_library(flatflight_bridge src/bridge/mavlink_attitude_target.cpp)
+add_library(flatflight::bridge ALIAS flatflight_bridge)
+set_target_properties(flatflight_bridge PROPERTIES EXPORT_NAME bridge OUTPUT_NAME flatflight_bridge)
+target_link_libraries(flatflight_bridge PUBLIC flatflight_core)
+flatflight_warnings(flatflight_bridge)
+
 # --- flatflight::io: configuration and file formats -------------------------------------------
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
@@ -112,7 +119,7 @@ endif()
 
 # --- install and package config so that find_package(flatflight) works -------------------------
 include(CMakePackageConfigHelpers)
-install(TARGETS flatflight_core flatflight_sim flatflight_io EXPORT flatflightTargets
+install(TARGETS flatflight_core flatflight_sim flatflight_bridge flatflight_io EXPORT flatflightTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/flatflight DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

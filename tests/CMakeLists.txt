@@ -26,6 +26,8 @@ flatflight_test(sim_tests
   sim/environment_test.cpp
   sim/closed_loop_test.cpp)
 flatflight_test(io_tests io/config_test.cpp io/flight_report_test.cpp)
+flatflight_test(bridge_tests bridge/mavlink_attitude_target_test.cpp)
+target_link_libraries(bridge_tests PRIVATE flatflight_bridge)
 
 if(FLATFLIGHT_BUILD_APP)
   add_test(NAME cli_tests COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh
