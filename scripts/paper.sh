@@ -4,7 +4,8 @@
 # gains and the feed-forward profile of Fig. 4. Everything lands in out/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DFLATFLIGHT_BUILD_PYTHON=ON >/dev/null
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DFLATFLIGHT_BUILD_PYTHON=ON \
+  -DFLATFLIGHT_BUILD_TESTS=OFF >/dev/null
 cmake --build build -j "$(nproc)"
 mkdir -p out
 ./build/flatflight gains
