@@ -31,11 +31,8 @@ struct Flight {
 };
 
 Flight fly_once(const io::Config& c) {
-  const auto trajectory = io::make_trajectory(c.trajectory);
-  const auto controller = io::make_controller(c, *trajectory);
-  const sim::Simulator simulator(c.vehicle, c.scenario, c.simulation);
   Flight f;
-  f.result = simulator.run(*controller, *trajectory);
+  f.result = io::fly(c);
   f.title =
       fmt::format("flight: scenario {}, controller {}, heading {}, {:.1f} s (errors from {:.1f} s)",
                   c.scenario.name, io::to_string(c.controller.type), heading_name(c),

@@ -365,12 +365,10 @@ PYBIND11_MODULE(_flatflight, m) {
       "_fly",
       [](const std::string& yaml, const std::vector<std::string>& overrides) {
         const io::Config c = io::parse_config(yaml, overrides);
-        const auto traj = io::make_trajectory(c.trajectory);
-        const auto ctrl = io::make_controller(c, *traj);
         sim::FlightResult r;
         {
           py::gil_scoped_release release;
-          r = sim::Simulator(c.vehicle, c.scenario, c.simulation).run(*ctrl, *traj);
+          r = io::fly(c);
         }
         const std::string heading = to_string(c.trajectory.heading().mode);
         const std::string summary =

@@ -20,7 +20,7 @@ ControlOutput StepMemory::held() const {
 }
 
 void StepMemory::track(const FlatOutput& y, const ControlState& x, ControlOutput& out) {
-  out.x_ref << y.p_ned_m, y.v_ned_mps, y.psi_rad;
+  out.x_ref = reference_state(y);
   out.error = x - out.x_ref;
   out.error(6) = wrap_angle(out.error(6));
 }

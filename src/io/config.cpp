@@ -502,6 +502,12 @@ std::unique_ptr<PositionController> make_controller(const Config& c, const Traje
   return std::make_unique<TrackingController>(believed, c.controller.lqr, t);
 }
 
+sim::FlightResult fly(const Config& c) {
+  const auto trajectory = make_trajectory(c.trajectory);
+  const auto controller = make_controller(c, *trajectory);
+  return sim::Simulator(c.vehicle, c.scenario, c.simulation).run(*controller, *trajectory);
+}
+
 namespace {
 void emit_vec(YAML::Emitter& e, const char* k, const Vec3& v) {
   e << YAML::Key << k << YAML::Value << YAML::Flow << YAML::BeginSeq << v.x() << v.y() << v.z()

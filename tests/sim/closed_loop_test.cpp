@@ -15,10 +15,7 @@ constexpr double kPaperRotatingHeadingBound_m = 0.15;
 constexpr double kIdealBound_m = 0.005;
 
 FlightResult fly(const std::vector<std::string>& overrides) {
-  const io::Config c = io::parse_config("", overrides);
-  const auto traj = io::make_trajectory(c.trajectory);
-  const auto ctrl = io::make_controller(c, *traj);
-  return Simulator(c.vehicle, c.scenario, c.simulation).run(*ctrl, *traj);
+  return io::fly(io::parse_config("", overrides));
 }
 
 double max_axis(const AxisStats& a) { return std::max({a.north, a.east, a.down}); }

@@ -80,6 +80,10 @@ std::unique_ptr<Trajectory> make_trajectory(const TrajectoryConfig& c);
 /// vehicle as the controller believes it (scenario mismatch applied).
 std::unique_ptr<PositionController> make_controller(const Config& c, const Trajectory& trajectory);
 
+/// Flies the configured controller along the configured trajectory in the configured
+/// scenario (the one flight that `flatflight fly`, the Python module and the tests make).
+sim::FlightResult fly(const Config& c);
+
 /// The config as YAML text, every value explicit (for `flatflight config` and run records).
 std::string dump_config(const Config& c);
 
