@@ -42,6 +42,7 @@ add_library(flatflight_core
   src/core/tracking_controller.cpp
   src/core/position_controller.cpp
   src/core/pid_controller.cpp
+  src/core/se3_controller.cpp
   src/core/controller_params.cpp
   src/core/command_limits.cpp
   src/core/validation.cpp

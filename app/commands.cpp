@@ -61,6 +61,11 @@ int run_reference(const CommonOptions& o, const std::optional<std::string>& out_
   const double period = trajectory->period_s();
   const double duration =
       c.reference.duration_s > 0.0 ? c.reference.duration_s : (period > 0.0 ? period : 10.0);
+  if (duration * c.reference.rate_hz > io::kMaxReferenceRows)
+    throw ConfigError(fmt::format(
+        "reference.rate_hz = {} over {} s is not allowed: at most 1e7 rows (lower the rate or "
+        "set reference.duration_s)",
+        c.reference.rate_hz, duration));
   const VehicleParams v = c.vehicle.controller_view({});
   check_feasible(*trajectory, v, 0.0, duration, 1.0 / c.reference.rate_hz);
   const std::string csv = io::reference_csv(*trajectory, v, c.reference.rate_hz, duration);
@@ -88,28 +93,28 @@ int run_config(const CommonOptions& o) {
 
 int run_fly(const CommonOptions& o, const std::string& out_dir, bool with_plot) {
   const io::Config c = load(o, HeadingProfile::Mode::kRotating);
+  io::RunDirectory out(out_dir);  // refuses a directory it may not replace before flying
   const Flight f = fly_once(c);
-  io::ensure_directory(out_dir);
-  io::write_file_atomically(out_dir + "/log.csv", io::flight_log_csv(f.result.log));
+  out.write("log.csv", io::flight_log_csv(f.result.log));
   const auto j =
       io::summary_json(f.result.summary, c.scenario.name, io::to_string(c.controller.type),
                        heading_name(c), f.result.diverged, f.result.message);
-  io::write_file_atomically(out_dir + "/summary.json", j.dump(2) + "\n");
-  io::write_file_atomically(out_dir + "/config.yaml", io::dump_config(c));
+  out.write("summary.json", j.dump(2) + "\n");
+  out.write("config.yaml", io::dump_config(c));
+  if (with_plot && !f.result.diverged) plot("fly '" + out.staging() + "'");
+  out.commit();
   std::cout << io::summary_table(f.result.summary, f.title);
-  std::cout << "wrote " << out_dir << "/log.csv, summary.json, config.yaml\n";
+  std::cout << "wrote " << out_dir << "/log.csv, summary.json, config.yaml"
+            << (with_plot && !f.result.diverged ? " and figures" : "") << "\n";
   if (f.result.diverged) {
     std::cerr << "flatflight fly: " << f.result.message << " (log written up to that time)\n";
     return kExitDiverged;
   }
-  if (with_plot) plot("fly '" + out_dir + "'");
   return 0;
 }
 
 int run_compare(const CommonOptions& o, const std::string& out_dir, bool with_plot) {
   const io::Config base = load(o, HeadingProfile::Mode::kRotating);
-  const io::ControllerType types[] = {io::ControllerType::kFlatness, io::ControllerType::kLqrNoFF,
-                                      io::ControllerType::kPid, io::ControllerType::kSmallAngle};
   nlohmann::json rows = nlohmann::json::array();
   std::string csv =
       "controller,rms_north_m,rms_east_m,rms_down_m,rms_3d_m,max_3d_m,rms_heading_rad,"
@@ -120,20 +125,16 @@ int run_compare(const CommonOptions& o, const std::string& out_dir, bool with_pl
   table += fmt::format("  {:<12}{:>10}{:>10}{:>10}{:>10}{:>10}{:>12}{:>10}{:>9}\n", "controller",
                        "rms N [m]", "rms E [m]", "rms D [m]", "rms 3d", "max 3d", "rms psi",
                        "ratio", "status");
-  io::ensure_directory(out_dir);
+  io::RunDirectory out(out_dir);
   double flatness_rms = 0.0;
-  for (const auto type : types) {
+  for (const auto type : io::controller_types()) {
     io::Config c = base;
-    c.controller.type = type;
-    c.controller.lqr.feed_forward = type != io::ControllerType::kLqrNoFF;
-    c.controller.lqr.inverse_map = type == io::ControllerType::kSmallAngle
-                                       ? ControllerParams::InverseMap::kSmallAngleZeroYaw
-                                       : ControllerParams::InverseMap::kExact;
+    c.controller.select(type);
     const Flight f = fly_once(c);
     const auto& s = f.result.summary;
     if (type == io::ControllerType::kFlatness) flatness_rms = s.rms_error_m.norm3d;
     const std::string name = io::to_string(type);
-    io::write_file_atomically(out_dir + "/log_" + name + ".csv", io::flight_log_csv(f.result.log));
+    out.write("log_" + name + ".csv", io::flight_log_csv(f.result.log));
     rows.push_back(io::summary_json(s, c.scenario.name, name, heading_name(c), f.result.diverged,
                                     f.result.message));
     csv += fmt::format("{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{}\n", name,
@@ -148,10 +149,11 @@ int run_compare(const CommonOptions& o, const std::string& out_dir, bool with_pl
         f.result.diverged ? "diverged" : "ok");
   }
   table += "  (ratio: rms 3d error over the flatness controller's)\n";
-  io::write_file_atomically(out_dir + "/compare.csv", csv);
-  io::write_file_atomically(out_dir + "/compare.json", rows.dump(2) + "\n");
+  out.write("compare.csv", csv);
+  out.write("compare.json", rows.dump(2) + "\n");
+  if (with_plot) plot("compare '" + out.staging() + "'");
+  out.commit();
   std::cout << table << "wrote " << out_dir << "/compare.csv, compare.json, log_*.csv\n";
-  if (with_plot) plot("compare '" + out_dir + "'");
   return 0;
 }
 

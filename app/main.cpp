@@ -2,6 +2,7 @@
 
 #include <CLI/CLI.hpp>
 #include <iostream>
+#include <new>
 
 #include "commands.h"
 #include "flatflight/core/errors.h"
@@ -16,7 +17,16 @@ int main(int argc, char** argv) {
     sub->add_option("--config", common.config_path, "YAML configuration file")
         ->check(CLI::ExistingFile);
     sub->add_option("--set", common.overrides,
-                    "override a value: section.key=value (repeatable), e.g. trajectory.lap_s=12");
+                    "override a value: section.key=value (repeatable), e.g. trajectory.lap_s=12")
+        ->check(CLI::Validator(
+            [](const std::string& s) {
+              const auto eq = s.find('=');
+              return eq == std::string::npos || eq == 0 || eq + 1 == s.size()
+                         ? std::string("--set takes section.key=value, got '") +
+                               s.substr(0, 80) + "'"
+                         : std::string();
+            },
+            "KEY=VALUE"));
   };
 
   std::optional<std::string> reference_out;
@@ -63,6 +73,10 @@ int main(int argc, char** argv) {
     if (*compare) return run_compare(common, compare_out, compare_plot);
   } catch (const flatflight::Error& e) {
     std::cerr << "flatflight: error: " << e.what() << "\n";
+    return 1;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "flatflight: error: out of memory (the configuration asks for more than this "
+                 "machine has; no output was written)\n";
     return 1;
   } catch (const std::exception& e) {
     std::cerr << "flatflight: unexpected error: " << e.what() << "\n";

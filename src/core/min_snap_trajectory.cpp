@@ -27,6 +27,10 @@ std::string WaypointParams::validate() const {
   if (waypoints_ned_m.size() < 2)
     return "waypoints_ned_m: " + std::to_string(waypoints_ned_m.size()) +
            " waypoints is not allowed: need at least 2";
+  // The dense solve is cubic in the number of segments: 200 waypoints take about 1.4 s.
+  if (waypoints_ned_m.size() > kMaxWaypoints)
+    return "waypoints_ned_m: " + std::to_string(waypoints_ned_m.size()) +
+           " waypoints is not allowed: at most " + std::to_string(kMaxWaypoints);
   for (size_t i = 0; i < waypoints_ned_m.size(); ++i)
     if (!waypoints_ned_m[i].allFinite())
       return "waypoints_ned_m[" + std::to_string(i) + "] must be finite";

@@ -16,6 +16,15 @@ std::string PidParams::validate() const {
                       check_nonnegative("integrator_limit", integrator_limit)});
 }
 
+PidParams PidParams::tuned(double w, double authority) {
+  PidParams p;
+  p.kp = Vec3::Constant(3.0 * w * w);
+  p.kd = Vec3::Constant(3.0 * w);
+  p.ki = Vec3::Constant(w * w * w);
+  p.integrator_limit = Vec3::Constant(authority / (w * w * w));
+  return p;
+}
+
 void PidParams::check() const {
   if (auto m = validate(); !m.empty()) throw ConfigError("controller.pid: " + m);
 }
@@ -36,7 +45,8 @@ void PidPositionController::reset() {
 ControlOutput PidPositionController::step(double t_s, const ControlState& x) {
   if (!StepMemory::valid(t_s, x)) return memory_.held();
   ControlOutput out;
-  StepMemory::track(trajectory_.sample(t_s), x, out);
+  const FlatOutput y = trajectory_.sample(t_s);
+  StepMemory::track(y, x, out);
   const double dt = memory_.advance(t_s);
   const Vec3 e_p = -out.error.head<3>();
   const Vec3 e_v = -out.error.segment<3>(3);
@@ -44,12 +54,15 @@ ControlOutput PidPositionController::step(double t_s, const ControlState& x) {
     integral_ = (integral_ + e_p * dt)
                     .cwiseMax(-params_.integrator_limit)
                     .cwiseMin(params_.integrator_limit);
-  out.u_ref << 0.0, 0.0, -vehicle_.gravity_mps2, 0.0;
+  if (params_.feed_forward)
+    out.u_ref = reference_input(y, vehicle_.gravity_mps2);
+  else
+    out.u_ref << 0.0, 0.0, -vehicle_.gravity_mps2, 0.0;
   const Vec3 u_p = out.u_ref.head<3>() + params_.kp.cwiseProduct(e_p) +
                    params_.ki.cwiseProduct(integral_) + params_.kd.cwiseProduct(e_v);
   const LimitedAcceleration lim = limit_thrust_acceleration(u_p, vehicle_);
   out.flags |= lim.flags;
-  out.u << lim.u_p_mps2, -params_.k_heading * out.error(6);
+  out.u << lim.u_p_mps2, out.u_ref(3) - params_.k_heading * out.error(6);
   out.command = attitude_command(lim.u_p_mps2, x(6), out.u(3), 0.0, vehicle_,
                                  memory_.last_command(), out.flags);
   memory_.finish(out);

@@ -9,6 +9,7 @@ namespace flatflight {
 void StepMemory::reset(const AttitudeCommand& hold) {
   has_prev_ = false;
   prev_saturated_ = false;
+  prev_heading_saturated_ = false;
   last_command_ = hold;
 }
 
@@ -34,6 +35,7 @@ double StepMemory::advance(double t_s) {
 
 void StepMemory::finish(const ControlOutput& out) {
   prev_saturated_ = out.saturated();
+  prev_heading_saturated_ = out.heading_saturated();
   last_command_ = out.command;
 }
 

@@ -51,12 +51,12 @@ ControlOutput TrackingController::step(double t_s, const ControlState& x) {
   const double g = vehicle_.gravity_mps2;
   StepMemory::track(y, x, out);  // x_r of eq. (13) and x~ = x - x_r
   const double dt = memory_.advance(t_s);
-  // Conditional integration: no integration while the previous command was saturated.
-  if (memory_.integrating()) {
-    Vec4 De;
-    De << out.error.head<3>(), out.error(6);
-    integral_ = (integral_ + De * dt).cwiseMax(-integral_limit_).cwiseMin(integral_limit_);
-  }
+  // Conditional integration: the position integrators stop while the previous thrust
+  // acceleration was clamped, the heading integrator while the yaw rate was.
+  Vec4 De = Vec4::Zero();
+  if (memory_.integrating()) De.head<3>() = out.error.head<3>();
+  if (memory_.integrating_heading()) De(3) = out.error(6);
+  integral_ = (integral_ + De * dt).cwiseMax(-integral_limit_).cwiseMin(integral_limit_);
 
   // Feed-forward u_r (eqs. 27-28) and its tilt rates for the yaw-rate command (eq. 23).
   double ff_pitch_rate = 0.0;
@@ -93,13 +93,18 @@ ControlOutput TrackingController::step(double t_s, const ControlState& x) {
 
   if (params_.inverse_map == ControllerParams::InverseMap::kSmallAngleZeroYaw) {
     // Cowling-style small-angle map, heading assumed zero: the baseline the paper improves on.
-    out.command.thrust_N =
-        std::clamp(-vehicle_.mass_kg * out.u(2), vehicle_.min_thrust_N, vehicle_.max_thrust_N);
-    out.command.roll_rad = std::clamp(out.u(1) / g, -vehicle_.max_tilt_rad, vehicle_.max_tilt_rad);
-    out.command.pitch_rad =
-        std::clamp(-out.u(0) / g, -vehicle_.max_tilt_rad, vehicle_.max_tilt_rad);
-    out.command.yaw_rate_radps =
-        std::clamp(out.u(3), -vehicle_.max_yaw_rate_radps, vehicle_.max_yaw_rate_radps);
+    // Its own clamps set the same flags as the exact map's, so the integrators freeze alike.
+    const auto clamp_flag = [&out](double v, double lo, double hi, std::uint32_t flag) {
+      if (v < lo || v > hi) out.flags |= flag;
+      return std::clamp(v, lo, hi);
+    };
+    const double tilt = vehicle_.max_tilt_rad;
+    out.command.thrust_N = clamp_flag(-vehicle_.mass_kg * out.u(2), vehicle_.min_thrust_N,
+                                      vehicle_.max_thrust_N, kThrustSaturated);
+    out.command.roll_rad = clamp_flag(out.u(1) / g, -tilt, tilt, kTiltSaturated);
+    out.command.pitch_rad = clamp_flag(-out.u(0) / g, -tilt, tilt, kTiltSaturated);
+    out.command.yaw_rate_radps = clamp_flag(out.u(3), -vehicle_.max_yaw_rate_radps,
+                                            vehicle_.max_yaw_rate_radps, kYawRateSaturated);
     memory_.finish(out);
     return out;
   }

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "flatflight/core/errors.h"
+#include "flatflight/core/validation.h"
 
 namespace flatflight {
 namespace {
@@ -76,7 +77,8 @@ std::string FigureEightParams::validate() const {
   if (!std::isfinite(beta_m)) return "beta_m must be finite";
   if (!std::isfinite(gamma_m)) return "gamma_m must be finite";
   if (!std::isfinite(eta_m)) return "eta_m must be finite";
-  if (!finite_positive(lap_s)) return "lap_s must be a finite number > 0";
+  if (!finite_positive(lap_s) || lap_s > 1e5)
+    return rule_broken("lap_s", lap_s, "must be in (0, 1e5] s");
   return validate_heading(heading);
 }
 
@@ -104,7 +106,8 @@ FlatOutput FigureEight::sample(double t) const {
 std::string CircleParams::validate() const {
   if (!center_ned_m.allFinite()) return "center_ned_m must be finite";
   if (!finite_positive(radius_m)) return "radius_m must be a finite number > 0";
-  if (!finite_positive(period_s)) return "period_s must be a finite number > 0";
+  if (!finite_positive(period_s) || period_s > 1e5)
+    return rule_broken("period_s", period_s, "must be in (0, 1e5] s");
   return validate_heading(heading);
 }
 

@@ -9,14 +9,24 @@
 #include <sstream>
 
 #include "flatflight/core/errors.h"
+#include "flatflight/core/se3_controller.h"
 #include "flatflight/core/tracking_controller.h"
 #include "flatflight/sim/attitude_controller.h"
 
 namespace flatflight::io {
 namespace {
 
+// A value echoed in a message is cut to this many characters (a 4 MB list must not give a
+// 4 MB message).
+constexpr std::size_t kEchoLimit = 80;
+
+std::string echo(const std::string& value) {
+  if (value.size() <= kEchoLimit) return value;
+  return value.substr(0, kEchoLimit) + "... (" + std::to_string(value.size()) + " characters)";
+}
+
 [[noreturn]] void fail(const std::string& key, const std::string& value, const std::string& rule) {
-  throw ConfigError(key + " = '" + value + "' is not allowed: " + rule);
+  throw ConfigError(echo(key) + " = '" + echo(value) + "' is not allowed: " + rule);
 }
 
 std::string scalar_text(const YAML::Node& n) {
@@ -38,9 +48,14 @@ class Section {
 
   std::string key(const std::string& k) const { return path_.empty() ? k : path_ + "." + k; }
 
+  // True when the key holds a value. An explicit null (`key: ~`, `key:`, Python None) is an
+  // error rather than a silent default.
   bool has(const std::string& k) {
     known_.insert(k);
-    return node_ && node_.IsMap() && node_[k] && !node_[k].IsNull();
+    if (!(node_ && node_.IsMap() && node_[k])) return false;
+    if (node_[k].IsNull())
+      fail(key(k), "null", "must have a value (leave the key out to use the default)");
+    return true;
   }
 
   YAML::Node raw(const std::string& k) { return has(k) ? node_[k] : YAML::Node(); }
@@ -98,7 +113,10 @@ class Section {
   void finish() const {
     if (!node_ || !node_.IsMap()) return;
     for (const auto& kv : node_) {
-      const std::string k = kv.first.as<std::string>();
+      if (!kv.first.IsScalar())
+        fail((path_.empty() ? "config" : path_) + " key", scalar_text(kv.first),
+             "keys must be plain words");
+      const std::string k = kv.first.Scalar();
       if (!known_.count(k)) {
         std::string allowed;
         for (const auto& a : known_) allowed += (allowed.empty() ? "" : ", ") + a;
@@ -272,8 +290,8 @@ void parse_controller(Section s, ControllerConfig& c, const sim::VehicleModel& v
   std::string type = to_string(c.type);
   s.text("type", type);
   const auto parsed = parse_controller_type(type);
-  if (!parsed) fail(s.key("type"), type, "use one of flatness, lqr_no_ff, pid, small_angle");
-  c.type = *parsed;
+  if (!parsed)
+    fail(s.key("type"), type, "use one of flatness, lqr_no_ff, pid, pid_ff, se3, small_angle");
   auto& p = c.lqr;
   s.vec3("q_position", p.q_position);
   s.vec3("q_velocity", p.q_velocity);
@@ -290,11 +308,18 @@ void parse_controller(Section s, ControllerConfig& c, const sim::VehicleModel& v
   for (const char* k : {"tilt_lead_s", "thrust_lead_s"})
     if (s.has(k) && scalar_text(s.raw(k)) != "auto")
       s.number(k, std::string(k) == "tilt_lead_s" ? p.tilt_lead_s : p.thrust_lead_s);
-  p.feed_forward = c.type != ControllerType::kLqrNoFF;
-  p.inverse_map = c.type == ControllerType::kSmallAngle
-                      ? ControllerParams::InverseMap::kSmallAngleZeroYaw
-                      : ControllerParams::InverseMap::kExact;
+  c.select(*parsed);
   Section pid = s.sub("pid");
+  double w = PidParams::kDefaultBandwidth_radps;
+  pid.number("bandwidth_radps", w);
+  if (pid.has("bandwidth_radps")) {
+    if (!(w > 0.0 && w <= 100.0))
+      fail(pid.key("bandwidth_radps"), scalar_text(pid.raw("bandwidth_radps")),
+           "must be in (0, 100] rad/s");
+    const bool ff = c.pid.feed_forward;
+    c.pid = PidParams::tuned(w, PidParams::kDefaultIntegratorAuthority_mps2);
+    c.pid.feed_forward = ff;
+  }
   pid.vec3("kp", c.pid.kp);
   pid.vec3("ki", c.pid.ki);
   pid.vec3("kd", c.pid.kd);
@@ -346,6 +371,9 @@ void parse_simulation(Section s, sim::SimulationParams& p, const TrajectoryConfi
     if (!(laps > 0.0 && period > 0.0))
       fail(s.key("laps"), std::to_string(laps), "must be > 0, for a trajectory with a period");
     p.duration_s = laps * period;
+    if (p.duration_s > sim::kMaxDuration_s)
+      fail(s.key("laps"), scalar_text(s.raw("laps")),
+           "laps of " + std::to_string(period) + " s must last at most 1e5 s");
   }
   s.number("duration_s", p.duration_s);
   if (s.has("laps") && s.has("duration_s"))
@@ -398,6 +426,11 @@ void apply_override(YAML::Node& root, const std::string& o) {
 
 }  // namespace
 
+namespace {
+Config parse_config_tree(const std::string& text, const std::vector<std::string>& overrides,
+                         const ConfigDefaults& defaults, const std::string& source);
+}  // namespace
+
 const HeadingProfile& TrajectoryConfig::heading() const {
   switch (type) {
     case Type::kCircle:
@@ -420,21 +453,57 @@ const char* to_string(ControllerType t) {
       return "lqr_no_ff";
     case ControllerType::kPid:
       return "pid";
+    case ControllerType::kPidFF:
+      return "pid_ff";
+    case ControllerType::kSe3:
+      return "se3";
     case ControllerType::kSmallAngle:
       return "small_angle";
   }
   return "?";
 }
 
+const std::vector<ControllerType>& controller_types() {
+  static const std::vector<ControllerType> all = {
+      ControllerType::kFlatness, ControllerType::kLqrNoFF, ControllerType::kPid,
+      ControllerType::kPidFF,    ControllerType::kSe3,     ControllerType::kSmallAngle};
+  return all;
+}
+
 std::optional<ControllerType> parse_controller_type(const std::string& s) {
-  for (auto t : {ControllerType::kFlatness, ControllerType::kLqrNoFF, ControllerType::kPid,
-                 ControllerType::kSmallAngle})
+  for (auto t : controller_types())
     if (s == to_string(t)) return t;
   return std::nullopt;
 }
 
+void ControllerConfig::select(ControllerType t) {
+  type = t;
+  lqr.feed_forward = t != ControllerType::kLqrNoFF;
+  lqr.inverse_map = t == ControllerType::kSmallAngle
+                        ? ControllerParams::InverseMap::kSmallAngleZeroYaw
+                        : ControllerParams::InverseMap::kExact;
+  pid.feed_forward = t == ControllerType::kPidFF;
+}
+
 Config parse_config(const std::string& text, const std::vector<std::string>& overrides,
                     const ConfigDefaults& defaults, const std::string& source) {
+  if (text.size() > kMaxConfigBytes)
+    throw ConfigError(source + ": " + std::to_string(text.size()) +
+                      " bytes is not allowed: a configuration may have at most 1 MiB");
+  for (const auto& o : overrides)
+    if (o.size() > kMaxConfigBytes)
+      throw ConfigError("--set '" + echo(o) + "' is not allowed: at most 1 MiB");
+  try {
+    return parse_config_tree(text, overrides, defaults, source);
+  } catch (const YAML::Exception& e) {
+    // Anything yaml-cpp still objects to (a construct no rule above names) stays a config error.
+    throw ConfigError(source + ": " + echo(e.what()));
+  }
+}
+
+namespace {
+Config parse_config_tree(const std::string& text, const std::vector<std::string>& overrides,
+                         const ConfigDefaults& defaults, const std::string& source) {
   YAML::Node root;
   try {
     root = text.empty() ? YAML::Node(YAML::NodeType::Map) : YAML::Load(text);
@@ -464,19 +533,28 @@ Config parse_config(const std::string& text, const std::vector<std::string>& ove
   if (!(c.reference.duration_s >= 0.0 && c.reference.duration_s <= 1e5))
     fail("reference.duration_s", std::to_string(c.reference.duration_s),
          "must be in [0, 1e5] (0: one lap)");
+  if (c.reference.rate_hz * c.reference.duration_s > kMaxReferenceRows)
+    fail("reference.rate_hz", std::to_string(c.reference.rate_hz),
+         "rate_hz * duration_s must be at most 1e7 rows (" +
+             std::to_string(c.reference.duration_s) + " s)");
   top.finish();
   return c;
 }
+}  // namespace
 
 Config load_config(const std::optional<std::string>& path,
                    const std::vector<std::string>& overrides, const ConfigDefaults& defaults) {
   std::string text;
   if (path) {
-    std::ifstream in(*path);
+    std::ifstream in(*path, std::ios::binary);
     if (!in) throw ConfigError("--config " + *path + ": cannot read the file");
-    std::stringstream ss;
-    ss << in.rdbuf();
-    text = ss.str();
+    // Read at most one byte past the limit: a huge file is refused without loading it.
+    text.resize(kMaxConfigBytes + 1);
+    in.read(text.data(), static_cast<std::streamsize>(text.size()));
+    text.resize(static_cast<std::size_t>(in.gcount()));
+    if (text.size() > kMaxConfigBytes)
+      throw ConfigError("--config " + *path +
+                        ": the file is larger than the 1 MiB a configuration may have");
   }
   return parse_config(text, overrides, defaults, path ? *path : "config");
 }
@@ -497,8 +575,17 @@ std::unique_ptr<Trajectory> make_trajectory(const TrajectoryConfig& c) {
 
 std::unique_ptr<PositionController> make_controller(const Config& c, const Trajectory& t) {
   const VehicleParams believed = c.vehicle.controller_view(c.scenario.mismatch);
-  if (c.controller.type == ControllerType::kPid)
-    return std::make_unique<PidPositionController>(believed, c.controller.pid, t);
+  switch (c.controller.type) {
+    case ControllerType::kPid:
+    case ControllerType::kPidFF:
+      return std::make_unique<PidPositionController>(believed, c.controller.pid, t);
+    case ControllerType::kSe3:
+      return std::make_unique<Se3PositionController>(believed, c.controller.pid, t);
+    case ControllerType::kFlatness:
+    case ControllerType::kLqrNoFF:
+    case ControllerType::kSmallAngle:
+      break;
+  }
   return std::make_unique<TrackingController>(believed, c.controller.lqr, t);
 }
 

@@ -28,7 +28,7 @@ std::string reference_csv(const Trajectory& trajectory, const VehicleParams& v, 
           fmt::format("trajectory singular at t = {} s: {}", t, to_string(ff.status)));
     // 17 significant digits: the CSV reproduces the library's doubles exactly.
     out += fmt::format(
-        "{:.4f},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:."
+        "{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:."
         "17g}\n",
         t, y.p_ned_m.x(), y.p_ned_m.y(), y.p_ned_m.z(), y.v_ned_mps.x(), y.v_ned_mps.y(),
         y.v_ned_mps.z(), wrap_angle(y.psi_rad), ff.command.thrust_N, ff.command.roll_rad,
@@ -46,7 +46,7 @@ std::string flight_log_csv(const std::vector<sim::LogRow>& log) {
   for (Eigen::Index i = 0; i < rotors; ++i) out += fmt::format(",rotor{}_radps", i + 1);
   out += ",err_n_m,err_e_m,err_d_m,err_psi_rad,flags,mixer_saturated\n";
   for (const auto& r : log) {
-    out += fmt::format("{:.4f}", r.t_s);
+    out += fmt::format("{}", r.t_s);  // shortest text that reads back exactly
     for (int i = 0; i < 7; ++i) out += fmt::format(",{:.9g}", r.x_ref(i));
     for (int i = 0; i < 7; ++i) out += fmt::format(",{:.9g}", r.x(i));
     out += fmt::format(",{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}", r.attitude.roll_rad,

@@ -1,5 +1,7 @@
 #include "flatflight/sim/airframe.h"
 
+#include <Eigen/SVD>
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -18,14 +20,43 @@ std::string AirframeParams::validate() const {
     if (rotors[i].spin != 1 && rotors[i].spin != -1)
       return rule_broken(name + ".spin", rotors[i].spin, "must be +1 or -1");
   }
-  if (auto m = first_error({check_positive("kf_N_per_radps2", kf_N_per_radps2),
-                            check_positive("km_Nm_per_radps2", km_Nm_per_radps2),
-                            check_positive("motor_tau_s", motor_tau_s),
-                            check_positive("max_speed_radps", max_speed_radps)});
+  if (auto m = first_error(
+          {check_range("kf_N_per_radps2", kf_N_per_radps2, 1e-12, 1.0, "must be in [1e-12, 1]"),
+           check_range("km_Nm_per_radps2", km_Nm_per_radps2, 1e-14, 1.0,
+                       "must be in [1e-14, 1]"),
+           check_range("motor_tau_s", motor_tau_s, 1e-4, 10.0, "must be in [1e-4, 10] s"),
+           check_range("max_speed_radps", max_speed_radps, 1.0, 1e5,
+                       "must be in [1, 1e5] rad/s (about 1 million rpm)")});
       !m.empty())
     return m;
-  return check_range("min_speed_radps", min_speed_radps, 0.0, max_speed_radps * (1.0 - 1e-12),
-                     "must be >= 0 and < max_speed_radps");
+  if (auto m = check_range("min_speed_radps", min_speed_radps, 0.0,
+                           max_speed_radps * (1.0 - 1e-12), "must be >= 0 and < max_speed_radps");
+      !m.empty())
+    return m;
+  // The rotors must be able to make any collective thrust, roll, pitch and yaw moment: the
+  // allocation matrix (thrust, roll, pitch, yaw rows) must have rank 4, judged on its rows
+  // scaled to unit size so that the arm length and km / kf do not matter.
+  const double arm = [&] {
+    double a = 0.0;
+    for (const auto& r : rotors) a = std::max(a, r.position_b_m.head<2>().norm());
+    return a;
+  }();
+  if (!(arm > 0.0) || !std::isfinite(arm))
+    return "rotors: every rotor sits on the body z axis: they cannot make roll or pitch moments";
+  Eigen::MatrixXd A(4, static_cast<Eigen::Index>(rotors.size()));
+  for (size_t i = 0; i < rotors.size(); ++i) {
+    const auto& r = rotors[i];
+    A.col(static_cast<Eigen::Index>(i)) << 1.0, -r.position_b_m.y() / arm,
+        r.position_b_m.x() / arm, -r.spin;
+  }
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(A);
+  const auto sv = svd.singularValues();
+  if (sv(3) < 1e-6 * sv(0))
+    return "rotors: this layout cannot make every combination of thrust, roll, pitch and yaw "
+           "moment (the allocation matrix has rank < 4: rotors at the same place, all on one "
+           "line, or spins that do not balance); place them around the centre with alternating "
+           "spins";
+  return {};
 }
 
 double AirframeParams::max_thrust_N() const {

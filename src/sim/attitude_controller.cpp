@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <complex>
+#include <sstream>
 
 #include "flatflight/core/assert.h"
 #include "flatflight/core/validation.h"
@@ -10,17 +11,21 @@
 namespace flatflight::sim {
 
 std::string AttitudeControllerParams::validate() const {
-  if (auto m = first_error({check_positive("rate_hz", rate_hz),
+  if (auto m = first_error({check_range("rate_hz", rate_hz, 1.0, 1e5, "must be in [1, 1e5] Hz"),
                             check_positive("bandwidth_radps", bandwidth_radps),
                             check_positive("damping", damping),
                             check_positive("yaw_rate_bandwidth_radps", yaw_rate_bandwidth_radps)});
       !m.empty())
     return m;
+  // A sampled loop needs a sampling rate of at least four times its bandwidth.
   const double limit = 2.0 * kPi * rate_hz / 4.0;
-  if (bandwidth_radps > limit)
-    return rule_broken("bandwidth_radps", bandwidth_radps,
-                       "must be below " + std::to_string(limit) +
-                           " (a quarter of the loop's sampling rate in rad/s)");
+  if (bandwidth_radps > limit) {
+    std::ostringstream s;
+    s << "rate_hz = " << rate_hz << " with bandwidth_radps = " << bandwidth_radps
+      << " is not allowed: the loop must sample at least 4 times its bandwidth, rate_hz >= "
+      << 4.0 * bandwidth_radps / (2.0 * kPi) << " Hz (or bandwidth_radps <= " << limit << ")";
+    return s.str();
+  }
   return {};
 }
 

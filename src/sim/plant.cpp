@@ -81,15 +81,27 @@ PlantVector Plant::derivative(const PlantVector& x, const RotorSlots& cmd, const
 void Plant::step(PlantVector& x, const RotorSlots& speed_cmd, const Vec3& wind, double h) const {
   const RotorSlots cmd = speed_cmd.cwiseMax(w_min_).cwiseMin(w_max_).cwiseProduct(active_);
   // The motors are linear with a command held over the step: their exact solution
-  // w(t) = cmd + (w0 - cmd) exp(-t / tau) feeds the rigid body's RK4 stages.
+  // w(t) = c + d exp(-t / tau), d = w0 - c, feeds the rigid body's RK4 stages. The wrench is
+  // linear in w^2, and RK4 weighs the stage inputs as Simpson's rule (1, 4, 1) / 6; the
+  // middle stages get the speed whose square makes that rule exact for the mean of w^2:
+  //   (1/h) int_0^h w^2 dt = c^2 + 2 c d a + d^2 b,  a = tau (1 - e) / h,
+  //   b = tau (1 - e^2) / (2 h),  e = exp(-h / tau),
+  //   w_mid^2 = (6 mean(w^2) - w0^2 - w1^2) / 4.
+  // (Taking w(h/2) instead is Simpson's rule on w^2: a drift of 2e-6 m over 10 s with 5 ms
+  // motors at 1 kHz, against 6e-8 m with this choice.)
   if (h != cached_h_) {
     cached_h_ = h;
-    decay_half_ = std::exp(-0.5 * h / tau_);
     decay_full_ = std::exp(-h / tau_);
+    mean_lin_ = tau_ * (1.0 - decay_full_) / h;
+    mean_sq_ = tau_ * (1.0 - decay_full_ * decay_full_) / (2.0 * h);
   }
   const RotorSlots w0 = x.segment<kMaxRotors>(13);
-  const RotorSlots w_half = cmd + (w0 - cmd) * decay_half_;
-  const RotorSlots w_full = cmd + (w0 - cmd) * decay_full_;
+  const RotorSlots d = w0 - cmd;
+  const RotorSlots w_full = cmd + d * decay_full_;
+  const RotorSlots mean_w2 = cmd.cwiseAbs2() + 2.0 * mean_lin_ * cmd.cwiseProduct(d) +
+                             mean_sq_ * d.cwiseAbs2();
+  const RotorSlots w_half =
+      ((6.0 * mean_w2 - w0.cwiseAbs2() - w_full.cwiseAbs2()) * 0.25).cwiseMax(0.0).cwiseSqrt();
   const BodyVector xb = x.head<13>();
   const BodyVector k1 = body_derivative(xb, w0, wind);
   const BodyVector k2 = body_derivative(xb + (h / 2) * k1, w_half, wind);

@@ -1,6 +1,7 @@
 #include "flatflight/sim/rigid_body.h"
 
 #include <cmath>
+#include <sstream>
 
 #include "flatflight/core/validation.h"
 
@@ -14,6 +15,22 @@ std::string RigidBodyParams::validate() const {
     return m;
   if (!std::isfinite(Jxz_kgm2) || Jx_kgm2 * Jz_kgm2 - Jxz_kgm2 * Jxz_kgm2 <= 0.0)
     return rule_broken("Jxz_kgm2", Jxz_kgm2, "need Jx Jz - Jxz^2 > 0");
+  // A real body's principal moments obey the triangle inequalities J1 <= J2 + J3 (equality
+  // only for a flat plate); the product Jxz mixes x and z, so they are checked on the
+  // eigenvalues of the x-z block and Jy.
+  const double mean = 0.5 * (Jx_kgm2 + Jz_kgm2);
+  const double half = std::hypot(0.5 * (Jx_kgm2 - Jz_kgm2), Jxz_kgm2);
+  const double J[3] = {mean + half, Jy_kgm2, mean - half};
+  const double sum = J[0] + J[1] + J[2];
+  for (int i = 0; i < 3; ++i)
+    if (J[i] > (sum - J[i]) * (1.0 + 1e-9)) {
+      std::ostringstream s;
+      s << "Jx_kgm2, Jy_kgm2, Jz_kgm2 = " << Jx_kgm2 << ", " << Jy_kgm2 << ", " << Jz_kgm2
+        << " (Jxz_kgm2 = " << Jxz_kgm2 << ") is not allowed: no rigid body has these; each "
+        << "principal moment must be at most the sum of the other two (Jz <= Jx + Jy, "
+           "Jx <= Jy + Jz, Jy <= Jx + Jz)";
+      return s.str();
+    }
   return {};
 }
 

@@ -65,10 +65,14 @@ VehicleModel default_hexacopter() {
 }
 
 std::string SimulationParams::validate() const {
-  if (auto m = first_error({check_positive("physics_rate_hz", physics_rate_hz),
-                            check_positive("control_rate_hz", control_rate_hz),
-                            check_positive("duration_s", duration_s),
-                            check_positive("divergence_limit_m", divergence_limit_m)});
+  if (auto m = first_error(
+          {check_range("physics_rate_hz", physics_rate_hz, 1.0, kMaxPhysicsRate_hz,
+                       "must be in [1, 1e5] Hz"),
+           check_range("control_rate_hz", control_rate_hz, 1e-3, physics_rate_hz,
+                       "must be in [0.001 Hz, physics_rate_hz]"),
+           check_range("duration_s", duration_s, 1e-6, kMaxDuration_s,
+                       "must be in (0, 1e5] s"),
+           check_positive("divergence_limit_m", divergence_limit_m)});
       !m.empty())
     return m;
   if (!(std::isfinite(metrics_start_s) && metrics_start_s >= 0.0 && metrics_start_s < duration_s))
@@ -77,8 +81,17 @@ std::string SimulationParams::validate() const {
   if (std::abs(ratio - std::round(ratio)) > 1e-9 || ratio < 1.0)
     return rule_broken("control_rate_hz", control_rate_hz,
                        "physics_rate_hz must be a whole multiple of it");
-  if (duration_s * physics_rate_hz > 1e8)
-    return rule_broken("duration_s", duration_s, "more than 1e8 physics steps");
+  std::ostringstream s;
+  if (duration_s * physics_rate_hz > kMaxPhysicsSteps) {
+    s << "duration_s * physics_rate_hz = " << duration_s << " s * " << physics_rate_hz
+      << " Hz is not allowed: at most 1e8 physics steps (about a minute of computing)";
+    return s.str();
+  }
+  if (duration_s * control_rate_hz > kMaxLogRows) {
+    s << "duration_s * control_rate_hz = " << duration_s << " s * " << control_rate_hz
+      << " Hz is not allowed: at most 1e6 logged control steps (about 0.4 GB of log)";
+    return s.str();
+  }
   return {};
 }
 
@@ -196,7 +209,7 @@ FlightResult Simulator::run(PositionController& controller, const Trajectory& tr
       Measurement truth;
       truth.x << p, v, e.yaw_rad;
       const Measurement m = mocap.read();
-      last_out = controller.step(t, m.x);
+      last_out = controller.step_with_attitude(t, m.x, m.attitude);
       command = last_out.command;
       LogRow row;
       row.t_s = t;
@@ -214,8 +227,12 @@ FlightResult Simulator::run(PositionController& controller, const Trajectory& tr
       result.log.push_back(row);
       if (!row.x.allFinite() || row.error.head<3>().norm() > sim_.divergence_limit_m) {
         std::ostringstream msg;
-        msg << "flight diverged at t = " << t << " s: position error " << row.error.head<3>().norm()
-            << " m exceeds simulation.divergence_limit_m = " << sim_.divergence_limit_m << " m";
+        msg << "flight diverged at t = " << t << " s: ";
+        if (row.x.allFinite() && row.error.allFinite())
+          msg << "position error " << row.error.head<3>().norm()
+              << " m exceeds simulation.divergence_limit_m = " << sim_.divergence_limit_m << " m";
+        else
+          msg << "the vehicle's state is no longer finite (NaN or Inf)";
         result.diverged = true;
         result.message = msg.str();
         break;

@@ -1,5 +1,8 @@
 #include "flatflight/io/config.h"
 
+#include <filesystem>
+#include <fstream>
+
 #include "flatflight/core/errors.h"
 #include "support/matchers.h"
 
@@ -100,7 +103,7 @@ TEST(Config, BadInputNamesTheKeyTheValueAndTheRule) {
       {{"trajectory.lapse=3"}, "", "unknown key 'trajectory.lapse'"},
       {{}, "vehicel:\n  mass_kg: 1\n", "unknown key 'vehicel'"},
       {{"trajectory.heading=sideways"}, "", "constant, rotating, rate"},
-      {{"controller.type=mpc"}, "", "flatness, lqr_no_ff, pid, small_angle"},
+      {{"controller.type=mpc"}, "", "flatness, lqr_no_ff, pid, pid_ff, se3, small_angle"},
       {{"scenario=outdoor"}, "", "'paper' or 'ideal'"},
       {{"controller.q_position=[1, 2]"}, "", "list of 3 numbers"},
       {{"controller.r_yaw_rate=0"}, "", "controller.r_yaw_rate = 0"},
@@ -113,11 +116,89 @@ TEST(Config, BadInputNamesTheKeyTheValueAndTheRule) {
       {{}, "- 1\n- 2\n", "top level"},
       {{}, "vehicle: [1, 2]\n", "must be a section"},
       {{}, "vehicle: {mass_kg: 1\n", "not valid YAML"},
+      // Non-physical vehicles.
+      {{"vehicle.Jz_kgm2=0.07"}, "", "at most the sum of the other two"},
+      {{"vehicle.Jx_kgm2=0.1"}, "", "at most the sum of the other two"},
+      {{"vehicle.rotors=[{position_b_m: [0.3, 0, 0], spin: 1}, {position_b_m: [0.3, 0, 0], "
+        "spin: -1}, {position_b_m: [0.3, 0, 0], spin: 1}, {position_b_m: [0.3, 0, 0], spin: -1}]"},
+       "",
+       "rank < 4"},
+      {{"vehicle.rotors=[{position_b_m: [0, 0, 0], spin: 1}, {position_b_m: [0, 0, 0], "
+        "spin: -1}, {position_b_m: [0, 0, 0], spin: 1}, {position_b_m: [0, 0, 0], spin: -1}]"},
+       "",
+       "on the body z axis"},
+      {{"vehicle.max_speed_radps=1e300"}, "", "vehicle.max_speed_radps = 1e+300"},
+      // Sizes that would take unbounded memory or time: refused naming the key.
+      {{"simulation.physics_rate_hz=1e10", "simulation.duration_s=0.001"},
+       "",
+       "simulation.physics_rate_hz = 1e+10"},
+      {{"simulation.physics_rate_hz=1e6", "simulation.control_rate_hz=1e5",
+        "simulation.duration_s=100"},
+       "",
+       "simulation.physics_rate_hz = 1e+06"},
+      {{"simulation.physics_rate_hz=1e5", "simulation.control_rate_hz=1e5",
+        "simulation.duration_s=100"},
+       "",
+       "at most 1e6 logged control steps"},
+      {{"reference.rate_hz=1e5", "reference.duration_s=1e5"}, "", "at most 1e7 rows"},
+      // The message names the key that was set, not a neighbour.
+      {{"vehicle.attitude.rate_hz=0.001"}, "", "vehicle.attitude.rate_hz = 0.001"},
+      {{"vehicle.attitude.rate_hz=5"}, "", "vehicle.attitude.rate_hz = 5 with bandwidth_radps = 15"},
+      {{"trajectory.lap_s=1e300"}, "", "trajectory.lap_s = 1e+300"},
+      {{"simulation.laps=1e6"}, "", "simulation.laps = '1e6'"},
+      {{"simulation.physics_rate_hz=1e9"}, "", "simulation.physics_rate_hz = 1e+09"},
+      // Keys that are not words, explicit nulls.
+      {{}, "? []\n", "config key = '[]' is not allowed: keys must be plain words"},
+      {{"vehicle={[a]: 1}"}, "", "vehicle key = '[a]'"},
+      {{"vehicle.mass_kg=~"}, "", "vehicle.mass_kg = 'null' is not allowed: must have a value"},
+      {{}, "vehicle:\n  mass_kg:\n", "vehicle.mass_kg = 'null'"},
+      {{"controller.pid.bandwidth_radps=0"}, "", "controller.pid.bandwidth_radps = '0'"},
   };
   for (const auto& c : cases)
     EXPECT_TRUE(
         ThrowsWithMessage<ConfigError>([&] { parse_config(c.yaml, c.overrides); }, c.needle))
-        << (c.overrides.empty() ? c.yaml : c.overrides.front());
+        << (c.overrides.empty() ? c.yaml : c.overrides.front()) << " / " << c.needle;
+}
+
+TEST(Config, AHugeValueIsNotEchoedWhole) {
+  std::string list = "[";
+  for (int i = 0; i < 200000; ++i) list += "1, ";
+  list += "1]";
+  try {
+    parse_config("", {"vehicle.mass_kg=" + list});
+    FAIL() << "accepted a list as the mass";
+  } catch (const ConfigError& e) {
+    const std::string m = e.what();
+    EXPECT_LT(m.size(), 300u) << m.substr(0, 300);
+    EXPECT_NE(m.find("vehicle.mass_kg"), std::string::npos);
+    EXPECT_NE(m.find("characters)"), std::string::npos);
+  }
+}
+
+TEST(Config, ATooLargeConfigurationIsRefusedBeforeParsing) {
+  const std::string big(kMaxConfigBytes + 1, '#');
+  EXPECT_TRUE(ThrowsWithMessage<ConfigError>([&] { parse_config(big, {}); }, "at most 1 MiB"));
+  const auto path = std::filesystem::temp_directory_path() / "flatflight_big_config.yaml";
+  std::ofstream(path) << big;
+  EXPECT_TRUE(ThrowsWithMessage<ConfigError>([&] { load_config(path.string(), {}); }, "1 MiB"));
+  std::filesystem::remove(path);
+}
+
+TEST(Config, PidBandwidthSetsTheGainsByTheTuningRule) {
+  const Config c = parse_config("", {"controller.type=pid_ff", "controller.pid.bandwidth_radps=2"});
+  EXPECT_EQ(c.controller.pid.kp, Vec3::Constant(12.0));
+  EXPECT_EQ(c.controller.pid.kd, Vec3::Constant(6.0));
+  EXPECT_EQ(c.controller.pid.ki, Vec3::Constant(8.0));
+  EXPECT_DOUBLE_EQ(c.controller.pid.integrator_limit.x() * c.controller.pid.ki.x(), 3.0);
+  EXPECT_TRUE(c.controller.pid.feed_forward);
+  // The defaults are the rule at 2.5 rad/s with 3 m/s^2 of integrator authority.
+  const PidParams d;
+  const PidParams r = PidParams::tuned(2.5, 3.0);
+  EXPECT_EQ(d.kp, r.kp);
+  EXPECT_EQ(d.kd, r.kd);
+  EXPECT_EQ(d.ki, r.ki);
+  EXPECT_NEAR(d.integrator_limit.x(), r.integrator_limit.x(), 1e-15);
+  EXPECT_GE(d.ki.x() * d.integrator_limit.x(), 2.0);
 }
 
 TEST(Config, UnreadableFile) {

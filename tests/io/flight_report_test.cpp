@@ -43,7 +43,7 @@ TEST(OutputFile, WritesAtomicallyAndReportsFailures) {
   namespace fs = std::filesystem;
   const fs::path dir = fs::temp_directory_path() / "flatflight_output_test";
   fs::remove_all(dir);
-  ensure_directory(dir.string());
+  fs::create_directories(dir);
   const std::string path = (dir / "a.csv").string();
   write_file_atomically(path, "x\n1\n");
   std::ifstream in(path);
@@ -54,6 +54,81 @@ TEST(OutputFile, WritesAtomicallyAndReportsFailures) {
   EXPECT_TRUE(flatflight::testing::ThrowsWithMessage<Error>(
       [&] { write_file_atomically((dir / "missing" / "b.csv").string(), "x"); }, "cannot write"));
   fs::remove_all(dir);
+}
+
+std::string read_text(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::size_t entries(const std::filesystem::path& dir) {
+  return static_cast<std::size_t>(std::distance(std::filesystem::directory_iterator(dir),
+                                                std::filesystem::directory_iterator{}));
+}
+
+TEST(OutputFile, PlantedSymlinkAtATemporaryNameIsNeverFollowed) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "flatflight_symlink_test";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "victim") << "keep\n";
+  // The names an attacker could guess: the old fixed temporary name and the staging prefix.
+  fs::create_symlink(dir / "victim", dir / ".a.csv.partial");
+  fs::create_symlink(dir / "victim", dir / ".a.csv.XXXXXX");
+  write_file_atomically((dir / "a.csv").string(), "new\n");
+  EXPECT_EQ(read_text(dir / "victim"), "keep\n");
+  EXPECT_EQ(read_text(dir / "a.csv"), "new\n");
+  fs::remove_all(dir);
+}
+
+TEST(RunDirectory, ReplacesAnEarlierRunWholeAndNeverMixesRuns) {
+  namespace fs = std::filesystem;
+  const fs::path root = fs::temp_directory_path() / "flatflight_rundir_test";
+  fs::remove_all(root);
+  const fs::path dir = root / "run";
+  {
+    RunDirectory first(dir.string());
+    first.write("log.csv", "first\n");
+    first.write("compare.csv", "only in the first run\n");
+    first.commit();
+  }
+  EXPECT_EQ(read_text(dir / "log.csv"), "first\n");
+  {
+    RunDirectory second(dir.string());
+    second.write("log.csv", "second\n");
+    // Until the commit the old run is untouched.
+    EXPECT_EQ(read_text(dir / "log.csv"), "first\n");
+    second.commit();
+  }
+  EXPECT_EQ(read_text(dir / "log.csv"), "second\n");
+  EXPECT_FALSE(fs::exists(dir / "compare.csv"));  // no file of the first run is left beside it
+  EXPECT_TRUE(fs::exists(dir / kRunMarker));
+  EXPECT_EQ(entries(root), 1u);  // no staging directory left over
+  {
+    RunDirectory failed(dir.string());
+    failed.write("log.csv", "third\n");
+    // Destroyed without a commit, as when writing a later file throws.
+  }
+  EXPECT_EQ(read_text(dir / "log.csv"), "second\n");
+  EXPECT_EQ(entries(root), 1u);
+  fs::remove_all(root);
+}
+
+TEST(RunDirectory, RefusesToReplaceADirectoryItDidNotWrite) {
+  namespace fs = std::filesystem;
+  const fs::path root = fs::temp_directory_path() / "flatflight_foreign_test";
+  fs::remove_all(root);
+  fs::create_directories(root / "home");
+  std::ofstream(root / "home" / "thesis.tex") << "precious\n";
+  EXPECT_TRUE(flatflight::testing::ThrowsWithMessage<Error>(
+      [&] { RunDirectory d((root / "home").string()); }, "thesis.tex"));
+  EXPECT_EQ(read_text(root / "home" / "thesis.tex"), "precious\n");
+  EXPECT_TRUE(flatflight::testing::ThrowsWithMessage<Error>(
+      [&] { RunDirectory d((root / "home" / "thesis.tex").string()); }, "not a directory"));
+  EXPECT_EQ(entries(root), 1u);
+  fs::remove_all(root);
 }
 
 TEST(SummaryJson, HasTheDocumentedKeys) {

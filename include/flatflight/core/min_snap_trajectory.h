@@ -17,6 +17,7 @@
 namespace flatflight {
 
 struct WaypointParams {
+  static constexpr std::size_t kMaxWaypoints = 200;
   /// At least 2 points, NED [m]. Default: a 1 m box flown at 1 to 1.5 m altitude.
   std::vector<Vec3> waypoints_ned_m = {Vec3(0, 0, -1), Vec3(1, 0, -1.5), Vec3(1, 1, -1),
                                        Vec3(0, 1, -1.5), Vec3(0, 0, -1)};

@@ -7,6 +7,7 @@
 
 #include "flatflight/core/flat_output.h"
 #include "flatflight/core/flatness_map.h"
+#include "flatflight/core/rotation.h"
 #include "flatflight/core/types.h"
 
 namespace flatflight {
@@ -29,12 +30,16 @@ struct ControlOutput {
   ControlInput u_ref = ControlInput::Zero();  ///< feed-forward input u_r
   ControlInput u = ControlInput::Zero();      ///< total input after limits
   std::uint32_t flags = kControlOk;
+  /// The thrust acceleration was clamped: the position integrators must not wind up.
   bool saturated() const { return (flags & (kThrustSaturated | kTiltSaturated)) != 0; }
+  /// The yaw-rate command was clamped: the heading integrator must not wind up.
+  bool heading_saturated() const { return (flags & kYawRateSaturated) != 0; }
 };
 
 /// What a position controller remembers between steps: the previous time (for dt), whether
-/// the previous command saturated (integrators freeze then) and the last command (held on a
-/// non-finite measurement).
+/// the previous command saturated (the matching integrators freeze then: position on thrust or
+/// tilt saturation, heading on yaw-rate saturation) and the last command (held on a non-finite
+/// measurement).
 class StepMemory {
  public:
   void reset(const AttitudeCommand& hold);
@@ -48,6 +53,7 @@ class StepMemory {
   /// Time since the previous step [s] (0 on the first step or when time runs backwards).
   double advance(double t_s);
   bool integrating() const { return !prev_saturated_; }
+  bool integrating_heading() const { return !prev_heading_saturated_; }
   const AttitudeCommand& last_command() const { return last_command_; }
   /// Records the step's output.
   void finish(const ControlOutput& out);
@@ -56,6 +62,7 @@ class StepMemory {
   double t_prev_s_ = 0.0;
   bool has_prev_ = false;
   bool prev_saturated_ = false;
+  bool prev_heading_saturated_ = false;
   AttitudeCommand last_command_;
 };
 
@@ -66,6 +73,12 @@ class PositionController {
   /// Never allocates and never returns NaN: a non-finite x or t_s holds the last command and
   /// sets kInvalidMeasurement.
   virtual ControlOutput step(double t_s, const ControlState& x) = 0;
+  /// The same step for a controller that also uses the measured attitude (the SE(3)
+  /// controller projects its thrust on the measured body axis); the others ignore it.
+  virtual ControlOutput step_with_attitude(double t_s, const ControlState& x,
+                                           const EulerAngles& /*attitude*/) {
+    return step(t_s, x);
+  }
   /// Clears integrators and the memory of the previous step.
   virtual void reset() = 0;
 };

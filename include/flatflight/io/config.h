@@ -28,20 +28,28 @@ struct TrajectoryConfig {
   const HeadingProfile& heading() const;
 };
 
+/// Every controller tracks the reference position and velocity; they differ in what else
+/// they use (README, "The baselines").
 enum class ControllerType {
   kFlatness,    ///< the paper's LQR + flatness feed-forward + exact inverse map
-  kLqrNoFF,     ///< same LQR, hover input instead of the feed-forward
-  kPid,         ///< PID position controller, no feed-forward
+  kLqrNoFF,     ///< same LQR, hover input instead of the acceleration/heading-rate feed-forward
+  kPid,         ///< PID on position and velocity error, no acceleration feed-forward
+  kPidFF,       ///< the same PID plus the reference acceleration and heading rate
+  kSe3,         ///< Lee, Leok & McClamroch (2010) SE(3) position loop, PID gains, feed-forward
   kSmallAngle,  ///< LQR + feed-forward through a small-angle, zero-yaw inverse map
 };
 const char* to_string(ControllerType t);
-/// Parses "flatness", "lqr_no_ff", "pid", "small_angle"; nullopt otherwise.
+/// Every controller type, in the order `compare` flies them.
+const std::vector<ControllerType>& controller_types();
+/// Parses "flatness", "lqr_no_ff", "pid", "pid_ff", "se3", "small_angle"; nullopt otherwise.
 std::optional<ControllerType> parse_controller_type(const std::string& s);
 
 struct ControllerConfig {
   ControllerType type = ControllerType::kFlatness;
   ControllerParams lqr;
-  PidParams pid;
+  PidParams pid;  ///< gains of pid, pid_ff and se3
+  /// Sets type and the switches that follow from it (feed-forward, inverse map).
+  void select(ControllerType t);
 };
 
 struct ReferenceConfig {
@@ -62,6 +70,11 @@ struct Config {
 struct ConfigDefaults {
   HeadingProfile::Mode heading = HeadingProfile::Mode::kRotating;
 };
+
+/// Largest configuration text (a file or one --set) accepted [bytes].
+constexpr std::size_t kMaxConfigBytes = 1u << 20;
+/// Most rows `flatflight reference` writes.
+constexpr double kMaxReferenceRows = 1e7;
 
 /// Loads the YAML text (empty: all defaults), applies the overrides ("a.b=value", the value
 /// parsed as YAML) and validates. Throws ConfigError naming the key, the value and what is

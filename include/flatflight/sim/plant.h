@@ -54,7 +54,7 @@ class Plant {
   double tau_, w_min_, w_max_;
   Eigen::Matrix<double, 4, kMaxRotors> W_;  ///< wrench per squared rotor speed
   RotorSlots active_;                       ///< 1 for present rotors, 0 for empty slots
-  mutable double cached_h_ = -1.0, decay_half_ = 0.0, decay_full_ = 0.0;
+  mutable double cached_h_ = -1.0, decay_full_ = 0.0, mean_lin_ = 0.0, mean_sq_ = 0.0;
 };
 
 }  // namespace flatflight::sim

@@ -33,6 +33,12 @@ struct VehicleModel {
 /// The default hexacopter: hexa_x, 0.3 m arms, see RigidBodyParams and AirframeParams.
 VehicleModel default_hexacopter();
 
+/// Bounds that keep a flight's time and memory finite (SimulationParams::validate).
+constexpr double kMaxPhysicsRate_hz = 1e5;
+constexpr double kMaxDuration_s = 1e5;
+constexpr double kMaxPhysicsSteps = 1e8;
+constexpr double kMaxLogRows = 1e6;
+
 struct SimulationParams {
   double physics_rate_hz = 1000.0;  ///< RK4 rate [Hz]
   double control_rate_hz = 100.0;   ///< position-controller rate [Hz]
