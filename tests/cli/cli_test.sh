@@ -56,7 +56,23 @@ for f in m.csv thrust.csv tilt.csv ff.csv; do
   [ ! -e "$TMP/$f" ] && ok "no $f after failure" || bad "$f was written"
 done
 [ ! -e "$TMP/neg" ] && [ ! -e "$TMP/fly_bad" ] && ok "no run directory after a refused flight" || bad "run dir written"
-[ -z "$(find "$TMP" -name '*.partial')" ] && ok "no partial files" || bad "partial files left"
+[ -z "$(find "$TMP" -name '.*.*')" ] && ok "no temporary or staging files" || bad "temporary files left"
+rc=0; "$BIN" fly --set vehicle.mass_kg --out "$TMP/noeq" >/dev/null 2>&1 || rc=$?
+[ "$rc" -eq 2 ] && [ ! -e "$TMP/noeq" ] && ok "--set without '=': exit 2" || bad "--set without = (rc=$rc)"
+printf '? []\n' >"$TMP/key.yaml"
+expect_error "a key that is not a word" "keys must be plain words" config --config "$TMP/key.yaml"
+expect_error "a null value" "must have a value" config --set vehicle.mass_kg=~
+expect_error "a 16 GB latency buffer is refused" "simulation.physics_rate_hz = 1e+10" fly \
+  --set simulation.physics_rate_hz=1e10 --set simulation.duration_s=0.001 --out "$TMP/big"
+expect_error "1e10 reference rows are refused" "at most 1e7 rows" reference --set reference.rate_hz=1e5 \
+  --set reference.duration_s=1e5 --out "$TMP/rows.csv"
+head -c 2000000 /dev/zero | tr '\0' '#' >"$TMP/huge.yaml"
+expect_error "a 2 MB config is refused" "1 MiB" config --config "$TMP/huge.yaml"
+expect_error "non-physical inertia" "at most the sum of the other two" fly --set vehicle.Jz_kgm2=0.07 \
+  --out "$TMP/inertia"
+mkdir -p "$TMP/home" && echo precious >"$TMP/home/notes.txt"
+expect_error "a directory flatflight did not write is not replaced" "notes.txt" fly --out "$TMP/home"
+[ "$(cat "$TMP/home/notes.txt")" = precious ] && ok "the foreign directory is intact" || bad "foreign dir touched"
 rc=0; "$BIN" reference --bogus >/dev/null 2>&1 || rc=$?
 [ "$rc" -eq 2 ] && ok "unknown flag: exit 2" || bad "unknown flag (rc=$rc)"
 rc=0; "$BIN" >/dev/null 2>&1 || rc=$?
@@ -80,9 +96,29 @@ rc=0
 [ "$rc" -eq 3 ] && grep -q "diverged" "$TMP/div.err" && [ -s "$TMP/div/log.csv" ] \
   && ok "diverging flight: exit 3, message, partial log" || bad "diverging flight (rc=$rc)"
 
+# A run directory is replaced whole: nothing of an earlier run stays beside a new one.
+touch "$TMP/f1/old_figure.png"
+"$BIN" fly --out "$TMP/f1" --set simulation.duration_s=2 --set simulation.metrics_start_s=0 >/dev/null \
+  && [ ! -e "$TMP/f1/old_figure.png" ] && grep -q "duration_s: 2" "$TMP/f1/config.yaml" \
+  && ok "a new run replaces the old run directory whole" || bad "runs mixed"
+# SIGTERM mid-flight: no staging directory left, the previous run untouched.
+cp "$TMP/f1/log.csv" "$TMP/before.csv"
+"$BIN" fly --out "$TMP/f1" --set simulation.duration_s=9000 >/dev/null 2>&1 &
+pid=$!
+sleep 0.5
+kill -TERM "$pid"; wait "$pid" 2>/dev/null
+[ -z "$(find "$TMP" -maxdepth 1 -name '.f1.staging-*')" ] && cmp -s "$TMP/before.csv" "$TMP/f1/log.csv" \
+  && ok "SIGTERM leaves no staging directory and the old run intact" || bad "SIGTERM cleanup"
+# Times keep every digit at high control rates.
+"$BIN" fly --out "$TMP/fast" --set simulation.physics_rate_hz=20000 --set simulation.control_rate_hz=20000 \
+  --set simulation.duration_s=0.01 --set simulation.metrics_start_s=0 --set vehicle.attitude.rate_hz=500 >/dev/null
+[ "$(tail -n +2 "$TMP/fast/log.csv" | cut -d, -f1 | sort | uniq -d | wc -l)" -eq 0 ] \
+  && ok "20 kHz log: no repeated time stamps" || bad "repeated t_s at 20 kHz"
+
 # compare
 "$BIN" compare --out "$TMP/cmp" >"$TMP/cmp.txt" && grep -q lqr_no_ff "$TMP/cmp.txt" && [ -s "$TMP/cmp/compare.csv" ] \
-  && [ "$(wc -l <"$TMP/cmp/compare.csv")" -eq 5 ] && ok "compare table and csv" || bad "compare"
+  && [ "$(wc -l <"$TMP/cmp/compare.csv")" -eq 7 ] && grep -q '^se3,' "$TMP/cmp/compare.csv" \
+  && grep -q '^pid_ff,' "$TMP/cmp/compare.csv" && ok "compare table and csv" || bad "compare"
 
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]
