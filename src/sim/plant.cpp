@@ -87,8 +87,8 @@ void Plant::step(PlantVector& x, const RotorSlots& speed_cmd, const Vec3& wind, 
   //   (1/h) int_0^h w^2 dt = c^2 + 2 c d a + d^2 b,  a = tau (1 - e) / h,
   //   b = tau (1 - e^2) / (2 h),  e = exp(-h / tau),
   //   w_mid^2 = (6 mean(w^2) - w0^2 - w1^2) / 4.
-  // (Taking w(h/2) instead is Simpson's rule on w^2: a drift of 2e-6 m over 10 s with 5 ms
-  // motors at 1 kHz, against 6e-8 m with this choice.)
+  // (Taking w(h/2) instead is Simpson's rule on w^2: over 10 s with 5 ms motors at 1 kHz it
+  // drifts 35 times further from a fine-step reference, tests/sim/rigid_body_test.cpp.)
   if (h != cached_h_) {
     cached_h_ = h;
     decay_full_ = std::exp(-h / tau_);

@@ -115,3 +115,34 @@ TEST(AttitudeController, RollStepSettlesOnTheCommand) {
 
 }  // namespace
 }  // namespace flatflight::sim
+
+namespace flatflight::sim {
+namespace {
+
+TEST(AttitudeController, GyroscopicTermIsOmegaCrossJOmegaAndCancelsTheBodysOwn) {
+  // The rate loop's moment is J K (w_sp - w) + w x J w: odd in w apart from the gyroscopic
+  // term, so (M(w) + M(-w)) / 2 - M(0) isolates it. Written out for a diagonal J,
+  //   w x J w = ((Jz - Jy) q r, (Jx - Jz) r p, (Jy - Jx) p q).
+  AttitudeControllerParams p;
+  const double Jx = 0.02, Jy = 0.035, Jz = 0.06;
+  const AttitudeController att(p, 0.03, Jx, Jy, Jz);
+  const AttitudeCommand cmd{10.0, 0.1, -0.05, 0.0};
+  const EulerAngles e{0.05, 0.02, 0.3};
+  const Vec3 w(1.5, -2.0, 2.5);
+  const Vec3 gyro = 0.5 * (att.moments(cmd, e, w) + att.moments(cmd, e, -w)) -
+                    att.moments(cmd, e, Vec3::Zero());
+  const double P = w.x(), Q = w.y(), R = w.z();
+  const Vec3 expected((Jz - Jy) * Q * R, (Jx - Jz) * R * P, (Jy - Jx) * P * Q);
+  EXPECT_TRUE(flatflight::testing::AllNear(gyro, expected, 1e-12));
+  // Applied to the rigid body, that moment leaves the spinning body unaccelerated (Euler's
+  // equation J w' = M - w x J w).
+  RigidBodyParams body;
+  body.Jx_kgm2 = Jx;
+  body.Jy_kgm2 = Jy;
+  body.Jz_kgm2 = Jz;
+  const Vec3 wdot = angular_acceleration(gamma_terms(body), Jy, w, expected);
+  EXPECT_LE(wdot.norm(), 1e-12);
+}
+
+}  // namespace
+}  // namespace flatflight::sim

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "flatflight/core/errors.h"
+#include "flatflight/core/tracking_controller.h"
 #include "flatflight/io/config.h"
 #include "support/matchers.h"
 
@@ -151,6 +152,57 @@ TEST(ClosedLoop, BaselinesAreWorseWherePhysicsSaysTheyMustBe) {
   EXPECT_LE(max_axis(small_const.summary.max_abs_error_m), kPaperConstantHeadingBound_m);
   const FlightResult small_rot = fly({"controller.type=small_angle"});
   EXPECT_TRUE(small_rot.diverged || small_rot.summary.rms_error_m.norm3d >= 3.0 * flat);
+}
+
+// Hover in scenario `ideal` with only a model mismatch: the steady down error after 20 s.
+double steady_down_error(const std::vector<std::string>& extra) {
+  std::vector<std::string> o = {"scenario=ideal", "trajectory.type=hover",
+                                "trajectory.position_ned_m=[0, 0, -1]",
+                                "simulation.duration_s=20", "simulation.metrics_start_s=15"};
+  o.insert(o.end(), extra.begin(), extra.end());
+  const FlightResult r = fly(o);
+  EXPECT_FALSE(r.diverged) << r.message;
+  return r.log.back().error(2);
+}
+
+TEST(ClosedLoop, AVehicleHeavierThanBelievedSagsDownByTheGravityDeficitOverTheGain) {
+  // Integrators off: the thrust the controller gives is m_b (g + k e_d) for a believed mass
+  // m_b; in equilibrium it carries m_t g, so e_d = g (m_t / m_b - 1) / k with k the LQR's
+  // down-position gain. Heavier than believed (mass_fraction < 0): positive, i.e. lower.
+  const double k = design_tracking_lqr(ControllerParams{}).K(2, 2);
+  const std::vector<std::string> no_integrator = {
+      "controller.integrator_limit_position=[0, 0, 0]"};
+  auto with = [&](const std::string& s) {
+    std::vector<std::string> o = no_integrator;
+    o.push_back(s);
+    return steady_down_error(o);
+  };
+  const double g = 9.80665;
+  const double heavier = with("environment.mismatch.mass_fraction=-0.05");
+  EXPECT_NEAR(heavier, g * (1.0 / 0.95 - 1.0) / k, 0.02 * g * (1.0 / 0.95 - 1.0) / k);
+  EXPECT_GT(heavier, 0.05);
+  const double lighter = with("environment.mismatch.mass_fraction=0.05");
+  EXPECT_NEAR(lighter, g * (1.0 / 1.05 - 1.0) / k, 0.02 * std::abs(g * (1.0 / 1.05 - 1.0) / k));
+  // Rotors weaker than the firmware believes (kf_fraction > 0): too little thrust, it sags.
+  EXPECT_GT(with("environment.mismatch.kf_fraction=0.05"), 0.04);
+}
+
+TEST(ClosedLoop, TheIntegratorRemovesAConstantDisturbance) {
+  // The same 5% heavier vehicle with the integrators on: the sag is gone after 20 s, and a
+  // constant 2 m/s wind with rotor drag (a steady horizontal force) leaves no error either.
+  EXPECT_LE(std::abs(steady_down_error({"environment.mismatch.mass_fraction=-0.05"})), 1e-3);
+  const FlightResult r = fly({"scenario=ideal", "trajectory.type=hover",
+                              "trajectory.position_ned_m=[0, 0, -1]", "simulation.duration_s=30",
+                              "environment.drag.enabled=true", "environment.wind.enabled=true",
+                              "environment.wind.mean_ned_mps=[2, 0, 0]",
+                              "environment.wind.gust_sigma_mps=0"});
+  ASSERT_FALSE(r.diverged) << r.message;
+  EXPECT_LE(r.log.back().error.head<3>().norm(), 1e-3);
+  // It was a real disturbance: early on the wind pushed the vehicle downwind (north).
+  double early_north = 0.0;
+  for (const LogRow& row : r.log)
+    if (row.t_s < 5.0) early_north = std::max(early_north, row.error(0));
+  EXPECT_GT(early_north, 0.01);
 }
 
 TEST(ClosedLoop, SameSeedSameNumbersOtherSeedOtherNumbers) {

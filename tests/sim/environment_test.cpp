@@ -21,6 +21,31 @@ TEST(Drag, OpposesTheAirRelativeVelocity) {
   EXPECT_EQ(drag_force_ned(d, Vec3(5, 0, 0), Vec3::Zero(), R).norm(), 0.0);
 }
 
+TEST(Drag, RotorDragActsAlongTheBodyAxesOfATiltedYawedVehicle) {
+  // Heading east (yaw 90 deg), nose up 30 deg, flying east at 1 m/s in still air. The body x
+  // axis is (0, cos th, -sin th) and z is (0, sin th, cos th) in NED, so the air arrives as
+  // v_b = (cos th, 0, sin th); rotor drag -diag(0.3, 0.3, 0.1) v_b back in NED has
+  //   east = -(0.3 cos^2 th + 0.1 sin^2 th),   down = (0.3 - 0.1) sin th cos th.
+  // Drag taken in NED instead (-0.3 v) would give east = -0.3 and no down component.
+  DragParams d;
+  d.enabled = true;
+  d.rotor_drag_b_Nspm = Vec3(0.3, 0.3, 0.1);
+  d.body_cda_m2 = 0.0;
+  const double th = 30.0 * kDegToRad;
+  const Mat3 R = rotation_ib({0.0, th, kPi / 2.0});
+  const Vec3 F = drag_force_ned(d, Vec3(0.0, 1.0, 0.0), Vec3::Zero(), R);
+  const double c = std::cos(th), s = std::sin(th);
+  EXPECT_NEAR(F.x(), 0.0, 1e-12);
+  EXPECT_NEAR(F.y(), -(0.3 * c * c + 0.1 * s * s), 1e-12);
+  EXPECT_NEAR(F.z(), 0.2 * s * c, 1e-12);
+  // Body drag is isotropic: 0.5 rho CdA |v| v against the motion, whatever the attitude.
+  d.rotor_drag_b_Nspm.setZero();
+  d.body_cda_m2 = 0.05;
+  const Vec3 Fb = drag_force_ned(d, Vec3(0.0, 2.0, 0.0), Vec3::Zero(), R);
+  EXPECT_NEAR(Fb.y(), -0.5 * d.air_density_kgpm3 * 0.05 * 4.0, 1e-12);
+  EXPECT_NEAR(Fb.x(), 0.0, 1e-15);
+}
+
 TEST(Wind, GustsHaveTheConfiguredStatisticsAndAreSeeded) {
   WindParams p;
   p.enabled = true;

@@ -2,6 +2,7 @@
 
 #include <random>
 
+#include "flatflight/sim/plant.h"
 #include "flatflight/core/errors.h"
 #include "support/matchers.h"
 
@@ -74,6 +75,79 @@ TEST(Airframe, PresetsAreBalanced) {
   }
   EXPECT_TRUE(flatflight::testing::ThrowsWithMessage<ConfigError>([] { rotor_layout("tri", 0.3); },
                                                                   "hexa_x"));
+}
+
+}  // namespace
+}  // namespace flatflight::sim
+
+namespace flatflight::sim {
+namespace {
+
+// A rotor spinning clockwise seen from above has its angular velocity along +z_b (FRD: down).
+// Spinning it up pushes the body the other way: a reaction torque along -z_b, so the nose
+// turns left (counter-clockwise seen from above, yaw rate r decreasing). Checked in the mixer,
+// the wrench and the plant independently, each against that rule and not against each other.
+struct SpinGroups {
+  AirframeParams a;
+  RotorVector w;
+};
+
+SpinGroups clockwise_rotors_faster() {
+  SpinGroups g;
+  g.a.rotors = rotor_layout("hexa_x", 0.3);
+  g.w.resize(6);
+  for (int i = 0; i < 6; ++i) g.w(i) = g.a.rotors[static_cast<size_t>(i)].spin == 1 ? 600.0 : 400.0;
+  return g;
+}
+
+TEST(RotorPhysics, ClockwiseRotorsSpunUpYawTheBodyCounterClockwise) {
+  const SpinGroups g = clockwise_rotors_faster();
+  const double km = g.a.km_Nm_per_radps2;
+  const double expected_Nm = -3.0 * km * (600.0 * 600.0 - 400.0 * 400.0);  // along +z_b
+  const Eigen::Vector4d wrench = rotor_wrench(g.a, g.w);
+  EXPECT_NEAR(wrench(3), expected_Nm, 1e-12);
+  EXPECT_NEAR(wrench(1), 0.0, 1e-12);  // the hexagon keeps roll and pitch balanced
+  EXPECT_NEAR(wrench(2), 0.0, 1e-12);
+
+  // The plant: level, at rest, these rotor speeds held: r' = M_z / Jz < 0.
+  const RigidBodyParams body;
+  const Plant plant(body, g.a, DragParams{});
+  PlantState s;
+  s.rotor_speed_radps = g.w;
+  const PlantVector x = pack(s);
+  const PlantVector xd = plant.derivative(x, plant.slots(g.w), Vec3::Zero());
+  EXPECT_NEAR(xd(12), expected_Nm / body.Jz_kgm2, 1e-9);
+  EXPECT_LT(xd(12), 0.0);
+}
+
+TEST(RotorPhysics, MixerSpinsUpTheCounterClockwiseRotorsForAPositiveYawMoment) {
+  // A positive yaw moment (nose right, clockwise seen from above) is the reaction of rotors
+  // turning counter-clockwise: those (spin -1) must run faster.
+  AirframeParams a;
+  a.rotors = rotor_layout("quad_x", 0.3);
+  const Mixer mixer(a, a.kf_N_per_radps2);
+  const MixerOutput out = mixer.mix(0.5 * a.max_thrust_N(), Vec3(0.0, 0.0, 0.2));
+  ASSERT_FALSE(out.saturated);
+  for (int i = 0; i < 4; ++i) {
+    const double w = out.speed_cmd_radps(i);
+    const double other = out.speed_cmd_radps((i + 1) % 4);
+    if (a.rotors[static_cast<size_t>(i)].spin == -1)
+      EXPECT_GT(w, other + 1.0) << i;
+    else
+      EXPECT_LT(w, other - 1.0) << i;
+  }
+}
+
+TEST(RotorPhysics, RollAndPitchMomentsComeFromTheRotorsOnTheOtherSide) {
+  // FRD: a positive roll moment (right side down) needs more thrust on the left (y < 0); a
+  // positive pitch moment (nose up) more thrust at the front (x > 0).
+  AirframeParams a;
+  a.rotors = rotor_layout("quad_plus", 0.3);  // rotors at +x, +y, -x, -y
+  RotorVector w(4);
+  w << 500, 500, 500, 600;  // the left rotor (-y) faster
+  EXPECT_GT(rotor_wrench(a, w)(1), 0.0);
+  w << 600, 500, 500, 500;  // the front rotor (+x) faster
+  EXPECT_GT(rotor_wrench(a, w)(2), 0.0);
 }
 
 }  // namespace

@@ -91,3 +91,38 @@ TEST(RigidBody, EulerKinematicsAgreeWithQuaternionIntegration) {
 
 }  // namespace
 }  // namespace flatflight::sim
+
+namespace flatflight::sim {
+namespace {
+
+TEST(Plant, RungeKuttaWithTheMotorsMatchesAFineStepReference) {
+  // 5 ms motors driven by a command that changes every 2 ms (a 500 Hz attitude loop), 10 s.
+  // One 1 ms step per physics step against 100 steps of 10 us with the same held commands:
+  // with the middle-stage rotor speeds that make RK4's Simpson weights exact for the mean of
+  // w^2 the drift measured 7.2e-9 m; taking w(h/2) there (Simpson's rule on w^2) gave 2.5e-7 m.
+  VehicleModel v = default_hexacopter();
+  v.airframe.motor_tau_s = 0.005;
+  const Plant plant(v.body, v.airframe, DragParams{});
+  PlantState s;
+  s.body.p_ned_m = Vec3(0, 0, -1);
+  s.rotor_speed_radps = RotorVector::Constant(6, 532.0);
+  PlantVector coarse = pack(s), fine = coarse;
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  RotorSlots cmd = plant.slots(s.rotor_speed_radps);
+  for (int k = 0; k < 10000; ++k) {
+    if (k % 2 == 0) {
+      // Hover speed with a slowly varying, small differential: the body tilts and turns.
+      for (int i = 0; i < 6; ++i) cmd(i) = 532.0 + 4.0 * std::sin(0.3 * k * 1e-3 + i) + 2.0 * u(rng);
+    }
+    plant.step(coarse, cmd, Vec3::Zero(), 1e-3);
+    for (int j = 0; j < 100; ++j) plant.step(fine, cmd, Vec3::Zero(), 1e-5);
+  }
+  const double drift_m = (coarse.head<3>() - fine.head<3>()).norm();
+  EXPECT_LE(drift_m, 1e-8) << drift_m;
+  // The flight was not trivial: the vehicle moved and turned.
+  EXPECT_GT((fine.head<3>() - s.body.p_ned_m).norm(), 0.1);
+}
+
+}  // namespace
+}  // namespace flatflight::sim
