@@ -74,40 +74,98 @@ TEST(MinSnap, DerivativesMatchFiniteDifferences) {
   }
 }
 
-TEST(MinSnap, SnapIsStationaryAgainstEveryAdmissibleVariation) {
-  // Any d(t) with d and its first three derivatives zero at every knot keeps the waypoints, the
-  // rest at both ends and C3 continuity. On segment i take d = c_i tau^4 (1 - tau)^4. The snap
-  // cost is quadratic, J(p + d) = J(p) + 2 <snap(p), snap(d)> + J(d), so p is the minimiser only
-  // if the cross term vanishes for every such d; then J(p + d) > J(p).
+// Polynomial helpers in s = t / t_end (coefficients lowest first) for the variation test.
+using Poly = std::vector<double>;
+Poly multiply(const Poly& a, const Poly& b) {
+  Poly c(a.size() + b.size() - 1, 0.0);
+  for (size_t i = 0; i < a.size(); ++i)
+    for (size_t j = 0; j < b.size(); ++j) c[i + j] += a[i] * b[j];
+  return c;
+}
+double fourth_derivative(const Poly& a, double s) {
+  double v = 0.0, p = 1.0;
+  for (size_t j = 4; j < a.size(); ++j, p *= s)
+    v += static_cast<double>(j * (j - 1) * (j - 2) * (j - 3)) * a[j] * p;
+  return v;
+}
+
+// <snap p, snap d> / sqrt(J(p) J(d)) on one axis for the variation
+//   d(s) = s^4 (1 - s)^4 prod_interior (s - s_i) g(s),   s = t / t_end,
+// g a random cubic: d vanishes at every knot, its first three derivatives vanish at both ends,
+// and they are non-zero at the interior knots. Such a d keeps the waypoints, the rest at both
+// ends and C3 continuity (what the snap integral needs) and is otherwise free, also at the
+// interior waypoints, where the optimum's C4-C6 continuity comes from. Gauss-Legendre with 8
+// points per segment integrates the products exactly.
+double normalised_cross_term(const Trajectory& traj, const std::vector<double>& knots, int axis,
+                             std::mt19937_64& rng) {
   const double gx[8] = {-0.9602898564975363, -0.7966664774136267, -0.5255324099163290,
                         -0.1834346424956498, 0.1834346424956498,  0.5255324099163290,
                         0.7966664774136267,  0.9602898564975363};
   const double gw[8] = {0.1012285362903763, 0.2223810344533745, 0.3137066458778873,
                         0.3626837833783620, 0.3626837833783620, 0.3137066458778873,
                         0.2223810344533745, 0.1012285362903763};
-  std::mt19937_64 rng(17);
   std::normal_distribution<double> nd(0.0, 1.0);
-  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
-    const MinSnapTrajectory traj(random_path(seed, 5));
-    const auto& knots = traj.knot_times_s();
-    double cross = 0.0, jd = 0.0;
-    for (size_t i = 0; i + 1 < knots.size(); ++i) {
-      const Vec3 c(nd(rng), nd(rng), nd(rng));
-      const double T = knots[i + 1] - knots[i];
-      for (int q = 0; q < 8; ++q) {
-        const double tau = 0.5 * (gx[q] + 1.0);
-        // Fourth tau-derivative of tau^4 (1 - tau)^4, then to time: / T^4.
-        const double d4 = (24 - 480 * tau + 2160 * tau * tau - 3360 * std::pow(tau, 3) +
-                           1680 * std::pow(tau, 4)) /
-                          std::pow(T, 4);
-        const Vec3 snap = traj.sample(knots[i] + tau * T).s_ned_mps4;
-        cross += 0.5 * T * gw[q] * snap.dot(c * d4);
-        jd += 0.5 * T * gw[q] * (c * d4).squaredNorm();
-      }
+  const double t_end = knots.back();
+  Poly d = {0, 0, 0, 0, 1};
+  for (int i = 0; i < 4; ++i) d = multiply(d, {1, -1});
+  for (size_t i = 1; i + 1 < knots.size(); ++i) d = multiply(d, {-knots[i] / t_end, 1});
+  d = multiply(d, {nd(rng), nd(rng), nd(rng), nd(rng)});
+  double cross = 0.0, jd = 0.0, jp = 0.0;
+  for (size_t i = 0; i + 1 < knots.size(); ++i) {
+    const double T = knots[i + 1] - knots[i];
+    for (int q = 0; q < 8; ++q) {
+      const double t = knots[i] + 0.5 * (gx[q] + 1.0) * T;
+      const double snap_d = fourth_derivative(d, t / t_end) / std::pow(t_end, 4);
+      const double snap_p = traj.sample(t).s_ned_mps4(axis);
+      cross += 0.5 * T * gw[q] * snap_p * snap_d;
+      jd += 0.5 * T * gw[q] * snap_d * snap_d;
+      jp += 0.5 * T * gw[q] * snap_p * snap_p;
     }
-    EXPECT_LE(std::abs(cross), 1e-8 * std::sqrt(traj.snap_cost() * jd)) << "seed " << seed;
-    EXPECT_GT(jd, 0.0);
   }
+  return cross / std::sqrt(jp * jd);
+}
+
+TEST(MinSnap, SnapIsStationaryAgainstEveryAdmissibleVariation) {
+  // The snap cost is quadratic, J(p + e d) = J(p) + 2 e <snap p, snap d> + e^2 J(d): p is the
+  // optimum only if the cross term vanishes for every admissible d.
+  std::mt19937_64 rng(17);
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    const MinSnapTrajectory traj(random_path(seed, 4));
+    for (int axis = 0; axis < 3; ++axis)
+      EXPECT_LE(std::abs(normalised_cross_term(traj, traj.knot_times_s(), axis, rng)), 1e-8)
+          << "seed " << seed << " axis " << axis;
+  }
+}
+
+// A C3 piecewise septic through the same waypoints that is not the optimum: the optimum plus
+// a bump on the middle of each segment (zero with its first three derivatives at the knots).
+class PerturbedTrajectory final : public Trajectory {
+ public:
+  explicit PerturbedTrajectory(const MinSnapTrajectory& base) : base_(base) {}
+  FlatOutput sample(double t) const override {
+    FlatOutput y = base_.sample(t);
+    const auto& k = base_.knot_times_s();
+    for (size_t i = 0; i + 1 < k.size(); ++i)
+      if (t >= k[i] && t < k[i + 1]) {
+        const double T = k[i + 1] - k[i], s = (t - k[i]) / T;
+        // 0.01 s^4 (1 - s)^4: its fourth derivative in s, then to time.
+        const double d4 = 24 - 480 * s + 2160 * s * s - 3360 * s * s * s + 1680 * s * s * s * s;
+        y.s_ned_mps4.x() += 0.01 * d4 / std::pow(T, 4);
+      }
+    return y;
+  }
+  double period_s() const override { return 0.0; }
+
+ private:
+  const MinSnapTrajectory& base_;
+};
+
+TEST(MinSnap, TheStationarityTestFailsForAWrongTrajectory) {
+  // The check above must reject a trajectory that is not the optimum.
+  std::mt19937_64 rng(17);
+  const MinSnapTrajectory traj(random_path(1, 4));
+  const PerturbedTrajectory wrong(traj);
+  EXPECT_GT(std::abs(normalised_cross_term(wrong, traj.knot_times_s(), 0, rng)), 1e-4);
 }
 
 TEST(MinSnap, StretchingTimeByKCutsTheSnapCostByKToTheSeventh) {

@@ -1,0 +1,85 @@
+#!/usr/bin/env bash
+# Seeded mutations: applies each bug below to the sources, one at a time, rebuilds the fast
+# tests (the GoogleTest binaries), runs them and reports whether a test caught the bug. Every
+# listed mutation must be caught. A developer tool, not part of CI (about 10 minutes here).
+# Usage: bash scripts/mutate.sh [BUILD_DIR]   (the sources are restored after each mutation)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+BUILD="${1:-build-mutate}"
+cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFLATFLIGHT_BUILD_PYTHON=OFF \
+  -DFLATFLIGHT_BUILD_BENCHMARKS=OFF -DFLATFLIGHT_BUILD_APP=OFF >/dev/null
+cmake --build "$BUILD" -j "$(nproc)" >/dev/null
+python3 - "$BUILD" <<'PY'
+import subprocess, sys, pathlib
+build = sys.argv[1]
+# (name, [(file, original text, mutated text), ...]); each original must occur exactly once.
+MUTATIONS = [
+  ("yaw reaction torque sign flipped in plant, mixer and rotor wrench", [
+    ("src/sim/plant.cpp", "-r.spin * a.km_Nm_per_radps2", "r.spin * a.km_Nm_per_radps2"),
+    ("src/sim/mixer.cpp", "-r.spin * km_over_kf", "r.spin * km_over_kf"),
+    ("src/sim/mixer.cpp", "wrench(3) += -r.spin", "wrench(3) += r.spin")]),
+  ("rotor drag applied in NED instead of the body frame", [
+    ("src/sim/environment.cpp", "R_ib * (-p.rotor_drag_b_Nspm.cwiseProduct(v_rel_b))",
+     "-p.rotor_drag_b_Nspm.cwiseProduct(v_rel)")]),
+  ("gyroscopic term's sign in the attitude controller", [
+    ("src/sim/attitude_controller.cpp", "rate_sp - w)) + w.cross(Jw)", "rate_sp - w)) - w.cross(Jw)")]),
+  ("minimum-snap continuity C4 instead of C6", [
+    ("src/core/min_snap_trajectory.cpp", "constexpr int kMaxDeriv = 6;", "constexpr int kMaxDeriv = 4;")]),
+  ("model mismatch direction reversed", [
+    ("src/sim/simulator.cpp", "body.mass_kg * (1.0 + mismatch.mass_fraction)",
+     "body.mass_kg * (1.0 - mismatch.mass_fraction)")]),
+  ("integrator sign in the tracking controller", [
+    ("src/core/tracking_controller.cpp", "- K2_ * integral_", "+ K2_ * integral_")]),
+  ("RK4 middle stage at w(h/2) (Simpson's rule on w^2)", [
+    ("src/sim/plant.cpp",
+     "((6.0 * mean_w2 - w0.cwiseAbs2() - w_full.cwiseAbs2()) * 0.25).cwiseMax(0.0).cwiseSqrt()",
+     "cmd + d * std::exp(-0.5 * h / tau_)")]),
+  ("heading integrator winds up through yaw-rate saturation", [
+    ("src/core/tracking_controller.cpp", "if (memory_.integrating_heading()) De(3)", "De(3)")]),
+  ("small-angle clamps set no flags", [
+    ("src/core/tracking_controller.cpp", "if (v < lo || v > hi) out.flags |= flag;", "(void)flag;")]),
+  ("motion-capture latency ignored", [
+    ("src/sim/motion_capture.cpp", "const std::size_t back = std::min(delay_steps_,", "const std::size_t back = 0 * std::min(delay_steps_,")]),
+  ("pid_ff without its feed-forward", [
+    ("src/core/pid_controller.cpp", "if (params_.feed_forward)\n", "if (false)\n")]),
+  ("se3 thrust not projected on the measured body axis", [
+    ("src/core/se3_controller.cpp", "if (attitude) accel =", "if ((false)) accel =")]),
+  ("roll of the inverse map with the wrong sign", [
+    ("src/core/flatness_map.cpp", "std::atan2(-w.y(), cos_roll)", "std::atan2(w.y(), cos_roll)")]),
+  ("pre-flight feasibility check skipped", [
+    ("src/sim/simulator.cpp", "if (!sim_.force)\n    check_feasible", "if ((false))\n    check_feasible")]),
+  ("unknown configuration keys accepted", [
+    ("src/io/config.cpp", "if (!known_.count(k)) {", "if ((false)) {")]),
+  ("inertia triangle inequality not checked", [
+    ("src/sim/rigid_body.cpp", "if (J[i] > (sum - J[i]) * (1.0 + 1e-9)) {", "if ((false)) {")]),
+  ("explicit null taken as the default", [
+    ("src/io/config.cpp", "    if (node_[k].IsNull())\n", "    if (node_[k].IsNull() && false)\n")]),
+]
+TESTS = ["core_tests", "core_allocation_tests", "sim_tests", "io_tests", "bridge_tests"]
+caught = survived = 0
+for name, edits in MUTATIONS:
+    originals = {}
+    try:
+        for f, old, new in edits:
+            text = originals.setdefault(f, pathlib.Path(f).read_text())
+            cur = pathlib.Path(f).read_text()
+            if cur.count(old) != 1:
+                raise SystemExit(f"mutation '{name}': {f} has {cur.count(old)} copies of {old!r}")
+            pathlib.Path(f).write_text(cur.replace(old, new))
+        b = subprocess.run(["cmake", "--build", build, "-j2"], capture_output=True, text=True)
+        if b.returncode != 0:
+            result = "caught (does not compile)"
+        else:
+            failed = [t for t in TESTS if subprocess.run(
+                [f"{build}/tests/{t}", "--gtest_brief=1"], capture_output=True).returncode != 0]
+            result = f"caught by {', '.join(failed)}" if failed else "SURVIVED"
+    finally:
+        for f, text in originals.items():
+            pathlib.Path(f).write_text(text)
+    if result == "SURVIVED": survived += 1
+    else: caught += 1
+    print(f"{result:<40} {name}", flush=True)
+subprocess.run(["cmake", "--build", build, "-j2"], capture_output=True)
+print(f"{caught} caught, {survived} survived")
+sys.exit(1 if survived else 0)
+PY
