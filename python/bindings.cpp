@@ -368,7 +368,11 @@ PYBIND11_MODULE(_flatflight, m) {
         sim::FlightResult r;
         {
           py::gil_scoped_release release;
-          r = io::fly(c);
+          // Ctrl-C: the interpreter's signal check, with the GIL taken back for it.
+          r = io::fly(c, [] {
+            py::gil_scoped_acquire acquire;
+            if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+          });
         }
         const std::string heading = to_string(c.trajectory.heading().mode);
         const std::string summary =

@@ -2,7 +2,8 @@
 # Seeded mutations: applies each bug below to the sources, one at a time, rebuilds the fast
 # tests (the GoogleTest binaries), runs them and reports whether a test caught the bug. Every
 # listed mutation must be caught. A developer tool, not part of CI (about 10 minutes here).
-# Usage: bash scripts/mutate.sh [BUILD_DIR]   (the sources are restored after each mutation)
+# Usage: bash scripts/mutate.sh [BUILD_DIR]   (the sources are restored after each mutation;
+# do not edit or build the tree while it runs)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BUILD="${1:-build-mutate}"
@@ -56,6 +57,11 @@ MUTATIONS = [
     ("src/io/config.cpp", "    if (node_[k].IsNull())\n", "    if (node_[k].IsNull() && false)\n")]),
 ]
 TESTS = ["core_tests", "core_allocation_tests", "sim_tests", "io_tests", "bridge_tests"]
+# The unmutated sources must pass, or every mutation would look caught.
+broken = [t for t in TESTS if subprocess.run([f"{build}/tests/{t}", "--gtest_brief=1"],
+                                             capture_output=True).returncode != 0]
+if broken:
+    raise SystemExit(f"the unmutated tests fail ({', '.join(broken)}): fix them first")
 caught = survived = 0
 for name, edits in MUTATIONS:
     originals = {}

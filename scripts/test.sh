@@ -1,10 +1,20 @@
 #!/usr/bin/env bash
-# Configures, builds and runs every test (C++ unit tests, CLI tests, Python tests) from a clean
-# build directory. Usage: bash scripts/test.sh [BUILD_DIR]
+# Configures, builds and runs every test from clean build directories:
+#   1. Release build (gcc): C++ unit tests, CLI tests, Python tests, install + find_package;
+#   2. AddressSanitizer + UndefinedBehaviorSanitizer build (clang): the unit and CLI tests
+#      again, and the libFuzzer targets for FLATFLIGHT_FUZZ_SECONDS (30) seconds each.
+# Usage: bash scripts/test.sh [BUILD_DIR]   (the sanitizer build goes to BUILD_DIR-asan)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BUILD="${1:-build-test}"
-rm -rf "$BUILD"
+rm -rf "$BUILD" "$BUILD-asan"
 cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Release -DFLATFLIGHT_BUILD_PYTHON=ON
 cmake --build "$BUILD" -j "$(nproc)"
 ctest --test-dir "$BUILD" -j "$(nproc)" --output-on-failure
+
+CC=clang CXX=clang++ cmake -S . -B "$BUILD-asan" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DFLATFLIGHT_BUILD_FUZZERS=ON -DFLATFLIGHT_BUILD_PYTHON=OFF -DFLATFLIGHT_BUILD_BENCHMARKS=OFF
+cmake --build "$BUILD-asan" -j "$(nproc)"
+# halt_on_error: the first report fails the test. The install test is the Release build's.
+ASAN_OPTIONS=halt_on_error=1:detect_leaks=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
+  ctest --test-dir "$BUILD-asan" -j "$(nproc)" --output-on-failure -E install_and_find_package

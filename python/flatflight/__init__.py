@@ -45,19 +45,30 @@ def _yaml_text(config):
     if config is None:
         return ""
     if isinstance(config, dict):
-        return json.dumps(config)  # JSON is YAML
+        try:
+            return json.dumps(config, allow_nan=False)  # JSON is YAML
+        except (TypeError, ValueError) as e:
+            raise ConfigError(f"config: {e} (values must be numbers, text, lists or dicts)") from None
     if isinstance(config, (str, os.PathLike)):
         try:
             with open(config, encoding="utf-8") as f:
-                return f.read()
+                return f.read(1 << 20 | 1)  # the C++ side refuses more than 1 MiB
+        except UnicodeDecodeError as e:
+            raise ConfigError(f"--config {config}: not UTF-8 text ({e.reason})") from None
         except OSError as e:
             raise ConfigError(f"--config {config}: cannot read the file ({e.strerror})") from None
     raise ConfigError(f"config must be None, a dict or a YAML file path, not {type(config).__name__}")
 
 
+def _overrides(overrides):
+    if isinstance(overrides, str) or not all(isinstance(o, str) for o in overrides):
+        raise ConfigError("overrides must be a list of 'section.key=value' strings")
+    return list(overrides)
+
+
 def config_yaml(config=None, overrides=()):
     """The effective configuration, every value explicit, as YAML text."""
-    return _flatflight._config_yaml(_yaml_text(config), list(overrides))
+    return _flatflight._config_yaml(_yaml_text(config), _overrides(overrides))
 
 
 def design_gains(config=None, overrides=()):
@@ -66,7 +77,7 @@ def design_gains(config=None, overrides=()):
     Returns a dict: K (4 x 11, u~ = -K z), S (11 x 11 Riccati solution),
     closed_loop_eigenvalues [1/s] and relative_residual.
     """
-    return _flatflight._design_gains(_yaml_text(config), list(overrides))
+    return _flatflight._design_gains(_yaml_text(config), _overrides(overrides))
 
 
 class TrackingController:
@@ -78,7 +89,7 @@ class TrackingController:
     """
 
     def __init__(self, config=None, overrides=()):
-        self._c = _flatflight._Controller(_yaml_text(config), list(overrides))
+        self._c = _flatflight._Controller(_yaml_text(config), _overrides(overrides))
 
     def step(self, t_s, x):
         return self._c.step(float(t_s), x)
@@ -96,5 +107,5 @@ def fly(config=None, overrides=()):
     (N, rotors); error (N, 4) as north, east, down [m], heading [rad]; flags (N,)), and summary
     is the dict written to summary.json.
     """
-    log, summary = _flatflight._fly(_yaml_text(config), list(overrides))
+    log, summary = _flatflight._fly(_yaml_text(config), _overrides(overrides))
     return log, json.loads(summary)

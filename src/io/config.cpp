@@ -589,10 +589,10 @@ std::unique_ptr<PositionController> make_controller(const Config& c, const Traje
   return std::make_unique<TrackingController>(believed, c.controller.lqr, t);
 }
 
-sim::FlightResult fly(const Config& c) {
+sim::FlightResult fly(const Config& c, const std::function<void()>& poll) {
   const auto trajectory = make_trajectory(c.trajectory);
   const auto controller = make_controller(c, *trajectory);
-  return sim::Simulator(c.vehicle, c.scenario, c.simulation).run(*controller, *trajectory);
+  return sim::Simulator(c.vehicle, c.scenario, c.simulation).run(*controller, *trajectory, poll);
 }
 
 namespace {

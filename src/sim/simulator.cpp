@@ -149,7 +149,8 @@ FlightSummary summarize(const std::vector<LogRow>& log, double t0) {
   return s;
 }
 
-FlightResult Simulator::run(PositionController& controller, const Trajectory& trajectory) const {
+FlightResult Simulator::run(PositionController& controller, const Trajectory& trajectory,
+                            const std::function<void()>& poll) const {
   const auto wall_start = std::chrono::steady_clock::now();
   const double dt = 1.0 / sim_.physics_rate_hz;
   const long steps = std::lround(sim_.duration_s * sim_.physics_rate_hz);
@@ -239,6 +240,7 @@ FlightResult Simulator::run(PositionController& controller, const Trajectory& tr
       }
     }
     if (k == steps) break;
+    if (poll && (k & 0x1FFFF) == 0x1FFFF) poll();
     if (attitude_tick) {
       const Vec3 M = attitude.moments(command, e, omega);
       const MixerOutput mo = mixer.mix(command.thrust_N, M);

@@ -116,6 +116,37 @@ TEST(TrackingController, IntegratorIsClampedAndFrozenWhenSaturated) {
   EXPECT_EQ(c.integrator()(0), held);
 }
 
+TEST(TrackingController, HeadingIntegratorFreezesWhileTheYawRateSaturates) {
+  // A 3 rad heading error asks for more than max_yaw_rate_radps: the heading integrator stops,
+  // the position integrators (nothing saturated there) go on.
+  const Hover traj(HoverParams{});
+  TrackingController c(VehicleParams{}, ControllerParams{}, traj);
+  ControlState x = reference_state(traj.sample(0.0));
+  x(6) = 3.0;
+  x(0) += 0.01;
+  c.step(0.0, x);
+  const ControlOutput out = c.step(0.01, x);
+  ASSERT_TRUE(out.flags & kYawRateSaturated);
+  const Vec4 before = c.integrator();
+  c.step(0.02, x);
+  EXPECT_EQ(c.integrator()(3), before(3));
+  EXPECT_NE(c.integrator()(0), before(0));
+}
+
+TEST(TrackingController, SmallAngleMapFlagsItsClamps) {
+  const Hover traj(HoverParams{});
+  ControllerParams p;
+  p.inverse_map = ControllerParams::InverseMap::kSmallAngleZeroYaw;
+  TrackingController c(VehicleParams{}, p, traj);
+  ControlState x = reference_state(traj.sample(0.0));
+  x(1) += 50.0;  // far east: the roll command clamps at the tilt limit
+  x(6) = 3.0;    // and the yaw rate at its limit
+  const ControlOutput out = c.step(0.0, x);
+  EXPECT_TRUE(out.flags & kTiltSaturated);
+  EXPECT_TRUE(out.flags & kYawRateSaturated);
+  EXPECT_NEAR(std::abs(out.command.roll_rad), VehicleParams{}.max_tilt_rad, 1e-12);
+}
+
 TEST(TrackingController, NeverEmitsNaNAndRespectsLimits) {
   const FigureEight traj = rotating_eight();
   const VehicleParams v;

@@ -14,6 +14,15 @@ namespace {
 constexpr double kPaperConstantHeadingBound_m = 0.10;
 constexpr double kPaperRotatingHeadingBound_m = 0.15;
 constexpr double kIdealBound_m = 0.005;
+// Regression bounds: 1.3 x what this code measured (README), so that a regression fails long
+// before the paper's bounds do. Scenario paper, seed 1: largest axis error 0.0264 m (east),
+// rms 3-D 0.0168 m; over seeds 1-8 at most 0.0302 m and 0.0191 m. Scenario ideal: 0.0006 m.
+constexpr double kRegression = 1.3;
+constexpr double kMeasuredPaperMaxAxis_m = 0.0264;
+constexpr double kMeasuredPaperRms3d_m = 0.0168;
+constexpr double kMeasuredSeedsMaxAxis_m = 0.0302;
+constexpr double kMeasuredSeedsRms3d_m = 0.0191;
+constexpr double kMeasuredIdealMaxAxis_m = 0.0006;
 
 FlightResult fly(const std::vector<std::string>& overrides) {
   return io::fly(io::parse_config("", overrides));
@@ -25,6 +34,8 @@ TEST(ClosedLoop, PaperScenarioConstantHeadingWithinPaperBound) {
   const FlightResult r = fly({"trajectory.heading=constant"});
   ASSERT_FALSE(r.diverged) << r.message;
   EXPECT_LE(max_axis(r.summary.max_abs_error_m), kPaperConstantHeadingBound_m);
+  EXPECT_LE(max_axis(r.summary.max_abs_error_m), kRegression * kMeasuredPaperMaxAxis_m);
+  EXPECT_LE(r.summary.rms_error_m.norm3d, kRegression * kMeasuredPaperRms3d_m);
   EXPECT_GT(r.summary.rms_error_m.norm3d, 0.0);
 }
 
@@ -32,7 +43,10 @@ TEST(ClosedLoop, PaperScenarioRotatingHeadingWithinPaperBound) {
   const FlightResult r = fly({});
   ASSERT_FALSE(r.diverged) << r.message;
   EXPECT_LE(max_axis(r.summary.max_abs_error_m), kPaperRotatingHeadingBound_m);
+  EXPECT_LE(max_axis(r.summary.max_abs_error_m), kRegression * kMeasuredPaperMaxAxis_m);
+  EXPECT_LE(r.summary.rms_error_m.norm3d, kRegression * kMeasuredPaperRms3d_m);
   EXPECT_LE(r.summary.max_abs_heading_error_rad, 0.1);
+  EXPECT_LE(r.summary.max_abs_heading_error_rad, kRegression * 0.0108);
 }
 
 TEST(ClosedLoop, IdealScenarioWithinFiveMillimetres) {
@@ -40,6 +54,8 @@ TEST(ClosedLoop, IdealScenarioWithinFiveMillimetres) {
     const FlightResult r = fly({"scenario=ideal", std::string("trajectory.heading=") + heading});
     ASSERT_FALSE(r.diverged) << r.message;
     EXPECT_LE(max_axis(r.summary.max_abs_error_m), kIdealBound_m) << heading;
+    EXPECT_LE(max_axis(r.summary.max_abs_error_m), kRegression * kMeasuredIdealMaxAxis_m)
+        << heading;
   }
 }
 
@@ -70,6 +86,10 @@ TEST(ClosedLoop, PaperBoundHoldsForEverySeed) {
     ASSERT_FALSE(rot.diverged || con.diverged) << seed;
     EXPECT_LE(max_axis(rot.summary.max_abs_error_m), kPaperRotatingHeadingBound_m) << seed;
     EXPECT_LE(max_axis(con.summary.max_abs_error_m), kPaperConstantHeadingBound_m) << seed;
+    for (const FlightResult* r : {&rot, &con}) {
+      EXPECT_LE(r->summary.max_abs_error_m.norm3d, kRegression * kMeasuredSeedsMaxAxis_m) << seed;
+      EXPECT_LE(r->summary.rms_error_m.norm3d, kRegression * kMeasuredSeedsRms3d_m) << seed;
+    }
   }
 }
 
@@ -140,18 +160,60 @@ TEST(ClosedLoop, HeadingTrackedThroughManyTurnsWithoutSpikeAtTheWrap) {
   EXPECT_LE(std::max(near_p, away_p), 0.05);
 }
 
-TEST(ClosedLoop, BaselinesAreWorseWherePhysicsSaysTheyMustBe) {
+// The README's comparison table (scenario paper, rotating heading, seed 1), rms 3-D [m]. Each
+// controller stays within [0.75, 1.3] x what was measured, so the table stays true.
+struct BaselineCase {
+  const char* type;
+  double paper_rms_m;
+  double ideal_rms_m;
+};
+constexpr BaselineCase kBaselines[] = {
+    {"flatness", 0.0168, 0.0004}, {"lqr_no_ff", 0.0875, 0.0743}, {"pid", 0.0306, 0.0203},
+    {"pid_ff", 0.0122, 0.0020},   {"se3", 0.0122, 0.0020},
+};
+
+TEST(ClosedLoop, EveryBaselineFliesAsTheReadmeTableSays) {
+  for (const BaselineCase& b : kBaselines) {
+    const std::string type = std::string("controller.type=") + b.type;
+    const FlightResult paper = fly({type});
+    const FlightResult ideal = fly({type, "scenario=ideal"});
+    ASSERT_FALSE(paper.diverged || ideal.diverged) << b.type;
+    EXPECT_LE(paper.summary.rms_error_m.norm3d, kRegression * b.paper_rms_m) << b.type;
+    EXPECT_GE(paper.summary.rms_error_m.norm3d, 0.75 * b.paper_rms_m) << b.type;
+    EXPECT_LE(ideal.summary.rms_error_m.norm3d, kRegression * b.ideal_rms_m) << b.type;
+    EXPECT_GE(ideal.summary.rms_error_m.norm3d, 0.75 * b.ideal_rms_m) << b.type;
+  }
+}
+
+TEST(ClosedLoop, BaselinesDifferWherePhysicsSaysTheyMust) {
+  // Without the acceleration feed-forward the error is several times larger, whatever the
+  // scenario: the feedback alone must supply the 0.3-0.5 m/s^2 the figure eight needs.
   const double flat = fly({}).summary.rms_error_m.norm3d;
-  const double no_ff = fly({"controller.type=lqr_no_ff"}).summary.rms_error_m.norm3d;
+  EXPECT_GE(fly({"controller.type=lqr_no_ff"}).summary.rms_error_m.norm3d, 4.0 * flat);
   const double pid = fly({"controller.type=pid"}).summary.rms_error_m.norm3d;
-  EXPECT_GE(no_ff, 3.0 * flat);
-  EXPECT_GE(pid, 3.0 * flat);
-  // The small-angle, zero-yaw map is fine at zero heading and fails once the heading turns.
+  const double pid_ff = fly({"controller.type=pid_ff"}).summary.rms_error_m.norm3d;
+  EXPECT_GE(pid, 2.0 * pid_ff);
+  // With the paper's experiment's disturbances the feedback gains decide: pid_ff's 2.5 rad/s
+  // triple pole beats the LQR's slower poles with its automatic tilt lead.
+  EXPECT_LT(pid_ff, flat);
+  // Without disturbances the lag compensation decides: flatness is far ahead.
+  const double flat_ideal = fly({"scenario=ideal"}).summary.rms_error_m.norm3d;
+  EXPECT_LE(3.0 * flat_ideal,
+            fly({"controller.type=pid_ff", "scenario=ideal"}).summary.rms_error_m.norm3d);
+  // The small-angle, zero-yaw map diverges once the heading turns; at zero heading and without
+  // model mismatch it is the flatness controller (small tilts); with the 10% thrust deficit
+  // its 1 / g instead of 1 / (thrust acceleration) over-tilts, which happens to help.
+  EXPECT_TRUE(fly({"controller.type=small_angle"}).diverged);
+  const std::vector<std::string> no_mismatch = {"trajectory.heading=constant",
+                                                "environment.mismatch.mass_fraction=0",
+                                                "environment.mismatch.kf_fraction=0"};
+  std::vector<std::string> small = no_mismatch;
+  small.push_back("controller.type=small_angle");
+  const double f0 = fly(no_mismatch).summary.rms_error_m.norm3d;
+  EXPECT_NEAR(fly(small).summary.rms_error_m.norm3d, f0, 0.03 * f0);
   const FlightResult small_const =
       fly({"controller.type=small_angle", "trajectory.heading=constant"});
-  EXPECT_LE(max_axis(small_const.summary.max_abs_error_m), kPaperConstantHeadingBound_m);
-  const FlightResult small_rot = fly({"controller.type=small_angle"});
-  EXPECT_TRUE(small_rot.diverged || small_rot.summary.rms_error_m.norm3d >= 3.0 * flat);
+  EXPECT_LE(small_const.summary.rms_error_m.norm3d, kRegression * 0.0121);
 }
 
 // Hover in scenario `ideal` with only a model mismatch: the steady down error after 20 s.
@@ -216,10 +278,10 @@ TEST(ClosedLoop, SameSeedSameNumbersOtherSeedOtherNumbers) {
 TEST(ClosedLoop, InfeasibleTrajectoryIsRefusedUnlessForced) {
   EXPECT_TRUE(flatflight::testing::ThrowsWithMessage<InfeasibleTrajectoryError>(
       [] { fly({"trajectory.lap_s=4"}); }, "max_tilt_rad"));
-  // Forced: it flies (saturating), and either survives or stops with a message.
+  // Forced: it flies, saturating (measured: it completes, 41% of the steps saturated).
   const FlightResult r = fly({"trajectory.lap_s=4", "simulation.force=true"});
-  EXPECT_GT(r.summary.saturated_fraction, 0.0);
-  EXPECT_TRUE(!r.diverged || r.message.find("diverged") != std::string::npos);
+  EXPECT_FALSE(r.diverged) << r.message;
+  EXPECT_GT(r.summary.saturated_fraction, 0.3);
 }
 
 TEST(ClosedLoop, DivergingFlightStopsWithAMessageAndKeepsItsLog) {

@@ -3,6 +3,7 @@
 // simulation and reference. Every value is validated; an unknown key is an error; any value can
 // be overridden by "section.key=value" strings (the command line's --set). See docs/config.md.
 
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -95,7 +96,8 @@ std::unique_ptr<PositionController> make_controller(const Config& c, const Traje
 
 /// Flies the configured controller along the configured trajectory in the configured
 /// scenario (the one flight that `flatflight fly`, the Python module and the tests make).
-sim::FlightResult fly(const Config& c);
+/// `poll` as in sim::Simulator::run.
+sim::FlightResult fly(const Config& c, const std::function<void()>& poll = {});
 
 /// The config as YAML text, every value explicit (for `flatflight config` and run records).
 std::string dump_config(const Config& c);

@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -102,7 +103,10 @@ class Simulator {
   /// Flies the controller along the trajectory, starting on the reference at t = 0 (position,
   /// velocity, attitude and body rates from the flatness map). Unless sim.force, refuses an
   /// infeasible trajectory first (InfeasibleTrajectoryError naming the time and limit).
-  FlightResult run(PositionController& controller, const Trajectory& trajectory) const;
+  /// `poll`, when given, is called about every 1e5 physics steps; it may throw to stop the
+  /// flight (the Python module raises KeyboardInterrupt from it on Ctrl-C).
+  FlightResult run(PositionController& controller, const Trajectory& trajectory,
+                   const std::function<void()>& poll = {}) const;
 
  private:
   VehicleModel vehicle_;

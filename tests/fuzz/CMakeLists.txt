@@ -1,0 +1,16 @@
+# libFuzzer targets (clang only): built with FLATFLIGHT_BUILD_FUZZERS=ON, which also puts
+# AddressSanitizer and UndefinedBehaviorSanitizer on every target (set in the top level).
+add_executable(config_fuzzer config_fuzzer.cpp)
+target_link_libraries(config_fuzzer PRIVATE flatflight_io)
+target_compile_options(config_fuzzer PRIVATE -fsanitize=fuzzer)
+target_link_options(config_fuzzer PRIVATE -fsanitize=fuzzer)
+flatflight_warnings(config_fuzzer)
+
+# A bounded run in the test suite; scripts/fuzz.sh runs longer.
+set(FLATFLIGHT_FUZZ_SECONDS 30 CACHE STRING "seconds per fuzzer in the test suite")
+# New inputs go to the build tree's corpus (the first directory); the committed seeds are read.
+file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/config_corpus)
+add_test(NAME config_fuzzer
+  COMMAND config_fuzzer -max_total_time=${FLATFLIGHT_FUZZ_SECONDS} -rss_limit_mb=2048
+          -max_len=4096 -timeout=10 -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/
+          ${CMAKE_CURRENT_BINARY_DIR}/config_corpus ${CMAKE_CURRENT_SOURCE_DIR}/corpus)
