@@ -17,6 +17,7 @@ PACKAGES=(
   pybind11-dev python3-dev python3-numpy  # Python module
   python3-matplotlib python3-pytest python3-yaml  # figures and Python tests
   clang-format
+  clang libclang-rt-14-dev  # AddressSanitizer + UBSan build and libFuzzer targets (test.sh)
 )
 missing=()
 for p in "${PACKAGES[@]}"; do

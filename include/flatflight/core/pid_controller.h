@@ -18,9 +18,9 @@ namespace flatflight {
 /// Tuning rule (`tuned`): per axis the closed loop of the double integrator,
 /// s^3 + kd s^2 + kp s + ki, has a triple pole at -w: kp = 3 w^2, kd = 3 w, ki = w^3, and the
 /// integrator clamp gives the integral term an authority of a_i: limit = a_i / ki. The
-/// defaults are w = 2.5 rad/s (the best rms error of w = 2, 2.25, ..., 5 rad/s in scenario
-/// `paper`; w >= 3 rad/s amplifies the motion-capture noise into tilt saturation) and
-/// a_i = 3 m/s^2 (scenario `paper`'s 10% thrust deficit needs about 1 m/s^2).
+/// defaults are w = 2.5 rad/s (pid's best rms error of w = 2, 2.5, 3, 3.5, 4, 5 rad/s in
+/// scenario `paper`; from 3 rad/s on the commands saturate in most steps) and a_i = 3 m/s^2
+/// (scenario `paper`'s 10% thrust deficit needs about 1 m/s^2).
 struct PidParams {
   Vec3 kp = Vec3::Constant(18.75);                 ///< [1/s^2]
   Vec3 ki = Vec3::Constant(15.625);                ///< [1/s^3]

@@ -1,0 +1,31 @@
+"""Long calls honour Ctrl-C: a flight of 9999 simulated seconds (several seconds of computing)
+stops with KeyboardInterrupt soon after SIGINT."""
+
+import os
+import signal
+import subprocess
+import sys
+import time
+
+CODE = """
+import sys, flatflight
+print("start", flush=True)
+try:
+    flatflight.fly(None, ["simulation.duration_s=9999", "scenario=ideal"])
+    print("finished", flush=True)
+except KeyboardInterrupt:
+    print("interrupted", flush=True)
+    sys.exit(7)
+"""
+
+
+def test_fly_stops_on_sigint():
+    p = subprocess.Popen([sys.executable, "-c", CODE], stdout=subprocess.PIPE, text=True,
+                         env=dict(os.environ))
+    assert p.stdout.readline().strip() == "start"
+    time.sleep(0.5)
+    sent = time.monotonic()
+    p.send_signal(signal.SIGINT)
+    out, _ = p.communicate(timeout=30)
+    assert "interrupted" in out and p.returncode == 7
+    assert time.monotonic() - sent < 1.0  # the flight itself would take several seconds more
