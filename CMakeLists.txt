@@ -25,6 +25,8 @@ if(FLATFLIGHT_BUILD_FUZZERS)
     message(FATAL_ERROR "FLATFLIGHT_BUILD_FUZZERS needs clang (CXX=clang++)")
   endif()
   set(FLATFLIGHT_SANITIZE ON)
+  # Coverage feedback from the libraries too, not only from the fuzzer's own file.
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 if(FLATFLIGHT_SANITIZE)
   # Every report is an error: UBSan does not recover, so a test that triggers it fails.
