@@ -1,7 +1,8 @@
 #pragma once
 // The YAML configuration: sections vehicle, trajectory, controller, scenario, environment,
 // simulation and reference. Every value is validated; an unknown key is an error; any value can
-// be overridden by "section.key=value" strings (the command line's --set). See docs/config.md.
+// be overridden by "section.key=value" strings (the command line's --set). The keys are listed
+// in the README, "Configuration".
 
 #include <functional>
 #include <memory>
