@@ -51,6 +51,7 @@ endfunction()
 # --- flatflight::core: pure math and control, no I/O -------------------------------------------
 add_library(flatflight_core
   src/core/rotation.cpp
+  src/core/banded_matrix.cpp
   src/core/trajectories.cpp
   src/core/min_snap_trajectory.cpp
   src/core/vehicle_params.cpp
@@ -71,7 +72,8 @@ target_compile_features(flatflight_core PUBLIC cxx_std_20)
 target_include_directories(flatflight_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(flatflight_core PUBLIC Eigen3::Eigen)
+find_package(LAPACK REQUIRED)
+target_link_libraries(flatflight_core PUBLIC Eigen3::Eigen PRIVATE LAPACK::LAPACK)
 flatflight_warnings(flatflight_core)
 
 # --- flatflight::sim: the plant (rigid body, rotors, attitude loop, environment) --------------

@@ -6,6 +6,9 @@
 
 #include <benchmark/benchmark.h>
 
+#include <cmath>
+
+#include "flatflight/core/min_snap_trajectory.h"
 #include "flatflight/core/tracking_controller.h"
 #include "flatflight/core/trajectories.h"
 #include "flatflight/io/config.h"
@@ -52,6 +55,20 @@ void BM_DefaultFlight30s(benchmark::State& state) {
   state.counters["realtime_factor"] = benchmark::Counter(flown, benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_DefaultFlight30s)->Unit(benchmark::kMillisecond);
+
+// Minimum-snap solve (banded LU, checked after the solve) for N segments: linear in N.
+void BM_MinSnapSolve(benchmark::State& state) {
+  const int segments = static_cast<int>(state.range(0));
+  WaypointParams p;
+  p.waypoints_ned_m.clear();
+  for (int i = 0; i <= segments; ++i)
+    p.waypoints_ned_m.emplace_back(std::cos(0.7 * i), std::sin(1.3 * i), -1.0 - 0.2 * std::sin(0.4 * i));
+  p.segment_s.assign(static_cast<std::size_t>(segments), 1.0);
+  for (auto _ : state) benchmark::DoNotOptimize(MinSnapTrajectory(p).period_s());
+  state.SetComplexityN(segments);
+}
+BENCHMARK(BM_MinSnapSolve)->Arg(10)->Arg(1000)->Arg(100000)->Unit(benchmark::kMillisecond)
+    ->Complexity(benchmark::oN);
 
 }  // namespace
 

@@ -1,9 +1,12 @@
 #include "flatflight/core/min_snap_trajectory.h"
 
-#include <Eigen/LU>
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <sstream>
 
+#include "flatflight/core/assert.h"
+#include "flatflight/core/banded_matrix.h"
 #include "flatflight/core/errors.h"
 #include "flatflight/core/validation.h"
 
@@ -21,13 +24,36 @@ double monomial_derivative(int j, int k, double tau) {
   return f * std::pow(tau, j - k);
 }
 
+// d^k/dtau^k tau^j at tau = 0 and at tau = 1, for the ends of a segment (no pow in the loops).
+struct EndDerivatives {
+  double at0[kCoeffs][kCoeffs] = {};  // [k][j]
+  double at1[kCoeffs][kCoeffs] = {};
+  EndDerivatives() {
+    for (int k = 0; k < kCoeffs; ++k)
+      for (int j = 0; j < kCoeffs; ++j) {
+        at0[k][j] = monomial_derivative(j, k, 0.0);
+        at1[k][j] = monomial_derivative(j, k, 1.0);
+      }
+  }
+  const double* row(int k, double tau) const { return tau == 0.0 ? at0[k] : at1[k]; }
+};
+const EndDerivatives kEnds;
+
+// x^k for k = 0..7.
+std::array<double, kCoeffs> powers(double x) {
+  std::array<double, kCoeffs> p{};
+  p[0] = 1.0;
+  for (int k = 1; k < kCoeffs; ++k) p[static_cast<size_t>(k)] = p[static_cast<size_t>(k) - 1] * x;
+  return p;
+}
+
 }  // namespace
 
 std::string WaypointParams::validate() const {
   if (waypoints_ned_m.size() < 2)
     return "waypoints_ned_m: " + std::to_string(waypoints_ned_m.size()) +
            " waypoints is not allowed: need at least 2";
-  // The dense solve is cubic in the number of segments: 200 waypoints take about 1.4 s.
+  // The banded solve is linear in the number of segments: about 200 MB at the limit.
   if (waypoints_ned_m.size() > kMaxWaypoints)
     return "waypoints_ned_m: " + std::to_string(waypoints_ned_m.size()) +
            " waypoints is not allowed: at most " + std::to_string(kMaxWaypoints);
@@ -69,38 +95,100 @@ MinSnapTrajectory::MinSnapTrajectory(const WaypointParams& params) : params_(par
   knots_.assign(1, 0.0);
   for (double Ti : T) knots_.push_back(knots_.back() + Ti);
 
-  // Unknowns: segment i's coefficients at rows 8i..8i+7. Rows of the system, scaled to dt:
-  // derivative k of segment i at tau is monomial_derivative / T_i^k.
+  // Unknowns: segment i's 8 coefficients (normalised time tau) at 8i..8i+7. The 8m rows are
+  // ordered so that the matrix is banded (kl = ku = 10):
+  //   3 rows   start at rest (derivatives 1-3 of segment 0 at tau = 0),
+  //   per segment i: 2 rows (its waypoints at tau = 0 and 1), then, at an interior knot,
+  //            6 rows (derivatives 1-6 of segments i and i + 1 agree),
+  //   3 rows   end at rest.
+  // Derivative k of segment i in time is d^k/dtau^k / T_i^k. A continuity row at the knot
+  // between T_i and T_{i+1} is multiplied by min(T_i, T_{i+1})^k, so that its time factors
+  // (t_ref / T)^k are at most 1 whatever the segment times (unscaled, a 0.01 s segment gave
+  // entries of 1e12); the rest rows are multiplied by T^k and have none.
   const int n = kCoeffs * m;
-  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(n, n);
+  BandedMatrix A(n, 10, 10);
   Eigen::MatrixXd b = Eigen::MatrixXd::Zero(n, 3);
   int row = 0;
-  auto put = [&](int seg, int k, double tau, double sign) {
-    const double scale = std::pow(T[static_cast<size_t>(seg)], -k);
-    for (int j = 0; j < kCoeffs; ++j)
-      A(row, kCoeffs * seg + j) += sign * scale * monomial_derivative(j, k, tau);
+  // put(seg, k, tau, s): row += s (d^k/dtau^k of segment seg at tau, tau = 0 or 1); the time
+  // scaling 1 / T^k is folded into s by the caller.
+  auto put = [&](int seg, int k, double tau, double s) {
+    const double* d = kEnds.row(k, tau);
+    for (int j = k; j < kCoeffs; ++j)
+      if (d[j] != 0.0) A(row, kCoeffs * seg + j) += s * d[j];
   };
-  for (int i = 0; i < m; ++i) {  // waypoints at both ends of each segment
+  for (int k = 1; k <= 3; ++k, ++row) put(0, k, 0.0, 1.0);
+  for (int i = 0; i < m; ++i) {
     put(i, 0, 0.0, 1.0);
     b.row(row++) = w[static_cast<size_t>(i)].transpose();
     put(i, 0, 1.0, 1.0);
     b.row(row++) = w[static_cast<size_t>(i) + 1].transpose();
-  }
-  for (int k = 1; k <= 3; ++k) {  // at rest at both ends
-    put(0, k, 0.0, 1.0);
-    ++row;
-    put(m - 1, k, 1.0, 1.0);
-    ++row;
-  }
-  for (int i = 0; i + 1 < m; ++i)  // derivatives 1..6 continuous at interior waypoints
-    for (int k = 1; k <= kMaxDeriv; ++k) {
-      put(i, k, 1.0, 1.0);
-      put(i + 1, k, 0.0, -1.0);
-      ++row;
+    if (i + 1 == m) break;
+    const double Ti = T[static_cast<size_t>(i)], Tn = T[static_cast<size_t>(i) + 1];
+    const double t_ref = std::min(Ti, Tn);
+    const auto left = powers(t_ref / Ti), right = powers(t_ref / Tn);
+    for (int k = 1; k <= kMaxDeriv; ++k, ++row) {
+      put(i, k, 1.0, left[static_cast<size_t>(k)]);
+      put(i + 1, k, 0.0, -right[static_cast<size_t>(k)]);
     }
-  const Eigen::MatrixXd c = A.fullPivLu().solve(b);
+  }
+  for (int k = 1; k <= 3; ++k, ++row) put(m - 1, k, 1.0, 1.0);
+  FF_DEMAND(row == n);
+  if (!A.solve(b))
+    throw ConfigError("waypoints: the minimum-snap system is singular for these segment times");
   coeffs_.resize(static_cast<size_t>(m));
-  for (int i = 0; i < m; ++i) coeffs_[static_cast<size_t>(i)] = c.middleRows<kCoeffs>(kCoeffs * i);
+  for (int i = 0; i < m; ++i) coeffs_[static_cast<size_t>(i)] = b.middleRows<kCoeffs>(kCoeffs * i);
+  verify(T);
+}
+
+void MinSnapTrajectory::verify(const std::vector<double>& T) const {
+  // The solve is checked, never trusted: every waypoint is reached and derivatives 1-6 agree
+  // at every interior knot (derivative k scaled by min(T_i, T_{i+1})^k), and the ends are at
+  // rest, to 1e-9 relative to the scale below. Otherwise a wrong reference would fly.
+  const auto& w = params_.waypoints_ned_m;
+  // Scale: the path's size and the largest normalised coefficient (a scaled derivative
+  // T^k d^k p / dt^k is a sum of at most 8 coefficients times 7!/(7-k)!).
+  double size = 1.0;
+  for (const Vec3& p : w) size = std::max(size, p.cwiseAbs().maxCoeff());
+  for (const auto& c : coeffs_) size = std::max(size, c.cwiseAbs().maxCoeff());
+  const double tol = 1e-9 * size;
+  // T^k d^k p / dt^k of segment seg at tau = 0 or 1 (derivative k in normalised time).
+  auto scaled = [&](std::size_t seg, int k, double tau) {
+    const double* d = kEnds.row(k, tau);
+    Vec3 v = Vec3::Zero();
+    for (int j = k; j < kCoeffs; ++j) v += d[j] * coeffs_[seg].row(j).transpose();
+    return v;
+  };
+  auto fail = [&](std::size_t i, const std::string& what, double error) {
+    std::ostringstream s;
+    s << "waypoints: the minimum-snap solve missed waypoint " << i << " (" << what << " off by "
+      << error << ") with segment_s " << T[i == 0 ? 0 : i - 1];
+    if (i > 0 && i < T.size()) s << " and " << T[i];
+    s << " s around it; segment times this different cannot be solved accurately: make them "
+         "closer";
+    throw ConfigError(s.str());
+  };
+  for (std::size_t i = 0; i < T.size(); ++i) {
+    const double e0 = (scaled(i, 0, 0.0) - w[i]).norm();
+    const double e1 = (scaled(i, 0, 1.0) - w[i + 1]).norm();
+    if (!(e0 <= tol)) fail(i, "position", e0);
+    if (!(e1 <= tol)) fail(i + 1, "position", e1);
+    if (i + 1 < T.size()) {
+      const double t_ref = std::min(T[i], T[i + 1]);
+      const auto left = powers(t_ref / T[i]), right = powers(t_ref / T[i + 1]);
+      for (int k = 1; k <= kMaxDeriv; ++k) {
+        const auto K = static_cast<size_t>(k);
+        const double e =
+            (scaled(i, k, 1.0) * left[K] - scaled(i + 1, k, 0.0) * right[K]).norm();
+        if (!(e <= tol)) fail(i + 1, "derivative " + std::to_string(k), e);
+      }
+    }
+  }
+  for (int k = 1; k <= 3; ++k) {
+    const double e0 = scaled(0, k, 0.0).norm();
+    const double e1 = scaled(T.size() - 1, k, 1.0).norm();
+    if (!(e0 <= tol)) fail(0, "rest, derivative " + std::to_string(k), e0);
+    if (!(e1 <= tol)) fail(T.size(), "rest, derivative " + std::to_string(k), e1);
+  }
 }
 
 FlatOutput MinSnapTrajectory::sample(double t) const {

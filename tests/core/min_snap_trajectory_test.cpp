@@ -1,5 +1,6 @@
 #include "flatflight/core/min_snap_trajectory.h"
 
+#include <Eigen/LU>
 #include <random>
 
 #include "flatflight/core/errors.h"
@@ -188,6 +189,101 @@ TEST(MinSnap, SpeedSetsTheSegmentTimesAndFeasibilityIsChecked) {
   const auto bad = find_infeasibility(MinSnapTrajectory(p), VehicleParams{}, 0.0, 10.0, 0.01);
   ASSERT_TRUE(bad.has_value());
   EXPECT_EQ(bad->limit, "max_tilt_rad");
+}
+
+// The optimum by a different route: minimise the snap cost directly over every C3 piecewise
+// septic through the waypoints, at rest at both ends (the admissible class), by one dense KKT
+// solve with the snap Hessian Q of each segment,
+//   Q_jl = j!/(j-4)! l!/(l-4)! / (j + l - 7) / T^7   (j, l >= 4, coefficients in tau).
+// It never uses the C4-C6 conditions that the planner imposes; equal costs mean the planner's
+// conditions are the optimality conditions. Returns the cost summed over the axes.
+double kkt_min_snap_cost(const WaypointParams& p) {
+  const auto& w = p.waypoints_ned_m;
+  const int m = static_cast<int>(p.segment_s.size()), n = 8 * m;
+  auto ff = [](int j, int k) {
+    double f = 1.0;
+    for (int i = 0; i < k; ++i) f *= j - i;
+    return f;
+  };
+  Eigen::MatrixXd Q = Eigen::MatrixXd::Zero(n, n);
+  for (int s = 0; s < m; ++s)
+    for (int j = 4; j < 8; ++j)
+      for (int l = 4; l < 8; ++l)
+        Q(8 * s + j, 8 * s + l) = ff(j, 4) * ff(l, 4) / (j + l - 7) / std::pow(p.segment_s[s], 7);
+  std::vector<Eigen::VectorXd> rows;
+  std::vector<Vec3> rhs;
+  auto row = [&](int s, int k, double tau) {
+    Eigen::VectorXd r = Eigen::VectorXd::Zero(n);
+    for (int j = k; j < 8; ++j) r(8 * s + j) = ff(j, k) * std::pow(tau, j - k) / std::pow(p.segment_s[s], k);
+    return r;
+  };
+  for (int s = 0; s < m; ++s) {
+    rows.push_back(row(s, 0, 0.0));
+    rhs.push_back(w[s]);
+    rows.push_back(row(s, 0, 1.0));
+    rhs.push_back(w[s + 1]);
+  }
+  for (int k = 1; k <= 3; ++k) {
+    rows.push_back(row(0, k, 0.0));
+    rhs.push_back(Vec3::Zero());
+    rows.push_back(row(m - 1, k, 1.0));
+    rhs.push_back(Vec3::Zero());
+    for (int s = 0; s + 1 < m; ++s) {
+      rows.push_back(row(s, k, 1.0) - row(s + 1, k, 0.0));
+      rhs.push_back(Vec3::Zero());
+    }
+  }
+  const int c = static_cast<int>(rows.size());
+  Eigen::MatrixXd K = Eigen::MatrixXd::Zero(n + c, n + c);
+  Eigen::MatrixXd b = Eigen::MatrixXd::Zero(n + c, 3);
+  K.topLeftCorner(n, n) = 2.0 * Q;
+  for (int i = 0; i < c; ++i) {
+    K.block(n + i, 0, 1, n) = rows[i].transpose();
+    K.block(0, n + i, n, 1) = rows[i];
+    b.row(n + i) = rhs[i].transpose();
+  }
+  const Eigen::MatrixXd x = K.fullPivLu().solve(b).topRows(n);
+  return (x.transpose() * Q * x).trace();
+}
+
+TEST(MinSnap, TheBandedSolveIsTheOptimumOfAnIndependentConstrainedSolve) {
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    const WaypointParams p = random_path(seed, 2 + static_cast<int>(seed % 7));
+    const double planned = MinSnapTrajectory(p).snap_cost();
+    const double optimum = kkt_min_snap_cost(p);
+    EXPECT_LE(std::abs(planned - optimum), 1e-9 * optimum) << "seed " << seed;
+  }
+}
+
+TEST(MinSnap, VeryDifferentSegmentTimesStillPassThroughEveryWaypoint) {
+  // Reported: a 5 mm segment among 1 m ones, and a 0.01 s segment beside 1 s ones, made the
+  // dense solve drop segments (the reference sat at the origin, or missed a waypoint by 1.8 m).
+  WaypointParams close;
+  close.waypoints_ned_m = {Vec3(0, 0, -1), Vec3(0.005, 0, -1), Vec3(1, 0, -1), Vec3(1, 1, -1)};
+  WaypointParams quick;
+  quick.waypoints_ned_m = {Vec3(0, 0, -1), Vec3(1, 0, -1), Vec3(1, 1, -1), Vec3(0, 1, -1),
+                           Vec3(0, 0, -1)};
+  quick.segment_s = {0.01, 1, 1, 1};
+  for (const WaypointParams& p : {close, quick}) {
+    const MinSnapTrajectory traj(p);
+    const auto& k = traj.knot_times_s();
+    for (std::size_t i = 0; i < k.size(); ++i)
+      EXPECT_LE((traj.sample(k[i]).p_ned_m - p.waypoints_ned_m[i]).norm(), 1e-9) << i;
+  }
+}
+
+TEST(MinSnap, ThousandsOfSegmentsAreSolvedAndChecked) {
+  // Linear time and memory: 20,000 segments (the dense solve needed 10 GB for 2,000).
+  const WaypointParams p = random_path(5, 20001);
+  const MinSnapTrajectory traj(p);
+  const auto& k = traj.knot_times_s();
+  for (std::size_t i = 0; i < k.size(); i += 997)
+    EXPECT_LE((traj.sample(k[i]).p_ned_m - p.waypoints_ned_m[i]).norm(), 1e-9) << i;
+  WaypointParams too_many = p;
+  too_many.waypoints_ned_m.resize(WaypointParams::kMaxWaypoints + 1, Vec3(0, 0, -1));
+  too_many.segment_s.assign(too_many.waypoints_ned_m.size() - 1, 1.0);
+  EXPECT_TRUE(testing::ThrowsWithMessage<ConfigError>([&] { MinSnapTrajectory{too_many}; },
+                                                      "at most 100001"));
 }
 
 TEST(MinSnap, BadWaypointsAreRejected) {

@@ -6,8 +6,9 @@
 // the squared snap with the waypoints fixed gives, by the Euler-Lagrange equations, degree-7
 // pieces that are continuous up to the 6th derivative at interior waypoints; with velocity,
 // acceleration and jerk zero at both ends these 8m conditions determine the 8m coefficients
-// (m segments), so the optimum is one linear solve (in normalised segment time for
-// conditioning). Feasibility for a vehicle is checked with feasibility.h like any trajectory.
+// (m segments), so the optimum is one banded linear solve (kl = ku = 10) in normalised segment
+// time: O(m) time and memory. The result is checked after the solve (waypoints and
+// continuity to 1e-9), never trusted. Feasibility for a vehicle is checked with feasibility.h like any trajectory.
 
 #include <string>
 #include <vector>
@@ -17,7 +18,7 @@
 namespace flatflight {
 
 struct WaypointParams {
-  static constexpr std::size_t kMaxWaypoints = 200;
+  static constexpr std::size_t kMaxWaypoints = 100001;
   /// At least 2 points, NED [m]. Default: a 1 m box flown at 1 to 1.5 m altitude.
   std::vector<Vec3> waypoints_ned_m = {Vec3(0, 0, -1), Vec3(1, 0, -1.5), Vec3(1, 1, -1),
                                        Vec3(0, 1, -1.5), Vec3(0, 0, -1)};
@@ -42,6 +43,7 @@ class MinSnapTrajectory final : public Trajectory {
   double snap_cost() const;
 
  private:
+  void verify(const std::vector<double>& segment_s) const;
   WaypointParams params_;
   std::vector<double> knots_;
   /// Per segment, per axis: 8 coefficients in normalised time tau = (t - t_i) / T_i.
