@@ -67,13 +67,35 @@ int run_reference(const CommonOptions& o, const std::optional<std::string>& out_
         "set reference.duration_s)",
         c.reference.rate_hz, duration));
   const VehicleParams v = c.vehicle.controller_view({});
-  check_feasible(*trajectory, v, 0.0, duration, 1.0 / c.reference.rate_hz);
+  try {
+    check_feasible(*trajectory, v, 0.0, duration, 1.0 / c.reference.rate_hz);
+  } catch (const InfeasibleTrajectoryError& e) {
+    io::throw_with_fix(e, c.trajectory);
+  }
   const std::string csv = io::reference_csv(*trajectory, v, c.reference.rate_hz, duration);
   if (out_file)
     io::write_file_atomically(*out_file, csv);
   else
     std::fwrite(csv.data(), 1, csv.size(), stdout);
   return 0;
+}
+
+int run_check(const CommonOptions& o) {
+  const io::Config c = load(o, HeadingProfile::Mode::kRotating);
+  const auto trajectory = io::make_trajectory(c.trajectory);
+  const VehicleParams v = c.vehicle.controller_view(c.scenario.mismatch);
+  const FeasibilityReport r = feasibility_report(*trajectory, v, 0.0, c.simulation.duration_s,
+                                                 1.0 / c.simulation.control_rate_hz);
+  std::cout << fmt::format("check: the feed-forward over {:.4g} s at {:.4g} Hz, vehicle as the "
+                           "controller believes it (scenario {})\n",
+                           c.simulation.duration_s, c.simulation.control_rate_hz, c.scenario.name)
+            << r.table();
+  if (r.feasible()) return 0;
+  if (std::isfinite(r.time_scale)) {
+    const std::string fix = io::slower_trajectory(c.trajectory, r.time_scale);
+    if (!fix.empty()) std::cout << "  fix: --set '" << fix << "'\n";
+  }
+  return 1;
 }
 
 int run_gains(const CommonOptions& o, bool json) {

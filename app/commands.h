@@ -15,6 +15,8 @@ struct CommonOptions {
 
 int run_reference(const CommonOptions& o, const std::optional<std::string>& out_file);
 int run_gains(const CommonOptions& o, bool json);
+/// Prints every limited quantity's peak and the fix; exit 0 when feasible, 1 when not.
+int run_check(const CommonOptions& o);
 int run_config(const CommonOptions& o);
 int run_fly(const CommonOptions& o, const std::string& out_dir, bool plot);
 int run_compare(const CommonOptions& o, const std::string& out_dir, bool plot);

@@ -40,6 +40,10 @@ int main(int argc, char** argv) {
   add_common(gains);
   gains->add_flag("--json", gains_json, "print K, S and the eigenvalues as JSON, full precision");
 
+  auto* check = app.add_subcommand(
+      "check", "print the peak of every limited quantity of the trajectory and how to fix it");
+  add_common(check);
+
   auto* config = app.add_subcommand("config", "print the effective configuration as YAML");
   add_common(config);
 
@@ -68,6 +72,7 @@ int main(int argc, char** argv) {
   try {
     if (*reference) return run_reference(common, reference_out);
     if (*gains) return run_gains(common, gains_json);
+    if (*check) return run_check(common);
     if (*config) return run_config(common);
     if (*fly) return run_fly(common, fly_out, fly_plot);
     if (*compare) return run_compare(common, compare_out, compare_plot);

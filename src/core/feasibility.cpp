@@ -1,6 +1,9 @@
 #include "flatflight/core/feasibility.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <limits>
 #include <sstream>
 
 #include "flatflight/core/assert.h"
@@ -8,6 +11,73 @@
 #include "flatflight/core/flatness_map.h"
 
 namespace flatflight {
+
+namespace {
+
+// The flat output of the same path flown k times slower, at the matching instant.
+FlatOutput slowed(FlatOutput y, double k) {
+  y.v_ned_mps /= k;
+  y.a_ned_mps2 /= k * k;
+  y.j_ned_mps3 /= k * k * k;
+  y.s_ned_mps4 /= k * k * k * k;
+  y.psi_rate_radps /= k;
+  y.psi_accel_radps2 /= k * k;
+  return y;
+}
+
+double tilt_of(const AttitudeCommand& c) {
+  return std::acos(std::clamp(std::cos(c.roll_rad) * std::cos(c.pitch_rad), -1.0, 1.0));
+}
+
+// First limit that the feed-forward of y breaks, if any.
+std::optional<FeasibilityViolation> violation_at(const FlatOutput& y, double t,
+                                                 const VehicleParams& v) {
+  const FeedForward ff = feed_forward(y, v.mass_kg, v.gravity_mps2);
+  if (ff.status == MapStatus::kFreeFall)
+    return FeasibilityViolation{t, "free fall", ff.command.thrust_N, 0.0};
+  if (ff.status == MapStatus::kRollSingular)
+    return FeasibilityViolation{t, "roll singularity", ff.command.roll_rad, 0.0};
+  if (ff.command.thrust_N > v.max_thrust_N)
+    return FeasibilityViolation{t, "max_thrust_N", ff.command.thrust_N, v.max_thrust_N};
+  if (ff.command.thrust_N < v.min_thrust_N)
+    return FeasibilityViolation{t, "min_thrust_N", ff.command.thrust_N, v.min_thrust_N};
+  const double tilt = tilt_of(ff.command);
+  if (tilt > v.max_tilt_rad) return FeasibilityViolation{t, "max_tilt_rad", tilt, v.max_tilt_rad};
+  if (std::abs(ff.command.yaw_rate_radps) > v.max_yaw_rate_radps)
+    return FeasibilityViolation{t, "max_yaw_rate_radps", std::abs(ff.command.yaw_rate_radps),
+                                v.max_yaw_rate_radps};
+  return std::nullopt;
+}
+
+// Largest s = 1/k^2 such that every s' in [0, s] keeps this sample's thrust in
+// [min, max] and its tilt below the limit (u = s a - g e3). Infinity: no bound.
+double largest_acceleration_scale(const Vec3& a, const VehicleParams& v) {
+  const double g = v.gravity_mps2, a2 = a.squaredNorm();
+  double s = std::numeric_limits<double>::infinity();
+  if (a2 == 0.0) return s;
+  // |s a - g e3|^2 = s^2 |a|^2 - 2 s g a_z + g^2 <= c^2: the larger root.
+  const double c = v.max_thrust_N / v.mass_kg;
+  const double disc_max = g * g * a.z() * a.z() - a2 * (g * g - c * c);
+  s = std::min(s, (g * a.z() + std::sqrt(std::max(0.0, disc_max))) / a2);
+  // >= d^2 (d also keeps the thrust direction defined): the smaller positive root, if any.
+  const double d = std::max(v.min_thrust_N / v.mass_kg, kFreeFallAccel_mps2);
+  const double disc_min = g * g * a.z() * a.z() - a2 * (g * g - d * d);
+  if (a.z() > 0.0 && disc_min >= 0.0) s = std::min(s, (g * a.z() - std::sqrt(disc_min)) / a2);
+  // Tilt: s |a_h| <= tan(max) (g - s a_z).
+  const double tan_max = std::tan(v.max_tilt_rad);
+  const double grow = a.head<2>().norm() + tan_max * a.z();
+  if (grow > 0.0) s = std::min(s, tan_max * g / grow);
+  return s;
+}
+
+std::string fmt_number(double x) {
+  std::ostringstream s;
+  s.precision(4);
+  s << x;
+  return s.str();
+}
+
+}  // namespace
 
 std::string FeasibilityViolation::message() const {
   std::ostringstream s;
@@ -30,29 +100,148 @@ std::optional<FeasibilityViolation> find_infeasibility(const Trajectory& traject
   const long n = static_cast<long>(std::floor((t1 - t0) / dt + 1e-9));
   for (long i = 0; i <= n; ++i) {
     const double t = t0 + static_cast<double>(i) * dt;
-    const FlatOutput y = trajectory.sample(t);
-    const FeedForward ff = feed_forward(y, v.mass_kg, v.gravity_mps2);
-    if (ff.status == MapStatus::kFreeFall)
-      return FeasibilityViolation{t, "free fall", ff.command.thrust_N, 0.0};
-    if (ff.status == MapStatus::kRollSingular)
-      return FeasibilityViolation{t, "roll singularity", ff.command.roll_rad, 0.0};
-    if (ff.command.thrust_N > v.max_thrust_N)
-      return FeasibilityViolation{t, "max_thrust_N", ff.command.thrust_N, v.max_thrust_N};
-    if (ff.command.thrust_N < v.min_thrust_N)
-      return FeasibilityViolation{t, "min_thrust_N", ff.command.thrust_N, v.min_thrust_N};
-    const double tilt = std::acos(std::cos(ff.command.roll_rad) * std::cos(ff.command.pitch_rad));
-    if (tilt > v.max_tilt_rad) return FeasibilityViolation{t, "max_tilt_rad", tilt, v.max_tilt_rad};
-    if (std::abs(ff.command.yaw_rate_radps) > v.max_yaw_rate_radps)
-      return FeasibilityViolation{t, "max_yaw_rate_radps", std::abs(ff.command.yaw_rate_radps),
-                                  v.max_yaw_rate_radps};
+    if (auto bad = violation_at(trajectory.sample(t), t, v)) return bad;
   }
   return std::nullopt;
 }
 
-void check_feasible(const Trajectory& trajectory, const VehicleParams& vehicle, double t0,
-                    double t1, double dt) {
-  if (auto violation = find_infeasibility(trajectory, vehicle, t0, t1, dt))
-    throw InfeasibleTrajectoryError(violation->message());
+
+bool QuantityPeak::within() const {
+  if (std::isnan(limit)) return true;
+  return quantity == "thrust (smallest)" ? peak >= limit : peak <= limit;
 }
 
+bool FeasibilityReport::feasible() const {
+  if (singular) return false;
+  for (const auto& p : peaks)
+    if (!p.within()) return false;
+  return true;
+}
+
+std::string FeasibilityReport::table() const {
+  std::ostringstream s;
+  s << "  quantity              peak            at t [s]    limit           key\n";
+  for (const auto& p : peaks) {
+    char line[256];
+    std::snprintf(line, sizeof line, "  %-20s  %-14s  %-10s  %-14s  %s%s\n", p.quantity.c_str(),
+                  (fmt_number(p.peak) + " " + p.unit).c_str(), fmt_number(p.t_s).c_str(),
+                  std::isnan(p.limit) ? "none" : (fmt_number(p.limit) + " " + p.unit).c_str(),
+                  std::isnan(p.limit) ? "" : p.key.c_str(),
+                  p.within() ? "" : "   <- exceeded");
+    s << line;
+  }
+  if (singular) s << "  " << singular->message() << "\n";
+  if (feasible())
+    s << "  feasible\n";
+  else if (std::isfinite(time_scale))
+    s << "  infeasible: it fits when flown " << fmt_number(time_scale)
+      << " times slower (every slower flight fits too)\n";
+  else
+    s << "  infeasible at any speed\n";
+  return s.str();
+}
+
+std::string FeasibilityReport::summary() const {
+  std::ostringstream s;
+  s << "trajectory infeasible: ";
+  if (singular) {
+    s << singular->message();
+  } else {
+    bool first = true;
+    for (const auto& p : peaks) {
+      if (p.within()) continue;
+      s << (first ? "" : "; ") << p.quantity << " needs " << fmt_number(p.peak) << " " << p.unit
+        << " at t = " << fmt_number(p.t_s) << " s, beyond " << p.key << " = "
+        << fmt_number(p.limit) << " " << p.unit;
+      first = false;
+    }
+  }
+  if (std::isfinite(time_scale))
+    s << "; it fits when flown " << fmt_number(time_scale) << " times slower";
+  else
+    s << "; no slower flight fits (the vehicle cannot hover with these limits, or the path is "
+         "singular at every speed)";
+  return s.str();
+}
+
+FeasibilityReport feasibility_report(const Trajectory& trajectory, const VehicleParams& v,
+                                     double t0, double t1, double dt) {
+  FF_DEMAND(dt > 0.0 && t1 >= t0);
+  const long n = static_cast<long>(std::floor((t1 - t0) / dt + 1e-9));
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  QuantityPeak thrust_max{"thrust (largest)", "vehicle.max_speed_radps", "N", -1e300, t0,
+                          v.max_thrust_N};
+  QuantityPeak thrust_min{"thrust (smallest)", "vehicle.min_speed_radps", "N", 1e300, t0,
+                          v.min_thrust_N};
+  QuantityPeak tilt{"tilt", "vehicle.max_tilt_deg", "deg", -1.0, t0, v.max_tilt_rad / kDegToRad};
+  QuantityPeak yaw{"yaw rate", "vehicle.max_yaw_rate_radps", "rad/s", -1.0, t0,
+                   v.max_yaw_rate_radps};
+  QuantityPeak body{"body rate", "", "rad/s", -1.0, t0, nan};
+  QuantityPeak speed{"speed", "", "m/s", -1.0, t0, nan};
+  FeasibilityReport r;
+  double s_star = std::numeric_limits<double>::infinity();
+  std::vector<FlatOutput> samples;
+  samples.reserve(static_cast<std::size_t>(n + 1));
+  auto raise = [](QuantityPeak& q, double value, double t) {
+    if (value > q.peak) q.peak = value, q.t_s = t;
+  };
+  for (long i = 0; i <= n; ++i) {
+    const double t = t0 + static_cast<double>(i) * dt;
+    const FlatOutput y = trajectory.sample(t);
+    samples.push_back(y);
+    const FeedForward ff = feed_forward(y, v.mass_kg, v.gravity_mps2);
+    if (ff.status != MapStatus::kOk && !r.singular) r.singular = violation_at(y, t, v);
+    raise(thrust_max, ff.command.thrust_N, t);
+    if (ff.command.thrust_N < thrust_min.peak) thrust_min.peak = ff.command.thrust_N, thrust_min.t_s = t;
+    if (ff.status == MapStatus::kOk) {
+      raise(tilt, tilt_of(ff.command) / kDegToRad, t);
+      raise(yaw, std::abs(ff.command.yaw_rate_radps), t);
+      raise(body, ff.omega_b_radps.norm(), t);
+    }
+    raise(speed, y.v_ned_mps.norm(), t);
+    s_star = std::min(s_star, largest_acceleration_scale(y.a_ned_mps2, v));
+  }
+  r.peaks = {thrust_max, thrust_min, tilt, yaw, body, speed};
+  if (r.feasible()) return r;
+
+  const double hover_N = v.mass_kg * v.gravity_mps2;
+  if (hover_N > v.max_thrust_N || hover_N < v.min_thrust_N) {
+    r.time_scale = std::numeric_limits<double>::infinity();
+    return r;
+  }
+  auto fits = [&](double k) {
+    for (long i = 0; i <= n; ++i)
+      if (violation_at(slowed(samples[static_cast<std::size_t>(i)], k),
+                       t0 + static_cast<double>(i) * dt, v))
+        return false;
+    return true;
+  };
+  // Thrust and tilt: exact. Then the yaw rate (and any rounding) by doubling and bisection.
+  double k = s_star >= 1.0 ? 1.0 : 1.0 / std::sqrt(s_star);
+  if (!fits(k)) {
+    double lo = k, hi = 2.0 * k;
+    int doublings = 0;
+    while (!fits(hi)) {
+      lo = hi;
+      hi *= 2.0;
+      if (++doublings > 30) {
+        r.time_scale = std::numeric_limits<double>::infinity();
+        return r;
+      }
+    }
+    for (int i = 0; i < 40; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      (fits(mid) ? hi : lo) = mid;
+    }
+    k = hi;
+  }
+  r.time_scale = k * (1.0 + 1e-9);  // a hair above the boundary: the boundary itself is tight
+  return r;
+}
+
+void check_feasible(const Trajectory& trajectory, const VehicleParams& vehicle, double t0,
+                    double t1, double dt) {
+  const FeasibilityReport r = feasibility_report(trajectory, vehicle, t0, t1, dt);
+  if (!r.feasible()) throw InfeasibleTrajectoryError(r.summary(), r.time_scale);
+}
 }  // namespace flatflight

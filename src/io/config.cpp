@@ -589,10 +589,58 @@ std::unique_ptr<PositionController> make_controller(const Config& c, const Traje
   return std::make_unique<TrackingController>(believed, c.controller.lqr, t);
 }
 
+namespace {
+// x rounded to 4 significant digits, up or down: a suggested time is never too short.
+double round4(double x, bool up) {
+  if (!(x > 0.0) || !std::isfinite(x)) return x;
+  const double unit = std::pow(10.0, std::floor(std::log10(x)) - 3.0);
+  return (up ? std::ceil(x / unit - 1e-9) : std::floor(x / unit + 1e-9)) * unit;
+}
+}  // namespace
+
+std::string slower_trajectory(const TrajectoryConfig& c, double k) {
+  std::ostringstream s;
+  s.precision(4);
+  switch (c.type) {
+    case TrajectoryConfig::Type::kFigureEight:
+      s << "trajectory.lap_s=" << round4(c.figure_eight.lap_s * k, true);
+      break;
+    case TrajectoryConfig::Type::kCircle:
+      s << "trajectory.period_s=" << round4(c.circle.period_s * k, true);
+      break;
+    case TrajectoryConfig::Type::kWaypoints:
+      if (c.waypoints.segment_s.empty()) {
+        s << "trajectory.speed_mps=" << round4(c.waypoints.speed_mps / k, false);
+      } else {
+        s << "trajectory.segment_s=[";
+        for (std::size_t i = 0; i < c.waypoints.segment_s.size(); ++i)
+          s << (i ? ", " : "") << round4(c.waypoints.segment_s[i] * k, true);
+        s << "]";
+      }
+      break;
+    case TrajectoryConfig::Type::kHover:
+      return {};
+  }
+  return s.str();
+}
+
 sim::FlightResult fly(const Config& c, const std::function<void()>& poll) {
   const auto trajectory = make_trajectory(c.trajectory);
   const auto controller = make_controller(c, *trajectory);
-  return sim::Simulator(c.vehicle, c.scenario, c.simulation).run(*controller, *trajectory, poll);
+  try {
+    return sim::Simulator(c.vehicle, c.scenario, c.simulation).run(*controller, *trajectory, poll);
+  } catch (const InfeasibleTrajectoryError& e) {
+    throw_with_fix(e, c.trajectory);
+  }
+}
+
+void throw_with_fix(const InfeasibleTrajectoryError& e, const TrajectoryConfig& c) {
+  const double k = e.time_scale();
+  const std::string fix = std::isfinite(k) && k > 1.0 ? slower_trajectory(c, k) : "";
+  if (fix.empty()) throw e;
+  throw InfeasibleTrajectoryError(std::string(e.what()) + " (" + fix +
+                                      ", or larger limits; simulation.force=true flies it anyway)",
+                                  k);
 }
 
 namespace {

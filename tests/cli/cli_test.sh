@@ -44,13 +44,13 @@ expect_error "text for a number" "trajectory.lap_s = 'abc'" reference --set traj
 expect_error "unknown key" "unknown key 'trajectory.speed'" reference --set trajectory.speed=3
 printf 'vehicle:\n  mass_kg: 1.5\n  colour: red\n' >"$TMP/bad.yaml"
 expect_error "unknown key in a file" "unknown key 'vehicle.colour'" gains --config "$TMP/bad.yaml"
-expect_error "more thrust than the vehicle has" "max_thrust_N" reference --set trajectory.lap_s=2 \
+expect_error "more thrust than the vehicle has" "beyond vehicle.max_speed_radps" reference --set trajectory.lap_s=2 \
   --set trajectory.alpha_m=0 --set trajectory.beta_m=0 --set trajectory.gamma_m=-1 --out "$TMP/thrust.csv"
-expect_error "infeasible tilt names the time" "t = " reference --set trajectory.lap_s=4 --out "$TMP/tilt.csv"
+expect_error "infeasible tilt names the peak, its time and the fix" "tilt needs 57.36 deg at t = 0.5 s, beyond vehicle.max_tilt_deg = 35 deg" reference --set trajectory.lap_s=4 --out "$TMP/tilt.csv"
 expect_error "free fall" "free fall" reference --set trajectory.alpha_m=0 --set trajectory.beta_m=0 \
   --set trajectory.lap_s=4 --set trajectory.gamma_m=0.99362 --set reference.rate_hz=1000 \
   --set vehicle.min_speed_radps=0 --out "$TMP/ff.csv"
-expect_error "fly refuses an infeasible trajectory" "trajectory infeasible at t =" fly \
+expect_error "fly refuses an infeasible trajectory" "(trajectory.lap_s=5.077" fly \
   --set trajectory.lap_s=4 --out "$TMP/fly_bad"
 for f in m.csv thrust.csv tilt.csv ff.csv; do
   [ ! -e "$TMP/$f" ] && ok "no $f after failure" || bad "$f was written"
@@ -78,6 +78,16 @@ rc=0; "$BIN" reference --bogus >/dev/null 2>&1 || rc=$?
 rc=0; "$BIN" >/dev/null 2>&1 || rc=$?
 [ "$rc" -eq 2 ] && ok "no subcommand: exit 2" || bad "no subcommand (rc=$rc)"
 "$BIN" fly --help >/dev/null && ok "help exits 0" || bad "help exit code"
+
+# check: peaks, exit codes, and a fix that works.
+"$BIN" check >"$TMP/check.txt" && grep -q "^  feasible" "$TMP/check.txt" && grep -q "vehicle.max_tilt_deg" "$TMP/check.txt" \
+  && ok "check: the paper's figure eight is feasible" || bad "check feasible"
+rc=0; "$BIN" check --set trajectory.type=circle --set trajectory.radius_m=1 --set trajectory.period_s=1 \
+  >"$TMP/check2.txt" || rc=$?
+fix=$(sed -n "s/^  fix: --set '\(.*\)'$/\1/p" "$TMP/check2.txt")
+[ "$rc" -eq 1 ] && [ -n "$fix" ] && grep -q "exceeded" "$TMP/check2.txt" \
+  && "$BIN" check --set trajectory.type=circle --set trajectory.radius_m=1 --set "$fix" >/dev/null \
+  && ok "check: infeasible circle, exit 1, and its fix ($fix) is feasible" || bad "check fix (rc=$rc, fix=$fix)"
 
 # fly: outputs and determinism.
 "$BIN" fly --out "$TMP/f1" >/dev/null && "$BIN" fly --out "$TMP/f2" >/dev/null

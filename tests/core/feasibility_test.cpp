@@ -1,5 +1,7 @@
 #include "flatflight/core/feasibility.h"
 
+#include <cmath>
+
 #include "flatflight/core/errors.h"
 #include "flatflight/core/trajectories.h"
 #include "support/matchers.h"
@@ -25,7 +27,7 @@ TEST(Feasibility, TooFastALapNeedsMoreThrustThanTheVehicleHas) {
   EXPECT_GT(bad->value, v.max_thrust_N);
   EXPECT_NE(bad->message().find("t = "), std::string::npos);
   EXPECT_TRUE(testing::ThrowsWithMessage<InfeasibleTrajectoryError>(
-      [&] { check_feasible(f, v, 0.0, 2.0, 0.01); }, "max_thrust_N"));
+      [&] { check_feasible(f, v, 0.0, 2.0, 0.01); }, "beyond vehicle.max_speed_radps = 42 N"));
 }
 
 TEST(Feasibility, TiltLimit) {
@@ -54,6 +56,66 @@ TEST(Feasibility, FreeFallIsNamed) {
   ASSERT_TRUE(ff.has_value());
   EXPECT_EQ(ff->limit, "free fall");
   EXPECT_NE(ff->message().find("zero thrust"), std::string::npos);
+}
+
+TEST(FeasibilityReport, TheCircleTiltFixIsTheAnalyticMinimumPeriod) {
+  // A level circle of radius r and period P needs a tilt of atan(r w^2 / g): the shortest
+  // period at the tilt limit is 2 pi sqrt(r / (g tan(max_tilt))).
+  CircleParams c;
+  c.radius_m = 1.0;
+  c.period_s = 1.0;
+  c.heading.mode = HeadingProfile::Mode::kConstant;
+  const VehicleParams v;
+  const FeasibilityReport r = feasibility_report(Circle(c), v, 0.0, 1.0, 0.001);
+  ASSERT_FALSE(r.feasible());
+  const double w = 2 * kPi, g = v.gravity_mps2;
+  const auto& tilt = r.peaks[2];
+  EXPECT_EQ(tilt.quantity, "tilt");
+  EXPECT_EQ(tilt.unit, "deg");
+  EXPECT_NEAR(tilt.peak, std::atan(w * w / g) / kDegToRad, 1e-9);
+  EXPECT_NEAR(tilt.limit, 35.0, 1e-12);
+  EXPECT_FALSE(tilt.within());
+  const double p_min = 2 * kPi * std::sqrt(1.0 / (g * std::tan(v.max_tilt_rad)));
+  EXPECT_NEAR(r.time_scale, p_min, 1e-6);
+  // The fix works, and a hair less does not.
+  c.period_s = r.time_scale;
+  EXPECT_TRUE(feasibility_report(Circle(c), v, 0.0, c.period_s, 0.001).feasible());
+  c.period_s = 0.999 * p_min;
+  EXPECT_FALSE(feasibility_report(Circle(c), v, 0.0, c.period_s, 0.001).feasible());
+}
+
+TEST(FeasibilityReport, ReportsThePeakNotTheFirstViolationAndAFixThatWorks) {
+  // Raising the limit to the first violation's value failed again and again; the peak does
+  // not. Lap 4 s breaks the tilt and yaw-rate limits; the report's factor fixes both.
+  FigureEightParams p;
+  p.lap_s = 4.0;
+  p.heading.mode = HeadingProfile::Mode::kRotating;
+  const VehicleParams v;
+  const FeasibilityReport r = feasibility_report(FigureEight(p), v, 0.0, 8.0, 0.01);
+  ASSERT_FALSE(r.feasible());
+  VehicleParams raised = v;
+  raised.max_tilt_rad = (r.peaks[2].peak + 1e-6) * kDegToRad;
+  raised.max_yaw_rate_radps = r.peaks[3].peak + 1e-6;
+  EXPECT_TRUE(feasibility_report(FigureEight(p), raised, 0.0, 8.0, 0.01).feasible());
+  const double k = r.time_scale;
+  EXPECT_GT(k, 1.0);
+  // Exact on the sampled instants; a resampled slower lap may meet the peak between them.
+  FigureEightParams slower = p;
+  slower.lap_s = 4.0 * k * 1.001;
+  EXPECT_TRUE(feasibility_report(FigureEight(slower), v, 0.0, 2 * slower.lap_s, 0.01).feasible());
+  slower.lap_s = 4.0 * k * 0.99;
+  EXPECT_FALSE(feasibility_report(FigureEight(slower), v, 0.0, 2 * slower.lap_s, 0.01).feasible());
+  EXPECT_NE(r.summary().find("times slower"), std::string::npos);
+  EXPECT_NE(r.summary().find("vehicle.max_tilt_deg = 35 deg"), std::string::npos);
+}
+
+TEST(FeasibilityReport, NoSlowerFlightHelpsAVehicleThatCannotHover) {
+  VehicleParams v;
+  v.mass_kg = 5.0;  // 49 N of weight, 42 N of thrust
+  const FeasibilityReport r = feasibility_report(FigureEight(FigureEightParams{}), v, 0.0, 1.0, 0.01);
+  EXPECT_FALSE(r.feasible());
+  EXPECT_TRUE(std::isinf(r.time_scale));
+  EXPECT_NE(r.summary().find("no slower flight fits"), std::string::npos);
 }
 
 }  // namespace

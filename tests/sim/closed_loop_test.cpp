@@ -135,7 +135,7 @@ TEST(ClosedLoop, MinimumSnapWaypointPathIsFlown) {
       [] {
         fly({"trajectory.type=waypoints", "trajectory.speed_mps=3"});
       },
-      "max_tilt_rad"));
+      "vehicle.max_tilt_deg"));
 }
 
 TEST(ClosedLoop, HeadingTrackedThroughManyTurnsWithoutSpikeAtTheWrap) {
@@ -277,7 +277,7 @@ TEST(ClosedLoop, SameSeedSameNumbersOtherSeedOtherNumbers) {
 
 TEST(ClosedLoop, InfeasibleTrajectoryIsRefusedUnlessForced) {
   EXPECT_TRUE(flatflight::testing::ThrowsWithMessage<InfeasibleTrajectoryError>(
-      [] { fly({"trajectory.lap_s=4"}); }, "max_tilt_rad"));
+      [] { fly({"trajectory.lap_s=4"}); }, "(trajectory.lap_s=5.077, or larger limits"));
   // Forced: it flies, saturating (measured: it completes, 41% of the steps saturated).
   const FlightResult r = fly({"trajectory.lap_s=4", "simulation.force=true"});
   EXPECT_FALSE(r.diverged) << r.message;

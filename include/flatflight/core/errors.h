@@ -24,6 +24,14 @@ class ConfigError : public Error {
 class InfeasibleTrajectoryError : public Error {
  public:
   using Error::Error;
+  /// With the time scale that fixes it (FeasibilityReport::time_scale; infinity: none).
+  InfeasibleTrajectoryError(const std::string& message, double time_scale)
+      : Error(message), time_scale_(time_scale) {}
+  /// 0 when unknown (a singular reference found elsewhere).
+  double time_scale() const { return time_scale_; }
+
+ private:
+  double time_scale_ = 0.0;
 };
 
 /// The Riccati / LQR design could not be carried out (weights not definite, pair not

@@ -3,6 +3,7 @@
 // limits (thrust, tilt, yaw rate) and away from the flatness map's singularities.
 
 #include <optional>
+#include <vector>
 #include <string>
 
 #include "flatflight/core/trajectory.h"
@@ -24,7 +25,43 @@ std::optional<FeasibilityViolation> find_infeasibility(const Trajectory& traject
                                                        const VehicleParams& vehicle, double t0_s,
                                                        double t1_s, double dt_s);
 
-/// Throws InfeasibleTrajectoryError with the violation's message.
+/// The peak of one limited quantity of the feed-forward over the sampled interval, in the
+/// unit of the configuration key that sets its limit.
+struct QuantityPeak {
+  std::string quantity;  ///< "thrust (largest)", "thrust (smallest)", "tilt", "yaw rate", ...
+  std::string key;       ///< the key that sets the limit, e.g. "vehicle.max_tilt_deg"
+  std::string unit;      ///< "N", "deg", "rad/s", "m/s"
+  double peak = 0.0;     ///< largest (for "smallest": least) value needed
+  double t_s = 0.0;      ///< when [s]
+  double limit = 0.0;    ///< NaN when the vehicle sets no limit on it
+  bool within() const;
+};
+
+/// Every peak, and the fix: flying the trajectory k times slower (t -> t / k: speeds / k,
+/// accelerations / k^2) scales the needed thrust and tilt exactly as computed from each
+/// sample's acceleration (u = a / k^2 - g e3), so the smallest k >= 1 from which on every
+/// slower flight fits is found exactly for thrust and tilt; the yaw rate (which depends on
+/// k through the attitude too) is then found by bisection on the time-scaled feed-forward,
+/// and the result is checked on the time-scaled samples. It is exact at the sampled instants;
+/// between them a peak may sit slightly higher (a 0.1% margin covered every case tested).
+struct FeasibilityReport {
+  std::vector<QuantityPeak> peaks;
+  std::optional<FeasibilityViolation> singular;  ///< free fall or roll singularity, if any
+  /// k >= 1 as above (1 when feasible); infinity when no slower flight fits (hover itself
+  /// needs more thrust than the vehicle has, or the path is singular).
+  double time_scale = 1.0;
+  bool feasible() const;
+  /// A table of the peaks, limits and the fix, one line each.
+  std::string table() const;
+  /// One sentence for an error: the worst peak and the fix.
+  std::string summary() const;
+};
+
+FeasibilityReport feasibility_report(const Trajectory& trajectory, const VehicleParams& vehicle,
+                                     double t0_s, double t1_s, double dt_s);
+
+/// Throws InfeasibleTrajectoryError with the report's summary (the peak, its time, the limit
+/// in the unit of its key, and the time scale that fixes it).
 void check_feasible(const Trajectory& trajectory, const VehicleParams& vehicle, double t0_s,
                     double t1_s, double dt_s);
 

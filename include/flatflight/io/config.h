@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "flatflight/core/controller_params.h"
+#include "flatflight/core/errors.h"
 #include "flatflight/core/min_snap_trajectory.h"
 #include "flatflight/core/pid_controller.h"
 #include "flatflight/core/position_controller.h"
@@ -97,7 +98,14 @@ std::unique_ptr<PositionController> make_controller(const Config& c, const Traje
 
 /// Flies the configured controller along the configured trajectory in the configured
 /// scenario (the one flight that `flatflight fly`, the Python module and the tests make).
-/// `poll` as in sim::Simulator::run.
+/// The configuration change that flies the trajectory k times slower, e.g.
+/// "trajectory.lap_s = 19.05" (empty for a hover, which has no speed).
+std::string slower_trajectory(const TrajectoryConfig& c, double k);
+/// Rethrows e with slower_trajectory's fix appended.
+[[noreturn]] void throw_with_fix(const InfeasibleTrajectoryError& e, const TrajectoryConfig& c);
+
+/// `poll` as in sim::Simulator::run. An infeasible trajectory's error names the fix in the
+/// configuration's own keys (slower_trajectory).
 sim::FlightResult fly(const Config& c, const std::function<void()>& poll = {});
 
 /// The config as YAML text, every value explicit (for `flatflight config` and run records).
