@@ -50,6 +50,26 @@ std::array<double, kCoeffs> powers(double x) {
 }  // namespace
 
 std::string WaypointParams::validate() const {
+  if (!constraints.empty()) {
+    if (constraints.size() != waypoints_ned_m.size())
+      return "waypoint constraints: " + std::to_string(constraints.size()) +
+             " is not allowed: need one per waypoint (" + std::to_string(waypoints_ned_m.size()) +
+             ") or none";
+    for (size_t i = 0; i < constraints.size(); ++i) {
+      const auto& c = constraints[i];
+      const std::string key = "waypoints_ned_m[" + std::to_string(i) + "]";
+      if (auto m = check_range(key + ".hold_s", c.hold_s, 0.0, 1e5, "must be in [0, 1e5] s");
+          !m.empty())
+        return m;
+      if (c.velocity_ned_mps) {
+        if (!c.velocity_ned_mps->allFinite()) return key + ".velocity_ned_mps must be finite";
+        if (c.stop || c.hold_s > 0.0)
+          return key + ": a velocity is not allowed at a stop (stop or hold_s): it rests there";
+        if (i == 0 || i + 1 == constraints.size())
+          return key + ".velocity_ned_mps is not allowed: the path starts and ends at rest";
+      }
+    }
+  }
   if (waypoints_ned_m.size() < 2)
     return "waypoints_ned_m: " + std::to_string(waypoints_ned_m.size()) +
            " waypoints is not allowed: need at least 2";
@@ -68,13 +88,15 @@ std::string WaypointParams::validate() const {
     for (size_t i = 0; i < segment_s.size(); ++i)
       if (auto m = check_positive("segment_s[" + std::to_string(i) + "]", segment_s[i]); !m.empty())
         return m;
-  } else {
-    if (auto m = check_positive("speed_mps", speed_mps); !m.empty()) return m;
-    for (size_t i = 0; i + 1 < waypoints_ned_m.size(); ++i)
-      if ((waypoints_ned_m[i + 1] - waypoints_ned_m[i]).norm() == 0.0)
-        return "waypoints_ned_m[" + std::to_string(i + 1) +
-               "] repeats the one before: give segment_s to hold a point";
+  } else if (auto m = check_positive("speed_mps", speed_mps); !m.empty()) {
+    return m;
   }
+  // A repeated point is no way to wait (the path passes it at speed and bows): hold_s is.
+  for (size_t i = 0; i + 1 < waypoints_ned_m.size(); ++i)
+    if ((waypoints_ned_m[i + 1] - waypoints_ned_m[i]).norm() == 0.0)
+      return "waypoints_ned_m[" + std::to_string(i + 1) +
+             "] repeats the one before: remove it, or give waypoints_ned_m[" +
+             std::to_string(i) + "] a hold_s to wait there";
   if (heading.mode == HeadingProfile::Mode::kRotating)
     return "heading 'rotating' is not defined for waypoints; use 'constant' or 'rate'";
   if (!std::isfinite(heading.psi0_rad) || !std::isfinite(heading.rate_radps))
@@ -85,13 +107,30 @@ std::string WaypointParams::validate() const {
 MinSnapTrajectory::MinSnapTrajectory(const WaypointParams& params) : params_(params) {
   if (auto m = params.validate(); !m.empty()) throw ConfigError("waypoints: " + m);
   const auto& w = params_.waypoints_ned_m;
-  const int m = static_cast<int>(w.size()) - 1;
-  std::vector<double> T(static_cast<size_t>(m));
-  for (int i = 0; i < m; ++i)
-    T[static_cast<size_t>(i)] =
-        params_.segment_s.empty()
-            ? (w[static_cast<size_t>(i) + 1] - w[static_cast<size_t>(i)]).norm() / params_.speed_mps
-            : params_.segment_s[static_cast<size_t>(i)];
+  // Knots: the waypoints, a stop waypoint with hold_s twice (a hover segment between).
+  std::vector<double> T;
+  const std::array<std::optional<Vec3>, 4> free{};
+  std::array<std::optional<Vec3>, 4> rest = free;
+  for (int k = 1; k <= 3; ++k) rest[static_cast<size_t>(k)] = Vec3::Zero();
+  for (size_t i = 0; i < w.size(); ++i) {
+    const WaypointConstraint c = params_.constraints.empty() ? WaypointConstraint{}
+                                                             : params_.constraints[i];
+    if (i > 0)
+      T.push_back(params_.segment_s.empty() ? (w[i] - w[i - 1]).norm() / params_.speed_mps
+                                            : params_.segment_s[i - 1]);
+    auto fixed = c.stop || c.hold_s > 0.0 ? rest : free;
+    if (c.velocity_ned_mps) fixed[1] = *c.velocity_ned_mps;
+    points_.push_back(w[i]);
+    fixed_.push_back(fixed);
+    if (c.hold_s > 0.0) {
+      points_.push_back(w[i]);
+      fixed_.push_back(rest);
+      T.push_back(c.hold_s);
+    }
+  }
+  fixed_.front() = rest;  // the ends are at rest
+  fixed_.back() = rest;
+  const int m = static_cast<int>(T.size());
   knots_.assign(1, 0.0);
   for (double Ti : T) knots_.push_back(knots_.back() + Ti);
 
@@ -99,12 +138,15 @@ MinSnapTrajectory::MinSnapTrajectory(const WaypointParams& params) : params_(par
   // ordered so that the matrix is banded (kl = ku = 10):
   //   3 rows   start at rest (derivatives 1-3 of segment 0 at tau = 0),
   //   per segment i: 2 rows (its waypoints at tau = 0 and 1), then, at an interior knot,
-  //            6 rows (derivatives 1-6 of segments i and i + 1 agree),
+  //            6 rows: for k = 1..3 either continuity of derivative k (free) or derivative k
+  //            of both neighbours equal to the fixed value (2 rows), then the optimality
+  //            conditions, continuity of derivatives 4..6 except 7 - k for each fixed k
+  //            (the boundary term of the fixed derivative k no longer has to vanish),
   //   3 rows   end at rest.
   // Derivative k of segment i in time is d^k/dtau^k / T_i^k. A continuity row at the knot
   // between T_i and T_{i+1} is multiplied by min(T_i, T_{i+1})^k, so that its time factors
   // (t_ref / T)^k are at most 1 whatever the segment times (unscaled, a 0.01 s segment gave
-  // entries of 1e12); the rest rows are multiplied by T^k and have none.
+  // entries of 1e12); a fixed-value or rest row is multiplied by T^k and has none.
   const int n = kCoeffs * m;
   BandedMatrix A(n, 10, 10);
   Eigen::MatrixXd b = Eigen::MatrixXd::Zero(n, 3);
@@ -118,18 +160,37 @@ MinSnapTrajectory::MinSnapTrajectory(const WaypointParams& params) : params_(par
   };
   for (int k = 1; k <= 3; ++k, ++row) put(0, k, 0.0, 1.0);
   for (int i = 0; i < m; ++i) {
+    const auto I = static_cast<size_t>(i);
     put(i, 0, 0.0, 1.0);
-    b.row(row++) = w[static_cast<size_t>(i)].transpose();
+    b.row(row++) = points_[I].transpose();
     put(i, 0, 1.0, 1.0);
-    b.row(row++) = w[static_cast<size_t>(i) + 1].transpose();
+    b.row(row++) = points_[I + 1].transpose();
     if (i + 1 == m) break;
-    const double Ti = T[static_cast<size_t>(i)], Tn = T[static_cast<size_t>(i) + 1];
+    const double Ti = T[I], Tn = T[I + 1];
     const double t_ref = std::min(Ti, Tn);
     const auto left = powers(t_ref / Ti), right = powers(t_ref / Tn);
-    for (int k = 1; k <= kMaxDeriv; ++k, ++row) {
-      put(i, k, 1.0, left[static_cast<size_t>(k)]);
-      put(i + 1, k, 0.0, -right[static_cast<size_t>(k)]);
+    const auto& fixed = fixed_[I + 1];
+    bool natural[kMaxDeriv + 1] = {false, false, false, false, true, true, true};
+    for (int k = 1; k <= 3; ++k) {
+      const auto K = static_cast<size_t>(k);
+      if (fixed[K]) {
+        natural[7 - k] = false;
+        put(i, k, 1.0, 1.0);
+        b.row(row++) = (*fixed[K] * std::pow(Ti, k)).transpose();
+        put(i + 1, k, 0.0, 1.0);
+        b.row(row++) = (*fixed[K] * std::pow(Tn, k)).transpose();
+      } else {
+        put(i, k, 1.0, left[K]);
+        put(i + 1, k, 0.0, -right[K]);
+        ++row;
+      }
     }
+    for (int k = 4; k <= kMaxDeriv; ++k)
+      if (natural[k]) {
+        put(i, k, 1.0, left[static_cast<size_t>(k)]);
+        put(i + 1, k, 0.0, -right[static_cast<size_t>(k)]);
+        ++row;
+      }
   }
   for (int k = 1; k <= 3; ++k, ++row) put(m - 1, k, 1.0, 1.0);
   FF_DEMAND(row == n);
@@ -141,10 +202,11 @@ MinSnapTrajectory::MinSnapTrajectory(const WaypointParams& params) : params_(par
 }
 
 void MinSnapTrajectory::verify(const std::vector<double>& T) const {
-  // The solve is checked, never trusted: every waypoint is reached and derivatives 1-6 agree
-  // at every interior knot (derivative k scaled by min(T_i, T_{i+1})^k), and the ends are at
-  // rest, to 1e-9 relative to the scale below. Otherwise a wrong reference would fly.
-  const auto& w = params_.waypoints_ned_m;
+  // The solve is checked, never trusted: every knot is reached, each fixed derivative has its
+  // value and every imposed continuity holds (derivative k scaled by min(T_i, T_{i+1})^k),
+  // and the ends are at rest, to 1e-9 relative to the scale below. Otherwise a wrong
+  // reference would fly.
+  const auto& w = points_;
   // Scale: the path's size and the largest normalised coefficient (a scaled derivative
   // T^k d^k p / dt^k is a sum of at most 8 coefficients times 7!/(7-k)!).
   double size = 1.0;
@@ -160,7 +222,7 @@ void MinSnapTrajectory::verify(const std::vector<double>& T) const {
   };
   auto fail = [&](std::size_t i, const std::string& what, double error) {
     std::ostringstream s;
-    s << "waypoints: the minimum-snap solve missed waypoint " << i << " (" << what << " off by "
+    s << "waypoints: the minimum-snap solve missed knot " << i << " (" << what << " off by "
       << error << ") with segment_s " << T[i == 0 ? 0 : i - 1];
     if (i > 0 && i < T.size()) s << " and " << T[i];
     s << " s around it; segment times this different cannot be solved accurately: make them "
@@ -175,8 +237,16 @@ void MinSnapTrajectory::verify(const std::vector<double>& T) const {
     if (i + 1 < T.size()) {
       const double t_ref = std::min(T[i], T[i + 1]);
       const auto left = powers(t_ref / T[i]), right = powers(t_ref / T[i + 1]);
+      const auto& fixed = fixed_[i + 1];
       for (int k = 1; k <= kMaxDeriv; ++k) {
         const auto K = static_cast<size_t>(k);
+        if (k <= 3 && fixed[K]) {
+          const double e = std::max((scaled(i, k, 1.0) - *fixed[K] * std::pow(T[i], k)).norm(),
+                                    (scaled(i + 1, k, 0.0) - *fixed[K] * std::pow(T[i + 1], k)).norm());
+          if (!(e <= tol)) fail(i + 1, "fixed derivative " + std::to_string(k), e);
+          continue;
+        }
+        if (k >= 4 && fixed[static_cast<size_t>(7 - k)]) continue;
         const double e =
             (scaled(i, k, 1.0) * left[K] - scaled(i + 1, k, 0.0) * right[K]).norm();
         if (!(e <= tol)) fail(i + 1, "derivative " + std::to_string(k), e);

@@ -243,20 +243,44 @@ void parse_trajectory(Section s, TrajectoryConfig& t, const ConfigDefaults& d) {
   t.hover.heading = h;
   auto& w = t.waypoints;
   if (s.has("waypoints_ned_m")) {
+    // Each entry: [n, e, d], or {position_ned_m: [n, e, d], stop, hold_s, velocity_ned_mps}.
     const YAML::Node list = s.raw("waypoints_ned_m");
     if (!list.IsSequence())
-      fail(s.key("waypoints_ned_m"), scalar_text(list), "must be a list of [n, e, d] points");
+      fail(s.key("waypoints_ned_m"), scalar_text(list),
+           "must be a list of [n, e, d] points or {position_ned_m, stop, hold_s, "
+           "velocity_ned_mps} maps");
     w.waypoints_ned_m.clear();
+    w.constraints.clear();
+    std::vector<WaypointConstraint> constraints;
+    bool any = false;
     for (std::size_t i = 0; i < list.size(); ++i) {
       const std::string key = s.key("waypoints_ned_m") + "[" + std::to_string(i) + "]";
-      if (!list[i].IsSequence() || list[i].size() != 3)
-        fail(key, scalar_text(list[i]), "must be a list of 3 numbers");
-      Vec3 p;
-      for (std::size_t k = 0; k < 3; ++k)
-        p(static_cast<int>(k)) =
-            Section::parse_number(list[i][k], key + "[" + std::to_string(k) + "]");
+      Vec3 p = Vec3::Zero();
+      WaypointConstraint c;
+      if (list[i].IsMap()) {
+        Section e(list[i], key);
+        if (!e.has("position_ned_m")) fail(key, scalar_text(list[i]), "needs position_ned_m");
+        e.vec3("position_ned_m", p);
+        e.boolean("stop", c.stop);
+        e.number("hold_s", c.hold_s);
+        if (e.has("velocity_ned_mps")) {
+          Vec3 v;
+          e.vec3("velocity_ned_mps", v);
+          c.velocity_ned_mps = v;
+        }
+        e.finish();
+        any = true;
+      } else {
+        if (!list[i].IsSequence() || list[i].size() != 3)
+          fail(key, scalar_text(list[i]), "must be a list of 3 numbers");
+        for (std::size_t k = 0; k < 3; ++k)
+          p(static_cast<int>(k)) =
+              Section::parse_number(list[i][k], key + "[" + std::to_string(k) + "]");
+      }
       w.waypoints_ned_m.push_back(p);
+      constraints.push_back(c);
     }
+    if (any) w.constraints = constraints;
   }
   if (s.has("segment_s")) {
     const YAML::Node list = s.raw("segment_s");
@@ -712,8 +736,21 @@ std::string dump_config(const Config& c) {
     emit(e, "period_s", t.circle.period_s);
   } else if (t.type == TrajectoryConfig::Type::kWaypoints) {
     e << YAML::Key << "waypoints_ned_m" << YAML::Value << YAML::BeginSeq;
-    for (const Vec3& p : t.waypoints.waypoints_ned_m)
-      e << YAML::Flow << YAML::BeginSeq << p.x() << p.y() << p.z() << YAML::EndSeq;
+    const auto& wp = t.waypoints;
+    for (std::size_t i = 0; i < wp.waypoints_ned_m.size(); ++i) {
+      const Vec3& p = wp.waypoints_ned_m[i];
+      if (wp.constraints.empty()) {
+        e << YAML::Flow << YAML::BeginSeq << p.x() << p.y() << p.z() << YAML::EndSeq;
+        continue;
+      }
+      const WaypointConstraint& c = wp.constraints[i];
+      e << YAML::Flow << YAML::BeginMap;
+      emit_vec(e, "position_ned_m", p);
+      emit(e, "stop", c.stop);
+      emit(e, "hold_s", c.hold_s);
+      if (c.velocity_ned_mps) emit_vec(e, "velocity_ned_mps", *c.velocity_ned_mps);
+      e << YAML::EndMap;
+    }
     e << YAML::EndSeq;
     if (!t.waypoints.segment_s.empty())
       e << YAML::Key << "segment_s" << YAML::Value << YAML::Flow << t.waypoints.segment_s;

@@ -1,6 +1,7 @@
 #include "flatflight/core/min_snap_trajectory.h"
 
 #include <Eigen/LU>
+#include <optional>
 #include <random>
 
 #include "flatflight/core/errors.h"
@@ -197,7 +198,7 @@ TEST(MinSnap, SpeedSetsTheSegmentTimesAndFeasibilityIsChecked) {
 //   Q_jl = j!/(j-4)! l!/(l-4)! / (j + l - 7) / T^7   (j, l >= 4, coefficients in tau).
 // It never uses the C4-C6 conditions that the planner imposes; equal costs mean the planner's
 // conditions are the optimality conditions. Returns the cost summed over the axes.
-double kkt_min_snap_cost(const WaypointParams& p) {
+double kkt_min_snap_cost(const WaypointParams& p, std::optional<Vec3> v_knot1 = std::nullopt) {
   const auto& w = p.waypoints_ned_m;
   const int m = static_cast<int>(p.segment_s.size()), n = 8 * m;
   auto ff = [](int j, int k) {
@@ -229,6 +230,13 @@ double kkt_min_snap_cost(const WaypointParams& p) {
     rows.push_back(row(m - 1, k, 1.0));
     rhs.push_back(Vec3::Zero());
     for (int s = 0; s + 1 < m; ++s) {
+      if (k == 1 && s == 0 && v_knot1) {  // the velocity fixed on both sides of knot 1
+        rows.push_back(row(0, 1, 1.0));
+        rhs.push_back(*v_knot1);
+        rows.push_back(row(1, 1, 0.0));
+        rhs.push_back(*v_knot1);
+        continue;
+      }
       rows.push_back(row(s, k, 1.0) - row(s + 1, k, 0.0));
       rhs.push_back(Vec3::Zero());
     }
@@ -284,6 +292,105 @@ TEST(MinSnap, ThousandsOfSegmentsAreSolvedAndChecked) {
   too_many.segment_s.assign(too_many.waypoints_ned_m.size() - 1, 1.0);
   EXPECT_TRUE(testing::ThrowsWithMessage<ConfigError>([&] { MinSnapTrajectory{too_many}; },
                                                       "at most 100001"));
+}
+
+TEST(MinSnap, AStopSplitsThePathIntoTwoRestToRestSeptics) {
+  // v = a = j = 0 at the middle waypoint: each segment is the one-segment optimum,
+  // p0 + (p1 - p0)(35 s^4 - 84 s^5 + 70 s^6 - 20 s^7), and it stays on the straight line.
+  WaypointParams p;
+  p.waypoints_ned_m = {Vec3(0, 0, -1), Vec3(2, -1, -2), Vec3(2, 1, -1)};
+  p.segment_s = {3.0, 2.0};
+  p.constraints.resize(3);
+  p.constraints[1].stop = true;
+  const MinSnapTrajectory traj(p);
+  for (double t : {0.4, 1.9, 2.9, 3.3, 4.5}) {
+    const int seg = t < 3.0 ? 0 : 1;
+    const double T = p.segment_s[static_cast<size_t>(seg)], s = (t - (seg ? 3.0 : 0.0)) / T;
+    const double blend = 35 * std::pow(s, 4) - 84 * std::pow(s, 5) + 70 * std::pow(s, 6) -
+                         20 * std::pow(s, 7);
+    const Vec3 a = p.waypoints_ned_m[static_cast<size_t>(seg)];
+    const Vec3 b = p.waypoints_ned_m[static_cast<size_t>(seg) + 1];
+    EXPECT_TRUE(AllNear(traj.sample(t).p_ned_m, a + (b - a) * blend, 1e-12)) << t;
+  }
+  const FlatOutput at = traj.sample(3.0);
+  EXPECT_LE(at.v_ned_mps.norm(), 1e-9);
+  EXPECT_LE(at.a_ned_mps2.norm(), 1e-9);
+  EXPECT_LE(at.j_ned_mps3.norm(), 1e-9);
+}
+
+TEST(MinSnap, AHoldWaitsAtTheWaypointForItsTime) {
+  WaypointParams p;
+  p.waypoints_ned_m = {Vec3(0, 0, -1), Vec3(1, 0, -1), Vec3(1, 1, -1)};
+  p.segment_s = {2.0, 2.0};
+  p.constraints.resize(3);
+  p.constraints[1].hold_s = 1.5;
+  const MinSnapTrajectory traj(p);
+  EXPECT_DOUBLE_EQ(traj.period_s(), 5.5);
+  for (double t : {2.0, 2.7, 3.5}) {
+    const FlatOutput y = traj.sample(t);
+    EXPECT_TRUE(AllNear(y.p_ned_m, Vec3(1, 0, -1), 1e-9)) << t;
+    EXPECT_LE(y.v_ned_mps.norm(), 1e-9) << t;
+    EXPECT_LE(y.a_ned_mps2.norm(), 1e-9) << t;
+  }
+  EXPECT_TRUE(AllNear(traj.sample(5.5).p_ned_m, Vec3(1, 1, -1), 1e-9));
+}
+
+TEST(MinSnap, AGivenVelocityIsMetAndTheRestIsOptimal) {
+  // Pass through the middle waypoint at a given velocity. The optimum of the constrained
+  // problem by the independent KKT route (the velocity fixed on both sides) has the same cost.
+  WaypointParams p = random_path(9, 3);
+  p.constraints.resize(3);
+  p.constraints[1].velocity_ned_mps = Vec3(0.4, -0.3, 0.1);
+  const MinSnapTrajectory traj(p);
+  const double t1 = p.segment_s[0];
+  EXPECT_TRUE(AllNear(traj.sample(t1 - 1e-12).v_ned_mps, Vec3(0.4, -0.3, 0.1), 1e-9));
+  EXPECT_TRUE(AllNear(traj.sample(t1 + 1e-12).v_ned_mps, Vec3(0.4, -0.3, 0.1), 1e-9));
+  const double optimum = kkt_min_snap_cost(p, Vec3(0.4, -0.3, 0.1));
+  EXPECT_LE(std::abs(traj.snap_cost() - optimum), 1e-9 * optimum);
+  // And it is not the free optimum.
+  WaypointParams free_p = p;
+  free_p.constraints.clear();
+  EXPECT_LT(MinSnapTrajectory(free_p).snap_cost(), traj.snap_cost() * (1 - 1e-6));
+}
+
+TEST(MinSnap, TheRectangleWithStopsStaysOnItsEdges) {
+  // The 2 m x 1 m rectangle at 1.5 m that used to swing 0.56 m outside its 1 m width.
+  WaypointParams p;
+  p.waypoints_ned_m = {Vec3(0, 0, -1.5), Vec3(2, 0, -1.5), Vec3(2, 1, -1.5), Vec3(0, 1, -1.5),
+                       Vec3(0, 0, -1.5)};
+  p.constraints.resize(5);
+  for (auto& c : p.constraints) c.stop = true;
+  const MinSnapTrajectory traj(p);
+  double worst = 0.0;
+  for (double t = 0.0; t <= traj.period_s(); t += 0.01) {
+    const Vec3 q = traj.sample(t).p_ned_m;
+    // Distance to the nearest edge of the rectangle's outline.
+    const double dn = std::min(std::abs(q.x()), std::abs(q.x() - 2.0));
+    const double de = std::min(std::abs(q.y()), std::abs(q.y() - 1.0));
+    const bool inside = q.x() >= -1e-12 && q.x() <= 2 + 1e-12 && q.y() >= -1e-12 && q.y() <= 1 + 1e-12;
+    worst = std::max({worst, inside ? std::min(dn, de) : 1.0, std::abs(q.z() + 1.5)});
+  }
+  EXPECT_LE(worst, 1e-9);
+}
+
+TEST(MinSnap, WaypointConstraintErrorsNameTheWaypoint) {
+  WaypointParams p;
+  p.waypoints_ned_m = {Vec3(0, 0, -1), Vec3(1, 0, -1), Vec3(1, 0, -1), Vec3(1, 1, -1)};
+  EXPECT_TRUE(testing::ThrowsWithMessage<ConfigError>([&] { MinSnapTrajectory{p}; },
+                                                      "waypoints_ned_m[2] repeats the one before"));
+  p.waypoints_ned_m = {Vec3(0, 0, -1), Vec3(1, 0, -1), Vec3(1, 1, -1)};
+  p.constraints.resize(3);
+  p.constraints[1].stop = true;
+  p.constraints[1].velocity_ned_mps = Vec3(1, 0, 0);
+  EXPECT_TRUE(testing::ThrowsWithMessage<ConfigError>([&] { MinSnapTrajectory{p}; },
+                                                      "waypoints_ned_m[1]: a velocity"));
+  p.constraints[1] = WaypointConstraint{};
+  p.constraints[0].velocity_ned_mps = Vec3(1, 0, 0);
+  EXPECT_TRUE(testing::ThrowsWithMessage<ConfigError>([&] { MinSnapTrajectory{p}; },
+                                                      "starts and ends at rest"));
+  p.constraints.resize(2);
+  EXPECT_TRUE(testing::ThrowsWithMessage<ConfigError>([&] { MinSnapTrajectory{p}; },
+                                                      "one per waypoint"));
 }
 
 TEST(MinSnap, BadWaypointsAreRejected) {

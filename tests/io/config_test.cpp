@@ -201,6 +201,33 @@ TEST(Config, PidBandwidthSetsTheGainsByTheTuningRule) {
   EXPECT_GE(d.ki.x() * d.integrator_limit.x(), 2.0);
 }
 
+TEST(Config, WaypointsWithStopsHoldsAndVelocitiesParseAndDumpBack) {
+  const Config c = parse_config(
+      "", {"trajectory.type=waypoints",
+           "trajectory.waypoints_ned_m=[[0, 0, -1], {position_ned_m: [1, 0, -1], stop: true, "
+           "hold_s: 2}, {position_ned_m: [1, 1, -1], velocity_ned_mps: [0, 0.5, 0]}, [0, 1, -1]]"});
+  const auto& w = c.trajectory.waypoints;
+  ASSERT_EQ(w.constraints.size(), 4u);
+  EXPECT_TRUE(w.constraints[1].stop);
+  EXPECT_EQ(w.constraints[1].hold_s, 2.0);
+  ASSERT_TRUE(w.constraints[2].velocity_ned_mps.has_value());
+  EXPECT_EQ(*w.constraints[2].velocity_ned_mps, Vec3(0, 0.5, 0));
+  EXPECT_EQ(dump_config(parse_config(dump_config(c), {})), dump_config(c));
+  EXPECT_TRUE(ThrowsWithMessage<ConfigError>(
+      [] {
+        parse_config("", {"trajectory.type=waypoints",
+                          "trajectory.waypoints_ned_m=[[0, 0, -1], {stop: true}, [1, 1, -1]]"});
+      },
+      "trajectory.waypoints_ned_m[1]"));
+  EXPECT_TRUE(ThrowsWithMessage<ConfigError>(
+      [] {
+        parse_config("", {"trajectory.type=waypoints",
+                          "trajectory.waypoints_ned_m=[[0, 0, -1], {position_ned_m: [1, 0, -1], "
+                          "halt: 1}, [1, 1, -1]]"});
+      },
+      "unknown key 'trajectory.waypoints_ned_m[1].halt'"));
+}
+
 TEST(Config, UnreadableFile) {
   EXPECT_TRUE(ThrowsWithMessage<ConfigError>(
       [] { load_config(std::string("/nonexistent/flatflight.yaml"), {}); }, "cannot read"));

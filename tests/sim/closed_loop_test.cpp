@@ -138,6 +138,20 @@ TEST(ClosedLoop, MinimumSnapWaypointPathIsFlown) {
       "vehicle.max_tilt_deg"));
 }
 
+TEST(ClosedLoop, TheRectangleWithStopsIsFlownWithinFiveCentimetres) {
+  // 2 m x 1 m at 1.5 m altitude, a stop at every corner (issue bound 0.05 m; measured 0.031 m
+  // in scenario paper, from the 4.5 s settling start on).
+  const std::string rect =
+      "trajectory.waypoints_ned_m=[{position_ned_m: [0, 0, -1.5], stop: true}, "
+      "{position_ned_m: [2, 0, -1.5], stop: true}, {position_ned_m: [2, 1, -1.5], stop: true}, "
+      "{position_ned_m: [0, 1, -1.5], stop: true}, {position_ned_m: [0, 0, -1.5], stop: true}]";
+  const FlightResult p = fly({"trajectory.type=waypoints", rect});
+  ASSERT_FALSE(p.diverged) << p.message;
+  EXPECT_LE(p.summary.max_abs_error_m.norm3d, 0.05);
+  EXPECT_LE(p.summary.max_abs_error_m.norm3d, kRegression * 0.0309);
+  EXPECT_LE(p.summary.saturated_fraction, 0.0);
+}
+
 TEST(ClosedLoop, HeadingTrackedThroughManyTurnsWithoutSpikeAtTheWrap) {
   // 1.2 rad/s for 60 s: more than 11 full turns, crossing +-pi 11 times.
   const std::vector<std::string> spin = {"trajectory.type=hover", "trajectory.heading=rate",

@@ -10,12 +10,22 @@
 // time: O(m) time and memory. The result is checked after the solve (waypoints and
 // continuity to 1e-9), never trusted. Feasibility for a vehicle is checked with feasibility.h like any trajectory.
 
+#include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "flatflight/core/trajectories.h"
 
 namespace flatflight {
+
+/// What a waypoint fixes besides its position. Default: a pass-through waypoint (velocity,
+/// acceleration and jerk free and continuous). The first and last waypoints are at rest.
+struct WaypointConstraint {
+  bool stop = false;    ///< rest there: velocity, acceleration and jerk zero
+  double hold_s = 0.0;  ///< > 0: stop and stay for this long [s]
+  std::optional<Vec3> velocity_ned_mps;  ///< pass through at this velocity (not at a stop)
+};
 
 struct WaypointParams {
   static constexpr std::size_t kMaxWaypoints = 100001;
@@ -26,6 +36,8 @@ struct WaypointParams {
   std::vector<double> segment_s;
   double speed_mps = 0.5;  ///< average speed that sets the segment times when segment_s is empty
   HeadingProfile heading;  ///< kConstant or kRate (kRotating is not defined here)
+  /// Empty (every interior waypoint passes through) or one per waypoint.
+  std::vector<WaypointConstraint> constraints;
   std::string validate() const;
 };
 
@@ -44,6 +56,10 @@ class MinSnapTrajectory final : public Trajectory {
 
  private:
   void verify(const std::vector<double>& segment_s) const;
+  /// The knots' points and fixed derivatives (holds add a knot at the same point).
+  std::vector<Vec3> points_;
+  /// Per knot, derivatives 1-3 fixed to a value (NED, per second^k), if any.
+  std::vector<std::array<std::optional<Vec3>, 4>> fixed_;
   WaypointParams params_;
   std::vector<double> knots_;
   /// Per segment, per axis: 8 coefficients in normalised time tau = (t - t_i) / T_i.
