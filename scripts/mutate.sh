@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Seeded mutations: applies each bug below to the sources, one at a time, rebuilds the fast
 # tests (the GoogleTest binaries), runs them and reports whether a test caught the bug. Every
-# listed mutation must be caught. A developer tool, not part of CI (about 10 minutes here).
+# listed mutation must be caught. A developer tool, not part of CI (about 20 minutes here).
 # Usage: bash scripts/mutate.sh [BUILD_DIR]   (the sources are restored after each mutation;
 # do not edit or build the tree while it runs)
 set -euo pipefail
@@ -24,8 +24,17 @@ MUTATIONS = [
      "-p.rotor_drag_b_Nspm.cwiseProduct(v_rel)")]),
   ("gyroscopic term's sign in the attitude controller", [
     ("src/sim/attitude_controller.cpp", "rate_sp - w)) + w.cross(Jw)", "rate_sp - w)) - w.cross(Jw)")]),
-  ("minimum-snap continuity C4 instead of C6", [
-    ("src/core/min_snap_trajectory.cpp", "constexpr int kMaxDeriv = 6;", "constexpr int kMaxDeriv = 4;")]),
+  ("minimum-snap optimality rows (C4-C6) with the wrong time scale: a wrong optimum", [
+    ("src/core/min_snap_trajectory.cpp",
+     "        put(i + 1, k, 0.0, -right[static_cast<size_t>(k)]);\n        ++row;\n      }\n  }",
+     "        put(i + 1, k, 0.0, -left[static_cast<size_t>(k)]);\n        ++row;\n      }\n  }")]),
+  ("minimum-snap: a stop's natural condition kept instead of dropped", [
+    ("src/core/min_snap_trajectory.cpp", "        natural[7 - k] = false;\n", "")]),
+  ("minimum-snap: a fixed velocity scaled by the wrong segment time", [
+    ("src/core/min_snap_trajectory.cpp", "(*fixed[K] * std::pow(Tn, k))", "(*fixed[K] * std::pow(Ti, k))")]),
+  ("feasibility fix: thrust and tilt scale as 1/k instead of 1/k^2", [
+    ("src/core/feasibility.cpp", "double k = s_star >= 1.0 ? 1.0 : 1.0 / std::sqrt(s_star);",
+     "double k = s_star >= 1.0 ? 1.0 : 1.0 / s_star;")]),
   ("model mismatch direction reversed", [
     ("src/sim/simulator.cpp", "body.mass_kg * (1.0 + mismatch.mass_fraction)",
      "body.mass_kg * (1.0 - mismatch.mass_fraction)")]),
