@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "flatflight/core/errors.h"
 #include "flatflight/core/tracking_controller.h"
 #include "flatflight/io/config.h"
@@ -296,6 +298,28 @@ TEST(ClosedLoop, InfeasibleTrajectoryIsRefusedUnlessForced) {
   const FlightResult r = fly({"trajectory.lap_s=4", "simulation.force=true"});
   EXPECT_FALSE(r.diverged) << r.message;
   EXPECT_GT(r.summary.saturated_fraction, 0.3);
+}
+
+// A controller that breaks its contract (it emits NaN): the simulator must stop with a
+// message that says so, not "position error -nan m".
+class NanController final : public PositionController {
+ public:
+  ControlOutput step(double, const ControlState&) override {
+    ControlOutput out;
+    out.command.thrust_N = std::numeric_limits<double>::quiet_NaN();
+    return out;
+  }
+  void reset() override {}
+};
+
+TEST(ClosedLoop, ANonFiniteStateStopsTheFlightWithAClearMessage) {
+  const io::Config c = io::parse_config("", {"scenario=ideal"});
+  const auto traj = io::make_trajectory(c.trajectory);
+  NanController nan;
+  const FlightResult r = Simulator(c.vehicle, c.scenario, c.simulation).run(nan, *traj);
+  ASSERT_TRUE(r.diverged);
+  EXPECT_NE(r.message.find("no longer finite (NaN or Inf)"), std::string::npos) << r.message;
+  EXPECT_EQ(r.message.find("nan m"), std::string::npos) << r.message;
 }
 
 TEST(ClosedLoop, DivergingFlightStopsWithAMessageAndKeepsItsLog) {
