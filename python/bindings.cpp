@@ -268,20 +268,45 @@ PYBIND11_MODULE(_flatflight, m) {
   py::class_<MinSnapTrajectory, Trajectory, std::shared_ptr<MinSnapTrajectory>>(
       m, "MinSnapTrajectory",
       "Minimum-snap path through NED waypoints [m], at rest at both ends; segment times [s] "
-      "given, or distance / speed_mps [m/s].")
+      "given, or distance / speed_mps [m/s]; constraints: per waypoint None or a dict of "
+      "stop (bool), hold_s [s], velocity_ned_mps [m/s].")
       .def(py::init([](const std::vector<Vec3>& waypoints_ned_m,
                        const std::vector<double>& segment_s, double speed_mps,
-                       const std::string& heading, double psi0_rad, double heading_rate_radps) {
+                       const std::string& heading, double psi0_rad, double heading_rate_radps,
+                       const py::object& constraints) {
              WaypointParams p;
              p.waypoints_ned_m = waypoints_ned_m;
              p.segment_s = segment_s;
              p.speed_mps = speed_mps;
              p.heading = heading_from(heading, psi0_rad, heading_rate_radps);
+             if (!constraints.is_none()) {
+               // One entry per waypoint: None (pass through) or a dict of stop, hold_s,
+               // velocity_ned_mps, as in the configuration's map form.
+               for (const py::handle item : constraints) {
+                 WaypointConstraint c;
+                 if (!item.is_none()) {
+                   const py::dict d = py::reinterpret_borrow<py::dict>(item);
+                   for (const auto& kv : d) {
+                     const std::string k = py::str(kv.first);
+                     if (k == "stop")
+                       c.stop = kv.second.cast<bool>();
+                     else if (k == "hold_s")
+                       c.hold_s = kv.second.cast<double>();
+                     else if (k == "velocity_ned_mps")
+                       c.velocity_ned_mps = kv.second.cast<Vec3>();
+                     else
+                       throw ConfigError("constraints: unknown key '" + k +
+                                         "'; allowed keys: stop, hold_s, velocity_ned_mps");
+                   }
+                 }
+                 p.constraints.push_back(c);
+               }
+             }
              return std::make_shared<MinSnapTrajectory>(p);
            }),
            py::arg("waypoints_ned_m"), py::arg("segment_s") = std::vector<double>{},
            py::arg("speed_mps") = 0.5, py::arg("heading") = "constant", py::arg("psi0_rad") = 0.0,
-           py::arg("heading_rate_radps") = 0.0)
+           py::arg("heading_rate_radps") = 0.0, py::arg("constraints") = py::none())
       .def_property_readonly("knot_times_s", &MinSnapTrajectory::knot_times_s,
                              "times the waypoints are reached [s]")
       .def("snap_cost", &MinSnapTrajectory::snap_cost, "integral of squared snap [m^2/s^7]");

@@ -99,3 +99,19 @@ def test_bad_python_values_are_config_errors():
         flatflight.config_yaml(None, ["vehicle={[a]: 1}"])
     with pytest.raises(flatflight.ConfigError, match="list of 'section.key=value'"):
         flatflight.fly(None, "vehicle.mass_kg=2")
+
+
+def test_waypoint_constraints_from_python():
+    # A stop rests at the waypoint; a hold waits there; a given velocity is met.
+    pts = [[0, 0, -1], [1, 0, -1], [1, 1, -1], [0, 1, -1]]
+    traj = flatflight.MinSnapTrajectory(
+        pts, segment_s=[2.0, 2.0, 2.0],
+        constraints=[None, {"stop": True, "hold_s": 1.0}, {"velocity_ned_mps": [-0.3, 0.2, 0]}, None])
+    assert traj.period_s == pytest.approx(7.0)
+    for t in (2.0, 2.5, 3.0):
+        y = traj.sample(t)
+        np.testing.assert_allclose(y["p_ned_m"], pts[1], atol=1e-9)
+        np.testing.assert_allclose(y["v_ned_mps"], 0.0, atol=1e-9)
+    np.testing.assert_allclose(traj.sample(5.0)["v_ned_mps"], [-0.3, 0.2, 0.0], atol=1e-9)
+    with pytest.raises(flatflight.ConfigError, match="unknown key 'halt'"):
+        flatflight.MinSnapTrajectory(pts, segment_s=[2.0] * 3, constraints=[None, {"halt": 1}, None, None])
