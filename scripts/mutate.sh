@@ -24,12 +24,13 @@ MUTATIONS = [
      "-p.rotor_drag_b_Nspm.cwiseProduct(v_rel)")]),
   ("gyroscopic term's sign in the attitude controller", [
     ("src/sim/attitude_controller.cpp", "rate_sp - w)) + w.cross(Jw)", "rate_sp - w)) - w.cross(Jw)")]),
-  ("minimum-snap optimality rows (C4-C6) with the wrong time scale: a wrong optimum", [
+  ("minimum-snap continuity rows with the wrong time scale: a wrong optimum", [
     ("src/core/min_snap_trajectory.cpp",
-     "        put(i + 1, k, 0.0, -right[static_cast<size_t>(k)]);\n        ++row;\n      }\n  }",
-     "        put(i + 1, k, 0.0, -left[static_cast<size_t>(k)]);\n        ++row;\n      }\n  }")]),
+     "put(i + 1, k, 0.0, -right[K]);", "put(i + 1, k, 0.0, -left[K]);")]),
   ("minimum-snap: a stop's natural condition kept instead of dropped", [
-    ("src/core/min_snap_trajectory.cpp", "        natural[7 - k] = false;\n", "")]),
+    ("src/core/min_snap_trajectory.cpp",
+     "return fixed[static_cast<size_t>(7 - k)] ? KnotRule::kFree : KnotRule::kContinuous;",
+     "return KnotRule::kContinuous;")]),
   ("minimum-snap: a fixed velocity scaled by the wrong segment time", [
     ("src/core/min_snap_trajectory.cpp", "(*fixed[K] * std::pow(Tn, k))", "(*fixed[K] * std::pow(Ti, k))")]),
   ("feasibility fix: thrust and tilt scale as 1/k instead of 1/k^2", [

@@ -43,6 +43,12 @@ LimitedAcceleration limit_thrust_acceleration(const Vec3& u_p, const VehiclePara
   return out;
 }
 
+double limit_yaw_rate(double r, const VehicleParams& v, std::uint32_t& flags) {
+  if (std::abs(r) <= v.max_yaw_rate_radps) return r;
+  flags |= kYawRateSaturated;
+  return std::copysign(v.max_yaw_rate_radps, r);
+}
+
 AttitudeCommand attitude_command(const Vec3& u_p, double psi, double u_psi, double pitch_rate,
                                  const VehicleParams& v, const AttitudeCommand& last,
                                  std::uint32_t& flags) {
@@ -57,11 +63,8 @@ AttitudeCommand attitude_command(const Vec3& u_p, double psi, double u_psi, doub
   c.thrust_N = std::clamp(att.thrust_N, v.min_thrust_N, v.max_thrust_N);
   c.roll_rad = att.roll_rad;
   c.pitch_rad = att.pitch_rad;
-  c.yaw_rate_radps = yaw_rate_command(u_psi, att.roll_rad, att.pitch_rad, pitch_rate);
-  if (std::abs(c.yaw_rate_radps) > v.max_yaw_rate_radps) {
-    c.yaw_rate_radps = std::copysign(v.max_yaw_rate_radps, c.yaw_rate_radps);
-    flags |= kYawRateSaturated;
-  }
+  c.yaw_rate_radps =
+      limit_yaw_rate(yaw_rate_command(u_psi, att.roll_rad, att.pitch_rad, pitch_rate), v, flags);
   return c;
 }
 

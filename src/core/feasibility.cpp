@@ -9,6 +9,7 @@
 #include "flatflight/core/assert.h"
 #include "flatflight/core/errors.h"
 #include "flatflight/core/flatness_map.h"
+#include "flatflight/core/rotation.h"
 
 namespace flatflight {
 
@@ -25,10 +26,6 @@ FlatOutput slowed(FlatOutput y, double k) {
   return y;
 }
 
-double tilt_of(const AttitudeCommand& c) {
-  return std::acos(std::clamp(std::cos(c.roll_rad) * std::cos(c.pitch_rad), -1.0, 1.0));
-}
-
 // First limit that the feed-forward of y breaks, if any.
 std::optional<FeasibilityViolation> violation_at(const FlatOutput& y, double t,
                                                  const VehicleParams& v) {
@@ -41,7 +38,7 @@ std::optional<FeasibilityViolation> violation_at(const FlatOutput& y, double t,
     return FeasibilityViolation{t, "max_thrust_N", ff.command.thrust_N, v.max_thrust_N};
   if (ff.command.thrust_N < v.min_thrust_N)
     return FeasibilityViolation{t, "min_thrust_N", ff.command.thrust_N, v.min_thrust_N};
-  const double tilt = tilt_of(ff.command);
+  const double tilt = tilt_rad(ff.command.roll_rad, ff.command.pitch_rad);
   if (tilt > v.max_tilt_rad) return FeasibilityViolation{t, "max_tilt_rad", tilt, v.max_tilt_rad};
   if (std::abs(ff.command.yaw_rate_radps) > v.max_yaw_rate_radps)
     return FeasibilityViolation{t, "max_yaw_rate_radps", std::abs(ff.command.yaw_rate_radps),
@@ -194,7 +191,7 @@ FeasibilityReport feasibility_report(const Trajectory& trajectory, const Vehicle
     raise(thrust_max, ff.command.thrust_N, t);
     if (ff.command.thrust_N < thrust_min.peak) thrust_min.peak = ff.command.thrust_N, thrust_min.t_s = t;
     if (ff.status == MapStatus::kOk) {
-      raise(tilt, tilt_of(ff.command) / kDegToRad, t);
+      raise(tilt, tilt_rad(ff.command.roll_rad, ff.command.pitch_rad) / kDegToRad, t);
       raise(yaw, std::abs(ff.command.yaw_rate_radps), t);
       raise(body, ff.omega_b_radps.norm(), t);
     }

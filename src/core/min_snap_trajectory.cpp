@@ -39,6 +39,16 @@ struct EndDerivatives {
 };
 const EndDerivatives kEnds;
 
+// What an interior knot imposes on derivative k = 1..6, given its fixed derivatives 1-3: the
+// fixed value on both sides, continuity, or nothing. Fixing derivative k lifts the optimality
+// condition of order 7 - k (its boundary term in the variation no longer has to vanish); the
+// others are the Euler-Lagrange conditions, continuity up to order 6.
+enum class KnotRule { kFixed, kContinuous, kFree };
+KnotRule knot_rule(const std::array<std::optional<Vec3>, 4>& fixed, int k) {
+  if (k <= 3) return fixed[static_cast<size_t>(k)] ? KnotRule::kFixed : KnotRule::kContinuous;
+  return fixed[static_cast<size_t>(7 - k)] ? KnotRule::kFree : KnotRule::kContinuous;
+}
+
 // x^k for k = 0..7.
 std::array<double, kCoeffs> powers(double x) {
   std::array<double, kCoeffs> p{};
@@ -170,27 +180,24 @@ MinSnapTrajectory::MinSnapTrajectory(const WaypointParams& params) : params_(par
     const double t_ref = std::min(Ti, Tn);
     const auto left = powers(t_ref / Ti), right = powers(t_ref / Tn);
     const auto& fixed = fixed_[I + 1];
-    bool natural[kMaxDeriv + 1] = {false, false, false, false, true, true, true};
-    for (int k = 1; k <= 3; ++k) {
+    for (int k = 1; k <= kMaxDeriv; ++k) {
       const auto K = static_cast<size_t>(k);
-      if (fixed[K]) {
-        natural[7 - k] = false;
-        put(i, k, 1.0, 1.0);
-        b.row(row++) = (*fixed[K] * std::pow(Ti, k)).transpose();
-        put(i + 1, k, 0.0, 1.0);
-        b.row(row++) = (*fixed[K] * std::pow(Tn, k)).transpose();
-      } else {
-        put(i, k, 1.0, left[K]);
-        put(i + 1, k, 0.0, -right[K]);
-        ++row;
+      switch (knot_rule(fixed, k)) {
+        case KnotRule::kFixed:
+          put(i, k, 1.0, 1.0);
+          b.row(row++) = (*fixed[K] * std::pow(Ti, k)).transpose();
+          put(i + 1, k, 0.0, 1.0);
+          b.row(row++) = (*fixed[K] * std::pow(Tn, k)).transpose();
+          break;
+        case KnotRule::kContinuous:
+          put(i, k, 1.0, left[K]);
+          put(i + 1, k, 0.0, -right[K]);
+          ++row;
+          break;
+        case KnotRule::kFree:
+          break;
       }
     }
-    for (int k = 4; k <= kMaxDeriv; ++k)
-      if (natural[k]) {
-        put(i, k, 1.0, left[static_cast<size_t>(k)]);
-        put(i + 1, k, 0.0, -right[static_cast<size_t>(k)]);
-        ++row;
-      }
   }
   for (int k = 1; k <= 3; ++k, ++row) put(m - 1, k, 1.0, 1.0);
   FF_DEMAND(row == n);
@@ -240,16 +247,22 @@ void MinSnapTrajectory::verify(const std::vector<double>& T) const {
       const auto& fixed = fixed_[i + 1];
       for (int k = 1; k <= kMaxDeriv; ++k) {
         const auto K = static_cast<size_t>(k);
-        if (k <= 3 && fixed[K]) {
-          const double e = std::max((scaled(i, k, 1.0) - *fixed[K] * std::pow(T[i], k)).norm(),
-                                    (scaled(i + 1, k, 0.0) - *fixed[K] * std::pow(T[i + 1], k)).norm());
-          if (!(e <= tol)) fail(i + 1, "fixed derivative " + std::to_string(k), e);
-          continue;
+        const KnotRule rule = knot_rule(fixed, k);
+        double e = 0.0;
+        switch (rule) {
+          case KnotRule::kFixed:
+            e = std::max((scaled(i, k, 1.0) - *fixed[K] * std::pow(T[i], k)).norm(),
+                         (scaled(i + 1, k, 0.0) - *fixed[K] * std::pow(T[i + 1], k)).norm());
+            break;
+          case KnotRule::kContinuous:
+            e = (scaled(i, k, 1.0) * left[K] - scaled(i + 1, k, 0.0) * right[K]).norm();
+            break;
+          case KnotRule::kFree:
+            break;
         }
-        if (k >= 4 && fixed[static_cast<size_t>(7 - k)]) continue;
-        const double e =
-            (scaled(i, k, 1.0) * left[K] - scaled(i + 1, k, 0.0) * right[K]).norm();
-        if (!(e <= tol)) fail(i + 1, "derivative " + std::to_string(k), e);
+        if (!(e <= tol))
+          fail(i + 1, (rule == KnotRule::kFixed ? "fixed derivative " : "derivative ") +
+                          std::to_string(k), e);
       }
     }
   }

@@ -83,12 +83,8 @@ ControlOutput Se3PositionController::run(double t_s, const ControlState& x,
   out.command.pitch_rad = ed.pitch_rad;
   const double u_psi = y.psi_rate_radps + gains_.k_heading * wrap_angle(ed.yaw_rad - x(6));
   out.u << A, u_psi;
-  out.command.yaw_rate_radps = yaw_rate_command(u_psi, ed.roll_rad, ed.pitch_rad, 0.0);
-  if (std::abs(out.command.yaw_rate_radps) > vehicle_.max_yaw_rate_radps) {
-    out.command.yaw_rate_radps =
-        std::copysign(vehicle_.max_yaw_rate_radps, out.command.yaw_rate_radps);
-    out.flags |= kYawRateSaturated;
-  }
+  out.command.yaw_rate_radps =
+      limit_yaw_rate(yaw_rate_command(u_psi, ed.roll_rad, ed.pitch_rad, 0.0), vehicle_, out.flags);
   memory_.finish(out);
   return out;
 }

@@ -103,8 +103,7 @@ ControlOutput TrackingController::step(double t_s, const ControlState& x) {
                                       vehicle_.max_thrust_N, kThrustSaturated);
     out.command.roll_rad = clamp_flag(out.u(1) / g, -tilt, tilt, kTiltSaturated);
     out.command.pitch_rad = clamp_flag(-out.u(0) / g, -tilt, tilt, kTiltSaturated);
-    out.command.yaw_rate_radps = clamp_flag(out.u(3), -vehicle_.max_yaw_rate_radps,
-                                            vehicle_.max_yaw_rate_radps, kYawRateSaturated);
+    out.command.yaw_rate_radps = limit_yaw_rate(out.u(3), vehicle_, out.flags);
     memory_.finish(out);
     return out;
   }

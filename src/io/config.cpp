@@ -450,11 +450,6 @@ void apply_override(YAML::Node& root, const std::string& o) {
 
 }  // namespace
 
-namespace {
-Config parse_config_tree(const std::string& text, const std::vector<std::string>& overrides,
-                         const ConfigDefaults& defaults, const std::string& source);
-}  // namespace
-
 const HeadingProfile& TrajectoryConfig::heading() const {
   switch (type) {
     case Type::kCircle:
@@ -509,22 +504,6 @@ void ControllerConfig::select(ControllerType t) {
   pid.feed_forward = t == ControllerType::kPidFF;
 }
 
-Config parse_config(const std::string& text, const std::vector<std::string>& overrides,
-                    const ConfigDefaults& defaults, const std::string& source) {
-  if (text.size() > kMaxConfigBytes)
-    throw ConfigError(source + ": " + std::to_string(text.size()) +
-                      " bytes is not allowed: a configuration may have at most 1 MiB");
-  for (const auto& o : overrides)
-    if (o.size() > kMaxConfigBytes)
-      throw ConfigError("--set '" + echo(o) + "' is not allowed: at most 1 MiB");
-  try {
-    return parse_config_tree(text, overrides, defaults, source);
-  } catch (const YAML::Exception& e) {
-    // Anything yaml-cpp still objects to (a construct no rule above names) stays a config error.
-    throw ConfigError(source + ": " + echo(e.what()));
-  }
-}
-
 namespace {
 Config parse_config_tree(const std::string& text, const std::vector<std::string>& overrides,
                          const ConfigDefaults& defaults, const std::string& source) {
@@ -565,6 +544,22 @@ Config parse_config_tree(const std::string& text, const std::vector<std::string>
   return c;
 }
 }  // namespace
+
+Config parse_config(const std::string& text, const std::vector<std::string>& overrides,
+                    const ConfigDefaults& defaults, const std::string& source) {
+  if (text.size() > kMaxConfigBytes)
+    throw ConfigError(source + ": " + std::to_string(text.size()) +
+                      " bytes is not allowed: a configuration may have at most 1 MiB");
+  for (const auto& o : overrides)
+    if (o.size() > kMaxConfigBytes)
+      throw ConfigError("--set '" + echo(o) + "' is not allowed: at most 1 MiB");
+  try {
+    return parse_config_tree(text, overrides, defaults, source);
+  } catch (const YAML::Exception& e) {
+    // Anything yaml-cpp still objects to (a construct no rule above names) stays a config error.
+    throw ConfigError(source + ": " + echo(e.what()));
+  }
+}
 
 Config load_config(const std::optional<std::string>& path,
                    const std::vector<std::string>& overrides, const ConfigDefaults& defaults) {

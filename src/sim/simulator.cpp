@@ -131,8 +131,7 @@ FlightSummary summarize(const std::vector<LogRow>& log, double t0) {
     s.max_abs_error_m.norm3d = std::max(s.max_abs_error_m.norm3d, e.norm());
     s.max_abs_heading_error_rad = std::max(s.max_abs_heading_error_rad, std::abs(r.error(3)));
     s.max_speed_mps = std::max(s.max_speed_mps, r.x.segment<3>(3).norm());
-    const double tilt = std::acos(
-        std::clamp(std::cos(r.attitude.roll_rad) * std::cos(r.attitude.pitch_rad), -1.0, 1.0));
+    const double tilt = tilt_rad(r.attitude.roll_rad, r.attitude.pitch_rad);
     s.max_tilt_rad = std::max(s.max_tilt_rad, tilt);
     s.thrust_min_N = std::min(s.thrust_min_N, r.command.thrust_N);
     s.thrust_max_N = std::max(s.thrust_max_N, r.command.thrust_N);

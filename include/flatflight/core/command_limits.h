@@ -19,6 +19,9 @@ struct LimitedAcceleration {
 /// in [min_thrust_N, max_thrust_N] / mass_kg. Never yields a zero vector when min_thrust_N > 0.
 LimitedAcceleration limit_thrust_acceleration(const Vec3& u_p_mps2, const VehicleParams& v);
 
+/// The yaw-rate command r [rad/s] clamped to +-max_yaw_rate_radps (flag kYawRateSaturated).
+double limit_yaw_rate(double yaw_rate_radps, const VehicleParams& v, std::uint32_t& flags);
+
 /// The inverse maps of eqs. (18)-(23) applied to a limited thrust acceleration at the measured
 /// heading psi_rad: thrust, roll, pitch, and the yaw rate for the heading rate u_psi_radps with
 /// the feed-forward pitch rate (0 when there is none). The yaw rate is clamped to

@@ -28,6 +28,10 @@ Vec3 euler_rates_from_body_rates(const EulerAngles& e, const Vec3& omega_b_radps
 /// Body rates from Euler-angle rates, the inverse of eq. (11) (defined for every attitude).
 Vec3 body_rates_from_euler_rates(const EulerAngles& e, const Vec3& euler_rates_radps);
 
+/// Tilt of the body z axis from the inertial down axis for ZYX roll and pitch:
+/// acos(cos(roll) cos(pitch)) [rad], in [0, pi].
+double tilt_rad(double roll_rad, double pitch_rad);
+
 /// Wraps an angle to (-pi, pi].
 double wrap_angle(double angle_rad);
 
