@@ -86,9 +86,10 @@ int run_check(const CommonOptions& o) {
   const VehicleParams v = c.vehicle.controller_view(c.scenario.mismatch);
   const FeasibilityReport r = feasibility_report(*trajectory, v, 0.0, c.simulation.duration_s,
                                                  1.0 / c.simulation.control_rate_hz);
-  std::cout << fmt::format("check: the feed-forward over {:.4g} s at {:.4g} Hz, vehicle as the "
-                           "controller believes it (scenario {})\n",
-                           c.simulation.duration_s, c.simulation.control_rate_hz, c.scenario.name)
+  std::cout << fmt::format(
+                   "check: the feed-forward over {:.4g} s at {:.4g} Hz, vehicle as the "
+                   "controller believes it (scenario {})\n",
+                   c.simulation.duration_s, c.simulation.control_rate_hz, c.scenario.name)
             << r.table();
   if (r.feasible()) return 0;
   if (std::isfinite(r.time_scale)) {

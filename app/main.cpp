@@ -22,8 +22,8 @@ int main(int argc, char** argv) {
             [](const std::string& s) {
               const auto eq = s.find('=');
               return eq == std::string::npos || eq == 0 || eq + 1 == s.size()
-                         ? std::string("--set takes section.key=value, got '") +
-                               s.substr(0, 80) + "'"
+                         ? std::string("--set takes section.key=value, got '") + s.substr(0, 80) +
+                               "'"
                          : std::string();
             },
             "KEY=VALUE"));

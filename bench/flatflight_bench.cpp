@@ -62,12 +62,17 @@ void BM_MinSnapSolve(benchmark::State& state) {
   WaypointParams p;
   p.waypoints_ned_m.clear();
   for (int i = 0; i <= segments; ++i)
-    p.waypoints_ned_m.emplace_back(std::cos(0.7 * i), std::sin(1.3 * i), -1.0 - 0.2 * std::sin(0.4 * i));
+    p.waypoints_ned_m.emplace_back(std::cos(0.7 * i), std::sin(1.3 * i),
+                                   -1.0 - 0.2 * std::sin(0.4 * i));
   p.segment_s.assign(static_cast<std::size_t>(segments), 1.0);
   for (auto _ : state) benchmark::DoNotOptimize(MinSnapTrajectory(p).period_s());
   state.SetComplexityN(segments);
 }
-BENCHMARK(BM_MinSnapSolve)->Arg(10)->Arg(1000)->Arg(100000)->Unit(benchmark::kMillisecond)
+BENCHMARK(BM_MinSnapSolve)
+    ->Arg(10)
+    ->Arg(1000)
+    ->Arg(100000)
+    ->Unit(benchmark::kMillisecond)
     ->Complexity(benchmark::oN);
 
 }  // namespace

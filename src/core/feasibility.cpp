@@ -102,7 +102,6 @@ std::optional<FeasibilityViolation> find_infeasibility(const Trajectory& traject
   return std::nullopt;
 }
 
-
 bool QuantityPeak::within() const {
   if (std::isnan(limit)) return true;
   return quantity == "thrust (smallest)" ? peak >= limit : peak <= limit;
@@ -123,8 +122,7 @@ std::string FeasibilityReport::table() const {
     std::snprintf(line, sizeof line, "  %-20s  %-14s  %-10s  %-14s  %s%s\n", p.quantity.c_str(),
                   (fmt_number(p.peak) + " " + p.unit).c_str(), fmt_number(p.t_s).c_str(),
                   std::isnan(p.limit) ? "none" : (fmt_number(p.limit) + " " + p.unit).c_str(),
-                  std::isnan(p.limit) ? "" : p.key.c_str(),
-                  p.within() ? "" : "   <- exceeded");
+                  std::isnan(p.limit) ? "" : p.key.c_str(), p.within() ? "" : "   <- exceeded");
     s << line;
   }
   if (singular) s << "  " << singular->message() << "\n";
@@ -148,8 +146,8 @@ std::string FeasibilityReport::summary() const {
     for (const auto& p : peaks) {
       if (p.within()) continue;
       s << (first ? "" : "; ") << p.quantity << " needs " << fmt_number(p.peak) << " " << p.unit
-        << " at t = " << fmt_number(p.t_s) << " s, beyond " << p.key << " = "
-        << fmt_number(p.limit) << " " << p.unit;
+        << " at t = " << fmt_number(p.t_s) << " s, beyond " << p.key << " = " << fmt_number(p.limit)
+        << " " << p.unit;
       first = false;
     }
   }
@@ -171,8 +169,8 @@ FeasibilityReport feasibility_report(const Trajectory& trajectory, const Vehicle
   QuantityPeak thrust_min{"thrust (smallest)", "vehicle.min_speed_radps", "N", 1e300, t0,
                           v.min_thrust_N};
   QuantityPeak tilt{"tilt", "vehicle.max_tilt_deg", "deg", -1.0, t0, v.max_tilt_rad / kDegToRad};
-  QuantityPeak yaw{"yaw rate", "vehicle.max_yaw_rate_radps", "rad/s", -1.0, t0,
-                   v.max_yaw_rate_radps};
+  QuantityPeak yaw{"yaw rate", "vehicle.max_yaw_rate_radps", "rad/s", -1.0,
+                   t0,         v.max_yaw_rate_radps};
   QuantityPeak body{"body rate", "", "rad/s", -1.0, t0, nan};
   QuantityPeak speed{"speed", "", "m/s", -1.0, t0, nan};
   FeasibilityReport r;
@@ -189,7 +187,8 @@ FeasibilityReport feasibility_report(const Trajectory& trajectory, const Vehicle
     const FeedForward ff = feed_forward(y, v.mass_kg, v.gravity_mps2);
     if (ff.status != MapStatus::kOk && !r.singular) r.singular = violation_at(y, t, v);
     raise(thrust_max, ff.command.thrust_N, t);
-    if (ff.command.thrust_N < thrust_min.peak) thrust_min.peak = ff.command.thrust_N, thrust_min.t_s = t;
+    if (ff.command.thrust_N < thrust_min.peak)
+      thrust_min.peak = ff.command.thrust_N, thrust_min.t_s = t;
     if (ff.status == MapStatus::kOk) {
       raise(tilt, tilt_rad(ff.command.roll_rad, ff.command.pitch_rad) / kDegToRad, t);
       raise(yaw, std::abs(ff.command.yaw_rate_radps), t);

@@ -105,8 +105,8 @@ std::string WaypointParams::validate() const {
   for (size_t i = 0; i + 1 < waypoints_ned_m.size(); ++i)
     if ((waypoints_ned_m[i + 1] - waypoints_ned_m[i]).norm() == 0.0)
       return "waypoints_ned_m[" + std::to_string(i + 1) +
-             "] repeats the one before: remove it, or give waypoints_ned_m[" +
-             std::to_string(i) + "] a hold_s to wait there";
+             "] repeats the one before: remove it, or give waypoints_ned_m[" + std::to_string(i) +
+             "] a hold_s to wait there";
   if (heading.mode == HeadingProfile::Mode::kRotating)
     return "heading 'rotating' is not defined for waypoints; use 'constant' or 'rate'";
   if (!std::isfinite(heading.psi0_rad) || !std::isfinite(heading.rate_radps))
@@ -123,8 +123,8 @@ MinSnapTrajectory::MinSnapTrajectory(const WaypointParams& params) : params_(par
   std::array<std::optional<Vec3>, 4> rest = free;
   for (int k = 1; k <= 3; ++k) rest[static_cast<size_t>(k)] = Vec3::Zero();
   for (size_t i = 0; i < w.size(); ++i) {
-    const WaypointConstraint c = params_.constraints.empty() ? WaypointConstraint{}
-                                                             : params_.constraints[i];
+    const WaypointConstraint c =
+        params_.constraints.empty() ? WaypointConstraint{} : params_.constraints[i];
     if (i > 0)
       T.push_back(params_.segment_s.empty() ? (w[i] - w[i - 1]).norm() / params_.speed_mps
                                             : params_.segment_s[i - 1]);
@@ -261,8 +261,9 @@ void MinSnapTrajectory::verify(const std::vector<double>& T) const {
             break;
         }
         if (!(e <= tol))
-          fail(i + 1, (rule == KnotRule::kFixed ? "fixed derivative " : "derivative ") +
-                          std::to_string(k), e);
+          fail(i + 1,
+               (rule == KnotRule::kFixed ? "fixed derivative " : "derivative ") + std::to_string(k),
+               e);
       }
     }
   }

@@ -69,8 +69,8 @@ void empty_directory_signal_safe(const char* path) {
         char name[1];
       };
       const auto* e = reinterpret_cast<const Entry*>(buf + off);
-      const bool dot = e->name[0] == '.' &&
-                       (e->name[1] == 0 || (e->name[1] == '.' && e->name[2] == 0));
+      const bool dot =
+          e->name[0] == '.' && (e->name[1] == 0 || (e->name[1] == '.' && e->name[2] == 0));
       if (!dot) ::unlinkat(fd, e->name, 0);
       off += e->reclen;
     }
@@ -158,8 +158,8 @@ RunDirectory::RunDirectory(std::string dir) : dir_(std::move(dir)) {
                     "run directory is replaced whole)");
   }
   fs::create_directories(parent_of(target), ec);
-  std::string tmp = (parent_of(target) / ("." + target.filename().string() + ".staging-XXXXXX"))
-                        .string();
+  std::string tmp =
+      (parent_of(target) / ("." + target.filename().string() + ".staging-XXXXXX")).string();
   if (::mkdtemp(tmp.data()) == nullptr)
     throw Error("cannot create the output directory '" + dir_ + "': " + errno_text());
   staging_ = tmp;
@@ -182,9 +182,8 @@ RunDirectory::~RunDirectory() {
 
 void RunDirectory::write(const std::string& name, const std::string& content) {
   FF_DEMAND(!committed_ && !name.empty() && name.find('/') == std::string::npos);
-  const int fd =
-      ::openat(staging_fd_, name.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC,
-               0644);
+  const int fd = ::openat(staging_fd_, name.c_str(),
+                          O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
   if (fd < 0) throw Error("cannot write '" + dir_ + "/" + name + "': " + errno_text());
   try {
     write_all(fd, content, dir_ + "/" + name);

@@ -22,15 +22,14 @@ std::string AirframeParams::validate() const {
   }
   if (auto m = first_error(
           {check_range("kf_N_per_radps2", kf_N_per_radps2, 1e-12, 1.0, "must be in [1e-12, 1]"),
-           check_range("km_Nm_per_radps2", km_Nm_per_radps2, 1e-14, 1.0,
-                       "must be in [1e-14, 1]"),
+           check_range("km_Nm_per_radps2", km_Nm_per_radps2, 1e-14, 1.0, "must be in [1e-14, 1]"),
            check_range("motor_tau_s", motor_tau_s, 1e-4, 10.0, "must be in [1e-4, 10] s"),
            check_range("max_speed_radps", max_speed_radps, 1.0, 1e5,
                        "must be in [1, 1e5] rad/s (about 1 million rpm)")});
       !m.empty())
     return m;
-  if (auto m = check_range("min_speed_radps", min_speed_radps, 0.0,
-                           max_speed_radps * (1.0 - 1e-12), "must be >= 0 and < max_speed_radps");
+  if (auto m = check_range("min_speed_radps", min_speed_radps, 0.0, max_speed_radps * (1.0 - 1e-12),
+                           "must be >= 0 and < max_speed_radps");
       !m.empty())
     return m;
   // The rotors must be able to make any collective thrust, roll, pitch and yaw moment: the
@@ -46,8 +45,8 @@ std::string AirframeParams::validate() const {
   Eigen::MatrixXd A(4, static_cast<Eigen::Index>(rotors.size()));
   for (size_t i = 0; i < rotors.size(); ++i) {
     const auto& r = rotors[i];
-    A.col(static_cast<Eigen::Index>(i)) << 1.0, -r.position_b_m.y() / arm,
-        r.position_b_m.x() / arm, -r.spin;
+    A.col(static_cast<Eigen::Index>(i)) << 1.0, -r.position_b_m.y() / arm, r.position_b_m.x() / arm,
+        -r.spin;
   }
   const Eigen::JacobiSVD<Eigen::MatrixXd> svd(A);
   const auto sv = svd.singularValues();

@@ -98,8 +98,8 @@ void Plant::step(PlantVector& x, const RotorSlots& speed_cmd, const Vec3& wind, 
   const RotorSlots w0 = x.segment<kMaxRotors>(13);
   const RotorSlots d = w0 - cmd;
   const RotorSlots w_full = cmd + d * decay_full_;
-  const RotorSlots mean_w2 = cmd.cwiseAbs2() + 2.0 * mean_lin_ * cmd.cwiseProduct(d) +
-                             mean_sq_ * d.cwiseAbs2();
+  const RotorSlots mean_w2 =
+      cmd.cwiseAbs2() + 2.0 * mean_lin_ * cmd.cwiseProduct(d) + mean_sq_ * d.cwiseAbs2();
   const RotorSlots w_half =
       ((6.0 * mean_w2 - w0.cwiseAbs2() - w_full.cwiseAbs2()) * 0.25).cwiseMax(0.0).cwiseSqrt();
   const BodyVector xb = x.head<13>();

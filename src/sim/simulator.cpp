@@ -70,8 +70,7 @@ std::string SimulationParams::validate() const {
                        "must be in [1, 1e5] Hz"),
            check_range("control_rate_hz", control_rate_hz, 1e-3, physics_rate_hz,
                        "must be in [0.001 Hz, physics_rate_hz]"),
-           check_range("duration_s", duration_s, 1e-6, kMaxDuration_s,
-                       "must be in (0, 1e5] s"),
+           check_range("duration_s", duration_s, 1e-6, kMaxDuration_s, "must be in (0, 1e5] s"),
            check_positive("divergence_limit_m", divergence_limit_m)});
       !m.empty())
     return m;

@@ -112,7 +112,8 @@ TEST(FeasibilityReport, ReportsThePeakNotTheFirstViolationAndAFixThatWorks) {
 TEST(FeasibilityReport, NoSlowerFlightHelpsAVehicleThatCannotHover) {
   VehicleParams v;
   v.mass_kg = 5.0;  // 49 N of weight, 42 N of thrust
-  const FeasibilityReport r = feasibility_report(FigureEight(FigureEightParams{}), v, 0.0, 1.0, 0.01);
+  const FeasibilityReport r =
+      feasibility_report(FigureEight(FigureEightParams{}), v, 0.0, 1.0, 0.01);
   EXPECT_FALSE(r.feasible());
   EXPECT_TRUE(std::isinf(r.time_scale));
   EXPECT_NE(r.summary().find("no slower flight fits"), std::string::npos);

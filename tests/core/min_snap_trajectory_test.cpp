@@ -215,7 +215,8 @@ double kkt_min_snap_cost(const WaypointParams& p, std::optional<Vec3> v_knot1 = 
   std::vector<Vec3> rhs;
   auto row = [&](int s, int k, double tau) {
     Eigen::VectorXd r = Eigen::VectorXd::Zero(n);
-    for (int j = k; j < 8; ++j) r(8 * s + j) = ff(j, k) * std::pow(tau, j - k) / std::pow(p.segment_s[s], k);
+    for (int j = k; j < 8; ++j)
+      r(8 * s + j) = ff(j, k) * std::pow(tau, j - k) / std::pow(p.segment_s[s], k);
     return r;
   };
   for (int s = 0; s < m; ++s) {
@@ -306,8 +307,8 @@ TEST(MinSnap, AStopSplitsThePathIntoTwoRestToRestSeptics) {
   for (double t : {0.4, 1.9, 2.9, 3.3, 4.5}) {
     const int seg = t < 3.0 ? 0 : 1;
     const double T = p.segment_s[static_cast<size_t>(seg)], s = (t - (seg ? 3.0 : 0.0)) / T;
-    const double blend = 35 * std::pow(s, 4) - 84 * std::pow(s, 5) + 70 * std::pow(s, 6) -
-                         20 * std::pow(s, 7);
+    const double blend =
+        35 * std::pow(s, 4) - 84 * std::pow(s, 5) + 70 * std::pow(s, 6) - 20 * std::pow(s, 7);
     const Vec3 a = p.waypoints_ned_m[static_cast<size_t>(seg)];
     const Vec3 b = p.waypoints_ned_m[static_cast<size_t>(seg) + 1];
     EXPECT_TRUE(AllNear(traj.sample(t).p_ned_m, a + (b - a) * blend, 1e-12)) << t;
@@ -367,7 +368,8 @@ TEST(MinSnap, TheRectangleWithStopsStaysOnItsEdges) {
     // Distance to the nearest edge of the rectangle's outline.
     const double dn = std::min(std::abs(q.x()), std::abs(q.x() - 2.0));
     const double de = std::min(std::abs(q.y()), std::abs(q.y() - 1.0));
-    const bool inside = q.x() >= -1e-12 && q.x() <= 2 + 1e-12 && q.y() >= -1e-12 && q.y() <= 1 + 1e-12;
+    const bool inside =
+        q.x() >= -1e-12 && q.x() <= 2 + 1e-12 && q.y() >= -1e-12 && q.y() <= 1 + 1e-12;
     worst = std::max({worst, inside ? std::min(dn, de) : 1.0, std::abs(q.z() + 1.5)});
   }
   EXPECT_LE(worst, 1e-9);
@@ -389,8 +391,8 @@ TEST(MinSnap, WaypointConstraintErrorsNameTheWaypoint) {
   EXPECT_TRUE(testing::ThrowsWithMessage<ConfigError>([&] { MinSnapTrajectory{p}; },
                                                       "starts and ends at rest"));
   p.constraints.resize(2);
-  EXPECT_TRUE(testing::ThrowsWithMessage<ConfigError>([&] { MinSnapTrajectory{p}; },
-                                                      "one per waypoint"));
+  EXPECT_TRUE(
+      testing::ThrowsWithMessage<ConfigError>([&] { MinSnapTrajectory{p}; }, "one per waypoint"));
 }
 
 TEST(MinSnap, BadWaypointsAreRejected) {

@@ -1,11 +1,12 @@
 // The PID, PID + feed-forward and SE(3) baselines: what each uses of the reference, signs, and
 // the SE(3) controller's thrust projection.
 
+#include "flatflight/core/pid_controller.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "flatflight/core/pid_controller.h"
 #include "flatflight/core/se3_controller.h"
 #include "flatflight/core/trajectories.h"
 #include "support/matchers.h"
@@ -78,8 +79,8 @@ TEST(Se3Controller, DesiredAttitudeFacesTheReferenceHeading) {
   // The feed-forward's own roll/pitch (the circle's centripetal acceleration) plus a forward
   // pitch for the position error: pitch more nose-down than the feed-forward alone.
   se3.reset();
-  const ControlOutput on_ref = se3.step_with_attitude(0.0, on_reference(circle, 0.0),
-                                                      EulerAngles{0.0, 0.0, 0.7});
+  const ControlOutput on_ref =
+      se3.step_with_attitude(0.0, on_reference(circle, 0.0), EulerAngles{0.0, 0.0, 0.7});
   EXPECT_LT(o.command.pitch_rad, on_ref.command.pitch_rad - 0.05);
   EXPECT_NEAR(o.command.roll_rad, on_ref.command.roll_rad, 0.02);
   (void)y;

@@ -30,7 +30,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     const flatflight::io::Config c = flatflight::io::parse_config(text, overrides);
     const std::string dumped = flatflight::io::dump_config(c);
-    if (flatflight::io::dump_config(flatflight::io::parse_config(dumped, {})) != dumped) std::abort();
+    if (flatflight::io::dump_config(flatflight::io::parse_config(dumped, {})) != dumped)
+      std::abort();
   } catch (const flatflight::Error&) {
     // A clear error for bad input: expected.
   }

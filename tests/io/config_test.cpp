@@ -143,7 +143,9 @@ TEST(Config, BadInputNamesTheKeyTheValueAndTheRule) {
       {{"reference.rate_hz=1e5", "reference.duration_s=1e5"}, "", "at most 1e7 rows"},
       // The message names the key that was set, not a neighbour.
       {{"vehicle.attitude.rate_hz=0.001"}, "", "vehicle.attitude.rate_hz = 0.001"},
-      {{"vehicle.attitude.rate_hz=5"}, "", "vehicle.attitude.rate_hz = 5 with bandwidth_radps = 15"},
+      {{"vehicle.attitude.rate_hz=5"},
+       "",
+       "vehicle.attitude.rate_hz = 5 with bandwidth_radps = 15"},
       {{"trajectory.lap_s=1e300"}, "", "trajectory.lap_s = 1e+300"},
       {{"simulation.laps=1e6"}, "", "simulation.laps = '1e6'"},
       {{"simulation.physics_rate_hz=1e9"}, "", "simulation.physics_rate_hz = 1e+09"},

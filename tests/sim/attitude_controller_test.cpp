@@ -129,8 +129,8 @@ TEST(AttitudeController, GyroscopicTermIsOmegaCrossJOmegaAndCancelsTheBodysOwn) 
   const AttitudeCommand cmd{10.0, 0.1, -0.05, 0.0};
   const EulerAngles e{0.05, 0.02, 0.3};
   const Vec3 w(1.5, -2.0, 2.5);
-  const Vec3 gyro = 0.5 * (att.moments(cmd, e, w) + att.moments(cmd, e, -w)) -
-                    att.moments(cmd, e, Vec3::Zero());
+  const Vec3 gyro =
+      0.5 * (att.moments(cmd, e, w) + att.moments(cmd, e, -w)) - att.moments(cmd, e, Vec3::Zero());
   const double P = w.x(), Q = w.y(), R = w.z();
   const Vec3 expected((Jz - Jy) * Q * R, (Jx - Jz) * R * P, (Jy - Jx) * P * Q);
   EXPECT_TRUE(flatflight::testing::AllNear(gyro, expected, 1e-12));

@@ -235,8 +235,8 @@ TEST(ClosedLoop, BaselinesDifferWherePhysicsSaysTheyMust) {
 // Hover in scenario `ideal` with only a model mismatch: the steady down error after 20 s.
 double steady_down_error(const std::vector<std::string>& extra) {
   std::vector<std::string> o = {"scenario=ideal", "trajectory.type=hover",
-                                "trajectory.position_ned_m=[0, 0, -1]",
-                                "simulation.duration_s=20", "simulation.metrics_start_s=15"};
+                                "trajectory.position_ned_m=[0, 0, -1]", "simulation.duration_s=20",
+                                "simulation.metrics_start_s=15"};
   o.insert(o.end(), extra.begin(), extra.end());
   const FlightResult r = fly(o);
   EXPECT_FALSE(r.diverged) << r.message;
@@ -248,8 +248,7 @@ TEST(ClosedLoop, AVehicleHeavierThanBelievedSagsDownByTheGravityDeficitOverTheGa
   // m_b; in equilibrium it carries m_t g, so e_d = g (m_t / m_b - 1) / k with k the LQR's
   // down-position gain. Heavier than believed (mass_fraction < 0): positive, i.e. lower.
   const double k = design_tracking_lqr(ControllerParams{}).K(2, 2);
-  const std::vector<std::string> no_integrator = {
-      "controller.integrator_limit_position=[0, 0, 0]"};
+  const std::vector<std::string> no_integrator = {"controller.integrator_limit_position=[0, 0, 0]"};
   auto with = [&](const std::string& s) {
     std::vector<std::string> o = no_integrator;
     o.push_back(s);
@@ -269,11 +268,10 @@ TEST(ClosedLoop, TheIntegratorRemovesAConstantDisturbance) {
   // The same 5% heavier vehicle with the integrators on: the sag is gone after 20 s, and a
   // constant 2 m/s wind with rotor drag (a steady horizontal force) leaves no error either.
   EXPECT_LE(std::abs(steady_down_error({"environment.mismatch.mass_fraction=-0.05"})), 1e-3);
-  const FlightResult r = fly({"scenario=ideal", "trajectory.type=hover",
-                              "trajectory.position_ned_m=[0, 0, -1]", "simulation.duration_s=30",
-                              "environment.drag.enabled=true", "environment.wind.enabled=true",
-                              "environment.wind.mean_ned_mps=[2, 0, 0]",
-                              "environment.wind.gust_sigma_mps=0"});
+  const FlightResult r = fly(
+      {"scenario=ideal", "trajectory.type=hover", "trajectory.position_ned_m=[0, 0, -1]",
+       "simulation.duration_s=30", "environment.drag.enabled=true", "environment.wind.enabled=true",
+       "environment.wind.mean_ned_mps=[2, 0, 0]", "environment.wind.gust_sigma_mps=0"});
   ASSERT_FALSE(r.diverged) << r.message;
   EXPECT_LE(r.log.back().error.head<3>().norm(), 1e-3);
   // It was a real disturbance: early on the wind pushed the vehicle downwind (north).

@@ -2,8 +2,8 @@
 
 #include <random>
 
-#include "flatflight/sim/plant.h"
 #include "flatflight/core/errors.h"
+#include "flatflight/sim/plant.h"
 #include "support/matchers.h"
 
 namespace flatflight::sim {

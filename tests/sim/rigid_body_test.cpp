@@ -113,7 +113,8 @@ TEST(Plant, RungeKuttaWithTheMotorsMatchesAFineStepReference) {
   for (int k = 0; k < 10000; ++k) {
     if (k % 2 == 0) {
       // Hover speed with a slowly varying, small differential: the body tilts and turns.
-      for (int i = 0; i < 6; ++i) cmd(i) = 532.0 + 4.0 * std::sin(0.3 * k * 1e-3 + i) + 2.0 * u(rng);
+      for (int i = 0; i < 6; ++i)
+        cmd(i) = 532.0 + 4.0 * std::sin(0.3 * k * 1e-3 + i) + 2.0 * u(rng);
     }
     plant.step(coarse, cmd, Vec3::Zero(), 1e-3);
     for (int j = 0; j < 100; ++j) plant.step(fine, cmd, Vec3::Zero(), 1e-5);

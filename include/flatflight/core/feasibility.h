@@ -3,8 +3,8 @@
 // limits (thrust, tilt, yaw rate) and away from the flatness map's singularities.
 
 #include <optional>
-#include <vector>
 #include <string>
+#include <vector>
 
 #include "flatflight/core/trajectory.h"
 #include "flatflight/core/vehicle_params.h"

@@ -8,7 +8,8 @@
 // acceleration and jerk zero at both ends these 8m conditions determine the 8m coefficients
 // (m segments), so the optimum is one banded linear solve (kl = ku = 10) in normalised segment
 // time: O(m) time and memory. The result is checked after the solve (waypoints and
-// continuity to 1e-9), never trusted. Feasibility for a vehicle is checked with feasibility.h like any trajectory.
+// continuity to 1e-9), never trusted. Feasibility for a vehicle is checked with feasibility.h like
+// any trajectory.
 
 #include <array>
 #include <optional>
@@ -22,8 +23,8 @@ namespace flatflight {
 /// What a waypoint fixes besides its position. Default: a pass-through waypoint (velocity,
 /// acceleration and jerk free and continuous). The first and last waypoints are at rest.
 struct WaypointConstraint {
-  bool stop = false;    ///< rest there: velocity, acceleration and jerk zero
-  double hold_s = 0.0;  ///< > 0: stop and stay for this long [s]
+  bool stop = false;                     ///< rest there: velocity, acceleration and jerk zero
+  double hold_s = 0.0;                   ///< > 0: stop and stay for this long [s]
   std::optional<Vec3> velocity_ned_mps;  ///< pass through at this velocity (not at a stop)
 };
 

@@ -22,11 +22,11 @@ namespace flatflight {
 /// scenario `paper`; from 3 rad/s on the commands saturate in most steps) and a_i = 3 m/s^2
 /// (scenario `paper`'s 10% thrust deficit needs about 1 m/s^2).
 struct PidParams {
-  Vec3 kp = Vec3::Constant(18.75);                 ///< [1/s^2]
-  Vec3 ki = Vec3::Constant(15.625);                ///< [1/s^3]
-  Vec3 kd = Vec3::Constant(7.5);                   ///< [1/s]
-  double k_heading = 3.0;                          ///< [1/s]
-  Vec3 integrator_limit = Vec3::Constant(0.192);   ///< [m s], 3 m/s^2 / ki
+  Vec3 kp = Vec3::Constant(18.75);                ///< [1/s^2]
+  Vec3 ki = Vec3::Constant(15.625);               ///< [1/s^3]
+  Vec3 kd = Vec3::Constant(7.5);                  ///< [1/s]
+  double k_heading = 3.0;                         ///< [1/s]
+  Vec3 integrator_limit = Vec3::Constant(0.192);  ///< [m s], 3 m/s^2 / ki
   bool feed_forward = false;  ///< add the reference acceleration and heading rate (pid_ff)
   static constexpr double kDefaultBandwidth_radps = 2.5;
   static constexpr double kDefaultIntegratorAuthority_mps2 = 3.0;
