@@ -145,6 +145,17 @@ TEST(TrackingController, SmallAngleMapFlagsItsClamps) {
   EXPECT_TRUE(out.flags & kTiltSaturated);
   EXPECT_TRUE(out.flags & kYawRateSaturated);
   EXPECT_NEAR(std::abs(out.command.roll_rad), VehicleParams{}.max_tilt_rad, 1e-12);
+  // A case where only the small-angle map's own clamp acts: 1 m low and 2 m east of the
+  // reference the acceleration is within the tilt and thrust limits (no flag from
+  // limit_thrust_acceleration), but u_e / g = 1.27 rad is past the 35 deg limit.
+  TrackingController d(VehicleParams{}, p, traj);
+  ControlState y = reference_state(traj.sample(0.0));
+  y(1) += 2.0;
+  y(2) += 1.0;
+  const ControlOutput own = d.step(0.0, y);
+  EXPECT_GT(std::abs(own.u(1)) / 9.80665, VehicleParams{}.max_tilt_rad);
+  EXPECT_TRUE(own.flags & kTiltSaturated);
+  EXPECT_NEAR(std::abs(own.command.roll_rad), VehicleParams{}.max_tilt_rad, 1e-12);
 }
 
 TEST(TrackingController, NeverEmitsNaNAndRespectsLimits) {
