@@ -51,9 +51,7 @@ endfunction()
 # --- flatflight::core: pure math and control, no I/O -------------------------------------------
 add_library(flatflight_core
   src/core/rotation.cpp
-  src/core/banded_matrix.cpp
   src/core/trajectories.cpp
-  src/core/min_snap_trajectory.cpp
   src/core/vehicle_params.cpp
   src/core/flatness_map.cpp
   src/core/control_model.cpp
@@ -72,9 +70,19 @@ target_compile_features(flatflight_core PUBLIC cxx_std_20)
 target_include_directories(flatflight_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-find_package(LAPACK REQUIRED)
-target_link_libraries(flatflight_core PUBLIC Eigen3::Eigen PRIVATE LAPACK::LAPACK)
+target_link_libraries(flatflight_core PUBLIC Eigen3::Eigen)
 flatflight_warnings(flatflight_core)
+
+# --- flatflight::planning: minimum-snap paths, time allocation, sampled trajectories ----------
+add_library(flatflight_planning
+  src/planning/min_snap_solver.cpp
+  src/planning/along_path.cpp
+  src/planning/min_snap_trajectory.cpp)
+add_library(flatflight::planning ALIAS flatflight_planning)
+set_target_properties(flatflight_planning PROPERTIES EXPORT_NAME planning
+                                                     OUTPUT_NAME flatflight_planning)
+target_link_libraries(flatflight_planning PUBLIC flatflight_core)
+flatflight_warnings(flatflight_planning)
 
 # --- flatflight::sim: the plant (rigid body, rotors, attitude loop, environment) --------------
 add_library(flatflight_sim
@@ -109,7 +117,7 @@ add_library(flatflight_io
   src/io/flight_report.cpp)
 add_library(flatflight::io ALIAS flatflight_io)
 set_target_properties(flatflight_io PROPERTIES EXPORT_NAME io OUTPUT_NAME flatflight_io)
-target_link_libraries(flatflight_io PUBLIC flatflight_sim nlohmann_json::nlohmann_json
+target_link_libraries(flatflight_io PUBLIC flatflight_sim flatflight_planning nlohmann_json::nlohmann_json
                                      PRIVATE yaml-cpp fmt::fmt)
 flatflight_warnings(flatflight_io)
 
@@ -144,7 +152,7 @@ endif()
 
 # --- install and package config so that find_package(flatflight) works -------------------------
 include(CMakePackageConfigHelpers)
-install(TARGETS flatflight_core flatflight_sim flatflight_bridge flatflight_io EXPORT flatflightTargets
+install(TARGETS flatflight_core flatflight_planning flatflight_sim flatflight_bridge flatflight_io EXPORT flatflightTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/flatflight DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

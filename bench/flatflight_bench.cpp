@@ -8,7 +8,7 @@
 
 #include <cmath>
 
-#include "flatflight/core/min_snap_trajectory.h"
+#include "flatflight/planning/min_snap_trajectory.h"
 #include "flatflight/core/tracking_controller.h"
 #include "flatflight/core/trajectories.h"
 #include "flatflight/io/config.h"

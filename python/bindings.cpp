@@ -13,7 +13,7 @@
 #include "flatflight/core/feasibility.h"
 #include "flatflight/core/flatness_map.h"
 #include "flatflight/core/lqr.h"
-#include "flatflight/core/min_snap_trajectory.h"
+#include "flatflight/planning/min_snap_trajectory.h"
 #include "flatflight/core/rotation.h"
 #include "flatflight/core/tracking_controller.h"
 #include "flatflight/core/trajectories.h"

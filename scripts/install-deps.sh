@@ -8,7 +8,7 @@ export DEBIAN_FRONTEND=noninteractive
 PACKAGES=(
   build-essential cmake ninja-build pkg-config
   libeigen3-dev        # linear algebra (Riccati, dynamics)
-  liblapack-dev        # banded LU (dgbsv) of the minimum-snap planner
+  libnlopt-cxx-dev     # time allocation of the minimum-snap planner (NLopt, C++ API)
   libyaml-cpp-dev      # configuration files
   libcli11-dev         # command line
   nlohmann-json3-dev   # summary.json and compare output

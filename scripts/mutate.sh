@@ -24,15 +24,19 @@ MUTATIONS = [
      "-p.rotor_drag_b_Nspm.cwiseProduct(v_rel)")]),
   ("gyroscopic term's sign in the attitude controller", [
     ("src/sim/attitude_controller.cpp", "rate_sp - w)) + w.cross(Jw)", "rate_sp - w)) - w.cross(Jw)")]),
-  ("minimum-snap continuity rows with the wrong time scale: a wrong optimum", [
-    ("src/core/min_snap_trajectory.cpp",
-     "put(i + 1, k, 0.0, -right[K]);", "put(i + 1, k, 0.0, -left[K]);")]),
-  ("minimum-snap: a stop's natural condition kept instead of dropped", [
-    ("src/core/min_snap_trajectory.cpp",
-     "return fixed[static_cast<size_t>(7 - k)] ? KnotRule::kFree : KnotRule::kContinuous;",
-     "return KnotRule::kContinuous;")]),
-  ("minimum-snap: a fixed velocity scaled by the wrong segment time", [
-    ("src/core/min_snap_trajectory.cpp", "(*fixed[K] * std::pow(Tn, k))", "(*fixed[K] * std::pow(Ti, k))")]),
+  ("minimum-snap: the end values rebuilt with the start's time scale: a wrong optimum", [
+    ("src/planning/min_snap_solver.cpp",
+     "s.row(4 + k) = r[i + 1].row(k - 1) * (hb[K] * t35);",
+     "s.row(4 + k) = r[i + 1].row(k - 1) * (ha[K] * t35);")]),
+  ("minimum-snap: a fixed derivative not moved to the neighbour's right-hand side", [
+    ("src/planning/min_snap_solver.cpp",
+     "if (n > 0) r[n - 1] -= U[n - 1].col(k - 1) * z;", "(void)z;")]),
+  ("minimum-snap: the jerk's Hessian instead of the snap's (C4 instead of C6)", [
+    ("src/planning/min_snap_solver.cpp",
+     "Q(j, l) = falling(j, 4) * falling(l, 4) / (j + l - 7);",
+     "Q(j, l) = falling(j, 3) * falling(l, 3) / (j + l - 5);")]),
+  ("minimum-snap: the cost gradient's p6 term with the wrong sign", [
+    ("src/planning/min_snap_solver.cpp", "- der(6) * der(2)", "+ der(6) * der(2)")]),
   ("feasibility fix: thrust and tilt scale as 1/k instead of 1/k^2", [
     ("src/core/feasibility.cpp", "double k = s_star >= 1.0 ? 1.0 : 1.0 / std::sqrt(s_star);",
      "double k = s_star >= 1.0 ? 1.0 : 1.0 / s_star;")]),
@@ -66,7 +70,8 @@ MUTATIONS = [
   ("explicit null taken as the default", [
     ("src/io/config.cpp", "    if (node_[k].IsNull())\n", "    if (node_[k].IsNull() && false)\n")]),
 ]
-TESTS = ["core_tests", "core_allocation_tests", "sim_tests", "io_tests", "bridge_tests"]
+TESTS = ["core_tests", "core_allocation_tests", "planning_tests", "sim_tests", "io_tests",
+         "bridge_tests"]
 # The unmutated sources must pass, or every mutation would look caught.
 broken = [t for t in TESTS if subprocess.run([f"{build}/tests/{t}", "--gtest_brief=1"],
                                              capture_output=True).returncode != 0]

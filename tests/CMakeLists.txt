@@ -16,8 +16,10 @@ flatflight_test(core_tests
   core/lqr_test.cpp
   core/feasibility_test.cpp
   core/validation_test.cpp
-  core/min_snap_trajectory_test.cpp
   core/pid_controller_test.cpp)
+flatflight_test(planning_tests
+  planning/min_snap_solver_test.cpp
+  planning/min_snap_trajectory_test.cpp)
 # Counts heap allocations by replacing operator new: kept in its own binary.
 flatflight_test(core_allocation_tests core/tracking_controller_test.cpp)
 flatflight_test(sim_tests

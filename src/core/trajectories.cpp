@@ -24,6 +24,9 @@ std::array<double, 5> sin_derivatives(double c, double t) {
 bool finite_positive(double v) { return std::isfinite(v) && v > 0.0; }
 
 std::string validate_heading(const HeadingProfile& h) {
+  if (h.mode == HeadingProfile::Mode::kWaypoints || h.mode == HeadingProfile::Mode::kAlongPath)
+    return std::string("heading '") + to_string(h.mode) +
+           "' is only defined for trajectory.type=waypoints or samples";
   if (!std::isfinite(h.psi0_rad)) return "heading.psi0_rad must be finite";
   if (!std::isfinite(h.rate_radps)) return "heading.rate_radps must be finite";
   return {};
@@ -43,6 +46,9 @@ double heading_rate(const HeadingProfile& h, double rotating_rate) {
       return rotating_rate;
     case HeadingProfile::Mode::kRate:
       return h.rate_radps;
+    case HeadingProfile::Mode::kWaypoints:
+    case HeadingProfile::Mode::kAlongPath:
+      break;  // refused by validate_heading
   }
   return 0.0;
 }
@@ -59,6 +65,10 @@ const char* to_string(HeadingProfile::Mode mode) {
       return "rotating";
     case HeadingProfile::Mode::kRate:
       return "rate";
+    case HeadingProfile::Mode::kWaypoints:
+      return "waypoints";
+    case HeadingProfile::Mode::kAlongPath:
+      return "along_path";
     case HeadingProfile::Mode::kConstant:
       break;
   }
@@ -67,7 +77,8 @@ const char* to_string(HeadingProfile::Mode mode) {
 
 std::optional<HeadingProfile::Mode> parse_heading_mode(const std::string& name) {
   for (auto m : {HeadingProfile::Mode::kConstant, HeadingProfile::Mode::kRotating,
-                 HeadingProfile::Mode::kRate})
+                 HeadingProfile::Mode::kRate, HeadingProfile::Mode::kWaypoints,
+                 HeadingProfile::Mode::kAlongPath})
     if (name == to_string(m)) return m;
   return std::nullopt;
 }

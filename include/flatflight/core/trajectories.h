@@ -8,19 +8,23 @@
 
 namespace flatflight {
 
-/// How the heading evolves: psi(t) = psi0 + rate * t.
+/// How the heading evolves.
 struct HeadingProfile {
   enum class Mode {
-    kConstant,  ///< psi = psi0
-    kRotating,  ///< the trajectory's own rotation (eq. 29: omega/2; circle: its angular rate)
-    kRate,      ///< psi = psi0 + rate_radps * t
+    kConstant,   ///< psi = psi0
+    kRotating,   ///< the trajectory's own rotation (eq. 29: omega/2; circle: its angular rate)
+    kRate,       ///< psi = psi0 + rate_radps * t
+    kWaypoints,  ///< planned paths only: a heading per waypoint, minimum-snap between them
+    kAlongPath,  ///< planned paths only: facing the horizontal velocity (planning/along_path.h)
   };
   Mode mode = Mode::kConstant;
   double psi0_rad = 0.0;    ///< heading at t = 0 [rad]
   double rate_radps = 0.0;  ///< used when mode == kRate [rad/s]
+  /// kAlongPath: below this horizontal speed the velocity's direction is not followed [m/s].
+  double min_speed_mps = 0.1;
 };
 
-/// "constant", "rotating" or "rate".
+/// "constant", "rotating", "rate", "waypoints" or "along_path".
 const char* to_string(HeadingProfile::Mode mode);
 /// Parses to_string's names; nullopt for anything else.
 std::optional<HeadingProfile::Mode> parse_heading_mode(const std::string& name);

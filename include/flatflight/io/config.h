@@ -12,7 +12,7 @@
 
 #include "flatflight/core/controller_params.h"
 #include "flatflight/core/errors.h"
-#include "flatflight/core/min_snap_trajectory.h"
+#include "flatflight/planning/min_snap_trajectory.h"
 #include "flatflight/core/pid_controller.h"
 #include "flatflight/core/position_controller.h"
 #include "flatflight/core/trajectories.h"

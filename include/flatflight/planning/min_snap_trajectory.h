@@ -2,14 +2,15 @@
 // Waypoint planning: the minimum-snap trajectory through a list of NED waypoints, starting and
 // ending at rest, beyond the paper (whose trajectories are closed-form).
 //
-// Each segment i (duration T_i) and axis is a degree-7 polynomial. Minimising the integral of
-// the squared snap with the waypoints fixed gives, by the Euler-Lagrange equations, degree-7
-// pieces that are continuous up to the 6th derivative at interior waypoints; with velocity,
-// acceleration and jerk zero at both ends these 8m conditions determine the 8m coefficients
-// (m segments), so the optimum is one banded linear solve (kl = ku = 10) in normalised segment
-// time: O(m) time and memory. The result is checked after the solve (waypoints and
-// continuity to 1e-9), never trusted. Feasibility for a vehicle is checked with feasibility.h like
-// any trajectory.
+// Each segment i (duration T_i) and axis is a degree-7 polynomial minimising the integral of the
+// squared snap with the waypoints (and any fixed derivatives) held: continuous up to the 6th
+// derivative at a pass-through waypoint, at rest at a stop and at both ends. The solve is
+// min_snap_solver.h's, O(m) for m segments. The result is checked after the solve (waypoints,
+// fixed derivatives and the optimality conditions to 1e-9), never trusted. The heading is
+// constant, a constant rate, per waypoint (a second minimum-snap solve on the unwrapped headings,
+// at rest at stops, C6 elsewhere, each turn the shorter way) or along the path (along_path.h).
+// Feasibility for a vehicle is checked with feasibility.h like any trajectory; time_allocation.h
+// chooses the segment times.
 
 #include <array>
 #include <optional>
@@ -17,6 +18,8 @@
 #include <vector>
 
 #include "flatflight/core/trajectories.h"
+#include "flatflight/planning/along_path.h"
+#include "flatflight/planning/min_snap_solver.h"
 
 namespace flatflight {
 
@@ -26,6 +29,7 @@ struct WaypointConstraint {
   bool stop = false;                     ///< rest there: velocity, acceleration and jerk zero
   double hold_s = 0.0;                   ///< > 0: stop and stay for this long [s]
   std::optional<Vec3> velocity_ned_mps;  ///< pass through at this velocity (not at a stop)
+  std::optional<double> psi_rad;         ///< heading there [rad] (heading mode kWaypoints)
 };
 
 struct WaypointParams {
@@ -36,7 +40,8 @@ struct WaypointParams {
   /// Duration of each segment [s] (waypoints - 1 entries); empty: distance / speed_mps.
   std::vector<double> segment_s;
   double speed_mps = 0.5;  ///< average speed that sets the segment times when segment_s is empty
-  HeadingProfile heading;  ///< kConstant or kRate (kRotating is not defined here)
+  /// kConstant, kRate, kWaypoints (every waypoint gives psi_rad) or kAlongPath.
+  HeadingProfile heading;
   /// Empty (every interior waypoint passes through) or one per waypoint.
   std::vector<WaypointConstraint> constraints;
   std::string validate() const;
@@ -53,18 +58,26 @@ class MinSnapTrajectory final : public Trajectory {
   /// Times at which the waypoints are reached [s] (first is 0).
   const std::vector<double>& knot_times_s() const { return knots_; }
   /// Integral of the squared snap over the whole trajectory [m^2/s^7] (sum of the axes).
-  double snap_cost() const;
+  double snap_cost() const { return solution_.cost; }
+  /// d snap_cost / d T_i per segment of the solve (a hold is a segment too) [m^2/s^8].
+  const std::vector<double>& snap_cost_gradient() const { return solution_.cost_gradient; }
+  /// Durations of the segments, holds included [s].
+  const std::vector<double>& segment_s() const { return segment_s_; }
+  /// Which waypoint each knot is (a hold's second knot repeats its waypoint's index).
+  const std::vector<std::size_t>& knot_waypoint() const { return knot_waypoint_; }
+  /// Per segment: 8 x 3 coefficients (n, e, d) in tau = (t - t_i) / T_i.
+  const std::vector<SegmentCoeffs>& coefficients() const { return solution_.coeffs; }
+  const WaypointParams& params() const { return params_; }
 
  private:
-  void verify(const std::vector<double>& segment_s) const;
-  /// The knots' points and fixed derivatives (holds add a knot at the same point).
-  std::vector<Vec3> points_;
-  /// Per knot, derivatives 1-3 fixed to a value (NED, per second^k), if any.
-  std::vector<std::array<std::optional<Vec3>, 4>> fixed_;
+  void verify() const;
   WaypointParams params_;
-  std::vector<double> knots_;
-  /// Per segment, per axis: 8 coefficients in normalised time tau = (t - t_i) / T_i.
-  std::vector<Eigen::Matrix<double, 8, 3>> coeffs_;
+  std::vector<MinSnapKnot> knots_in_;  ///< positions and fixed derivatives of every knot
+  std::vector<std::size_t> knot_waypoint_;
+  std::vector<double> segment_s_, knots_;
+  MinSnapSolution solution_;
+  std::vector<SegmentCoeffs> heading_coeffs_;  ///< kWaypoints: 8 x 1 per segment
+  std::optional<AlongPathHeading> along_;
 };
 
 }  // namespace flatflight

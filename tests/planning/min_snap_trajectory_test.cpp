@@ -1,4 +1,4 @@
-#include "flatflight/core/min_snap_trajectory.h"
+#include "flatflight/planning/min_snap_trajectory.h"
 
 #include <Eigen/LU>
 #include <optional>

@@ -1,0 +1,265 @@
+#include "flatflight/planning/min_snap_trajectory.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+#include "flatflight/core/assert.h"
+#include "flatflight/core/errors.h"
+#include "flatflight/core/validation.h"
+
+namespace flatflight {
+namespace {
+
+// The shorter turn from a to b, added to a (b - a wrapped to [-pi, pi)).
+double shorter_turn(double a, double b) {
+  const double d = std::remainder(b - a, 2.0 * std::numbers::pi);
+  return a + d;
+}
+
+double power(double x, int k) {
+  double p = 1.0;
+  for (int i = 0; i < k; ++i) p *= x;
+  return p;
+}
+
+}  // namespace
+
+std::string WaypointParams::validate() const {
+  if (!constraints.empty()) {
+    if (constraints.size() != waypoints_ned_m.size())
+      return "waypoint constraints: " + std::to_string(constraints.size()) +
+             " is not allowed: need one per waypoint (" + std::to_string(waypoints_ned_m.size()) +
+             ") or none";
+    for (size_t i = 0; i < constraints.size(); ++i) {
+      const auto& c = constraints[i];
+      const std::string key = "waypoints_ned_m[" + std::to_string(i) + "]";
+      if (auto m = check_range(key + ".hold_s", c.hold_s, 0.0, 1e5, "must be in [0, 1e5] s");
+          !m.empty())
+        return m;
+      if (c.velocity_ned_mps) {
+        if (!c.velocity_ned_mps->allFinite()) return key + ".velocity_ned_mps must be finite";
+        if (c.stop || c.hold_s > 0.0)
+          return key + ": a velocity is not allowed at a stop (stop or hold_s): it rests there";
+        if (i == 0 || i + 1 == constraints.size())
+          return key + ".velocity_ned_mps is not allowed: the path starts and ends at rest";
+      }
+    }
+  }
+  if (waypoints_ned_m.size() < 2)
+    return "waypoints_ned_m: " + std::to_string(waypoints_ned_m.size()) +
+           " waypoints is not allowed: need at least 2";
+  // The banded solve is linear in the number of segments: about 200 MB at the limit.
+  if (waypoints_ned_m.size() > kMaxWaypoints)
+    return "waypoints_ned_m: " + std::to_string(waypoints_ned_m.size()) +
+           " waypoints is not allowed: at most " + std::to_string(kMaxWaypoints);
+  for (size_t i = 0; i < waypoints_ned_m.size(); ++i)
+    if (!waypoints_ned_m[i].allFinite())
+      return "waypoints_ned_m[" + std::to_string(i) + "] must be finite";
+  if (!segment_s.empty()) {
+    if (segment_s.size() + 1 != waypoints_ned_m.size())
+      return "segment_s: " + std::to_string(segment_s.size()) +
+             " durations is not allowed: need one per segment (" +
+             std::to_string(waypoints_ned_m.size() - 1) + ")";
+    for (size_t i = 0; i < segment_s.size(); ++i)
+      if (auto m = check_positive("segment_s[" + std::to_string(i) + "]", segment_s[i]); !m.empty())
+        return m;
+  } else if (auto m = check_positive("speed_mps", speed_mps); !m.empty()) {
+    return m;
+  }
+  // A repeated point is no way to wait (the path passes it at speed and bows): hold_s is.
+  for (size_t i = 0; i + 1 < waypoints_ned_m.size(); ++i)
+    if ((waypoints_ned_m[i + 1] - waypoints_ned_m[i]).norm() == 0.0)
+      return "waypoints_ned_m[" + std::to_string(i + 1) +
+             "] repeats the one before: remove it, or give waypoints_ned_m[" + std::to_string(i) +
+             "] a hold_s to wait there";
+  if (heading.mode == HeadingProfile::Mode::kRotating)
+    return "heading 'rotating' is not defined for waypoints; use constant, rate, waypoints or "
+           "along_path";
+  for (size_t i = 0; i < constraints.size(); ++i) {
+    const auto& psi = constraints[i].psi_rad;
+    if (psi && !std::isfinite(*psi))
+      return "waypoints_ned_m[" + std::to_string(i) + "].psi_rad must be finite";
+    if (psi && heading.mode != HeadingProfile::Mode::kWaypoints)
+      return "waypoints_ned_m[" + std::to_string(i) +
+             "].psi_rad is only used with heading=waypoints";
+  }
+  if (heading.mode == HeadingProfile::Mode::kWaypoints)
+    for (size_t i = 0; i < waypoints_ned_m.size(); ++i)
+      if (constraints.empty() || !constraints[i].psi_rad)
+        return "waypoints_ned_m[" + std::to_string(i) +
+               "] needs a psi_rad: heading=waypoints gives every waypoint a heading";
+  if (heading.mode == HeadingProfile::Mode::kAlongPath)
+    if (auto m = check_range("heading_min_speed_mps", heading.min_speed_mps, 1e-3, 100.0,
+                             "must be in [0.001, 100] m/s");
+        !m.empty())
+      return m;
+  if (!std::isfinite(heading.psi0_rad) || !std::isfinite(heading.rate_radps))
+    return "heading.psi0_rad and heading.rate_radps must be finite";
+  return {};
+}
+
+MinSnapTrajectory::MinSnapTrajectory(const WaypointParams& params) : params_(params) {
+  if (auto m = params.validate(); !m.empty()) throw ConfigError("waypoints: " + m);
+  const auto& w = params_.waypoints_ned_m;
+  const bool per_waypoint = params_.heading.mode == HeadingProfile::Mode::kWaypoints;
+  // Knots: the waypoints, a stop waypoint with hold_s twice (a hover segment between). Each
+  // knot carries the heading too (column 3), solved separately: its own fixed derivatives are
+  // the rests only (a waypoint's velocity fixes the position's derivatives, not the heading's).
+  std::vector<MinSnapKnot> heading_knots;
+  std::vector<bool> rests;
+  auto add_knot = [&](std::size_t i, const std::optional<Vec3>& v, bool rest, double psi) {
+    MinSnapKnot k;
+    k.value = KnotValues::Zero(4, 3);
+    k.value.row(0) = w[i].transpose();
+    if (rest) k.fixed = {true, true, true};
+    if (v) {
+      k.fixed[0] = true;
+      k.value.row(1) = v->transpose();
+    }
+    knots_in_.push_back(k);
+    MinSnapKnot h;
+    h.value = KnotValues::Zero(4, 1);
+    h.value(0, 0) = psi;
+    if (rest) h.fixed = {true, true, true};
+    heading_knots.push_back(h);
+    knot_waypoint_.push_back(i);
+  };
+  double psi = 0.0;
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    const WaypointConstraint c =
+        params_.constraints.empty() ? WaypointConstraint{} : params_.constraints[i];
+    if (per_waypoint) psi = i == 0 ? *c.psi_rad : shorter_turn(psi, *c.psi_rad);
+    if (i > 0)
+      segment_s_.push_back(params_.segment_s.empty() ? (w[i] - w[i - 1]).norm() / params_.speed_mps
+                                                     : params_.segment_s[i - 1]);
+    const bool ends = i == 0 || i + 1 == w.size();
+    add_knot(i, c.velocity_ned_mps, ends || c.stop || c.hold_s > 0.0, psi);
+    if (c.hold_s > 0.0) {
+      add_knot(i, std::nullopt, true, psi);
+      segment_s_.push_back(c.hold_s);
+    }
+  }
+  knots_.assign(1, 0.0);
+  for (double Ti : segment_s_) knots_.push_back(knots_.back() + Ti);
+  solution_ = solve_min_snap(knots_in_, segment_s_);
+  if (!solution_.ok)
+    throw ConfigError("waypoints: the minimum-snap system is singular for these segment times");
+  verify();
+  if (per_waypoint) {
+    const MinSnapSolution h = solve_min_snap(heading_knots, segment_s_);
+    if (!h.ok) throw ConfigError("waypoints: the heading's minimum-snap system is singular");
+    heading_coeffs_ = h.coeffs;
+  }
+  if (params_.heading.mode == HeadingProfile::Mode::kAlongPath)
+    along_.emplace(*this, knots_, params_.heading.min_speed_mps, params_.heading.psi0_rad);
+}
+
+void MinSnapTrajectory::verify() const {
+  // The solve is checked, never trusted: every knot is reached, each fixed derivative has its
+  // value, every free derivative is continuous up to order 6 except the optimality condition of
+  // order 7 - k dropped for a fixed derivative k (its boundary term in the variation need not
+  // vanish), to 1e-9 relative to the scale below (derivative k scaled by min(T_i, T_{i+1})^k).
+  // Otherwise a wrong reference would fly.
+  const auto& T = segment_s_;
+  const auto& C = solution_.coeffs;
+  double size = 1.0;
+  for (const auto& k : knots_in_) size = std::max(size, k.value.row(0).cwiseAbs().maxCoeff());
+  for (const auto& c : C) size = std::max(size, c.cwiseAbs().maxCoeff());
+  // T^k d^k p / dt^k is a sum of at most 8 coefficients times up to 7! / (7 - k)!: its
+  // tolerance grows with that factor (the solve leaves derivative 6 about 1e-13 of its size off).
+  auto tol = [&](int k) {
+    double f = 1e-9 * size;
+    for (int i = 0; i < k; ++i) f *= 7 - i;
+    return f;
+  };
+  // T^k d^k p / dt^k at the ends of the segments around the knot being checked (derivative k in
+  // normalised time), computed once per segment as the knots are walked.
+  SegmentCoeffs before, after;
+  auto scaled = [&](std::size_t, int k, double tau) -> Vec3 {
+    return (tau == 0.0 ? after : before).row(k).transpose();
+  };
+  auto fail = [&](std::size_t n, const std::string& what, double error) {
+    std::ostringstream s;
+    s << "waypoints: the minimum-snap solve missed waypoint " << knot_waypoint_[n] << " (" << what
+      << " off by " << error << ") with segment_s " << T[n == 0 ? 0 : n - 1];
+    if (n > 0 && n < T.size()) s << " and " << T[n];
+    s << " s around it; segment times this different cannot be solved accurately: make them "
+         "closer";
+    throw ConfigError(s.str());
+  };
+  for (std::size_t n = 0; n < knots_in_.size(); ++n) {
+    if (n > 0) before = septic_end_values(C[n - 1], true);
+    if (n < T.size()) after = septic_end_values(C[n], false);
+    const Vec3 w = knots_in_[n].value.row(0).transpose();
+    if (n > 0)
+      if (const double e = (scaled(n - 1, 0, 1.0) - w).norm(); !(e <= tol(0)))
+        fail(n, "position", e);
+    if (n < T.size())
+      if (const double e = (scaled(n, 0, 0.0) - w).norm(); !(e <= tol(0))) fail(n, "position", e);
+    const auto& fixed = knots_in_[n].fixed;
+    for (int k = 1; k <= 6; ++k) {
+      const bool is_fixed = k <= 3 && fixed[static_cast<std::size_t>(k - 1)];
+      if (is_fixed) {
+        const Vec3 v = knots_in_[n].value.row(k).transpose();
+        double e = 0.0;
+        if (n > 0) e = std::max(e, (scaled(n - 1, k, 1.0) - v * power(T[n - 1], k)).norm());
+        if (n < T.size()) e = std::max(e, (scaled(n, k, 0.0) - v * power(T[n], k)).norm());
+        if (!(e <= tol(k))) fail(n, "fixed derivative " + std::to_string(k), e);
+        continue;
+      }
+      if (n == 0 || n == T.size()) continue;
+      if (k >= 4 && fixed[static_cast<std::size_t>(7 - k - 1)]) continue;  // condition dropped
+      const double t_ref = std::min(T[n - 1], T[n]);
+      const double e = (scaled(n - 1, k, 1.0) * power(t_ref / T[n - 1], k) -
+                        scaled(n, k, 0.0) * power(t_ref / T[n], k))
+                           .norm();
+      if (!(e <= tol(k))) fail(n, "derivative " + std::to_string(k), e);
+    }
+  }
+}
+
+FlatOutput MinSnapTrajectory::sample(double t) const {
+  FlatOutput y;
+  y.t_s = t;
+  y.psi_rad = params_.heading.psi0_rad;
+  if (params_.heading.mode == HeadingProfile::Mode::kRate) {
+    y.psi_rad += params_.heading.rate_radps * t;
+    y.psi_rate_radps = params_.heading.rate_radps;
+  }
+  const std::size_t last = solution_.coeffs.size() - 1;
+  // Before 0 and after the end: at rest at the first / last point (tau clamped).
+  std::size_t seg = 0;
+  double tau = 0.0;
+  if (t >= knots_.back()) {
+    seg = last;
+    tau = 1.0;
+  } else if (t > 0.0) {
+    const auto it = std::upper_bound(knots_.begin(), knots_.end(), t);
+    seg = static_cast<std::size_t>(it - knots_.begin()) - 1;
+    tau = (t - knots_[seg]) / segment_s_[seg];
+  }
+  const SegmentCoeffs& c = solution_.coeffs[seg];
+  const double Ti = segment_s_[seg];
+  Vec3* out[5] = {&y.p_ned_m, &y.v_ned_mps, &y.a_ned_mps2, &y.j_ned_mps3, &y.s_ned_mps4};
+  const bool moving = t > 0.0 && t < knots_.back();
+  double scale = 1.0;
+  for (int k = 0; k <= 4; ++k, scale /= Ti) {
+    if (k > 0 && !moving) break;  // derivatives stay zero
+    for (int a = 0; a < 3; ++a) (*out[k])(a) = septic_derivative(c, a, k, tau) * scale;
+  }
+  if (!heading_coeffs_.empty()) {
+    const SegmentCoeffs& h = heading_coeffs_[seg];
+    y.psi_rad = septic_derivative(h, 0, 0, tau);
+    if (moving) {
+      y.psi_rate_radps = septic_derivative(h, 0, 1, tau) / Ti;
+      y.psi_accel_radps2 = septic_derivative(h, 0, 2, tau) / (Ti * Ti);
+    }
+  }
+  if (along_) along_->apply(y);
+  return y;
+}
+
+}  // namespace flatflight
