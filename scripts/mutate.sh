@@ -37,6 +37,10 @@ MUTATIONS = [
      "Q(j, l) = falling(j, 3) * falling(l, 3) / (j + l - 5);")]),
   ("minimum-snap: the cost gradient's p6 term with the wrong sign", [
     ("src/planning/min_snap_solver.cpp", "- der(6) * der(2)", "+ der(6) * der(2)")]),
+  ("along_path: the unwrap across south the wrong way", [
+    ("src/planning/along_path.cpp", "? kTwoPi : -kTwoPi;", "? -kTwoPi : kTwoPi;")]),
+  ("along_path: heading acceleration with the quotient rule's sign flipped", [
+    ("src/planning/along_path.cpp", "h.accel = (dc * q - c * dq)", "h.accel = (dc * q + c * dq)")]),
   ("feasibility fix: thrust and tilt scale as 1/k instead of 1/k^2", [
     ("src/core/feasibility.cpp", "double k = s_star >= 1.0 ? 1.0 : 1.0 / std::sqrt(s_star);",
      "double k = s_star >= 1.0 ? 1.0 : 1.0 / s_star;")]),

@@ -218,11 +218,16 @@ void parse_trajectory(Section s, TrajectoryConfig& t, const ConfigDefaults& d) {
   s.text("heading", mode);
   if (!mode.empty()) {
     const auto parsed = parse_heading_mode(mode);
-    if (!parsed) fail(s.key("heading"), mode, "use one of constant, rotating, rate");
+    if (!parsed)
+      fail(s.key("heading"), mode, "use one of constant, rotating, rate, waypoints, along_path");
     h.mode = *parsed;
   }
   s.number("psi0_rad", h.psi0_rad);
   s.number("heading_rate_radps", h.rate_radps);
+  s.number("heading_min_speed_mps", h.min_speed_mps);
+  if (s.has("heading_min_speed_mps") && h.mode != HeadingProfile::Mode::kAlongPath)
+    fail(s.key("heading_min_speed_mps"), std::to_string(h.min_speed_mps),
+         "only used with trajectory.heading=along_path");
   if (s.has("heading_rate_radps") && h.mode != HeadingProfile::Mode::kRate)
     fail(s.key("heading_rate_radps"), std::to_string(h.rate_radps),
          "only used with trajectory.heading=rate");
@@ -243,12 +248,13 @@ void parse_trajectory(Section s, TrajectoryConfig& t, const ConfigDefaults& d) {
   t.hover.heading = h;
   auto& w = t.waypoints;
   if (s.has("waypoints_ned_m")) {
-    // Each entry: [n, e, d], or {position_ned_m: [n, e, d], stop, hold_s, velocity_ned_mps}.
+    // Each entry: [n, e, d], or {position_ned_m: [n, e, d], stop, hold_s, velocity_ned_mps,
+    // psi_rad}.
     const YAML::Node list = s.raw("waypoints_ned_m");
     if (!list.IsSequence())
       fail(s.key("waypoints_ned_m"), scalar_text(list),
            "must be a list of [n, e, d] points or {position_ned_m, stop, hold_s, "
-           "velocity_ned_mps} maps");
+           "velocity_ned_mps, psi_rad} maps");
     w.waypoints_ned_m.clear();
     w.constraints.clear();
     std::vector<WaypointConstraint> constraints;
@@ -256,17 +262,22 @@ void parse_trajectory(Section s, TrajectoryConfig& t, const ConfigDefaults& d) {
     for (std::size_t i = 0; i < list.size(); ++i) {
       const std::string key = s.key("waypoints_ned_m") + "[" + std::to_string(i) + "]";
       Vec3 p = Vec3::Zero();
-      WaypointConstraint c;
+      WaypointConstraint wc;
       if (list[i].IsMap()) {
         Section e(list[i], key);
         if (!e.has("position_ned_m")) fail(key, scalar_text(list[i]), "needs position_ned_m");
         e.vec3("position_ned_m", p);
-        e.boolean("stop", c.stop);
-        e.number("hold_s", c.hold_s);
+        e.boolean("stop", wc.stop);
+        e.number("hold_s", wc.hold_s);
         if (e.has("velocity_ned_mps")) {
           Vec3 v;
           e.vec3("velocity_ned_mps", v);
-          c.velocity_ned_mps = v;
+          wc.velocity_ned_mps = v;
+        }
+        if (e.has("psi_rad")) {
+          double psi = 0.0;
+          e.number("psi_rad", psi);
+          wc.psi_rad = psi;
         }
         e.finish();
         any = true;
@@ -278,7 +289,7 @@ void parse_trajectory(Section s, TrajectoryConfig& t, const ConfigDefaults& d) {
               Section::parse_number(list[i][k], key + "[" + std::to_string(k) + "]");
       }
       w.waypoints_ned_m.push_back(p);
-      constraints.push_back(c);
+      constraints.push_back(wc);
     }
     if (any) w.constraints = constraints;
   }
@@ -719,6 +730,8 @@ std::string dump_config(const Config& c) {
   emit(e, "psi0_rad", t.heading().psi0_rad);
   if (t.heading().mode == HeadingProfile::Mode::kRate)
     emit(e, "heading_rate_radps", t.heading().rate_radps);
+  if (t.heading().mode == HeadingProfile::Mode::kAlongPath)
+    emit(e, "heading_min_speed_mps", t.heading().min_speed_mps);
   if (t.type == TrajectoryConfig::Type::kFigureEight) {
     emit(e, "alpha_m", t.figure_eight.alpha_m);
     emit(e, "beta_m", t.figure_eight.beta_m);
@@ -738,12 +751,13 @@ std::string dump_config(const Config& c) {
         e << YAML::Flow << YAML::BeginSeq << p.x() << p.y() << p.z() << YAML::EndSeq;
         continue;
       }
-      const WaypointConstraint& c = wp.constraints[i];
+      const WaypointConstraint& wc = wp.constraints[i];
       e << YAML::Flow << YAML::BeginMap;
       emit_vec(e, "position_ned_m", p);
-      emit(e, "stop", c.stop);
-      emit(e, "hold_s", c.hold_s);
-      if (c.velocity_ned_mps) emit_vec(e, "velocity_ned_mps", *c.velocity_ned_mps);
+      emit(e, "stop", wc.stop);
+      emit(e, "hold_s", wc.hold_s);
+      if (wc.velocity_ned_mps) emit_vec(e, "velocity_ned_mps", *wc.velocity_ned_mps);
+      if (wc.psi_rad) emit(e, "psi_rad", *wc.psi_rad);
       e << YAML::EndMap;
     }
     e << YAML::EndSeq;

@@ -1,6 +1,7 @@
 #include "flatflight/planning/min_snap_trajectory.h"
 
 #include <Eigen/LU>
+#include <numbers>
 #include <optional>
 #include <random>
 
@@ -412,6 +413,62 @@ TEST(MinSnap, BadWaypointsAreRejected) {
   p.waypoints_ned_m = {Vec3(0, 0, -1), Vec3(1, 0, -1)};
   p.heading.mode = HeadingProfile::Mode::kRotating;
   EXPECT_TRUE(testing::ThrowsWithMessage<ConfigError>([&] { MinSnapTrajectory{p}; }, "rotating"));
+}
+
+}  // namespace
+}  // namespace flatflight
+
+namespace flatflight {
+namespace {
+
+WaypointParams square_with_headings(std::vector<double> psi) {
+  WaypointParams p;
+  p.waypoints_ned_m = {Vec3(0, 0, -1), Vec3(1, 0, -1), Vec3(1, 1, -1), Vec3(0, 1, -1)};
+  p.heading.mode = HeadingProfile::Mode::kWaypoints;
+  p.constraints.resize(4);
+  for (std::size_t i = 0; i < 4; ++i) p.constraints[i].psi_rad = psi[i];
+  p.constraints[2].stop = true;
+  return p;
+}
+
+TEST(MinSnapHeading, PerWaypointHeadingsAreReachedTheShorterWayAndRestAtStops) {
+  // 3.0 rad to -3.0 rad is a turn of +0.283 rad through south, not -6 rad back through north.
+  const MinSnapTrajectory traj(square_with_headings({0.0, 3.0, -3.0, -1.5}));
+  const auto& k = traj.knot_times_s();
+  const double two_pi = 2.0 * std::numbers::pi;
+  EXPECT_NEAR(traj.sample(k[0]).psi_rad, 0.0, 1e-12);
+  EXPECT_NEAR(traj.sample(k[1]).psi_rad, 3.0, 1e-9);
+  EXPECT_NEAR(traj.sample(k[2]).psi_rad, two_pi - 3.0, 1e-9);
+  EXPECT_NEAR(traj.sample(k[3]).psi_rad, two_pi - 1.5, 1e-9);
+  // Between 3.0 and 2 pi - 3.0 the heading never swings back below 3.0 by more than overshoot.
+  double lowest = 10.0;
+  for (double t = k[1]; t <= k[2]; t += 0.01) lowest = std::min(lowest, traj.sample(t).psi_rad);
+  EXPECT_GT(lowest, 2.9);
+  const FlatOutput stop = traj.sample(k[2]);
+  EXPECT_NEAR(stop.psi_rate_radps, 0.0, 1e-9);
+  EXPECT_NEAR(stop.psi_accel_radps2, 0.0, 1e-9);
+  // The rate is continuous through a pass-through waypoint and is the derivative of psi.
+  const double h = 1e-6;
+  for (double t : {k[1] - 0.3, k[1], k[1] + 0.2, k[2] + 0.4}) {
+    const FlatOutput a = traj.sample(t - h), b = traj.sample(t + h), y = traj.sample(t);
+    EXPECT_NEAR(y.psi_rate_radps, (b.psi_rad - a.psi_rad) / (2 * h), 1e-6) << t;
+    EXPECT_NEAR(y.psi_accel_radps2, (b.psi_rate_radps - a.psi_rate_radps) / (2 * h), 1e-5) << t;
+  }
+}
+
+TEST(MinSnapHeading, HeadingModesAskForWhatTheyNeed) {
+  auto p = square_with_headings({0.0, 1.0, 2.0, 3.0});
+  p.constraints[1].psi_rad.reset();
+  EXPECT_TRUE(testing::ThrowsWithMessage<ConfigError>([&] { MinSnapTrajectory{p}; },
+                                                      "waypoints_ned_m[1] needs a psi_rad"));
+  p = square_with_headings({0.0, 1.0, 2.0, 3.0});
+  p.heading.mode = HeadingProfile::Mode::kConstant;
+  EXPECT_TRUE(testing::ThrowsWithMessage<ConfigError>(
+      [&] { MinSnapTrajectory{p}; },
+      "waypoints_ned_m[0].psi_rad is only used with heading=waypoints"));
+  p = square_with_headings({0.0, std::nan(""), 2.0, 3.0});
+  EXPECT_TRUE(testing::ThrowsWithMessage<ConfigError>([&] { MinSnapTrajectory{p}; },
+                                                      "waypoints_ned_m[1].psi_rad must be finite"));
 }
 
 }  // namespace
