@@ -77,11 +77,21 @@ flatflight_warnings(flatflight_core)
 add_library(flatflight_planning
   src/planning/min_snap_solver.cpp
   src/planning/along_path.cpp
-  src/planning/min_snap_trajectory.cpp)
+  src/planning/min_snap_trajectory.cpp
+  src/planning/time_allocation.cpp
+  src/planning/waypoint_planner.cpp)
 add_library(flatflight::planning ALIAS flatflight_planning)
 set_target_properties(flatflight_planning PROPERTIES EXPORT_NAME planning
                                                      OUTPUT_NAME flatflight_planning)
-target_link_libraries(flatflight_planning PUBLIC flatflight_core)
+# Debian's libnlopt-cxx-dev and libnlopt-dev both install an NLoptConfig.cmake; nlopt.hpp wraps
+# the C library, so either target serves.
+find_package(NLopt CONFIG REQUIRED)
+if(TARGET NLopt::nlopt_cxx)
+  set(FLATFLIGHT_NLOPT NLopt::nlopt_cxx)
+else()
+  set(FLATFLIGHT_NLOPT NLopt::nlopt)
+endif()
+target_link_libraries(flatflight_planning PUBLIC flatflight_core PRIVATE ${FLATFLIGHT_NLOPT})
 flatflight_warnings(flatflight_planning)
 
 # --- flatflight::sim: the plant (rigid body, rotors, attitude loop, environment) --------------

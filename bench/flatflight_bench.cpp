@@ -8,10 +8,11 @@
 
 #include <cmath>
 
-#include "flatflight/planning/min_snap_trajectory.h"
 #include "flatflight/core/tracking_controller.h"
 #include "flatflight/core/trajectories.h"
 #include "flatflight/io/config.h"
+#include "flatflight/planning/min_snap_trajectory.h"
+#include "flatflight/planning/time_allocation.h"
 
 namespace {
 using namespace flatflight;
@@ -56,7 +57,8 @@ void BM_DefaultFlight30s(benchmark::State& state) {
 }
 BENCHMARK(BM_DefaultFlight30s)->Unit(benchmark::kMillisecond);
 
-// Minimum-snap solve (banded LU, checked after the solve) for N segments: linear in N.
+// Minimum-snap solve (block-tridiagonal Cholesky, checked after the solve) for N segments:
+// linear in N.
 void BM_MinSnapSolve(benchmark::State& state) {
   const int segments = static_cast<int>(state.range(0));
   WaypointParams p;
@@ -74,6 +76,27 @@ BENCHMARK(BM_MinSnapSolve)
     ->Arg(100000)
     ->Unit(benchmark::kMillisecond)
     ->Complexity(benchmark::oN);
+
+// Time allocation (fastest, 4 m/s speed limit and the default vehicle's thrust, tilt and yaw-rate
+// limits) for a 50-waypoint path: step 1 (NLopt L-BFGS on the exact gradient), step 2 (scale)
+// and the dense feasibility check of the result.
+void BM_TimeAllocation50(benchmark::State& state) {
+  WaypointParams p;
+  p.waypoints_ned_m.clear();
+  for (int i = 0; i < 50; ++i)
+    p.waypoints_ned_m.emplace_back(2.0 * std::cos(0.7 * i), 2.0 * std::sin(1.3 * i),
+                                   -1.5 - 0.3 * std::sin(0.4 * i));
+  TimeAllocationParams params;
+  params.limits.max_speed_mps = 4.0;
+  int evaluations = 0;
+  for (auto _ : state) {
+    const TimeAllocation a = allocate_times(p, VehicleParams{}, params);
+    evaluations = a.evaluations;
+    benchmark::DoNotOptimize(a.duration_s);
+  }
+  state.counters["solves"] = evaluations;
+}
+BENCHMARK(BM_TimeAllocation50)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -28,7 +28,8 @@ FlatOutput slowed(FlatOutput y, double k) {
 
 // First limit that the feed-forward of y breaks, if any.
 std::optional<FeasibilityViolation> violation_at(const FlatOutput& y, double t,
-                                                 const VehicleParams& v) {
+                                                 const VehicleParams& v,
+                                                 const PathLimits& limits = {}) {
   const FeedForward ff = feed_forward(y, v.mass_kg, v.gravity_mps2);
   if (ff.status == MapStatus::kFreeFall)
     return FeasibilityViolation{t, "free fall", ff.command.thrust_N, 0.0};
@@ -43,6 +44,13 @@ std::optional<FeasibilityViolation> violation_at(const FlatOutput& y, double t,
   if (std::abs(ff.command.yaw_rate_radps) > v.max_yaw_rate_radps)
     return FeasibilityViolation{t, "max_yaw_rate_radps", std::abs(ff.command.yaw_rate_radps),
                                 v.max_yaw_rate_radps};
+  // NaN limits compare false: no limit.
+  if (const double x = y.v_ned_mps.norm(); x > limits.max_speed_mps)
+    return FeasibilityViolation{t, "max_speed_mps", x, limits.max_speed_mps};
+  if (const double x = y.a_ned_mps2.norm(); x > limits.max_accel_mps2)
+    return FeasibilityViolation{t, "max_accel_mps2", x, limits.max_accel_mps2};
+  if (const double x = ff.omega_b_radps.norm(); x > limits.max_body_rate_radps)
+    return FeasibilityViolation{t, "max_body_rate_radps", x, limits.max_body_rate_radps};
   return std::nullopt;
 }
 
@@ -75,6 +83,17 @@ std::string fmt_number(double x) {
 }
 
 }  // namespace
+
+std::string PathLimits::validate(const std::string& prefix) const {
+  const std::pair<const char*, double> all[] = {{"max_speed_mps", max_speed_mps},
+                                                {"max_accel_mps2", max_accel_mps2},
+                                                {"max_body_rate_radps", max_body_rate_radps}};
+  for (const auto& [name, value] : all)
+    if (!std::isnan(value) && !(value > 0.0 && value < 1e6))
+      return prefix + name + " = " + fmt_number(value) +
+             " is not allowed: must be in (0, 1e6), or absent for no limit";
+  return {};
+}
 
 std::string FeasibilityViolation::message() const {
   std::ostringstream s;
@@ -160,10 +179,9 @@ std::string FeasibilityReport::summary() const {
 }
 
 FeasibilityReport feasibility_report(const Trajectory& trajectory, const VehicleParams& v,
-                                     double t0, double t1, double dt) {
+                                     double t0, double t1, double dt, const PathLimits& limits) {
   FF_DEMAND(dt > 0.0 && t1 >= t0);
   const long n = static_cast<long>(std::floor((t1 - t0) / dt + 1e-9));
-  const double nan = std::numeric_limits<double>::quiet_NaN();
   QuantityPeak thrust_max{"thrust (largest)", "vehicle.max_speed_radps", "N", -1e300, t0,
                           v.max_thrust_N};
   QuantityPeak thrust_min{"thrust (smallest)", "vehicle.min_speed_radps", "N", 1e300, t0,
@@ -171,8 +189,11 @@ FeasibilityReport feasibility_report(const Trajectory& trajectory, const Vehicle
   QuantityPeak tilt{"tilt", "vehicle.max_tilt_deg", "deg", -1.0, t0, v.max_tilt_rad / kDegToRad};
   QuantityPeak yaw{"yaw rate", "vehicle.max_yaw_rate_radps", "rad/s", -1.0,
                    t0,         v.max_yaw_rate_radps};
-  QuantityPeak body{"body rate", "", "rad/s", -1.0, t0, nan};
-  QuantityPeak speed{"speed", "", "m/s", -1.0, t0, nan};
+  QuantityPeak body{"body rate", "trajectory.max_body_rate_radps", "rad/s", -1.0,
+                    t0,          limits.max_body_rate_radps};
+  QuantityPeak speed{"speed", "trajectory.max_speed_mps", "m/s", -1.0, t0, limits.max_speed_mps};
+  QuantityPeak accel{"acceleration",       "trajectory.max_accel_mps2", "m/s^2", -1.0, t0,
+                     limits.max_accel_mps2};
   FeasibilityReport r;
   double s_star = std::numeric_limits<double>::infinity();
   std::vector<FlatOutput> samples;
@@ -195,9 +216,10 @@ FeasibilityReport feasibility_report(const Trajectory& trajectory, const Vehicle
       raise(body, ff.omega_b_radps.norm(), t);
     }
     raise(speed, y.v_ned_mps.norm(), t);
+    raise(accel, y.a_ned_mps2.norm(), t);
     s_star = std::min(s_star, largest_acceleration_scale(y.a_ned_mps2, v));
   }
-  r.peaks = {thrust_max, thrust_min, tilt, yaw, body, speed};
+  r.peaks = {thrust_max, thrust_min, tilt, yaw, body, speed, accel};
   if (r.feasible()) return r;
 
   const double hover_N = v.mass_kg * v.gravity_mps2;
@@ -208,12 +230,16 @@ FeasibilityReport feasibility_report(const Trajectory& trajectory, const Vehicle
   auto fits = [&](double k) {
     for (long i = 0; i <= n; ++i)
       if (violation_at(slowed(samples[static_cast<std::size_t>(i)], k),
-                       t0 + static_cast<double>(i) * dt, v))
+                       t0 + static_cast<double>(i) * dt, v, limits))
         return false;
     return true;
   };
-  // Thrust and tilt: exact. Then the yaw rate (and any rounding) by doubling and bisection.
+  // Thrust, tilt, speed and acceleration: exact. Then the yaw and body rates (and any rounding)
+  // by doubling and bisection.
   double k = s_star >= 1.0 ? 1.0 : 1.0 / std::sqrt(s_star);
+  if (speed.peak > limits.max_speed_mps) k = std::max(k, speed.peak / limits.max_speed_mps);
+  if (accel.peak > limits.max_accel_mps2)
+    k = std::max(k, std::sqrt(accel.peak / limits.max_accel_mps2));
   if (!fits(k)) {
     double lo = k, hi = 2.0 * k;
     int doublings = 0;
@@ -236,8 +262,8 @@ FeasibilityReport feasibility_report(const Trajectory& trajectory, const Vehicle
 }
 
 void check_feasible(const Trajectory& trajectory, const VehicleParams& vehicle, double t0,
-                    double t1, double dt) {
-  const FeasibilityReport r = feasibility_report(trajectory, vehicle, t0, t1, dt);
+                    double t1, double dt, const PathLimits& limits) {
+  const FeasibilityReport r = feasibility_report(trajectory, vehicle, t0, t1, dt, limits);
   if (!r.feasible()) throw InfeasibleTrajectoryError(r.summary(), r.time_scale);
 }
 }  // namespace flatflight

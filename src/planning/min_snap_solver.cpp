@@ -61,8 +61,16 @@ SegmentCoeffs septic_end_values(const SegmentCoeffs& c, bool at_end) {
 }
 
 double septic_derivative(const SegmentCoeffs& c, int column, int k, double tau) {
+  static const auto table = [] {
+    std::array<std::array<double, 8>, 8> f{};  // [k][j] = j! / (j - k)!
+    for (int kk = 0; kk < 8; ++kk)
+      for (int j = 0; j < 8; ++j)
+        f[static_cast<std::size_t>(kk)][static_cast<std::size_t>(j)] = falling(j, kk);
+    return f;
+  }();
+  const auto& f = table[static_cast<std::size_t>(k)];
   double v = 0.0;
-  for (int j = 7; j >= k; --j) v = v * tau + falling(j, k) * c(j, column);
+  for (int j = 7; j >= k; --j) v = v * tau + f[static_cast<std::size_t>(j)] * c(j, column);
   return v;
 }
 

@@ -2,6 +2,7 @@
 // Checks, before a flight, that the feed-forward of a trajectory stays inside the vehicle's
 // limits (thrust, tilt, yaw rate) and away from the flatness map's singularities.
 
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -11,10 +12,20 @@
 
 namespace flatflight {
 
+/// Limits of a path beyond the vehicle's (a planner's): NaN where there is none.
+struct PathLimits {
+  double max_speed_mps = std::numeric_limits<double>::quiet_NaN();        ///< |v| [m/s]
+  double max_accel_mps2 = std::numeric_limits<double>::quiet_NaN();       ///< |a| [m/s^2]
+  double max_body_rate_radps = std::numeric_limits<double>::quiet_NaN();  ///< |omega_b| [rad/s]
+  /// Empty when valid (each NaN or > 0), else a message naming the key (prefix + name).
+  std::string validate(const std::string& prefix = "trajectory.") const;
+};
+
 struct FeasibilityViolation {
   double t_s = 0.0;      ///< first time the limit is broken [s]
   std::string limit;     ///< which limit: "max_thrust_N", "min_thrust_N", "max_tilt_rad",
-                         ///< "max_yaw_rate_radps", "free fall", "roll singularity"
+                         ///< "max_yaw_rate_radps", "max_speed_mps", "max_accel_mps2",
+                         ///< "max_body_rate_radps", "free fall", "roll singularity"
   double value = 0.0;    ///< the value the trajectory needs there
   double allowed = 0.0;  ///< the limit
   std::string message() const;
@@ -39,9 +50,10 @@ struct QuantityPeak {
 
 /// Every peak, and the fix: flying the trajectory k times slower (t -> t / k: speeds / k,
 /// accelerations / k^2) scales the needed thrust and tilt exactly as computed from each
-/// sample's acceleration (u = a / k^2 - g e3), so the smallest k >= 1 from which on every
-/// slower flight fits is found exactly for thrust and tilt; the yaw rate (which depends on
-/// k through the attitude too) is then found by bisection on the time-scaled feed-forward,
+/// sample's acceleration (u = a / k^2 - g e3), and speed and acceleration as 1/k and 1/k^2,
+/// so the smallest k >= 1 from which on every slower flight fits is found exactly for these;
+/// the yaw and body rates (which depend on k through the attitude too) are then found by
+/// bisection on the time-scaled feed-forward,
 /// and the result is checked on the time-scaled samples. It is exact at the sampled instants;
 /// between them a peak may sit slightly higher (a 0.1% margin covered every case tested).
 struct FeasibilityReport {
@@ -58,11 +70,12 @@ struct FeasibilityReport {
 };
 
 FeasibilityReport feasibility_report(const Trajectory& trajectory, const VehicleParams& vehicle,
-                                     double t0_s, double t1_s, double dt_s);
+                                     double t0_s, double t1_s, double dt_s,
+                                     const PathLimits& limits = {});
 
 /// Throws InfeasibleTrajectoryError with the report's summary (the peak, its time, the limit
 /// in the unit of its key, and the time scale that fixes it).
 void check_feasible(const Trajectory& trajectory, const VehicleParams& vehicle, double t0_s,
-                    double t1_s, double dt_s);
+                    double t1_s, double dt_s, const PathLimits& limits = {});
 
 }  // namespace flatflight
