@@ -84,8 +84,9 @@ int run_check(const CommonOptions& o) {
   const io::Config c = load(o, HeadingProfile::Mode::kRotating);
   const auto trajectory = io::make_trajectory(c.trajectory);
   const VehicleParams v = c.vehicle.controller_view(c.scenario.mismatch);
-  const FeasibilityReport r = feasibility_report(*trajectory, v, 0.0, c.simulation.duration_s,
-                                                 1.0 / c.simulation.control_rate_hz);
+  const FeasibilityReport r =
+      feasibility_report(*trajectory, v, 0.0, c.simulation.duration_s,
+                         1.0 / c.simulation.control_rate_hz, c.trajectory.limits);
   std::cout << fmt::format(
                    "check: the feed-forward over {:.4g} s at {:.4g} Hz, vehicle as the "
                    "controller believes it (scenario {})\n",
@@ -97,6 +98,39 @@ int run_check(const CommonOptions& o) {
     if (!fix.empty()) std::cout << "  fix: --set '" << fix << "'\n";
   }
   return 1;
+}
+
+int run_plan(const CommonOptions& o, const std::optional<std::string>& out_dir) {
+  const io::Config c = load(o, HeadingProfile::Mode::kConstant);
+  if (c.trajectory.type != io::TrajectoryConfig::Type::kWaypoints)
+    throw ConfigError(
+        "plan: trajectory.type is not allowed here: plan needs "
+        "trajectory.type=waypoints");
+  std::optional<io::RunDirectory> out;
+  if (out_dir) out.emplace(*out_dir);  // refuses a directory it may not replace, first
+  const MinSnapTrajectory traj(c.trajectory.waypoints);
+  const VehicleParams v = c.vehicle.controller_view(c.scenario.mismatch);
+  const double dt = 1.0 / c.reference.rate_hz;
+  const FeasibilityReport r =
+      feasibility_report(traj, v, 0.0, traj.period_s(), std::min(dt, 0.01), c.trajectory.limits);
+  const auto& w = c.trajectory.waypoints;
+  std::cout << fmt::format(
+      "plan: {} waypoints, {} segments (holds included), {:.4g} s, snap "
+      "cost {:.6g} m^2/s^7\n",
+      w.waypoints_ned_m.size(), traj.segment_s().size(), traj.period_s(), traj.snap_cost());
+  if (!c.trajectory.plan_note.empty()) std::cout << "  " << c.trajectory.plan_note << "\n";
+  std::cout << "  segment_s: [";
+  for (std::size_t i = 0; i < w.segment_s.size(); ++i)
+    std::cout << (i ? ", " : "") << fmt::format("{:.4g}", w.segment_s[i]);
+  if (w.segment_s.empty()) std::cout << "from speed_mps " << w.speed_mps;
+  std::cout << "]\n" << r.table();
+  if (out) {
+    out->write("pieces.csv", io::pieces_csv(traj));
+    out->write("profile.csv", io::profile_csv(traj, c.reference.rate_hz));
+    out->commit();
+    std::cout << "wrote " << out->target() << "/pieces.csv, profile.csv\n";
+  }
+  return r.feasible() ? 0 : 1;
 }
 
 int run_gains(const CommonOptions& o, bool json) {

@@ -18,6 +18,9 @@ int run_gains(const CommonOptions& o, bool json);
 /// Prints every limited quantity's peak and the fix; exit 0 when feasible, 1 when not.
 int run_check(const CommonOptions& o);
 int run_config(const CommonOptions& o);
+/// Plans the waypoint path and prints it; with out_dir also writes pieces.csv (each segment's
+/// polynomial coefficients) and profile.csv (the path and every derivative at rate_hz).
+int run_plan(const CommonOptions& o, const std::optional<std::string>& out_dir);
 int run_fly(const CommonOptions& o, const std::string& out_dir, bool plot);
 int run_compare(const CommonOptions& o, const std::string& out_dir, bool plot);
 

@@ -44,6 +44,12 @@ int main(int argc, char** argv) {
       "check", "print the peak of every limited quantity of the trajectory and how to fix it");
   add_common(check);
 
+  std::optional<std::string> plan_out;
+  auto* plan = app.add_subcommand(
+      "plan", "plan a waypoint path (times, corridor) and print it; --out writes its pieces");
+  add_common(plan);
+  plan->add_option("--out", plan_out, "write pieces.csv and profile.csv into this directory");
+
   auto* config = app.add_subcommand("config", "print the effective configuration as YAML");
   add_common(config);
 
@@ -73,6 +79,7 @@ int main(int argc, char** argv) {
     if (*reference) return run_reference(common, reference_out);
     if (*gains) return run_gains(common, gains_json);
     if (*check) return run_check(common);
+    if (*plan) return run_plan(common, plan_out);
     if (*config) return run_config(common);
     if (*fly) return run_fly(common, fly_out, fly_plot);
     if (*compare) return run_compare(common, compare_out, compare_plot);

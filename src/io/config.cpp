@@ -304,6 +304,37 @@ void parse_trajectory(Section s, TrajectoryConfig& t, const ConfigDefaults& d) {
   }
   s.number("speed_mps", w.speed_mps);
   w.heading = h;
+  s.number("max_speed_mps", t.limits.max_speed_mps);
+  s.number("max_accel_mps2", t.limits.max_accel_mps2);
+  s.number("max_body_rate_radps", t.limits.max_body_rate_radps);
+  check(t.limits.validate(""), "trajectory.");
+  std::string allocation = "none";
+  s.text("time_allocation", allocation);
+  if (allocation != "none") {
+    TimeAllocationParams a;
+    if (allocation == "weighted")
+      a.objective = TimeAllocationParams::Objective::kWeighted;
+    else if (allocation != "fastest")
+      fail(s.key("time_allocation"), allocation, "use one of none, fastest, weighted");
+    if (t.type != TrajectoryConfig::Type::kWaypoints)
+      fail(s.key("time_allocation"), allocation, "only used with trajectory.type=waypoints");
+    if (s.has("segment_s"))
+      fail(s.key("segment_s"), scalar_text(s.raw("segment_s")),
+           "is chosen by trajectory.time_allocation; give one or the other");
+    a.limits = t.limits;
+    t.allocation = a;
+  }
+  if (s.has("time_weight")) {
+    if (!t.allocation || t.allocation->objective != TimeAllocationParams::Objective::kWeighted)
+      fail(s.key("time_weight"), scalar_text(s.raw("time_weight")),
+           "only used with trajectory.time_allocation=weighted");
+    s.number("time_weight", t.allocation->time_weight);
+  }
+  if (t.allocation) check(t.allocation->validate(), "");
+  s.number("corridor_m", t.corridor_m);
+  if (s.has("corridor_m") && t.type != TrajectoryConfig::Type::kWaypoints)
+    fail(s.key("corridor_m"), scalar_text(s.raw("corridor_m")),
+         "only used with trajectory.type=waypoints");
   s.finish();
   switch (t.type) {
     case TrajectoryConfig::Type::kFigureEight:
@@ -319,6 +350,30 @@ void parse_trajectory(Section s, TrajectoryConfig& t, const ConfigDefaults& d) {
       check(w.validate(), "trajectory.");
       break;
   }
+}
+
+// Waypoints with time allocation or a corridor: plan once, with the vehicle the controller
+// believes, and keep the result (times, inserted points) as the configuration flown.
+void plan_trajectory(Config& c) {
+  TrajectoryConfig& t = c.trajectory;
+  if (t.type != TrajectoryConfig::Type::kWaypoints || (!t.allocation && std::isnan(t.corridor_m)))
+    return;
+  WaypointPlanParams p;
+  p.path = t.waypoints;
+  p.allocation = t.allocation;
+  p.corridor_m = t.corridor_m;
+  const WaypointPlan plan = plan_waypoints(p, c.vehicle.controller_view(c.scenario.mismatch));
+  std::ostringstream note;
+  if (t.allocation)
+    note << "segment_s chosen by time_allocation=" << to_string(t.allocation->objective)
+         << (t.allocation->objective == TimeAllocationParams::Objective::kWeighted
+                 ? " (time_weight " + std::to_string(t.allocation->time_weight) + ")"
+                 : "");
+  const std::size_t added = plan.path.waypoints_ned_m.size() - t.waypoints.waypoints_ned_m.size();
+  if (added > 0)
+    note << (t.allocation ? "; " : "") << added << " waypoints inserted to meet corridor_m";
+  t.plan_note = note.str();
+  t.waypoints = plan.path;
 }
 
 void parse_controller(Section s, ControllerConfig& c, const sim::VehicleModel& v) {
@@ -537,6 +592,7 @@ Config parse_config_tree(const std::string& text, const std::vector<std::string>
   parse_trajectory(top.sub("trajectory"), c.trajectory, defaults);
   parse_controller(top.sub("controller"), c.controller, c.vehicle);
   parse_environment(top.sub("environment"), c.scenario);
+  plan_trajectory(c);
   parse_simulation(top.sub("simulation"), c.simulation, c.trajectory);
   Section ref = top.sub("reference");
   ref.number("rate_hz", c.reference.rate_hz);
@@ -732,6 +788,12 @@ std::string dump_config(const Config& c) {
     emit(e, "heading_rate_radps", t.heading().rate_radps);
   if (t.heading().mode == HeadingProfile::Mode::kAlongPath)
     emit(e, "heading_min_speed_mps", t.heading().min_speed_mps);
+  const std::pair<const char*, double> limits[] = {
+      {"max_speed_mps", t.limits.max_speed_mps},
+      {"max_accel_mps2", t.limits.max_accel_mps2},
+      {"max_body_rate_radps", t.limits.max_body_rate_radps}};
+  for (const auto& [name, value] : limits)
+    if (!std::isnan(value)) emit(e, name, value);
   if (t.type == TrajectoryConfig::Type::kFigureEight) {
     emit(e, "alpha_m", t.figure_eight.alpha_m);
     emit(e, "beta_m", t.figure_eight.beta_m);
@@ -761,9 +823,11 @@ std::string dump_config(const Config& c) {
       e << YAML::EndMap;
     }
     e << YAML::EndSeq;
+    if (!t.plan_note.empty()) e << YAML::Comment(t.plan_note);
     if (!t.waypoints.segment_s.empty())
       e << YAML::Key << "segment_s" << YAML::Value << YAML::Flow << t.waypoints.segment_s;
     emit(e, "speed_mps", t.waypoints.speed_mps);
+    if (!std::isnan(t.corridor_m)) emit(e, "corridor_m", t.corridor_m);
   } else {
     emit_vec(e, "position_ned_m", t.hover.p_ned_m);
   }

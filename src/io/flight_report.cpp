@@ -37,6 +37,37 @@ std::string reference_csv(const Trajectory& trajectory, const VehicleParams& v, 
   return out;
 }
 
+std::string pieces_csv(const MinSnapTrajectory& trajectory) {
+  std::string out = "segment,axis,t0_s,duration_s,c0_m,c1_m,c2_m,c3_m,c4_m,c5_m,c6_m,c7_m\n";
+  const auto& knots = trajectory.knot_times_s();
+  const auto& C = trajectory.coefficients();
+  const char* axes[] = {"n", "e", "d"};
+  for (std::size_t s = 0; s < C.size(); ++s)
+    for (int a = 0; a < 3; ++a) {
+      out += fmt::format("{},{},{:.17g},{:.17g}", s, axes[a], knots[s], knots[s + 1] - knots[s]);
+      for (int j = 0; j < 8; ++j) out += fmt::format(",{:.17g}", C[s](j, a));
+      out += '\n';
+    }
+  return out;
+}
+
+std::string profile_csv(const Trajectory& trajectory, double rate_hz) {
+  std::string out =
+      "t_s,pn_m,pe_m,pd_m,vn_mps,ve_mps,vd_mps,an_mps2,ae_mps2,ad_mps2,jn_mps3,je_mps3,jd_mps3,"
+      "sn_mps4,se_mps4,sd_mps4,psi_rad,psi_rate_radps,psi_accel_radps2\n";
+  const long n = std::lround(trajectory.period_s() * rate_hz);
+  for (long i = 0; i <= n; ++i) {
+    const double t = static_cast<double>(i) / rate_hz;
+    const FlatOutput y = trajectory.sample(t);
+    out += fmt::format("{}", t);
+    for (const Vec3* v : {&y.p_ned_m, &y.v_ned_mps, &y.a_ned_mps2, &y.j_ned_mps3, &y.s_ned_mps4})
+      out += fmt::format(",{:.17g},{:.17g},{:.17g}", v->x(), v->y(), v->z());
+    out +=
+        fmt::format(",{:.17g},{:.17g},{:.17g}\n", y.psi_rad, y.psi_rate_radps, y.psi_accel_radps2);
+  }
+  return out;
+}
+
 std::string flight_log_csv(const std::vector<sim::LogRow>& log) {
   std::string out =
       "t_s,pn_ref_m,pe_ref_m,pd_ref_m,vn_ref_mps,ve_ref_mps,vd_ref_mps,psi_ref_rad,"

@@ -115,6 +115,7 @@ bool written_by_flatflight(const std::string& name) {
   };
   return name == kRunMarker || name == "log.csv" || name == "summary.json" ||
          name == "config.yaml" || name == "compare.csv" || name == "compare.json" ||
+         name == "pieces.csv" || name == "profile.csv" ||
          (name.rfind("log_", 0) == 0 && ends(".csv")) || ends(".png");
 }
 

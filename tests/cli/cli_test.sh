@@ -79,6 +79,31 @@ rc=0; "$BIN" >/dev/null 2>&1 || rc=$?
 [ "$rc" -eq 2 ] && ok "no subcommand: exit 2" || bad "no subcommand (rc=$rc)"
 "$BIN" fly --help >/dev/null && ok "help exits 0" || bad "help exit code"
 
+# plan: times chosen to the limits, a corridor met, pieces and profile written, replayable.
+PLAN=(--set trajectory.type=waypoints --set trajectory.time_allocation=fastest
+      --set trajectory.max_speed_mps=1.5 --set trajectory.corridor_m=0.05)
+"$BIN" plan "${PLAN[@]}" --out "$TMP/plan" >"$TMP/plan.txt" && grep -q "^  feasible" "$TMP/plan.txt" \
+  && grep -q "waypoints inserted to meet corridor_m" "$TMP/plan.txt" \
+  && [ "$(head -1 "$TMP/plan/pieces.csv")" = "segment,axis,t0_s,duration_s,c0_m,c1_m,c2_m,c3_m,c4_m,c5_m,c6_m,c7_m" ] \
+  && awk -F, 'NR>1 { v = sqrt($5^2 + $6^2 + $7^2); if (v > peak) peak = v } END { exit !(peak > 1.45 && peak <= 1.5) }' "$TMP/plan/profile.csv" \
+  && ok "plan: fastest times reach max_speed_mps (1.45-1.5 m/s), corridor met, files written" \
+  || bad "plan ($(cat "$TMP/plan.txt"))"
+"$BIN" config "${PLAN[@]}" >"$TMP/planned.yaml" \
+  && "$BIN" config --config "$TMP/planned.yaml" >"$TMP/planned2.yaml" \
+  && cmp -s <(sed 's/ *#.*//' "$TMP/planned.yaml") <(sed 's/ *#.*//' "$TMP/planned2.yaml") \
+  && grep -q "segment_s chosen by time_allocation=fastest" "$TMP/planned.yaml" \
+  && ok "plan: the planned config replays as it was planned, times to the last digit" \
+  || bad "planned config replay"
+expect_error "plan: not a waypoint path" "plan needs trajectory.type=waypoints" plan
+expect_error "plan: segment_s and time_allocation" "is chosen by trajectory.time_allocation" \
+  plan --set trajectory.type=waypoints --set trajectory.time_allocation=fastest --set "trajectory.segment_s=[1,1,1,1]"
+expect_error "plan: corridor that cannot be met" "trajectory.corridor_m = 1e-09 m cannot be met" \
+  plan --set trajectory.type=waypoints --set trajectory.corridor_m=1e-9
+expect_error "plan: hover beyond the thrust" "which does not lift the weight" \
+  plan --set trajectory.type=waypoints --set trajectory.time_allocation=fastest --set vehicle.max_speed_radps=300
+expect_error "plan: a negative speed limit" "trajectory.max_speed_mps = -1" \
+  plan --set trajectory.type=waypoints --set trajectory.max_speed_mps=-1
+
 # check: peaks, exit codes, and a fix that works.
 "$BIN" check >"$TMP/check.txt" && grep -q "^  feasible" "$TMP/check.txt" && grep -q "vehicle.max_tilt_deg" "$TMP/check.txt" \
   && ok "check: the paper's figure eight is feasible" || bad "check feasible"

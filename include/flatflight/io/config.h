@@ -12,10 +12,11 @@
 
 #include "flatflight/core/controller_params.h"
 #include "flatflight/core/errors.h"
-#include "flatflight/planning/min_snap_trajectory.h"
 #include "flatflight/core/pid_controller.h"
 #include "flatflight/core/position_controller.h"
 #include "flatflight/core/trajectories.h"
+#include "flatflight/planning/min_snap_trajectory.h"
+#include "flatflight/planning/waypoint_planner.h"
 #include "flatflight/sim/scenario.h"
 #include "flatflight/sim/simulator.h"
 
@@ -28,6 +29,17 @@ struct TrajectoryConfig {
   CircleParams circle;
   HoverParams hover;
   WaypointParams waypoints;
+  /// Waypoints: segment times chosen by the planner (trajectory.time_allocation); resolved at
+  /// parse time into waypoints.segment_s, so the config records the times flown.
+  std::optional<TimeAllocationParams> allocation;
+  /// Planner limits beyond the vehicle's (trajectory.max_speed_mps, ...), for the allocation
+  /// and `flatflight check`.
+  PathLimits limits;
+  /// Waypoints: largest distance from the straight polygon [m]; NaN: none. Points inserted to
+  /// meet it are part of waypoints after parsing.
+  double corridor_m = std::numeric_limits<double>::quiet_NaN();
+  /// What the planner did at parse time (empty unless waypoints).
+  std::string plan_note;
   const HeadingProfile& heading() const;
 };
 

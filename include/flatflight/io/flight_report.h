@@ -8,6 +8,7 @@
 #include "flatflight/core/lqr.h"
 #include "flatflight/core/trajectory.h"
 #include "flatflight/core/vehicle_params.h"
+#include "flatflight/planning/min_snap_trajectory.h"
 #include "flatflight/sim/simulator.h"
 
 namespace flatflight::io {
@@ -19,6 +20,15 @@ extern const char* const kReferenceColumns;
 /// rows). Throws InfeasibleTrajectoryError at the first sample where the map is singular.
 std::string reference_csv(const Trajectory& trajectory, const VehicleParams& vehicle,
                           double rate_hz, double duration_s);
+
+/// pieces.csv of a planned path: per segment and axis (n, e, d) t0_s, duration_s and the
+/// coefficients c0..c7 [m] of p(t) = sum_j c_j tau^j, tau = (t - t0_s) / duration_s in [0, 1].
+std::string pieces_csv(const MinSnapTrajectory& trajectory);
+
+/// profile.csv of a planned path sampled every 1/rate_hz over its duration: t, position,
+/// velocity, acceleration, jerk, snap (NED, SI units in the header) and heading, its rate and
+/// its acceleration.
+std::string profile_csv(const Trajectory& trajectory, double rate_hz);
 
 /// log.csv: time, reference, true state, attitude, rates, commands, rotor speeds, errors.
 std::string flight_log_csv(const std::vector<sim::LogRow>& log);
