@@ -11,6 +11,7 @@
 #include "flatflight/core/errors.h"
 #include "flatflight/core/se3_controller.h"
 #include "flatflight/core/tracking_controller.h"
+#include "flatflight/io/path_file.h"
 #include "flatflight/sim/attitude_controller.h"
 
 namespace flatflight::io {
@@ -196,6 +197,55 @@ void parse_vehicle(Section s, sim::VehicleModel& v) {
   check(v.validate(), "vehicle.");
 }
 
+// trajectory.waypoints_ned_m (or a waypoints_file's list) into w; list_key names it in errors.
+void parse_waypoint_list(const YAML::Node& list, const std::string& list_key, WaypointParams& w) {
+  // Each entry: [n, e, d], or {position_ned_m: [n, e, d], stop, hold_s, velocity_ned_mps,
+  // psi_rad}.
+  {
+    if (!list.IsSequence())
+      fail(list_key, scalar_text(list),
+           "must be a list of [n, e, d] points or {position_ned_m, stop, hold_s, "
+           "velocity_ned_mps, psi_rad} maps");
+    w.waypoints_ned_m.clear();
+    w.constraints.clear();
+    std::vector<WaypointConstraint> constraints;
+    bool any = false;
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const std::string key = list_key + "[" + std::to_string(i) + "]";
+      Vec3 p = Vec3::Zero();
+      WaypointConstraint wc;
+      if (list[i].IsMap()) {
+        Section e(list[i], key);
+        if (!e.has("position_ned_m")) fail(key, scalar_text(list[i]), "needs position_ned_m");
+        e.vec3("position_ned_m", p);
+        e.boolean("stop", wc.stop);
+        e.number("hold_s", wc.hold_s);
+        if (e.has("velocity_ned_mps")) {
+          Vec3 v;
+          e.vec3("velocity_ned_mps", v);
+          wc.velocity_ned_mps = v;
+        }
+        if (e.has("psi_rad")) {
+          double psi = 0.0;
+          e.number("psi_rad", psi);
+          wc.psi_rad = psi;
+        }
+        e.finish();
+        any = true;
+      } else {
+        if (!list[i].IsSequence() || list[i].size() != 3)
+          fail(key, scalar_text(list[i]), "must be a list of 3 numbers");
+        for (std::size_t k = 0; k < 3; ++k)
+          p(static_cast<int>(k)) =
+              Section::parse_number(list[i][k], key + "[" + std::to_string(k) + "]");
+      }
+      w.waypoints_ned_m.push_back(p);
+      constraints.push_back(wc);
+    }
+    if (any) w.constraints = constraints;
+  }
+}
+
 void parse_trajectory(Section s, TrajectoryConfig& t, const ConfigDefaults& d) {
   std::string type = "figure_eight";
   s.text("type", type);
@@ -205,10 +255,11 @@ void parse_trajectory(Section s, TrajectoryConfig& t, const ConfigDefaults& d) {
     t.type = TrajectoryConfig::Type::kCircle;
   else if (type == "hover")
     t.type = TrajectoryConfig::Type::kHover;
-  else if (type == "waypoints")
+  else if (type == "waypoints" || type == "samples")
     t.type = TrajectoryConfig::Type::kWaypoints;
   else
-    fail(s.key("type"), type, "use one of figure_eight, circle, hover, waypoints");
+    fail(s.key("type"), type, "use one of figure_eight, circle, hover, waypoints, samples");
+  const bool samples = type == "samples";
 
   HeadingProfile h;
   const bool periodic =
@@ -247,51 +298,57 @@ void parse_trajectory(Section s, TrajectoryConfig& t, const ConfigDefaults& d) {
   s.vec3("position_ned_m", t.hover.p_ned_m);
   t.hover.heading = h;
   auto& w = t.waypoints;
-  if (s.has("waypoints_ned_m")) {
-    // Each entry: [n, e, d], or {position_ned_m: [n, e, d], stop, hold_s, velocity_ned_mps,
-    // psi_rad}.
-    const YAML::Node list = s.raw("waypoints_ned_m");
-    if (!list.IsSequence())
-      fail(s.key("waypoints_ned_m"), scalar_text(list),
-           "must be a list of [n, e, d] points or {position_ned_m, stop, hold_s, "
-           "velocity_ned_mps, psi_rad} maps");
-    w.waypoints_ned_m.clear();
-    w.constraints.clear();
-    std::vector<WaypointConstraint> constraints;
-    bool any = false;
-    for (std::size_t i = 0; i < list.size(); ++i) {
-      const std::string key = s.key("waypoints_ned_m") + "[" + std::to_string(i) + "]";
-      Vec3 p = Vec3::Zero();
-      WaypointConstraint wc;
-      if (list[i].IsMap()) {
-        Section e(list[i], key);
-        if (!e.has("position_ned_m")) fail(key, scalar_text(list[i]), "needs position_ned_m");
-        e.vec3("position_ned_m", p);
-        e.boolean("stop", wc.stop);
-        e.number("hold_s", wc.hold_s);
-        if (e.has("velocity_ned_mps")) {
-          Vec3 v;
-          e.vec3("velocity_ned_mps", v);
-          wc.velocity_ned_mps = v;
-        }
-        if (e.has("psi_rad")) {
-          double psi = 0.0;
-          e.number("psi_rad", psi);
-          wc.psi_rad = psi;
-        }
-        e.finish();
-        any = true;
-      } else {
-        if (!list[i].IsSequence() || list[i].size() != 3)
-          fail(key, scalar_text(list[i]), "must be a list of 3 numbers");
-        for (std::size_t k = 0; k < 3; ++k)
-          p(static_cast<int>(k)) =
-              Section::parse_number(list[i][k], key + "[" + std::to_string(k) + "]");
+  if (s.has("waypoints_file") && s.has("waypoints_ned_m"))
+    fail(s.key("waypoints_file"), scalar_text(s.raw("waypoints_file")),
+         "give waypoints_file or waypoints_ned_m, not both");
+  if (s.has("waypoints_ned_m"))
+    parse_waypoint_list(s.raw("waypoints_ned_m"), s.key("waypoints_ned_m"), w);
+  if (s.has("waypoints_file")) {
+    std::string file;
+    s.text("waypoints_file", file);
+    if (t.type != TrajectoryConfig::Type::kWaypoints || samples)
+      fail(s.key("waypoints_file"), file, "only used with trajectory.type=waypoints");
+    const bool yaml = file.size() > 5 && (file.ends_with(".yaml") || file.ends_with(".yml"));
+    if (yaml) {
+      YAML::Node doc;
+      try {
+        doc = YAML::LoadFile(file);
+      } catch (const YAML::BadFile&) {
+        throw ConfigError(s.key("waypoints_file") + " = '" + file + "': cannot be read");
+      } catch (const YAML::Exception& e) {
+        throw ConfigError(file + ": not valid YAML: " + e.what());
       }
-      w.waypoints_ned_m.push_back(p);
-      constraints.push_back(wc);
+      if (doc.IsMap() && doc["waypoints_ned_m"]) doc = doc["waypoints_ned_m"];
+      parse_waypoint_list(doc, file, w);
+    } else {
+      const auto rows = read_waypoints_csv(file);
+      w.waypoints_ned_m.clear();
+      w.constraints.clear();
+      for (const auto& r : rows) {
+        w.waypoints_ned_m.push_back(r.p_ned_m);
+        if (r.psi_rad) {
+          WaypointConstraint c;
+          c.psi_rad = r.psi_rad;
+          w.constraints.push_back(c);
+        }
+      }
+      // A heading column: the heading per waypoint, unless the config chose another.
+      if (!w.constraints.empty() && mode.empty()) h.mode = HeadingProfile::Mode::kWaypoints;
     }
-    if (any) w.constraints = constraints;
+  }
+  if (samples) {
+    if (!s.has("samples_file"))
+      fail(s.key("type"), "samples",
+           "needs trajectory.samples_file (a CSV of t_s, pn_m, pe_m, pd_m, psi_rad)");
+    if (!mode.empty())
+      fail(s.key("heading"), mode,
+           "is not used with type=samples: the heading is the samples' psi_rad");
+    s.text("samples_file", t.samples_file);
+    w = samples_path(read_samples_csv(t.samples_file), t.samples_file);
+    h = w.heading;
+  } else if (s.has("samples_file")) {
+    fail(s.key("samples_file"), scalar_text(s.raw("samples_file")),
+         "only used with trajectory.type=samples");
   }
   if (s.has("segment_s")) {
     const YAML::Node list = s.raw("segment_s");
@@ -316,7 +373,7 @@ void parse_trajectory(Section s, TrajectoryConfig& t, const ConfigDefaults& d) {
       a.objective = TimeAllocationParams::Objective::kWeighted;
     else if (allocation != "fastest")
       fail(s.key("time_allocation"), allocation, "use one of none, fastest, weighted");
-    if (t.type != TrajectoryConfig::Type::kWaypoints)
+    if (t.type != TrajectoryConfig::Type::kWaypoints || samples)
       fail(s.key("time_allocation"), allocation, "only used with trajectory.type=waypoints");
     if (s.has("segment_s"))
       fail(s.key("segment_s"), scalar_text(s.raw("segment_s")),
@@ -695,6 +752,7 @@ std::string slower_trajectory(const TrajectoryConfig& c, double k) {
       s << "trajectory.period_s=" << round4(c.circle.period_s * k, true);
       break;
     case TrajectoryConfig::Type::kWaypoints:
+      if (!c.samples_file.empty()) return {};  // the file's times are the user's to change
       if (c.waypoints.segment_s.empty()) {
         s << "trajectory.speed_mps=" << round4(c.waypoints.speed_mps / k, false);
       } else {
@@ -781,9 +839,13 @@ std::string dump_config(const Config& c) {
                      : t.type == TrajectoryConfig::Type::kHover     ? "hover"
                      : t.type == TrajectoryConfig::Type::kWaypoints ? "waypoints"
                                                                     : "figure_eight";
-  emit(e, "type", type);
-  emit(e, "heading", to_string(t.heading().mode));
-  emit(e, "psi0_rad", t.heading().psi0_rad);
+  const bool samples = !t.samples_file.empty();
+  emit(e, "type", samples ? "samples" : type);
+  if (samples) emit(e, "samples_file", t.samples_file);
+  if (!samples) {
+    emit(e, "heading", to_string(t.heading().mode));
+    emit(e, "psi0_rad", t.heading().psi0_rad);
+  }
   if (t.heading().mode == HeadingProfile::Mode::kRate)
     emit(e, "heading_rate_radps", t.heading().rate_radps);
   if (t.heading().mode == HeadingProfile::Mode::kAlongPath)
@@ -804,6 +866,8 @@ std::string dump_config(const Config& c) {
     emit_vec(e, "center_ned_m", t.circle.center_ned_m);
     emit(e, "radius_m", t.circle.radius_m);
     emit(e, "period_s", t.circle.period_s);
+  } else if (samples) {
+    // The path is the file's: nothing else to record.
   } else if (t.type == TrajectoryConfig::Type::kWaypoints) {
     e << YAML::Key << "waypoints_ned_m" << YAML::Value << YAML::BeginSeq;
     const auto& wp = t.waypoints;

@@ -38,6 +38,8 @@ struct TrajectoryConfig {
   /// Waypoints: largest distance from the straight polygon [m]; NaN: none. Points inserted to
   /// meet it are part of waypoints after parsing.
   double corridor_m = std::numeric_limits<double>::quiet_NaN();
+  /// type=samples: the CSV the path was read from (waypoints then holds its samples).
+  std::string samples_file;
   /// What the planner did at parse time (empty unless waypoints).
   std::string plan_note;
   const HeadingProfile& heading() const;

@@ -1,0 +1,155 @@
+#include "flatflight/io/path_file.h"
+
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "flatflight/core/errors.h"
+
+namespace flatflight::io {
+namespace {
+
+[[noreturn]] void fail(const std::string& path, int line, const std::string& what) {
+  throw ConfigError(path + ":" + std::to_string(line) + ": " + what);
+}
+
+std::string read_all(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ConfigError(path + ": cannot be read");
+  in.seekg(0, std::ios::end);
+  const auto size = static_cast<std::size_t>(in.tellg());
+  if (size > kMaxPathFileBytes)
+    throw ConfigError(path + ": " + std::to_string(size) +
+                      " bytes is not allowed: a path file may have at most 64 MiB");
+  in.seekg(0);
+  std::string text(size, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(size));
+  return text;
+}
+
+// Comma-separated numbers of one line; nullopt when a field is not a number.
+std::optional<std::vector<double>> numbers(const std::string& line) {
+  std::vector<double> out;
+  std::size_t start = 0;
+  while (start <= line.size()) {
+    std::size_t end = line.find(',', start);
+    if (end == std::string::npos) end = line.size();
+    std::size_t a = start, b = end;
+    while (a < b && (line[a] == ' ' || line[a] == '\t')) ++a;
+    while (b > a && (line[b - 1] == ' ' || line[b - 1] == '\t' || line[b - 1] == '\r')) --b;
+    double v = 0.0;
+    const auto r = std::from_chars(line.data() + a, line.data() + b, v);
+    if (a == b || r.ec != std::errc() || r.ptr != line.data() + b) return std::nullopt;
+    out.push_back(v);
+    start = end + 1;
+  }
+  return out;
+}
+
+// Rows of `lo` to `hi` numbers each (all rows the same width).
+std::vector<std::vector<double>> read_rows(const std::string& path, std::size_t lo, std::size_t hi,
+                                           const char* columns, std::vector<int>& line_of) {
+  std::istringstream in(read_all(path));
+  std::vector<std::vector<double>> rows;
+  std::string line;
+  int n = 0;
+  bool first = true;
+  while (std::getline(in, line)) {
+    ++n;
+    const auto nonblank = line.find_first_not_of(" \t\r");
+    if (nonblank == std::string::npos || line[nonblank] == '#') continue;
+    auto v = numbers(line);
+    if (!v) {
+      if (first) {  // a header
+        first = false;
+        continue;
+      }
+      fail(path, n, "'" + line.substr(0, 80) + "' is not " + columns + " (numbers)");
+    }
+    first = false;
+    if (v->size() < lo || v->size() > hi)
+      fail(path, n, std::to_string(v->size()) + " columns is not allowed: need " + columns);
+    if (!rows.empty() && v->size() != rows.front().size())
+      fail(path, n,
+           "every row must have as many columns as the first (" +
+               std::to_string(rows.front().size()) + ")");
+    for (double x : *v)
+      if (!std::isfinite(x)) fail(path, n, "every value must be finite");
+    if (rows.size() == WaypointParams::kMaxWaypoints)
+      fail(path, n,
+           "more than " + std::to_string(WaypointParams::kMaxWaypoints) + " rows is not allowed");
+    rows.push_back(std::move(*v));
+    line_of.push_back(n);
+  }
+  if (rows.size() < 2)
+    throw ConfigError(path + ": " + std::to_string(rows.size()) +
+                      " rows is not allowed: need at least 2");
+  return rows;
+}
+
+}  // namespace
+
+std::vector<PathRow> read_waypoints_csv(const std::string& path) {
+  std::vector<int> lines;
+  const auto rows = read_rows(path, 3, 4, "pn_m, pe_m, pd_m [, psi_rad]", lines);
+  std::vector<PathRow> out;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    PathRow r;
+    r.p_ned_m = Vec3(rows[i][0], rows[i][1], rows[i][2]);
+    if (rows[i].size() == 4) r.psi_rad = rows[i][3];
+    r.line = lines[i];
+    out.push_back(r);
+  }
+  return out;
+}
+
+std::vector<PathRow> read_samples_csv(const std::string& path) {
+  std::vector<int> lines;
+  const auto rows = read_rows(path, 5, 5, "t_s, pn_m, pe_m, pd_m, psi_rad", lines);
+  std::vector<PathRow> out;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    PathRow r;
+    r.t_s = rows[i][0];
+    r.p_ned_m = Vec3(rows[i][1], rows[i][2], rows[i][3]);
+    r.psi_rad = rows[i][4];
+    r.line = lines[i];
+    if (i > 0 && !(r.t_s > out.back().t_s))
+      fail(path, r.line,
+           "t_s = " + std::to_string(r.t_s) +
+               " is not allowed: times must increase (the row before has " +
+               std::to_string(out.back().t_s) + ")");
+    out.push_back(r);
+  }
+  return out;
+}
+
+WaypointParams samples_path(const std::vector<PathRow>& rows, const std::string& path) {
+  WaypointParams p;
+  p.waypoints_ned_m.clear();
+  p.heading.mode = HeadingProfile::Mode::kWaypoints;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const PathRow& r = rows[i];
+    if (!p.waypoints_ned_m.empty() && r.p_ned_m == p.waypoints_ned_m.back()) {
+      // Still at the point: the time there becomes its hold (the heading stays the first one).
+      p.constraints.back().hold_s += r.t_s - rows[i - 1].t_s;
+      continue;
+    }
+    if (i > 0) {
+      // A hold ends where the next sample leaves; the segment starts at the last sample there.
+      p.segment_s.push_back(r.t_s - rows[i - 1].t_s);
+    }
+    p.waypoints_ned_m.push_back(r.p_ned_m);
+    WaypointConstraint c;
+    c.psi_rad = r.psi_rad;
+    p.constraints.push_back(c);
+  }
+  if (p.waypoints_ned_m.size() < 2)
+    throw ConfigError(path + ": every sample is at one point: use trajectory.type=hover");
+  // A hold at the last point adds nothing (the path rests there anyway); the solver needs
+  // durations that are positive.
+  if (p.constraints.back().hold_s > 0.0) p.constraints.back().hold_s = 0.0;
+  return p;
+}
+
+}  // namespace flatflight::io
