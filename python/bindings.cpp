@@ -14,6 +14,7 @@
 #include "flatflight/core/flatness_map.h"
 #include "flatflight/core/lqr.h"
 #include "flatflight/planning/min_snap_trajectory.h"
+#include "flatflight/planning/waypoint_planner.h"
 #include "flatflight/core/rotation.h"
 #include "flatflight/core/tracking_controller.h"
 #include "flatflight/core/trajectories.h"
@@ -25,12 +26,120 @@ using namespace flatflight;
 
 namespace {
 
-HeadingProfile heading_from(const std::string& mode, double psi0, double rate) {
+HeadingProfile heading_from(const std::string& mode, double psi0, double rate,
+                            double min_speed = 0.1) {
   const auto parsed = parse_heading_mode(mode);
   if (!parsed)
     throw ConfigError("heading = '" + mode +
-                      "' is not allowed: use one of constant, rotating, rate");
-  return HeadingProfile{*parsed, psi0, rate};
+                      "' is not allowed: use one of constant, rotating, rate, waypoints, "
+                      "along_path");
+  return HeadingProfile{*parsed, psi0, rate, min_speed};
+}
+
+// One entry per waypoint: None (pass through) or a dict of stop, hold_s, velocity_ned_mps,
+// psi_rad, as in the configuration's map form.
+std::vector<WaypointConstraint> constraints_from(const py::object& constraints) {
+  std::vector<WaypointConstraint> out;
+  if (constraints.is_none()) return out;
+  for (const py::handle item : constraints) {
+    WaypointConstraint c;
+    if (!item.is_none()) {
+      const py::dict d = py::reinterpret_borrow<py::dict>(item);
+      for (const auto& kv : d) {
+        const std::string k = py::str(kv.first);
+        if (k == "stop")
+          c.stop = kv.second.cast<bool>();
+        else if (k == "hold_s")
+          c.hold_s = kv.second.cast<double>();
+        else if (k == "velocity_ned_mps")
+          c.velocity_ned_mps = kv.second.cast<Vec3>();
+        else if (k == "psi_rad")
+          c.psi_rad = kv.second.cast<double>();
+        else
+          throw ConfigError("constraints: unknown key '" + k +
+                            "'; allowed keys: stop, hold_s, velocity_ned_mps, psi_rad");
+      }
+    }
+    out.push_back(c);
+  }
+  return out;
+}
+
+// (N, 3) array of NED points [m].
+std::vector<Vec3> points_from(
+    const py::array_t<double, py::array::c_style | py::array::forcecast>& a) {
+  if (a.ndim() != 2 || a.shape(1) != 3)
+    throw ConfigError("waypoints_ned_m must be an (N, 3) array of NED points [m]");
+  std::vector<Vec3> out;
+  const auto A = a.unchecked<2>();
+  for (py::ssize_t i = 0; i < a.shape(0); ++i) out.emplace_back(A(i, 0), A(i, 1), A(i, 2));
+  return out;
+}
+
+py::array_t<double> points_to(const std::vector<Vec3>& points) {
+  py::array_t<double> a({static_cast<py::ssize_t>(points.size()), py::ssize_t{3}});
+  auto A = a.mutable_unchecked<2>();
+  for (std::size_t i = 0; i < points.size(); ++i)
+    for (int k = 0; k < 3; ++k) A(static_cast<py::ssize_t>(i), k) = points[i](k);
+  return a;
+}
+
+// The vehicle's limits: defaults, with any of mass_kg, gravity_mps2, max_thrust_N,
+// min_thrust_N, max_tilt_deg, max_yaw_rate_radps from a dict.
+VehicleParams vehicle_from(const py::object& vehicle) {
+  VehicleParams v;
+  if (vehicle.is_none()) return v;
+  for (const auto& kv : py::reinterpret_borrow<py::dict>(vehicle)) {
+    const std::string k = py::str(kv.first);
+    const double x = kv.second.cast<double>();
+    if (k == "mass_kg")
+      v.mass_kg = x;
+    else if (k == "gravity_mps2")
+      v.gravity_mps2 = x;
+    else if (k == "max_thrust_N")
+      v.max_thrust_N = x;
+    else if (k == "min_thrust_N")
+      v.min_thrust_N = x;
+    else if (k == "max_tilt_deg")
+      v.max_tilt_rad = x * kDegToRad;
+    else if (k == "max_yaw_rate_radps")
+      v.max_yaw_rate_radps = x;
+    else
+      throw ConfigError("vehicle: unknown key '" + k +
+                        "'; allowed keys: mass_kg, gravity_mps2, max_thrust_N, min_thrust_N, "
+                        "max_tilt_deg, max_yaw_rate_radps");
+  }
+  v.check();
+  return v;
+}
+
+PathLimits limits_from(double speed, double accel, double body_rate) {
+  PathLimits l;
+  l.max_speed_mps = speed;
+  l.max_accel_mps2 = accel;
+  l.max_body_rate_radps = body_rate;
+  return l;
+}
+
+py::dict report_dict(const FeasibilityReport& r) {
+  py::list peaks;
+  for (const auto& q : r.peaks) {
+    py::dict d;
+    d["quantity"] = q.quantity;
+    d["key"] = q.key;
+    d["unit"] = q.unit;
+    d["peak"] = q.peak;
+    d["t_s"] = q.t_s;
+    d["limit"] = q.limit;
+    d["within"] = q.within();
+    peaks.append(d);
+  }
+  py::dict d;
+  d["peaks"] = peaks;
+  d["feasible"] = r.feasible();
+  d["time_scale"] = r.time_scale;
+  d["table"] = r.table();
+  return d;
 }
 
 py::dict flat_output_dict(const FlatOutput& y) {
@@ -270,46 +379,113 @@ PYBIND11_MODULE(_flatflight, m) {
       "Minimum-snap path through NED waypoints [m], at rest at both ends; segment times [s] "
       "given, or distance / speed_mps [m/s]; constraints: per waypoint None or a dict of "
       "stop (bool), hold_s [s], velocity_ned_mps [m/s].")
-      .def(py::init([](const std::vector<Vec3>& waypoints_ned_m,
+      .def(py::init([](const py::array_t<double, py::array::c_style | py::array::forcecast>&
+                           waypoints_ned_m,
                        const std::vector<double>& segment_s, double speed_mps,
                        const std::string& heading, double psi0_rad, double heading_rate_radps,
-                       const py::object& constraints) {
+                       const py::object& constraints, double heading_min_speed_mps) {
              WaypointParams p;
-             p.waypoints_ned_m = waypoints_ned_m;
+             p.waypoints_ned_m = points_from(waypoints_ned_m);
              p.segment_s = segment_s;
              p.speed_mps = speed_mps;
-             p.heading = heading_from(heading, psi0_rad, heading_rate_radps);
-             if (!constraints.is_none()) {
-               // One entry per waypoint: None (pass through) or a dict of stop, hold_s,
-               // velocity_ned_mps, as in the configuration's map form.
-               for (const py::handle item : constraints) {
-                 WaypointConstraint c;
-                 if (!item.is_none()) {
-                   const py::dict d = py::reinterpret_borrow<py::dict>(item);
-                   for (const auto& kv : d) {
-                     const std::string k = py::str(kv.first);
-                     if (k == "stop")
-                       c.stop = kv.second.cast<bool>();
-                     else if (k == "hold_s")
-                       c.hold_s = kv.second.cast<double>();
-                     else if (k == "velocity_ned_mps")
-                       c.velocity_ned_mps = kv.second.cast<Vec3>();
-                     else
-                       throw ConfigError("constraints: unknown key '" + k +
-                                         "'; allowed keys: stop, hold_s, velocity_ned_mps");
-                   }
-                 }
-                 p.constraints.push_back(c);
-               }
-             }
+             p.heading = heading_from(heading, psi0_rad, heading_rate_radps, heading_min_speed_mps);
+             p.constraints = constraints_from(constraints);
              return std::make_shared<MinSnapTrajectory>(p);
            }),
            py::arg("waypoints_ned_m"), py::arg("segment_s") = std::vector<double>{},
            py::arg("speed_mps") = 0.5, py::arg("heading") = "constant", py::arg("psi0_rad") = 0.0,
-           py::arg("heading_rate_radps") = 0.0, py::arg("constraints") = py::none())
+           py::arg("heading_rate_radps") = 0.0, py::arg("constraints") = py::none(),
+           py::arg("heading_min_speed_mps") = 0.1)
       .def_property_readonly("knot_times_s", &MinSnapTrajectory::knot_times_s,
                              "times the waypoints are reached [s]")
+      .def_property_readonly("segment_s", &MinSnapTrajectory::segment_s,
+                             "durations of the segments, holds included [s]")
+      .def_property_readonly("snap_cost_gradient", &MinSnapTrajectory::snap_cost_gradient,
+                             "d snap_cost / d T_i per segment [m^2/s^8]")
       .def("snap_cost", &MinSnapTrajectory::snap_cost, "integral of squared snap [m^2/s^7]");
+
+  m.def(
+      "plan_waypoints",
+      [](const py::array_t<double, py::array::c_style | py::array::forcecast>& waypoints_ned_m,
+         const py::object& constraints, const std::vector<double>& segment_s, double speed_mps,
+         const std::string& heading, double psi0_rad, double heading_min_speed_mps,
+         const py::object& time_allocation, double time_weight, double max_speed_mps,
+         double max_accel_mps2, double max_body_rate_radps, double corridor_m,
+         const py::object& vehicle) {
+        WaypointPlanParams params;
+        params.path.waypoints_ned_m = points_from(waypoints_ned_m);
+        params.path.constraints = constraints_from(constraints);
+        params.path.segment_s = segment_s;
+        params.path.speed_mps = speed_mps;
+        params.path.heading = heading_from(heading, psi0_rad, 0.0, heading_min_speed_mps);
+        params.corridor_m = corridor_m;
+        const PathLimits limits = limits_from(max_speed_mps, max_accel_mps2, max_body_rate_radps);
+        if (!time_allocation.is_none()) {
+          const std::string mode = py::str(time_allocation);
+          TimeAllocationParams a;
+          if (mode == "weighted")
+            a.objective = TimeAllocationParams::Objective::kWeighted;
+          else if (mode != "fastest")
+            throw ConfigError("time_allocation = '" + mode +
+                              "' is not allowed: use None, 'fastest' or 'weighted'");
+          a.time_weight = time_weight;
+          a.limits = limits;
+          params.allocation = a;
+        }
+        const VehicleParams v = vehicle_from(vehicle);
+        WaypointPlan plan;
+        {
+          py::gil_scoped_release release;
+          plan = plan_waypoints(params, v);
+        }
+        auto traj = std::make_shared<MinSnapTrajectory>(plan.path);
+        py::dict d;
+        d["trajectory"] = traj;
+        d["waypoints_ned_m"] = points_to(plan.path.waypoints_ned_m);
+        d["segment_s"] = py::array_t<double>(static_cast<py::ssize_t>(plan.path.segment_s.size()),
+                                             plan.path.segment_s.data());
+        py::array_t<bool> inserted(static_cast<py::ssize_t>(plan.inserted.size()));
+        for (std::size_t i = 0; i < plan.inserted.size(); ++i)
+          inserted.mutable_at(static_cast<py::ssize_t>(i)) = plan.inserted[i];
+        d["inserted"] = inserted;
+        d["duration_s"] = traj->period_s();
+        d["snap_cost"] = traj->snap_cost();
+        d["max_corridor_distance_m"] = plan.max_corridor_distance_m;
+        d["report"] = report_dict(feasibility_report(*traj, v, 0.0, traj->period_s(), 0.01, limits));
+        return d;
+      },
+      py::arg("waypoints_ned_m"), py::arg("constraints") = py::none(),
+      py::arg("segment_s") = std::vector<double>{}, py::arg("speed_mps") = 0.5,
+      py::arg("heading") = "constant", py::arg("psi0_rad") = 0.0,
+      py::arg("heading_min_speed_mps") = 0.1, py::arg("time_allocation") = py::none(),
+      py::arg("time_weight") = 1.0, py::arg("max_speed_mps") = NAN,
+      py::arg("max_accel_mps2") = NAN, py::arg("max_body_rate_radps") = NAN,
+      py::arg("corridor_m") = NAN, py::arg("vehicle") = py::none(),
+      "Plans a minimum-snap path: time_allocation None (segment_s or speed_mps), 'fastest' or "
+      "'weighted' (time_weight [m^2/s^8]) under the vehicle's limits (dict: mass_kg, "
+      "max_thrust_N, min_thrust_N, max_tilt_deg, max_yaw_rate_radps) and max_speed_mps, "
+      "max_accel_mps2, max_body_rate_radps; corridor_m [m] around the straight polygon. "
+      "Returns a dict: trajectory, waypoints_ned_m (N, 3), segment_s, inserted (bool, N), "
+      "duration_s, snap_cost, max_corridor_distance_m, report (as check()).");
+
+  m.def(
+      "check",
+      [](const Trajectory& trajectory, double t0_s, const py::object& t1_s, double dt_s,
+         const py::object& vehicle, double max_speed_mps, double max_accel_mps2,
+         double max_body_rate_radps) {
+        const double t1 = t1_s.is_none() ? trajectory.period_s() : t1_s.cast<double>();
+        if (!(dt_s > 0.0) || !(t1 >= t0_s) || (t1 - t0_s) / dt_s > 1e8)
+          throw ConfigError("check: need dt_s > 0, t1_s >= t0_s and at most 1e8 samples");
+        return report_dict(feasibility_report(trajectory, vehicle_from(vehicle), t0_s, t1, dt_s,
+                                              limits_from(max_speed_mps, max_accel_mps2,
+                                                          max_body_rate_radps)));
+      },
+      py::arg("trajectory"), py::arg("t0_s") = 0.0, py::arg("t1_s") = py::none(),
+      py::arg("dt_s") = 0.01, py::arg("vehicle") = py::none(), py::arg("max_speed_mps") = NAN,
+      py::arg("max_accel_mps2") = NAN, py::arg("max_body_rate_radps") = NAN,
+      "The peak of every limited quantity of the trajectory's feed-forward on [t0_s, t1_s] "
+      "(default: one period) every dt_s: a dict of peaks (quantity, key, unit, peak, t_s, limit, "
+      "within), feasible, time_scale (the exact slow-down that makes it feasible), table.");
 
   m.def(
       "reference_state",

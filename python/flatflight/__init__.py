@@ -21,8 +21,10 @@ from ._flatflight import (  # noqa: F401
     LqrError,
     MinSnapTrajectory,
     Trajectory,
+    check,
     feed_forward,
     lqr,
+    plan_waypoints,
     reference_input,
     reference_state,
     thrust_acceleration,
@@ -34,8 +36,8 @@ from . import _flatflight
 
 __all__ = [
     "Circle", "ConfigError", "Error", "FigureEight", "Hover", "InfeasibleTrajectoryError",
-    "LqrError", "MinSnapTrajectory", "Trajectory", "TrackingController", "config_yaml",
-    "design_gains", "feed_forward", "fly", "lqr", "reference_input", "reference_state",
+    "LqrError", "MinSnapTrajectory", "Trajectory", "TrackingController", "check", "config_yaml",
+    "design_gains", "feed_forward", "fly", "lqr", "plan_waypoints", "reference_input", "reference_state",
     "thrust_acceleration", "thrust_attitude_from_acceleration", "wrap_angle", "yaw_rate_command",
 ]
 
