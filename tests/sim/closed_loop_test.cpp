@@ -154,6 +154,30 @@ TEST(ClosedLoop, TheRectangleWithStopsIsFlownWithinFiveCentimetres) {
   EXPECT_LE(p.summary.saturated_fraction, 0.0);
 }
 
+TEST(ClosedLoop, ThePlannedRectangleOfConfigRectangleYamlIsFlownWithinFiveCentimetres) {
+  // config/rectangle.yaml: the stops of the test above, segment times chosen by the planner to
+  // 1 m/s and 1.5 m/s^2 (16.1 s instead of 12 s at 0.5 m/s). Measured 0.0369 m max from the
+  // settling start on; peak speed 1.003 m/s flown.
+  const std::string rect =
+      "trajectory.waypoints_ned_m=[{position_ned_m: [0, 0, -1.5], stop: true}, "
+      "{position_ned_m: [2, 0, -1.5], stop: true}, {position_ned_m: [2, 1, -1.5], stop: true}, "
+      "{position_ned_m: [0, 1, -1.5], stop: true}, {position_ned_m: [0, 0, -1.5], stop: true}]";
+  const FlightResult p =
+      fly({"trajectory.type=waypoints", rect, "trajectory.time_allocation=fastest",
+           "trajectory.max_speed_mps=1.0", "trajectory.max_accel_mps2=1.5"});
+  ASSERT_FALSE(p.diverged) << p.message;
+  EXPECT_LE(p.summary.max_abs_error_m.norm3d, 0.05);
+  EXPECT_LE(p.summary.max_abs_error_m.norm3d, kRegression * 0.0369);
+  EXPECT_LE(p.summary.saturated_fraction, 0.0);
+  // The reference never leaves the edges (a stop at every corner makes each edge straight).
+  for (const auto& row : p.log) {
+    const Vec3 r = row.x_ref.head<3>();
+    const double off_edge = std::min(std::min(std::abs(r.x()), std::abs(r.x() - 2.0)),
+                                     std::min(std::abs(r.y()), std::abs(r.y() - 1.0)));
+    EXPECT_LE(off_edge, 1e-9);
+  }
+}
+
 TEST(ClosedLoop, HeadingTrackedThroughManyTurnsWithoutSpikeAtTheWrap) {
   // 1.2 rad/s for 60 s: more than 11 full turns, crossing +-pi 11 times.
   const std::vector<std::string> spin = {"trajectory.type=hover", "trajectory.heading=rate",
