@@ -196,15 +196,12 @@ FeasibilityReport feasibility_report(const Trajectory& trajectory, const Vehicle
                      limits.max_accel_mps2};
   FeasibilityReport r;
   double s_star = std::numeric_limits<double>::infinity();
-  std::vector<FlatOutput> samples;
-  samples.reserve(static_cast<std::size_t>(n + 1));
   auto raise = [](QuantityPeak& q, double value, double t) {
     if (value > q.peak) q.peak = value, q.t_s = t;
   };
   for (long i = 0; i <= n; ++i) {
     const double t = t0 + static_cast<double>(i) * dt;
     const FlatOutput y = trajectory.sample(t);
-    samples.push_back(y);
     const FeedForward ff = feed_forward(y, v.mass_kg, v.gravity_mps2);
     if (ff.status != MapStatus::kOk && !r.singular) r.singular = violation_at(y, t, v);
     raise(thrust_max, ff.command.thrust_N, t);
@@ -229,7 +226,8 @@ FeasibilityReport feasibility_report(const Trajectory& trajectory, const Vehicle
   }
   auto fits = [&](double k) {
     for (long i = 0; i <= n; ++i)
-      if (violation_at(slowed(samples[static_cast<std::size_t>(i)], k),
+      // Sampled again rather than stored: memory stays O(1) for a 1e9-sample report.
+      if (violation_at(slowed(trajectory.sample(t0 + static_cast<double>(i) * dt), k),
                        t0 + static_cast<double>(i) * dt, v, limits))
         return false;
     return true;

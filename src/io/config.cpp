@@ -533,7 +533,13 @@ void parse_simulation(Section s, sim::SimulationParams& p, const TrajectoryConfi
   s.number("divergence_limit_m", p.divergence_limit_m);
   s.boolean("force", p.force);
   s.finish();
-  check(p.validate(), "simulation.");
+  // A path longer than a flight may be (a 100,000-waypoint plan) is still a valid trajectory
+  // to plan and check: its defaulted duration is refused when it is flown (the simulator
+  // validates again), not here.
+  const bool defaulted = !s.has("duration_s") && !s.has("laps");
+  const std::string problem = p.validate();
+  if (!problem.empty() && !(defaulted && problem.rfind("duration_s", 0) == 0))
+    check(problem, "simulation.");
 }
 
 // Sets root[a][b]...[z] = value, creating sections on the way.

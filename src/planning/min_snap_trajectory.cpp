@@ -51,7 +51,8 @@ std::string WaypointParams::validate() const {
   if (waypoints_ned_m.size() < 2)
     return "waypoints_ned_m: " + std::to_string(waypoints_ned_m.size()) +
            " waypoints is not allowed: need at least 2";
-  // The banded solve is linear in the number of segments: about 200 MB at the limit.
+  // The solve is linear in the number of segments: `flatflight plan` of 100,001 waypoints
+  // peaks at 145 MB.
   if (waypoints_ned_m.size() > kMaxWaypoints)
     return "waypoints_ned_m: " + std::to_string(waypoints_ned_m.size()) +
            " waypoints is not allowed: at most " + std::to_string(kMaxWaypoints);

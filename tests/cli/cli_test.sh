@@ -94,6 +94,15 @@ PLAN=(--set trajectory.type=waypoints --set trajectory.time_allocation=fastest
   && grep -q "segment_s chosen by time_allocation=fastest" "$TMP/planned.yaml" \
   && ok "plan: the planned config replays as it was planned, times to the last digit" \
   || bad "planned config replay"
+# A path longer than a flight may last is still planned and checked; flying it is refused.
+awk 'BEGIN { print "pn_m,pe_m,pd_m"; for (i = 0; i < 12000; i++) printf "%.4f,%.4f,-1\n", cos(0.7 * i), sin(1.3 * i) }' \
+  >"$TMP/long.csv"
+"$BIN" plan --set trajectory.type=waypoints --set trajectory.waypoints_file="$TMP/long.csv" \
+  --set trajectory.speed_mps=1 | grep -q "^plan: 12000 waypoints" \
+  && ok "plan: 12,000 waypoints (a path longer than a flight) are planned" || bad "plan of a long path"
+expect_error "fly: a path longer than a flight" "at most 1e6 logged control steps" \
+  fly --out "$TMP/long" --set trajectory.type=waypoints --set trajectory.waypoints_file="$TMP/long.csv" \
+  --set trajectory.speed_mps=1
 expect_error "plan: not a waypoint path" "plan needs trajectory.type=waypoints" plan
 expect_error "plan: segment_s and time_allocation" "is chosen by trajectory.time_allocation" \
   plan --set trajectory.type=waypoints --set trajectory.time_allocation=fastest --set "trajectory.segment_s=[1,1,1,1]"

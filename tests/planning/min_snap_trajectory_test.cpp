@@ -256,7 +256,7 @@ double kkt_min_snap_cost(const WaypointParams& p, std::optional<Vec3> v_knot1 = 
   return (x.transpose() * Q * x).trace();
 }
 
-TEST(MinSnap, TheBandedSolveIsTheOptimumOfAnIndependentConstrainedSolve) {
+TEST(MinSnap, TheLinearTimeSolveIsTheOptimumOfAnIndependentConstrainedSolve) {
   for (std::uint64_t seed = 1; seed <= 20; ++seed) {
     const WaypointParams p = random_path(seed, 2 + static_cast<int>(seed % 7));
     const double planned = MinSnapTrajectory(p).snap_cost();
