@@ -54,6 +54,7 @@ add_library(flatflight_core
   src/core/trajectories.cpp
   src/core/vehicle_params.cpp
   src/core/flatness_map.cpp
+  src/core/full_flatness_map.cpp
   src/core/control_model.cpp
   src/core/lqr.cpp
   src/core/tracking_controller.cpp

@@ -41,6 +41,12 @@ MUTATIONS = [
     ("src/planning/along_path.cpp", "? kTwoPi : -kTwoPi;", "? -kTwoPi : kTwoPi;")]),
   ("along_path: heading acceleration with the quotient rule's sign flipped", [
     ("src/planning/along_path.cpp", "h.accel = (dc * q - c * dq)", "h.accel = (dc * q + c * dq)")]),
+  ("full flatness map: p' with the wrong sign of q r", [
+    ("src/core/full_flatness_map.cpp", "/ c + q * r;", "/ c - q * r;")]),
+  ("full flatness map: r' without its A' term", [
+    ("src/core/full_flatness_map.cpp", " - r * A_dot) / A;", ") / A;")]),
+  ("full flatness map: the torque without the gyroscopic term", [
+    ("src/core/full_flatness_map.cpp", " + out.omega_b_radps.cross(J * out.omega_b_radps);", ";")]),
   ("feasibility fix: thrust and tilt scale as 1/k instead of 1/k^2", [
     ("src/core/feasibility.cpp", "double k = s_star >= 1.0 ? 1.0 : 1.0 / std::sqrt(s_star);",
      "double k = s_star >= 1.0 ? 1.0 : 1.0 / s_star;")]),

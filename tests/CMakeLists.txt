@@ -13,6 +13,7 @@ flatflight_test(core_tests
   core/rotation_test.cpp
   core/trajectories_test.cpp
   core/flatness_map_test.cpp
+  core/full_flatness_map_test.cpp
   core/lqr_test.cpp
   core/feasibility_test.cpp
   core/validation_test.cpp

@@ -127,3 +127,78 @@ TEST(Plant, RungeKuttaWithTheMotorsMatchesAFineStepReference) {
 
 }  // namespace
 }  // namespace flatflight::sim
+
+#include "flatflight/core/full_flatness_map.h"
+#include "flatflight/core/trajectories.h"
+
+namespace flatflight::sim {
+namespace {
+
+TEST(RigidBody, TheFullFeedForwardFliesTheReferenceOpenLoop) {
+  // The thrust and torque of full_feed_forward, applied open loop to the rigid body (RK4 at
+  // 1 kHz, no controller, no disturbance) from the reference state, follow the aggressive
+  // figure eight's reference attitude for a whole lap: the torque is exactly what the body
+  // needs (Euler's equation with Jxz), the thrust what the translation needs.
+  RigidBodyParams p;
+  p.mass_kg = 0.8;
+  p.Jx_kgm2 = 0.004;
+  p.Jy_kgm2 = 0.005;
+  p.Jz_kgm2 = 0.008;
+  p.Jxz_kgm2 = 0.0005;
+  const GammaTerms G = gamma_terms(p);
+  Mat3 J;
+  J << p.Jx_kgm2, 0, -p.Jxz_kgm2, 0, p.Jy_kgm2, 0, -p.Jxz_kgm2, 0, p.Jz_kgm2;
+  FigureEightParams f;
+  f.alpha_m = 5.0;
+  f.beta_m = 5.0;
+  f.gamma_m = 0.0;
+  f.lap_s = 6.2832;
+  f.heading.mode = HeadingProfile::Mode::kRotating;
+  const FigureEight eight(f);
+  auto ff = [&](double t) {
+    return full_feed_forward(eight.sample(t), p.mass_kg, p.gravity_mps2, J);
+  };
+  RigidBodyState s;
+  const FullFeedForward f0 = ff(0.0);
+  s.p_ned_m = eight.sample(0.0).p_ned_m;
+  s.v_ned_mps = eight.sample(0.0).v_ned_mps;
+  s.q_ib = f0.q_ib;
+  s.omega_b_radps = f0.omega_b_radps;
+  auto deriv = [&](const RigidBodyState& x, double t) {
+    const FullFeedForward u = ff(t);
+    return rigid_body_derivative(p, G, x, x.q_ib.toRotationMatrix(), u.thrust_N, Vec3::Zero(),
+                                 u.torque_b_Nm);
+  };
+  auto add = [](RigidBodyState x, const RigidBodyDerivative& d, double h) {
+    x.p_ned_m += h * d.p_dot;
+    x.v_ned_mps += h * d.v_dot;
+    x.q_ib.coeffs() += h * Eigen::Vector4d(d.q_dot(1), d.q_dot(2), d.q_dot(3), d.q_dot(0));
+    x.q_ib.normalize();
+    x.omega_b_radps += h * d.omega_dot;
+    return x;
+  };
+  const double h = 1e-3;
+  const int steps = static_cast<int>(std::round(f.lap_s / h));
+  double worst_angle = 0.0;
+  for (int i = 0; i < steps; ++i) {
+    const double t = i * h;
+    const auto k1 = deriv(s, t);
+    const auto k2 = deriv(add(s, k1, h / 2), t + h / 2);
+    const auto k3 = deriv(add(s, k2, h / 2), t + h / 2);
+    const auto k4 = deriv(add(s, k3, h), t + h);
+    RigidBodyDerivative sum;
+    sum.p_dot = (k1.p_dot + 2 * k2.p_dot + 2 * k3.p_dot + k4.p_dot) / 6;
+    sum.v_dot = (k1.v_dot + 2 * k2.v_dot + 2 * k3.v_dot + k4.v_dot) / 6;
+    sum.q_dot = (k1.q_dot + 2 * k2.q_dot + 2 * k3.q_dot + k4.q_dot) / 6;
+    sum.omega_dot = (k1.omega_dot + 2 * k2.omega_dot + 2 * k3.omega_dot + k4.omega_dot) / 6;
+    s = add(s, sum, h);
+    worst_angle = std::max(worst_angle, s.q_ib.angularDistance(ff(t + h).q_ib));
+  }
+  // Measured 3.9e-11 rad and 2.3e-9 m (RK4's own error); the bound is 1e-6 rad.
+  EXPECT_LE(worst_angle, 1e-6);
+  EXPECT_LE(worst_angle, 4e-10);
+  EXPECT_LE((s.p_ned_m - eight.sample(steps * h).p_ned_m).norm(), 2.5e-8);
+}
+
+}  // namespace
+}  // namespace flatflight::sim

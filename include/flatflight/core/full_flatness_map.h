@@ -1,0 +1,49 @@
+#pragma once
+// The full flatness map: from the flat output and its derivatives up to snap, the reference
+// attitude as a quaternion, the body rates, the body angular accelerations, the torque that
+// makes the rigid body follow them, and the collective thrust and its rate (Mellinger & Kumar
+// 2011, written for NED/FRD and ZYX yaw; see docs/notation.md).
+//
+// With t = a - g e3 the mass-normalised thrust acceleration [m/s^2] and c = |t|:
+//   z_b = -t / c (thrust along body -z),  y_c = (-sin psi, cos psi, 0),
+//   x_b = y_c x z_b / |y_c x z_b|,  y_b = z_b x x_b,  R_ib = [x_b y_b z_b],
+// which keeps x_b in the vertical plane of the heading, so that the ZYX yaw of R_ib is psi.
+// Differentiating t = -c z_b with z_b' = q x_b - p y_b (body rates omega_b = (p, q, r)):
+//   c' = -z_b.j,  p = y_b.j / c,  q = -x_b.j / c,
+// and again with x_b' = r y_b - q z_b, y_b' = -r x_b + p z_b:
+//   p' = (y_b.s - 2 c' p) / c + q r,  q' = -(x_b.s + 2 c' q) / c - p r.
+// The yaw rate follows from keeping x_b.y_c = 0: with A = y_b.y_c, B = z_b.y_c, C = x_b.x_c,
+//   r A = q B + psi' C,   r' A = q' B + q B' + psi'' C + psi' C' - r A',
+//   A' = p B - psi' (y_b.x_c),  B' = -p A - psi' (z_b.x_c),  C' = r (y_b.x_c) - q (z_b.x_c).
+// The torque is tau = J omega' + omega x J omega (the rigid body's Euler equation) and the
+// thrust T = m c, T' = m c'.
+//
+// Singular cases, reported by MapStatus and never as NaN: free fall (c below
+// kFreeFallAccel_mps2: no thrust direction) and a roll of +-90 deg (A, the cosine of the
+// roll, below kMinCosRoll: the heading does not fix x_b). Then the attitude is the level
+// attitude at heading psi and every rate is zero.
+
+#include <Eigen/Geometry>
+
+#include "flatflight/core/flat_output.h"
+#include "flatflight/core/flatness_map.h"
+
+namespace flatflight {
+
+struct FullFeedForward {
+  double thrust_N = 0.0;                                     ///< collective thrust T [N]
+  double thrust_rate_Nps = 0.0;                              ///< T' [N/s]
+  Eigen::Quaterniond q_ib = Eigen::Quaterniond::Identity();  ///< body (FRD) -> NED
+  Mat3 R_ib = Mat3::Identity();                              ///< the same rotation as a matrix
+  Vec3 omega_b_radps = Vec3::Zero();                         ///< body rates (p, q, r) [rad/s]
+  Vec3 omega_dot_b_radps2 = Vec3::Zero();  ///< body angular acceleration [rad/s^2]
+  Vec3 torque_b_Nm = Vec3::Zero();         ///< J omega' + omega x J omega [N m]
+  MapStatus status = MapStatus::kOk;
+};
+
+/// Precondition: mass_kg > 0, J_b_kgm2 symmetric (the body's inertia about its centre of
+/// mass, FRD axes). Does not allocate.
+FullFeedForward full_feed_forward(const FlatOutput& y, double mass_kg, double gravity_mps2,
+                                  const Mat3& J_b_kgm2);
+
+}  // namespace flatflight

@@ -1,0 +1,57 @@
+#include "flatflight/core/full_flatness_map.h"
+
+#include <cmath>
+
+#include "flatflight/core/rotation.h"
+
+namespace flatflight {
+
+FullFeedForward full_feed_forward(const FlatOutput& y, double mass_kg, double gravity_mps2,
+                                  const Mat3& J) {
+  FullFeedForward out;
+  const double psi = y.psi_rad, cpsi = std::cos(psi), spsi = std::sin(psi);
+  const Vec3 x_c(cpsi, spsi, 0.0), y_c(-spsi, cpsi, 0.0);
+  const Vec3 t = y.a_ned_mps2 - gravity_mps2 * Vec3::UnitZ();
+  const double c = t.norm();
+  auto level = [&](MapStatus status) {
+    out.R_ib = rotation_z(psi);
+    out.q_ib = Eigen::Quaterniond(out.R_ib);
+    out.thrust_N = mass_kg * c;
+    out.status = status;
+    return out;
+  };
+  if (c < kFreeFallAccel_mps2) return level(MapStatus::kFreeFall);
+  const Vec3 z_b = -t / c;
+  const Vec3 n = y_c.cross(z_b);
+  if (n.norm() < kMinCosRoll) return level(MapStatus::kRollSingular);
+  const Vec3 x_b = n / n.norm();
+  const Vec3 y_b = z_b.cross(x_b);
+  out.R_ib.col(0) = x_b;
+  out.R_ib.col(1) = y_b;
+  out.R_ib.col(2) = z_b;
+  out.q_ib = Eigen::Quaterniond(out.R_ib).normalized();
+
+  const Vec3& j = y.j_ned_mps3;
+  const Vec3& s = y.s_ned_mps4;
+  const double c_dot = -z_b.dot(j);
+  const double p = y_b.dot(j) / c, q = -x_b.dot(j) / c;
+  const double A = y_b.dot(y_c), B = z_b.dot(y_c), C = x_b.dot(x_c);
+  const double psi_dot = y.psi_rate_radps, psi_ddot = y.psi_accel_radps2;
+  const double r = (q * B + psi_dot * C) / A;
+  const double p_dot = (y_b.dot(s) - 2.0 * c_dot * p) / c + q * r;
+  const double q_dot = -(x_b.dot(s) + 2.0 * c_dot * q) / c - p * r;
+  const double ybxc = y_b.dot(x_c), zbxc = z_b.dot(x_c);
+  const double A_dot = p * B - psi_dot * ybxc;
+  const double B_dot = -p * A - psi_dot * zbxc;
+  const double C_dot = r * ybxc - q * zbxc;
+  const double r_dot = (q_dot * B + q * B_dot + psi_ddot * C + psi_dot * C_dot - r * A_dot) / A;
+
+  out.omega_b_radps = Vec3(p, q, r);
+  out.omega_dot_b_radps2 = Vec3(p_dot, q_dot, r_dot);
+  out.torque_b_Nm = J * out.omega_dot_b_radps2 + out.omega_b_radps.cross(J * out.omega_b_radps);
+  out.thrust_N = mass_kg * c;
+  out.thrust_rate_Nps = mass_kg * c_dot;
+  return out;
+}
+
+}  // namespace flatflight
