@@ -31,7 +31,8 @@ flatflight_test(sim_tests
   sim/mixer_test.cpp
   sim/attitude_controller_test.cpp
   sim/environment_test.cpp
-  sim/closed_loop_test.cpp)
+  sim/closed_loop_test.cpp
+  sim/vehicle_presets_test.cpp)
 flatflight_test(io_tests io/config_test.cpp io/flight_report_test.cpp io/path_file_test.cpp)
 flatflight_test(bridge_tests bridge/mavlink_attitude_target_test.cpp)
 target_link_libraries(bridge_tests PRIVATE flatflight_bridge)

@@ -1,5 +1,6 @@
 #include "flatflight/io/config.h"
 
+#include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
 #include <charconv>
@@ -13,6 +14,7 @@
 #include "flatflight/core/tracking_controller.h"
 #include "flatflight/io/path_file.h"
 #include "flatflight/sim/attitude_controller.h"
+#include "flatflight/sim/vehicle_presets.h"
 
 namespace flatflight::io {
 namespace {
@@ -148,17 +150,30 @@ void check(const std::string& message, const std::string& prefix) {
 }
 
 void parse_vehicle(Section s, sim::VehicleModel& v) {
+  // A preset first; every other key overrides it. Changing the mass or the rotors without
+  // giving the inertia takes the point-mass model's inertia (vehicle_presets.h), not the
+  // preset's.
+  std::string preset = v.preset;
+  s.text("preset", preset);
+  v = sim::vehicle_preset(preset);
+  const bool reshaped =
+      s.has("mass_kg") || s.has("airframe") || s.has("arm_length_m") || s.has("rotors");
+  const bool inertia_given =
+      s.has("Jx_kgm2") || s.has("Jy_kgm2") || s.has("Jz_kgm2") || s.has("Jxz_kgm2");
   s.number("mass_kg", v.body.mass_kg);
   s.number("gravity_mps2", v.body.gravity_mps2);
   s.number("Jx_kgm2", v.body.Jx_kgm2);
   s.number("Jy_kgm2", v.body.Jy_kgm2);
   s.number("Jz_kgm2", v.body.Jz_kgm2);
   s.number("Jxz_kgm2", v.body.Jxz_kgm2);
-  std::string airframe = "hexa_x";
-  double arm = 0.3;
-  s.text("airframe", airframe);
-  s.number("arm_length_m", arm);
-  v.airframe.rotors = sim::rotor_layout(airframe, arm);
+  if (s.has("airframe") || s.has("arm_length_m")) {
+    std::string airframe = v.preset == "hexa_paper" ? "hexa_x" : "quad_x";
+    double arm = 0.0;
+    for (const auto& r : v.airframe.rotors) arm = std::max(arm, r.position_b_m.head<2>().norm());
+    s.text("airframe", airframe);
+    s.number("arm_length_m", arm);
+    v.airframe.rotors = sim::rotor_layout(airframe, arm);
+  }
   if (s.has("rotors")) {
     const YAML::Node list = s.raw("rotors");
     if (!list.IsSequence())
@@ -194,6 +209,8 @@ void parse_vehicle(Section s, sim::VehicleModel& v) {
   a.number("yaw_rate_bandwidth_radps", v.attitude.yaw_rate_bandwidth_radps);
   a.finish();
   s.finish();
+  if (reshaped && !inertia_given && v.body.mass_kg > 0.0 && v.airframe.validate().empty())
+    sim::set_point_mass_inertia(v.body, v.airframe.rotors);
   check(v.validate(), "vehicle.");
 }
 
@@ -811,6 +828,12 @@ std::string dump_config(const Config& c) {
   emit(e, "scenario", c.scenario.name);
   e << YAML::Key << "vehicle" << YAML::Value << YAML::BeginMap;
   const auto& v = c.vehicle;
+  const sim::VehicleDerived d = sim::derived_quantities(v);
+  emit(e, "preset", v.preset);
+  e << YAML::Comment(fmt::format(
+      "derived: thrust-to-weight {:.3g}, hover rotor speed {:.4g} rad/s, hover throttle {:.3g} "
+      "of max thrust ({:.3g} of max speed)",
+      d.thrust_to_weight, d.hover_speed_radps, d.hover_thrust_fraction, d.hover_speed_fraction));
   emit(e, "mass_kg", v.body.mass_kg);
   emit(e, "gravity_mps2", v.body.gravity_mps2);
   emit(e, "Jx_kgm2", v.body.Jx_kgm2);

@@ -21,6 +21,7 @@ namespace flatflight::sim {
 
 /// The physical vehicle.
 struct VehicleModel {
+  std::string preset = "hexa_paper";  ///< the preset it started from (vehicle_presets.h)
   RigidBodyParams body;
   AirframeParams airframe;
   AttitudeControllerParams attitude;
