@@ -47,6 +47,8 @@ MUTATIONS = [
     ("src/core/full_flatness_map.cpp", " - r * A_dot) / A;", ") / A;")]),
   ("full flatness map: the torque without the gyroscopic term", [
     ("src/core/full_flatness_map.cpp", " + out.omega_b_radps.cross(J * out.omega_b_radps);", ";")]),
+  ("latency compensation predicting backwards", [
+    ("src/core/latency_compensation.cpp", "  return x + shift;", "  return x - shift;")]),
   ("feasibility fix: thrust and tilt scale as 1/k instead of 1/k^2", [
     ("src/core/feasibility.cpp", "double k = s_star >= 1.0 ? 1.0 : 1.0 / std::sqrt(s_star);",
      "double k = s_star >= 1.0 ? 1.0 : 1.0 / s_star;")]),

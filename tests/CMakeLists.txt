@@ -14,6 +14,7 @@ flatflight_test(core_tests
   core/trajectories_test.cpp
   core/flatness_map_test.cpp
   core/full_flatness_map_test.cpp
+  core/latency_compensation_test.cpp
   core/lqr_test.cpp
   core/feasibility_test.cpp
   core/validation_test.cpp

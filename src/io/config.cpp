@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "flatflight/core/errors.h"
+#include "flatflight/core/latency_compensation.h"
 #include "flatflight/core/se3_controller.h"
 #include "flatflight/core/tracking_controller.h"
 #include "flatflight/io/path_file.h"
@@ -467,6 +468,10 @@ void parse_controller(Section s, ControllerConfig& c, const sim::VehicleModel& v
   s.vec3("integrator_limit_position", p.integrator_limit_position);
   s.vec3("drag_compensation_b_per_s", p.drag_compensation_b_per_s);
   s.number("integrator_limit_heading", p.integrator_limit_heading);
+  s.number("latency_compensation_s", c.latency_compensation_s);
+  if (!(c.latency_compensation_s >= 0.0 && c.latency_compensation_s <= 1.0))
+    fail(s.key("latency_compensation_s"), std::to_string(c.latency_compensation_s),
+         "must be in [0, 1] s (0: none)");
   p.tilt_lead_s = sim::design_attitude_gains(v.attitude, v.airframe.motor_tau_s).lag_s();
   p.thrust_lead_s = v.airframe.motor_tau_s;
   for (const char* k : {"tilt_lead_s", "thrust_lead_s"})
@@ -739,7 +744,8 @@ std::unique_ptr<Trajectory> make_trajectory(const TrajectoryConfig& c) {
   return std::make_unique<FigureEight>(c.figure_eight);
 }
 
-std::unique_ptr<PositionController> make_controller(const Config& c, const Trajectory& t) {
+namespace {
+std::unique_ptr<PositionController> make_bare_controller(const Config& c, const Trajectory& t) {
   const VehicleParams believed = c.vehicle.controller_view(c.scenario.mismatch);
   switch (c.controller.type) {
     case ControllerType::kPid:
@@ -753,6 +759,14 @@ std::unique_ptr<PositionController> make_controller(const Config& c, const Traje
       break;
   }
   return std::make_unique<TrackingController>(believed, c.controller.lqr, t);
+}
+}  // namespace
+
+std::unique_ptr<PositionController> make_controller(const Config& c, const Trajectory& t) {
+  auto bare = make_bare_controller(c, t);
+  if (c.controller.latency_compensation_s == 0.0) return bare;
+  return std::make_unique<LatencyCompensatedController>(std::move(bare), t,
+                                                        c.controller.latency_compensation_s);
 }
 
 namespace {
@@ -939,6 +953,7 @@ std::string dump_config(const Config& c) {
   emit_vec(e, "integrator_limit_position", p.integrator_limit_position);
   emit(e, "integrator_limit_heading", p.integrator_limit_heading);
   emit_vec(e, "drag_compensation_b_per_s", p.drag_compensation_b_per_s);
+  emit(e, "latency_compensation_s", c.controller.latency_compensation_s);
   emit(e, "tilt_lead_s", p.tilt_lead_s);
   emit(e, "thrust_lead_s", p.thrust_lead_s);
   e << YAML::Key << "pid" << YAML::Value << YAML::BeginMap;

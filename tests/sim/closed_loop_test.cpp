@@ -178,6 +178,26 @@ TEST(ClosedLoop, ThePlannedRectangleOfConfigRectangleYamlIsFlownWithinFiveCentim
   }
 }
 
+TEST(ClosedLoop, LatencyCompensationRemovesTheErrorOfAPureDelay) {
+  // Scenario ideal plus a 40 ms motion-capture delay and nothing else: the delay alone costs
+  // 0.0380 m (max, measured); predicting over it brings the flight back to the ideal one
+  // (0.0006 m), while the delay itself stays in the loop.
+  const std::vector<std::string> delayed = {"scenario=ideal",
+                                            "environment.motion_capture.enabled=true",
+                                            "environment.motion_capture.position_sigma_m=0",
+                                            "environment.motion_capture.velocity_sigma_mps=0",
+                                            "environment.motion_capture.attitude_sigma_rad=0",
+                                            "environment.motion_capture.latency_s=0.04"};
+  const FlightResult late = fly(delayed);
+  std::vector<std::string> compensated = delayed;
+  compensated.push_back("controller.latency_compensation_s=0.04");
+  const FlightResult fixed = fly(compensated);
+  ASSERT_FALSE(late.diverged || fixed.diverged);
+  EXPECT_GE(late.summary.max_abs_error_m.norm3d, 0.8 * 0.0380);
+  EXPECT_LE(fixed.summary.max_abs_error_m.norm3d, kRegression * 0.0006);
+  EXPECT_LE(fixed.summary.max_abs_error_m.norm3d, 0.05 * late.summary.max_abs_error_m.norm3d);
+}
+
 TEST(ClosedLoop, HeadingTrackedThroughManyTurnsWithoutSpikeAtTheWrap) {
   // 1.2 rad/s for 60 s: more than 11 full turns, crossing +-pi 11 times.
   const std::vector<std::string> spin = {"trajectory.type=hover", "trajectory.heading=rate",

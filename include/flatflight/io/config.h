@@ -65,6 +65,9 @@ struct ControllerConfig {
   ControllerType type = ControllerType::kFlatness;
   ControllerParams lqr;
   PidParams pid;  ///< gains of pid, pid_ff and se3
+  /// Measurement + command latency the controller predicts over (latency_compensation.h) [s];
+  /// 0: none. Applies to every controller type.
+  double latency_compensation_s = 0.0;
   /// Sets type and the switches that follow from it (feed-forward, inverse map).
   void select(ControllerType t);
 };
