@@ -20,7 +20,7 @@ namespace {
 io::Config load(const CommonOptions& o, HeadingProfile::Mode heading) {
   io::ConfigDefaults d;
   d.heading = heading;
-  return io::load_config(o.config_path, o.overrides, d);
+  return io::load_config(o.config_paths, o.overrides, d);
 }
 
 const char* heading_name(const io::Config& c) { return to_string(c.trajectory.heading().mode); }

@@ -9,7 +9,7 @@
 namespace flatflight::app {
 
 struct CommonOptions {
-  std::optional<std::string> config_path;
+  std::vector<std::string> config_paths;  ///< merged in order, later keys win
   std::vector<std::string> overrides;
 };
 

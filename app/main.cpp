@@ -14,8 +14,10 @@ int main(int argc, char** argv) {
 
   CommonOptions common;
   auto add_common = [&](CLI::App* sub) {
-    sub->add_option("--config", common.config_path, "YAML configuration file")
-        ->check(CLI::ExistingFile);
+    sub->add_option("--config", common.config_paths,
+                    "YAML configuration file (repeatable: merged in order, later keys win)")
+        ->check(CLI::ExistingFile)
+        ->take_all();
     sub->add_option("--set", common.overrides,
                     "override a value: section.key=value (repeatable), e.g. trajectory.lap_s=12")
         ->check(CLI::Validator(

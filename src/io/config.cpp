@@ -713,21 +713,59 @@ Config parse_config(const std::string& text, const std::vector<std::string>& ove
   }
 }
 
-Config load_config(const std::optional<std::string>& path,
-                   const std::vector<std::string>& overrides, const ConfigDefaults& defaults) {
-  std::string text;
-  if (path) {
-    std::ifstream in(*path, std::ios::binary);
-    if (!in) throw ConfigError("--config " + *path + ": cannot read the file");
-    // Read at most one byte past the limit: a huge file is refused without loading it.
-    text.resize(kMaxConfigBytes + 1);
-    in.read(text.data(), static_cast<std::streamsize>(text.size()));
-    text.resize(static_cast<std::size_t>(in.gcount()));
-    if (text.size() > kMaxConfigBytes)
-      throw ConfigError("--config " + *path +
-                        ": the file is larger than the 1 MiB a configuration may have");
+namespace {
+
+// The file's text; at most one byte past the limit is read, so a huge file is refused without
+// loading it.
+std::string read_config_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ConfigError("--config " + path + ": cannot read the file");
+  std::string text(kMaxConfigBytes + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  if (text.size() > kMaxConfigBytes)
+    throw ConfigError("--config " + path +
+                      ": the file is larger than the 1 MiB a configuration may have");
+  return text;
+}
+
+// Later maps win key by key; anything else (a value, a list) replaces the earlier one whole.
+void merge_into(YAML::Node dst, const YAML::Node& src, const std::string& source) {
+  for (const auto& kv : src) {
+    if (!kv.first.IsScalar()) throw ConfigError(source + ": every key must be a plain word");
+    const std::string key = kv.first.Scalar();
+    if (dst[key] && dst[key].IsMap() && kv.second.IsMap())
+      merge_into(dst[key], kv.second, source);
+    else
+      dst[key] = YAML::Clone(kv.second);
   }
-  return parse_config(text, overrides, defaults, path ? *path : "config");
+}
+
+}  // namespace
+
+Config load_config(const std::vector<std::string>& paths, const std::vector<std::string>& overrides,
+                   const ConfigDefaults& defaults) {
+  if (paths.empty()) return parse_config("", overrides, defaults, "config");
+  if (paths.size() == 1)
+    return parse_config(read_config_file(paths[0]), overrides, defaults, paths[0]);
+  YAML::Node merged(YAML::NodeType::Map);
+  std::string sources;
+  for (const auto& path : paths) {
+    const std::string text = read_config_file(path);
+    YAML::Node node;
+    try {
+      node = YAML::Load(text);
+    } catch (const YAML::Exception& e) {
+      throw ConfigError(path + ": not valid YAML: " + e.what());
+    }
+    if (node.IsNull()) continue;
+    if (!node.IsMap()) throw ConfigError(path + ": the top level must be a map of sections");
+    merge_into(merged, node, path);
+    sources += (sources.empty() ? "" : " + ") + path;
+  }
+  YAML::Emitter e;
+  e << merged;
+  return parse_config(e.c_str(), overrides, defaults, sources);
 }
 
 std::unique_ptr<Trajectory> make_trajectory(const TrajectoryConfig& c) {

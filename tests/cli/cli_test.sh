@@ -79,6 +79,14 @@ rc=0; "$BIN" >/dev/null 2>&1 || rc=$?
 [ "$rc" -eq 2 ] && ok "no subcommand: exit 2" || bad "no subcommand (rc=$rc)"
 "$BIN" fly --help >/dev/null && ok "help exits 0" || bad "help exit code"
 
+# Several --config files merge in order; `config` shows the result.
+printf 'vehicle:\n  preset: racer_5in\ntrajectory:\n  lap_s: 9\n' >"$TMP/veh.yaml"
+printf 'trajectory:\n  alpha_m: 2\n' >"$TMP/mis.yaml"
+"$BIN" config --config "$TMP/veh.yaml" --config "$TMP/mis.yaml" >"$TMP/merged.yaml" \
+  && grep -q "preset: racer_5in" "$TMP/merged.yaml" && grep -q "lap_s: 9" "$TMP/merged.yaml" \
+  && grep -q "alpha_m: 2" "$TMP/merged.yaml" \
+  && ok "config: two --config files merged (vehicle file + mission file)" || bad "config merge"
+
 # plan: times chosen to the limits, a corridor met, pieces and profile written, replayable.
 PLAN=(--set trajectory.type=waypoints --set trajectory.time_allocation=fastest
       --set trajectory.max_speed_mps=1.5 --set trajectory.corridor_m=0.05)

@@ -1,5 +1,7 @@
 #include "flatflight/io/config.h"
 
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 
@@ -182,7 +184,7 @@ TEST(Config, ATooLargeConfigurationIsRefusedBeforeParsing) {
   EXPECT_TRUE(ThrowsWithMessage<ConfigError>([&] { parse_config(big, {}); }, "at most 1 MiB"));
   const auto path = std::filesystem::temp_directory_path() / "flatflight_big_config.yaml";
   std::ofstream(path) << big;
-  EXPECT_TRUE(ThrowsWithMessage<ConfigError>([&] { load_config(path.string(), {}); }, "1 MiB"));
+  EXPECT_TRUE(ThrowsWithMessage<ConfigError>([&] { load_config({path.string()}, {}); }, "1 MiB"));
   std::filesystem::remove(path);
 }
 
@@ -232,7 +234,39 @@ TEST(Config, WaypointsWithStopsHoldsAndVelocitiesParseAndDumpBack) {
 
 TEST(Config, UnreadableFile) {
   EXPECT_TRUE(ThrowsWithMessage<ConfigError>(
-      [] { load_config(std::string("/nonexistent/flatflight.yaml"), {}); }, "cannot read"));
+      [] { load_config({std::string("/nonexistent/flatflight.yaml")}, {}); }, "cannot read"));
+}
+
+}  // namespace
+}  // namespace flatflight::io
+
+namespace flatflight::io {
+namespace {
+
+TEST(Config, SeveralFilesMergeInOrderLaterKeysWinAndSetComesLast) {
+  const auto dir = std::filesystem::temp_directory_path();
+  const std::string vehicle =
+      (dir / ("ff_vehicle_" + std::to_string(::getpid()) + ".yaml")).string();
+  const std::string mission =
+      (dir / ("ff_mission_" + std::to_string(::getpid()) + ".yaml")).string();
+  std::ofstream(vehicle) << "vehicle:\n  preset: hummingbird\n  max_tilt_deg: 40\n"
+                            "trajectory:\n  lap_s: 20\n";
+  std::ofstream(mission) << "trajectory:\n  type: circle\n  radius_m: 1.5\n"
+                            "vehicle:\n  max_tilt_deg: 45\n";
+  const Config c = load_config({vehicle, mission}, {"trajectory.radius_m=2"});
+  EXPECT_EQ(c.vehicle.preset, "hummingbird");                     // from the first only
+  EXPECT_NEAR(c.vehicle.max_tilt_rad, 45.0 * kDegToRad, 1e-12);   // the later file wins
+  EXPECT_EQ(c.trajectory.type, TrajectoryConfig::Type::kCircle);  // maps merge key by key
+  EXPECT_EQ(c.trajectory.figure_eight.lap_s, 20.0);               // ... keeping earlier keys
+  EXPECT_EQ(c.trajectory.circle.radius_m, 2.0);                   // --set comes last
+  // The other order: the first file's tilt wins now.
+  EXPECT_NEAR(load_config({mission, vehicle}, {}).vehicle.max_tilt_rad, 40.0 * kDegToRad, 1e-12);
+  std::ofstream(mission) << "trajectory: [1, 2\n";
+  EXPECT_TRUE(ThrowsWithMessage<ConfigError>(
+      [&] {
+        load_config({vehicle, mission}, {});
+      },
+      mission + ": not valid YAML"));
 }
 
 }  // namespace

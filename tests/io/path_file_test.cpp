@@ -1,6 +1,7 @@
 #include "flatflight/io/path_file.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>

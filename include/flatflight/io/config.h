@@ -102,9 +102,11 @@ constexpr double kMaxReferenceRows = 1e7;
 Config parse_config(const std::string& yaml_text, const std::vector<std::string>& overrides,
                     const ConfigDefaults& defaults = {}, const std::string& source = "config");
 
-/// Reads the file (ConfigError if unreadable), then parse_config.
-Config load_config(const std::optional<std::string>& path,
-                   const std::vector<std::string>& overrides, const ConfigDefaults& defaults = {});
+/// Reads the files (ConfigError if one is unreadable, not YAML or over 1 MiB) and merges them
+/// in order, later keys winning (maps merge key by key, a value or list replaces the earlier
+/// one), then parse_config with the overrides last. No file: the defaults.
+Config load_config(const std::vector<std::string>& paths, const std::vector<std::string>& overrides,
+                   const ConfigDefaults& defaults = {});
 
 /// Builds the configured trajectory.
 std::unique_ptr<Trajectory> make_trajectory(const TrajectoryConfig& c);
