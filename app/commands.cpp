@@ -33,10 +33,11 @@ struct Flight {
 Flight fly_once(const io::Config& c) {
   Flight f;
   f.result = io::fly(c);
-  f.title =
-      fmt::format("flight: scenario {}, controller {}, heading {}, {:.1f} s (errors from {:.1f} s)",
-                  c.scenario.name, io::to_string(c.controller.type), heading_name(c),
-                  c.simulation.duration_s, c.simulation.metrics_start_s);
+  f.title = fmt::format(
+      "flight: scenario {}, controller {}, heading {}, {:.1f} s (errors from {:.1f} s = "
+      "simulation.metrics_start_s)",
+      c.scenario.name, io::to_string(c.controller.type), heading_name(c), c.simulation.duration_s,
+      c.simulation.metrics_start_s);
   return f;
 }
 

@@ -108,6 +108,8 @@ nlohmann::json summary_json(const sim::FlightSummary& s, const std::string& scen
   j["heading"] = heading;
   j["rms_error_m"] = axes(s.rms_error_m);
   j["max_abs_error_m"] = axes(s.max_abs_error_m);
+  j["max_abs_error_whole_flight_m"] = axes(s.max_abs_error_whole_flight_m);
+  j["metrics_start_s"] = s.metrics_start_s;
   j["rms_heading_error_rad"] = s.rms_heading_error_rad;
   j["max_abs_heading_error_rad"] = s.max_abs_heading_error_rad;
   j["max_speed_mps"] = s.max_speed_mps;
@@ -132,6 +134,9 @@ std::string summary_table(const sim::FlightSummary& s, const std::string& title)
   out += fmt::format("  {:<26}{:>10.4f}{:>10.4f}{:>10.4f}{:>10.4f}\n", "max |error|",
                      s.max_abs_error_m.north, s.max_abs_error_m.east, s.max_abs_error_m.down,
                      s.max_abs_error_m.norm3d);
+  const auto& w = s.max_abs_error_whole_flight_m;
+  out += fmt::format("  {:<26}{:>10.4f}{:>10.4f}{:>10.4f}{:>10.4f}\n", "max |error| from t = 0",
+                     w.north, w.east, w.down, w.norm3d);
   out += fmt::format("  {:<26}{:>10.4f} rms, {:.4f} max\n", "heading error [rad]",
                      s.rms_heading_error_rad, s.max_abs_heading_error_rad);
   out += fmt::format("  {:<26}{:>10.3f}\n", "max speed [m/s]", s.max_speed_mps);

@@ -115,7 +115,14 @@ FlightSummary summarize(const std::vector<LogRow>& log, double t0) {
   std::size_t saturated = 0;
   s.thrust_min_N = std::numeric_limits<double>::infinity();
   s.thrust_max_N = -std::numeric_limits<double>::infinity();
+  s.metrics_start_s = t0;
   for (const LogRow& r : log) {
+    const Vec3 whole = r.error.head<3>();
+    auto& w = s.max_abs_error_whole_flight_m;
+    w.north = std::max(w.north, std::abs(whole.x()));
+    w.east = std::max(w.east, std::abs(whole.y()));
+    w.down = std::max(w.down, std::abs(whole.z()));
+    w.norm3d = std::max(w.norm3d, whole.norm());
     if (r.t_s < t0 - 1e-9) continue;
     ++s.samples;
     const Vec3 e = r.error.head<3>();

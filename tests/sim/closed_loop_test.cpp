@@ -198,6 +198,20 @@ TEST(ClosedLoop, LatencyCompensationRemovesTheErrorOfAPureDelay) {
   EXPECT_LE(fixed.summary.max_abs_error_m.norm3d, 0.05 * late.summary.max_abs_error_m.norm3d);
 }
 
+TEST(ClosedLoop, TheWholeFlightMaximaShowTheStartTransientTheSettledStatisticsLeaveOut) {
+  // A 3 m/s wind from the start: the integrator needs a few seconds to learn it, so the error
+  // peaks before the 5 s settling start (measured 0.1618 m from t = 0, 0.0311 m after).
+  const FlightResult r = fly({"environment.wind.mean_ned_mps=[3, 0, 0]"});
+  ASSERT_FALSE(r.diverged) << r.message;
+  const auto& s = r.summary;
+  EXPECT_EQ(s.metrics_start_s, 5.0);
+  EXPECT_GT(s.max_abs_error_whole_flight_m.norm3d, 3.0 * s.max_abs_error_m.norm3d);
+  EXPECT_GE(s.max_abs_error_whole_flight_m.norm3d, 0.8 * 0.1618);
+  EXPECT_LE(s.max_abs_error_whole_flight_m.norm3d, kRegression * 0.1618);
+  EXPECT_GE(s.max_abs_error_whole_flight_m.norm3d, s.max_abs_error_m.norm3d);
+  EXPECT_GE(s.max_abs_error_whole_flight_m.north, s.max_abs_error_m.north);
+}
+
 TEST(ClosedLoop, HeadingTrackedThroughManyTurnsWithoutSpikeAtTheWrap) {
   // 1.2 rad/s for 60 s: more than 11 full turns, crossing +-pi 11 times.
   const std::vector<std::string> spin = {"trajectory.type=hover", "trajectory.heading=rate",

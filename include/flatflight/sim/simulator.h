@@ -71,8 +71,11 @@ struct AxisStats {
 };
 
 struct FlightSummary {
+  double metrics_start_s = 0.0;  ///< the statistics below (but the whole-flight maxima) start here
   AxisStats rms_error_m;
   AxisStats max_abs_error_m;
+  /// Largest error from t = 0 on: the start transient the settled statistics leave out.
+  AxisStats max_abs_error_whole_flight_m;
   double rms_heading_error_rad = 0.0;
   double max_abs_heading_error_rad = 0.0;
   double max_speed_mps = 0.0;
@@ -92,7 +95,7 @@ struct FlightResult {
   std::string message;  ///< why the flight stopped early (empty when it completed)
 };
 
-/// Statistics of the log rows with t >= metrics_start_s.
+/// Statistics of the log rows with t >= metrics_start_s, and the whole-flight maxima.
 FlightSummary summarize(const std::vector<LogRow>& log, double metrics_start_s);
 
 class Simulator {
