@@ -407,6 +407,7 @@ void parse_trajectory(Section s, TrajectoryConfig& t, const ConfigDefaults& d) {
   }
   if (t.allocation) check(t.allocation->validate(), "");
   s.number("corridor_m", t.corridor_m);
+  s.text("planned", t.plan_note);  // a record of what the planner did; replanning replaces it
   if (s.has("corridor_m") && t.type != TrajectoryConfig::Type::kWaypoints)
     fail(s.key("corridor_m"), scalar_text(s.raw("corridor_m")),
          "only used with trajectory.type=waypoints");
@@ -447,7 +448,7 @@ void plan_trajectory(Config& c) {
   const std::size_t added = plan.path.waypoints_ned_m.size() - t.waypoints.waypoints_ned_m.size();
   if (added > 0)
     note << (t.allocation ? "; " : "") << added << " waypoints inserted to meet corridor_m";
-  t.plan_note = note.str();
+  if (!note.str().empty()) t.plan_note = note.str();  // else keep the recorded one
   t.waypoints = plan.path;
 }
 
@@ -968,11 +969,11 @@ std::string dump_config(const Config& c) {
       e << YAML::EndMap;
     }
     e << YAML::EndSeq;
-    if (!t.plan_note.empty()) e << YAML::Comment(t.plan_note);
     if (!t.waypoints.segment_s.empty())
       e << YAML::Key << "segment_s" << YAML::Value << YAML::Flow << t.waypoints.segment_s;
     emit(e, "speed_mps", t.waypoints.speed_mps);
     if (!std::isnan(t.corridor_m)) emit(e, "corridor_m", t.corridor_m);
+    if (!t.plan_note.empty()) emit(e, "planned", t.plan_note);
   } else {
     emit_vec(e, "position_ned_m", t.hover.p_ned_m);
   }

@@ -98,7 +98,7 @@ PLAN=(--set trajectory.type=waypoints --set trajectory.time_allocation=fastest
   || bad "plan ($(cat "$TMP/plan.txt"))"
 "$BIN" config "${PLAN[@]}" >"$TMP/planned.yaml" \
   && "$BIN" config --config "$TMP/planned.yaml" >"$TMP/planned2.yaml" \
-  && cmp -s <(sed 's/ *#.*//' "$TMP/planned.yaml") <(sed 's/ *#.*//' "$TMP/planned2.yaml") \
+  && cmp -s "$TMP/planned.yaml" "$TMP/planned2.yaml" \
   && grep -q "segment_s chosen by time_allocation=fastest" "$TMP/planned.yaml" \
   && ok "plan: the planned config replays as it was planned, times to the last digit" \
   || bad "planned config replay"

@@ -271,3 +271,21 @@ TEST(Config, SeveralFilesMergeInOrderLaterKeysWinAndSetComesLast) {
 
 }  // namespace
 }  // namespace flatflight::io
+
+namespace flatflight::io {
+namespace {
+
+TEST(Config, APlannedConfigDumpsToTextThatReplaysItExactly) {
+  // The fuzzer's property for planned paths: the planner's times and points, and its note,
+  // survive dump -> parse -> dump byte for byte (the replayed config does not plan again).
+  const Config c =
+      parse_config("", {"trajectory.type=waypoints", "trajectory.time_allocation=fastest",
+                        "trajectory.corridor_m=0.05"});
+  const std::string once = dump_config(c);
+  EXPECT_NE(once.find("planned: segment_s chosen by time_allocation=fastest; 4 waypoints inserted"),
+            std::string::npos);
+  EXPECT_EQ(dump_config(parse_config(once, {})), once);
+}
+
+}  // namespace
+}  // namespace flatflight::io

@@ -40,7 +40,8 @@ struct TrajectoryConfig {
   double corridor_m = std::numeric_limits<double>::quiet_NaN();
   /// type=samples: the CSV the path was read from (waypoints then holds its samples).
   std::string samples_file;
-  /// What the planner did at parse time (empty unless waypoints).
+  /// What the planner did (trajectory.planned, written by the planner into the configs it
+  /// records, so that a replayed config says where its times came from).
   std::string plan_note;
   const HeadingProfile& heading() const;
 };
