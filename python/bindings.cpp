@@ -13,13 +13,13 @@
 #include "flatflight/core/feasibility.h"
 #include "flatflight/core/flatness_map.h"
 #include "flatflight/core/lqr.h"
-#include "flatflight/planning/min_snap_trajectory.h"
-#include "flatflight/planning/waypoint_planner.h"
 #include "flatflight/core/rotation.h"
 #include "flatflight/core/tracking_controller.h"
 #include "flatflight/core/trajectories.h"
 #include "flatflight/io/config.h"
 #include "flatflight/io/flight_report.h"
+#include "flatflight/planning/min_snap_trajectory.h"
+#include "flatflight/planning/waypoint_planner.h"
 
 namespace py = pybind11;
 using namespace flatflight;
@@ -214,6 +214,40 @@ FlatOutput flat_output_from(const py::dict& d) {
   num("psi_accel_radps2", y.psi_accel_radps2);
   return y;
 }
+
+// A Python object with sample(t_s) -> dict (as flat_output_from reads) and optionally a
+// period_s attribute, as a Trajectory. Each call takes the GIL (the flight releases it).
+class PythonTrajectory final : public Trajectory {
+ public:
+  explicit PythonTrajectory(py::object obj) : obj_(std::move(obj)) {
+    py::gil_scoped_acquire acquire;
+    if (py::hasattr(obj_, "period_s")) {
+      py::object p = obj_.attr("period_s");
+      period_ = PyCallable_Check(p.ptr()) ? p().cast<double>() : p.cast<double>();
+    }
+  }
+  ~PythonTrajectory() override {
+    py::gil_scoped_acquire acquire;
+    obj_ = py::object();
+  }
+  FlatOutput sample(double t_s) const override {
+    py::gil_scoped_acquire acquire;
+    const py::object out = obj_.attr("sample")(t_s);
+    if (!py::isinstance<py::dict>(out))
+      throw ConfigError(
+          "trajectory.sample(t) must return a dict of p_ned_m, v_ned_mps, "
+          "a_ned_mps2, j_ned_mps3, s_ned_mps4, psi_rad, psi_rate_radps, "
+          "psi_accel_radps2 (missing keys are zero)");
+    FlatOutput y = flat_output_from(out.cast<py::dict>());
+    y.t_s = t_s;
+    return y;
+  }
+  double period_s() const override { return period_; }
+
+ private:
+  py::object obj_;
+  double period_ = 0.0;
+};
 
 py::dict command_dict(const AttitudeCommand& c) {
   py::dict d;
@@ -451,16 +485,17 @@ PYBIND11_MODULE(_flatflight, m) {
         d["duration_s"] = traj->period_s();
         d["snap_cost"] = traj->snap_cost();
         d["max_corridor_distance_m"] = plan.max_corridor_distance_m;
-        d["report"] = report_dict(feasibility_report(*traj, v, 0.0, traj->period_s(), 0.01, limits));
+        d["report"] =
+            report_dict(feasibility_report(*traj, v, 0.0, traj->period_s(), 0.01, limits));
         return d;
       },
       py::arg("waypoints_ned_m"), py::arg("constraints") = py::none(),
       py::arg("segment_s") = std::vector<double>{}, py::arg("speed_mps") = 0.5,
       py::arg("heading") = "constant", py::arg("psi0_rad") = 0.0,
       py::arg("heading_min_speed_mps") = 0.1, py::arg("time_allocation") = py::none(),
-      py::arg("time_weight") = 1.0, py::arg("max_speed_mps") = NAN,
-      py::arg("max_accel_mps2") = NAN, py::arg("max_body_rate_radps") = NAN,
-      py::arg("corridor_m") = NAN, py::arg("vehicle") = py::none(),
+      py::arg("time_weight") = 1.0, py::arg("max_speed_mps") = NAN, py::arg("max_accel_mps2") = NAN,
+      py::arg("max_body_rate_radps") = NAN, py::arg("corridor_m") = NAN,
+      py::arg("vehicle") = py::none(),
       "Plans a minimum-snap path: time_allocation None (segment_s or speed_mps), 'fastest' or "
       "'weighted' (time_weight [m^2/s^8]) under the vehicle's limits (dict: mass_kg, "
       "max_thrust_N, min_thrust_N, max_tilt_deg, max_yaw_rate_radps) and max_speed_mps, "
@@ -476,9 +511,9 @@ PYBIND11_MODULE(_flatflight, m) {
         const double t1 = t1_s.is_none() ? trajectory.period_s() : t1_s.cast<double>();
         if (!(dt_s > 0.0) || !(t1 >= t0_s) || (t1 - t0_s) / dt_s > 1e8)
           throw ConfigError("check: need dt_s > 0, t1_s >= t0_s and at most 1e8 samples");
-        return report_dict(feasibility_report(trajectory, vehicle_from(vehicle), t0_s, t1, dt_s,
-                                              limits_from(max_speed_mps, max_accel_mps2,
-                                                          max_body_rate_radps)));
+        return report_dict(
+            feasibility_report(trajectory, vehicle_from(vehicle), t0_s, t1, dt_s,
+                               limits_from(max_speed_mps, max_accel_mps2, max_body_rate_radps)));
       },
       py::arg("trajectory"), py::arg("t0_s") = 0.0, py::arg("t1_s") = py::none(),
       py::arg("dt_s") = 0.01, py::arg("vehicle") = py::none(), py::arg("max_speed_mps") = NAN,
@@ -583,4 +618,44 @@ PYBIND11_MODULE(_flatflight, m) {
         return py::make_tuple(log_arrays(r.log), summary);
       },
       py::arg("yaml"), py::arg("overrides"));
+
+  m.def(
+      "_fly_trajectory",
+      [](const std::string& yaml, const std::vector<std::string>& overrides,
+         const py::object& trajectory, const py::object& duration_s) {
+        io::Config c = io::parse_config(yaml, overrides);
+        // A flatflight trajectory is flown as it is; any other object through its sample(t).
+        std::shared_ptr<Trajectory> owned;
+        const Trajectory* traj = nullptr;
+        if (py::isinstance<Trajectory>(trajectory)) {
+          traj = trajectory.cast<const Trajectory*>();
+        } else {
+          if (!py::hasattr(trajectory, "sample"))
+            throw ConfigError(
+                "trajectory must be a flatflight trajectory or an object with "
+                "sample(t_s) returning a dict of p_ned_m, v_ned_mps, ... (see "
+                "flatflight.fly)");
+          owned = std::make_shared<PythonTrajectory>(trajectory);
+          traj = owned.get();
+        }
+        const double d =
+            duration_s.is_none() ? io::default_duration_s(*traj) : duration_s.cast<double>();
+        c.simulation.duration_s = d;
+        if (!(c.simulation.metrics_start_s < d))
+          c.simulation.metrics_start_s = std::min(5.0, 0.25 * d);
+        sim::FlightResult r;
+        {
+          py::gil_scoped_release release;
+          r = io::fly(c, *traj, [] {
+            py::gil_scoped_acquire acquire;
+            if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+          });
+        }
+        const std::string summary =
+            io::summary_json(r.summary, c.scenario.name, io::to_string(c.controller.type), "given",
+                             r.diverged, r.message)
+                .dump();
+        return py::make_tuple(log_arrays(r.log), summary);
+      },
+      py::arg("yaml"), py::arg("overrides"), py::arg("trajectory"), py::arg("duration_s"));
 }

@@ -100,7 +100,7 @@ class TrackingController:
         self._c.reset()
 
 
-def fly(config=None, overrides=()):
+def fly(config=None, overrides=(), trajectory=None, duration_s=None):
     """Flies one simulated flight.
 
     Returns (log, summary): log is a dict of numpy arrays sampled at the control rate
@@ -108,6 +108,20 @@ def fly(config=None, overrides=()):
     command (N, 4) as thrust_N, roll_rad, pitch_rad, yaw_rate_radps; rotor_speed_radps
     (N, rotors); error (N, 4) as north, east, down [m], heading [rad]; flags (N,)), and summary
     is the dict written to summary.json.
+
+    ``trajectory``: fly this instead of the configured trajectory: any flatflight trajectory
+    (a planned ``plan_waypoints(...)["trajectory"]`` included) or a Python object with
+    ``sample(t_s)`` returning a dict of p_ned_m, v_ned_mps, a_ned_mps2, j_ned_mps3, s_ned_mps4
+    [m, s], psi_rad, psi_rate_radps, psi_accel_radps2 (missing keys are zero) and optionally
+    ``period_s``. ``duration_s`` defaults to a planned path once plus 5 s, two periods of a
+    periodic one, else 30 s.
     """
-    log, summary = _flatflight._fly(_yaml_text(config), _overrides(overrides))
+    if trajectory is None:
+        if duration_s is not None:
+            raise ConfigError("duration_s is for a given trajectory; use the override "
+                              "'simulation.duration_s=...' for the configured one")
+        log, summary = _flatflight._fly(_yaml_text(config), _overrides(overrides))
+    else:
+        log, summary = _flatflight._fly_trajectory(_yaml_text(config), _overrides(overrides),
+                                                   trajectory, duration_s)
     return log, json.loads(summary)

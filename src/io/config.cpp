@@ -854,6 +854,18 @@ sim::FlightResult fly(const Config& c, const std::function<void()>& poll) {
   }
 }
 
+sim::FlightResult fly(const Config& c, const Trajectory& trajectory,
+                      const std::function<void()>& poll) {
+  const auto controller = make_controller(c, trajectory);
+  return sim::Simulator(c.vehicle, c.scenario, c.simulation).run(*controller, trajectory, poll);
+}
+
+double default_duration_s(const Trajectory& trajectory) {
+  const double period = trajectory.period_s();
+  if (dynamic_cast<const MinSnapTrajectory*>(&trajectory)) return period + 5.0;
+  return period > 0.0 ? 2.0 * period : 30.0;
+}
+
 void throw_with_fix(const InfeasibleTrajectoryError& e, const TrajectoryConfig& c) {
   const double k = e.time_scale();
   const std::string fix = std::isfinite(k) && k > 1.0 ? slower_trajectory(c, k) : "";

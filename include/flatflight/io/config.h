@@ -128,6 +128,17 @@ std::string slower_trajectory(const TrajectoryConfig& c, double k);
 /// configuration's own keys (slower_trajectory).
 sim::FlightResult fly(const Config& c, const std::function<void()>& poll = {});
 
+/// The same flight along another trajectory (which must outlive the call): a planned one, or
+/// any Trajectory. The configuration's own trajectory is not flown; its simulation section
+/// (duration, rates, seed) is used as it is. An infeasible trajectory's error names no
+/// configuration key to change (the trajectory is not the configuration's).
+sim::FlightResult fly(const Config& c, const Trajectory& trajectory,
+                      const std::function<void()>& poll = {});
+
+/// Default flight duration for a trajectory: a path with a single pass (a planned path) once
+/// and 5 s at its end, a periodic one two periods, a hover 30 s [s].
+double default_duration_s(const Trajectory& trajectory);
+
 /// The config as YAML text, every value explicit (for `flatflight config` and run records).
 std::string dump_config(const Config& c);
 

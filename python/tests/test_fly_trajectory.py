@@ -1,0 +1,72 @@
+"""Flying trajectories given from Python: planned ones and a user's own object."""
+
+import math
+
+import numpy as np
+import pytest
+
+import flatflight
+
+
+class NorthAndBack:
+    """p_n = A (1 - cos(w t)) at 1.5 m altitude: its derivatives written out here."""
+
+    def __init__(self, amplitude_m=1.0, w_radps=0.8):
+        self.A, self.w = amplitude_m, w_radps
+        self.period_s = 2 * math.pi / w_radps
+
+    def sample(self, t_s):
+        A, w = self.A, self.w
+        c, s = math.cos(w * t_s), math.sin(w * t_s)
+        return {
+            "p_ned_m": [A * (1 - c), 0.0, -1.5],
+            "v_ned_mps": [A * w * s, 0.0, 0.0],
+            "a_ned_mps2": [A * w * w * c, 0.0, 0.0],
+            "j_ned_mps3": [-A * w**3 * s, 0.0, 0.0],
+            "s_ned_mps4": [-A * w**4 * c, 0.0, 0.0],
+            "psi_rad": 0.0,
+        }
+
+
+def test_a_python_trajectory_is_flown_and_logged_as_given():
+    traj = NorthAndBack()
+    log, summary = flatflight.fly({"scenario": "ideal"}, trajectory=traj)
+    t = log["t_s"]
+    assert t[-1] == pytest.approx(2 * traj.period_s, abs=0.02)  # two periods by default
+    ref_n = np.array([traj.sample(float(ti))["p_ned_m"][0] for ti in t])
+    assert np.abs(log["x_ref"][:, 0] - ref_n).max() < 1e-12
+    assert np.abs(log["x_ref"][:, 2] + 1.5).max() < 1e-12
+    assert summary["max_abs_error_m"]["3d"] < 0.01
+    assert not summary["diverged"]
+
+
+def test_a_planned_trajectory_flies_as_planned():
+    rect = np.array([[0, 0, -1.5], [2, 0, -1.5], [2, 1, -1.5], [0, 1, -1.5], [0, 0, -1.5]], float)
+    plan = flatflight.plan_waypoints(rect, constraints=[{"stop": True}] * 5,
+                                     time_allocation="fastest", max_speed_mps=1.0,
+                                     max_accel_mps2=1.5)
+    log, summary = flatflight.fly(None, trajectory=plan["trajectory"])
+    assert log["t_s"][-1] == pytest.approx(plan["duration_s"] + 5.0, abs=0.02)
+    assert summary["max_abs_error_m"]["3d"] < 0.05
+    # The same path through the configuration gives the same flight.
+    log2, summary2 = flatflight.fly(None, [
+        "trajectory.type=waypoints",
+        "trajectory.waypoints_ned_m=[" + ", ".join(
+            "{position_ned_m: [%g, %g, %g], stop: true}" % tuple(p) for p in rect) + "]",
+        "trajectory.time_allocation=fastest", "trajectory.max_speed_mps=1.0",
+        "trajectory.max_accel_mps2=1.5"])
+    assert np.array_equal(log["x"], log2["x"])
+
+
+def test_a_bad_trajectory_object_is_refused_clearly():
+    with pytest.raises(flatflight.ConfigError, match="object with sample"):
+        flatflight.fly(None, trajectory=42)
+
+    class Broken:
+        def sample(self, t_s):
+            return [0, 0, 0]
+
+    with pytest.raises(flatflight.ConfigError, match="must return a dict"):
+        flatflight.fly(None, trajectory=Broken(), duration_s=1.0)
+    with pytest.raises(flatflight.ConfigError, match="duration_s is for a given trajectory"):
+        flatflight.fly(None, duration_s=3.0)
