@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Seeded mutations: applies each bug below to the sources, one at a time, rebuilds the fast
 # tests (the GoogleTest binaries), runs them and reports whether a test caught the bug. Every
-# listed mutation must be caught. A developer tool, not part of CI (about 25 minutes here).
+# listed mutation must be caught. A developer tool, not part of CI (about 10 minutes here).
 # Usage: bash scripts/mutate.sh [BUILD_DIR]   (the sources are restored after each mutation;
 # do not edit or build the tree while it runs)
 set -euo pipefail
