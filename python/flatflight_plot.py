@@ -11,6 +11,10 @@ import sys
 
 
 def _plot_module():
+    # Files only, no window: the Agg backend, chosen before the figures module imports pyplot.
+    import matplotlib
+
+    matplotlib.use("Agg")
     # Loaded by path so that the figures need no compiled module.
     path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "flatflight", "plot.py")
     spec = importlib.util.spec_from_file_location("flatflight_plot_figures", path)

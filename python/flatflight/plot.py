@@ -1,18 +1,16 @@
-"""Figures of flatflight runs, after the paper's Figs. 4-9 (matplotlib, Agg backend).
+"""Figures of flatflight runs, after the paper's Figs. 4-9 (matplotlib).
 
 Reads only the files a run writes (log.csv, summary.json, config.yaml), so it needs numpy,
-matplotlib and PyYAML but not the compiled module.
+matplotlib and PyYAML but not the compiled module. Importing it leaves matplotlib's backend
+alone (inline plots in a notebook keep working); the command line's script chooses Agg.
 """
 
 import json
 import os
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import yaml  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
+import yaml
 
 # The paper's hardware bounds (Fig. 6: constant heading; Fig. 9: rotating heading) [m].
 PAPER_BOUND_M = {"constant": 0.10, "rotating": 0.15, "rate": 0.15}

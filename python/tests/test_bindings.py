@@ -200,3 +200,12 @@ def test_the_example_runs(tmp_path):
                          check=True)
     assert "ideal" in res.stdout and "paper" in res.stdout
     assert (tmp_path / "example_errors.png").stat().st_size > 10_000
+
+
+def test_importing_the_figures_leaves_the_backend_alone():
+    # A notebook's inline backend must survive `import flatflight.plot` (it used to force Agg).
+    code = ("import matplotlib; matplotlib.use('svg'); import flatflight.plot; "
+            "assert matplotlib.get_backend() == 'svg', matplotlib.get_backend()")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                       env=dict(os.environ))
+    assert r.returncode == 0, r.stderr
