@@ -178,10 +178,10 @@ void MinSnapTrajectory::verify() const {
   };
   // T^k d^k p / dt^k at the ends of the segments around the knot being checked (derivative k in
   // normalised time), computed once per segment as the knots are walked.
-  SegmentCoeffs before, after;
-  auto scaled = [&](std::size_t, int k, double tau) -> Vec3 {
-    return (tau == 0.0 ? after : before).row(k).transpose();
-  };
+  SegmentCoeffs before,
+      after;  // at the end of the segment before the knot, the start of the one after
+  auto end_of_before = [&](int k) -> Vec3 { return before.row(k).transpose(); };
+  auto start_of_after = [&](int k) -> Vec3 { return after.row(k).transpose(); };
   auto fail = [&](std::size_t n, const std::string& what, double error) {
     std::ostringstream s;
     s << "waypoints: the minimum-snap solve missed waypoint " << knot_waypoint_[n] << " (" << what
@@ -196,26 +196,25 @@ void MinSnapTrajectory::verify() const {
     if (n < T.size()) after = septic_end_values(C[n], false);
     const Vec3 w = knots_in_[n].value.row(0).transpose();
     if (n > 0)
-      if (const double e = (scaled(n - 1, 0, 1.0) - w).norm(); !(e <= tol(0)))
-        fail(n, "position", e);
+      if (const double e = (end_of_before(0) - w).norm(); !(e <= tol(0))) fail(n, "position", e);
     if (n < T.size())
-      if (const double e = (scaled(n, 0, 0.0) - w).norm(); !(e <= tol(0))) fail(n, "position", e);
+      if (const double e = (start_of_after(0) - w).norm(); !(e <= tol(0))) fail(n, "position", e);
     const auto& fixed = knots_in_[n].fixed;
     for (int k = 1; k <= 6; ++k) {
       const bool is_fixed = k <= 3 && fixed[static_cast<std::size_t>(k - 1)];
       if (is_fixed) {
         const Vec3 v = knots_in_[n].value.row(k).transpose();
         double e = 0.0;
-        if (n > 0) e = std::max(e, (scaled(n - 1, k, 1.0) - v * power(T[n - 1], k)).norm());
-        if (n < T.size()) e = std::max(e, (scaled(n, k, 0.0) - v * power(T[n], k)).norm());
+        if (n > 0) e = std::max(e, (end_of_before(k) - v * power(T[n - 1], k)).norm());
+        if (n < T.size()) e = std::max(e, (start_of_after(k) - v * power(T[n], k)).norm());
         if (!(e <= tol(k))) fail(n, "fixed derivative " + std::to_string(k), e);
         continue;
       }
       if (n == 0 || n == T.size()) continue;
       if (k >= 4 && fixed[static_cast<std::size_t>(7 - k - 1)]) continue;  // condition dropped
       const double t_ref = std::min(T[n - 1], T[n]);
-      const double e = (scaled(n - 1, k, 1.0) * power(t_ref / T[n - 1], k) -
-                        scaled(n, k, 0.0) * power(t_ref / T[n], k))
+      const double e = (end_of_before(k) * power(t_ref / T[n - 1], k) -
+                        start_of_after(k) * power(t_ref / T[n], k))
                            .norm();
       if (!(e <= tol(k))) fail(n, "derivative " + std::to_string(k), e);
     }

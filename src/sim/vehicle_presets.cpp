@@ -1,6 +1,7 @@
 #include "flatflight/sim/vehicle_presets.h"
 
 #include <cmath>
+#include <limits>
 
 #include "flatflight/core/errors.h"
 #include "flatflight/core/rotation.h"
@@ -24,52 +25,51 @@ void set_point_mass_inertia(RigidBodyParams& body, const std::vector<Rotor>& rot
   body.Jxz_kgm2 = 0.0;
 }
 
+namespace {
+
+// One quad preset: its numbers as the header lists them. Inertia NaN: the point-mass model.
+struct QuadPreset {
+  const char* name;
+  double mass_kg, Jx_kgm2, Jy_kgm2, Jz_kgm2, arm_m, kf, km, motor_tau_s, min_speed_radps,
+      max_speed_radps, bandwidth_radps, max_tilt_deg, max_yaw_rate_radps;
+};
+constexpr double kModel = std::numeric_limits<double>::quiet_NaN();
+constexpr double kRacerKf = 9.8 / (3000.0 * 3000.0);  // 9.8 N per rotor at 3000 rad/s
+constexpr QuadPreset kQuadPresets[] = {
+    {"racer_5in", 0.8, kModel, kModel, kModel, 0.11, kRacerKf, 0.012 * kRacerKf, 0.02, 300.0,
+     3000.0, 25.0, 70.0, 10.0},
+    {"crazyflie", 0.03, 1.657e-5, 1.666e-5, 2.926e-5, 0.043, 2.3e-8, 7.8e-11, 0.05, 0.0, 2500.0,
+     10.0, 35.0, 3.0},
+    {"hummingbird", 0.5, 3.65e-3, 3.68e-3, 7.03e-3, 0.17, 5.57e-6, 1.36e-7, 0.005, 0.0, 1500.0,
+     20.0, 35.0, 3.0},
+};
+
+}  // namespace
+
 VehicleModel vehicle_preset(const std::string& name) {
   VehicleModel v = default_hexacopter();
   v.preset = name;
   if (name == "hexa_paper") return v;
-  if (name == "racer_5in") {
-    v.body.mass_kg = 0.8;
-    v.airframe.rotors = rotor_layout("quad_x", 0.11);
-    v.airframe.kf_N_per_radps2 = 9.8 / (3000.0 * 3000.0);
-    v.airframe.km_Nm_per_radps2 = 0.012 * v.airframe.kf_N_per_radps2;
-    v.airframe.motor_tau_s = 0.02;
-    v.airframe.min_speed_radps = 300.0;
-    v.airframe.max_speed_radps = 3000.0;
-    v.max_tilt_rad = 70.0 * kDegToRad;
-    v.max_yaw_rate_radps = 10.0;
-    v.attitude.bandwidth_radps = 25.0;
-    set_point_mass_inertia(v.body, v.airframe.rotors);
-    return v;
-  }
-  if (name == "crazyflie") {
-    v.body.mass_kg = 0.03;
-    v.body.Jx_kgm2 = 1.657e-5;
-    v.body.Jy_kgm2 = 1.666e-5;
-    v.body.Jz_kgm2 = 2.926e-5;
-    v.body.Jxz_kgm2 = 0.0;
-    v.airframe.rotors = rotor_layout("quad_x", 0.043);
-    v.airframe.kf_N_per_radps2 = 2.3e-8;
-    v.airframe.km_Nm_per_radps2 = 7.8e-11;
-    v.airframe.motor_tau_s = 0.05;
-    v.airframe.min_speed_radps = 0.0;
-    v.airframe.max_speed_radps = 2500.0;
-    v.attitude.bandwidth_radps = 10.0;
-    return v;
-  }
-  if (name == "hummingbird") {
-    v.body.mass_kg = 0.5;
-    v.body.Jx_kgm2 = 3.65e-3;
-    v.body.Jy_kgm2 = 3.68e-3;
-    v.body.Jz_kgm2 = 7.03e-3;
-    v.body.Jxz_kgm2 = 0.0;
-    v.airframe.rotors = rotor_layout("quad_x", 0.17);
-    v.airframe.kf_N_per_radps2 = 5.57e-6;
-    v.airframe.km_Nm_per_radps2 = 1.36e-7;
-    v.airframe.motor_tau_s = 0.005;
-    v.airframe.min_speed_radps = 0.0;
-    v.airframe.max_speed_radps = 1500.0;
-    v.attitude.bandwidth_radps = 20.0;
+  for (const QuadPreset& q : kQuadPresets) {
+    if (name != q.name) continue;
+    v.body.mass_kg = q.mass_kg;
+    v.airframe.rotors = rotor_layout("quad_x", q.arm_m);
+    v.airframe.kf_N_per_radps2 = q.kf;
+    v.airframe.km_Nm_per_radps2 = q.km;
+    v.airframe.motor_tau_s = q.motor_tau_s;
+    v.airframe.min_speed_radps = q.min_speed_radps;
+    v.airframe.max_speed_radps = q.max_speed_radps;
+    v.attitude.bandwidth_radps = q.bandwidth_radps;
+    v.max_tilt_rad = q.max_tilt_deg * kDegToRad;
+    v.max_yaw_rate_radps = q.max_yaw_rate_radps;
+    if (std::isnan(q.Jx_kgm2)) {
+      set_point_mass_inertia(v.body, v.airframe.rotors);
+    } else {
+      v.body.Jx_kgm2 = q.Jx_kgm2;
+      v.body.Jy_kgm2 = q.Jy_kgm2;
+      v.body.Jz_kgm2 = q.Jz_kgm2;
+      v.body.Jxz_kgm2 = 0.0;
+    }
     return v;
   }
   throw ConfigError("vehicle.preset = '" + name + "' is not allowed: use one of " +
