@@ -177,9 +177,9 @@ void MinSnapTrajectory::verify() const {
     return f;
   };
   // T^k d^k p / dt^k at the ends of the segments around the knot being checked (derivative k in
-  // normalised time), computed once per segment as the knots are walked.
-  SegmentCoeffs before,
-      after;  // at the end of the segment before the knot, the start of the one after
+  // normalised time), computed once per segment as the knots are walked: `before` at the end
+  // of the segment before the knot, `after` at the start of the one after it.
+  SegmentCoeffs before, after;
   auto end_of_before = [&](int k) -> Vec3 { return before.row(k).transpose(); };
   auto start_of_after = [&](int k) -> Vec3 { return after.row(k).transpose(); };
   auto fail = [&](std::size_t n, const std::string& what, double error) {
