@@ -55,6 +55,8 @@ add_library(flatflight_core
   src/core/vehicle_params.cpp
   src/core/flatness_map.cpp
   src/core/full_flatness_map.cpp
+  src/core/command.cpp
+  src/core/tilt_prioritized_attitude.cpp
   src/core/latency_compensation.cpp
   src/core/control_model.cpp
   src/core/lqr.cpp

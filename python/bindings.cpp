@@ -249,7 +249,7 @@ class PythonTrajectory final : public Trajectory {
   double period_ = 0.0;
 };
 
-py::dict command_dict(const AttitudeCommand& c) {
+py::dict command_dict(const Command& c) {
   py::dict d;
   d["thrust_N"] = c.thrust_N;
   d["roll_rad"] = c.roll_rad;

@@ -31,7 +31,7 @@ float get_f32(const std::uint8_t* p) {
 
 }  // namespace
 
-AttitudeTarget attitude_target(const AttitudeCommand& c, double psi, double max_thrust_N,
+AttitudeTarget attitude_target(const Command& c, double psi, double max_thrust_N,
                                std::uint32_t time_boot_ms) {
   AttitudeTarget t;
   t.time_boot_ms = time_boot_ms;

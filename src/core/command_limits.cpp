@@ -49,11 +49,10 @@ double limit_yaw_rate(double r, const VehicleParams& v, std::uint32_t& flags) {
   return std::copysign(v.max_yaw_rate_radps, r);
 }
 
-AttitudeCommand attitude_command(const Vec3& u_p, double psi, double u_psi, double pitch_rate,
-                                 const VehicleParams& v, const AttitudeCommand& last,
-                                 std::uint32_t& flags) {
+Command attitude_command(const Vec3& u_p, double psi, double u_psi, double pitch_rate,
+                         const VehicleParams& v, const Command& last, std::uint32_t& flags) {
   const ThrustAttitude att = thrust_attitude_from_acceleration(u_p, psi, v.mass_kg);
-  AttitudeCommand c;
+  Command c;
   if (att.status != MapStatus::kOk) {
     flags |= kFreeFallCommand;
     c = last;

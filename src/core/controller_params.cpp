@@ -18,7 +18,15 @@ std::string ControllerParams::validate() const {
        check_nonnegative("integrator_limit_heading", integrator_limit_heading),
        check_range("tilt_lead_s", tilt_lead_s, 0.0, 1.0, "must be in [0, 1] s"),
        check_range("thrust_lead_s", thrust_lead_s, 0.0, 1.0, "must be in [0, 1] s"),
-       check_nonnegative("drag_compensation_b_per_s", drag_compensation_b_per_s)});
+       check_nonnegative("drag_compensation_b_per_s", drag_compensation_b_per_s),
+       check_range("drag_compensation_quadratic_per_m", drag_compensation_quadratic_per_m, 0.0,
+                   10.0, "must be in [0, 10] 1/m"),
+       check_range("thrust_adaptation_gain", thrust_adaptation_gain, 0.0, 100.0,
+                   "must be in [0, 100] 1/s^2 (0: off)"),
+       check_range("rates_tilt_gain_per_s", rates_tilt_gain_per_s, 1e-3, 100.0,
+                   "must be in [0.001, 100] 1/s"),
+       check_range("rates_yaw_gain_per_s", rates_yaw_gain_per_s, 1e-3, 100.0,
+                   "must be in [0.001, 100] 1/s")});
 }
 
 void ControllerParams::check() const {

@@ -4,13 +4,18 @@
 #include <string>
 
 #include "flatflight/core/errors.h"
+#include "flatflight/core/full_flatness_map.h"
 #include "flatflight/core/rotation.h"
 
 namespace flatflight {
 
 LatencyCompensatedController::LatencyCompensatedController(
-    std::unique_ptr<PositionController> inner, const Trajectory& reference, double latency_s)
-    : inner_(std::move(inner)), reference_(reference), latency_s_(latency_s) {
+    std::unique_ptr<PositionController> inner, const Trajectory& reference, double latency_s,
+    double gravity_mps2)
+    : inner_(std::move(inner)),
+      reference_(reference),
+      latency_s_(latency_s),
+      gravity_mps2_(gravity_mps2) {
   if (!(latency_s >= 0.0 && latency_s <= 1.0))
     throw ConfigError("controller.latency_compensation_s = " + std::to_string(latency_s) +
                       " is not allowed: must be in [0, 1] s");
@@ -31,7 +36,19 @@ ControlOutput LatencyCompensatedController::step(double t_s, const ControlState&
 
 ControlOutput LatencyCompensatedController::step_with_attitude(double t_s, const ControlState& x,
                                                                const EulerAngles& attitude) {
-  return inner_->step_with_attitude(t_s, predicted(t_s, x), attitude);
+  if (latency_s_ == 0.0) return inner_->step_with_attitude(t_s, x, attitude);
+  // The attitude turns by the reference's body-frame rotation over the latency:
+  // R_pred = R_meas R_r(t - L)^T R_r(t), the reference attitudes of the full flatness map.
+  const Mat3 J = Mat3::Identity();  // only the attitude is used
+  const FullFeedForward now = full_feed_forward(reference_.sample(t_s), 1.0, gravity_mps2_, J);
+  const FullFeedForward then =
+      full_feed_forward(reference_.sample(t_s - latency_s_), 1.0, gravity_mps2_, J);
+  EulerAngles a = attitude;
+  if (now.status == MapStatus::kOk && then.status == MapStatus::kOk &&
+      std::isfinite(attitude.roll_rad) && std::isfinite(attitude.pitch_rad) &&
+      std::isfinite(attitude.yaw_rad))
+    a = euler_from_rotation(rotation_ib(attitude) * then.R_ib.transpose() * now.R_ib);
+  return inner_->step_with_attitude(t_s, predicted(t_s, x), a);
 }
 
 }  // namespace flatflight

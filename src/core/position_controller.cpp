@@ -6,10 +6,11 @@
 
 namespace flatflight {
 
-void StepMemory::reset(const AttitudeCommand& hold) {
+void StepMemory::reset(const Command& hold) {
   has_prev_ = false;
   prev_saturated_ = false;
   prev_heading_saturated_ = false;
+  actuator_saturated_ = false;
   last_command_ = hold;
 }
 
@@ -26,7 +27,8 @@ void StepMemory::track(const FlatOutput& y, const ControlState& x, ControlOutput
   out.error(6) = wrap_angle(out.error(6));
 }
 
-double StepMemory::advance(double t_s) {
+double StepMemory::advance(double t_s, std::uint32_t& flags) {
+  if (actuator_saturated_) flags |= kActuatorSaturated;
   const double dt = has_prev_ ? std::max(0.0, t_s - t_prev_s_) : 0.0;
   t_prev_s_ = t_s;
   has_prev_ = true;

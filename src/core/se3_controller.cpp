@@ -19,7 +19,7 @@ Se3PositionController::Se3PositionController(const VehicleParams& vehicle, const
 
 void Se3PositionController::reset() {
   integral_.setZero();
-  memory_.reset(AttitudeCommand{vehicle_.mass_kg * vehicle_.gravity_mps2, 0.0, 0.0, 0.0});
+  memory_.reset(Command{vehicle_.mass_kg * vehicle_.gravity_mps2, 0.0, 0.0, 0.0});
 }
 
 ControlOutput Se3PositionController::step(double t_s, const ControlState& x) {
@@ -40,7 +40,7 @@ ControlOutput Se3PositionController::run(double t_s, const ControlState& x,
   ControlOutput out;
   const FlatOutput y = trajectory_.sample(t_s);
   StepMemory::track(y, x, out);
-  const double dt = memory_.advance(t_s);
+  const double dt = memory_.advance(t_s, out.flags);
   const Vec3 e_x = out.error.head<3>();
   const Vec3 e_v = out.error.segment<3>(3);
   if (memory_.integrating())

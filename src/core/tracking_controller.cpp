@@ -5,7 +5,9 @@
 
 #include "flatflight/core/command_limits.h"
 #include "flatflight/core/control_model.h"
+#include "flatflight/core/full_flatness_map.h"
 #include "flatflight/core/rotation.h"
+#include "flatflight/core/tilt_prioritized_attitude.h"
 
 namespace flatflight {
 
@@ -41,16 +43,119 @@ TrackingController::TrackingController(const VehicleParams& vehicle, const Contr
 
 void TrackingController::reset() {
   integral_.setZero();
-  memory_.reset(AttitudeCommand{vehicle_.mass_kg * vehicle_.gravity_mps2, 0.0, 0.0, 0.0});
+  thrust_scale_ = 1.0;
+  memory_.reset(Command{vehicle_.mass_kg * vehicle_.gravity_mps2, 0.0, 0.0, 0.0});
 }
 
 ControlOutput TrackingController::step(double t_s, const ControlState& x) {
+  return run(t_s, x, nullptr);
+}
+
+ControlOutput TrackingController::step_with_attitude(double t_s, const ControlState& x,
+                                                     const EulerAngles& attitude) {
+  if (!(std::isfinite(attitude.roll_rad) && std::isfinite(attitude.pitch_rad) &&
+        std::isfinite(attitude.yaw_rad)))
+    return memory_.held();
+  return run(t_s, x, &attitude);
+}
+
+Vec3 TrackingController::drag_acceleration(const FlatOutput& y) const {
+  const Vec3& v = y.v_ned_mps;
+  Vec3 d = params_.drag_compensation_quadratic_per_m * v.norm() * v;
+  if (params_.drag_compensation_b_per_s.isZero()) return d;
+  // The rotor drag depends on the attitude it tilts: two fixed-point steps from the drag-free
+  // attitude (the second changes the result by the square of the first's tilt change).
+  const Vec3 u = y.a_ned_mps2 - vehicle_.gravity_mps2 * Vec3::UnitZ() + d;
+  Vec3 rotor = Vec3::Zero();
+  for (int i = 0; i < 2; ++i) {
+    const ThrustAttitude att =
+        thrust_attitude_from_acceleration(u + rotor, y.psi_rad, vehicle_.mass_kg);
+    if (att.status != MapStatus::kOk) break;
+    const Mat3 R = rotation_ib({att.roll_rad, att.pitch_rad, y.psi_rad});
+    rotor = R * params_.drag_compensation_b_per_s.cwiseProduct(R.transpose() * v);
+  }
+  return d + rotor;
+}
+
+FlatOutput TrackingController::with_drag(double t_s, FlatOutput y) const {
+  if (params_.drag_compensation_b_per_s.isZero() &&
+      params_.drag_compensation_quadratic_per_m == 0.0)
+    return y;
+  // Five-point central differences over +-2h; h = 10 ms is far below the time scale of any
+  // feasible reference and far above the rounding of the samples.
+  constexpr double h = 0.01;
+  const Vec3 d0 = drag_acceleration(y);
+  const Vec3 dm1 = drag_acceleration(trajectory_.sample(t_s - h));
+  const Vec3 dp1 = drag_acceleration(trajectory_.sample(t_s + h));
+  const Vec3 dm2 = drag_acceleration(trajectory_.sample(t_s - 2.0 * h));
+  const Vec3 dp2 = drag_acceleration(trajectory_.sample(t_s + 2.0 * h));
+  y.a_ned_mps2 += d0;
+  y.j_ned_mps3 += (dm2 - 8.0 * dm1 + 8.0 * dp1 - dp2) / (12.0 * h);
+  y.s_ned_mps4 += (-dm2 + 16.0 * dm1 - 30.0 * d0 + 16.0 * dp1 - dp2) / (12.0 * h * h);
+  return y;
+}
+
+Command TrackingController::full_command(double t_s, const Vec3& u_p, const FlatOutput& y_ff,
+                                         const EulerAngles* attitude, std::uint32_t& flags) const {
+  const ThrustAttitude att = thrust_attitude_from_acceleration(u_p, y_ff.psi_rad, vehicle_.mass_kg);
+  if (att.status != MapStatus::kOk) {
+    flags |= kFreeFallCommand;
+    Command c = memory_.last_command();
+    c.thrust_N = vehicle_.min_thrust_N;
+    c.omega_b_radps.setZero();
+    c.torque_b_Nm.setZero();
+    return c;
+  }
+  const double m = vehicle_.mass_kg, g = vehicle_.gravity_mps2;
+  const FullFeedForward ff = full_feed_forward(y_ff, m, g, vehicle_.inertia_b_kgm2);
+  // What passes through the motors (thrust, torque) is taken thrust_lead_s ahead.
+  const double t_motor = t_s + params_.thrust_lead_s;
+  const FullFeedForward ff_motor =
+      params_.thrust_lead_s > 0.0
+          ? full_feed_forward(with_drag(t_motor, trajectory_.sample(t_motor)), m, g,
+                              vehicle_.inertia_b_kgm2)
+          : ff;
+  const bool use_ff =
+      params_.feed_forward && ff.status == MapStatus::kOk && ff_motor.status == MapStatus::kOk;
+  Command c;
+  c.mode = params_.output;
+  const double thrust_lead_N = use_ff ? ff_motor.thrust_N - ff.thrust_N : 0.0;
+  c.thrust_N =
+      std::clamp(att.thrust_N + thrust_lead_N, vehicle_.min_thrust_N, vehicle_.max_thrust_N);
+  c.roll_rad = att.roll_rad;
+  c.pitch_rad = att.pitch_rad;
+  c.q_ib = Eigen::Quaterniond(rotation_ib({att.roll_rad, att.pitch_rad, y_ff.psi_rad}));
+  Vec3 w = Vec3::Zero();
+  if (use_ff) {
+    w = ff.omega_b_radps;
+    c.torque_b_Nm = ff_motor.torque_b_Nm;
+  }
+  if (params_.output == CommandMode::kRates) {
+    c.torque_b_Nm.setZero();  // the CTBR interface carries no torque
+    if (attitude != nullptr) {
+      const Eigen::Quaterniond q(rotation_ib(*attitude));
+      w = tilt_prioritized_rate_setpoint(q, c.q_ib, params_.rates_tilt_gain_per_s,
+                                         params_.rates_yaw_gain_per_s) +
+          desired_to_current_body(q, c.q_ib, w);
+    }
+  }
+  const double w_max = vehicle_.max_body_rate_radps;
+  if (std::abs(w.x()) > w_max || std::abs(w.y()) > w_max) flags |= kBodyRateSaturated;
+  w.head<2>() = w.head<2>().cwiseMax(-w_max).cwiseMin(w_max);
+  w.z() = limit_yaw_rate(w.z(), vehicle_, flags);
+  c.omega_b_radps = w;
+  c.yaw_rate_radps = w.z();
+  return c;
+}
+
+ControlOutput TrackingController::run(double t_s, const ControlState& x,
+                                      const EulerAngles* attitude) {
   if (!StepMemory::valid(t_s, x)) return memory_.held();
   ControlOutput out;
   const FlatOutput y = trajectory_.sample(t_s);
   const double g = vehicle_.gravity_mps2;
   StepMemory::track(y, x, out);  // x_r of eq. (13) and x~ = x - x_r
-  const double dt = memory_.advance(t_s);
+  const double dt = memory_.advance(t_s, out.flags);
   // Conditional integration: the position integrators stop while the previous thrust
   // acceleration was clamped, the heading integrator while the yaw rate was.
   Vec4 De = Vec4::Zero();
@@ -60,20 +165,16 @@ ControlOutput TrackingController::step(double t_s, const ControlState& x) {
 
   // Feed-forward u_r (eqs. 27-28) and its tilt rates for the yaw-rate command (eq. 23).
   double ff_pitch_rate = 0.0;
+  FlatOutput y_ff = y;
   if (params_.feed_forward) {
-    FlatOutput y_ff = params_.tilt_lead_s > 0.0 ? trajectory_.sample(t_s + params_.tilt_lead_s) : y;
-    if (params_.thrust_lead_s != params_.tilt_lead_s)
+    if (params_.tilt_lead_s > 0.0) y_ff = trajectory_.sample(t_s + params_.tilt_lead_s);
+    if (params_.output == CommandMode::kAttitudeYawRate &&
+        params_.thrust_lead_s != params_.tilt_lead_s)
       y_ff.a_ned_mps2.z() = trajectory_.sample(t_s + params_.thrust_lead_s).a_ned_mps2.z();
+    y_ff = with_drag(t_s + params_.tilt_lead_s, y_ff);
     out.u_ref = reference_input(y_ff, g);
-    ThrustAttitude ref_att =
+    const ThrustAttitude ref_att =
         thrust_attitude_from_acceleration(out.u_ref.head<3>(), y_ff.psi_rad, vehicle_.mass_kg);
-    if (ref_att.status == MapStatus::kOk && !params_.drag_compensation_b_per_s.isZero()) {
-      const Mat3 R = rotation_ib({ref_att.roll_rad, ref_att.pitch_rad, y_ff.psi_rad});
-      out.u_ref.head<3>() +=
-          R * params_.drag_compensation_b_per_s.cwiseProduct(R.transpose() * y_ff.v_ned_mps);
-      ref_att =
-          thrust_attitude_from_acceleration(out.u_ref.head<3>(), y_ff.psi_rad, vehicle_.mass_kg);
-    }
     const Vec3 u_r = out.u_ref.head<3>();
     if (ref_att.status == MapStatus::kOk) {
       ff_pitch_rate =
@@ -87,6 +188,19 @@ ControlOutput TrackingController::step(double t_s, const ControlState& x) {
 
   // Eq. (36): u~ = -K1 x~ - K2 integral(D x~); u = u_r + u~.
   out.u = out.u_ref - K1_ * out.error - K2_ * integral_;
+  if (params_.thrust_adaptation_gain > 0.0) {
+    // Thrust-scale adaptation (gradient law): with a = eta theta u + g e3 and theta* = 1/eta,
+    // the error accelerates along -(1 - eta theta) u_r; s = e_v + lambda e_p projected on u_r
+    // tells the sign. theta stays in [0.5, 2] and freezes with the integrators.
+    const Vec3 u_r = out.u_ref.head<3>();
+    const double u2 = u_r.squaredNorm();
+    if (memory_.integrating() && u2 > 1e-6) {
+      const Vec3 s = out.error.segment<3>(3) + kThrustAdaptationLambda_per_s * out.error.head<3>();
+      thrust_scale_ -= params_.thrust_adaptation_gain * s.dot(u_r) / u2 * dt;
+      thrust_scale_ = std::clamp(thrust_scale_, 0.5, 2.0);
+    }
+    out.u.head<3>() *= thrust_scale_;
+  }
   const LimitedAcceleration lim = limit_thrust_acceleration(out.u.head<3>(), vehicle_);
   out.u.head<3>() = lim.u_p_mps2;
   out.flags |= lim.flags;
@@ -107,8 +221,12 @@ ControlOutput TrackingController::step(double t_s, const ControlState& x) {
     memory_.finish(out);
     return out;
   }
-  out.command = attitude_command(lim.u_p_mps2, x(6), out.u(3), ff_pitch_rate, vehicle_,
-                                 memory_.last_command(), out.flags);
+  if (params_.output == CommandMode::kAttitudeYawRate) {
+    out.command = attitude_command(lim.u_p_mps2, x(6), out.u(3), ff_pitch_rate, vehicle_,
+                                   memory_.last_command(), out.flags);
+  } else {
+    out.command = full_command(t_s, lim.u_p_mps2, y_ff, attitude, out.flags);
+  }
   memory_.finish(out);
   return out;
 }

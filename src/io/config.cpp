@@ -203,7 +203,13 @@ void parse_vehicle(Section s, sim::VehicleModel& v) {
     fail(s.key("max_tilt_deg"), std::to_string(tilt_deg), "must be in (0, 90)");
   v.max_tilt_rad = tilt_deg * kDegToRad;
   s.number("max_yaw_rate_radps", v.max_yaw_rate_radps);
+  s.number("max_body_rate_radps", v.max_body_rate_radps);
   Section a = s.sub("attitude");
+  std::string attitude_type = sim::to_string(v.attitude.type);
+  a.text("type", attitude_type);
+  const auto parsed_type = sim::parse_attitude_type(attitude_type);
+  if (!parsed_type) fail(a.key("type"), attitude_type, "use one of euler_cascade, quaternion");
+  v.attitude.type = *parsed_type;
   a.number("rate_hz", v.attitude.rate_hz);
   a.number("bandwidth_radps", v.attitude.bandwidth_radps);
   a.number("damping", v.attitude.damping);
@@ -345,9 +351,9 @@ void parse_trajectory(Section s, TrajectoryConfig& t, const ConfigDefaults& d) {
       for (const auto& r : rows) {
         w.waypoints_ned_m.push_back(r.p_ned_m);
         if (r.psi_rad) {
-          WaypointConstraint c;
-          c.psi_rad = r.psi_rad;
-          w.constraints.push_back(c);
+          WaypointConstraint heading;
+          heading.psi_rad = r.psi_rad;
+          w.constraints.push_back(heading);
         }
       }
       // A heading column: the heading per waypoint, unless the config chose another.
@@ -459,6 +465,20 @@ void parse_controller(Section s, ControllerConfig& c, const sim::VehicleModel& v
   if (!parsed)
     fail(s.key("type"), type, "use one of flatness, lqr_no_ff, pid, pid_ff, se3, small_angle");
   auto& p = c.lqr;
+  std::string output = to_string(p.output);
+  s.text("output", output);
+  const auto mode = parse_command_mode(output);
+  if (!mode) fail(s.key("output"), output, "use one of attitude_yaw_rate, attitude_rates, rates");
+  p.output = *mode;
+  if (p.output != CommandMode::kAttitudeYawRate && *parsed != ControllerType::kFlatness)
+    fail(s.key("output"), output,
+         "only controller.type = flatness flies it; the baselines send attitude_yaw_rate");
+  if (!v.attitude.accepts(p.output))
+    fail(s.key("output"), output,
+         std::string("vehicle.attitude.type = ") + sim::to_string(v.attitude.type) +
+             " accepts only attitude_yaw_rate; set vehicle.attitude.type = quaternion");
+  s.number("rates_tilt_gain_per_s", p.rates_tilt_gain_per_s);
+  s.number("rates_yaw_gain_per_s", p.rates_yaw_gain_per_s);
   s.vec3("q_position", p.q_position);
   s.vec3("q_velocity", p.q_velocity);
   s.number("q_heading", p.q_heading);
@@ -468,6 +488,8 @@ void parse_controller(Section s, ControllerConfig& c, const sim::VehicleModel& v
   s.number("r_yaw_rate", p.r_yaw_rate);
   s.vec3("integrator_limit_position", p.integrator_limit_position);
   s.vec3("drag_compensation_b_per_s", p.drag_compensation_b_per_s);
+  s.number("drag_compensation_quadratic_per_m", p.drag_compensation_quadratic_per_m);
+  s.number("thrust_adaptation_gain", p.thrust_adaptation_gain);
   s.number("integrator_limit_heading", p.integrator_limit_heading);
   s.number("latency_compensation_s", c.latency_compensation_s);
   if (!(c.latency_compensation_s >= 0.0 && c.latency_compensation_s <= 1.0))
@@ -804,8 +826,8 @@ std::unique_ptr<PositionController> make_bare_controller(const Config& c, const 
 std::unique_ptr<PositionController> make_controller(const Config& c, const Trajectory& t) {
   auto bare = make_bare_controller(c, t);
   if (c.controller.latency_compensation_s == 0.0) return bare;
-  return std::make_unique<LatencyCompensatedController>(std::move(bare), t,
-                                                        c.controller.latency_compensation_s);
+  return std::make_unique<LatencyCompensatedController>(
+      std::move(bare), t, c.controller.latency_compensation_s, c.vehicle.body.gravity_mps2);
 }
 
 namespace {
@@ -920,7 +942,9 @@ std::string dump_config(const Config& c) {
   emit(e, "max_speed_radps", v.airframe.max_speed_radps);
   emit(e, "max_tilt_deg", v.max_tilt_rad / kDegToRad);
   emit(e, "max_yaw_rate_radps", v.max_yaw_rate_radps);
+  emit(e, "max_body_rate_radps", v.max_body_rate_radps);
   e << YAML::Key << "attitude" << YAML::Value << YAML::BeginMap;
+  emit(e, "type", sim::to_string(v.attitude.type));
   emit(e, "rate_hz", v.attitude.rate_hz);
   emit(e, "bandwidth_radps", v.attitude.bandwidth_radps);
   emit(e, "damping", v.attitude.damping);
@@ -994,6 +1018,9 @@ std::string dump_config(const Config& c) {
   const auto& p = c.controller.lqr;
   e << YAML::Key << "controller" << YAML::Value << YAML::BeginMap;
   emit(e, "type", to_string(c.controller.type));
+  emit(e, "output", to_string(p.output));
+  emit(e, "rates_tilt_gain_per_s", p.rates_tilt_gain_per_s);
+  emit(e, "rates_yaw_gain_per_s", p.rates_yaw_gain_per_s);
   emit_vec(e, "q_position", p.q_position);
   emit_vec(e, "q_velocity", p.q_velocity);
   emit(e, "q_heading", p.q_heading);
@@ -1004,6 +1031,8 @@ std::string dump_config(const Config& c) {
   emit_vec(e, "integrator_limit_position", p.integrator_limit_position);
   emit(e, "integrator_limit_heading", p.integrator_limit_heading);
   emit_vec(e, "drag_compensation_b_per_s", p.drag_compensation_b_per_s);
+  emit(e, "drag_compensation_quadratic_per_m", p.drag_compensation_quadratic_per_m);
+  emit(e, "thrust_adaptation_gain", p.thrust_adaptation_gain);
   emit(e, "latency_compensation_s", c.controller.latency_compensation_s);
   emit(e, "tilt_lead_s", p.tilt_lead_s);
   emit(e, "thrust_lead_s", p.thrust_lead_s);

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "flatflight/core/assert.h"
+#include "flatflight/core/tilt_prioritized_attitude.h"
 #include "flatflight/core/validation.h"
 
 namespace flatflight::sim {
@@ -27,6 +28,21 @@ std::string AttitudeControllerParams::validate() const {
     return s.str();
   }
   return {};
+}
+
+bool AttitudeControllerParams::accepts(CommandMode mode) const {
+  return type == Type::kQuaternion || mode == CommandMode::kAttitudeYawRate;
+}
+
+const char* to_string(AttitudeControllerParams::Type t) {
+  return t == AttitudeControllerParams::Type::kQuaternion ? "quaternion" : "euler_cascade";
+}
+
+std::optional<AttitudeControllerParams::Type> parse_attitude_type(const std::string& s) {
+  using T = AttitudeControllerParams::Type;
+  for (T t : {T::kEulerCascade, T::kQuaternion})
+    if (s == to_string(t)) return t;
+  return std::nullopt;
 }
 
 AttitudeGains design_attitude_gains(const AttitudeControllerParams& p, double tau) {
@@ -58,15 +74,43 @@ AttitudeGains design_attitude_gains(const AttitudeControllerParams& p, double ta
 
 AttitudeController::AttitudeController(const AttitudeControllerParams& p, double tau, double Jx,
                                        double Jy, double Jz)
-    : J_(Jx, Jy, Jz), k_yaw_(p.yaw_rate_bandwidth_radps) {
+    : type_(p.type), J_(Jx, Jy, Jz), k_yaw_(p.yaw_rate_bandwidth_radps) {
   const AttitudeGains g = design_attitude_gains(p, tau);
   FF_DEMAND(g.ok);
   k_angle_ = g.k_angle;
   k_rate_ = g.k_rate;
+  k_yaw_angle_ = k_yaw_ / (4.0 * p.damping * p.damping);
 }
 
-Vec3 AttitudeController::moments(const AttitudeCommand& cmd, const EulerAngles& e,
-                                 const Vec3& w) const {
+Vec3 AttitudeController::quaternion_moments(const Command& cmd, const Eigen::Quaterniond& q,
+                                            const EulerAngles& e, const Vec3& w,
+                                            double age_s) const {
+  Vec3 rate_sp = cmd.omega_b_radps;
+  Vec3 J_alpha_ff = Vec3::Zero();
+  if (cmd.mode == CommandMode::kAttitudeYawRate) {
+    const Eigen::Quaterniond q_d(rotation_ib({cmd.roll_rad, cmd.pitch_rad, e.yaw_rad}));
+    rate_sp = tilt_prioritized_rate_setpoint(q, q_d, k_angle_, k_yaw_angle_) +
+              Vec3(0.0, 0.0, cmd.yaw_rate_radps);
+  } else if (cmd.mode == CommandMode::kAttitudeRates) {
+    const Vec3& w_ff = cmd.omega_b_radps;
+    const double angle = w_ff.norm() * age_s;
+    const Eigen::Quaterniond q_d =
+        angle > 0.0 ? cmd.q_ib * Eigen::Quaterniond(Eigen::AngleAxisd(angle, w_ff.normalized()))
+                    : cmd.q_ib;
+    rate_sp = tilt_prioritized_rate_setpoint(q, q_d, k_angle_, k_yaw_angle_) +
+              desired_to_current_body(q, q_d, w_ff);
+    J_alpha_ff =
+        desired_to_current_body(q, q_d, cmd.torque_b_Nm - w_ff.cross(J_.cwiseProduct(w_ff)));
+  }
+  const Vec3 gains(k_rate_, k_rate_, k_yaw_);
+  return J_.cwiseProduct(gains.cwiseProduct(rate_sp - w)) + J_alpha_ff +
+         w.cross(J_.cwiseProduct(w));
+}
+
+Vec3 AttitudeController::moments(const Command& cmd, const Eigen::Quaterniond& q,
+                                 const EulerAngles& e, const Vec3& w, double age_s) const {
+  if (type_ == AttitudeControllerParams::Type::kQuaternion)
+    return quaternion_moments(cmd, q, e, w, age_s);
   const Vec3 rate_sp(k_angle_ * wrap_angle(cmd.roll_rad - e.roll_rad),
                      k_angle_ * wrap_angle(cmd.pitch_rad - e.pitch_rad), cmd.yaw_rate_radps);
   const Vec3 gains(k_rate_, k_rate_, k_yaw_);

@@ -25,8 +25,8 @@ ScenarioParams scenario_preset(const std::string& name) {
   ScenarioParams s;
   s.name = name;
   if (name == "ideal") return s;
-  if (name != "paper")
-    throw ConfigError("scenario = '" + name + "' is not allowed: use 'paper' or 'ideal'");
+  if (name != "paper" && name != "fast")
+    throw ConfigError("scenario = '" + name + "' is not allowed: use 'paper', 'fast' or 'ideal'");
   s.drag.enabled = true;
   s.wind.enabled = true;
   s.wind.mean_ned_mps = Vec3(0.1, 0.0, 0.0);
@@ -35,6 +35,14 @@ ScenarioParams scenario_preset(const std::string& name) {
   s.motion_capture.enabled = true;
   s.mismatch.mass_fraction = -0.05 / 1.05;  // plant 5% heavier than believed
   s.mismatch.kf_fraction = 0.05 / 0.95;     // plant constant 5% below the mixer's belief
+  if (name == "fast") {
+    // A 5-inch racer outdoors: its smaller rotors and frame drag less than the paper's
+    // hexacopter, in a steady breeze with gusts.
+    s.drag.rotor_drag_b_Nspm = Vec3(0.15, 0.15, 0.05);
+    s.drag.body_cda_m2 = 0.01;
+    s.wind.mean_ned_mps = Vec3(1.0, 0.0, 0.0);
+    s.wind.gust_sigma_mps = 0.3;
+  }
   return s;
 }
 

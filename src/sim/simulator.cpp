@@ -55,6 +55,9 @@ VehicleParams VehicleModel::controller_view(const ModelMismatchParams& mismatch)
   v.min_thrust_N = airframe.min_thrust_N() * (1.0 + mismatch.kf_fraction);
   v.max_tilt_rad = max_tilt_rad;
   v.max_yaw_rate_radps = max_yaw_rate_radps;
+  v.max_body_rate_radps = max_body_rate_radps;
+  v.inertia_b_kgm2 << body.Jx_kgm2, 0.0, -body.Jxz_kgm2, 0.0, body.Jy_kgm2, 0.0, -body.Jxz_kgm2,
+      0.0, body.Jz_kgm2;
   return v;
 }
 
@@ -191,13 +194,14 @@ FlightResult Simulator::run(PositionController& controller, const Trajectory& tr
   FlightResult result;
   result.log.reserve(static_cast<std::size_t>(steps / control_div + 1));
   controller.reset();
-  AttitudeCommand command{ff0.command};
+  Command command{ff0.command};
   RotorSlots speed_cmd = plant.slots(s0.rotor_speed_radps);
   const int n_rotors = plant.rotor_count();
   Vec3 wind_now = wind.current();
   bool mixer_saturated = false;
   ControlOutput last_out;
   long control_phase = 0, attitude_phase = 0;
+  double t_command = 0.0;
   for (long k = 0; k <= steps; ++k) {
     const double t = static_cast<double>(k) * dt;
     const Vec3 p = x.segment<3>(0), v = x.segment<3>(3);
@@ -215,8 +219,10 @@ FlightResult Simulator::run(PositionController& controller, const Trajectory& tr
       Measurement truth;
       truth.x << p, v, e.yaw_rad;
       const Measurement m = mocap.read();
+      controller.report_actuator_saturation(mixer_saturated);
       last_out = controller.step_with_attitude(t, m.x, m.attitude);
       command = last_out.command;
+      t_command = t;
       LogRow row;
       row.t_s = t;
       row.x_ref = last_out.x_ref;
@@ -247,7 +253,7 @@ FlightResult Simulator::run(PositionController& controller, const Trajectory& tr
     if (k == steps) break;
     if (poll && (k & 0x1FFFF) == 0x1FFFF) poll();
     if (attitude_tick) {
-      const Vec3 M = attitude.moments(command, e, omega);
+      const Vec3 M = attitude.moments(command, q, e, omega, t - t_command);
       const MixerOutput mo = mixer.mix(command.thrust_N, M);
       speed_cmd = plant.slots(mo.speed_cmd_radps);
       mixer_saturated = mo.saturated;

@@ -31,17 +31,18 @@ namespace {
 struct QuadPreset {
   const char* name;
   double mass_kg, Jx_kgm2, Jy_kgm2, Jz_kgm2, arm_m, kf, km, motor_tau_s, min_speed_radps,
-      max_speed_radps, bandwidth_radps, max_tilt_deg, max_yaw_rate_radps;
+      max_speed_radps, bandwidth_radps, max_tilt_deg, max_yaw_rate_radps, max_body_rate_radps,
+      yaw_rate_bandwidth_radps;
 };
 constexpr double kModel = std::numeric_limits<double>::quiet_NaN();
 constexpr double kRacerKf = 9.8 / (3000.0 * 3000.0);  // 9.8 N per rotor at 3000 rad/s
 constexpr QuadPreset kQuadPresets[] = {
     {"racer_5in", 0.8, kModel, kModel, kModel, 0.11, kRacerKf, 0.012 * kRacerKf, 0.02, 300.0,
-     3000.0, 25.0, 70.0, 10.0},
+     3000.0, 25.0, 70.0, 10.0, 20.0, 15.0},
     {"crazyflie", 0.03, 1.657e-5, 1.666e-5, 2.926e-5, 0.043, 2.3e-8, 7.8e-11, 0.05, 0.0, 2500.0,
-     10.0, 35.0, 3.0},
+     10.0, 35.0, 3.0, 6.0, 6.0},
     {"hummingbird", 0.5, 3.65e-3, 3.68e-3, 7.03e-3, 0.17, 5.57e-6, 1.36e-7, 0.005, 0.0, 1500.0,
-     20.0, 35.0, 3.0},
+     20.0, 35.0, 3.0, 6.0, 6.0},
 };
 
 }  // namespace
@@ -62,6 +63,8 @@ VehicleModel vehicle_preset(const std::string& name) {
     v.attitude.bandwidth_radps = q.bandwidth_radps;
     v.max_tilt_rad = q.max_tilt_deg * kDegToRad;
     v.max_yaw_rate_radps = q.max_yaw_rate_radps;
+    v.max_body_rate_radps = q.max_body_rate_radps;
+    v.attitude.yaw_rate_bandwidth_radps = q.yaw_rate_bandwidth_radps;
     if (std::isnan(q.Jx_kgm2)) {
       set_point_mass_inertia(v.body, v.airframe.rotors);
     } else {

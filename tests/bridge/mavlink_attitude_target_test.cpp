@@ -51,7 +51,7 @@ TEST(Mavlink, CommandRoundTripsThroughTheWire) {
   std::mt19937_64 rng(4);
   std::uniform_real_distribution<double> tilt(-0.6, 0.6), yaw(-3.1, 3.1), thrust(0.0, 50.0);
   for (int i = 0; i < 500; ++i) {
-    const AttitudeCommand c{thrust(rng), tilt(rng), tilt(rng), tilt(rng)};
+    const Command c{thrust(rng), tilt(rng), tilt(rng), tilt(rng)};
     const double psi = yaw(rng);
     const AttitudeTarget t = attitude_target(c, psi, 42.0, 1000u + static_cast<std::uint32_t>(i));
     const Frame f = encode(t, static_cast<std::uint8_t>(i), 255, 190);

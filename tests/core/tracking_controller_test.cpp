@@ -183,7 +183,7 @@ TEST(TrackingController, NonFiniteMeasurementHoldsTheLastCommand) {
   TrackingController c(VehicleParams{}, ControllerParams{}, traj);
   PidPositionController pid(VehicleParams{}, PidParams{}, traj);
   ControlState x = reference_state(traj.sample(0.0));
-  const AttitudeCommand good = c.step(0.0, x).command;
+  const Command good = c.step(0.0, x).command;
   pid.step(0.0, x);
   x(3) = std::nan("");
   for (PositionController* ctrl :

@@ -106,7 +106,7 @@ TEST(Config, BadInputNamesTheKeyTheValueAndTheRule) {
       {{}, "vehicel:\n  mass_kg: 1\n", "unknown key 'vehicel'"},
       {{"trajectory.heading=sideways"}, "", "constant, rotating, rate"},
       {{"controller.type=mpc"}, "", "flatness, lqr_no_ff, pid, pid_ff, se3, small_angle"},
-      {{"scenario=outdoor"}, "", "'paper' or 'ideal'"},
+      {{"scenario=outdoor"}, "", "'paper', 'fast' or 'ideal'"},
       {{"controller.q_position=[1, 2]"}, "", "list of 3 numbers"},
       {{"controller.r_yaw_rate=0"}, "", "controller.r_yaw_rate = 0"},
       {{"vehicle.max_tilt_deg=95"}, "", "(0, 90)"},

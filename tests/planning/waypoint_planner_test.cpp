@@ -52,9 +52,11 @@ TEST(WaypointPlanner, TheCorridorIsMetAtEverySample) {
     EXPECT_LE(worst_distance(plan), corridor) << corridor;
     // The user's waypoints are all still there, in order.
     std::size_t user = 0;
-    for (std::size_t i = 0; i < plan.inserted.size(); ++i)
-      if (!plan.inserted[i])
+    for (std::size_t i = 0; i < plan.inserted.size(); ++i) {
+      if (!plan.inserted[i]) {
         EXPECT_EQ(plan.path.waypoints_ned_m[i], zigzag().path.waypoints_ned_m[user++]);
+      }
+    }
     EXPECT_EQ(user, 5u);
   }
 }

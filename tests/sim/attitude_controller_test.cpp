@@ -10,6 +10,10 @@
 namespace flatflight::sim {
 namespace {
 
+Eigen::Quaterniond as_quaternion(const EulerAngles& e) {
+  return Eigen::Quaterniond(rotation_ib(e));
+}
+
 // Amplitude ratio of the roll response to a small sinusoidal roll command at w [rad/s], with
 // the whole inner loop in it: attitude controller at its rate, mixer, motors, rigid body.
 double roll_gain(const VehicleModel& v, double w) {
@@ -31,8 +35,9 @@ double roll_gain(const VehicleModel& v, double w) {
     const EulerAngles e =
         euler_from_rotation(Eigen::Quaterniond(x(6), x(7), x(8), x(9)).toRotationMatrix());
     if (k % div == 0) {
-      const AttitudeCommand c{T, amp * std::sin(w * t), 0.0, 0.0};
-      cmd = plant.slots(mixer.mix(T, att.moments(c, e, x.segment<3>(10))).speed_cmd_radps);
+      const Command c{T, amp * std::sin(w * t), 0.0, 0.0};
+      cmd = plant.slots(
+          mixer.mix(T, att.moments(c, as_quaternion(e), e, x.segment<3>(10))).speed_cmd_radps);
     }
     if (t >= settle) {
       sc += e.roll_rad * std::cos(w * t);
@@ -82,7 +87,8 @@ std::pair<double, double> roll_step(const VehicleModel& v, double step_rad) {
     if (t90 < 0 && roll >= 0.9 * step_rad) t90 = k * dt;
     if (k % div == 0)
       cmd = plant.slots(
-          mixer.mix(T, att.moments({T, step_rad, 0.0, 0.0}, e, x.segment<3>(10))).speed_cmd_radps);
+          mixer.mix(T, att.moments({T, step_rad, 0.0, 0.0}, as_quaternion(e), e, x.segment<3>(10)))
+              .speed_cmd_radps);
     plant.step(x, cmd, Vec3::Zero(), dt);
   }
   return {t90 - t10, roll};
@@ -105,11 +111,13 @@ TEST(AttitudeController, RollStepSettlesOnTheCommand) {
   const AttitudeController att(v.attitude, v.airframe.motor_tau_s, v.body.Jx_kgm2, v.body.Jy_kgm2,
                                v.body.Jz_kgm2);
   // Moments point towards the commanded attitude and against the body rate.
-  const Vec3 M = att.moments({15.0, 0.1, -0.1, 0.5}, EulerAngles{}, Vec3::Zero());
+  const Vec3 M = att.moments({15.0, 0.1, -0.1, 0.5}, Eigen::Quaterniond::Identity(), EulerAngles{},
+                             Vec3::Zero());
   EXPECT_GT(M.x(), 0.0);
   EXPECT_LT(M.y(), 0.0);
   EXPECT_GT(M.z(), 0.0);
-  const Vec3 D = att.moments({15.0, 0.0, 0.0, 0.0}, EulerAngles{}, Vec3(1.0, 0.0, 0.0));
+  const Vec3 D = att.moments({15.0, 0.0, 0.0, 0.0}, Eigen::Quaterniond::Identity(), EulerAngles{},
+                             Vec3(1.0, 0.0, 0.0));
   EXPECT_LT(D.x(), 0.0);
 }
 
@@ -126,11 +134,12 @@ TEST(AttitudeController, GyroscopicTermIsOmegaCrossJOmegaAndCancelsTheBodysOwn) 
   AttitudeControllerParams p;
   const double Jx = 0.02, Jy = 0.035, Jz = 0.06;
   const AttitudeController att(p, 0.03, Jx, Jy, Jz);
-  const AttitudeCommand cmd{10.0, 0.1, -0.05, 0.0};
+  const Command cmd{10.0, 0.1, -0.05, 0.0};
   const EulerAngles e{0.05, 0.02, 0.3};
   const Vec3 w(1.5, -2.0, 2.5);
   const Vec3 gyro =
-      0.5 * (att.moments(cmd, e, w) + att.moments(cmd, e, -w)) - att.moments(cmd, e, Vec3::Zero());
+      0.5 * (att.moments(cmd, as_quaternion(e), e, w) + att.moments(cmd, as_quaternion(e), e, -w)) -
+      att.moments(cmd, as_quaternion(e), e, Vec3::Zero());
   const double P = w.x(), Q = w.y(), R = w.z();
   const Vec3 expected((Jz - Jy) * Q * R, (Jx - Jz) * R * P, (Jy - Jx) * P * Q);
   EXPECT_TRUE(flatflight::testing::AllNear(gyro, expected, 1e-12));

@@ -44,7 +44,7 @@ struct AttitudeTarget {
 /// command itself does not carry: pass the current or the reference heading), the yaw-rate
 /// feed-forward as body yaw rate, thrust normalised by max_thrust_N (a linear thrust map; a
 /// vehicle whose autopilot maps throttle non-linearly needs its own calibration).
-AttitudeTarget attitude_target(const AttitudeCommand& command, double psi_rad, double max_thrust_N,
+AttitudeTarget attitude_target(const Command& command, double psi_rad, double max_thrust_N,
                                std::uint32_t time_boot_ms);
 
 /// CRC-16/MCRF4XX (the MAVLink checksum), continuing from `crc` (start with 0xFFFF).

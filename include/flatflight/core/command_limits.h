@@ -27,8 +27,8 @@ double limit_yaw_rate(double yaw_rate_radps, const VehicleParams& v, std::uint32
 /// the feed-forward pitch rate (0 when there is none). The yaw rate is clamped to
 /// max_yaw_rate_radps (flag kYawRateSaturated). Where the map is singular (u_p ~ 0) the last
 /// attitude is held at min_thrust_N and kFreeFallCommand is flagged: never NaN.
-AttitudeCommand attitude_command(const Vec3& u_p_mps2, double psi_rad, double u_psi_radps,
-                                 double pitch_rate_radps, const VehicleParams& v,
-                                 const AttitudeCommand& last, std::uint32_t& flags);
+Command attitude_command(const Vec3& u_p_mps2, double psi_rad, double u_psi_radps,
+                         double pitch_rate_radps, const VehicleParams& v, const Command& last,
+                         std::uint32_t& flags);
 
 }  // namespace flatflight

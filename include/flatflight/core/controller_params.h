@@ -3,6 +3,7 @@
 
 #include <string>
 
+#include "flatflight/core/command.h"
 #include "flatflight/core/types.h"
 
 namespace flatflight {
@@ -37,6 +38,16 @@ struct ControllerParams {
   /// also cancels the drag of the reference velocity: u_r += R d R^T v_r, with R the attitude of
   /// the drag-free feed-forward (Faessler et al. 2018, first-order form).
   Vec3 drag_compensation_b_per_s = Vec3::Zero();
+  /// The same for the airframe's quadratic drag: k = rho C_d A / (2 m) [1/m], u_r += k |v_r| v_r
+  /// (ground velocity: the wind is unknown). With either drag term the jerk and snap of the
+  /// flat output the thrust must fly include the drag's derivatives (central differences), so
+  /// the body-rate and torque feed-forward of the attitude modes account for it too.
+  double drag_compensation_quadratic_per_m = 0.0;
+  /// Thrust-scale adaptation, beyond the paper (0 = off) [1/s^2]: a scalar theta multiplying
+  /// the commanded thrust acceleration, adapted by theta' = -gamma s.u_r / |u_r|^2 with
+  /// s = e_v + e_p (1/s). It absorbs a mass or thrust-constant error in every direction; the
+  /// NED integrators cannot, at speed, where the missing thrust turns with the vehicle.
+  double thrust_adaptation_gain = 0.0;
   /// Which inverse map turns u into (T, phi, theta, r).
   enum class InverseMap {
     kExact,             ///< eqs. (18)-(23), any heading and tilt (the paper's method)
@@ -44,6 +55,15 @@ struct ControllerParams {
                         ///< the paper attributes to Cowling et al. (heading assumed zero)
   };
   InverseMap inverse_map = InverseMap::kExact;
+  /// The interface to the vehicle (command.h). Beyond the paper's attitude_yaw_rate the
+  /// commanded attitude is built from the thrust direction and the reference heading, and the
+  /// full flatness map (full_flatness_map.h) gives the body-rate and torque feed-forward.
+  CommandMode output = CommandMode::kAttitudeYawRate;
+  /// rates mode: the gains of the tilt-prioritised attitude law the controller closes itself
+  /// (tilt_prioritized_attitude.h) [1/s]. Below the vehicle's rate-loop bandwidth and well
+  /// below the control rate (at 100 Hz with 20 ms of latency, 10 rad/s keeps 35 deg of phase).
+  double rates_tilt_gain_per_s = 8.0;
+  double rates_yaw_gain_per_s = 3.0;
 
   /// Empty when valid, otherwise a message naming the field, its value and the rule.
   std::string validate() const;

@@ -17,6 +17,7 @@
 
 #include <string>
 
+#include "flatflight/core/command.h"
 #include "flatflight/core/flat_output.h"
 #include "flatflight/core/types.h"
 
@@ -35,14 +36,6 @@ enum class MapStatus {
 
 /// Human-readable reason for a status.
 const char* to_string(MapStatus status);
-
-/// Commands for the on-board attitude controller, nu = (T, phi, theta, r) of the paper.
-struct AttitudeCommand {
-  double thrust_N = 0.0;        ///< collective thrust along body -z [N]
-  double roll_rad = 0.0;        ///< phi [rad]
-  double pitch_rad = 0.0;       ///< theta [rad]
-  double yaw_rate_radps = 0.0;  ///< body rate r [rad/s]
-};
 
 /// Eq. (13): x_r = (p, v, psi) with psi as given (unwrapped).
 ControlState reference_state(const FlatOutput& y);
@@ -81,7 +74,7 @@ double yaw_rate_command(double psi_rate_radps, double roll_rad, double pitch_rad
 
 /// Full feed-forward of a flat output: the commands, Euler angles and body rates that fly it.
 struct FeedForward {
-  AttitudeCommand command;            ///< (T, phi, theta, r)
+  Command command;                    ///< (T, phi, theta, r)
   TiltRates tilt_rates;               ///< phi', theta' [rad/s]
   Vec3 omega_b_radps = Vec3::Zero();  ///< body rates (p, q, r) [rad/s]
   MapStatus status = MapStatus::kOk;

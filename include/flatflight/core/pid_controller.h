@@ -43,6 +43,7 @@ class PidPositionController final : public PositionController {
                         const Trajectory& trajectory);
   ControlOutput step(double t_s, const ControlState& x) override;
   void reset() override;
+  void report_actuator_saturation(bool s) override { memory_.set_actuator_saturated(s); }
 
  private:
   VehicleParams vehicle_;

@@ -30,6 +30,7 @@ class Se3PositionController final : public PositionController {
   ControlOutput step_with_attitude(double t_s, const ControlState& x,
                                    const EulerAngles& attitude) override;
   void reset() override;
+  void report_actuator_saturation(bool s) override { memory_.set_actuator_saturated(s); }
 
  private:
   ControlOutput run(double t_s, const ControlState& x, const EulerAngles* attitude);

@@ -1,6 +1,6 @@
 #pragma once
-// What the position controller knows of the vehicle: its mass and the limits of the commands it
-// may send to the on-board attitude controller.
+// What the position controller knows of the vehicle: its mass and inertia and the limits of the
+// commands it may send to the on-board controller.
 
 #include <string>
 
@@ -18,6 +18,10 @@ struct VehicleParams {
   double min_thrust_N = 1.0;               ///< smallest collective thrust commanded [N]
   double max_tilt_rad = 35.0 * kDegToRad;  ///< largest angle between body -z and up [rad]
   double max_yaw_rate_radps = 3.0;         ///< largest yaw-rate command [rad/s]
+  /// Largest roll and pitch rate command in the attitude_rates and rates modes [rad/s].
+  double max_body_rate_radps = 6.0;
+  /// Inertia about the centre of mass, FRD axes [kg m^2]: for the feed-forward torque.
+  Mat3 inertia_b_kgm2 = Vec3(0.030, 0.030, 0.058).asDiagonal();
 
   /// Empty when valid, otherwise a message naming the field, its value and the rule.
   std::string validate() const;

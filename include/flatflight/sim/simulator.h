@@ -27,6 +27,7 @@ struct VehicleModel {
   AttitudeControllerParams attitude;
   double max_tilt_rad = 35.0 * kDegToRad;  ///< tilt limit of the position controller [rad]
   double max_yaw_rate_radps = 3.0;         ///< yaw-rate limit [rad/s]
+  double max_body_rate_radps = 6.0;        ///< roll/pitch-rate limit of rate commands [rad/s]
   std::string validate() const;
   /// What the position controller believes, with the scenario's mass mismatch applied.
   VehicleParams controller_view(const ModelMismatchParams& mismatch) const;
@@ -59,7 +60,7 @@ struct LogRow {
   ControlState x = ControlState::Zero();      ///< true state (p, v, psi wrapped)
   EulerAngles attitude;                       ///< true attitude
   Vec3 omega_b_radps = Vec3::Zero();
-  AttitudeCommand command;
+  Command command;
   RotorVector rotor_speed_radps;
   Vec4 error = Vec4::Zero();  ///< (north, east, down [m], heading [rad]) true minus reference
   std::uint32_t flags = 0;
