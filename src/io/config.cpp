@@ -495,11 +495,8 @@ void parse_controller(Section s, ControllerConfig& c, const sim::VehicleModel& v
   if (!(c.latency_compensation_s >= 0.0 && c.latency_compensation_s <= 1.0))
     fail(s.key("latency_compensation_s"), std::to_string(c.latency_compensation_s),
          "must be in [0, 1] s (0: none)");
-  p.tilt_lead_s = sim::design_attitude_gains(v.attitude, v.airframe.motor_tau_s).lag_s();
-  p.thrust_lead_s = v.airframe.motor_tau_s;
-  for (const char* k : {"tilt_lead_s", "thrust_lead_s"})
-    if (s.has(k) && scalar_text(s.raw(k)) != "auto")
-      s.number(k, std::string(k) == "tilt_lead_s" ? p.tilt_lead_s : p.thrust_lead_s);
+  s.number("tilt_lead_s", p.tilt_lead_s);
+  s.number("thrust_lead_s", p.thrust_lead_s);
   c.select(*parsed);
   Section pid = s.sub("pid");
   double w = PidParams::kDefaultBandwidth_radps;

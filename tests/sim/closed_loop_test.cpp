@@ -17,17 +17,32 @@ constexpr double kPaperConstantHeadingBound_m = 0.10;
 constexpr double kPaperRotatingHeadingBound_m = 0.15;
 constexpr double kIdealBound_m = 0.005;
 // Regression bounds: 1.3 x what this code measured (README), so that a regression fails long
-// before the paper's bounds do. Scenario paper, seed 1: largest axis error 0.0264 m (east),
-// rms 3-D 0.0168 m; over seeds 1-8 at most 0.0302 m and 0.0191 m. Scenario ideal: 0.0006 m.
+// before the paper's bounds do. The paper's method exactly (no lead): scenario paper, seed 1,
+// largest axis error 0.0201 m (east), rms 3-D 0.0141 m; over seeds 1-8 at most 0.0252 m (3-D)
+// and 0.0164 m rms. Scenario ideal: 0.0108 m, the lag of the Euler attitude loop it ignores.
 constexpr double kRegression = 1.3;
-constexpr double kMeasuredPaperMaxAxis_m = 0.0264;
-constexpr double kMeasuredPaperRms3d_m = 0.0168;
-constexpr double kMeasuredSeedsMaxAxis_m = 0.0302;
-constexpr double kMeasuredSeedsRms3d_m = 0.0191;
-constexpr double kMeasuredIdealMaxAxis_m = 0.0006;
+constexpr double kMeasuredPaperMaxAxis_m = 0.0201;
+constexpr double kMeasuredPaperRms3d_m = 0.0141;
+constexpr double kMeasuredSeedsMaxAxis_m = 0.0252;
+constexpr double kMeasuredSeedsRms3d_m = 0.0164;
+constexpr double kMeasuredIdealMaxAxis_m = 0.0108;
+// The fast-flight stack: the quaternion attitude loop with feed-forward, the attitude_rates
+// interface, thrust and torque taken ahead by the motor time constant (0.03 s) plus half the
+// 10 ms command period. Scenario ideal: 0.000039 m largest axis error.
+const std::vector<std::string> kFastStack = {"vehicle.attitude.type=quaternion",
+                                             "controller.output=attitude_rates",
+                                             "controller.thrust_lead_s=0.035"};
+constexpr double kMeasuredFastStackIdealMaxAxis_m = 0.000039;
 
 FlightResult fly(const std::vector<std::string>& overrides) {
   return io::fly(io::parse_config("", overrides));
+}
+
+// The flight with the fast-flight stack's settings first.
+FlightResult fly_fast_stack(const std::vector<std::string>& overrides) {
+  std::vector<std::string> o = kFastStack;
+  o.insert(o.end(), overrides.begin(), overrides.end());
+  return fly(o);
 }
 
 double max_axis(const AxisStats& a) { return std::max({a.north, a.east, a.down}); }
@@ -53,11 +68,18 @@ TEST(ClosedLoop, PaperScenarioRotatingHeadingWithinPaperBound) {
 
 TEST(ClosedLoop, IdealScenarioWithinFiveMillimetres) {
   for (const char* heading : {"constant", "rotating"}) {
-    const FlightResult r = fly({"scenario=ideal", std::string("trajectory.heading=") + heading});
+    const std::vector<std::string> o = {"scenario=ideal",
+                                        std::string("trajectory.heading=") + heading};
+    const FlightResult r = fly_fast_stack(o);
     ASSERT_FALSE(r.diverged) << r.message;
     EXPECT_LE(max_axis(r.summary.max_abs_error_m), kIdealBound_m) << heading;
-    EXPECT_LE(max_axis(r.summary.max_abs_error_m), kRegression * kMeasuredIdealMaxAxis_m)
+    EXPECT_LE(max_axis(r.summary.max_abs_error_m), kRegression * kMeasuredFastStackIdealMaxAxis_m)
         << heading;
+    // The paper's interface and method: the attitude loop's lag is left in the loop.
+    const FlightResult paper = fly(o);
+    EXPECT_LE(max_axis(paper.summary.max_abs_error_m), kRegression * kMeasuredIdealMaxAxis_m)
+        << heading;
+    EXPECT_GE(max_axis(paper.summary.max_abs_error_m), 0.75 * kMeasuredIdealMaxAxis_m) << heading;
   }
 }
 
@@ -98,26 +120,37 @@ TEST(ClosedLoop, PaperBoundHoldsForEverySeed) {
 TEST(ClosedLoop, AnyAirframeAndAProductOfInertiaFly) {
   // The rotor count enters only through the thrust sum (the paper's eq. 8): every preset flies.
   for (const char* airframe : {"quad_plus", "quad_x", "hexa_plus", "octo_plus", "octo_x"}) {
-    const FlightResult r = fly({std::string("vehicle.airframe=") + airframe, "scenario=ideal"});
+    const FlightResult r =
+        fly_fast_stack({std::string("vehicle.airframe=") + airframe, "scenario=ideal"});
     ASSERT_FALSE(r.diverged) << airframe;
-    EXPECT_LE(max_axis(r.summary.max_abs_error_m), kIdealBound_m) << airframe;
+    EXPECT_LE(max_axis(r.summary.max_abs_error_m), kRegression * kMeasuredFastStackIdealMaxAxis_m)
+        << airframe;
   }
-  const FlightResult jxz = fly({"vehicle.Jxz_kgm2=0.004", "scenario=ideal"});
+  const FlightResult jxz = fly_fast_stack({"vehicle.Jxz_kgm2=0.004", "scenario=ideal"});
   ASSERT_FALSE(jxz.diverged);
-  EXPECT_LE(max_axis(jxz.summary.max_abs_error_m), kIdealBound_m);
+  EXPECT_LE(max_axis(jxz.summary.max_abs_error_m), kRegression * kMeasuredFastStackIdealMaxAxis_m);
 }
 
 TEST(ClosedLoop, DragCompensationCancelsKnownRotorDrag) {
   // Drag on, nothing else: the plant's rotor drag is 0.3 N/(m/s) horizontal, 0.1 vertical on
-  // 1.5 kg; told so, the feed-forward removes most of the error it causes.
+  // 1.5 kg; told so, the feed-forward removes nearly all the error it causes (measured with the
+  // fast-flight stack 0.0176 m rms without, 0.000041 m with).
   const std::vector<std::string> drag_only = {"scenario=ideal", "environment.drag.enabled=true",
                                               "environment.drag.body_cda_m2=0"};
   std::vector<std::string> compensated = drag_only;
   compensated.push_back("controller.drag_compensation_b_per_s=[0.2, 0.2, 0.0666667]");
-  const double without = fly(drag_only).summary.rms_error_m.norm3d;
-  const double with = fly(compensated).summary.rms_error_m.norm3d;
-  EXPECT_GT(without, 0.005);
-  EXPECT_LE(with, without / 5.0);
+  const double without = fly_fast_stack(drag_only).summary.rms_error_m.norm3d;
+  const double with = fly_fast_stack(compensated).summary.rms_error_m.norm3d;
+  EXPECT_GT(without, 0.75 * 0.0176);
+  EXPECT_LE(with, kRegression * 0.000041);
+  // The quadratic airframe drag the same way: rho C_d A / (2 m) = 1.225 0.05 / 3 per metre.
+  const std::vector<std::string> body_only = {"scenario=ideal", "environment.drag.enabled=true",
+                                              "environment.drag.rotor_drag_b_Nspm=[0, 0, 0]"};
+  std::vector<std::string> body_compensated = body_only;
+  body_compensated.push_back("controller.drag_compensation_quadratic_per_m=0.0204167");
+  const double body_without = fly_fast_stack(body_only).summary.rms_error_m.norm3d;
+  const double body_with = fly_fast_stack(body_compensated).summary.rms_error_m.norm3d;
+  EXPECT_LE(body_with, body_without / 10.0);
 }
 
 TEST(ClosedLoop, MinimumSnapWaypointPathIsFlown) {
@@ -126,9 +159,10 @@ TEST(ClosedLoop, MinimumSnapWaypointPathIsFlown) {
                                         "trajectory.heading_rate_radps=0.3"};
   std::vector<std::string> ideal = box;
   ideal.push_back("scenario=ideal");
-  const FlightResult r = fly(ideal);
+  const FlightResult r = fly_fast_stack(ideal);
   ASSERT_FALSE(r.diverged) << r.message;
   EXPECT_LE(max_axis(r.summary.max_abs_error_m), kIdealBound_m);
+  EXPECT_LE(max_axis(r.summary.max_abs_error_m), kRegression * 0.0004);
   const FlightResult p = fly(box);
   ASSERT_FALSE(p.diverged) << p.message;
   EXPECT_LE(max_axis(p.summary.max_abs_error_m), kPaperRotatingHeadingBound_m);
@@ -141,23 +175,24 @@ TEST(ClosedLoop, MinimumSnapWaypointPathIsFlown) {
 }
 
 TEST(ClosedLoop, TheRectangleWithStopsIsFlownWithinFiveCentimetres) {
-  // 2 m x 1 m at 1.5 m altitude, a stop at every corner (issue bound 0.05 m; measured 0.031 m
-  // in scenario paper, from the 4.5 s settling start on).
+  // 2 m x 1 m at 1.5 m altitude, a stop at every corner, 0.5 m/s (issue bound 0.05 m; measured
+  // 0.0317 m in scenario paper with the fast-flight stack, from the 4.5 s settling start on; the
+  // paper's interface without a lead lags behind the stops' accelerations, 0.109 m).
   const std::string rect =
       "trajectory.waypoints_ned_m=[{position_ned_m: [0, 0, -1.5], stop: true}, "
       "{position_ned_m: [2, 0, -1.5], stop: true}, {position_ned_m: [2, 1, -1.5], stop: true}, "
       "{position_ned_m: [0, 1, -1.5], stop: true}, {position_ned_m: [0, 0, -1.5], stop: true}]";
-  const FlightResult p = fly({"trajectory.type=waypoints", rect});
+  const FlightResult p = fly_fast_stack({"trajectory.type=waypoints", rect});
   ASSERT_FALSE(p.diverged) << p.message;
   EXPECT_LE(p.summary.max_abs_error_m.norm3d, 0.05);
-  EXPECT_LE(p.summary.max_abs_error_m.norm3d, kRegression * 0.0309);
+  EXPECT_LE(p.summary.max_abs_error_m.norm3d, kRegression * 0.0317);
   EXPECT_LE(p.summary.saturated_fraction, 0.0);
 }
 
 TEST(ClosedLoop, ThePlannedRectangleOfConfigRectangleYamlIsFlownWithinFiveCentimetres) {
   // config/rectangle.yaml: the stops of the test above, segment times chosen by the planner to
-  // 1 m/s and 1.5 m/s^2 (16.1 s instead of 12 s at 0.5 m/s). Measured 0.0369 m max from the
-  // settling start on; peak speed 1.003 m/s flown.
+  // 1 m/s and 1.5 m/s^2 (16.1 s instead of 12 s at 0.5 m/s). Measured 0.0282 m max from the
+  // settling start on with the paper's method; peak speed 1.003 m/s flown.
   const std::string rect =
       "trajectory.waypoints_ned_m=[{position_ned_m: [0, 0, -1.5], stop: true}, "
       "{position_ned_m: [2, 0, -1.5], stop: true}, {position_ned_m: [2, 1, -1.5], stop: true}, "
@@ -167,7 +202,7 @@ TEST(ClosedLoop, ThePlannedRectangleOfConfigRectangleYamlIsFlownWithinFiveCentim
            "trajectory.max_speed_mps=1.0", "trajectory.max_accel_mps2=1.5"});
   ASSERT_FALSE(p.diverged) << p.message;
   EXPECT_LE(p.summary.max_abs_error_m.norm3d, 0.05);
-  EXPECT_LE(p.summary.max_abs_error_m.norm3d, kRegression * 0.0369);
+  EXPECT_LE(p.summary.max_abs_error_m.norm3d, kRegression * 0.0282);
   EXPECT_LE(p.summary.saturated_fraction, 0.0);
   // The reference never leaves the edges (a stop at every corner makes each edge straight).
   for (const auto& row : p.log) {
@@ -179,22 +214,22 @@ TEST(ClosedLoop, ThePlannedRectangleOfConfigRectangleYamlIsFlownWithinFiveCentim
 }
 
 TEST(ClosedLoop, LatencyCompensationRemovesTheErrorOfAPureDelay) {
-  // Scenario ideal plus a 40 ms motion-capture delay and nothing else: the delay alone costs
-  // 0.0380 m (max, measured); predicting over it brings the flight back to the ideal one
-  // (0.0006 m), while the delay itself stays in the loop.
+  // Scenario ideal plus a 40 ms motion-capture delay and nothing else, fast-flight stack: the
+  // delay alone costs 0.0375 m (max, measured); predicting over it brings the flight back to
+  // the ideal one (0.00006 m), while the delay itself stays in the loop.
   const std::vector<std::string> delayed = {"scenario=ideal",
                                             "environment.motion_capture.enabled=true",
                                             "environment.motion_capture.position_sigma_m=0",
                                             "environment.motion_capture.velocity_sigma_mps=0",
                                             "environment.motion_capture.attitude_sigma_rad=0",
                                             "environment.motion_capture.latency_s=0.04"};
-  const FlightResult late = fly(delayed);
+  const FlightResult late = fly_fast_stack(delayed);
   std::vector<std::string> compensated = delayed;
   compensated.push_back("controller.latency_compensation_s=0.04");
-  const FlightResult fixed = fly(compensated);
+  const FlightResult fixed = fly_fast_stack(compensated);
   ASSERT_FALSE(late.diverged || fixed.diverged);
-  EXPECT_GE(late.summary.max_abs_error_m.norm3d, 0.8 * 0.0380);
-  EXPECT_LE(fixed.summary.max_abs_error_m.norm3d, kRegression * 0.0006);
+  EXPECT_GE(late.summary.max_abs_error_m.norm3d, 0.8 * 0.0375);
+  EXPECT_LE(fixed.summary.max_abs_error_m.norm3d, kRegression * 0.00006);
   EXPECT_LE(fixed.summary.max_abs_error_m.norm3d, 0.05 * late.summary.max_abs_error_m.norm3d);
 }
 
@@ -242,7 +277,7 @@ struct BaselineCase {
   double ideal_rms_m;
 };
 constexpr BaselineCase kBaselines[] = {
-    {"flatness", 0.0168, 0.0004}, {"lqr_no_ff", 0.0875, 0.0743}, {"pid", 0.0306, 0.0203},
+    {"flatness", 0.0141, 0.0075}, {"lqr_no_ff", 0.0875, 0.0743}, {"pid", 0.0306, 0.0203},
     {"pid_ff", 0.0122, 0.0020},   {"se3", 0.0122, 0.0020},
 };
 
@@ -267,13 +302,15 @@ TEST(ClosedLoop, BaselinesDifferWherePhysicsSaysTheyMust) {
   const double pid = fly({"controller.type=pid"}).summary.rms_error_m.norm3d;
   const double pid_ff = fly({"controller.type=pid_ff"}).summary.rms_error_m.norm3d;
   EXPECT_GE(pid, 2.0 * pid_ff);
-  // With the paper's experiment's disturbances the feedback gains decide: pid_ff's 2.5 rad/s
-  // triple pole beats the LQR's slower poles with its automatic tilt lead.
+  // Through the paper's interface the feedback gains decide: pid_ff's 2.5 rad/s triple pole
+  // beats the LQR's slower poles, with the disturbances and without them.
   EXPECT_LT(pid_ff, flat);
-  // Without disturbances the lag compensation decides: flatness is far ahead.
-  const double flat_ideal = fly({"scenario=ideal"}).summary.rms_error_m.norm3d;
-  EXPECT_LE(3.0 * flat_ideal,
-            fly({"controller.type=pid_ff", "scenario=ideal"}).summary.rms_error_m.norm3d);
+  const double pid_ff_ideal =
+      fly({"controller.type=pid_ff", "scenario=ideal"}).summary.rms_error_m.norm3d;
+  EXPECT_LT(pid_ff_ideal, fly({"scenario=ideal"}).summary.rms_error_m.norm3d);
+  // With the full feed-forward through the fast-flight stack the inner loop's lag is gone:
+  // without disturbances flatness is then far ahead (measured 0.00003 against 0.0020 m).
+  EXPECT_LE(30.0 * fly_fast_stack({"scenario=ideal"}).summary.rms_error_m.norm3d, pid_ff_ideal);
   // The small-angle, zero-yaw map diverges once the heading turns; at zero heading and without
   // model mismatch it is the flatness controller (small tilts); with the 10% thrust deficit
   // its 1 / g instead of 1 / (thrust acceleration) over-tilts, which happens to help.
@@ -287,7 +324,7 @@ TEST(ClosedLoop, BaselinesDifferWherePhysicsSaysTheyMust) {
   EXPECT_NEAR(fly(small).summary.rms_error_m.norm3d, f0, 0.03 * f0);
   const FlightResult small_const =
       fly({"controller.type=small_angle", "trajectory.heading=constant"});
-  EXPECT_LE(small_const.summary.rms_error_m.norm3d, kRegression * 0.0121);
+  EXPECT_LE(small_const.summary.rms_error_m.norm3d, kRegression * 0.0096);
 }
 
 // Hover in scenario `ideal` with only a model mismatch: the steady down error after 20 s.

@@ -68,12 +68,22 @@ TEST(VehiclePresets, AChangedMassWithoutInertiaTakesTheModelNotTheOldInertia) {
 }
 
 TEST(VehiclePresets, EachFliesThePapersFigureEightInScenarioIdeal) {
-  // Measured 0.3-0.6 mm rms; the paper's vehicle class, a racer, a Crazyflie and a Hummingbird.
+  // The paper's vehicle class, a racer, a Crazyflie and a Hummingbird. Through the paper's
+  // interface each keeps its attitude loop's lag (measured 4.5-11.5 mm rms); with the
+  // fast-flight stack (quaternion loop, attitude_rates, thrust and torque taken ahead by the
+  // motor time constant plus half the command period) 0.017-0.052 mm.
   for (const char* name : {"hexa_paper", "racer_5in", "crazyflie", "hummingbird"}) {
-    const auto r =
-        io::fly(io::parse_config("", {std::string("vehicle.preset=") + name, "scenario=ideal"}));
+    const std::string preset = std::string("vehicle.preset=") + name;
+    const auto r = io::fly(io::parse_config("", {preset, "scenario=ideal"}));
     ASSERT_FALSE(r.diverged) << name << ": " << r.message;
-    EXPECT_LE(r.summary.rms_error_m.norm3d, 1e-3) << name;
+    EXPECT_LE(r.summary.rms_error_m.norm3d, 1.3 * 0.0115) << name;
+    const double tau = io::parse_config("", {preset}).vehicle.airframe.motor_tau_s;
+    const auto f =
+        io::fly(io::parse_config("", {preset, "scenario=ideal", "vehicle.attitude.type=quaternion",
+                                      "controller.output=attitude_rates",
+                                      "controller.thrust_lead_s=" + std::to_string(tau + 0.005)}));
+    ASSERT_FALSE(f.diverged) << name << ": " << f.message;
+    EXPECT_LE(f.summary.rms_error_m.norm3d, 1.3 * 0.000052) << name;
   }
 }
 
