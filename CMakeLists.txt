@@ -130,7 +130,8 @@ add_library(flatflight_io
   src/io/config.cpp
   src/io/output_file.cpp
   src/io/flight_report.cpp
-  src/io/path_file.cpp)
+  src/io/path_file.cpp
+  src/io/benchmark_suite.cpp)
 add_library(flatflight::io ALIAS flatflight_io)
 set_target_properties(flatflight_io PROPERTIES EXPORT_NAME io OUTPUT_NAME flatflight_io)
 target_link_libraries(flatflight_io PUBLIC flatflight_sim flatflight_planning nlohmann_json::nlohmann_json

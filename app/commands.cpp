@@ -10,6 +10,7 @@
 #include "flatflight/core/errors.h"
 #include "flatflight/core/feasibility.h"
 #include "flatflight/core/tracking_controller.h"
+#include "flatflight/io/benchmark_suite.h"
 #include "flatflight/io/config.h"
 #include "flatflight/io/flight_report.h"
 #include "flatflight/io/output_file.h"
@@ -212,6 +213,56 @@ int run_compare(const CommonOptions& o, const std::string& out_dir, bool with_pl
   if (with_plot) plot("compare '" + out.staging() + "'");
   out.commit();
   std::cout << table << "wrote " << out_dir << "/compare.csv, compare.json, log_*.csv\n";
+  return 0;
+}
+
+int run_suite(const CommonOptions& o, const std::string& suite, const std::string& out_dir) {
+  const std::vector<io::SuiteFlight> flights = io::benchmark_suite(suite);
+  nlohmann::json rows = nlohmann::json::array();
+  std::string csv =
+      "trajectory,scenario,controller,rms_north_m,rms_east_m,rms_down_m,rms_3d_m,max_3d_m,"
+      "rms_heading_rad,max_speed_mps,max_tilt_deg,saturated_fraction,diverged\n";
+  std::string table = fmt::format("compare --suite {}: rms and max 3-D error [m]\n", suite);
+  io::RunDirectory out(out_dir);
+  std::string group;
+  for (const io::SuiteFlight& f : flights) {
+    std::vector<std::string> overrides = f.overrides;
+    overrides.insert(overrides.end(), o.overrides.begin(), o.overrides.end());
+    io::ConfigDefaults d;
+    d.heading = HeadingProfile::Mode::kRotating;
+    const io::Config c = io::load_config(o.config_paths, overrides, d);
+    const sim::FlightResult r = io::fly(c);
+    const auto& s = r.summary;
+    const std::string here = f.trajectory + ", scenario " + f.scenario;
+    if (here != group) {
+      group = here;
+      table += fmt::format("  {}\n  {:<28}{:>10}{:>10}{:>10}{:>10}{:>10}\n", here, "controller",
+                           "rms 3d", "max 3d", "rms psi", "saturated", "status");
+    }
+    if (r.diverged)
+      table += fmt::format("  {:<28}{:>40}{:>10}\n", f.controller,
+                           fmt::format("diverged at {:.2f} s", s.flown_s), "diverged");
+    else
+      table += fmt::format("  {:<28}{:>10.4f}{:>10.4f}{:>10.4f}{:>10.3f}{:>10}\n", f.controller,
+                           s.rms_error_m.norm3d, s.max_abs_error_m.norm3d, s.rms_heading_error_rad,
+                           s.saturated_fraction, "ok");
+    csv += fmt::format(
+        "{},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{}\n",
+        f.trajectory, f.scenario, f.controller, s.rms_error_m.north, s.rms_error_m.east,
+        s.rms_error_m.down, s.rms_error_m.norm3d, s.max_abs_error_m.norm3d, s.rms_heading_error_rad,
+        s.max_speed_mps, s.max_tilt_rad / kDegToRad, s.saturated_fraction, r.diverged ? 1 : 0);
+    nlohmann::json j = io::summary_json(s, c.scenario.name, io::to_string(c.controller.type),
+                                        heading_name(c), r.diverged, r.message);
+    j["trajectory"] = f.trajectory;
+    j["label"] = f.controller;
+    j["output"] = to_string(c.controller.lqr.output);
+    j["overrides"] = f.overrides;
+    rows.push_back(j);
+  }
+  out.write("suite.csv", csv);
+  out.write("suite.json", rows.dump(2) + "\n");
+  out.commit();
+  std::cout << table << "wrote " << out_dir << "/suite.csv, suite.json\n";
   return 0;
 }
 

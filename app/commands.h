@@ -23,6 +23,9 @@ int run_config(const CommonOptions& o);
 int run_plan(const CommonOptions& o, const std::optional<std::string>& out_dir);
 int run_fly(const CommonOptions& o, const std::string& out_dir, bool plot);
 int run_compare(const CommonOptions& o, const std::string& out_dir, bool plot);
+/// `compare --suite NAME`: the flights of a benchmark suite (io/benchmark_suite.h) as a table,
+/// suite.csv and suite.json.
+int run_suite(const CommonOptions& o, const std::string& suite, const std::string& out_dir);
 
 /// Exit code of a flight that diverged (its partial log is still written).
 constexpr int kExitDiverged = 3;

@@ -70,6 +70,10 @@ int main(int argc, char** argv) {
   add_common(compare);
   compare->add_option("--out", compare_out, "output directory")->capture_default_str();
   compare->add_flag("--plot", compare_plot, "also write an overlay figure of every controller");
+  std::optional<std::string> compare_suite;
+  compare->add_option("--suite", compare_suite,
+                      "fly a benchmark suite instead (aggressive: racer_5in at 10-11 m/s, 2 g, "
+                      "every command mode and the baselines)");
 
   try {
     app.parse(argc, argv);
@@ -84,6 +88,10 @@ int main(int argc, char** argv) {
     if (*plan) return run_plan(common, plan_out);
     if (*config) return run_config(common);
     if (*fly) return run_fly(common, fly_out, fly_plot);
+    if (*compare && compare_suite) {
+      if (compare_plot) throw flatflight::Error("compare: --plot does not apply to --suite");
+      return run_suite(common, *compare_suite, compare_out);
+    }
     if (*compare) return run_compare(common, compare_out, compare_plot);
   } catch (const flatflight::Error& e) {
     std::cerr << "flatflight: error: " << e.what() << "\n";

@@ -14,6 +14,7 @@ flatflight_test(core_tests
   core/trajectories_test.cpp
   core/flatness_map_test.cpp
   core/full_flatness_map_test.cpp
+  core/tilt_prioritized_attitude_test.cpp
   core/latency_compensation_test.cpp
   core/lqr_test.cpp
   core/feasibility_test.cpp
@@ -34,7 +35,8 @@ flatflight_test(sim_tests
   sim/environment_test.cpp
   sim/closed_loop_test.cpp
   sim/vehicle_presets_test.cpp)
-flatflight_test(io_tests io/config_test.cpp io/flight_report_test.cpp io/path_file_test.cpp)
+flatflight_test(io_tests io/config_test.cpp io/flight_report_test.cpp io/path_file_test.cpp
+  io/benchmark_suite_test.cpp)
 flatflight_test(bridge_tests bridge/mavlink_attitude_target_test.cpp)
 target_link_libraries(bridge_tests PRIVATE flatflight_bridge)
 

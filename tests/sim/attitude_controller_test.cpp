@@ -1,10 +1,14 @@
 #include "flatflight/sim/attitude_controller.h"
 
 #include <cmath>
+#include <functional>
 
+#include "flatflight/core/full_flatness_map.h"
+#include "flatflight/core/trajectories.h"
 #include "flatflight/sim/mixer.h"
 #include "flatflight/sim/plant.h"
 #include "flatflight/sim/simulator.h"
+#include "flatflight/sim/vehicle_presets.h"
 #include "support/matchers.h"
 
 namespace flatflight::sim {
@@ -151,6 +155,115 @@ TEST(AttitudeController, GyroscopicTermIsOmegaCrossJOmegaAndCancelsTheBodysOwn) 
   body.Jz_kgm2 = Jz;
   const Vec3 wdot = angular_acceleration(gamma_terms(body), Jy, w, expected);
   EXPECT_LE(wdot.norm(), 1e-12);
+}
+
+}  // namespace
+}  // namespace flatflight::sim
+
+namespace flatflight::sim {
+namespace {
+
+// The quaternion loop flies an attitude command on the whole inner loop (controller at its
+// rate, mixer, motors, rigid body) for t_end; returns the largest angle between the attitude
+// and the command after t_check [rad] and the yaw angles flown.
+struct QuaternionRun {
+  double worst_after_rad = 0.0;
+  std::vector<double> yaw_rad;
+};
+QuaternionRun fly_quaternion_loop(const VehicleModel& v, double t_end, double t_check,
+                                  const std::function<Command(double)>& command) {
+  AttitudeControllerParams p = v.attitude;
+  p.type = AttitudeControllerParams::Type::kQuaternion;
+  const Plant plant(v.body, v.airframe, DragParams{});
+  const Mixer mixer(v.airframe, v.airframe.kf_N_per_radps2);
+  const AttitudeController att(p, v.airframe.motor_tau_s, v.body.Jx_kgm2, v.body.Jy_kgm2,
+                               v.body.Jz_kgm2);
+  const double dt = 1e-3;
+  PlantState s;
+  s.rotor_speed_radps = mixer.mix(command(0.0).thrust_N, Vec3::Zero()).speed_cmd_radps;
+  PlantVector x = pack(s);
+  RotorSlots cmd = plant.slots(s.rotor_speed_radps);
+  const int div = static_cast<int>(std::lround(1.0 / (p.rate_hz * dt)));
+  QuaternionRun out;
+  for (int k = 0; k * dt < t_end; ++k) {
+    const double t = k * dt;
+    const Eigen::Quaterniond q(x(6), x(7), x(8), x(9));
+    const EulerAngles e = euler_from_rotation(q.toRotationMatrix());
+    const Command c = command(t);
+    out.yaw_rad.push_back(e.yaw_rad);
+    if (t >= t_check)
+      out.worst_after_rad = std::max(out.worst_after_rad, q.angularDistance(c.q_ib));
+    if (k % div == 0)
+      cmd = plant.slots(
+          mixer.mix(c.thrust_N, att.moments(c, q, e, x.segment<3>(10))).speed_cmd_radps);
+    plant.step(x, cmd, Vec3::Zero(), dt);
+  }
+  return out;
+}
+
+TEST(QuaternionAttitudeLoop, HoldsALargeTiltWithZeroSteadyError) {
+  // 60 deg of tilt at a 120 deg heading from level: the error decays to nothing (no integrator
+  // is needed: nothing pushes the attitude away on the ideal body).
+  const VehicleModel v = vehicle_preset("racer_5in");
+  Command c;
+  c.mode = CommandMode::kAttitudeRates;
+  c.thrust_N = 2.0 * v.body.mass_kg * v.body.gravity_mps2;
+  c.q_ib = Eigen::Quaterniond(rotation_ib({60.0 * kDegToRad, 0.0, 120.0 * kDegToRad}));
+  const QuaternionRun r = fly_quaternion_loop(v, 4.0, 3.0, [&](double) { return c; });
+  EXPECT_LE(r.worst_after_rad, 1e-9);  // measured 1.2e-11 rad
+}
+
+TEST(QuaternionAttitudeLoop, TurnsTheShortWayWithoutUnwinding) {
+  // From yaw 0 to yaw 350 deg = -10 deg: the body turns by -10 deg, never through +180.
+  const VehicleModel v = vehicle_preset("racer_5in");
+  Command c;
+  c.mode = CommandMode::kAttitudeRates;
+  c.thrust_N = v.body.mass_kg * v.body.gravity_mps2;
+  c.q_ib = Eigen::Quaterniond(rotation_z(350.0 * kDegToRad));
+  const QuaternionRun r = fly_quaternion_loop(v, 4.0, 3.5, [&](double) { return c; });
+  EXPECT_LE(r.worst_after_rad, 1e-9);  // measured 3e-15 rad
+  for (double yaw : r.yaw_rad) {
+    EXPECT_LE(yaw, 1e-3);
+    EXPECT_GE(yaw, -10.0 * kDegToRad - 0.02);  // a small overshoot at most
+  }
+}
+
+TEST(QuaternionAttitudeLoop, TracksAnAggressiveAttitudeTrajectoryWithItsFeedForward) {
+  // The attitude, body rates and torque of the 5 m, 2 pi s figure eight (64 deg of tilt,
+  // 2.07 g) from the full flatness map, fed to the loop with fast motors: it follows within a
+  // milliradian (measured 7.6e-4 rad); without the rate and torque feed-forward it lags by
+  // 0.24 rad.
+  VehicleModel v = vehicle_preset("racer_5in");
+  v.airframe.motor_tau_s = 0.002;
+  FigureEightParams e8;
+  e8.alpha_m = 5.0;
+  e8.beta_m = 5.0;
+  e8.gamma_m = 0.0;
+  e8.lap_s = 2.0 * kPi;
+  const FigureEight path(e8);
+  const Mat3 J = Vec3(v.body.Jx_kgm2, v.body.Jy_kgm2, v.body.Jz_kgm2).asDiagonal();
+  auto with_ff = [&](bool ff) {
+    return [&, ff](double t) {
+      const FullFeedForward f =
+          full_feed_forward(path.sample(t), v.body.mass_kg, v.body.gravity_mps2, J);
+      Command c;
+      c.mode = CommandMode::kAttitudeRates;
+      c.thrust_N = f.thrust_N;
+      c.q_ib = f.q_ib;
+      if (ff) {
+        c.omega_b_radps = f.omega_b_radps;
+        c.torque_b_Nm = f.torque_b_Nm;
+      }
+      return c;
+    };
+  };
+  // Start on the reference attitude: the run starts level, so the first second is skipped.
+  const double tracked =
+      fly_quaternion_loop(v, 2.0 * kPi + 1.0, 1.0, with_ff(true)).worst_after_rad;
+  const double lagging =
+      fly_quaternion_loop(v, 2.0 * kPi + 1.0, 1.0, with_ff(false)).worst_after_rad;
+  EXPECT_LE(tracked, 1.3 * 7.6e-4);
+  EXPECT_GE(lagging, 0.75 * 0.24);
 }
 
 }  // namespace
