@@ -15,6 +15,7 @@ flatflight_test(core_tests
   core/flatness_map_test.cpp
   core/full_flatness_map_test.cpp
   core/tilt_prioritized_attitude_test.cpp
+  core/command_limits_test.cpp
   core/latency_compensation_test.cpp
   core/lqr_test.cpp
   core/feasibility_test.cpp

@@ -28,12 +28,9 @@ LimitedAcceleration limit_thrust_acceleration(const Vec3& u_p, const VehiclePara
   Vec3 limited(horizontal.x(), horizontal.y(), -up);
   const double norm = limited.norm();
   if (norm > a_max) {
-    // Keep altitude first: shrink the horizontal part, then the vertical part if still too much.
-    const double up_kept = std::min(up, a_max);
-    const double h_room = std::sqrt(std::max(0.0, a_max * a_max - up_kept * up_kept));
-    const double h_now = horizontal.norm();
-    if (h_now > h_room && h_now > 0.0) horizontal *= h_room / h_now;
-    limited = Vec3(horizontal.x(), horizontal.y(), -up_kept);
+    // Keep the (tilt-limited) direction and scale the magnitude: the path bends the way it
+    // was asked to, only less; shrinking the horizontal part alone would turn it.
+    limited *= a_max / norm;
     out.flags |= kThrustSaturated;
   } else if (norm < a_min) {
     limited *= a_min / std::max(norm, 1e-12);

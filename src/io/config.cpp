@@ -197,6 +197,12 @@ void parse_vehicle(Section s, sim::VehicleModel& v) {
   s.number("motor_tau_s", v.airframe.motor_tau_s);
   s.number("min_speed_radps", v.airframe.min_speed_radps);
   s.number("max_speed_radps", v.airframe.max_speed_radps);
+  using Priority = sim::AirframeParams::MixerPriority;
+  std::string mixer = v.airframe.mixer == Priority::kAirmode ? "airmode" : "thrust_first";
+  s.text("mixer", mixer);
+  if (mixer != "airmode" && mixer != "thrust_first")
+    fail(s.key("mixer"), mixer, "use one of thrust_first, airmode");
+  v.airframe.mixer = mixer == "airmode" ? Priority::kAirmode : Priority::kThrustFirst;
   double tilt_deg = v.max_tilt_rad / kDegToRad;
   s.number("max_tilt_deg", tilt_deg);
   if (!(tilt_deg > 0.0 && tilt_deg < 90.0))
@@ -937,6 +943,9 @@ std::string dump_config(const Config& c) {
   emit(e, "motor_tau_s", v.airframe.motor_tau_s);
   emit(e, "min_speed_radps", v.airframe.min_speed_radps);
   emit(e, "max_speed_radps", v.airframe.max_speed_radps);
+  emit(e, "mixer",
+       v.airframe.mixer == sim::AirframeParams::MixerPriority::kAirmode ? "airmode"
+                                                                        : "thrust_first");
   emit(e, "max_tilt_deg", v.max_tilt_rad / kDegToRad);
   emit(e, "max_yaw_rate_radps", v.max_yaw_rate_radps);
   emit(e, "max_body_rate_radps", v.max_body_rate_radps);

@@ -115,8 +115,8 @@ bool written_by_flatflight(const std::string& name) {
   };
   return name == kRunMarker || name == "log.csv" || name == "summary.json" ||
          name == "config.yaml" || name == "compare.csv" || name == "compare.json" ||
-         name == "pieces.csv" || name == "profile.csv" ||
-         (name.rfind("log_", 0) == 0 && ends(".csv")) || ends(".png");
+         name == "pieces.csv" || name == "profile.csv" || name == "suite.csv" ||
+         name == "suite.json" || (name.rfind("log_", 0) == 0 && ends(".csv")) || ends(".png");
 }
 
 }  // namespace

@@ -25,7 +25,7 @@ double largest_scale(const RotorVector& base, const RotorVector& d, double lo, d
 }  // namespace
 
 Mixer::Mixer(const AirframeParams& a, double kf_believed)
-    : n_(static_cast<int>(a.rotors.size())), kf_(kf_believed) {
+    : n_(static_cast<int>(a.rotors.size())), kf_(kf_believed), priority_(a.mixer) {
   FF_DEMAND(n_ >= 4 && n_ <= kMaxRotors && kf_believed > 0.0);
   f_min_ = kf_ * a.min_speed_radps * a.min_speed_radps;
   f_max_ = kf_ * a.max_speed_radps * a.max_speed_radps;
@@ -47,11 +47,32 @@ MixerOutput Mixer::mix(double thrust_N, const Vec3& M) const {
   const RotorVector f_T = A_pinv_.col(0) * thrust_N;
   const RotorVector f_rp = A_pinv_.col(1) * M.x() + A_pinv_.col(2) * M.y();
   const RotorVector f_y = A_pinv_.col(3) * M.z();
-  // Collective first: clamp the uniform part into the band.
-  RotorVector f = f_T.cwiseMax(f_min_).cwiseMin(f_max_);
-  if ((f - f_T).cwiseAbs().maxCoeff() > 1e-12) out.saturated = true;
-  out.rp_scale = largest_scale(f, f_rp, f_min_, f_max_);
-  f += out.rp_scale * f_rp;
+  RotorVector f;
+  if (priority_ == AirframeParams::MixerPriority::kAirmode) {
+    // Roll and pitch first: scale them only if their spread exceeds the band, then shift the
+    // whole set into the band (a uniform shift changes the thrust, not the moments).
+    const RotorVector want = f_T + f_rp;
+    const double spread = f_rp.maxCoeff() - f_rp.minCoeff();
+    out.rp_scale = spread > f_max_ - f_min_ ? (f_max_ - f_min_) / spread : 1.0;
+    f = f_T + out.rp_scale * f_rp;
+    const RotorVector per_newton = A_pinv_.col(0);  // > 0 for every rotor of a valid airframe
+    double up = 0.0, down = 0.0;
+    for (Eigen::Index i = 0; i < f.size(); ++i) {
+      up = std::max(up, (f_min_ - f(i)) / per_newton(i));
+      down = std::max(down, (f(i) - f_max_) / per_newton(i));
+    }
+    if (up > 0.0)
+      f += up * per_newton;
+    else if (down > 0.0)
+      f -= down * per_newton;
+    if ((f - want).cwiseAbs().maxCoeff() > 1e-12) out.saturated = true;
+  } else {
+    // Collective first: clamp the uniform part into the band.
+    f = f_T.cwiseMax(f_min_).cwiseMin(f_max_);
+    if ((f - f_T).cwiseAbs().maxCoeff() > 1e-12) out.saturated = true;
+    out.rp_scale = largest_scale(f, f_rp, f_min_, f_max_);
+    f += out.rp_scale * f_rp;
+  }
   out.yaw_scale = largest_scale(f, f_y, f_min_, f_max_);
   f += out.yaw_scale * f_y;
   if (out.rp_scale < 1.0 - 1e-12 || out.yaw_scale < 1.0 - 1e-12) out.saturated = true;

@@ -6,6 +6,7 @@
 #include <random>
 
 #include "flatflight/core/errors.h"
+#include "flatflight/core/full_flatness_map.h"
 #include "flatflight/core/pid_controller.h"
 #include "flatflight/core/rotation.h"
 #include "flatflight/core/trajectories.h"
@@ -114,6 +115,83 @@ TEST(TrackingController, IntegratorIsClampedAndFrozenWhenSaturated) {
   const double held = c.integrator()(0);
   c.step(0.02, x);
   EXPECT_EQ(c.integrator()(0), held);
+}
+
+TEST(TrackingController, AReportedMixerSaturationFreezesTheIntegratorsAndIsFlagged) {
+  const Hover traj(HoverParams{});
+  TrackingController c(VehicleParams{}, ControllerParams{}, traj);
+  ControlState x = reference_state(traj.sample(0.0));
+  x(0) += 0.01;
+  c.step(0.0, x);
+  c.step(0.01, x);
+  const Vec4 before = c.integrator();
+  c.report_actuator_saturation(true);
+  const ControlOutput out = c.step(0.02, x);
+  EXPECT_TRUE(out.flags & kActuatorSaturated);
+  EXPECT_TRUE(out.saturated());
+  EXPECT_EQ(c.integrator()(0), before(0));
+  c.report_actuator_saturation(false);
+  EXPECT_FALSE(c.step(0.03, x).flags & kActuatorSaturated);
+  c.step(0.04, x);  // the step after an unsaturated one integrates again
+  EXPECT_NE(c.integrator()(0), before(0));
+}
+
+ControllerParams rates_mode() {
+  ControllerParams p;
+  p.output = CommandMode::kRates;
+  return p;
+}
+
+TEST(TrackingController, RatesModeTurnsTheBodyTowardsTheCommandedAttitude) {
+  // Hovering level but measured rolled right by 0.2 rad: the body-rate command rolls left
+  // (negative p); pitched up: negative q; yawed right of the reference: negative r.
+  const Hover traj(HoverParams{});
+  TrackingController c(VehicleParams{}, rates_mode(), traj);
+  const ControlState x = reference_state(traj.sample(0.0));
+  const ControlOutput roll = c.step_with_attitude(0.0, x, EulerAngles{0.2, 0.0, 0.0});
+  EXPECT_EQ(roll.command.mode, CommandMode::kRates);
+  EXPECT_LT(roll.command.omega_b_radps.x(), 0.0);
+  EXPECT_NEAR(roll.command.omega_b_radps.x(), -2.0 * 8.0 * std::sin(0.1), 1e-9);
+  EXPECT_LT(c.step_with_attitude(0.01, x, EulerAngles{0.0, 0.2, 0.0}).command.omega_b_radps.y(),
+            0.0);
+  EXPECT_LT(c.step_with_attitude(0.02, x, EulerAngles{0.0, 0.0, 0.2}).command.omega_b_radps.z(),
+            0.0);
+  EXPECT_TRUE(c.step_with_attitude(0.03, x, EulerAngles{}).command.torque_b_Nm.isZero());
+}
+
+TEST(TrackingController, BodyRateCommandsAreClampedFlaggedAndFreezeTheIntegrators) {
+  const Hover traj(HoverParams{});
+  VehicleParams v;
+  v.max_body_rate_radps = 0.5;
+  TrackingController c(v, rates_mode(), traj);
+  ControlState x = reference_state(traj.sample(0.0));
+  x(0) += 0.01;
+  c.step_with_attitude(0.0, x, EulerAngles{0.5, 0.0, 0.0});
+  const ControlOutput out = c.step_with_attitude(0.01, x, EulerAngles{0.5, 0.0, 0.0});
+  EXPECT_TRUE(out.flags & kBodyRateSaturated);
+  EXPECT_NEAR(std::abs(out.command.omega_b_radps.x()), 0.5, 1e-12);
+  const Vec4 before = c.integrator();
+  c.step_with_attitude(0.02, x, EulerAngles{0.5, 0.0, 0.0});
+  EXPECT_EQ(c.integrator()(0), before(0));
+}
+
+TEST(TrackingController, AttitudeRatesModeSendsTheFullFeedForwardOnTheReference) {
+  const FigureEight traj = rotating_eight();
+  ControllerParams p;
+  p.output = CommandMode::kAttitudeRates;
+  const VehicleParams v;
+  TrackingController c(v, p, traj);
+  const long before = g_allocations.load();
+  for (double t : {0.0, 3.0, 7.7}) {
+    const FlatOutput y = traj.sample(t);
+    const ControlOutput out = c.step(t, reference_state(y));
+    const FullFeedForward ff = full_feed_forward(y, v.mass_kg, v.gravity_mps2, v.inertia_b_kgm2);
+    EXPECT_NEAR(out.command.thrust_N, ff.thrust_N, 1e-9);
+    EXPECT_LE(out.command.q_ib.angularDistance(ff.q_ib), 1e-12);
+    EXPECT_TRUE(AllNear(out.command.omega_b_radps, ff.omega_b_radps, 1e-12));
+    EXPECT_TRUE(AllNear(out.command.torque_b_Nm, ff.torque_b_Nm, 1e-12));
+  }
+  EXPECT_EQ(g_allocations.load() - before, 0);
 }
 
 TEST(TrackingController, HeadingIntegratorFreezesWhileTheYawRateSaturates) {

@@ -59,6 +59,32 @@ TEST(Mixer, ThrustBeyondTheRotorsIsClamped) {
   EXPECT_NEAR(rotor_wrench(a, out.speed_cmd_radps)(0), a.max_thrust_N(), 1e-9);
 }
 
+TEST(Mixer, AirmodeKeepsTheRollMomentNearIdleWhereThrustFirstLosesIt) {
+  // At idle thrust every rotor sits at its minimum: a roll moment needs some rotors lower,
+  // which thrust-first cannot give (its roll vanishes) and airmode buys with extra thrust.
+  AirframeParams a = airframe("quad_x");
+  const double idle = a.min_thrust_N();
+  const Vec3 M(0.4, 0.0, 0.0);
+  const MixerOutput first = Mixer(a, a.kf_N_per_radps2).mix(idle, M);
+  EXPECT_TRUE(first.saturated);
+  EXPECT_NEAR(rotor_wrench(a, first.speed_cmd_radps)(1), 0.0, 1e-9);
+  EXPECT_NEAR(rotor_wrench(a, first.speed_cmd_radps)(0), idle, 1e-9);
+  a.mixer = AirframeParams::MixerPriority::kAirmode;
+  const MixerOutput air = Mixer(a, a.kf_N_per_radps2).mix(idle, M);
+  EXPECT_TRUE(air.saturated);  // the thrust is not what was asked
+  EXPECT_EQ(air.rp_scale, 1.0);
+  const Eigen::Vector4d w = rotor_wrench(a, air.speed_cmd_radps);
+  EXPECT_NEAR(w(1), M.x(), 1e-9);
+  EXPECT_NEAR(w(2), 0.0, 1e-9);
+  EXPECT_GT(w(0), idle);
+  EXPECT_GE(air.speed_cmd_radps.minCoeff(), a.min_speed_radps - 1e-9);
+  // Unsaturated requests are allocated exactly as before.
+  const MixerOutput mid = Mixer(a, a.kf_N_per_radps2).mix(0.5 * a.max_thrust_N(), M);
+  EXPECT_FALSE(mid.saturated);
+  EXPECT_TRUE(AllNear(rotor_wrench(a, mid.speed_cmd_radps),
+                      Eigen::Vector4d(0.5 * a.max_thrust_N(), M.x(), 0.0, 0.0), 1e-9));
+}
+
 TEST(Airframe, PresetsAreBalanced) {
   for (const char* preset : {"quad_plus", "quad_x", "hexa_plus", "hexa_x", "octo_plus", "octo_x"}) {
     const AirframeParams a = airframe(preset);

@@ -1,6 +1,7 @@
 #pragma once
-// Limits on the commanded thrust acceleration, applied before the inverse map: the vertical
-// (altitude) part keeps priority over the horizontal part, then the magnitude is clamped.
+// Limits on the commanded thrust acceleration, applied before the inverse map: first the tilt
+// (the horizontal part is shortened until the direction is within max_tilt_rad of up), then
+// the magnitude along that direction (scaled into [min_thrust_N, max_thrust_N] / mass_kg).
 
 #include <cstdint>
 

@@ -32,6 +32,9 @@ struct AirframeParams {
   double motor_tau_s = 0.03;           ///< first-order motor time constant [s]
   double min_speed_radps = 100.0;      ///< idle speed [rad/s]
   double max_speed_radps = 900.0;      ///< top speed [rad/s]
+  /// What the mixer gives up first when a rotor would leave its range (mixer.h).
+  enum class MixerPriority { kThrustFirst, kAirmode };
+  MixerPriority mixer = MixerPriority::kThrustFirst;
   std::string validate() const;
   /// Largest collective thrust [N] with every rotor at top speed.
   double max_thrust_N() const;

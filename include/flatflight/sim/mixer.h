@@ -4,9 +4,15 @@
 //   [T; l; m; n] = A f,   A(:, i) = (1, -y_i, x_i, -s_i km/kf),   f_i = kf w_i^2.
 //
 // Moments of a rotor thrust -f_i e3 at r_i = (x_i, y_i, z_i): r_i x (-f_i e3) = (-y_i f_i, x_i f_i,
-// 0). The request is met by the pseudo-inverse of A. When a rotor would leave [f_min, f_max], the
-// collective thrust is kept first, then roll and pitch (scaled down together), and yaw takes
-// what room is left.
+// 0). The request is met by the pseudo-inverse of A. When a rotor would leave [f_min, f_max]:
+//   thrust_first  the collective thrust is kept first, then roll and pitch (scaled down
+//                 together), and yaw takes what room is left;
+//   airmode       roll and pitch come first: the collective is shifted (along the thrust
+//                 column of the pseudo-inverse, which makes no moment) until they fit, and
+//                 scaled only when even the whole band [f_min, f_max] is too narrow for them;
+//                 then yaw takes what room is left. Near idle (a dive, a flip, the top of a
+//                 loop) the vehicle keeps its attitude authority at the price of some extra
+//                 thrust, as Betaflight's airmode does.
 
 #include <Eigen/Core>
 
@@ -40,6 +46,7 @@ class Mixer {
  private:
   int n_;
   double kf_;
+  AirframeParams::MixerPriority priority_;
   double f_min_, f_max_;
   Eigen::Matrix<double, 4, Eigen::Dynamic, 0, 4, kMaxRotors> A_;
   Eigen::Matrix<double, Eigen::Dynamic, 4, 0, kMaxRotors, 4> A_pinv_;
