@@ -113,8 +113,8 @@ def test_design_gains_equals_the_cli():
 
 
 def test_controller_step_is_the_feed_forward_on_the_reference():
-    c = flatflight.TrackingController(overrides=["controller.tilt_lead_s=0",
-                                                 "controller.thrust_lead_s=0",
+    # No latency to predict over: the measured state is taken as it is.
+    c = flatflight.TrackingController(overrides=["controller.latency_compensation_s=0",
                                                  "environment.mismatch.mass_fraction=0"])
     f = flatflight.FigureEight(heading="rotating")
     for t in (0.0, 4.0, 9.5):

@@ -464,7 +464,8 @@ void plan_trajectory(Config& c) {
   t.waypoints = plan.path;
 }
 
-void parse_controller(Section s, ControllerConfig& c, const sim::VehicleModel& v) {
+// Returns true when latency_compensation_s is left to the scenario (absent or "auto").
+bool parse_controller(Section s, ControllerConfig& c, const sim::VehicleModel& v) {
   std::string type = to_string(c.type);
   s.text("type", type);
   const auto parsed = parse_controller_type(type);
@@ -497,7 +498,9 @@ void parse_controller(Section s, ControllerConfig& c, const sim::VehicleModel& v
   s.number("drag_compensation_quadratic_per_m", p.drag_compensation_quadratic_per_m);
   s.number("thrust_adaptation_gain", p.thrust_adaptation_gain);
   s.number("integrator_limit_heading", p.integrator_limit_heading);
-  s.number("latency_compensation_s", c.latency_compensation_s);
+  const bool latency_auto =
+      !s.has("latency_compensation_s") || scalar_text(s.raw("latency_compensation_s")) == "auto";
+  if (!latency_auto) s.number("latency_compensation_s", c.latency_compensation_s);
   if (!(c.latency_compensation_s >= 0.0 && c.latency_compensation_s <= 1.0))
     fail(s.key("latency_compensation_s"), std::to_string(c.latency_compensation_s),
          "must be in [0, 1] s (0: none)");
@@ -523,6 +526,7 @@ void parse_controller(Section s, ControllerConfig& c, const sim::VehicleModel& v
   pid.finish();
   s.finish();
   check(p.validate(), "controller.");
+  return latency_auto;
   check(c.pid.validate(), "controller.pid.");
 }
 
@@ -701,8 +705,12 @@ Config parse_config_tree(const std::string& text, const std::vector<std::string>
   c.scenario = sim::scenario_preset(scenario);
   parse_vehicle(top.sub("vehicle"), c.vehicle);
   parse_trajectory(top.sub("trajectory"), c.trajectory, defaults);
-  parse_controller(top.sub("controller"), c.controller, c.vehicle);
+  const bool latency_auto = parse_controller(top.sub("controller"), c.controller, c.vehicle);
   parse_environment(top.sub("environment"), c.scenario);
+  // The latency the scenario declares is what the controller predicts over, unless told.
+  if (latency_auto)
+    c.controller.latency_compensation_s =
+        c.scenario.motion_capture.enabled ? c.scenario.motion_capture.latency_s : 0.0;
   plan_trajectory(c);
   parse_simulation(top.sub("simulation"), c.simulation, c.trajectory);
   Section ref = top.sub("reference");

@@ -17,14 +17,15 @@ constexpr double kPaperConstantHeadingBound_m = 0.10;
 constexpr double kPaperRotatingHeadingBound_m = 0.15;
 constexpr double kIdealBound_m = 0.005;
 // Regression bounds: 1.3 x what this code measured (README), so that a regression fails long
-// before the paper's bounds do. The paper's method exactly (no lead): scenario paper, seed 1,
-// largest axis error 0.0201 m (east), rms 3-D 0.0141 m; over seeds 1-8 at most 0.0252 m (3-D)
-// and 0.0164 m rms. Scenario ideal: 0.0108 m, the lag of the Euler attitude loop it ignores.
+// before the paper's bounds do. The paper's method (no lead) with the default compensation of
+// the scenario's 20 ms latency: scenario paper, seed 1, largest axis error 0.0270 m (east),
+// rms 3-D 0.0173 m; over seeds 1-8 at most 0.0303 m (3-D) and 0.0191 m rms. Scenario ideal:
+// 0.0108 m, the lag of the Euler attitude loop the paper's method ignores.
 constexpr double kRegression = 1.3;
-constexpr double kMeasuredPaperMaxAxis_m = 0.0201;
-constexpr double kMeasuredPaperRms3d_m = 0.0141;
-constexpr double kMeasuredSeedsMaxAxis_m = 0.0252;
-constexpr double kMeasuredSeedsRms3d_m = 0.0164;
+constexpr double kMeasuredPaperMaxAxis_m = 0.0270;
+constexpr double kMeasuredPaperRms3d_m = 0.0173;
+constexpr double kMeasuredSeedsMaxAxis_m = 0.0303;
+constexpr double kMeasuredSeedsRms3d_m = 0.0191;
 constexpr double kMeasuredIdealMaxAxis_m = 0.0108;
 // The fast-flight stack: the quaternion attitude loop with feed-forward, the attitude_rates
 // interface, thrust and torque taken ahead by the motor time constant (0.03 s) plus half the
@@ -63,7 +64,7 @@ TEST(ClosedLoop, PaperScenarioRotatingHeadingWithinPaperBound) {
   EXPECT_LE(max_axis(r.summary.max_abs_error_m), kRegression * kMeasuredPaperMaxAxis_m);
   EXPECT_LE(r.summary.rms_error_m.norm3d, kRegression * kMeasuredPaperRms3d_m);
   EXPECT_LE(r.summary.max_abs_heading_error_rad, 0.1);
-  EXPECT_LE(r.summary.max_abs_heading_error_rad, kRegression * 0.0108);
+  EXPECT_LE(r.summary.max_abs_heading_error_rad, kRegression * 0.0024);
 }
 
 TEST(ClosedLoop, IdealScenarioWithinFiveMillimetres) {
@@ -176,23 +177,26 @@ TEST(ClosedLoop, MinimumSnapWaypointPathIsFlown) {
 
 TEST(ClosedLoop, TheRectangleWithStopsIsFlownWithinFiveCentimetres) {
   // 2 m x 1 m at 1.5 m altitude, a stop at every corner, 0.5 m/s (issue bound 0.05 m; measured
-  // 0.0317 m in scenario paper with the fast-flight stack, from the 4.5 s settling start on; the
-  // paper's interface without a lead lags behind the stops' accelerations, 0.109 m).
+  // 0.0305 m in scenario paper with the fast-flight stack told the rotor drag, from the 4.5 s
+  // settling start on; the paper's interface without a lead lags behind the stops'
+  // accelerations, 0.109 m).
   const std::string rect =
       "trajectory.waypoints_ned_m=[{position_ned_m: [0, 0, -1.5], stop: true}, "
       "{position_ned_m: [2, 0, -1.5], stop: true}, {position_ned_m: [2, 1, -1.5], stop: true}, "
       "{position_ned_m: [0, 1, -1.5], stop: true}, {position_ned_m: [0, 0, -1.5], stop: true}]";
-  const FlightResult p = fly_fast_stack({"trajectory.type=waypoints", rect});
+  const FlightResult p =
+      fly_fast_stack({"trajectory.type=waypoints", rect,
+                      "controller.drag_compensation_b_per_s=[0.2, 0.2, 0.0666667]"});
   ASSERT_FALSE(p.diverged) << p.message;
   EXPECT_LE(p.summary.max_abs_error_m.norm3d, 0.05);
-  EXPECT_LE(p.summary.max_abs_error_m.norm3d, kRegression * 0.0317);
+  EXPECT_LE(p.summary.max_abs_error_m.norm3d, kRegression * 0.0305);
   EXPECT_LE(p.summary.saturated_fraction, 0.0);
 }
 
 TEST(ClosedLoop, ThePlannedRectangleOfConfigRectangleYamlIsFlownWithinFiveCentimetres) {
   // config/rectangle.yaml: the stops of the test above, segment times chosen by the planner to
-  // 1 m/s and 1.5 m/s^2 (16.1 s instead of 12 s at 0.5 m/s). Measured 0.0282 m max from the
-  // settling start on with the paper's method; peak speed 1.003 m/s flown.
+  // 1 m/s and 1.5 m/s^2 (16.1 s instead of 12 s at 0.5 m/s). Measured 0.0369 m max from the
+  // settling start on with the default controller; peak speed 1.003 m/s flown.
   const std::string rect =
       "trajectory.waypoints_ned_m=[{position_ned_m: [0, 0, -1.5], stop: true}, "
       "{position_ned_m: [2, 0, -1.5], stop: true}, {position_ned_m: [2, 1, -1.5], stop: true}, "
@@ -202,7 +206,7 @@ TEST(ClosedLoop, ThePlannedRectangleOfConfigRectangleYamlIsFlownWithinFiveCentim
            "trajectory.max_speed_mps=1.0", "trajectory.max_accel_mps2=1.5"});
   ASSERT_FALSE(p.diverged) << p.message;
   EXPECT_LE(p.summary.max_abs_error_m.norm3d, 0.05);
-  EXPECT_LE(p.summary.max_abs_error_m.norm3d, kRegression * 0.0282);
+  EXPECT_LE(p.summary.max_abs_error_m.norm3d, kRegression * 0.0369);
   EXPECT_LE(p.summary.saturated_fraction, 0.0);
   // The reference never leaves the edges (a stop at every corner makes each edge straight).
   for (const auto& row : p.log) {
@@ -222,7 +226,8 @@ TEST(ClosedLoop, LatencyCompensationRemovesTheErrorOfAPureDelay) {
                                             "environment.motion_capture.position_sigma_m=0",
                                             "environment.motion_capture.velocity_sigma_mps=0",
                                             "environment.motion_capture.attitude_sigma_rad=0",
-                                            "environment.motion_capture.latency_s=0.04"};
+                                            "environment.motion_capture.latency_s=0.04",
+                                            "controller.latency_compensation_s=0"};
   const FlightResult late = fly_fast_stack(delayed);
   std::vector<std::string> compensated = delayed;
   compensated.push_back("controller.latency_compensation_s=0.04");
@@ -235,14 +240,14 @@ TEST(ClosedLoop, LatencyCompensationRemovesTheErrorOfAPureDelay) {
 
 TEST(ClosedLoop, TheWholeFlightMaximaShowTheStartTransientTheSettledStatisticsLeaveOut) {
   // A 3 m/s wind from the start: the integrator needs a few seconds to learn it, so the error
-  // peaks before the 5 s settling start (measured 0.1618 m from t = 0, 0.0311 m after).
+  // peaks before the 5 s settling start (measured 0.1686 m from t = 0, 0.0362 m after).
   const FlightResult r = fly({"environment.wind.mean_ned_mps=[3, 0, 0]"});
   ASSERT_FALSE(r.diverged) << r.message;
   const auto& s = r.summary;
   EXPECT_EQ(s.metrics_start_s, 5.0);
   EXPECT_GT(s.max_abs_error_whole_flight_m.norm3d, 3.0 * s.max_abs_error_m.norm3d);
-  EXPECT_GE(s.max_abs_error_whole_flight_m.norm3d, 0.8 * 0.1618);
-  EXPECT_LE(s.max_abs_error_whole_flight_m.norm3d, kRegression * 0.1618);
+  EXPECT_GE(s.max_abs_error_whole_flight_m.norm3d, 0.8 * 0.1686);
+  EXPECT_LE(s.max_abs_error_whole_flight_m.norm3d, kRegression * 0.1686);
   EXPECT_GE(s.max_abs_error_whole_flight_m.norm3d, s.max_abs_error_m.norm3d);
   EXPECT_GE(s.max_abs_error_whole_flight_m.north, s.max_abs_error_m.north);
 }
@@ -277,8 +282,8 @@ struct BaselineCase {
   double ideal_rms_m;
 };
 constexpr BaselineCase kBaselines[] = {
-    {"flatness", 0.0141, 0.0075}, {"lqr_no_ff", 0.0875, 0.0743}, {"pid", 0.0306, 0.0203},
-    {"pid_ff", 0.0122, 0.0020},   {"se3", 0.0122, 0.0020},
+    {"flatness", 0.0173, 0.0075}, {"lqr_no_ff", 0.0865, 0.0743}, {"pid", 0.0234, 0.0203},
+    {"pid_ff", 0.0050, 0.0020},   {"se3", 0.0050, 0.0020},
 };
 
 TEST(ClosedLoop, EveryBaselineFliesAsTheReadmeTableSays) {
@@ -324,7 +329,7 @@ TEST(ClosedLoop, BaselinesDifferWherePhysicsSaysTheyMust) {
   EXPECT_NEAR(fly(small).summary.rms_error_m.norm3d, f0, 0.03 * f0);
   const FlightResult small_const =
       fly({"controller.type=small_angle", "trajectory.heading=constant"});
-  EXPECT_LE(small_const.summary.rms_error_m.norm3d, kRegression * 0.0096);
+  EXPECT_LE(small_const.summary.rms_error_m.norm3d, kRegression * 0.0136);
 }
 
 // Hover in scenario `ideal` with only a model mismatch: the steady down error after 20 s.

@@ -67,7 +67,8 @@ struct ControllerConfig {
   ControllerParams lqr;
   PidParams pid;  ///< gains of pid, pid_ff and se3
   /// Measurement + command latency the controller predicts over (latency_compensation.h) [s];
-  /// 0: none. Applies to every controller type.
+  /// 0: none. Applies to every controller type. In a configuration, absent or "auto" takes the
+  /// scenario's declared motion-capture latency (0 when motion capture is off).
   double latency_compensation_s = 0.0;
   /// Sets type and the switches that follow from it (feed-forward, inverse map).
   void select(ControllerType t);
