@@ -1,5 +1,6 @@
 // Speed targets of flatflight, measured (never asserted in unit tests):
-//   tracking-controller step <= 1 us; 11-state Riccati solve + gain <= 100 us;
+//   tracking-controller step <= 1 us, with the full feed-forward too; 11-state Riccati solve +
+//   gain <= 100 us;
 //   the default 30 s flight (1 kHz physics) >= 2000 x real time.
 // Run: build/bench/flatflight_bench --benchmark_repetitions=9
 // --benchmark_report_aggregates_only=true
@@ -34,6 +35,44 @@ void BM_TrackingControllerStep(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_TrackingControllerStep);
+
+// The step with the full feed-forward of the fast-flight stack (attitude quaternion, body rates
+// and torque, thrust and torque taken ahead) on the aggressive figure eight, and the rates mode
+// that also closes the attitude: target <= 1 us.
+void full_feed_forward_step(benchmark::State& state, CommandMode mode) {
+  FigureEightParams p;
+  p.alpha_m = 5.0;
+  p.beta_m = 5.0;
+  p.gamma_m = 0.0;
+  p.lap_s = 6.2832;
+  p.heading.mode = HeadingProfile::Mode::kRotating;
+  const FigureEight traj(p);
+  ControllerParams cp;
+  cp.output = mode;
+  cp.thrust_lead_s = 0.025;
+  VehicleParams v;
+  v.max_tilt_rad = 70.0 * kDegToRad;
+  v.max_thrust_N = 80.0;
+  v.max_yaw_rate_radps = 10.0;
+  v.max_body_rate_radps = 20.0;
+  TrackingController c(v, cp, traj);
+  ControlState x = reference_state(traj.sample(0.0));
+  const EulerAngles attitude{0.1, -0.2, 0.0};
+  double t = 0.0;
+  for (auto _ : state) {
+    t += 0.01;
+    x(0) += 1e-6;
+    benchmark::DoNotOptimize(c.step_with_attitude(t, x, attitude));
+  }
+}
+void BM_TrackingControllerStepAttitudeRates(benchmark::State& state) {
+  full_feed_forward_step(state, CommandMode::kAttitudeRates);
+}
+BENCHMARK(BM_TrackingControllerStepAttitudeRates);
+void BM_TrackingControllerStepRates(benchmark::State& state) {
+  full_feed_forward_step(state, CommandMode::kRates);
+}
+BENCHMARK(BM_TrackingControllerStepRates);
 
 void BM_RiccatiSolve11States(benchmark::State& state) {
   const ControllerParams p;

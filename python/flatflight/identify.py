@@ -1,0 +1,70 @@
+"""Identify the lag of a vehicle's attitude loop from a flight log, for ``controller.tilt_lead_s``.
+
+The paper's interface sends roll and pitch angles; the vehicle reaches them late. The lead that
+makes up for it is the delay L that best explains the flown angles by the commanded ones,
+``actual(t) ~ commanded(t - L)``, found by least squares over L on a fine grid (linear
+interpolation between log rows). Any flight with some attitude motion will do: a figure eight,
+a step of the roll command, a log from a real vehicle with the same column names as
+``flatflight fly``'s ``log.csv`` (``t_s``, ``roll_cmd_rad``, ``roll_rad``, ``pitch_cmd_rad``,
+``pitch_rad``).
+
+Usage: ``python3 -m flatflight.identify out/fly/log.csv`` prints L and the ``--set`` that uses it.
+"""
+
+import sys
+
+import numpy as np
+
+
+def attitude_lag_s(t_s, commanded_rad, actual_rad, max_lag_s=0.5, step_s=0.001):
+    """The delay L in [0, max_lag_s] that minimises sum (actual(t) - commanded(t - L))^2 [s].
+
+    t_s, commanded_rad, actual_rad: 1-D arrays of one length (or (N, k) arrays of several
+    axes fitted together). Raises ValueError when the commands do not move (no lag to see).
+    """
+    t = np.asarray(t_s, dtype=float)
+    c = np.asarray(commanded_rad, dtype=float).reshape(len(t), -1)
+    a = np.asarray(actual_rad, dtype=float).reshape(len(t), -1)
+    if len(t) < 10 or not np.all(np.diff(t) > 0):
+        raise ValueError("t_s: need at least 10 strictly increasing times")
+    if not (np.all(np.isfinite(c)) and np.all(np.isfinite(a))):
+        raise ValueError("commanded_rad, actual_rad: values must be finite")
+    if np.max(np.ptp(c, axis=0)) < 1e-4:
+        raise ValueError("commanded_rad: the command barely moves (< 1e-4 rad); no lag to identify")
+    lags = np.arange(0.0, max_lag_s + step_s / 2, step_s)
+    keep = t >= t[0] + max_lag_s  # rows whose delayed command lies inside the log
+    cost = []
+    for lag in lags:
+        shifted = np.column_stack([np.interp(t[keep] - lag, t, c[:, k]) for k in range(c.shape[1])])
+        cost.append(np.sum((a[keep] - shifted) ** 2))
+    return float(lags[int(np.argmin(cost))])
+
+
+def attitude_lag_from_log(log, max_lag_s=0.5):
+    """attitude_lag_s over roll and pitch of a log: the dict ``flatflight.fly`` returns or the
+    path of a ``log.csv``."""
+    if isinstance(log, dict):
+        t, cmd, att = log["t_s"], log["command"][:, 1:3], log["attitude_rad"][:, 0:2]
+    else:
+        rows = np.genfromtxt(log, delimiter=",", names=True)
+        t = rows["t_s"]
+        cmd = np.column_stack([rows["roll_cmd_rad"], rows["pitch_cmd_rad"]])
+        att = np.column_stack([rows["roll_rad"], rows["pitch_rad"]])
+    return attitude_lag_s(t, cmd, att, max_lag_s=max_lag_s)
+
+
+def main(argv):
+    if len(argv) != 2:
+        print("usage: python3 -m flatflight.identify LOG.csv", file=sys.stderr)
+        return 2
+    try:
+        lag = attitude_lag_from_log(argv[1])
+    except (OSError, ValueError) as e:
+        print(f"flatflight.identify: error: {e}", file=sys.stderr)
+        return 1
+    print(f"attitude lag {lag:.3f} s: --set controller.tilt_lead_s={lag:.3f}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))
