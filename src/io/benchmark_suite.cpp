@@ -9,16 +9,20 @@ struct Entry {
   const char* label;
   const char* type;
   const char* output;
+  const char* tuning;  ///< extra override, or nullptr
 };
-// The flatness controller in each interface, then the baselines (attitude_yaw_rate only).
+// The flatness controller in each interface, then the baselines (attitude_yaw_rate only). The
+// PID family is re-tuned for the racer by its own rule: each takes the bandwidth of
+// 2, 2.5, ..., 5 rad/s with the smallest sum of the four rms errors of this suite and no
+// divergence (pid_ff 4, pid 3.5; se3 2.5, the only one at which it flies the figure eight).
 constexpr Entry kControllers[] = {
-    {"flatness attitude_rates", "flatness", "attitude_rates"},
-    {"flatness rates", "flatness", "rates"},
-    {"flatness attitude_yaw_rate", "flatness", "attitude_yaw_rate"},
-    {"pid_ff", "pid_ff", "attitude_yaw_rate"},
-    {"se3", "se3", "attitude_yaw_rate"},
-    {"pid", "pid", "attitude_yaw_rate"},
-    {"lqr_no_ff", "lqr_no_ff", "attitude_yaw_rate"},
+    {"flatness attitude_rates", "flatness", "attitude_rates", nullptr},
+    {"flatness rates", "flatness", "rates", nullptr},
+    {"flatness attitude_yaw_rate", "flatness", "attitude_yaw_rate", nullptr},
+    {"pid_ff", "pid_ff", "attitude_yaw_rate", "controller.pid.bandwidth_radps=4"},
+    {"se3", "se3", "attitude_yaw_rate", "controller.pid.bandwidth_radps=2.5"},
+    {"pid", "pid", "attitude_yaw_rate", "controller.pid.bandwidth_radps=3.5"},
+    {"lqr_no_ff", "lqr_no_ff", "attitude_yaw_rate", nullptr},
 };
 
 // The racer's motor time constant (20 ms) plus half of the 10 ms command period: what lies
@@ -56,6 +60,7 @@ std::vector<SuiteFlight> benchmark_suite(const std::string& name) {
         f.overrides.push_back(std::string("scenario=") + scenario);
         f.overrides.push_back(std::string("controller.type=") + e.type);
         f.overrides.push_back(std::string("controller.output=") + e.output);
+        if (e.tuning != nullptr) f.overrides.push_back(e.tuning);
         if (std::string(scenario) == "fast") {
           f.overrides.insert(f.overrides.end(), std::begin(kFastKnown), std::end(kFastKnown));
           if (std::string(e.type) == "flatness")
