@@ -81,6 +81,36 @@ MUTATIONS = [
     ("src/sim/rigid_body.cpp", "if (J[i] > (sum - J[i]) * (1.0 + 1e-9)) {", "if ((false)) {")]),
   ("explicit null taken as the default", [
     ("src/io/config.cpp", "    if (node_[k].IsNull())\n", "    if (node_[k].IsNull() && false)\n")]),
+  ("tilt-prioritised law: yaw always turned the positive way (unwinding)", [
+    ("src/core/tilt_prioritized_attitude.cpp", "(w >= 0.0 ? 1.0 : -1.0)", "1.0")]),
+  ("tilt-prioritised law: the tilt's cross term with the wrong sign", [
+    ("src/core/tilt_prioritized_attitude.cpp", "(w * x - y * z)", "(w * x + y * z)")]),
+  ("quaternion loop: the setpoint held instead of propagated with its rate", [
+    ("src/sim/attitude_controller.cpp", "const double angle = w_ff.norm() * age_s;",
+     "const double angle = 0.0 * w_ff.norm() * age_s;")]),
+  ("quaternion loop: the torque feed-forward dropped", [
+    ("src/sim/attitude_controller.cpp", "(rate_sp - w)) + J_alpha_ff +", "(rate_sp - w)) +")]),
+  ("attitude modes: the thrust lead ignored", [
+    ("src/core/tracking_controller.cpp", "att.thrust_N + thrust_lead_N", "att.thrust_N")]),
+  ("drag compensation: the drag's derivatives left out of the jerk", [
+    ("src/core/tracking_controller.cpp", "y.j_ned_mps3 += (dm2", "y.j_ned_mps3 += 0.0 * (dm2")]),
+  ("thrust adaptation with the wrong sign", [
+    ("src/core/tracking_controller.cpp", "thrust_scale_ -= params_", "thrust_scale_ += params_")]),
+  ("rates mode: the feed-forward rate not carried into the current body frame", [
+    ("src/core/tracking_controller.cpp", "desired_to_current_body(q, c.q_ib, w)", "w")]),
+  ("body-rate clamp sets no flag", [
+    ("src/core/tracking_controller.cpp", "flags |= kBodyRateSaturated;", "(void)0;")]),
+  ("a reported mixer saturation does not freeze the integrators", [
+    ("include/flatflight/core/position_controller.h",
+     "return !prev_saturated_ && !actuator_saturated_;", "return !prev_saturated_;")]),
+  ("latency compensation turns the attitude backwards", [
+    ("src/core/latency_compensation.cpp", "then.R_ib.transpose() * now.R_ib",
+     "now.R_ib.transpose() * then.R_ib")]),
+  ("too much thrust keeps its altitude instead of its direction", [
+    ("src/core/command_limits.cpp", "limited *= a_max / norm;",
+     "limited.z() = -std::min(up, a_max);")]),
+  ("airmode: the collective not shifted up near idle", [
+    ("src/sim/mixer.cpp", "f += up * per_newton;", "f += 0.0 * up * per_newton;")]),
 ]
 TESTS = ["core_tests", "core_allocation_tests", "planning_tests", "sim_tests", "io_tests",
          "bridge_tests"]
