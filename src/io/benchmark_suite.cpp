@@ -44,10 +44,10 @@ std::vector<SuiteFlight> benchmark_suite(const std::string& name) {
   if (name != "aggressive")
     throw ConfigError("--suite = '" + name + "' is not allowed: use aggressive");
   const std::vector<std::pair<const char*, std::vector<std::string>>> paths = {
-      {"figure eight 5 m, 11.2 m/s",
+      {"figure eight 5 m at 11.2 m/s",
        {"trajectory.type=figure_eight", "trajectory.alpha_m=5", "trajectory.beta_m=5",
         "trajectory.gamma_m=0", "trajectory.lap_s=6.2832"}},
-      {"circle 5 m, 10 m/s",
+      {"circle 5 m at 10 m/s",
        {"trajectory.type=circle", "trajectory.radius_m=5", "trajectory.period_s=3.1416"}},
   };
   std::vector<SuiteFlight> flights;

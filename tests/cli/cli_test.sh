@@ -172,5 +172,21 @@ kill -TERM "$pid"; wait "$pid" 2>/dev/null
   && [ "$(wc -l <"$TMP/cmp/compare.csv")" -eq 7 ] && grep -q '^se3,' "$TMP/cmp/compare.csv" \
   && grep -q '^pid_ff,' "$TMP/cmp/compare.csv" && ok "compare table and csv" || bad "compare"
 
+# compare --suite aggressive: 28 flights, the issue's bounds on the attitude_rates mode, and the
+# same bytes for the same seed.
+"$BIN" compare --suite aggressive --out "$TMP/suite" >"$TMP/suite.txt" \
+  && [ "$(wc -l <"$TMP/suite/suite.csv")" -eq 29 ] \
+  && awk -F, '$3 == "flatness attitude_rates" { lim = ($2 == "ideal") ? 0.005 : 0.05;
+                if ($7 > lim) bad = 1; n++ } END { exit bad || n != 4 }' "$TMP/suite/suite.csv" \
+  && grep -q "flatness attitude_yaw_rate" "$TMP/suite.txt" \
+  && ok "compare --suite aggressive: 28 flights, attitude_rates within the issue's bounds" \
+  || bad "compare --suite aggressive"
+"$BIN" compare --suite aggressive --out "$TMP/suite2" >/dev/null \
+  && cmp -s "$TMP/suite/suite.csv" "$TMP/suite2/suite.csv" && ok "suite is deterministic" \
+  || bad "suite determinism"
+expect_error "unknown suite" "--suite = 'gentle' is not allowed: use aggressive" compare --suite gentle
+expect_error "suite with --plot" "--plot does not apply to --suite" compare --suite aggressive --plot
+expect_error "rates mode on the Euler cascade" "accepts only attitude_yaw_rate" fly --set controller.output=rates
+
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -22,14 +22,14 @@ struct Measured {
 
 // Measured rms and max 3-D error [m], seed 1.
 const std::map<std::string, Measured> kMeasured = {
-    {"figure eight 5 m, 11.2 m/s|ideal|flatness attitude_rates", {0.0017, 0.0029}},
-    {"figure eight 5 m, 11.2 m/s|fast|flatness attitude_rates", {0.0168, 0.0371}},
-    {"figure eight 5 m, 11.2 m/s|ideal|flatness rates", {0.0201, 0.0305}},
-    {"figure eight 5 m, 11.2 m/s|fast|flatness rates", {0.0232, 0.0413}},
-    {"circle 5 m, 10 m/s|ideal|flatness attitude_rates", {0.00002, 0.0001}},
-    {"circle 5 m, 10 m/s|fast|flatness attitude_rates", {0.0206, 0.0373}},
-    {"circle 5 m, 10 m/s|ideal|flatness rates", {0.00002, 0.0001}},
-    {"circle 5 m, 10 m/s|fast|flatness rates", {0.0207, 0.0383}},
+    {"figure eight 5 m at 11.2 m/s|ideal|flatness attitude_rates", {0.0017, 0.0029}},
+    {"figure eight 5 m at 11.2 m/s|fast|flatness attitude_rates", {0.0168, 0.0371}},
+    {"figure eight 5 m at 11.2 m/s|ideal|flatness rates", {0.0201, 0.0305}},
+    {"figure eight 5 m at 11.2 m/s|fast|flatness rates", {0.0232, 0.0413}},
+    {"circle 5 m at 10 m/s|ideal|flatness attitude_rates", {0.00002, 0.0001}},
+    {"circle 5 m at 10 m/s|fast|flatness attitude_rates", {0.0206, 0.0373}},
+    {"circle 5 m at 10 m/s|ideal|flatness rates", {0.00002, 0.0001}},
+    {"circle 5 m at 10 m/s|fast|flatness rates", {0.0207, 0.0383}},
 };
 
 sim::FlightResult fly_entry(const SuiteFlight& f) {
@@ -62,7 +62,7 @@ TEST(AggressiveSuite, FullFeedForwardMeetsTheIssueBoundsAndThePapersInterfaceDoe
   }
   // The paper's interface keeps the attitude loop's lag: at 10 m/s it is more than ten times
   // worse than the full feed-forward, in both scenarios, on both paths.
-  for (const char* path : {"figure eight 5 m, 11.2 m/s", "circle 5 m, 10 m/s"})
+  for (const char* path : {"figure eight 5 m at 11.2 m/s", "circle 5 m at 10 m/s"})
     for (const char* scenario : {"ideal", "fast"}) {
       const std::string p = std::string(path) + "|" + scenario + "|";
       EXPECT_GE(rms[p + "flatness attitude_yaw_rate"], 10.0 * rms[p + "flatness attitude_rates"])
@@ -75,7 +75,7 @@ TEST(AggressiveSuite, ThrustAdaptationAbsorbsTheMismatchTheIntegratorsCannot) {
   // Scenario fast on the circle: the 5% mass and 5% thrust errors rotate with the vehicle, so
   // the NED integrators cannot learn them (measured 0.32 m rms without the adaptation).
   for (const SuiteFlight& f : benchmark_suite("aggressive")) {
-    if (f.trajectory != "circle 5 m, 10 m/s" || f.scenario != "fast" ||
+    if (f.trajectory != "circle 5 m at 10 m/s" || f.scenario != "fast" ||
         f.controller != "flatness attitude_rates")
       continue;
     const std::string no_adaptation = "controller.thrust_adaptation_gain=0";

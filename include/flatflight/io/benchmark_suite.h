@@ -17,7 +17,7 @@
 namespace flatflight::io {
 
 struct SuiteFlight {
-  std::string trajectory;  ///< label of the path
+  std::string trajectory;  ///< label of the path (no commas: it is a CSV field)
   std::string scenario;    ///< ideal or fast
   std::string controller;  ///< label: controller type and command mode
   std::vector<std::string> overrides;
