@@ -287,6 +287,12 @@ std::shared_ptr<ConfiguredController> make_configured(const std::string& yaml,
 
 py::dict step_dict(const ControlOutput& o) {
   py::dict d = command_dict(o.command);
+  // The attitude modes' part of the command (command.h): mode, q_ib (w, x, y, z), rates, torque.
+  d["mode"] = to_string(o.command.mode);
+  const Eigen::Quaterniond& q = o.command.q_ib;
+  d["q_ib"] = Eigen::Vector4d(q.w(), q.x(), q.y(), q.z());
+  d["omega_b_radps"] = o.command.omega_b_radps;
+  d["torque_b_Nm"] = o.command.torque_b_Nm;
   d["x_ref"] = o.x_ref;
   d["error"] = o.error;
   d["u_ref"] = o.u_ref;
@@ -595,6 +601,13 @@ PYBIND11_MODULE(_flatflight, m) {
             return step_dict(c.controller->step(t_s, x));
           },
           py::arg("t_s"), py::arg("x"))
+      .def(
+          "step_with_attitude",
+          [](ConfiguredController& c, double t_s, const ControlState& x, const Vec3& rpy_rad) {
+            return step_dict(c.controller->step_with_attitude(
+                t_s, x, EulerAngles{rpy_rad.x(), rpy_rad.y(), rpy_rad.z()}));
+          },
+          py::arg("t_s"), py::arg("x"), py::arg("attitude_rad"))
       .def("reset", [](ConfiguredController& c) { c.controller->reset(); });
 
   m.def(

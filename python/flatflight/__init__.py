@@ -87,7 +87,10 @@ class TrackingController:
 
     ``step(t_s, x)`` takes the time [s] and the measured 7-state x = (pn, pe, pd [m],
     vn, ve, vd [m/s], psi [rad]) and returns a dict with thrust_N, roll_rad, pitch_rad,
-    yaw_rate_radps, x_ref, error, u_ref, u, flags and saturated.
+    yaw_rate_radps, the command's mode, q_ib (w, x, y, z), omega_b_radps and torque_b_Nm
+    (``controller.output``), x_ref, error, u_ref, u, flags and saturated.
+    ``step_with_attitude(t_s, x, attitude_rad)`` also passes the measured roll, pitch and yaw
+    [rad], which the ``rates`` mode closes.
     """
 
     def __init__(self, config=None, overrides=()):
@@ -95,6 +98,9 @@ class TrackingController:
 
     def step(self, t_s, x):
         return self._c.step(float(t_s), x)
+
+    def step_with_attitude(self, t_s, x, attitude_rad):
+        return self._c.step_with_attitude(float(t_s), x, attitude_rad)
 
     def reset(self):
         self._c.reset()

@@ -210,3 +210,22 @@ def test_importing_the_figures_leaves_the_backend_alone():
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                        env=dict(os.environ))
     assert r.returncode == 0, r.stderr
+
+
+def test_the_attitude_modes_give_the_full_feed_forward_and_the_rates_mode_closes_the_attitude():
+    over = ["controller.latency_compensation_s=0", "environment.mismatch.mass_fraction=0",
+            "vehicle.attitude.type=quaternion"]
+    f = flatflight.FigureEight(heading="rotating")
+    y = f.sample(3.0)
+    full = flatflight.TrackingController(overrides=over + ["controller.output=attitude_rates"])
+    out = full.step(3.0, flatflight.reference_state(y))
+    assert out["mode"] == "attitude_rates"
+    assert abs(np.linalg.norm(out["q_ib"]) - 1.0) < 1e-12
+    assert np.linalg.norm(out["torque_b_Nm"]) > 0.0
+    rates = flatflight.TrackingController(overrides=over + ["controller.output=rates"])
+    # Measured rolled right of the reference: the rate command rolls left.
+    r = rates.step_with_attitude(3.0, flatflight.reference_state(y),
+                                 [out["roll_rad"] + 0.1, out["pitch_rad"], y["psi_rad"]])
+    assert r["mode"] == "rates"
+    assert r["omega_b_radps"][0] < out["omega_b_radps"][0] - 0.5
+    assert np.all(r["torque_b_Nm"] == 0.0)
