@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Builds flatflight and reproduces the paper's experiment: the figure eight with the rotating
 # heading (Figs. 5-9) and the constant heading (Fig. 6), the baselines side by side, the LQR
-# gains and the feed-forward profile of Fig. 4. Everything lands in out/.
+# gains and the feed-forward profile of Fig. 4, and the aggressive-flight benchmark. Everything
+# lands in out/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DFLATFLIGHT_BUILD_PYTHON=ON \
@@ -13,4 +14,6 @@ mkdir -p out
 ./build/flatflight fly --out out/paper_rotating --plot
 ./build/flatflight fly --set trajectory.heading=constant --out out/paper_constant --plot
 ./build/flatflight compare --out out/compare --plot
+# Beyond the paper: the aggressive-flight benchmark (README, "Fast flight").
+./build/flatflight compare --suite aggressive --out out/aggressive
 echo "figures and data in out/"
