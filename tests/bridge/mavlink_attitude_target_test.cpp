@@ -23,6 +23,7 @@ TEST(Mavlink, FrameLayout) {
   AttitudeTarget t;
   t.time_boot_ms = 0x01020304;
   t.thrust = 0.5f;
+  t.type_mask = kIgnoreRollPitchRates;
   const Frame f = encode(t, 7, 42, 191);
   EXPECT_EQ(f.bytes[0], 0xFD);
   EXPECT_EQ(f.bytes[4], 7);
@@ -33,9 +34,9 @@ TEST(Mavlink, FrameLayout) {
   EXPECT_EQ(f.bytes[9], 0);
   EXPECT_EQ(f.bytes[10], 0x04);  // time_boot_ms, little endian, first in the payload
   EXPECT_EQ(f.bytes[13], 0x01);
-  // type_mask is the last payload byte and non-zero: nothing is truncated.
-  EXPECT_EQ(f.bytes[1], kSetAttitudeTargetPayload);
-  EXPECT_EQ(f.size, 12 + kSetAttitudeTargetPayload);
+  // type_mask (byte 38) is the last non-zero byte: the zero thrust_body extension is truncated.
+  EXPECT_EQ(f.bytes[1], 39);
+  EXPECT_EQ(f.size, 12u + 39u);
   EXPECT_EQ(f.bytes[10 + 38], kIgnoreRollPitchRates);
   // Trailing zeros are dropped (MAVLink 2): zero mask and targets.
   t.type_mask = 0;

@@ -14,3 +14,14 @@ add_test(NAME config_fuzzer
   COMMAND config_fuzzer -max_total_time=${FLATFLIGHT_FUZZ_SECONDS} -rss_limit_mb=2048
           -max_len=4096 -timeout=10 -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/
           ${CMAKE_CURRENT_BINARY_DIR}/config_corpus ${CMAKE_CURRENT_SOURCE_DIR}/corpus)
+
+add_executable(mavlink_fuzzer mavlink_fuzzer.cpp)
+target_link_libraries(mavlink_fuzzer PRIVATE flatflight_bridge)
+target_compile_options(mavlink_fuzzer PRIVATE -fsanitize=fuzzer)
+target_link_options(mavlink_fuzzer PRIVATE -fsanitize=fuzzer)
+flatflight_warnings(mavlink_fuzzer)
+file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/mavlink_corpus)
+add_test(NAME mavlink_fuzzer
+  COMMAND mavlink_fuzzer -max_total_time=${FLATFLIGHT_FUZZ_SECONDS} -rss_limit_mb=2048
+          -max_len=2048 -timeout=10 -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/mavlink-
+          ${CMAKE_CURRENT_BINARY_DIR}/mavlink_corpus)
