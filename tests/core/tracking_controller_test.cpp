@@ -159,6 +159,37 @@ TEST(TrackingController, RatesModeTurnsTheBodyTowardsTheCommandedAttitude) {
   EXPECT_TRUE(c.step_with_attitude(0.03, x, EulerAngles{}).command.torque_b_Nm.isZero());
 }
 
+TEST(TrackingController, RatesModeSendsTheReferencesAngularVelocityWhateverTheAttitude) {
+  // With the attitude gains near zero the rate command is the feed-forward alone: the same
+  // physical angular velocity as the reference's, expressed in the body as it is measured
+  // (here turned 0.5 rad in yaw and 0.3 rad in roll away from the reference attitude).
+  FigureEightParams fp;
+  fp.alpha_m = 3.0;
+  fp.beta_m = 3.0;
+  fp.lap_s = 8.0;
+  fp.heading.mode = HeadingProfile::Mode::kRotating;
+  const FigureEight traj(fp);
+  ControllerParams p = rates_mode();
+  p.rates_tilt_gain_per_s = 1e-3;
+  p.rates_yaw_gain_per_s = 1e-3;
+  VehicleParams v;
+  v.max_tilt_rad = 1.2;
+  v.max_body_rate_radps = 50.0;
+  v.max_yaw_rate_radps = 50.0;
+  v.max_thrust_N = 100.0;
+  TrackingController c(v, p, traj);
+  const double t = 1.3;
+  const FlatOutput y = traj.sample(t);
+  const FullFeedForward ff = full_feed_forward(y, v.mass_kg, v.gravity_mps2, v.inertia_b_kgm2);
+  const EulerAngles ref = euler_from_rotation(ff.R_ib);
+  const EulerAngles measured{ref.roll_rad + 0.3, ref.pitch_rad, ref.yaw_rad + 0.5};
+  const ControlOutput out = c.step_with_attitude(t, reference_state(y), measured);
+  const Vec3 w_ned_cmd = rotation_ib(measured) * out.command.omega_b_radps;
+  const Vec3 w_ned_ref = ff.R_ib * ff.omega_b_radps;
+  ASSERT_GT(w_ned_ref.norm(), 0.5);
+  EXPECT_TRUE(AllNear(w_ned_cmd, w_ned_ref, 3e-3));  // the gains' 1e-3 rad/s leave the rest
+}
+
 TEST(TrackingController, BodyRateCommandsAreClampedFlaggedAndFreezeTheIntegrators) {
   const Hover traj(HoverParams{});
   VehicleParams v;
