@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
-# Installs every package flatflight needs to build, test and plot, from Debian 12's archive.
-# Run as root (or with sudo). Idempotent.
+# Installs every package flatflight needs to build, test and plot, from Debian 12's archive, and
+# the one npm package the tests use (node-mavlink, an independent MAVLink implementation to
+# cross-check against, pinned by tests/bridge/peer/package-lock.json). Run as root (or with
+# sudo). Idempotent.
 set -euo pipefail
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
@@ -28,3 +30,9 @@ if [ "${#missing[@]}" -gt 0 ]; then
   $SUDO apt-get update -qq
   $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
+# Node.js and npm: Debian's, unless the machine already has them.
+if ! command -v node >/dev/null || ! command -v npm >/dev/null; then
+  $SUDO apt-get update -qq
+  $SUDO apt-get install -y -qq --no-install-recommends nodejs npm
+fi
+npm ci --prefix "$(dirname "$0")/../tests/bridge/peer" --no-audit --no-fund --silent

@@ -41,6 +41,18 @@ flatflight_test(io_tests io/config_test.cpp io/flight_report_test.cpp io/path_fi
 flatflight_test(bridge_tests bridge/mavlink_attitude_target_test.cpp bridge/mavlink_frame_test.cpp
   bridge/frame_adapters_test.cpp bridge/thrust_model_test.cpp)
 target_link_libraries(bridge_tests PRIVATE flatflight_bridge)
+# Cross-check against an independent MAVLink implementation (npm node-mavlink, installed by
+# scripts/install-deps.sh into tests/bridge/peer/node_modules).
+add_executable(mavlink_peer_tool bridge/mavlink_peer_tool.cpp)
+target_link_libraries(mavlink_peer_tool PRIVATE flatflight_bridge)
+flatflight_warnings(mavlink_peer_tool)
+find_program(FLATFLIGHT_NODE node)
+if(FLATFLIGHT_NODE)
+  add_test(NAME mavlink_peer_node_mavlink
+    COMMAND ${FLATFLIGHT_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/bridge/peer/check_peer.mjs
+            $<TARGET_FILE:mavlink_peer_tool>
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/bridge/peer)
+endif()
 
 if(FLATFLIGHT_BUILD_APP)
   add_test(NAME cli_tests COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh
