@@ -285,6 +285,73 @@ std::shared_ptr<ConfiguredController> make_configured(const std::string& yaml,
   return c;
 }
 
+// A stepped flight (sim::FlightSession) of a configuration, for Python loops.
+struct SteppedFlight {
+  io::Config config;
+  std::unique_ptr<Trajectory> trajectory;
+  std::unique_ptr<sim::Simulator> simulator;
+  std::unique_ptr<sim::FlightSession> session;
+  void reset() { session = std::make_unique<sim::FlightSession>(*simulator, *trajectory); }
+};
+
+std::shared_ptr<SteppedFlight> make_stepped(const std::string& yaml,
+                                            const std::vector<std::string>& overrides) {
+  auto f = std::make_shared<SteppedFlight>();
+  f->config = io::parse_config(yaml, overrides);
+  f->trajectory = io::make_trajectory(f->config.trajectory);
+  f->simulator =
+      std::make_unique<sim::Simulator>(f->config.vehicle, f->config.scenario, f->config.simulation);
+  return f;
+}
+
+py::dict measurement_dict(const sim::FlightSession& s) {
+  py::dict d;
+  d["t_s"] = s.t_s();
+  d["x"] = s.measurement().x;
+  const EulerAngles& a = s.measurement().attitude;
+  d["attitude_rad"] = Vec3(a.roll_rad, a.pitch_rad, a.yaw_rad);
+  d["mixer_saturated"] = s.mixer_saturated();
+  d["done"] = s.done();
+  return d;
+}
+
+// A command dict (TrackingController.step's, or one written by hand) as a ControlOutput.
+ControlOutput control_output_from(const py::dict& d, const Trajectory& trajectory, double t_s) {
+  ControlOutput o;
+  auto number = [&](const char* k, double fallback) {
+    return d.contains(k) ? d[k].cast<double>() : fallback;
+  };
+  if (!d.contains("thrust_N"))
+    throw ConfigError(
+        "Simulator.step: the command needs thrust_N (and roll_rad, pitch_rad, "
+        "yaw_rate_radps, or mode with q_ib and omega_b_radps)");
+  o.command.thrust_N = number("thrust_N", 0.0);
+  o.command.roll_rad = number("roll_rad", 0.0);
+  o.command.pitch_rad = number("pitch_rad", 0.0);
+  o.command.yaw_rate_radps = number("yaw_rate_radps", 0.0);
+  if (d.contains("mode")) {
+    const auto mode = parse_command_mode(d["mode"].cast<std::string>());
+    if (!mode)
+      throw ConfigError("Simulator.step: mode = '" + d["mode"].cast<std::string>() +
+                        "' is not allowed: use attitude_yaw_rate, attitude_rates or rates");
+    o.command.mode = *mode;
+  }
+  if (d.contains("q_ib")) {
+    const Eigen::Vector4d q = d["q_ib"].cast<Eigen::Vector4d>();
+    o.command.q_ib = Eigen::Quaterniond(q(0), q(1), q(2), q(3)).normalized();
+  }
+  if (d.contains("omega_b_radps")) o.command.omega_b_radps = d["omega_b_radps"].cast<Vec3>();
+  if (d.contains("torque_b_Nm")) o.command.torque_b_Nm = d["torque_b_Nm"].cast<Vec3>();
+  o.x_ref = d.contains("x_ref") ? d["x_ref"].cast<ControlState>()
+                                : reference_state(trajectory.sample(t_s));
+  if (d.contains("flags")) o.flags = d["flags"].cast<std::uint32_t>();
+  if (!std::isfinite(o.command.thrust_N) || !o.command.omega_b_radps.allFinite() ||
+      !o.command.torque_b_Nm.allFinite() || !std::isfinite(o.command.roll_rad) ||
+      !std::isfinite(o.command.pitch_rad) || !std::isfinite(o.command.yaw_rate_radps))
+    throw ConfigError("Simulator.step: the command holds NaN or Inf");
+  return o;
+}
+
 py::dict step_dict(const ControlOutput& o) {
   py::dict d = command_dict(o.command);
   // The attitude modes' part of the command (command.h): mode, q_ib (w, x, y, z), rates, torque.
@@ -609,6 +676,35 @@ PYBIND11_MODULE(_flatflight, m) {
           },
           py::arg("t_s"), py::arg("x"), py::arg("attitude_rad"))
       .def("reset", [](ConfiguredController& c) { c.controller->reset(); });
+
+  py::class_<SteppedFlight, std::shared_ptr<SteppedFlight>>(m, "_Simulator")
+      .def(py::init(&make_stepped), py::arg("yaml"), py::arg("overrides"))
+      .def("reset",
+           [](SteppedFlight& f) {
+             f.reset();
+             return measurement_dict(*f.session);
+           })
+      .def(
+          "step",
+          [](SteppedFlight& f, const py::dict& command) {
+            if (!f.session) throw ConfigError("Simulator.step: call reset() first");
+            if (f.session->done())
+              throw ConfigError("Simulator.step: the flight is over (see done); reset() it");
+            f.session->step(control_output_from(command, *f.trajectory, f.session->t_s()));
+            return measurement_dict(*f.session);
+          },
+          py::arg("command"))
+      .def("result", [](SteppedFlight& f) {
+        if (!f.session) throw ConfigError("Simulator.result: call reset() first");
+        const sim::FlightResult r = f.session->finish();
+        const io::Config& c = f.config;
+        const std::string summary =
+            io::summary_json(r.summary, c.scenario.name, io::to_string(c.controller.type),
+                             to_string(c.trajectory.heading().mode), r.diverged, r.message)
+                .dump();
+        f.session.reset();
+        return py::make_tuple(log_arrays(r.log), summary);
+      });
 
   m.def(
       "_fly",

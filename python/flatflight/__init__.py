@@ -36,7 +36,7 @@ from . import _flatflight
 
 __all__ = [
     "Circle", "ConfigError", "Error", "FigureEight", "Hover", "InfeasibleTrajectoryError",
-    "LqrError", "MinSnapTrajectory", "Trajectory", "TrackingController", "check", "config_yaml",
+    "LqrError", "MinSnapTrajectory", "Simulator", "Trajectory", "TrackingController", "check", "config_yaml",
     "design_gains", "feed_forward", "fly", "lqr", "plan_waypoints", "reference_input", "reference_state",
     "thrust_acceleration", "thrust_attitude_from_acceleration", "wrap_angle", "yaw_rate_command",
 ]
@@ -104,6 +104,33 @@ class TrackingController:
 
     def reset(self):
         self._c.reset()
+
+
+class Simulator:
+    """One simulated flight of a configuration, stepped at the control rate by your own loop.
+
+    ``reset()`` starts the flight on the reference and returns the first measurement, a dict
+    with t_s, x (the motion-capture 7-state of the scenario, with its noise and latency),
+    attitude_rad (roll, pitch, yaw), mixer_saturated and done. ``step(command)`` flies the
+    command for one control period and returns the next measurement; the command is a dict
+    as ``TrackingController.step`` returns (its x_ref and flags go into the log) or written by
+    hand with thrust_N, roll_rad, pitch_rad, yaw_rate_radps (or mode, q_ib, omega_b_radps,
+    torque_b_Nm for the quaternion attitude loop). ``result()`` returns (log, summary) as
+    ``fly`` does. Driven by the configured TrackingController it reproduces ``fly`` exactly.
+    """
+
+    def __init__(self, config=None, overrides=()):
+        self._s = _flatflight._Simulator(_yaml_text(config), _overrides(overrides))
+
+    def reset(self):
+        return self._s.reset()
+
+    def step(self, command):
+        return self._s.step(dict(command))
+
+    def result(self):
+        log, summary = self._s.result()
+        return log, json.loads(summary)
 
 
 def fly(config=None, overrides=(), trajectory=None, duration_s=None):

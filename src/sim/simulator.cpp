@@ -5,6 +5,7 @@
 #include <limits>
 #include <sstream>
 
+#include "flatflight/core/assert.h"
 #include "flatflight/core/errors.h"
 #include "flatflight/core/feasibility.h"
 #include "flatflight/core/flatness_map.h"
@@ -157,27 +158,28 @@ FlightSummary summarize(const std::vector<LogRow>& log, double t0) {
   return s;
 }
 
-FlightResult Simulator::run(PositionController& controller, const Trajectory& trajectory,
-                            const std::function<void()>& poll) const {
-  const auto wall_start = std::chrono::steady_clock::now();
-  const double dt = 1.0 / sim_.physics_rate_hz;
-  const long steps = std::lround(sim_.duration_s * sim_.physics_rate_hz);
-  const long control_div = std::lround(sim_.physics_rate_hz / sim_.control_rate_hz);
-  const long attitude_div = std::lround(sim_.physics_rate_hz / vehicle_.attitude.rate_hz);
+FlightSession::FlightSession(const Simulator& simulator, const Trajectory& trajectory,
+                             std::function<void()> poll)
+    : vehicle_(simulator.vehicle_),
+      scenario_(simulator.scenario_),
+      sim_(simulator.sim_),
+      poll_(std::move(poll)),
+      wall_start_(std::chrono::steady_clock::now()),
+      dt_(1.0 / sim_.physics_rate_hz),
+      steps_(std::lround(sim_.duration_s * sim_.physics_rate_hz)),
+      control_div_(std::lround(sim_.physics_rate_hz / sim_.control_rate_hz)),
+      attitude_div_(std::lround(sim_.physics_rate_hz / vehicle_.attitude.rate_hz)),
+      plant_(vehicle_.body, vehicle_.airframe, scenario_.drag),
+      // The firmware's belief of kf.
+      mixer_(vehicle_.airframe,
+             vehicle_.airframe.kf_N_per_radps2 * (1.0 + scenario_.mismatch.kf_fraction)),
+      attitude_(vehicle_.attitude, vehicle_.airframe.motor_tau_s, vehicle_.body.Jx_kgm2,
+                vehicle_.body.Jy_kgm2, vehicle_.body.Jz_kgm2),
+      wind_(scenario_.wind, sim_.seed),
+      mocap_(scenario_.motion_capture, dt_, sim_.seed ^ 0x9E3779B97F4A7C15ull) {
   const VehicleParams believed = vehicle_.controller_view(scenario_.mismatch);
   if (!sim_.force)
     check_feasible(trajectory, believed, 0.0, sim_.duration_s, 1.0 / sim_.control_rate_hz);
-
-  const Plant plant(vehicle_.body, vehicle_.airframe, scenario_.drag);
-  const double kf_believed =
-      vehicle_.airframe.kf_N_per_radps2 * (1.0 + scenario_.mismatch.kf_fraction);
-  const Mixer mixer(vehicle_.airframe, kf_believed);  // the firmware's belief of kf
-  const AttitudeController attitude(vehicle_.attitude, vehicle_.airframe.motor_tau_s,
-                                    vehicle_.body.Jx_kgm2, vehicle_.body.Jy_kgm2,
-                                    vehicle_.body.Jz_kgm2);
-  WindModel wind(scenario_.wind, sim_.seed);
-  MotionCapture mocap(scenario_.motion_capture, dt, sim_.seed ^ 0x9E3779B97F4A7C15ull);
-
   // Start on the reference: position, velocity, attitude and body rates of the flatness map.
   const FlatOutput y0 = trajectory.sample(0.0);
   const FeedForward ff0 = feed_forward(y0, vehicle_.body.mass_kg, vehicle_.body.gravity_mps2);
@@ -189,87 +191,116 @@ FlightResult Simulator::run(PositionController& controller, const Trajectory& tr
   s0.body.omega_b_radps = ff0.omega_b_radps;
   const Mixer true_mixer(vehicle_.airframe, vehicle_.airframe.kf_N_per_radps2);
   s0.rotor_speed_radps = true_mixer.mix(ff0.command.thrust_N, Vec3::Zero()).speed_cmd_radps;
-  PlantVector x = pack(s0);
+  x_ = pack(s0);
+  result_.log.reserve(static_cast<std::size_t>(steps_ / control_div_ + 1));
+  command_ = ff0.command;
+  speed_cmd_ = plant_.slots(s0.rotor_speed_radps);
+  wind_now_ = wind_.current();
+  arrive();
+}
 
-  FlightResult result;
-  result.log.reserve(static_cast<std::size_t>(steps / control_div + 1));
-  controller.reset();
-  Command command{ff0.command};
-  RotorSlots speed_cmd = plant.slots(s0.rotor_speed_radps);
-  const int n_rotors = plant.rotor_count();
-  Vec3 wind_now = wind.current();
-  bool mixer_saturated = false;
-  ControlOutput last_out;
-  long control_phase = 0, attitude_phase = 0;
-  double t_command = 0.0;
-  for (long k = 0; k <= steps; ++k) {
-    const double t = static_cast<double>(k) * dt;
-    const Vec3 p = x.segment<3>(0), v = x.segment<3>(3);
-    const Eigen::Quaterniond q(x(6), x(7), x(8), x(9));
-    const Vec3 omega = x.segment<3>(10);
-    mocap.push(p, v, q);
+void FlightSession::arrive() {
+  // The state at physics step k_: motion capture sees it; the loops that tick now read it.
+  for (;;) {
+    p_ = x_.segment<3>(0);
+    v_ = x_.segment<3>(3);
+    q_ = Eigen::Quaterniond(x_(6), x_(7), x_(8), x_(9));
+    omega_ = x_.segment<3>(10);
+    mocap_.push(p_, v_, q_);
     // Counters instead of k % div: a division per physics step is measurable here.
-    const bool control_tick = control_phase == 0;
-    const bool attitude_tick = attitude_phase == 0 && k != steps;
-    if (++control_phase == control_div) control_phase = 0;
-    if (++attitude_phase == attitude_div) attitude_phase = 0;
-    EulerAngles e;
-    if (control_tick || attitude_tick) e = euler_from_rotation(q.toRotationMatrix());
-    if (control_tick) {
-      Measurement truth;
-      truth.x << p, v, e.yaw_rad;
-      const Measurement m = mocap.read();
-      controller.report_actuator_saturation(mixer_saturated);
-      last_out = controller.step_with_attitude(t, m.x, m.attitude);
-      command = last_out.command;
-      t_command = t;
-      LogRow row;
-      row.t_s = t;
-      row.x_ref = last_out.x_ref;
-      row.x_ref(6) = wrap_angle(row.x_ref(6));
-      row.x = truth.x;
-      row.attitude = e;
-      row.omega_b_radps = omega;
-      row.command = command;
-      row.rotor_speed_radps = x.segment(13, n_rotors);
-      row.error << truth.x.head<3>() - last_out.x_ref.head<3>(),
-          wrap_angle(truth.x(6) - last_out.x_ref(6));
-      row.flags = last_out.flags;
-      row.mixer_saturated = mixer_saturated;
-      result.log.push_back(row);
-      if (!row.x.allFinite() || row.error.head<3>().norm() > sim_.divergence_limit_m) {
-        std::ostringstream msg;
-        msg << "flight diverged at t = " << t << " s: ";
-        if (row.x.allFinite() && row.error.allFinite())
-          msg << "position error " << row.error.head<3>().norm()
-              << " m exceeds simulation.divergence_limit_m = " << sim_.divergence_limit_m << " m";
-        else
-          msg << "the vehicle's state is no longer finite (NaN or Inf)";
-        result.diverged = true;
-        result.message = msg.str();
-        break;
-      }
+    control_tick_ = control_phase_ == 0;
+    attitude_tick_ = attitude_phase_ == 0 && k_ != steps_;
+    if (++control_phase_ == control_div_) control_phase_ = 0;
+    if (++attitude_phase_ == attitude_div_) attitude_phase_ = 0;
+    if (control_tick_ || attitude_tick_) e_ = euler_from_rotation(q_.toRotationMatrix());
+    if (control_tick_) {
+      measurement_ = mocap_.read();
+      return;  // the controller's turn
     }
-    if (k == steps) break;
-    if (poll && (k & 0x1FFFF) == 0x1FFFF) poll();
-    if (attitude_tick) {
-      const Vec3 M = attitude.moments(command, q, e, omega, t - t_command);
-      const MixerOutput mo = mixer.mix(command.thrust_N, M);
-      speed_cmd = plant.slots(mo.speed_cmd_radps);
-      mixer_saturated = mo.saturated;
+    if (k_ == steps_) {
+      done_ = true;
+      return;
     }
-    // Gusts change over seconds: advancing them at the control rate is exact for the
-    // Gauss-Markov process and holds them in between.
-    if (control_tick) wind_now = wind.advance(1.0 / sim_.control_rate_hz);
-    plant.step(x, speed_cmd, wind_now, dt);
+    physics();
   }
-  result.summary = summarize(result.log, sim_.metrics_start_s);
-  result.summary.flown_s = result.log.empty() ? 0.0 : result.log.back().t_s;
-  result.summary.wall_time_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  result.summary.realtime_factor =
-      result.summary.flown_s / std::max(result.summary.wall_time_s, 1e-9);
-  return result;
+}
+
+void FlightSession::physics() {
+  if (poll_ && (k_ & 0x1FFFF) == 0x1FFFF) poll_();
+  if (attitude_tick_) {
+    const Vec3 M = attitude_.moments(command_, q_, e_, omega_, t_s() - t_command_);
+    const MixerOutput mo = mixer_.mix(command_.thrust_N, M);
+    speed_cmd_ = plant_.slots(mo.speed_cmd_radps);
+    mixer_saturated_ = mo.saturated;
+  }
+  // Gusts change over seconds: advancing them at the control rate is exact for the
+  // Gauss-Markov process and holds them in between.
+  if (control_tick_) wind_now_ = wind_.advance(1.0 / sim_.control_rate_hz);
+  plant_.step(x_, speed_cmd_, wind_now_, dt_);
+  ++k_;
+}
+
+void FlightSession::step(const ControlOutput& out) {
+  FF_DEMAND(!done_);
+  const double t = t_s();
+  command_ = out.command;
+  t_command_ = t;
+  LogRow row;
+  row.t_s = t;
+  row.x_ref = out.x_ref;
+  row.x_ref(6) = wrap_angle(row.x_ref(6));
+  row.x << p_, v_, e_.yaw_rad;
+  row.attitude = e_;
+  row.omega_b_radps = omega_;
+  row.command = command_;
+  const int n_rotors = plant_.rotor_count();
+  row.rotor_speed_radps = x_.segment(13, n_rotors);
+  row.error << row.x.head<3>() - out.x_ref.head<3>(), wrap_angle(row.x(6) - out.x_ref(6));
+  row.flags = out.flags;
+  row.mixer_saturated = mixer_saturated_;
+  result_.log.push_back(row);
+  if (!row.x.allFinite() || row.error.head<3>().norm() > sim_.divergence_limit_m) {
+    std::ostringstream msg;
+    msg << "flight diverged at t = " << t << " s: ";
+    if (row.x.allFinite() && row.error.allFinite())
+      msg << "position error " << row.error.head<3>().norm()
+          << " m exceeds simulation.divergence_limit_m = " << sim_.divergence_limit_m << " m";
+    else
+      msg << "the vehicle's state is no longer finite (NaN or Inf)";
+    result_.diverged = true;
+    result_.message = msg.str();
+    done_ = true;
+    return;
+  }
+  if (k_ == steps_) {
+    done_ = true;
+    return;
+  }
+  physics();
+  arrive();
+}
+
+FlightResult FlightSession::finish() {
+  result_.summary = summarize(result_.log, sim_.metrics_start_s);
+  result_.summary.flown_s = result_.log.empty() ? 0.0 : result_.log.back().t_s;
+  result_.summary.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
+  result_.summary.realtime_factor =
+      result_.summary.flown_s / std::max(result_.summary.wall_time_s, 1e-9);
+  done_ = true;
+  return std::move(result_);
+}
+
+FlightResult Simulator::run(PositionController& controller, const Trajectory& trajectory,
+                            const std::function<void()>& poll) const {
+  FlightSession session(*this, trajectory, poll);
+  controller.reset();
+  while (!session.done()) {
+    controller.report_actuator_saturation(session.mixer_saturated());
+    const Measurement& m = session.measurement();
+    session.step(controller.step_with_attitude(session.t_s(), m.x, m.attitude));
+  }
+  return session.finish();
 }
 
 }  // namespace flatflight::sim

@@ -14,6 +14,10 @@
 #include "flatflight/core/vehicle_params.h"
 #include "flatflight/sim/airframe.h"
 #include "flatflight/sim/attitude_controller.h"
+#include "flatflight/sim/environment.h"
+#include "flatflight/sim/mixer.h"
+#include "flatflight/sim/motion_capture.h"
+#include "flatflight/sim/plant.h"
 #include "flatflight/sim/rigid_body.h"
 #include "flatflight/sim/scenario.h"
 
@@ -114,9 +118,66 @@ class Simulator {
                    const std::function<void()>& poll = {}) const;
 
  private:
+  friend class FlightSession;
   VehicleModel vehicle_;
   ScenarioParams scenario_;
   SimulationParams sim_;
+};
+
+/// One flight, stepped at the control rate by the caller: for a controller of one's own (or
+/// one in another process). Simulator::run is this loop with a PositionController:
+///   FlightSession s(simulator, trajectory);
+///   while (!s.done()) s.step(controller.step_with_attitude(s.t_s(), s.measurement().x, ...));
+///   FlightResult r = s.finish();
+/// Between two steps the vehicle flies the last command for one control period (its attitude
+/// loop, mixer, motors and plant at their own rates). Deterministic for a given config and seed.
+class FlightSession {
+ public:
+  /// Starts on the reference at t = 0 (as Simulator::run; the same feasibility check, unless
+  /// simulation.force). The trajectory is only read here (the controller tracks it).
+  FlightSession(const Simulator& simulator, const Trajectory& trajectory,
+                std::function<void()> poll = {});
+  /// Time of the current control step [s].
+  double t_s() const { return static_cast<double>(k_) * dt_; }
+  /// The motion-capture measurement of this control step (the scenario's noise and latency).
+  const Measurement& measurement() const { return measurement_; }
+  /// Whether the vehicle's mixer could not deliver the last command.
+  bool mixer_saturated() const { return mixer_saturated_; }
+  /// The flight is over (its duration flown, or diverged): no more step().
+  bool done() const { return done_; }
+  /// Logs this step with the controller's output (its reference, error and flags) and flies
+  /// out.command until the next control step. Precondition: !done().
+  void step(const ControlOutput& out);
+  /// The log and its summary; the session is done afterwards.
+  FlightResult finish();
+
+ private:
+  void arrive();   // take in the state of step k_, run physics until a control step
+  void physics();  // one physics step from k_ to k_ + 1
+  VehicleModel vehicle_;
+  ScenarioParams scenario_;
+  SimulationParams sim_;
+  std::function<void()> poll_;
+  std::chrono::steady_clock::time_point wall_start_;
+  double dt_;
+  long steps_, control_div_, attitude_div_;
+  Plant plant_;
+  Mixer mixer_;
+  AttitudeController attitude_;
+  WindModel wind_;
+  MotionCapture mocap_;
+  PlantVector x_;
+  RotorSlots speed_cmd_;
+  Command command_;
+  Vec3 wind_now_ = Vec3::Zero();
+  Vec3 p_ = Vec3::Zero(), v_ = Vec3::Zero(), omega_ = Vec3::Zero();
+  Eigen::Quaterniond q_ = Eigen::Quaterniond::Identity();
+  EulerAngles e_;
+  Measurement measurement_;
+  FlightResult result_;
+  long k_ = 0, control_phase_ = 0, attitude_phase_ = 0;
+  double t_command_ = 0.0;
+  bool control_tick_ = false, attitude_tick_ = false, mixer_saturated_ = false, done_ = false;
 };
 
 }  // namespace flatflight::sim
