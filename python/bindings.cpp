@@ -441,7 +441,7 @@ PYBIND11_MODULE(_flatflight, m) {
           "s_ned_mps4 (3-vectors), psi_rad, psi_rate_radps, psi_accel_radps2.")
       .def("sample", &sample_many, py::arg("t_s"),
            "Samples at a 1-D numpy array of times [s]: vectors as (N, 3) arrays, scalars (N,).")
-      .def_property_readonly("period_s", &Trajectory::period_s, "one lap [s] (0 for hover)");
+      .def("period_s", &Trajectory::period_s, "one lap [s] (0 for hover)");
 
   py::class_<FigureEight, Trajectory, std::shared_ptr<FigureEight>>(
       m, "FigureEight", "The paper's figure eight, eq. (29), with omega = 4 pi / lap_s.")
@@ -456,7 +456,7 @@ PYBIND11_MODULE(_flatflight, m) {
            py::arg("alpha_m") = 1.0, py::arg("beta_m") = 0.75, py::arg("gamma_m") = 0.5,
            py::arg("eta_m") = 1.0, py::arg("lap_s") = 15.0, py::arg("heading") = "constant",
            py::arg("psi0_rad") = 0.0, py::arg("heading_rate_radps") = 0.0)
-      .def_property_readonly("omega_radps", &FigureEight::omega_radps);
+      .def("omega_radps", &FigureEight::omega_radps);
 
   py::class_<Circle, Trajectory, std::shared_ptr<Circle>>(m, "Circle", "Horizontal circle.")
       .def(py::init([](const Vec3& center_ned_m, double radius_m, double period_s,
@@ -503,12 +503,11 @@ PYBIND11_MODULE(_flatflight, m) {
            py::arg("speed_mps") = 0.5, py::arg("heading") = "constant", py::arg("psi0_rad") = 0.0,
            py::arg("heading_rate_radps") = 0.0, py::arg("constraints") = py::none(),
            py::arg("heading_min_speed_mps") = 0.1)
-      .def_property_readonly("knot_times_s", &MinSnapTrajectory::knot_times_s,
-                             "times the waypoints are reached [s]")
-      .def_property_readonly("segment_s", &MinSnapTrajectory::segment_s,
-                             "durations of the segments, holds included [s]")
-      .def_property_readonly("snap_cost_gradient", &MinSnapTrajectory::snap_cost_gradient,
-                             "d snap_cost / d T_i per segment [m^2/s^8]")
+      .def("knot_times_s", &MinSnapTrajectory::knot_times_s, "times the waypoints are reached [s]")
+      .def("segment_s", &MinSnapTrajectory::segment_s,
+           "durations of the segments, holds included [s]")
+      .def("snap_cost_gradient", &MinSnapTrajectory::snap_cost_gradient,
+           "d snap_cost / d T_i per segment [m^2/s^8]")
       .def("snap_cost", &MinSnapTrajectory::snap_cost, "integral of squared snap [m^2/s^7]");
 
   m.def(

@@ -11,6 +11,8 @@ paper's experiment); ``overrides`` are ``"section.key=value"`` strings as for ``
 import json
 import os
 
+import numpy as np
+
 from ._flatflight import (  # noqa: F401
     Circle,
     ConfigError,
@@ -22,17 +24,63 @@ from ._flatflight import (  # noqa: F401
     MinSnapTrajectory,
     Trajectory,
     check,
-    feed_forward,
     lqr,
     plan_waypoints,
-    reference_input,
-    reference_state,
     thrust_acceleration,
-    thrust_attitude_from_acceleration,
     wrap_angle,
     yaw_rate_command,
 )
 from . import _flatflight
+
+
+def _rows(y):
+    """The flat output y split into one dict per sample when it holds (N, 3) arrays (as
+    ``Trajectory.sample`` of an array of times returns), else None."""
+    p = np.asarray(y["p_ned_m"])
+    if p.ndim != 2:
+        return None
+    n = p.shape[0]
+    for k, v in y.items():
+        if np.ndim(v) >= 1 and np.shape(v)[0] != n:
+            raise ConfigError(f"{k}: {np.shape(v)[0]} samples, but p_ned_m has {n}")
+    return [{k: (np.asarray(v)[i] if np.ndim(v) >= 1 else v) for k, v in y.items()}
+            for i in range(n)]
+
+
+def _stack(results):
+    """A list of result dicts (or arrays) as one dict of numpy arrays (or one array)."""
+    if isinstance(results[0], dict):
+        return {k: np.array([r[k] for r in results]) for k in results[0]}
+    return np.array(results)
+
+
+def _vectorised(one):
+    def f(y, *args, **kwargs):
+        rows = _rows(y)
+        if rows is None:
+            return one(y, *args, **kwargs)
+        return _stack([one(r, *args, **kwargs) for r in rows])
+    f.__doc__ = (one.__doc__ or "") + (
+        "\n\nAlso takes the arrays of Trajectory.sample(array of times): (N, 3) vectors and (N,)"
+        " scalars; then every result is an array with N rows.")
+    f.__name__ = one.__name__
+    return f
+
+
+feed_forward = _vectorised(_flatflight.feed_forward)
+reference_state = _vectorised(_flatflight.reference_state)
+reference_input = _vectorised(_flatflight.reference_input)
+
+
+def thrust_attitude_from_acceleration(u_p_mps2, psi_rad, mass_kg):
+    """Inverse map f_p^-1 (eqs. 18-22): thrust [N], roll, pitch [rad], status. u_p_mps2 a
+    3-vector or an (N, 3) array with psi_rad a number or (N,) array: then arrays of N."""
+    u = np.asarray(u_p_mps2, dtype=float)
+    if u.ndim == 1:
+        return _flatflight.thrust_attitude_from_acceleration(u, float(psi_rad), mass_kg)
+    psi = np.broadcast_to(np.asarray(psi_rad, dtype=float), (u.shape[0],))
+    return _stack([_flatflight.thrust_attitude_from_acceleration(u[i], float(psi[i]), mass_kg)
+                   for i in range(u.shape[0])])
 
 __all__ = [
     "Circle", "ConfigError", "Error", "FigureEight", "Hover", "InfeasibleTrajectoryError",
@@ -133,7 +181,7 @@ class Simulator:
         return log, json.loads(summary)
 
 
-def fly(config=None, overrides=(), trajectory=None, duration_s=None):
+def fly(config=None, overrides=(), trajectory=None, duration_s=None, controller=None):
     """Flies one simulated flight.
 
     Returns (log, summary): log is a dict of numpy arrays sampled at the control rate
@@ -148,7 +196,28 @@ def fly(config=None, overrides=(), trajectory=None, duration_s=None):
     [m, s], psi_rad, psi_rate_radps, psi_accel_radps2 (missing keys are zero) and optionally
     ``period_s``. ``duration_s`` defaults to a planned path once plus 5 s, two periods of a
     periodic one, else 30 s.
+
+    ``controller``: fly this Python controller instead of the configured one, a callable
+    ``controller(t_s, x, attitude_rad)`` of the time [s], the measured 7-state and the measured
+    roll, pitch, yaw [rad] returning a command dict as for ``Simulator.step`` (thrust_N,
+    roll_rad, pitch_rad, yaw_rate_radps, ...). It flies the configured trajectory (the log's
+    reference and errors are the trajectory's unless the command carries x_ref).
     """
+    if controller is not None:
+        if trajectory is not None or duration_s is not None:
+            raise ConfigError("controller= flies the configured trajectory: give the trajectory "
+                              "and duration in the configuration, not as trajectory=/duration_s=")
+        if not callable(controller):
+            raise ConfigError("controller must be callable as controller(t_s, x, attitude_rad)")
+        sim = Simulator(config, overrides)
+        m = sim.reset()
+        while not m["done"]:
+            command = controller(m["t_s"], m["x"], m["attitude_rad"])
+            if not isinstance(command, dict):
+                raise ConfigError("controller must return a dict (thrust_N, roll_rad, ...), got "
+                                  f"{type(command).__name__}")
+            m = sim.step(command)
+        return sim.result()
     if trajectory is None:
         if duration_s is not None:
             raise ConfigError("duration_s is for a given trajectory; use the override "

@@ -30,13 +30,13 @@ def test_trajectory_scalar_and_array_sampling_agree():
         for key in ("p_ned_m", "v_ned_mps", "a_ned_mps2", "j_ned_mps3", "s_ned_mps4"):
             np.testing.assert_allclose(many[key][i], one[key], rtol=0, atol=0)
         assert many["psi_rad"][i] == one["psi_rad"]
-    assert f.omega_radps == pytest.approx(4 * math.pi / 15, abs=1e-15)
+    assert f.omega_radps() == pytest.approx(4 * math.pi / 15, abs=1e-15)
 
 
 def test_min_snap_waypoints_match_the_cli_reference():
     pts = [[0.0, 0.0, -1.0], [1.0, 0.0, -1.5], [1.0, 1.0, -1.0]]
     traj = flatflight.MinSnapTrajectory(pts, segment_s=[2.0, 3.0])
-    assert traj.knot_times_s == [0.0, 2.0, 5.0]
+    assert traj.knot_times_s() == [0.0, 2.0, 5.0]
     np.testing.assert_allclose(traj.sample(2.0)["p_ned_m"], pts[1], atol=1e-9)
     np.testing.assert_allclose(traj.sample(5.0)["v_ned_mps"], np.zeros(3), atol=1e-9)
     out = run_cli("reference", "--set", "trajectory.type=waypoints",
@@ -229,3 +229,25 @@ def test_the_attitude_modes_give_the_full_feed_forward_and_the_rates_mode_closes
     assert r["mode"] == "rates"
     assert r["omega_b_radps"][0] < out["omega_b_radps"][0] - 0.5
     assert np.all(r["torque_b_Nm"] == 0.0)
+
+
+def test_the_maps_take_the_arrays_a_trajectory_samples():
+    f = flatflight.FigureEight(heading="rotating")
+    t = np.linspace(0.0, 15.0, 31)
+    many = f.sample(t)
+    ff = flatflight.feed_forward(many, 1.5)
+    xr = flatflight.reference_state(many)
+    assert ff["thrust_N"].shape == (31,) and ff["omega_b_radps"].shape == (31, 3)
+    assert xr.shape == (31, 7)
+    for i in (0, 7, 30):
+        one = flatflight.feed_forward(f.sample(float(t[i])), 1.5)
+        assert ff["thrust_N"][i] == one["thrust_N"] and ff["roll_rad"][i] == one["roll_rad"]
+        assert np.array_equal(xr[i], flatflight.reference_state(f.sample(float(t[i]))))
+    u = flatflight.reference_input(many)[:, :3]
+    ta = flatflight.thrust_attitude_from_acceleration(u, many["psi_rad"], 1.5)
+    np.testing.assert_allclose(ta["roll_rad"], ff["roll_rad"], atol=1e-12)
+    assert list(ta["status"]) == ["ok"] * 31
+    bad = dict(many)
+    bad["psi_rad"] = many["psi_rad"][:5]
+    with pytest.raises(flatflight.ConfigError, match="psi_rad: 5 samples"):
+        flatflight.feed_forward(bad, 1.5)

@@ -107,7 +107,7 @@ def test_waypoint_constraints_from_python():
     traj = flatflight.MinSnapTrajectory(
         pts, segment_s=[2.0, 2.0, 2.0],
         constraints=[None, {"stop": True, "hold_s": 1.0}, {"velocity_ned_mps": [-0.3, 0.2, 0]}, None])
-    assert traj.period_s == pytest.approx(7.0)
+    assert traj.period_s() == pytest.approx(7.0)
     for t in (2.0, 2.5, 3.0):
         y = traj.sample(t)
         np.testing.assert_allclose(y["p_ned_m"], pts[1], atol=1e-9)

@@ -24,19 +24,19 @@ def distance_to_polygon(p, corners):
 def test_the_rectangle_with_stops_stays_on_its_edges():
     stops = [{"stop": True}] * len(RECTANGLE)
     traj = flatflight.MinSnapTrajectory(RECTANGLE, speed_mps=0.5, constraints=stops)
-    t = np.linspace(0.0, traj.period_s, 4001)
+    t = np.linspace(0.0, traj.period_s(), 4001)
     p = traj.sample(t)["p_ned_m"]
     assert distance_to_polygon(p, RECTANGLE).max() < 1e-9
     # Without stops the corners are passed at speed and the path bows out of the box.
     free = flatflight.MinSnapTrajectory(RECTANGLE, speed_mps=0.5)
-    q = free.sample(np.linspace(0.0, free.period_s, 4001))["p_ned_m"]
+    q = free.sample(np.linspace(0.0, free.period_s(), 4001))["p_ned_m"]
     assert distance_to_polygon(q, RECTANGLE).max() > 0.1
 
 
 def test_fastest_allocation_reaches_the_speed_limit_and_no_further():
     plan = flatflight.plan_waypoints(RECTANGLE, time_allocation="fastest", max_speed_mps=1.0)
     traj = plan["trajectory"]
-    v = np.linalg.norm(traj.sample(np.linspace(0.0, traj.period_s, 20001))["v_ned_mps"], axis=1)
+    v = np.linalg.norm(traj.sample(np.linspace(0.0, traj.period_s(), 20001))["v_ned_mps"], axis=1)
     assert 0.995 < v.max() <= 1.0
     assert plan["report"]["feasible"]
     assert plan["segment_s"].shape == (4,) and plan["waypoints_ned_m"].shape == (5, 3)
@@ -57,7 +57,7 @@ def test_the_corridor_holds_at_every_sample():
     zigzag = np.array([[0, 0, -1], [2, 0, -1], [2, 2, -1], [0, 2, -1], [0, 4, -1]], float)
     plan = flatflight.plan_waypoints(zigzag, speed_mps=1.0, corridor_m=0.04)
     traj = plan["trajectory"]
-    p = traj.sample(np.linspace(0.0, traj.period_s, 20001))["p_ned_m"]
+    p = traj.sample(np.linspace(0.0, traj.period_s(), 20001))["p_ned_m"]
     assert distance_to_polygon(p, zigzag).max() <= 0.04
     assert plan["inserted"].sum() > 0 and (~plan["inserted"]).sum() == 5
     with pytest.raises(flatflight.ConfigError, match="corridor_m = 1e-09 m cannot be met"):
@@ -81,7 +81,7 @@ def test_headings_per_waypoint_and_along_the_path():
     pts = np.array([[0, 0, -1], [1, 0, -1], [1, 1, -1]], float)
     c = [{"psi_rad": 0.0}, {"psi_rad": 3.0}, {"psi_rad": -3.0}]
     traj = flatflight.MinSnapTrajectory(pts, constraints=c, heading="waypoints")
-    end = traj.sample(traj.period_s)
+    end = traj.sample(traj.period_s())
     assert end["psi_rad"] == pytest.approx(2 * math.pi - 3.0)  # the shorter turn through south
     along = flatflight.MinSnapTrajectory(np.array([[0, 0, -1], [0, 2, -1]]), heading="along_path")
-    assert along.sample(along.period_s / 2)["psi_rad"] == pytest.approx(math.pi / 2)  # east
+    assert along.sample(along.period_s() / 2)["psi_rad"] == pytest.approx(math.pi / 2)  # east

@@ -46,3 +46,28 @@ def test_a_hand_written_command_flies_and_bad_commands_are_refused():
         sim.step({"roll_rad": 0.1})
     with pytest.raises(flatflight.ConfigError, match="mode = 'torque'"):
         sim.step({"thrust_N": 14.7, "mode": "torque"})
+
+
+def test_a_python_controller_flies_as_the_cpp_one_it_wraps_and_a_pd_hover_holds():
+    over = ["simulation.duration_s=5", "simulation.metrics_start_s=1"]
+    cpp_log, cpp_summary = flatflight.fly(None, over)
+    c = flatflight.TrackingController(None, over)
+    log, summary = flatflight.fly(None, over, controller=lambda t, x, a: c.step_with_attitude(t, x, a))
+    np.testing.assert_allclose(log["x"], cpp_log["x"], rtol=0, atol=1e-12)
+    assert summary["rms_error_m"]["3d"] == pytest.approx(cpp_summary["rms_error_m"]["3d"], abs=1e-12)
+
+    # A PD position controller written here: hover at 1 m, small-angle map at zero heading.
+    m, g = 1.5, 9.80665
+
+    def pd(t, x, att):
+        e = np.array(x[:3]) - np.array([0.0, 0.0, -1.0])
+        a = -4.0 * e - 3.0 * np.array(x[3:6])  # desired acceleration, NED
+        return {"thrust_N": m * (g - a[2]), "roll_rad": a[1] / g, "pitch_rad": -a[0] / g,
+                "yaw_rate_radps": -x[6]}
+    log, summary = flatflight.fly(None, ["scenario=ideal", "trajectory.type=hover",
+                                         "trajectory.position_ned_m=[0.3, -0.2, -1]",
+                                         "simulation.duration_s=8"], controller=pd)
+    # Started at (0.3, -0.2), it settles at the origin (its own set point, not the reference).
+    assert np.linalg.norm(log["x"][-1, :3] - np.array([0.0, 0.0, -1.0])) < 0.01
+    with pytest.raises(flatflight.ConfigError, match="must return a dict"):
+        flatflight.fly(None, ["simulation.duration_s=1"], controller=lambda t, x, a: 3.0)
