@@ -29,7 +29,7 @@ TEST(InverseMap, RoundTripOverHeadingsAndTiltsUpTo80Deg) {
     EXPECT_NEAR(back.thrust_N, T, kRoundTripTol * T);
     EXPECT_NEAR(back.roll_rad, phi, kRoundTripTol);
     EXPECT_NEAR(back.pitch_rad, theta, kRoundTripTol);
-    // And the other way: f_p(f_p^-1(u_p, psi), psi) = u_p (NOTES item 3).
+    // And the other way: f_p(f_p^-1(u_p, psi), psi) = u_p (docs/paper.md, erratum 3).
     EXPECT_TRUE(
         AllNear(thrust_acceleration(back.thrust_N, back.roll_rad, back.pitch_rad, psi, kMass), u_p,
                 kRoundTripTol));
@@ -38,7 +38,7 @@ TEST(InverseMap, RoundTripOverHeadingsAndTiltsUpTo80Deg) {
 }
 
 TEST(InverseMap, AcceleratingNorthPitchesNoseDown) {
-  // The printed eqs. (19)-(22) get this sign wrong (NOTES item 3).
+  // The printed eqs. (19)-(22) get this sign wrong (docs/paper.md, erratum 3).
   const ThrustAttitude a = thrust_attitude_from_acceleration(Vec3(1.0, 0.0, -kG), 0.0, kMass);
   EXPECT_LT(a.pitch_rad, 0.0);
   EXPECT_NEAR(a.roll_rad, 0.0, 1e-15);

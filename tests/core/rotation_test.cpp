@@ -18,7 +18,7 @@ TEST(Rotation, IsEq5AndOrthonormal) {
     const Mat3 R = rotation_ib(e);
     EXPECT_TRUE(AllNear(R * R.transpose(), Mat3::Identity(), kRoundOff));
     EXPECT_NEAR(R.determinant(), 1.0, kRoundOff);
-    // Active rotations composed as Rz Ry Rx (NOTES item 1).
+    // Active rotations composed as Rz Ry Rx (docs/paper.md, erratum 1).
     const Mat3 expected = (Eigen::AngleAxisd(e.yaw_rad, Vec3::UnitZ()) *
                            Eigen::AngleAxisd(e.pitch_rad, Vec3::UnitY()) *
                            Eigen::AngleAxisd(e.roll_rad, Vec3::UnitX()))

@@ -41,7 +41,7 @@ TEST(FigureEight, IsEq29WithOneLapPerLapTime) {
   FigureEightParams p;
   p.heading.mode = HeadingProfile::Mode::kRotating;
   const FigureEight f(p);
-  EXPECT_NEAR(f.omega_radps(), 4 * kPi / 15.0, 1e-15);  // NOTES item 5
+  EXPECT_NEAR(f.omega_radps(), 4 * kPi / 15.0, 1e-15);  // docs/paper.md, erratum 5
   const double w = f.omega_radps(), t = 3.3;
   const FlatOutput y = f.sample(t);
   EXPECT_NEAR(y.p_ned_m.x(), 1.0 * std::cos(w * t / 2), 1e-15);
@@ -51,7 +51,7 @@ TEST(FigureEight, IsEq29WithOneLapPerLapTime) {
   EXPECT_TRUE(AllNear(f.sample(15.0).p_ned_m, f.sample(0.0).p_ned_m, 1e-12));
   // The lap is closed only after the full lap: half way the north position is reversed.
   EXPECT_NEAR(f.sample(7.5).p_ned_m.x(), -1.0, 1e-12);
-  // Top speed of the default lap (NOTES item 5: 0.864 m/s).
+  // Top speed of the default lap (docs/paper.md, erratum 5: 0.864 m/s).
   double vmax = 0;
   for (int i = 0; i < 15000; ++i) vmax = std::max(vmax, f.sample(i * 1e-3).v_ned_mps.norm());
   EXPECT_NEAR(vmax, 0.864, 1e-3);
