@@ -1,0 +1,93 @@
+#include "flatflight/bridge/autopilot_dialect.h"
+
+#include <Eigen/Geometry>
+#include <cmath>
+
+#include "flatflight/core/rotation.h"
+
+namespace flatflight::bridge {
+
+const char* to_string(Autopilot a) { return a == Autopilot::kPx4 ? "px4" : "ardupilot"; }
+
+std::optional<Autopilot> parse_autopilot(const std::string& s) {
+  if (s == "px4") return Autopilot::kPx4;
+  if (s == "ardupilot") return Autopilot::kArduPilot;
+  return std::nullopt;
+}
+
+Setpoint attitude_setpoint(Autopilot a, const Command& c, double psi, double psi_rate,
+                           const ThrustCurve& thrust, std::uint32_t time_boot_ms,
+                           std::uint8_t target_system, std::uint8_t target_component) {
+  Setpoint s;
+  SetAttitudeTarget& m = s.message;
+  m.time_boot_ms = time_boot_ms;
+  m.target_system = target_system;
+  m.target_component = target_component;
+  const Throttle t = thrust.throttle(c.thrust_N);
+  m.thrust = static_cast<float>(t.throttle);
+  s.thrust_flags = t.flags;
+  const bool angles_ok = std::isfinite(c.roll_rad) && std::isfinite(c.pitch_rad) &&
+                         std::isfinite(psi) && std::isfinite(psi_rate) &&
+                         c.q_ib.coeffs().allFinite() && c.omega_b_radps.allFinite();
+  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+  Vec3 rates = Vec3::Zero();
+  if (!angles_ok) {
+    m.type_mask = kIgnoreRollRate | kIgnorePitchRate | kIgnoreYawRate;  // level, no rates
+  } else if (c.mode == CommandMode::kAttitudeYawRate) {
+    q = Eigen::Quaterniond(rotation_ib({c.roll_rad, c.pitch_rad, psi}));
+    if (a == Autopilot::kPx4) {
+      m.type_mask = kIgnoreRollRate | kIgnorePitchRate;
+      rates.z() = psi_rate;  // PX4 turns the yaw setpoint at this rate about world z
+    } else {
+      m.type_mask = kIgnoreRollRate | kIgnorePitchRate | kIgnoreYawRate;
+    }
+  } else if (c.mode == CommandMode::kAttitudeRates) {
+    q = c.q_ib;
+    rates = c.omega_b_radps;
+    m.type_mask = 0;
+  } else {
+    q = c.q_ib;  // ignored by the autopilot, kept meaningful in logs
+    rates = c.omega_b_radps;
+    m.type_mask = kIgnoreAttitude;
+  }
+  q.normalize();
+  m.q = {static_cast<float>(q.w()), static_cast<float>(q.x()), static_cast<float>(q.y()),
+         static_cast<float>(q.z())};
+  m.body_roll_rate_radps = static_cast<float>(rates.x());
+  m.body_pitch_rate_radps = static_cast<float>(rates.y());
+  m.body_yaw_rate_radps = static_cast<float>(rates.z());
+  return s;
+}
+
+CommandLong set_offboard_mode(Autopilot a, std::uint8_t sys, std::uint8_t comp) {
+  CommandLong c;
+  c.command = kCmdDoSetMode;
+  c.target_system = sys;
+  c.target_component = comp;
+  c.param[0] = 1.0f;  // MAV_MODE_FLAG_CUSTOM_MODE_ENABLED
+  c.param[1] =
+      static_cast<float>(a == Autopilot::kPx4 ? kPx4MainModeOffboard : kArduCopterModeGuided);
+  return c;
+}
+
+CommandLong arm_disarm(bool arm, std::uint8_t sys, std::uint8_t comp) {
+  CommandLong c;
+  c.command = kCmdComponentArmDisarm;
+  c.target_system = sys;
+  c.target_component = comp;
+  c.param[0] = arm ? 1.0f : 0.0f;
+  return c;
+}
+
+CommandLong set_message_interval(std::uint32_t id, double rate_hz, std::uint8_t sys,
+                                 std::uint8_t comp) {
+  CommandLong c;
+  c.command = kCmdSetMessageInterval;
+  c.target_system = sys;
+  c.target_component = comp;
+  c.param[0] = static_cast<float>(id);
+  c.param[1] = rate_hz > 0.0 ? static_cast<float>(1e6 / rate_hz) : -1.0f;  // -1: stop
+  return c;
+}
+
+}  // namespace flatflight::bridge

@@ -1,0 +1,78 @@
+#include "flatflight/bridge/autopilot_dialect.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "flatflight/core/rotation.h"
+
+namespace flatflight::bridge {
+namespace {
+
+ThrustCurve curve() {
+  ThrustCurveParams p;
+  p.hover_throttle = 0.4;
+  p.curve_factor = 0.3;
+  return ThrustCurve(p, 1.5, 9.81);
+}
+
+TEST(AutopilotDialect, Px4GetsTheHeadingRateAndArduPilotAFullMask) {
+  // At 33 deg of roll a heading rate of 1 rad/s is a body yaw rate r = psi' cos(phi) of 0.84:
+  // PX4 wants psi' itself (it turns its yaw setpoint about world z).
+  Command c{1.5 * 9.81, 33.0 * kDegToRad, 0.0, std::cos(33.0 * kDegToRad)};
+  const Setpoint px4 = attitude_setpoint(Autopilot::kPx4, c, 0.5, 1.0, curve(), 7);
+  EXPECT_EQ(px4.message.type_mask, kIgnoreRollRate | kIgnorePitchRate);
+  EXPECT_FLOAT_EQ(px4.message.body_yaw_rate_radps, 1.0f);
+  EXPECT_NEAR(px4.message.thrust, 0.4, 1e-6);  // the weight at the hover throttle
+  const Setpoint ardu = attitude_setpoint(Autopilot::kArduPilot, c, 0.5, 1.0, curve(), 7);
+  EXPECT_EQ(ardu.message.type_mask, kIgnoreRollRate | kIgnorePitchRate | kIgnoreYawRate);
+  // The attitude carries roll, pitch and the heading in both.
+  const auto& q = px4.message.q;
+  const EulerAngles e =
+      euler_from_rotation(Eigen::Quaterniond(q[0], q[1], q[2], q[3]).toRotationMatrix());
+  EXPECT_NEAR(e.roll_rad, 33.0 * kDegToRad, 1e-6);
+  EXPECT_NEAR(e.yaw_rad, 0.5, 1e-6);
+}
+
+TEST(AutopilotDialect, TheAttitudeModesSendTheirRates) {
+  Command c;
+  c.thrust_N = 20.0;
+  c.mode = CommandMode::kAttitudeRates;
+  c.q_ib = Eigen::Quaterniond(Eigen::AngleAxisd(0.4, Vec3::UnitX()));
+  c.omega_b_radps = Vec3(0.1, -0.2, 0.3);
+  for (Autopilot a : {Autopilot::kPx4, Autopilot::kArduPilot}) {
+    const Setpoint s = attitude_setpoint(a, c, 0.0, 0.0, curve(), 1);
+    EXPECT_EQ(s.message.type_mask, 0);
+    EXPECT_FLOAT_EQ(s.message.body_pitch_rate_radps, -0.2f);
+  }
+  c.mode = CommandMode::kRates;
+  EXPECT_EQ(attitude_setpoint(Autopilot::kPx4, c, 0.0, 0.0, curve(), 1).message.type_mask,
+            kIgnoreAttitude);
+}
+
+TEST(AutopilotDialect, NanNeverReachesTheWire) {
+  Command c{std::numeric_limits<double>::quiet_NaN(), 0.1, std::numeric_limits<double>::infinity(),
+            0.0};
+  const Setpoint s = attitude_setpoint(Autopilot::kPx4, c, 0.0, 0.0, curve(), 1);
+  EXPECT_TRUE(s.thrust_flags & kThrottleInvalid);
+  EXPECT_TRUE(std::isfinite(s.message.thrust));
+  for (float v : s.message.q) EXPECT_TRUE(std::isfinite(v));
+  EXPECT_EQ(s.message.q[0], 1.0f);  // level
+}
+
+TEST(AutopilotDialect, ModeArmAndIntervalCommands) {
+  EXPECT_EQ(set_offboard_mode(Autopilot::kPx4).param[1], 6.0f);
+  EXPECT_EQ(set_offboard_mode(Autopilot::kArduPilot).param[1], 4.0f);
+  EXPECT_EQ(set_offboard_mode(Autopilot::kPx4).command, 176);
+  EXPECT_EQ(arm_disarm(true).param[0], 1.0f);
+  EXPECT_EQ(arm_disarm(false).command, 400);
+  const CommandLong i = set_message_interval(32, 50.0);
+  EXPECT_EQ(i.command, 511);
+  EXPECT_EQ(i.param[0], 32.0f);
+  EXPECT_EQ(i.param[1], 20000.0f);  // microseconds
+  EXPECT_FALSE(parse_autopilot("betaflight"));
+}
+
+}  // namespace
+}  // namespace flatflight::bridge
