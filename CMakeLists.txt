@@ -150,6 +150,9 @@ if(FLATFLIGHT_BUILD_APP)
     FLATFLIGHT_PYTHON="${FLATFLIGHT_PYTHON}")
   flatflight_warnings(flatflight)
   install(TARGETS flatflight RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  # The plotting script and the figures module it loads by path, beside the program's data.
+  install(PROGRAMS python/flatflight_plot.py DESTINATION ${CMAKE_INSTALL_DATADIR}/flatflight)
+  install(FILES python/flatflight/plot.py DESTINATION ${CMAKE_INSTALL_DATADIR}/flatflight/flatflight)
 endif()
 
 if(FLATFLIGHT_BUILD_TESTS)

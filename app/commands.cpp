@@ -43,10 +43,18 @@ Flight fly_once(const io::Config& c) {
 }
 
 int plot(const std::string& args) {
-  // The plotting script sits beside the program (build tree) or in share/ (installed).
+  // The plotting script: $FLATFLIGHT_PLOT_SCRIPT, else the installed copy in
+  // BIN/../share/flatflight, else the source tree's (a build tree's program).
   namespace fs = std::filesystem;
   const char* env = std::getenv("FLATFLIGHT_PLOT_SCRIPT");
   std::string script = env ? env : FLATFLIGHT_PLOT_SCRIPT;
+  if (!env) {
+    std::error_code ec;
+    const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+    const fs::path installed =
+        exe.parent_path().parent_path() / "share" / "flatflight" / "flatflight_plot.py";
+    if (!ec && fs::exists(installed, ec)) script = installed.string();
+  }
   if (!fs::exists(script)) throw Error("--plot: the plotting script '" + script + "' is missing");
   std::cout.flush();
   const std::string cmd = std::string(FLATFLIGHT_PYTHON) + " '" + script + "' " + args;

@@ -29,3 +29,15 @@ if(FLATFLIGHT_BUILD_TESTS)
     ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;FLATFLIGHT_BIN=$<TARGET_FILE:flatflight>;FLATFLIGHT_SOURCE=${CMAKE_SOURCE_DIR}"
     TIMEOUT 900)
 endif()
+
+# cmake --install: the package where the interpreter looks for it under the install prefix
+# (Debian's python3 reads PREFIX/lib/python3.X/dist-packages for /usr/local; other
+# interpreters site-packages).
+execute_process(
+  COMMAND ${FLATFLIGHT_PYTHON} -c
+    "import sys, sysconfig; print('lib/python%d.%d/%s' % (sys.version_info[0], sys.version_info[1], 'dist-packages' if sysconfig.get_default_scheme() == 'posix_local' else 'site-packages'))"
+  OUTPUT_VARIABLE FLATFLIGHT_DEFAULT_PYDIR OUTPUT_STRIP_TRAILING_WHITESPACE)
+set(FLATFLIGHT_PYTHON_INSTALL_DIR "${FLATFLIGHT_DEFAULT_PYDIR}" CACHE STRING
+    "where cmake --install puts the flatflight package, relative to the prefix")
+install(TARGETS _flatflight LIBRARY DESTINATION ${FLATFLIGHT_PYTHON_INSTALL_DIR}/flatflight)
+install(FILES ${FLATFLIGHT_PY_SOURCES} DESTINATION ${FLATFLIGHT_PYTHON_INSTALL_DIR}/flatflight)
