@@ -28,6 +28,10 @@ if(FLATFLIGHT_BUILD_TESTS)
   set_tests_properties(python_tests PROPERTIES
     ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;FLATFLIGHT_BIN=$<TARGET_FILE:flatflight>;FLATFLIGHT_SOURCE=${CMAKE_SOURCE_DIR}"
     TIMEOUT 900)
+  # pip install . into a fresh venv: a whole second build of the module (a few minutes).
+  add_test(NAME pip_install_into_venv
+    COMMAND bash ${CMAKE_SOURCE_DIR}/tests/install/pip_test.sh ${CMAKE_SOURCE_DIR} ${FLATFLIGHT_PYTHON})
+  set_tests_properties(pip_install_into_venv PROPERTIES TIMEOUT 1200)
 endif()
 
 # cmake --install: the package where the interpreter looks for it under the install prefix
