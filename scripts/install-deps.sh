@@ -19,6 +19,7 @@ PACKAGES=(
   libbenchmark-dev     # benchmarks
   pybind11-dev python3-dev python3-numpy  # Python module
   python3-matplotlib python3-pytest python3-yaml  # figures and Python tests
+  python3-pip python3-venv python3-setuptools  # pip install . into a venv (its test)
   clang-format
   clang libclang-rt-14-dev  # AddressSanitizer + UBSan build and libFuzzer targets (test.sh)
 )
