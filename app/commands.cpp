@@ -168,11 +168,11 @@ int run_fly(const CommonOptions& o, const std::string& out_dir, bool with_plot) 
                        heading_name(c), f.result.diverged, f.result.message);
   out.write("summary.json", j.dump(2) + "\n");
   out.write("config.yaml", io::dump_config(c));
-  if (with_plot && !f.result.diverged) plot("fly '" + out.staging() + "'");
+  if (with_plot) plot("fly '" + out.staging() + "'");  // a diverged flight's too
   out.commit();
   std::cout << io::summary_table(f.result.summary, f.title);
   std::cout << "wrote " << out_dir << "/log.csv, summary.json, config.yaml"
-            << (with_plot && !f.result.diverged ? " and figures" : "") << "\n";
+            << (with_plot ? " and figures" : "") << "\n";
   if (f.result.diverged) {
     std::cerr << "flatflight fly: " << f.result.message << " (log written up to that time)\n";
     return kExitDiverged;

@@ -45,42 +45,118 @@ def _save(fig, path):
     return path
 
 
-def plot_commands(log, summary, config, path):
-    """Fig. 4: roll and pitch commands [deg] and speed [m/s] along one lap (or the flight)."""
+# Flags of a control step that mean a saturation (position_controller.h): thrust, tilt, yaw
+# rate, body rate, and the vehicle's mixer.
+SATURATION_FLAGS = 1 | 2 | 4 | 64 | 128
+
+
+def _saturated(log):
+    sat = (log["flags"].astype(np.int64) & SATURATION_FLAGS) != 0
+    if "mixer_saturated" in log:
+        sat |= log["mixer_saturated"] != 0
+    return sat
+
+
+def _shade_saturation(ax, log, label=True):
+    """Shades the time spans in which any command saturated."""
+    t, sat = log["t_s"], _saturated(log)
+    if not sat.any():
+        return
+    edges = np.flatnonzero(np.diff(np.concatenate(([0], sat.astype(int), [0]))))
+    dt = float(np.median(np.diff(t))) if len(t) > 1 else 0.01
+    for i, (a, b) in enumerate(zip(edges[::2], edges[1::2])):
+        ax.axvspan(t[a], t[min(b, len(t)) - 1] + dt, color="tab:red", alpha=0.12, lw=0,
+                   label="saturated" if (label and i == 0) else None)
+
+
+def _one_lap(log, config):
     traj = config["trajectory"]
     lap = traj.get("lap_s", traj.get("period_s"))
     t = log["t_s"]
     if lap is None:  # hover, waypoints: the whole flight
-        sel = np.ones_like(t, dtype=bool)
-    else:
-        start = float(config["simulation"]["metrics_start_s"])
-        sel = (t >= start) & (t <= start + float(lap))
-        if not sel.any():
-            sel = np.ones_like(t, dtype=bool)
-    fig, ax = plt.subplots(figsize=(8, 4.5))
-    ax.plot(t[sel], np.degrees(log["roll_cmd_rad"][sel]), label="roll command [deg]")
-    ax.plot(t[sel], np.degrees(log["pitch_cmd_rad"][sel]), label="pitch command [deg]")
+        return np.ones_like(t, dtype=bool), "the flight"
+    start = float(config["simulation"]["metrics_start_s"])
+    sel = (t >= start) & (t <= start + float(lap))
+    if not sel.any():
+        return np.ones_like(t, dtype=bool), "the flight"
+    return sel, "one lap"
+
+
+def plot_commands(log, summary, config, path):
+    """Fig. 4: roll and pitch commands [deg] and speed [m/s] along one lap (or the flight),
+    on separate axes."""
+    sel, span = _one_lap(log, config)
+    t = log["t_s"]
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
+    a1.plot(t[sel], np.degrees(log["roll_cmd_rad"][sel]), label="roll command")
+    a1.plot(t[sel], np.degrees(log["pitch_cmd_rad"][sel]), label="pitch command")
+    a1.set_ylabel("angle [deg]")
     speed = np.sqrt(log["vn_mps"] ** 2 + log["ve_mps"] ** 2 + log["vd_mps"] ** 2)
-    ax.plot(t[sel], speed[sel], "k--", label="speed [m/s]")
-    ax.set_xlabel("time [s]")
-    ax.set_ylabel("angle [deg] / speed [m/s]")
-    ax.grid(True, alpha=0.3)
-    ax.legend(loc="upper right")
-    ax.set_title(_title("Roll and pitch commands and speed along one lap (paper Fig. 4)", summary))
+    a2.plot(t[sel], speed[sel], "k", label="speed")
+    a2.set_ylabel("speed [m/s]")
+    a2.set_xlabel("time [s]")
+    for a in (a1, a2):
+        a.grid(True, alpha=0.3)
+        _shade_saturation(a, {k: v[sel] for k, v in log.items()}, label=a is a1)
+        a.legend(loc="upper right")
+    a1.set_title(_title(f"Roll and pitch commands and speed along {span} (paper Fig. 4)",
+                        summary))
     return _save(fig, path)
 
 
-def plot_path_3d(log, summary, path):
-    """Figs. 5 and 7: desired and actual path in 3-D (altitude up)."""
+def _waypoints(config):
+    traj = config.get("trajectory", {})
+    if traj.get("type") != "waypoints":
+        return None
+    pts = []
+    for w in traj.get("waypoints_ned_m", []):
+        pts.append(w["position_ned_m"] if isinstance(w, dict) else w)
+    return np.array(pts, dtype=float) if pts else None
+
+
+def plot_path_3d(log, summary, config, path):
+    """Figs. 5 and 7: desired and actual path in 3-D (altitude up), equal aspect, with start
+    and end markers and the heading as arrows."""
     fig = plt.figure(figsize=(7, 6))
     ax = fig.add_subplot(projection="3d")
+    n, e, up = log["pn_m"], log["pe_m"], -log["pd_m"]
     ax.plot(log["pn_ref_m"], log["pe_ref_m"], -log["pd_ref_m"], "k--", label="desired")
-    ax.plot(log["pn_m"], log["pe_m"], -log["pd_m"], "tab:blue", lw=1.2, label="actual")
+    ax.plot(n, e, up, "tab:blue", lw=1.2, label="actual")
+    ax.scatter([n[0]], [e[0]], [up[0]], color="tab:green", s=40, label="start")
+    ax.scatter([n[-1]], [e[-1]], [up[-1]], color="tab:red", marker="s", s=40, label="end")
+    step = max(1, len(n) // 24)
+    span = max(np.ptp(n), np.ptp(e), np.ptp(up), 0.1)
+    psi = log["psi_rad"][::step]
+    ax.quiver(n[::step], e[::step], up[::step], np.cos(psi), np.sin(psi), 0 * psi,
+              length=0.08 * span, color="tab:orange", lw=0.8, label="heading")
+    wp = _waypoints(config)
+    if wp is not None:
+        ax.scatter(wp[:, 0], wp[:, 1], -wp[:, 2], color="k", marker="x", s=30, label="waypoints")
+    ax.set_box_aspect((max(np.ptp(n), 1e-3), max(np.ptp(e), 1e-3), max(np.ptp(up), 1e-3)))
     ax.set_xlabel("north [m]")
     ax.set_ylabel("east [m]")
     ax.set_zlabel("altitude -pd [m]")
-    ax.legend(loc="upper left")
-    ax.set_title(_title("Desired and actual path (paper Figs. 5, 7)", summary))
+    ax.legend(loc="upper left", fontsize=8)
+    ax.set_title(_title("Desired and actual path, equal axes (paper Figs. 5, 7)", summary))
+    return _save(fig, path)
+
+
+def plot_top_view(log, summary, config, path):
+    """The path seen from above (north up, east right), equal aspect, start, end, waypoints."""
+    fig, ax = plt.subplots(figsize=(7, 6))
+    ax.plot(log["pe_ref_m"], log["pn_ref_m"], "k--", label="desired")
+    ax.plot(log["pe_m"], log["pn_m"], "tab:blue", lw=1.2, label="actual")
+    ax.plot(log["pe_m"][0], log["pn_m"][0], "o", color="tab:green", label="start")
+    ax.plot(log["pe_m"][-1], log["pn_m"][-1], "s", color="tab:red", label="end")
+    wp = _waypoints(config)
+    if wp is not None:
+        ax.plot(wp[:, 1], wp[:, 0], "kx", ms=8, label="waypoints")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel("east [m]")
+    ax.set_ylabel("north [m]")
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="best", fontsize=8)
+    ax.set_title(_title("Top view, equal axes", summary))
     return _save(fig, path)
 
 
@@ -95,6 +171,7 @@ def plot_errors(log, summary, config, path):
     ax.axhline(-bound, color="gray", ls=":")
     ax.axvline(float(config["simulation"]["metrics_start_s"]), color="gray", ls="--", lw=0.8,
                label="statistics start")
+    _shade_saturation(ax, log)
     ax.set_xlabel("time [s]")
     ax.set_ylabel("position error (actual - desired) [m]")
     ax.grid(True, alpha=0.3)
@@ -105,53 +182,83 @@ def plot_errors(log, summary, config, path):
 
 
 def plot_heading(log, summary, path):
-    """Fig. 8: desired and actual heading, wrapped to (-pi, pi]."""
-    fig, ax = plt.subplots(figsize=(8, 4))
+    """Fig. 8: desired and actual heading, unwrapped, and the heading error."""
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
     t = log["t_s"]
-    ax.plot(t, log["psi_ref_rad"], "k--", label="desired")
-    ax.plot(t, log["psi_rad"], "tab:orange", lw=1.0, label="actual")
-    ax.set_xlabel("time [s]")
-    ax.set_ylabel("heading psi [rad]")
-    ax.set_ylim(-3.5, 3.5)
-    ax.grid(True, alpha=0.3)
-    ax.legend(loc="upper right")
-    ax.set_title(_title("Desired and actual heading (paper Fig. 8)", summary))
+    a1.plot(t, np.unwrap(log["psi_ref_rad"]), "k--", label="desired")
+    a1.plot(t, np.unwrap(log["psi_rad"]), "tab:orange", lw=1.0, label="actual")
+    a1.set_ylabel("heading psi, unwrapped [rad]")
+    a2.plot(t, np.degrees(log["err_psi_rad"]), "tab:orange", lw=1.0, label="actual - desired")
+    a2.set_ylabel("heading error [deg]")
+    a2.set_xlabel("time [s]")
+    for a in (a1, a2):
+        a.grid(True, alpha=0.3)
+        _shade_saturation(a, log, label=a is a1)
+        a.legend(loc="upper left")
+    a1.set_title(_title("Desired and actual heading (paper Fig. 8)", summary))
+    return _save(fig, path)
+
+
+def plot_attitude(log, summary, path):
+    """Commanded against actual roll and pitch: the inner loop's lag, in degrees."""
+    fig, axes = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
+    t = log["t_s"]
+    for a, name in zip(axes, ("roll", "pitch")):
+        a.plot(t, np.degrees(log[f"{name}_cmd_rad"]), "k--", lw=1.0, label=f"{name} command")
+        a.plot(t, np.degrees(log[f"{name}_rad"]), "tab:blue", lw=1.0, label=f"{name} flown")
+        a.set_ylabel(f"{name} [deg]")
+        a.grid(True, alpha=0.3)
+        _shade_saturation(a, log, label=name == "roll")
+        a.legend(loc="upper right")
+    axes[-1].set_xlabel("time [s]")
+    axes[0].set_title(_title("Commanded and flown attitude", summary))
     return _save(fig, path)
 
 
 def plot_rotors(log, summary, config, path):
-    """Rotor speeds with their limits, and the thrust command."""
+    """Rotor speeds with their limits and the hover speed, and the thrust command."""
     cols = sorted((c for c in log if c.startswith("rotor") and c.endswith("_radps")),
                   key=lambda c: int(c[5:-6]))
-    fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(9, 6), sharex=True)
     t = log["t_s"]
     for c in cols:
         a1.plot(t, log[c], lw=0.8, label=c.replace("_radps", ""))
     v = config["vehicle"]
     a1.axhline(float(v["max_speed_radps"]), color="r", ls=":", label="speed limits")
     a1.axhline(float(v["min_speed_radps"]), color="r", ls=":")
+    n_rotors = len(v.get("rotors", [])) or len(cols)
+    hover = np.sqrt(float(v["mass_kg"]) * float(v["gravity_mps2"]) /
+                    (n_rotors * float(v["kf_N_per_radps2"])))
+    a1.axhline(hover, color="gray", ls="--", lw=0.8, label="hover speed")
     a1.set_ylabel("rotor speed [rad/s]")
-    a1.grid(True, alpha=0.3)
-    a1.legend(loc="center right", ncol=2, fontsize=8)
     a2.plot(t, log["thrust_cmd_N"], "k", label="thrust command")
     a2.set_xlabel("time [s]")
     a2.set_ylabel("thrust [N]")
-    a2.grid(True, alpha=0.3)
-    a2.legend(loc="upper right")
+    for a in (a1, a2):
+        a.grid(True, alpha=0.3)
+        _shade_saturation(a, log, label=a is a1)
+        a.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8)  # outside the data
     a1.set_title(_title("Rotor speeds and thrust command", summary))
     return _save(fig, path)
 
 
+FIGURES = ("fig4_commands.png", "fig5_path_3d.png", "top_view.png", "fig6_errors.png",
+           "fig8_heading.png", "attitude.png", "rotors_thrust.png")
+
+
 def plot_run(run_dir):
-    """Writes every figure of a `flatflight fly` run directory; returns their paths."""
+    """Writes every figure (FIGURES) of a `flatflight fly` run directory, a diverged flight's
+    too (up to the divergence); returns their paths."""
     summary, config = _run_info(run_dir)
     log = read_log(os.path.join(run_dir, "log.csv"))
     out = lambda name: os.path.join(run_dir, name)  # noqa: E731
     return [
         plot_commands(log, summary, config, out("fig4_commands.png")),
-        plot_path_3d(log, summary, out("fig5_path_3d.png")),
+        plot_path_3d(log, summary, config, out("fig5_path_3d.png")),
+        plot_top_view(log, summary, config, out("top_view.png")),
         plot_errors(log, summary, config, out("fig6_errors.png")),
         plot_heading(log, summary, out("fig8_heading.png")),
+        plot_attitude(log, summary, out("attitude.png")),
         plot_rotors(log, summary, config, out("rotors_thrust.png")),
     ]
 

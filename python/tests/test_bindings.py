@@ -179,14 +179,20 @@ def test_infeasible_trajectory_raises_with_the_cpp_message():
         flatflight.FigureEight(lap_s=-1)
 
 
-def test_fly_plot_writes_every_figure(tmp_path):
-    res = run_cli("fly", "--plot", "--out", str(tmp_path))
+def test_fly_plot_writes_every_figure_for_a_normal_and_a_diverged_flight(tmp_path):
+    from flatflight.plot import FIGURES
+    assert "top_view.png" in FIGURES and "attitude.png" in FIGURES
+    res = run_cli("fly", "--plot", "--out", str(tmp_path / "ok"))
     assert "wrote" in res.stdout
-    for name in ("fig4_commands.png", "fig5_path_3d.png", "fig6_errors.png", "fig8_heading.png",
-                 "rotors_thrust.png"):
-        p = tmp_path / name
-        assert p.exists() and p.stat().st_size > 10_000, name
-        assert p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    # small_angle diverges once the heading turns (exit 3): its figures are written all the same.
+    bad = run_cli("fly", "--plot", "--set", "controller.type=small_angle", "--out",
+                  str(tmp_path / "diverged"), check=False)
+    assert bad.returncode == 3
+    for run in ("ok", "diverged"):
+        for name in FIGURES:
+            p = tmp_path / run / name
+            assert p.exists() and p.stat().st_size > 10_000, (run, name)
+            assert p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
 def test_compare_plot_writes_the_overlay(tmp_path):
