@@ -120,8 +120,9 @@ Command TrackingController::full_command(double t_s, const Vec3& u_p, const Flat
   Command c;
   c.mode = params_.output;
   const double thrust_lead_N = use_ff ? ff_motor.thrust_N - ff.thrust_N : 0.0;
-  c.thrust_N =
-      std::clamp(att.thrust_N + thrust_lead_N, vehicle_.min_thrust_N, vehicle_.max_thrust_N);
+  const double thrust_N = att.thrust_N + thrust_lead_N;
+  c.thrust_N = std::clamp(thrust_N, vehicle_.min_thrust_N, vehicle_.max_thrust_N);
+  if (c.thrust_N != thrust_N) flags |= kThrustSaturated;  // the lead asked for more or less
   c.roll_rad = att.roll_rad;
   c.pitch_rad = att.pitch_rad;
   c.q_ib = Eigen::Quaterniond(rotation_ib({att.roll_rad, att.pitch_rad, y_ff.psi_rad}));

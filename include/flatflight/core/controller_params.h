@@ -31,6 +31,9 @@ struct ControllerParams {
   /// taken from the trajectory tilt_lead_s ahead and the vertical part thrust_lead_s ahead,
   /// so that the commands arrive when the lagging attitude loop and motors deliver them. A
   /// second-order attitude loop lags by about 2 zeta / w_n; the motors by their time constant.
+  /// In the attitude_rates and rates modes thrust_lead_s takes the thrust and the torque
+  /// feed-forward ahead instead: set it to the motor time constant plus half the command
+  /// period (README, "Fast flight").
   double tilt_lead_s = 0.0;    ///< [s]
   double thrust_lead_s = 0.0;  ///< [s]
   /// Rotor-drag compensation, beyond the paper (0 = off): the controller's estimate of the
