@@ -21,34 +21,36 @@ LatencyCompensatedController::LatencyCompensatedController(
                       " is not allowed: must be in [0, 1] s");
 }
 
-ControlState LatencyCompensatedController::predicted(double t_s, const ControlState& x) const {
-  if (latency_s_ == 0.0 || !StepMemory::valid(t_s, x)) return x;
-  const ControlState now = reference_state(reference_.sample(t_s));
-  const ControlState then = reference_state(reference_.sample(t_s - latency_s_));
-  ControlState shift = now - then;
+ControlState LatencyCompensatedController::predicted(const ControlState& x, const FlatOutput& now,
+                                                     const FlatOutput& then) {
+  ControlState shift = reference_state(now) - reference_state(then);
   shift(6) = wrap_angle(shift(6));  // the heading turned by less than half a turn in L
   return x + shift;
 }
 
 ControlOutput LatencyCompensatedController::step(double t_s, const ControlState& x) {
-  return inner_->step(t_s, predicted(t_s, x));
+  if (latency_s_ == 0.0 || !StepMemory::valid(t_s, x)) return inner_->step(t_s, x);
+  return inner_->step(t_s,
+                      predicted(x, reference_.sample(t_s), reference_.sample(t_s - latency_s_)));
 }
 
 ControlOutput LatencyCompensatedController::step_with_attitude(double t_s, const ControlState& x,
                                                                const EulerAngles& attitude) {
-  if (latency_s_ == 0.0) return inner_->step_with_attitude(t_s, x, attitude);
+  if (latency_s_ == 0.0 || !StepMemory::valid(t_s, x))
+    return inner_->step_with_attitude(t_s, x, attitude);
+  const FlatOutput y_now = reference_.sample(t_s);
+  const FlatOutput y_then = reference_.sample(t_s - latency_s_);
   // The attitude turns by the reference's body-frame rotation over the latency:
   // R_pred = R_meas R_r(t - L)^T R_r(t), the reference attitudes of the full flatness map.
   const Mat3 J = Mat3::Identity();  // only the attitude is used
-  const FullFeedForward now = full_feed_forward(reference_.sample(t_s), 1.0, gravity_mps2_, J);
-  const FullFeedForward then =
-      full_feed_forward(reference_.sample(t_s - latency_s_), 1.0, gravity_mps2_, J);
+  const FullFeedForward now = full_feed_forward(y_now, 1.0, gravity_mps2_, J);
+  const FullFeedForward then = full_feed_forward(y_then, 1.0, gravity_mps2_, J);
   EulerAngles a = attitude;
   if (now.status == MapStatus::kOk && then.status == MapStatus::kOk &&
       std::isfinite(attitude.roll_rad) && std::isfinite(attitude.pitch_rad) &&
       std::isfinite(attitude.yaw_rad))
     a = euler_from_rotation(rotation_ib(attitude) * then.R_ib.transpose() * now.R_ib);
-  return inner_->step_with_attitude(t_s, predicted(t_s, x), a);
+  return inner_->step_with_attitude(t_s, predicted(x, y_now, y_then), a);
 }
 
 }  // namespace flatflight

@@ -32,7 +32,9 @@ class LatencyCompensatedController final : public PositionController {
   double latency_s() const { return latency_s_; }
 
  private:
-  ControlState predicted(double t_s, const ControlState& x) const;
+  /// x moved by what the reference did between `then` (t - L) and `now` (t).
+  static ControlState predicted(const ControlState& x, const FlatOutput& now,
+                                const FlatOutput& then);
   std::unique_ptr<PositionController> inner_;
   const Trajectory& reference_;
   double latency_s_;
