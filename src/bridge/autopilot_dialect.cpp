@@ -59,11 +59,18 @@ Setpoint attitude_setpoint(Autopilot a, const Command& c, double psi, double psi
   return s;
 }
 
-CommandLong set_offboard_mode(Autopilot a, std::uint8_t sys, std::uint8_t comp) {
+namespace {
+CommandLong command_long(std::uint16_t command, std::uint8_t sys, std::uint8_t comp) {
   CommandLong c;
-  c.command = kCmdDoSetMode;
+  c.command = command;
   c.target_system = sys;
   c.target_component = comp;
+  return c;
+}
+}  // namespace
+
+CommandLong set_offboard_mode(Autopilot a, std::uint8_t sys, std::uint8_t comp) {
+  CommandLong c = command_long(kCmdDoSetMode, sys, comp);
   c.param[0] = 1.0f;  // MAV_MODE_FLAG_CUSTOM_MODE_ENABLED
   c.param[1] =
       static_cast<float>(a == Autopilot::kPx4 ? kPx4MainModeOffboard : kArduCopterModeGuided);
@@ -71,20 +78,14 @@ CommandLong set_offboard_mode(Autopilot a, std::uint8_t sys, std::uint8_t comp) 
 }
 
 CommandLong arm_disarm(bool arm, std::uint8_t sys, std::uint8_t comp) {
-  CommandLong c;
-  c.command = kCmdComponentArmDisarm;
-  c.target_system = sys;
-  c.target_component = comp;
+  CommandLong c = command_long(kCmdComponentArmDisarm, sys, comp);
   c.param[0] = arm ? 1.0f : 0.0f;
   return c;
 }
 
 CommandLong set_message_interval(std::uint32_t id, double rate_hz, std::uint8_t sys,
                                  std::uint8_t comp) {
-  CommandLong c;
-  c.command = kCmdSetMessageInterval;
-  c.target_system = sys;
-  c.target_component = comp;
+  CommandLong c = command_long(kCmdSetMessageInterval, sys, comp);
   c.param[0] = static_cast<float>(id);
   c.param[1] = rate_hz > 0.0 ? static_cast<float>(1e6 / rate_hz) : -1.0f;  // -1: stop
   return c;

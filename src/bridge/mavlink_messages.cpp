@@ -28,6 +28,26 @@ std::array<float, N> get_floats(const MavlinkFrame& f, std::size_t offset) {
   for (std::size_t i = 0; i < N; ++i) v[i] = get<float>(f, offset + 4 * i);
   return v;
 }
+// time_boot_ms, q, body rates and thrust at offsets 0-35: the same in SET_ATTITUDE_TARGET and
+// ATTITUDE_TARGET, whose structs name them alike.
+template <class M>
+void put_attitude_block(Payload& p, const M& m) {
+  put(p, 0, m.time_boot_ms);
+  put_floats(p, 4, m.q);
+  put(p, 20, m.body_roll_rate_radps);
+  put(p, 24, m.body_pitch_rate_radps);
+  put(p, 28, m.body_yaw_rate_radps);
+  put(p, 32, m.thrust);
+}
+template <class M>
+void get_attitude_block(const MavlinkFrame& f, M& m) {
+  m.time_boot_ms = get<std::uint32_t>(f, 0);
+  m.q = get_floats<4>(f, 4);
+  m.body_roll_rate_radps = get<float>(f, 20);
+  m.body_pitch_rate_radps = get<float>(f, 24);
+  m.body_yaw_rate_radps = get<float>(f, 28);
+  m.thrust = get<float>(f, 32);
+}
 Payload start(std::uint32_t id) {
   Payload p;
   p.message_id = id;
@@ -158,12 +178,7 @@ std::optional<CommandAck> unpack(const MavlinkFrame& f) {
 
 Payload pack(const SetAttitudeTarget& m) {
   Payload p = start(m.kId);
-  put(p, 0, m.time_boot_ms);
-  put_floats(p, 4, m.q);
-  put(p, 20, m.body_roll_rate_radps);
-  put(p, 24, m.body_pitch_rate_radps);
-  put(p, 28, m.body_yaw_rate_radps);
-  put(p, 32, m.thrust);
+  put_attitude_block(p, m);
   put(p, 36, m.target_system);
   put(p, 37, m.target_component);
   put(p, 38, m.type_mask);
@@ -174,12 +189,7 @@ template <>
 std::optional<SetAttitudeTarget> unpack(const MavlinkFrame& f) {
   if (f.message_id != SetAttitudeTarget::kId) return std::nullopt;
   SetAttitudeTarget m;
-  m.time_boot_ms = get<std::uint32_t>(f, 0);
-  m.q = get_floats<4>(f, 4);
-  m.body_roll_rate_radps = get<float>(f, 20);
-  m.body_pitch_rate_radps = get<float>(f, 24);
-  m.body_yaw_rate_radps = get<float>(f, 28);
-  m.thrust = get<float>(f, 32);
+  get_attitude_block(f, m);
   m.target_system = get<std::uint8_t>(f, 36);
   m.target_component = get<std::uint8_t>(f, 37);
   m.type_mask = get<std::uint8_t>(f, 38);
@@ -189,12 +199,7 @@ std::optional<SetAttitudeTarget> unpack(const MavlinkFrame& f) {
 
 Payload pack(const AttitudeTargetReport& m) {
   Payload p = start(m.kId);
-  put(p, 0, m.time_boot_ms);
-  put_floats(p, 4, m.q);
-  put(p, 20, m.body_roll_rate_radps);
-  put(p, 24, m.body_pitch_rate_radps);
-  put(p, 28, m.body_yaw_rate_radps);
-  put(p, 32, m.thrust);
+  put_attitude_block(p, m);
   put(p, 36, m.type_mask);
   return p;
 }
@@ -202,12 +207,7 @@ template <>
 std::optional<AttitudeTargetReport> unpack(const MavlinkFrame& f) {
   if (f.message_id != AttitudeTargetReport::kId) return std::nullopt;
   AttitudeTargetReport m;
-  m.time_boot_ms = get<std::uint32_t>(f, 0);
-  m.q = get_floats<4>(f, 4);
-  m.body_roll_rate_radps = get<float>(f, 20);
-  m.body_pitch_rate_radps = get<float>(f, 24);
-  m.body_yaw_rate_radps = get<float>(f, 28);
-  m.thrust = get<float>(f, 32);
+  get_attitude_block(f, m);
   m.type_mask = get<std::uint8_t>(f, 36);
   return m;
 }

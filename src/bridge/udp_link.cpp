@@ -16,12 +16,12 @@
 namespace flatflight::bridge {
 namespace {
 
+// Precondition: host is a dotted IPv4 address (UdpAddress::host is).
 sockaddr_in to_sockaddr(const std::string& host, std::uint16_t port) {
   sockaddr_in a{};
   a.sin_family = AF_INET;
   a.sin_port = htons(port);
-  const std::string h = host.empty() ? "0.0.0.0" : host == "localhost" ? "127.0.0.1" : host;
-  inet_pton(AF_INET, h.c_str(), &a.sin_addr);
+  inet_pton(AF_INET, host.c_str(), &a.sin_addr);
   return a;
 }
 
@@ -43,17 +43,17 @@ std::optional<UdpAddress> parse_udp_address(const std::string& url) {
   if (scheme == 0) return std::nullopt;
   const std::size_t colon = rest.rfind(':');
   if (colon == std::string::npos) return std::nullopt;
-  a.host = rest.substr(0, colon);
+  const std::string host = rest.substr(0, colon);
+  a.host = host.empty() ? "0.0.0.0" : host == "localhost" ? "127.0.0.1" : host;
   const std::string port = rest.substr(colon + 1);
   if (port.empty() || port.size() > 5 || port.find_first_not_of("0123456789") != std::string::npos)
     return std::nullopt;
   const long p = std::stol(port);
   if (p > 65535) return std::nullopt;
   a.port = static_cast<std::uint16_t>(p);
-  const std::string h = a.host.empty() ? "0.0.0.0" : a.host == "localhost" ? "127.0.0.1" : a.host;
   in_addr probe{};
-  if (inet_pton(AF_INET, h.c_str(), &probe) != 1) return std::nullopt;
-  a.listen = scheme == 1 || (scheme == 3 && h == "0.0.0.0");
+  if (inet_pton(AF_INET, a.host.c_str(), &probe) != 1) return std::nullopt;
+  a.listen = scheme == 1 || (scheme == 3 && a.host == "0.0.0.0");
   if (!a.listen && a.port == 0) return std::nullopt;  // nowhere to send to
   return a;
 }

@@ -18,7 +18,7 @@ namespace flatflight::bridge {
 
 struct UdpAddress {
   bool listen = false;
-  std::string host;
+  std::string host;  ///< dotted IPv4 ("" and "localhost" already made 0.0.0.0 and 127.0.0.1)
   std::uint16_t port = 0;
 };
 /// Parses an address as above; nullopt when it is not one.
