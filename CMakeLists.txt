@@ -83,7 +83,8 @@ add_library(flatflight_planning
   src/planning/along_path.cpp
   src/planning/min_snap_trajectory.cpp
   src/planning/time_allocation.cpp
-  src/planning/waypoint_planner.cpp)
+  src/planning/waypoint_planner.cpp
+  src/planning/state_join.cpp)
 add_library(flatflight::planning ALIAS flatflight_planning)
 set_target_properties(flatflight_planning PROPERTIES EXPORT_NAME planning
                                                      OUTPUT_NAME flatflight_planning)

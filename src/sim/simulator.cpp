@@ -237,14 +237,28 @@ void FlightSession::physics() {
   // Gauss-Markov process and holds them in between.
   if (control_tick_) wind_now_ = wind_.advance(1.0 / sim_.control_rate_hz);
   plant_.step(x_, speed_cmd_, wind_now_, dt_);
+  if (!std::isnan(ground_down_m_)) touch_ground();
   ++k_;
 }
 
-void FlightSession::step(const ControlOutput& out) {
+void FlightSession::touch_ground() {
+  // A rigid, frictional floor: below it the vehicle is put back on it, level and at rest.
+  on_ground_ = x_(2) >= ground_down_m_;
+  if (!on_ground_) return;
+  const Eigen::Quaterniond q(x_(6), x_(7), x_(8), x_(9));
+  const double psi = euler_from_rotation(q.toRotationMatrix()).yaw_rad;
+  const Eigen::Quaterniond level(Eigen::AngleAxisd(psi, Vec3::UnitZ()));
+  x_(2) = ground_down_m_;
+  x_.segment<3>(3).setZero();
+  x_.segment<4>(6) << level.w(), level.x(), level.y(), level.z();
+  x_.segment<3>(10).setZero();
+}
+
+void FlightSession::step(const ControlOutput& out, bool new_command) {
   FF_DEMAND(!done_);
   const double t = t_s();
   command_ = out.command;
-  t_command_ = t;
+  if (new_command) t_command_ = t;
   LogRow row;
   row.t_s = t;
   row.x_ref = out.x_ref;
@@ -258,7 +272,7 @@ void FlightSession::step(const ControlOutput& out) {
   row.error << row.x.head<3>() - out.x_ref.head<3>(), wrap_angle(row.x(6) - out.x_ref(6));
   row.flags = out.flags;
   row.mixer_saturated = mixer_saturated_;
-  result_.log.push_back(row);
+  if (logging_) result_.log.push_back(row);
   if (!row.x.allFinite() || row.error.head<3>().norm() > sim_.divergence_limit_m) {
     std::ostringstream msg;
     msg << "flight diverged at t = " << t << " s: ";

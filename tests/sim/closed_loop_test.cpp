@@ -453,3 +453,39 @@ TEST(Summary, CountsOnlyRowsFromTheMetricsStart) {
 
 }  // namespace
 }  // namespace flatflight::sim
+
+namespace flatflight::sim {
+namespace {
+
+TEST(FlightSessionGround, AVehicleWithoutThrustRestsLevelOnTheGroundAndLiftsOffWithIt) {
+  const io::Config c = io::parse_config("", {"scenario=ideal"});
+  const Simulator simulator(c.vehicle, c.scenario, c.simulation);
+  HoverParams hp;
+  hp.p_ned_m = Vec3(1.0, 2.0, 0.0);
+  hp.heading.psi0_rad = 0.7;
+  const Hover spawn(hp);
+  FlightSession s(simulator, spawn);
+  s.set_ground(0.0);
+  s.set_logging(false);
+  ControlOutput idle;
+  idle.command.thrust_N = 0.0;
+  idle.command.roll_rad = 0.3;  // a tilt asked of a vehicle on the ground leaves it level
+  for (int i = 0; i < 100; ++i) s.step(idle);
+  EXPECT_TRUE(s.on_ground());
+  EXPECT_NEAR(s.true_p_ned_m().z(), 0.0, 1e-12);
+  EXPECT_LT((s.true_p_ned_m().head<2>() - Vec3(1.0, 2.0, 0.0).head<2>()).norm(), 1e-12);
+  const EulerAngles e = euler_from_rotation(s.true_q_ib().toRotationMatrix());
+  EXPECT_NEAR(e.roll_rad, 0.0, 1e-12);
+  EXPECT_NEAR(e.yaw_rad, 0.7, 1e-9);
+  // Thrust above the weight lifts it: up is -down in NED.
+  ControlOutput climb;
+  climb.command.thrust_N = 1.3 * c.vehicle.body.mass_kg * c.vehicle.body.gravity_mps2;
+  for (int i = 0; i < 100; ++i) s.step(climb);
+  EXPECT_FALSE(s.on_ground());
+  EXPECT_LT(s.true_p_ned_m().z(), -0.05);
+  EXPECT_LT(s.true_v_ned_mps().z(), 0.0);
+  EXPECT_TRUE(s.finish().log.empty());
+}
+
+}  // namespace
+}  // namespace flatflight::sim

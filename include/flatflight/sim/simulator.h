@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -146,14 +147,30 @@ class FlightSession {
   /// The flight is over (its duration flown, or diverged): no more step().
   bool done() const { return done_; }
   /// Logs this step with the controller's output (its reference, error and flags) and flies
-  /// out.command until the next control step. Precondition: !done().
-  void step(const ControlOutput& out);
+  /// out.command until the next control step. new_command = false: the command is the one the
+  /// vehicle already holds, received earlier (its setpoint keeps propagating from then on).
+  /// Precondition: !done().
+  void step(const ControlOutput& out, bool new_command = true);
+  /// A flat ground at this depth [m, NED down]: the vehicle cannot sink below it, and resting
+  /// on it it is level (its heading kept) and still. None by default (the flights of `fly`).
+  void set_ground(double down_m) { ground_down_m_ = down_m; }
+  /// false: step() keeps no log rows (a long-running simulated autopilot); finish() then
+  /// summarises nothing.
+  void set_logging(bool on) { logging_ = on; }
+  /// The true state (for telemetry of what an autopilot's estimator would know).
+  const Vec3& true_p_ned_m() const { return p_; }
+  const Vec3& true_v_ned_mps() const { return v_; }
+  const Eigen::Quaterniond& true_q_ib() const { return q_; }
+  const Vec3& true_omega_b_radps() const { return omega_; }
+  /// Whether the vehicle rests on the ground (set_ground) now.
+  bool on_ground() const { return on_ground_; }
   /// The log and its summary; the session is done afterwards.
   FlightResult finish();
 
  private:
   void arrive();   // take in the state of step k_, run physics until a control step
   void physics();  // one physics step from k_ to k_ + 1
+  void touch_ground();
   VehicleModel vehicle_;
   ScenarioParams scenario_;
   SimulationParams sim_;
@@ -177,6 +194,8 @@ class FlightSession {
   FlightResult result_;
   long k_ = 0, control_phase_ = 0, attitude_phase_ = 0;
   double t_command_ = 0.0;
+  double ground_down_m_ = std::numeric_limits<double>::quiet_NaN();
+  bool logging_ = true, on_ground_ = false;
   bool control_tick_ = false, attitude_tick_ = false, mixer_saturated_ = false, done_ = false;
 };
 
