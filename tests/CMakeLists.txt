@@ -41,7 +41,7 @@ flatflight_test(io_tests io/config_test.cpp io/flight_report_test.cpp io/path_fi
   io/benchmark_suite_test.cpp)
 flatflight_test(bridge_tests bridge/mavlink_attitude_target_test.cpp bridge/mavlink_frame_test.cpp
   bridge/frame_adapters_test.cpp bridge/thrust_model_test.cpp bridge/udp_link_test.cpp
-  bridge/autopilot_dialect_test.cpp)
+  bridge/autopilot_dialect_test.cpp bridge/serial_link_test.cpp)
 target_link_libraries(bridge_tests PRIVATE flatflight_bridge)
 # Cross-check against an independent MAVLink implementation (npm node-mavlink, installed by
 # scripts/install-deps.sh into tests/bridge/peer/node_modules).

@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
+#include "flatflight/core/assert.h"
 #include "flatflight/core/rotation.h"
 
 namespace flatflight::bridge {
@@ -69,12 +70,53 @@ CommandLong command_long(std::uint16_t command, std::uint8_t sys, std::uint8_t c
 }
 }  // namespace
 
-CommandLong set_offboard_mode(Autopilot a, std::uint8_t sys, std::uint8_t comp) {
+const char* to_string(FlightMode m) {
+  switch (m) {
+    case FlightMode::kOffboard:
+      return "offboard";
+    case FlightMode::kHold:
+      return "hold";
+    case FlightMode::kLand:
+      return "land";
+    case FlightMode::kOther:
+      break;
+  }
+  return "other";
+}
+
+namespace {
+struct ModeNumbers {
+  std::uint32_t main, sub;  // PX4: main and sub mode; ArduPilot: mode number, 0
+};
+ModeNumbers mode_numbers(Autopilot a, FlightMode m) {
+  FF_DEMAND(m != FlightMode::kOther);
+  if (a == Autopilot::kPx4) {
+    if (m == FlightMode::kOffboard) return {kPx4MainModeOffboard, 0};
+    return {kPx4MainModeAuto, m == FlightMode::kHold ? kPx4AutoSubModeLoiter : kPx4AutoSubModeLand};
+  }
+  if (m == FlightMode::kOffboard) return {kArduCopterModeGuided, 0};
+  return {m == FlightMode::kHold ? kArduCopterModeLoiter : kArduCopterModeLand, 0};
+}
+}  // namespace
+
+CommandLong set_mode(Autopilot a, FlightMode m, std::uint8_t sys, std::uint8_t comp) {
+  const ModeNumbers n = mode_numbers(a, m);
   CommandLong c = command_long(kCmdDoSetMode, sys, comp);
-  c.param[0] = 1.0f;  // MAV_MODE_FLAG_CUSTOM_MODE_ENABLED
-  c.param[1] =
-      static_cast<float>(a == Autopilot::kPx4 ? kPx4MainModeOffboard : kArduCopterModeGuided);
+  c.param[0] = kModeFlagCustomModeEnabled;
+  c.param[1] = static_cast<float>(n.main);
+  c.param[2] = static_cast<float>(n.sub);
   return c;
+}
+
+std::uint32_t custom_mode(Autopilot a, FlightMode m) {
+  const ModeNumbers n = mode_numbers(a, m);
+  return a == Autopilot::kPx4 ? (n.main << 16) | (n.sub << 24) : n.main;
+}
+
+FlightMode flight_mode(Autopilot a, const Heartbeat& hb) {
+  for (FlightMode m : {FlightMode::kOffboard, FlightMode::kHold, FlightMode::kLand})
+    if (hb.custom_mode == custom_mode(a, m)) return m;
+  return FlightMode::kOther;
 }
 
 CommandLong arm_disarm(bool arm, std::uint8_t sys, std::uint8_t comp) {

@@ -62,9 +62,16 @@ TEST(AutopilotDialect, NanNeverReachesTheWire) {
 }
 
 TEST(AutopilotDialect, ModeArmAndIntervalCommands) {
-  EXPECT_EQ(set_offboard_mode(Autopilot::kPx4).param[1], 6.0f);
-  EXPECT_EQ(set_offboard_mode(Autopilot::kArduPilot).param[1], 4.0f);
-  EXPECT_EQ(set_offboard_mode(Autopilot::kPx4).command, 176);
+  EXPECT_EQ(set_mode(Autopilot::kPx4, FlightMode::kOffboard).param[1], 6.0f);
+  EXPECT_EQ(set_mode(Autopilot::kArduPilot, FlightMode::kOffboard).param[1], 4.0f);
+  EXPECT_EQ(set_mode(Autopilot::kPx4, FlightMode::kOffboard).command, 176);
+  EXPECT_EQ(set_mode(Autopilot::kPx4, FlightMode::kOffboard).param[0], 1.0f);  // custom mode
+  // PX4 AUTO (4) with its sub mode LOITER (3) or LAND (6); ArduPilot LOITER 5, LAND 9.
+  EXPECT_EQ(set_mode(Autopilot::kPx4, FlightMode::kHold).param[1], 4.0f);
+  EXPECT_EQ(set_mode(Autopilot::kPx4, FlightMode::kHold).param[2], 3.0f);
+  EXPECT_EQ(set_mode(Autopilot::kPx4, FlightMode::kLand).param[2], 6.0f);
+  EXPECT_EQ(set_mode(Autopilot::kArduPilot, FlightMode::kHold).param[1], 5.0f);
+  EXPECT_EQ(set_mode(Autopilot::kArduPilot, FlightMode::kLand).param[1], 9.0f);
   EXPECT_EQ(arm_disarm(true).param[0], 1.0f);
   EXPECT_EQ(arm_disarm(false).command, 400);
   const CommandLong i = set_message_interval(32, 50.0);
@@ -72,6 +79,38 @@ TEST(AutopilotDialect, ModeArmAndIntervalCommands) {
   EXPECT_EQ(i.param[0], 32.0f);
   EXPECT_EQ(i.param[1], 20000.0f);  // microseconds
   EXPECT_FALSE(parse_autopilot("betaflight"));
+}
+
+}  // namespace
+}  // namespace flatflight::bridge
+
+namespace flatflight::bridge {
+namespace {
+
+TEST(AutopilotDialect, HeartbeatModesDecodeAsEachAutopilotPacksThem) {
+  // PX4's heartbeat in OFFBOARD carries custom_mode 6 << 16 = 393216 (px4_custom_mode.h's
+  // union: main mode in the third byte, sub mode in the fourth).
+  Heartbeat hb;
+  hb.custom_mode = 393216;
+  EXPECT_EQ(flight_mode(Autopilot::kPx4, hb), FlightMode::kOffboard);
+  hb.custom_mode = (4u << 16) | (3u << 24);
+  EXPECT_EQ(flight_mode(Autopilot::kPx4, hb), FlightMode::kHold);
+  hb.custom_mode = (4u << 16) | (6u << 24);
+  EXPECT_EQ(flight_mode(Autopilot::kPx4, hb), FlightMode::kLand);
+  hb.custom_mode = 3u << 16;  // POSCTL
+  EXPECT_EQ(flight_mode(Autopilot::kPx4, hb), FlightMode::kOther);
+  hb.custom_mode = 4;  // GUIDED on ArduPilot, nothing on PX4
+  EXPECT_EQ(flight_mode(Autopilot::kArduPilot, hb), FlightMode::kOffboard);
+  EXPECT_EQ(flight_mode(Autopilot::kPx4, hb), FlightMode::kOther);
+  for (Autopilot a : {Autopilot::kPx4, Autopilot::kArduPilot})
+    for (FlightMode m : {FlightMode::kOffboard, FlightMode::kHold, FlightMode::kLand}) {
+      hb.custom_mode = custom_mode(a, m);
+      EXPECT_EQ(flight_mode(a, hb), m) << to_string(a) << " " << to_string(m);
+    }
+  hb.base_mode = kModeFlagArmed | kModeFlagCustomModeEnabled;
+  EXPECT_TRUE(is_armed(hb));
+  hb.base_mode = kModeFlagCustomModeEnabled;
+  EXPECT_FALSE(is_armed(hb));
 }
 
 }  // namespace

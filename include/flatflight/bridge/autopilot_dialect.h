@@ -50,9 +50,23 @@ Setpoint attitude_setpoint(Autopilot a, const Command& c, double psi_rad, double
                            const ThrustCurve& thrust, std::uint32_t time_boot_ms,
                            std::uint8_t target_system = 1, std::uint8_t target_component = 1);
 
-/// The mode the offboard program flies in: PX4 OFFBOARD, ArduPilot GUIDED.
-CommandLong set_offboard_mode(Autopilot a, std::uint8_t target_system = 1,
-                              std::uint8_t target_component = 1);
+/// The modes the offboard program asks for: the one it flies in (PX4 OFFBOARD, ArduPilot
+/// GUIDED), and the autopilot's own position hold (PX4 AUTO.LOITER, ArduPilot LOITER) and
+/// landing (PX4 AUTO.LAND, ArduPilot LAND) it hands over to at the end or in a failsafe.
+enum class FlightMode { kOffboard, kHold, kLand, kOther };
+const char* to_string(FlightMode m);
+/// MAV_CMD_DO_SET_MODE for a mode (kOther: precondition violated).
+CommandLong set_mode(Autopilot a, FlightMode m, std::uint8_t target_system = 1,
+                     std::uint8_t target_component = 1);
+/// The mode a HEARTBEAT's custom_mode says the autopilot is in. PX4 packs it as
+/// main_mode << 16 | sub_mode << 24; ArduPilot Copter sends its mode number.
+FlightMode flight_mode(Autopilot a, const Heartbeat& hb);
+/// The custom_mode a vehicle in mode m reports (the simulated autopilot's heartbeat).
+std::uint32_t custom_mode(Autopilot a, FlightMode m);
+inline bool is_armed(const Heartbeat& hb) { return (hb.base_mode & 0x80) != 0; }
+/// MAV_MODE_FLAG_SAFETY_ARMED, MAV_MODE_FLAG_CUSTOM_MODE_ENABLED.
+constexpr std::uint8_t kModeFlagArmed = 0x80;
+constexpr std::uint8_t kModeFlagCustomModeEnabled = 0x01;
 CommandLong arm_disarm(bool arm, std::uint8_t target_system = 1, std::uint8_t target_component = 1);
 /// Asks for a message at rate_hz (MAV_CMD_SET_MESSAGE_INTERVAL, interval in microseconds).
 CommandLong set_message_interval(std::uint32_t message_id, double rate_hz,
@@ -61,7 +75,18 @@ CommandLong set_message_interval(std::uint32_t message_id, double rate_hz,
 constexpr std::uint16_t kCmdDoSetMode = 176;
 constexpr std::uint16_t kCmdComponentArmDisarm = 400;
 constexpr std::uint16_t kCmdSetMessageInterval = 511;
+constexpr std::uint16_t kCmdNavLand = 21;
+constexpr std::uint32_t kPx4MainModeAuto = 4;
 constexpr std::uint32_t kPx4MainModeOffboard = 6;
+constexpr std::uint32_t kPx4AutoSubModeLoiter = 3;
+constexpr std::uint32_t kPx4AutoSubModeLand = 6;
 constexpr std::uint32_t kArduCopterModeGuided = 4;
+constexpr std::uint32_t kArduCopterModeLoiter = 5;
+constexpr std::uint32_t kArduCopterModeLand = 9;
+/// MAV_RESULT
+constexpr std::uint8_t kResultAccepted = 0;
+constexpr std::uint8_t kResultTemporarilyRejected = 1;
+constexpr std::uint8_t kResultDenied = 2;
+constexpr std::uint8_t kResultUnsupported = 3;
 
 }  // namespace flatflight::bridge

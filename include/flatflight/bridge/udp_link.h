@@ -14,6 +14,8 @@
 #include <optional>
 #include <string>
 
+#include "flatflight/bridge/link.h"
+
 namespace flatflight::bridge {
 
 struct UdpAddress {
@@ -24,22 +26,22 @@ struct UdpAddress {
 /// Parses an address as above; nullopt when it is not one.
 std::optional<UdpAddress> parse_udp_address(const std::string& url);
 
-class UdpLink {
+class UdpLink final : public Link {
  public:
   /// Throws ConfigError naming the address for a malformed one, flatflight::Error when the
   /// socket cannot be opened or bound (the message says why).
   explicit UdpLink(const std::string& url);
-  ~UdpLink();
+  ~UdpLink() override;
   UdpLink(const UdpLink&) = delete;
   UdpLink& operator=(const UdpLink&) = delete;
 
   /// Sends one datagram; false when there is no peer yet (udpin before the first datagram) or
   /// the socket would block.
-  bool send(const std::uint8_t* data, std::size_t n);
+  bool send(const std::uint8_t* data, std::size_t n) override;
   /// Receives one datagram into buffer (at most capacity bytes); 0 when none is waiting.
-  std::size_t receive(std::uint8_t* buffer, std::size_t capacity);
+  std::size_t receive(std::uint8_t* buffer, std::size_t capacity) override;
   /// Waits up to timeout_s for a datagram; true when one is waiting.
-  bool wait(double timeout_s) const;
+  bool wait(double timeout_s) const override;
   std::uint16_t local_port() const { return local_port_; }
   bool has_peer() const { return has_peer_; }
 

@@ -1,0 +1,32 @@
+#pragma once
+// A byte link to an autopilot: UDP (udp_link.h) or a serial port (serial_link.h), chosen by
+// the address's scheme as MAVSDK spells it:
+//   udpin://HOST:PORT, udpout://HOST:PORT, udp://HOST:PORT   (udp_link.h)
+//   serial:///dev/ttyACM0:921600                             (serial_link.h; baud optional)
+// Non-blocking: send and receive never wait; wait() is the one call that sleeps.
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
+
+namespace flatflight::bridge {
+
+class Link {
+ public:
+  virtual ~Link() = default;
+  /// Sends the bytes (one datagram on UDP); false when they could not all go (no peer yet, a
+  /// full socket or port buffer).
+  virtual bool send(const std::uint8_t* data, std::size_t n) = 0;
+  /// Reads what is waiting (one datagram on UDP) into buffer; 0 when nothing is.
+  virtual std::size_t receive(std::uint8_t* buffer, std::size_t capacity) = 0;
+  /// Waits up to timeout_s for bytes; true when some are waiting.
+  virtual bool wait(double timeout_s) const = 0;
+};
+
+/// Opens the link an address names. Throws ConfigError naming the address and the forms
+/// allowed for a malformed one, flatflight::Error when it cannot be opened (and why).
+/// listen = true makes a udp:// address bind (the autopilot's side) whatever its host.
+std::unique_ptr<Link> open_link(const std::string& url, bool listen = false);
+
+}  // namespace flatflight::bridge
