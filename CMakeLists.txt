@@ -67,7 +67,8 @@ add_library(flatflight_core
   src/core/controller_params.cpp
   src/core/command_limits.cpp
   src/core/validation.cpp
-  src/core/feasibility.cpp)
+  src/core/feasibility.cpp
+  src/core/flight_log.cpp)
 add_library(flatflight::core ALIAS flatflight_core)
 set_target_properties(flatflight_core PROPERTIES EXPORT_NAME core OUTPUT_NAME flatflight_core)
 target_compile_features(flatflight_core PUBLIC cxx_std_20)

@@ -369,7 +369,7 @@ py::dict step_dict(const ControlOutput& o) {
   return d;
 }
 
-py::dict log_arrays(const std::vector<sim::LogRow>& log) {
+py::dict log_arrays(const std::vector<LogRow>& log) {
   const auto n = static_cast<py::ssize_t>(log.size());
   const py::ssize_t rotors = log.empty() ? 0 : log.front().rotor_speed_radps.size();
   py::array_t<double> t(n), x_ref({n, py::ssize_t{7}}), x({n, py::ssize_t{7}}),
@@ -383,7 +383,7 @@ py::dict log_arrays(const std::vector<sim::LogRow>& log) {
        E = err.mutable_unchecked<2>();
   auto F = flags.mutable_unchecked<1>();
   for (py::ssize_t i = 0; i < n; ++i) {
-    const sim::LogRow& r = log[static_cast<std::size_t>(i)];
+    const LogRow& r = log[static_cast<std::size_t>(i)];
     T(i) = r.t_s;
     for (int k = 0; k < 7; ++k) XR(i, k) = r.x_ref(k), X(i, k) = r.x(k);
     AT(i, 0) = r.attitude.roll_rad, AT(i, 1) = r.attitude.pitch_rad, AT(i, 2) = r.attitude.yaw_rad;

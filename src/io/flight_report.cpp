@@ -68,7 +68,7 @@ std::string profile_csv(const Trajectory& trajectory, double rate_hz) {
   return out;
 }
 
-std::string flight_log_csv(const std::vector<sim::LogRow>& log) {
+std::string flight_log_csv(const std::vector<LogRow>& log) {
   std::string out =
       "t_s,pn_ref_m,pe_ref_m,pd_ref_m,vn_ref_mps,ve_ref_mps,vd_ref_mps,psi_ref_rad,"
       "pn_m,pe_m,pd_m,vn_mps,ve_mps,vd_mps,psi_rad,roll_rad,pitch_rad,p_radps,q_radps,r_radps,"
@@ -94,12 +94,12 @@ std::string flight_log_csv(const std::vector<sim::LogRow>& log) {
 }
 
 namespace {
-nlohmann::json axes(const sim::AxisStats& a) {
+nlohmann::json axes(const AxisStats& a) {
   return {{"north", a.north}, {"east", a.east}, {"down", a.down}, {"3d", a.norm3d}};
 }
 }  // namespace
 
-nlohmann::json summary_json(const sim::FlightSummary& s, const std::string& scenario,
+nlohmann::json summary_json(const FlightSummary& s, const std::string& scenario,
                             const std::string& controller, const std::string& heading,
                             bool diverged, const std::string& message) {
   nlohmann::json j;
@@ -125,7 +125,7 @@ nlohmann::json summary_json(const sim::FlightSummary& s, const std::string& scen
   return j;
 }
 
-std::string summary_table(const sim::FlightSummary& s, const std::string& title) {
+std::string summary_table(const FlightSummary& s, const std::string& title) {
   std::string out = title + "\n";
   out += fmt::format("  {:<26}{:>10}{:>10}{:>10}{:>10}\n", "position error [m]", "north", "east",
                      "down", "3d");

@@ -132,7 +132,7 @@ TEST(RunDirectory, RefusesToReplaceADirectoryItDidNotWrite) {
 }
 
 TEST(SummaryJson, HasTheDocumentedKeys) {
-  sim::FlightSummary s;
+  FlightSummary s;
   s.rms_error_m = {0.1, 0.2, 0.3, 0.4};
   const auto j = summary_json(s, "paper", "flatness", "rotating", false, "");
   for (const char* k :

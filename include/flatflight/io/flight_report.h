@@ -31,15 +31,15 @@ std::string pieces_csv(const MinSnapTrajectory& trajectory);
 std::string profile_csv(const Trajectory& trajectory, double rate_hz);
 
 /// log.csv: time, reference, true state, attitude, rates, commands, rotor speeds, errors.
-std::string flight_log_csv(const std::vector<sim::LogRow>& log);
+std::string flight_log_csv(const std::vector<LogRow>& log);
 
 /// summary.json content.
-nlohmann::json summary_json(const sim::FlightSummary& s, const std::string& scenario,
+nlohmann::json summary_json(const FlightSummary& s, const std::string& scenario,
                             const std::string& controller, const std::string& heading,
                             bool diverged, const std::string& message);
 
 /// A human-readable summary table.
-std::string summary_table(const sim::FlightSummary& s, const std::string& title);
+std::string summary_table(const FlightSummary& s, const std::string& title);
 
 /// The LQR design as text: gain, closed-loop eigenvalues, residual.
 std::string gains_text(const LqrResult& r);

@@ -9,13 +9,10 @@
 #include <string>
 #include <vector>
 
+#include "flatflight/core/flight_log.h"
 #include "flatflight/core/types.h"
 
 namespace flatflight::sim {
-
-constexpr int kMaxRotors = 8;
-/// A vector over rotors, fixed capacity (no heap).
-using RotorVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxRotors, 1>;
 
 struct Rotor {
   Vec3 position_b_m = Vec3::Zero();  ///< rotor hub in the body frame (FRD) [m]

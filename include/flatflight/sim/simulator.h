@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "flatflight/core/flight_log.h"
 #include "flatflight/core/position_controller.h"
 #include "flatflight/core/trajectory.h"
 #include "flatflight/core/vehicle_params.h"
@@ -58,51 +59,12 @@ struct SimulationParams {
   std::string validate() const;
 };
 
-/// One logged sample at the control rate.
-struct LogRow {
-  double t_s = 0.0;
-  ControlState x_ref = ControlState::Zero();  ///< reference (p, v, psi wrapped)
-  ControlState x = ControlState::Zero();      ///< true state (p, v, psi wrapped)
-  EulerAngles attitude;                       ///< true attitude
-  Vec3 omega_b_radps = Vec3::Zero();
-  Command command;
-  RotorVector rotor_speed_radps;
-  Vec4 error = Vec4::Zero();  ///< (north, east, down [m], heading [rad]) true minus reference
-  std::uint32_t flags = 0;
-  bool mixer_saturated = false;
-};
-
-struct AxisStats {
-  double north = 0.0, east = 0.0, down = 0.0, norm3d = 0.0;
-};
-
-struct FlightSummary {
-  double metrics_start_s = 0.0;  ///< the statistics below (but the whole-flight maxima) start here
-  AxisStats rms_error_m;
-  AxisStats max_abs_error_m;
-  /// Largest error from t = 0 on: the start transient the settled statistics leave out.
-  AxisStats max_abs_error_whole_flight_m;
-  double rms_heading_error_rad = 0.0;
-  double max_abs_heading_error_rad = 0.0;
-  double max_speed_mps = 0.0;
-  double max_tilt_rad = 0.0;
-  double thrust_min_N = 0.0, thrust_max_N = 0.0;
-  double saturated_fraction = 0.0;  ///< fraction of control steps with any command saturation
-  double wall_time_s = 0.0;
-  double realtime_factor = 0.0;
-  double flown_s = 0.0;
-  std::size_t samples = 0;  ///< samples counted in the statistics
-};
-
 struct FlightResult {
   std::vector<LogRow> log;
   FlightSummary summary;
   bool diverged = false;
   std::string message;  ///< why the flight stopped early (empty when it completed)
 };
-
-/// Statistics of the log rows with t >= metrics_start_s, and the whole-flight maxima.
-FlightSummary summarize(const std::vector<LogRow>& log, double metrics_start_s);
 
 class Simulator {
  public:
