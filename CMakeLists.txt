@@ -126,6 +126,22 @@ set_target_properties(flatflight_bridge PROPERTIES EXPORT_NAME bridge OUTPUT_NAM
 target_link_libraries(flatflight_bridge PUBLIC flatflight_core)
 flatflight_warnings(flatflight_bridge)
 
+# --- flatflight::offboard: the offboard program's logic (telemetry, mission, failsafes) -------
+add_library(flatflight_offboard src/offboard/offboard_params.cpp src/offboard/mission.cpp
+  src/offboard/telemetry.cpp src/offboard/offboard_client.cpp)
+add_library(flatflight::offboard ALIAS flatflight_offboard)
+set_target_properties(flatflight_offboard PROPERTIES EXPORT_NAME offboard
+                                                     OUTPUT_NAME flatflight_offboard)
+target_link_libraries(flatflight_offboard PUBLIC flatflight_bridge flatflight_planning)
+flatflight_warnings(flatflight_offboard)
+
+# --- flatflight::sitl: the simulator as a MAVLink vehicle with PX4's offboard semantics ------
+add_library(flatflight_sitl src/sitl/simulated_autopilot.cpp)
+add_library(flatflight::sitl ALIAS flatflight_sitl)
+set_target_properties(flatflight_sitl PROPERTIES EXPORT_NAME sitl OUTPUT_NAME flatflight_sitl)
+target_link_libraries(flatflight_sitl PUBLIC flatflight_bridge flatflight_sim)
+flatflight_warnings(flatflight_sitl)
+
 # --- flatflight::io: configuration and file formats -------------------------------------------
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
@@ -138,14 +154,15 @@ add_library(flatflight_io
   src/io/benchmark_suite.cpp)
 add_library(flatflight::io ALIAS flatflight_io)
 set_target_properties(flatflight_io PROPERTIES EXPORT_NAME io OUTPUT_NAME flatflight_io)
-target_link_libraries(flatflight_io PUBLIC flatflight_sim flatflight_planning nlohmann_json::nlohmann_json
+target_link_libraries(flatflight_io PUBLIC flatflight_sim flatflight_planning flatflight_offboard
+                                     nlohmann_json::nlohmann_json
                                      PRIVATE yaml-cpp fmt::fmt)
 flatflight_warnings(flatflight_io)
 
 if(FLATFLIGHT_BUILD_APP)
   find_package(CLI11 CONFIG REQUIRED)
-  add_executable(flatflight app/main.cpp app/commands.cpp)
-  target_link_libraries(flatflight PRIVATE flatflight_io CLI11::CLI11 fmt::fmt)
+  add_executable(flatflight app/main.cpp app/commands.cpp app/link_commands.cpp)
+  target_link_libraries(flatflight PRIVATE flatflight_io flatflight_sitl CLI11::CLI11 fmt::fmt)
   set(FLATFLIGHT_PYTHON "/usr/bin/python3" CACHE FILEPATH "Python interpreter with numpy")
   target_compile_definitions(flatflight PRIVATE
     FLATFLIGHT_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/python/flatflight_plot.py"
@@ -176,7 +193,8 @@ endif()
 
 # --- install and package config so that find_package(flatflight) works -------------------------
 include(CMakePackageConfigHelpers)
-install(TARGETS flatflight_core flatflight_planning flatflight_sim flatflight_bridge flatflight_io EXPORT flatflightTargets
+install(TARGETS flatflight_core flatflight_planning flatflight_sim flatflight_bridge
+  flatflight_offboard flatflight_sitl flatflight_io EXPORT flatflightTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/flatflight DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

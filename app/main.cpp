@@ -6,6 +6,7 @@
 
 #include "commands.h"
 #include "flatflight/core/errors.h"
+#include "link_commands.h"
 
 int main(int argc, char** argv) {
   using namespace flatflight::app;
@@ -75,6 +76,43 @@ int main(int argc, char** argv) {
                       "fly a benchmark suite instead (aggressive: racer_5in at 10-11 m/s, 2 g, "
                       "every command mode and the baselines)");
 
+  OffboardOptions offboard_opt;
+  auto* offboard = app.add_subcommand(
+      "offboard", "fly the configured trajectory on a PX4 or ArduPilot vehicle over MAVLink");
+  add_common(offboard);
+  offboard
+      ->add_option("--connect", offboard_opt.connect,
+                   "the autopilot: udp://HOST:PORT, udpin://, udpout://, serial:///DEV:BAUD")
+      ->capture_default_str();
+  offboard->add_flag("--arm", offboard_opt.arm, "arm the vehicle (otherwise the pilot arms it)");
+  offboard->add_option("--out", offboard_opt.out_dir, "output directory")->capture_default_str();
+
+  SitlOptions sitl_opt;
+  auto* sitl = app.add_subcommand(
+      "sitl", "run the simulator as a MAVLink vehicle with PX4's offboard semantics");
+  add_common(sitl);
+  sitl->add_option("--listen", sitl_opt.listen, "bind here: udp://HOST:PORT or serial:///DEV")
+      ->capture_default_str();
+  sitl->add_option("--speed", sitl_opt.speed, "simulated seconds per wall-clock second")
+      ->capture_default_str();
+  sitl->add_option("--duration", sitl_opt.duration_s, "stop after this simulated time [s]")
+      ->capture_default_str();
+  sitl->add_option("--drop", sitl_opt.drop_fraction,
+                   "fraction of datagrams dropped, received and sent (seeded by simulation.seed)")
+      ->capture_default_str();
+  sitl->add_option("--setpoint-timeout", sitl_opt.setpoint_timeout_s,
+                   "offboard setpoints older than this start the failsafe [s] (PX4 COM_OF_LOSS_T)")
+      ->capture_default_str();
+  sitl->add_option("--failsafe", sitl_opt.failsafe, "failsafe mode: hold or land")
+      ->capture_default_str();
+  sitl->add_option("--thrust-curve", sitl_opt.thrust_curve_factor,
+                   "the vehicle's thrust curve factor (PX4 THR_MDL_FAC)")
+      ->capture_default_str();
+  sitl->add_option("--spawn", sitl_opt.spawn, "where it stands on the ground: N,E,D [m]")
+      ->capture_default_str();
+  sitl->add_option("--out", sitl_opt.out_dir,
+                   "write truth.csv (the true state at 100 Hz) and events.txt here at the end");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -93,6 +131,8 @@ int main(int argc, char** argv) {
       return run_suite(common, *compare_suite, compare_out);
     }
     if (*compare) return run_compare(common, compare_out, compare_plot);
+    if (*offboard) return run_offboard(common, offboard_opt);
+    if (*sitl) return run_sitl(common, sitl_opt);
   } catch (const flatflight::Error& e) {
     std::cerr << "flatflight: error: " << e.what() << "\n";
     return 1;

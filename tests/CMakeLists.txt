@@ -43,6 +43,8 @@ flatflight_test(bridge_tests bridge/mavlink_attitude_target_test.cpp bridge/mavl
   bridge/frame_adapters_test.cpp bridge/thrust_model_test.cpp bridge/udp_link_test.cpp
   bridge/autopilot_dialect_test.cpp bridge/serial_link_test.cpp)
 target_link_libraries(bridge_tests PRIVATE flatflight_bridge)
+flatflight_test(offboard_tests offboard/offboard_client_test.cpp sitl/simulated_autopilot_test.cpp)
+target_link_libraries(offboard_tests PRIVATE flatflight_offboard flatflight_sitl)
 # Cross-check against an independent MAVLink implementation (npm node-mavlink, installed by
 # scripts/install-deps.sh into tests/bridge/peer/node_modules).
 add_executable(mavlink_peer_tool bridge/mavlink_peer_tool.cpp)
@@ -59,6 +61,13 @@ endif()
 if(FLATFLIGHT_BUILD_APP)
   add_test(NAME cli_tests COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh
                                   $<TARGET_FILE:flatflight>)
+  # `flatflight sitl` and `flatflight offboard` as two processes over loopback UDP.
+  foreach(case nominal drop offboard_killed telemetry_stopped)
+    add_test(NAME offboard_e2e_${case}
+      COMMAND ${FLATFLIGHT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/offboard/offboard_e2e_test.py
+              $<TARGET_FILE:flatflight> ${case})
+    set_tests_properties(offboard_e2e_${case} PROPERTIES TIMEOUT 180 LABELS e2e)
+  endforeach()
 endif()
 
 add_test(NAME install_and_find_package

@@ -594,6 +594,64 @@ void parse_simulation(Section s, sim::SimulationParams& p, const TrajectoryConfi
     check(problem, "simulation.");
 }
 
+// The link section's numbers: one table for parsing and for dump_config.
+struct LinkNumber {
+  const char* key;
+  double& (*field)(offboard::OffboardParams&);
+};
+const LinkNumber kLinkNumbers[] = {
+    {"telemetry_rate_hz",
+     [](offboard::OffboardParams& p) -> double& { return p.telemetry_rate_hz; }},
+    {"telemetry_timeout_s",
+     [](offboard::OffboardParams& p) -> double& { return p.telemetry_timeout_s; }},
+    {"connect_timeout_s",
+     [](offboard::OffboardParams& p) -> double& { return p.connect_timeout_s; }},
+    {"stream_before_mode_s",
+     [](offboard::OffboardParams& p) -> double& { return p.stream_before_mode_s; }},
+    {"command_timeout_s",
+     [](offboard::OffboardParams& p) -> double& { return p.command_timeout_s; }},
+    {"arm_wait_s", [](offboard::OffboardParams& p) -> double& { return p.arm_wait_s; }},
+    {"max_start_distance_m",
+     [](offboard::OffboardParams& p) -> double& { return p.max_start_distance_m; }},
+    {"ramp_speed_mps", [](offboard::OffboardParams& p) -> double& { return p.ramp.max_speed_mps; }},
+    {"ramp_accel_mps2",
+     [](offboard::OffboardParams& p) -> double& { return p.ramp.max_accel_mps2; }},
+    {"ramp_yaw_rate_radps",
+     [](offboard::OffboardParams& p) -> double& { return p.ramp.max_yaw_rate_radps; }},
+    {"hold_s", [](offboard::OffboardParams& p) -> double& { return p.hold_s; }},
+    {"max_position_error_m",
+     [](offboard::OffboardParams& p) -> double& { return p.max_position_error_m; }},
+};
+
+bridge::FlightMode parse_hand_over_mode(Section& s, const std::string& k, bridge::FlightMode m) {
+  std::string t = bridge::to_string(m);
+  s.text(k, t);
+  if (t == "hold") return bridge::FlightMode::kHold;
+  if (t == "land") return bridge::FlightMode::kLand;
+  fail(s.key(k), t, "use hold or land");
+}
+
+void parse_link(Section s, offboard::OffboardParams& p) {
+  std::string autopilot = bridge::to_string(p.autopilot);
+  s.text("autopilot", autopilot);
+  const auto a = bridge::parse_autopilot(autopilot);
+  if (!a) fail(s.key("autopilot"), autopilot, "use px4 or ardupilot");
+  p.autopilot = *a;
+  for (const LinkNumber& n : kLinkNumbers) s.number(n.key, n.field(p));
+  p.end_mode = parse_hand_over_mode(s, "end", p.end_mode);
+  p.failsafe_mode = parse_hand_over_mode(s, "failsafe", p.failsafe_mode);
+  s.boolean("hover_estimator", p.hover_estimator);
+  Section t = s.sub("thrust");
+  if (t.has("hover_throttle") && scalar_text(t.raw("hover_throttle")) != "auto") {
+    t.number("hover_throttle", p.thrust.hover_throttle);
+    p.hover_throttle_auto = false;
+  }
+  t.number("curve_factor", p.thrust.curve_factor);
+  t.finish();
+  s.finish();
+  check(p.validate(), "link.");
+}
+
 // Sets root[a][b]...[z] = value, creating sections on the way.
 void set_path(YAML::Node node, const std::vector<std::string>& parts, std::size_t i,
               const YAML::Node& value, const std::string& full) {
@@ -713,6 +771,7 @@ Config parse_config_tree(const std::string& text, const std::vector<std::string>
         c.scenario.motion_capture.enabled ? c.scenario.motion_capture.latency_s : 0.0;
   plan_trajectory(c);
   parse_simulation(top.sub("simulation"), c.simulation, c.trajectory);
+  parse_link(top.sub("link"), c.link);
   Section ref = top.sub("reference");
   ref.number("rate_hz", c.reference.rate_hz);
   ref.number("duration_s", c.reference.duration_s);
@@ -1094,6 +1153,20 @@ std::string dump_config(const Config& c) {
   emit(e, "divergence_limit_m", s.divergence_limit_m);
   emit(e, "force", s.force);
   e << YAML::EndMap;
+  offboard::OffboardParams link = c.link;
+  e << YAML::Key << "link" << YAML::Value << YAML::BeginMap;
+  emit(e, "autopilot", std::string(bridge::to_string(link.autopilot)));
+  for (const LinkNumber& n : kLinkNumbers) emit(e, n.key, n.field(link));
+  emit(e, "end", std::string(bridge::to_string(link.end_mode)));
+  emit(e, "failsafe", std::string(bridge::to_string(link.failsafe_mode)));
+  emit(e, "hover_estimator", link.hover_estimator);
+  e << YAML::Key << "thrust" << YAML::Value << YAML::BeginMap;
+  if (link.hover_throttle_auto)
+    emit(e, "hover_throttle", std::string("auto"));
+  else
+    emit(e, "hover_throttle", link.thrust.hover_throttle);
+  emit(e, "curve_factor", link.thrust.curve_factor);
+  e << YAML::EndMap << YAML::EndMap;
   e << YAML::Key << "reference" << YAML::Value << YAML::BeginMap;
   emit(e, "rate_hz", c.reference.rate_hz);
   emit(e, "duration_s", c.reference.duration_s);

@@ -1,7 +1,7 @@
 #pragma once
 // The YAML configuration: sections vehicle, trajectory, controller, scenario, environment,
-// simulation and reference. Every value is validated; an unknown key is an error; any value can
-// be overridden by "section.key=value" strings (the command line's --set). The keys are listed
+// simulation, reference and link. Every value is validated; an unknown key is an error; any value
+// can be overridden by "section.key=value" strings (the command line's --set). The keys are listed
 // in the README, "Configuration".
 
 #include <functional>
@@ -15,6 +15,7 @@
 #include "flatflight/core/pid_controller.h"
 #include "flatflight/core/position_controller.h"
 #include "flatflight/core/trajectories.h"
+#include "flatflight/offboard/offboard_params.h"
 #include "flatflight/planning/min_snap_trajectory.h"
 #include "flatflight/planning/waypoint_planner.h"
 #include "flatflight/sim/scenario.h"
@@ -86,6 +87,8 @@ struct Config {
   sim::ScenarioParams scenario = sim::scenario_preset("paper");
   sim::SimulationParams simulation;
   ReferenceConfig reference;
+  /// `flatflight offboard`: the MAVLink link to the autopilot (offboard_params.h).
+  offboard::OffboardParams link;
 };
 
 /// What differs between the commands when the user says nothing.

@@ -1,0 +1,290 @@
+#include "link_commands.h"
+
+#include <fmt/format.h>
+#include <signal.h>
+
+#include <chrono>
+#include <csignal>
+#include <iostream>
+#include <random>
+#include <sstream>
+#include <thread>
+#include <vector>
+
+#include "flatflight/bridge/link.h"
+#include "flatflight/bridge/mavlink_frame.h"
+#include "flatflight/bridge/udp_link.h"
+#include "flatflight/core/errors.h"
+#include "flatflight/core/rotation.h"
+#include "flatflight/io/config.h"
+#include "flatflight/io/flight_report.h"
+#include "flatflight/io/output_file.h"
+#include "flatflight/offboard/offboard_client.h"
+#include "flatflight/sitl/simulated_autopilot.h"
+
+namespace flatflight::app {
+namespace {
+
+volatile std::sig_atomic_t g_stop = 0;
+extern "C" void on_stop_signal(int) { g_stop = 1; }
+
+// SIGINT and SIGTERM set a flag for the loop instead of ending the program (restored after).
+class StopSignals {
+ public:
+  StopSignals() {
+    g_stop = 0;
+    struct sigaction sa {};
+    sa.sa_handler = on_stop_signal;
+    sigemptyset(&sa.sa_mask);
+    ::sigaction(SIGINT, &sa, &previous_[0]);
+    ::sigaction(SIGTERM, &sa, &previous_[1]);
+  }
+  ~StopSignals() {
+    ::sigaction(SIGINT, &previous_[0], nullptr);
+    ::sigaction(SIGTERM, &previous_[1], nullptr);
+  }
+  bool stopped() const { return g_stop != 0; }
+
+ private:
+  struct sigaction previous_[2];
+};
+
+double wall_s() {
+  using namespace std::chrono;
+  return duration<double>(steady_clock::now().time_since_epoch()).count();
+}
+
+// Frames and sends each message as its own datagram (as PX4 and MAVSDK do).
+class Sender {
+ public:
+  Sender(bridge::Link& link, std::uint8_t sys, std::uint8_t comp)
+      : link_(link), writer_(sys, comp) {}
+  void send(const std::vector<bridge::Payload>& out, const std::function<bool()>& drop = {}) {
+    std::uint8_t frame[bridge::kMaxFrameBytes];
+    for (const bridge::Payload& p : out) {
+      const std::size_t n = bridge::write(writer_, p, frame);
+      if (drop && drop()) continue;
+      link_.send(frame, n);
+    }
+  }
+
+ private:
+  bridge::Link& link_;
+  bridge::FrameWriter writer_;
+};
+
+Vec3 parse_spawn(const std::string& s) {
+  Vec3 v;
+  std::stringstream ss(s);
+  std::string part;
+  int i = 0;
+  while (std::getline(ss, part, ',')) {
+    if (i >= 3) break;
+    try {
+      std::size_t used = 0;
+      v(i) = std::stod(part, &used);
+      if (used != part.size() || !std::isfinite(v(i))) throw std::invalid_argument(part);
+    } catch (const std::exception&) {
+      i = -1;
+      break;
+    }
+    ++i;
+  }
+  if (i != 3)
+    throw ConfigError("--spawn = '" + s.substr(0, 80) +
+                      "' is not allowed: give N,E,D in metres, e.g. 0,0,0");
+  return v;
+}
+
+}  // namespace
+
+int run_offboard(const CommonOptions& o, const OffboardOptions& opt) {
+  const io::Config c = io::load_config(o.config_paths, o.overrides);
+  { io::RunDirectory probe(opt.out_dir); }  // refuses a directory it may not replace, first
+  const auto trajectory = io::make_trajectory(c.trajectory);
+  const VehicleParams believed = c.vehicle.controller_view(c.scenario.mismatch);
+  offboard::OffboardClient client(
+      c.link, believed, [&](const Trajectory& t) { return io::make_controller(c, t); }, *trajectory,
+      c.simulation.duration_s, opt.arm);
+  auto link = bridge::open_link(opt.connect);
+  Sender sender(*link, c.link.system_id, c.link.component_id);
+  bridge::MavlinkParser parser;
+  std::vector<bridge::MavlinkFrame> frames;
+  std::vector<bridge::Payload> out;
+  std::uint8_t rx[4096];
+  StopSignals signals;
+  const double wall_start = wall_s();
+  offboard::Phase shown = client.phase();
+  std::cout << "offboard: " << opt.connect << ", " << bridge::to_string(c.link.autopilot)
+            << (opt.arm ? ", arming" : ", the pilot arms") << "\n"
+            << std::flush;
+  while (!client.finished()) {
+    const double now = wall_s();
+    if (signals.stopped()) client.interrupt(now, out);
+    client.on_tick(now, out);
+    if (link->wait(0.002)) {
+      for (std::size_t n; (n = link->receive(rx, sizeof rx)) > 0;) {
+        frames.clear();
+        parser.push(rx, n, frames);
+        for (const auto& f : frames) client.on_frame(f, wall_s(), out);
+      }
+    }
+    sender.send(out);
+    out.clear();
+    if (client.phase() != shown) {
+      shown = client.phase();
+      std::cout << "offboard: " << offboard::to_string(shown) << "\n" << std::flush;
+    }
+  }
+  sender.send(out);
+  const int code = client.exit_code();
+  (code == 0 ? std::cout : std::cerr) << "offboard: " << client.message() << "\n";
+  if (!client.mission()) return code;  // nothing flown, nothing written
+  io::RunDirectory dir(opt.out_dir);
+  const offboard::Mission& m = *client.mission();
+  FlightSummary s = client.trajectory_summary(c.simulation.metrics_start_s);
+  s.flown_s = client.log().empty() ? 0.0 : client.log().back().t_s;
+  s.wall_time_s = wall_s() - wall_start;
+  s.realtime_factor = s.flown_s / std::max(s.wall_time_s, 1e-9);
+  dir.write("log.csv", io::flight_log_csv(client.log()));
+  auto j = io::summary_json(s, "offboard " + opt.connect, io::to_string(c.controller.type),
+                            to_string(c.trajectory.heading().mode), code != 0, client.message());
+  const offboard::ClientStats& st = client.stats();
+  j["offboard"] = {{"exit_code", code},
+                   {"vehicle_t0_s", client.vehicle_t0_s()},
+                   {"ramp_s", m.ramp_s()},
+                   {"trajectory_start_s", m.trajectory_start_s()},
+                   {"trajectory_end_s", m.trajectory_end_s()},
+                   {"brake_s", m.brake_s()},
+                   {"states", st.states},
+                   {"setpoints", st.setpoints},
+                   {"throttle_clamped", st.throttle_clamped},
+                   {"throttle_invalid", st.throttle_invalid},
+                   {"timesync_replies", st.timesync_replies},
+                   {"max_rtt_s", st.max_rtt_s},
+                   {"hover_throttle", st.hover_throttle},
+                   {"parser_bad_checksum", parser.stats().bad_checksum}};
+  dir.write("summary.json", j.dump(2) + "\n");
+  dir.write("config.yaml", io::dump_config(c));
+  dir.commit();
+  std::cout << io::summary_table(
+      s,
+      fmt::format("offboard flight: errors against the reported state, trajectory from {:.2f} "
+                  "s on the mission's clock (errors from {:.2f} s)",
+                  m.trajectory_start_s(), m.trajectory_start_s() + c.simulation.metrics_start_s));
+  std::cout << "wrote " << opt.out_dir << "/log.csv, summary.json, config.yaml\n";
+  return code;
+}
+
+int run_sitl(const CommonOptions& o, const SitlOptions& opt) {
+  const io::Config c = io::load_config(o.config_paths, o.overrides);
+  if (!(opt.speed > 0.0 && opt.speed <= 100.0))
+    throw ConfigError("--speed = " + std::to_string(opt.speed) +
+                      " is not allowed: must be in (0, 100]");
+  if (!(opt.drop_fraction >= 0.0 && opt.drop_fraction < 1.0))
+    throw ConfigError("--drop = " + std::to_string(opt.drop_fraction) +
+                      " is not allowed: must be in [0, 1)");
+  if (!(opt.duration_s > 0.0 && opt.duration_s <= 1800.0))
+    throw ConfigError("--duration = " + std::to_string(opt.duration_s) +
+                      " is not allowed: must be in (0, 1800] s");
+  sitl::SitlParams p;
+  p.spawn_ned_m = parse_spawn(opt.spawn);
+  p.setpoint_timeout_s = opt.setpoint_timeout_s;
+  p.thrust_curve_factor = opt.thrust_curve_factor;
+  if (opt.failsafe == "hold")
+    p.failsafe_mode = bridge::FlightMode::kHold;
+  else if (opt.failsafe == "land")
+    p.failsafe_mode = bridge::FlightMode::kLand;
+  else
+    throw ConfigError("--failsafe = '" + opt.failsafe.substr(0, 40) +
+                      "' is not allowed: use hold or land");
+  sim::SimulationParams simulation = c.simulation;
+  simulation.duration_s = opt.duration_s;
+  if (opt.out_dir) {
+    io::RunDirectory probe(*opt.out_dir);  // refuses a directory it may not replace, first
+  }
+  sitl::SimulatedAutopilot autopilot(c.vehicle, c.scenario, simulation, p);
+  auto link = bridge::open_link(opt.listen, true);
+  std::string where = opt.listen;
+  if (auto* udp = dynamic_cast<bridge::UdpLink*>(link.get()))
+    where = fmt::format("udp port {}", udp->local_port());
+  std::cout << fmt::format(
+                   "sitl: listening on {} ({}); vehicle {}, scenario {}, speed x{}, drop {}", where,
+                   opt.listen, c.vehicle.preset, c.scenario.name, opt.speed, opt.drop_fraction)
+            << "\n"
+            << std::flush;
+  Sender sender(*link, p.system_id, p.component_id);
+  std::mt19937_64 rng(c.simulation.seed ^ 0xD1B54A32D192ED03ull);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  const auto drop = [&] { return opt.drop_fraction > 0.0 && uniform(rng) < opt.drop_fraction; };
+  bridge::MavlinkParser parser;
+  std::vector<bridge::MavlinkFrame> frames;
+  std::vector<bridge::Payload> out;
+  std::uint8_t rx[4096];
+  StopSignals signals;
+  const double start = wall_s();
+  std::size_t dropped_in = 0;
+  std::string truth =
+      "t_s,p_n_m,p_e_m,p_d_m,v_n_mps,v_e_mps,v_d_mps,roll_rad,pitch_rad,yaw_rad,armed,mode\n";
+  std::string events;
+  const long truth_every = std::max(1L, std::lround(0.01 / autopilot.tick_s()));
+  long ticks = 0;
+  while (!signals.stopped() && !autopilot.done()) {
+    // Take in what arrived until this tick is due in wall time, then fly the tick.
+    const double due = start + autopilot.t_s() / opt.speed;
+    for (;;) {
+      const double wait = due - wall_s();
+      if (!link->wait(std::max(0.0, wait))) {
+        if (wall_s() >= due) break;
+        continue;
+      }
+      for (std::size_t n; (n = link->receive(rx, sizeof rx)) > 0;) {
+        if (drop()) {
+          ++dropped_in;
+          continue;
+        }
+        frames.clear();
+        parser.push(rx, n, frames);
+        for (const auto& f : frames) autopilot.on_frame(f, out);
+      }
+      if (wall_s() >= due) break;
+    }
+    if (opt.out_dir && ticks++ % truth_every == 0) {
+      const auto& ss = autopilot.session();
+      const EulerAngles e = euler_from_rotation(ss.true_q_ib().toRotationMatrix());
+      const Vec3& pt = ss.true_p_ned_m();
+      const Vec3& vt = ss.true_v_ned_mps();
+      truth += fmt::format(
+          "{:.4f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{},{}\n",
+          autopilot.t_s(), pt.x(), pt.y(), pt.z(), vt.x(), vt.y(), vt.z(), e.roll_rad, e.pitch_rad,
+          e.yaw_rad, autopilot.armed() ? 1 : 0, bridge::to_string(autopilot.mode()));
+    }
+    autopilot.step(out);
+    sender.send(out, drop);
+    out.clear();
+    for (const sitl::SitlEvent& e : autopilot.events()) {
+      const std::string line = fmt::format("sitl: t={:.3f} s: {}", e.t_s, e.text);
+      std::cout << line << "\n";
+      events += line + "\n";
+    }
+    if (!autopilot.events().empty()) std::cout << std::flush;
+    autopilot.events().clear();
+  }
+  const auto& s = autopilot.session();
+  std::cout << fmt::format(
+                   "sitl: stopped at t={:.3f} s; setpoints received {}, rejected {}, datagrams "
+                   "dropped in {}; vehicle at ({:.3f}, {:.3f}, {:.3f}) NED, {}, {}",
+                   autopilot.t_s(), autopilot.setpoints_received(), autopilot.setpoints_rejected(),
+                   dropped_in, s.true_p_ned_m().x(), s.true_p_ned_m().y(), s.true_p_ned_m().z(),
+                   autopilot.armed() ? "armed" : "disarmed", bridge::to_string(autopilot.mode()))
+            << "\n";
+  if (opt.out_dir) {
+    io::RunDirectory dir(*opt.out_dir);
+    dir.write("truth.csv", truth);
+    dir.write("events.txt", events);
+    dir.commit();
+  }
+  return 0;
+}
+
+}  // namespace flatflight::app

@@ -1,0 +1,37 @@
+#pragma once
+// `flatflight offboard` and `flatflight sitl`: the MAVLink link to an autopilot and the
+// simulated autopilot on the other end (docs/offboard.md).
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "commands.h"
+
+namespace flatflight::app {
+
+struct OffboardOptions {
+  std::string connect = "udp://127.0.0.1:14540";
+  bool arm = false;
+  std::string out_dir = "out/offboard";
+};
+/// Flies the configured trajectory on the autopilot at `connect`; writes log.csv,
+/// summary.json and config.yaml. Exit 0 done, 1 refused or bad input, 4 failsafe.
+int run_offboard(const CommonOptions& o, const OffboardOptions& opt);
+
+struct SitlOptions {
+  std::string listen = "udp://127.0.0.1:14540";
+  double speed = 1.0;          ///< simulated seconds per wall second
+  double duration_s = 600.0;   ///< simulated time after which it stops
+  double drop_fraction = 0.0;  ///< of datagrams, in and out
+  double setpoint_timeout_s = 1.0;
+  std::string failsafe = "hold";
+  double thrust_curve_factor = 0.0;
+  std::string spawn = "0,0,0";  ///< N,E,D [m], on the ground
+  /// Where truth.csv (the true state at 100 Hz, its clock the telemetry's) and events.txt go.
+  std::optional<std::string> out_dir;
+};
+/// Runs the simulated autopilot until SIGINT/SIGTERM or duration_s; prints its events.
+int run_sitl(const CommonOptions& o, const SitlOptions& opt);
+
+}  // namespace flatflight::app

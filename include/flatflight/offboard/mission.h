@@ -1,0 +1,45 @@
+#pragma once
+// The whole flight the offboard program flies, as one trajectory on its own clock (t = 0 when
+// the vehicle, armed and in offboard mode, starts to move):
+//
+//   [0, ramp_s)                    ramp: a StateJoin from rest at the vehicle's position and
+//                                  heading to the trajectory's start state (p, v, a, j, psi)
+//   [ramp_s, ramp_s + duration_s)  the trajectory, its heading shifted by whole turns so that
+//                                  it continues the ramp's
+//   [.., .. + brake_s)             brake: a StateJoin from the trajectory's end state to rest
+//   [end_s - hold_s, end_s]        hold at the stopping point
+//
+// Ramp and brake take the shortest times within the ramp limits (join_time_s); the brake
+// stops at p_end + v_end brake_s / 2, where an even deceleration from v_end would.
+
+#include <memory>
+
+#include "flatflight/core/trajectory.h"
+#include "flatflight/planning/state_join.h"
+
+namespace flatflight::offboard {
+
+class Mission final : public Trajectory {
+ public:
+  /// trajectory must outlive the mission. start: the vehicle at rest (its velocity and
+  /// derivatives are ignored). Precondition: duration_s > 0, hold_s >= 0.
+  Mission(const Trajectory& trajectory, double duration_s, const FlatOutput& start,
+          const JoinLimits& limits, double hold_s);
+  FlatOutput sample(double t_s) const override;
+  double period_s() const override { return 0.0; }
+  double ramp_s() const { return ramp_->duration_s(); }
+  double duration_s() const { return duration_s_; }
+  double brake_s() const { return brake_->duration_s(); }
+  /// When the trajectory starts and ends on the mission's clock [s].
+  double trajectory_start_s() const { return ramp_s(); }
+  double trajectory_end_s() const { return ramp_s() + duration_s_; }
+  double end_s() const { return trajectory_end_s() + brake_s() + hold_s_; }
+
+ private:
+  const Trajectory& trajectory_;
+  double duration_s_, hold_s_;
+  double psi_offset_ = 0.0;
+  std::unique_ptr<StateJoin> ramp_, brake_;
+};
+
+}  // namespace flatflight::offboard

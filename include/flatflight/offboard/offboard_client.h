@@ -1,0 +1,136 @@
+#pragma once
+// The offboard program's logic without its sockets: frames and clock ticks in, messages out.
+// `flatflight offboard` runs it over a Link; the tests and the benchmark drive it directly.
+//
+// Phases (each waits for the autopilot's heartbeat to confirm; a state message is one control
+// step, the autopilot's own clock timing the controller):
+//   connecting  HEARTBEAT at 1 Hz, telemetry requested (SET_MESSAGE_INTERVAL, repeated) until
+//               the autopilot's heartbeat and a finite state have come
+//   streaming   setpoints holding the vehicle where it is, for stream_before_mode_s
+//   switching   DO_SET_MODE offboard (PX4 OFFBOARD / ArduPilot GUIDED), repeated every 0.5 s
+//   arming      with --arm, ARM (repeated); without it, waits arm_wait_s for the pilot
+//   flying      the Mission (mission.h): ramp, trajectory, brake, hold, by the flatness
+//               controller; refused before it starts when the start is too far or infeasible
+//   handover    DO_SET_MODE end_mode (hold or land), setpoints still streaming until it shows
+// Failsafes: no state for telemetry_timeout_s (wall clock) from streaming on, a position error
+// beyond max_position_error_m, interrupt() (Ctrl-C): DO_SET_MODE failsafe_mode is sent, the
+// setpoints stop, exit code kExitFailsafe. The autopilot leaving offboard mode or disarming
+// while flying (the pilot took over) ends the same way without the mode request.
+//
+// Thrust goes out through the thrust curve (bridge/thrust_model.h) with, when enabled, the
+// hover throttle estimated from the vertical acceleration (velocity differences over 50 ms).
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "flatflight/bridge/autopilot_dialect.h"
+#include "flatflight/bridge/mavlink_messages.h"
+#include "flatflight/core/flight_log.h"
+#include "flatflight/core/position_controller.h"
+#include "flatflight/core/vehicle_params.h"
+#include "flatflight/offboard/mission.h"
+#include "flatflight/offboard/offboard_params.h"
+#include "flatflight/offboard/telemetry.h"
+
+namespace flatflight::offboard {
+
+enum class Phase { kConnecting, kStreaming, kSwitching, kArming, kFlying, kHandover, kDone };
+const char* to_string(Phase p);
+
+/// Exit codes of `flatflight offboard` beyond 0 (done) and 1 (refused: an error message).
+constexpr int kExitFailsafe = 4;
+
+using Outbox = std::vector<bridge::Payload>;
+
+struct ClientStats {
+  std::size_t states = 0;     ///< state messages decoded
+  std::size_t setpoints = 0;  ///< SET_ATTITUDE_TARGET sent
+  std::size_t throttle_clamped = 0, throttle_invalid = 0;
+  std::size_t timesync_replies = 0;
+  double last_rtt_s = 0.0;  ///< round trip of the last TIMESYNC
+  double max_rtt_s = 0.0;
+  double hover_throttle = 0.0;  ///< the thrust curve's hover throttle now
+};
+
+class OffboardClient {
+ public:
+  using ControllerFactory = std::function<std::unique_ptr<PositionController>(const Trajectory&)>;
+  /// trajectory: flown for duration_s after the ramp (must outlive the client). vehicle: as
+  /// the controller believes it (for the thrust curve and the feasibility check). arm: send
+  /// ARM. Throws ConfigError for invalid params.
+  OffboardClient(const OffboardParams& params, const VehicleParams& vehicle,
+                 ControllerFactory make_controller, const Trajectory& trajectory, double duration_s,
+                 bool arm);
+
+  /// One frame from the link; now_s: the wall clock [s].
+  void on_frame(const bridge::MavlinkFrame& frame, double now_s, Outbox& out);
+  /// The clock: call at least every 10 ms (heartbeat, repeats, timeouts).
+  void on_tick(double now_s, Outbox& out);
+  /// Ctrl-C: failsafe.
+  void interrupt(double now_s, Outbox& out);
+
+  Phase phase() const { return phase_; }
+  bool finished() const { return phase_ == Phase::kDone; }
+  /// 0, 1 (refused before the flight) or kExitFailsafe; meaningful once finished().
+  int exit_code() const { return exit_code_; }
+  /// What happened (why it stopped, or "done").
+  const std::string& message() const { return message_; }
+  /// Every control step from the start of the ramp, on the mission's clock; errors against
+  /// the reported (measured) state.
+  const std::vector<LogRow>& log() const { return log_; }
+  /// The mission, once flying began (nullptr before).
+  const Mission* mission() const { return mission_.get(); }
+  /// The autopilot's clock at the mission's t = 0 [s] (its telemetry's time base).
+  double vehicle_t0_s() const { return vehicle_t0_; }
+  /// Statistics of the trajectory part of the log (from its start + metrics_start_s to its end;
+  /// the whole-flight maxima over the ramp and the stop too).
+  FlightSummary trajectory_summary(double metrics_start_s) const;
+  const ClientStats& stats() const { return stats_; }
+
+ private:
+  void send(const bridge::Payload& p, Outbox& out) const { out.push_back(p); }
+  void on_state(const VehicleState& s, double now_s, Outbox& out);
+  void stream_setpoint(const VehicleState& s, Outbox& out);
+  /// Builds the mission from the vehicle's state and its controller; the reason when refused.
+  std::string plan_mission(const VehicleState& s);
+  void failsafe(const std::string& why, double now_s, Outbox& out, bool ask_mode = true);
+  void finish(int code, const std::string& why);
+  void update_hover_estimate(const VehicleState& s);
+
+  OffboardParams p_;
+  VehicleParams vehicle_;
+  ControllerFactory make_controller_;
+  const Trajectory& trajectory_;
+  double duration_s_;
+  bool arm_;
+  bridge::ThrustCurve thrust_;
+  bridge::HoverThrustEstimator estimator_;
+  TelemetryDecoder decoder_;
+  Phase phase_ = Phase::kConnecting;
+  int exit_code_ = 0;
+  std::string message_;
+  std::string last_ack_;  // the last refusal, for the messages
+  std::uint8_t target_system_ = 1, target_component_ = 1;
+  bool heard_ = false, have_state_ = false, armed_ = false;
+  bridge::FlightMode mode_ = bridge::FlightMode::kOther;
+  double t_start_ = 0.0;  // wall clock at construction's first call
+  bool clock_started_ = false;
+  double t_phase_ = 0.0;       // wall clock when the phase began
+  double t_last_state_ = 0.0;  // wall clock of the last state
+  double t_heartbeat_ = -1e9, t_request_ = -1e9, t_repeat_ = -1e9, t_timesync_ = -1e9;
+  double vehicle_t0_ = 0.0;  // the autopilot's clock when the mission began
+  VehicleState last_state_;
+  std::unique_ptr<Trajectory> hold_;
+  std::unique_ptr<PositionController> hold_controller_;
+  std::unique_ptr<Mission> mission_;
+  std::unique_ptr<PositionController> controller_;
+  std::vector<LogRow> log_;
+  // Hover estimator: velocity-difference window and the vertical thrust fraction sent.
+  double est_t_ = 0.0, est_vd_ = 0.0, sent_fraction_z_ = 0.0;
+  bool est_ready_ = false;
+  ClientStats stats_;
+};
+
+}  // namespace flatflight::offboard

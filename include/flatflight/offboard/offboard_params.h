@@ -1,0 +1,53 @@
+#pragma once
+// What `flatflight offboard` needs beyond the flight's configuration: the configuration's
+// `link` section (README, "Flying a vehicle"; docs/offboard.md).
+
+#include <cstdint>
+#include <string>
+
+#include "flatflight/bridge/autopilot_dialect.h"
+#include "flatflight/bridge/thrust_model.h"
+#include "flatflight/planning/state_join.h"
+
+namespace flatflight::offboard {
+
+struct OffboardParams {
+  bridge::Autopilot autopilot = bridge::Autopilot::kPx4;
+  std::uint8_t system_id = 245;     ///< ours (a companion computer's)
+  std::uint8_t component_id = 191;  ///< MAV_COMP_ID_ONBOARD_COMPUTER
+  /// Rate asked of the state telemetry; each state message is one control step [Hz].
+  double telemetry_rate_hz = 100.0;
+  /// A state older than this (wall clock) is lost telemetry: failsafe [s].
+  double telemetry_timeout_s = 0.5;
+  /// How long to wait for the autopilot's first heartbeat and state [s].
+  double connect_timeout_s = 10.0;
+  /// Setpoints streamed before the mode is requested (PX4 wants > 2 Hz beforehand) [s].
+  double stream_before_mode_s = 1.0;
+  /// How long a mode change or arming may take to show in the heartbeat [s].
+  double command_timeout_s = 5.0;
+  /// Without --arm: how long to wait for the pilot to arm [s].
+  double arm_wait_s = 60.0;
+  /// The ramp to the trajectory's start is refused beyond this distance [m].
+  double max_start_distance_m = 3.0;
+  /// The ramp's and the final stop's limits.
+  JoinLimits ramp{1.0, 1.0, 1.0};
+  /// Held at the end of the trajectory before the hand-over [s].
+  double hold_s = 2.0;
+  /// The autopilot mode handed over to at the end (hold or land).
+  bridge::FlightMode end_mode = bridge::FlightMode::kHold;
+  /// The mode asked for in a failsafe (hold or land).
+  bridge::FlightMode failsafe_mode = bridge::FlightMode::kHold;
+  /// A position error beyond this while flying is a failsafe [m].
+  double max_position_error_m = 1.0;
+  /// Thrust curve; hover_throttle_auto takes the hover throttle from the vehicle model (the
+  /// weight over the largest thrust), otherwise thrust.hover_throttle as measured on the vehicle.
+  bridge::ThrustCurveParams thrust;
+  bool hover_throttle_auto = true;
+  /// Estimate the hover throttle in flight from the vertical acceleration (thrust_model.h).
+  bool hover_estimator = true;
+  bridge::HoverEstimatorParams estimator;
+  /// The rule broken, as "key = value is not allowed: ...", or empty.
+  std::string validate() const;
+};
+
+}  // namespace flatflight::offboard

@@ -1,0 +1,117 @@
+#pragma once
+// The simulator as a MAVLink vehicle with PX4's offboard semantics, for `flatflight sitl`: the
+// other end of `flatflight offboard` on one machine, over real sockets.
+//
+// What it does, as PX4 does (docs/offboard.md lists what it leaves out):
+//  - HEARTBEAT at 1 Hz: MAV_TYPE quadrotor/hexarotor/octorotor, MAV_AUTOPILOT_PX4, the armed
+//    flag and the mode as PX4's custom_mode (offboard, AUTO.LOITER = hold, AUTO.LAND = land).
+//  - Telemetry at the rates asked by MAV_CMD_SET_MESSAGE_INTERVAL (none but the heartbeat
+//    until asked): ODOMETRY (velocity in body FRD, as PX4), LOCAL_POSITION_NED,
+//    ATTITUDE_QUATERNION, ATTITUDE_TARGET; position, velocity and attitude as the scenario's
+//    motion capture measures them (its noise and latency), rates from the gyros (true).
+//  - TIMESYNC requests answered with its clock.
+//  - DO_SET_MODE to offboard is refused (MAV_RESULT_TEMPORARILY_REJECTED) unless setpoints
+//    have streamed for stream_required_s without a gap of setpoint_timeout_s; hold and land
+//    are always accepted; MAV_CMD_NAV_LAND lands. ARM is accepted in hold, or in offboard with
+//    setpoints streaming; DISARM only on the ground (or with PX4's force code 21196).
+//  - In offboard, SET_ATTITUDE_TARGET flies the vehicle's attitude loop (sim/): the throttle
+//    through the thrust curve (1 - f) u + f u^2 of the true largest thrust; PX4's type_mask
+//    semantics (0x03: attitude + psi' about world z, turned into body rates; 0x00: attitude
+//    and body rates; 0x07: attitude only; 0x80: body rates only, for a vehicle with a rate
+//    loop). No setpoint for setpoint_timeout_s: failsafe to failsafe_mode.
+//  - Hold and land fly its own position controller (PID with feed-forward, core/); land
+//    descends at land_speed_mps and disarms after 1 s on the ground.
+// The vehicle spawns disarmed on a ground plane at spawn_ned_m.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "flatflight/bridge/autopilot_dialect.h"
+#include "flatflight/bridge/mavlink_frame.h"
+#include "flatflight/bridge/mavlink_messages.h"
+#include "flatflight/core/pid_controller.h"
+#include "flatflight/sim/simulator.h"
+
+namespace flatflight::sitl {
+
+struct SitlParams {
+  std::uint8_t system_id = 1, component_id = 1;
+  Vec3 spawn_ned_m = Vec3::Zero();  ///< on the ground (the ground is at its depth) [m]
+  double spawn_heading_rad = 0.0;
+  /// Offboard setpoints older than this: failsafe (PX4 COM_OF_LOSS_T, default 1 s) [s].
+  double setpoint_timeout_s = 1.0;
+  /// How long setpoints must have streamed before offboard mode is accepted [s].
+  double stream_required_s = 0.5;
+  /// The mode a lost offboard stream leads to (PX4 COM_OBL_RC_ACT: hold or land).
+  bridge::FlightMode failsafe_mode = bridge::FlightMode::kHold;
+  double thrust_curve_factor = 0.0;  ///< PX4 THR_MDL_FAC, f in [0, 1]
+  double land_speed_mps = 0.7;       ///< PX4 MPC_LAND_SPEED
+  double yaw_gain_per_s = 2.8;       ///< PX4 MC_YAW_P: heading error of the setpoint to rate
+  std::string validate() const;
+};
+
+struct SitlEvent {
+  double t_s = 0.0;
+  std::string text;
+};
+
+class SimulatedAutopilot {
+ public:
+  /// The simulator's simulation section sets the physics rate and seed; its control rate is
+  /// replaced by the attitude loop's (setpoints are taken at every attitude-loop tick).
+  /// Throws ConfigError for invalid parameters.
+  SimulatedAutopilot(const sim::VehicleModel& vehicle, const sim::ScenarioParams& scenario,
+                     sim::SimulationParams simulation, const SitlParams& params);
+  /// One frame from the link.
+  void on_frame(const bridge::MavlinkFrame& frame, std::vector<bridge::Payload>& out);
+  /// Flies one tick (1 / attitude.rate_hz) and appends the telemetry that falls due.
+  void step(std::vector<bridge::Payload>& out);
+  double t_s() const { return t_; }
+  double tick_s() const { return tick_s_; }
+  bool armed() const { return armed_; }
+  bridge::FlightMode mode() const { return mode_; }
+  /// Mode changes, arming, failsafes, refusals, with their times; drained by the caller.
+  std::vector<SitlEvent>& events() { return events_; }
+  const sim::FlightSession& session() const { return *session_; }
+  bool done() const { return session_->done(); }
+  std::size_t setpoints_received() const { return setpoints_; }
+  std::size_t setpoints_rejected() const { return rejected_; }
+
+ private:
+  void event(const std::string& text);
+  void set_mode(bridge::FlightMode m, const std::string& why);
+  /// Carries out a command; its MAV_RESULT.
+  std::uint8_t on_command(const bridge::CommandLong& c);
+  void on_setpoint(const bridge::SetAttitudeTarget& s);
+  bool streaming() const;
+  Command own_controller_command();
+  void telemetry(std::vector<bridge::Payload>& out);
+
+  sim::VehicleModel vehicle_;
+  SitlParams p_;
+  double tick_s_;
+  std::unique_ptr<sim::Simulator> simulator_;
+  std::unique_ptr<Trajectory> spawn_, target_;
+  std::unique_ptr<PositionController> own_;
+  std::unique_ptr<sim::FlightSession> session_;
+  double t_ = 0.0;
+  bool armed_ = false;
+  bridge::FlightMode mode_ = bridge::FlightMode::kHold;
+  Command setpoint_;
+  bool has_setpoint_ = false;
+  double t_setpoint_ = -1e9, t_stream_start_ = -1e9, t_on_ground_ = -1e9;
+  bool new_setpoint_ = false;
+  double own_t0_ = 0.0;
+  double heartbeat_next_ = 0.0;
+  std::size_t setpoints_ = 0, rejected_ = 0;
+  struct Stream {
+    std::uint32_t id;
+    double interval_s;
+    double next_s;
+  };
+  std::vector<Stream> streams_;
+  std::vector<SitlEvent> events_;
+};
+
+}  // namespace flatflight::sitl

@@ -1,0 +1,399 @@
+#include "flatflight/offboard/offboard_client.h"
+
+#include <cmath>
+#include <sstream>
+
+#include "flatflight/core/errors.h"
+#include "flatflight/core/feasibility.h"
+#include "flatflight/core/trajectories.h"
+
+namespace flatflight::offboard {
+namespace {
+
+using bridge::FlightMode;
+
+constexpr double kRepeat_s = 0.5;  // mode, arm and interval requests are repeated this often
+constexpr double kEstimatorWindow_s = 0.05;
+
+bridge::ThrustCurveParams thrust_params(const OffboardParams& p, const VehicleParams& v) {
+  bridge::ThrustCurveParams t = p.thrust;
+  if (p.hover_throttle_auto) {
+    // The throttle whose thrust fraction carries the weight, on the configured curve.
+    const bridge::ThrustCurve probe(t, v.mass_kg, v.gravity_mps2);
+    const double k = v.mass_kg * v.gravity_mps2 / v.max_thrust_N;
+    t.hover_throttle = probe.throttle_of_fraction(k);
+  }
+  return t;
+}
+
+bridge::HoverEstimatorParams estimator_params(const OffboardParams& p,
+                                              const bridge::ThrustCurve& c) {
+  bridge::HoverEstimatorParams e = p.estimator;
+  e.initial_hover_fraction = c.fraction(c.hover_throttle());
+  return e;
+}
+
+const OffboardParams& validated(const OffboardParams& p) {
+  if (auto m = p.validate(); !m.empty()) throw ConfigError("link." + m);
+  return p;
+}
+
+std::string fixed(double v, int digits = 2) {
+  std::ostringstream s;
+  s.setf(std::ios::fixed);
+  s.precision(digits);
+  s << v;
+  return s.str();
+}
+
+}  // namespace
+
+const char* to_string(Phase p) {
+  switch (p) {
+    case Phase::kConnecting:
+      return "connecting";
+    case Phase::kStreaming:
+      return "streaming";
+    case Phase::kSwitching:
+      return "switching";
+    case Phase::kArming:
+      return "arming";
+    case Phase::kFlying:
+      return "flying";
+    case Phase::kHandover:
+      return "handover";
+    case Phase::kDone:
+      break;
+  }
+  return "done";
+}
+
+OffboardClient::OffboardClient(const OffboardParams& params, const VehicleParams& vehicle,
+                               ControllerFactory make_controller, const Trajectory& trajectory,
+                               double duration_s, bool arm)
+    : p_(validated(params)),
+      vehicle_(vehicle),
+      make_controller_(std::move(make_controller)),
+      trajectory_(trajectory),
+      duration_s_(duration_s),
+      arm_(arm),
+      thrust_(thrust_params(p_, vehicle), vehicle.mass_kg, vehicle.gravity_mps2),
+      estimator_(estimator_params(params, thrust_), vehicle.gravity_mps2) {
+  stats_.hover_throttle = thrust_.hover_throttle();
+}
+
+void OffboardClient::finish(int code, const std::string& why) {
+  phase_ = Phase::kDone;
+  exit_code_ = code;
+  message_ = why;
+}
+
+void OffboardClient::failsafe(const std::string& why, double, Outbox& out, bool ask_mode) {
+  if (ask_mode && heard_) {
+    // The link may be failing: the request goes out three times, the setpoints stop.
+    for (int i = 0; i < 3; ++i)
+      send(
+          pack(bridge::set_mode(p_.autopilot, p_.failsafe_mode, target_system_, target_component_)),
+          out);
+    finish(kExitFailsafe,
+           "failsafe: " + why + "; asked the autopilot for " + bridge::to_string(p_.failsafe_mode));
+    return;
+  }
+  finish(kExitFailsafe, "failsafe: " + why);
+}
+
+void OffboardClient::interrupt(double now_s, Outbox& out) {
+  if (phase_ == Phase::kDone) return;
+  failsafe("interrupted (Ctrl-C) in phase " + std::string(to_string(phase_)), now_s, out);
+}
+
+void OffboardClient::on_tick(double now, Outbox& out) {
+  if (phase_ == Phase::kDone) return;
+  if (!clock_started_) {
+    clock_started_ = true;
+    t_start_ = t_phase_ = now;
+  }
+  if (now - t_heartbeat_ >= 1.0) {
+    bridge::Heartbeat hb;
+    hb.type = 18;          // MAV_TYPE_ONBOARD_CONTROLLER
+    hb.autopilot = 8;      // MAV_AUTOPILOT_INVALID: not a flight controller
+    hb.system_status = 4;  // MAV_STATE_ACTIVE
+    send(pack(hb), out);
+    t_heartbeat_ = now;
+  }
+  if (heard_ && now - t_timesync_ >= 1.0) {
+    bridge::Timesync ts;
+    ts.ts1_ns = static_cast<std::int64_t>((now - t_start_) * 1e9);
+    ts.target_system = target_system_;
+    ts.target_component = target_component_;
+    send(pack(ts), out);
+    t_timesync_ = now;
+  }
+  if (phase_ == Phase::kConnecting) {
+    if (heard_ && now - t_request_ >= 1.0) {
+      // PX4 sends ODOMETRY; both send LOCAL_POSITION_NED and ATTITUDE_QUATERNION.
+      const auto ask = [&](std::uint32_t id) {
+        send(pack(bridge::set_message_interval(id, p_.telemetry_rate_hz, target_system_,
+                                               target_component_)),
+             out);
+      };
+      if (p_.autopilot == bridge::Autopilot::kPx4) {
+        ask(bridge::Odometry::kId);
+      } else {
+        ask(bridge::AttitudeQuaternion::kId);
+        ask(bridge::LocalPositionNed::kId);
+      }
+      t_request_ = now;
+    }
+    if (now - t_phase_ > p_.connect_timeout_s)
+      finish(1, std::string(heard_ ? "the autopilot sent no vehicle state"
+                                   : "no heartbeat from an autopilot") +
+                    " within link.connect_timeout_s = " + fixed(p_.connect_timeout_s, 1) + " s");
+    return;
+  }
+  if (now - t_last_state_ > p_.telemetry_timeout_s) {
+    failsafe("telemetry lost: no vehicle state for " + fixed(now - t_last_state_, 3) +
+                 " s (link.telemetry_timeout_s = " + fixed(p_.telemetry_timeout_s, 3) + ")",
+             now, out);
+    return;
+  }
+  const double in_phase = now - t_phase_;
+  const bool repeat = now - t_repeat_ >= kRepeat_s;
+  switch (phase_) {
+    case Phase::kStreaming:
+      if (in_phase >= p_.stream_before_mode_s && stats_.setpoints >= 2) {
+        phase_ = Phase::kSwitching;
+        t_phase_ = now;
+        t_repeat_ = -1e9;
+      }
+      break;
+    case Phase::kSwitching:
+      if (mode_ == FlightMode::kOffboard) {
+        phase_ = Phase::kArming;
+        t_phase_ = now;
+        t_repeat_ = -1e9;
+      } else if (in_phase > p_.command_timeout_s) {
+        finish(1, "the autopilot did not switch to offboard mode within link.command_timeout_s = " +
+                      fixed(p_.command_timeout_s, 1) + " s" +
+                      (last_ack_.empty() ? "" : " (" + last_ack_ + ")"));
+      } else if (repeat) {
+        send(pack(bridge::set_mode(p_.autopilot, FlightMode::kOffboard, target_system_,
+                                   target_component_)),
+             out);
+        t_repeat_ = now;
+      }
+      break;
+    case Phase::kArming:
+      if (armed_) {
+        phase_ = Phase::kFlying;
+        t_phase_ = now;
+      } else if (in_phase > (arm_ ? p_.command_timeout_s : p_.arm_wait_s)) {
+        finish(1, arm_ ? "the autopilot did not arm within link.command_timeout_s = " +
+                             fixed(p_.command_timeout_s, 1) + " s" +
+                             (last_ack_.empty() ? "" : " (" + last_ack_ + ")")
+                       : "the vehicle was not armed within link.arm_wait_s = " +
+                             fixed(p_.arm_wait_s, 1) + " s (without --arm the pilot arms it)");
+      } else if (arm_ && repeat) {
+        send(pack(bridge::arm_disarm(true, target_system_, target_component_)), out);
+        t_repeat_ = now;
+      }
+      break;
+    case Phase::kHandover:
+      if (mode_ == p_.end_mode) {
+        finish(0, std::string("done: the autopilot holds the vehicle in ") +
+                      bridge::to_string(p_.end_mode));
+      } else if (in_phase > p_.command_timeout_s) {
+        finish(kExitFailsafe, std::string("the autopilot did not take over in ") +
+                                  bridge::to_string(p_.end_mode) +
+                                  " within link.command_timeout_s");
+      } else if (repeat) {
+        send(pack(bridge::set_mode(p_.autopilot, p_.end_mode, target_system_, target_component_)),
+             out);
+        t_repeat_ = now;
+      }
+      break;
+    default:
+      break;
+  }
+}
+
+void OffboardClient::on_frame(const bridge::MavlinkFrame& f, double now, Outbox& out) {
+  if (phase_ == Phase::kDone) return;
+  if (auto hb = bridge::unpack<bridge::Heartbeat>(f)) {
+    // The first flight controller heard is the one flown (not a GCS, not another companion).
+    const bool vehicle = hb->autopilot != 8 && hb->type != 6 && hb->type != 18;
+    if (!vehicle || (heard_ && f.system_id != target_system_)) return;
+    if (!heard_) {
+      heard_ = true;
+      target_system_ = f.system_id;
+      target_component_ = f.component_id;
+    }
+    armed_ = bridge::is_armed(*hb);
+    mode_ = bridge::flight_mode(p_.autopilot, *hb);
+    if ((phase_ == Phase::kFlying && mission_) && (!armed_ || mode_ != FlightMode::kOffboard)) {
+      failsafe(std::string("the autopilot left offboard mode (now ") + bridge::to_string(mode_) +
+                   (armed_ ? ", armed" : ", disarmed") + "): the pilot has it",
+               now, out, false);
+    }
+    return;
+  }
+  if (f.system_id != target_system_ || !heard_) return;
+  if (auto ack = bridge::unpack<bridge::CommandAck>(f)) {
+    if (ack->result != bridge::kResultAccepted)
+      last_ack_ = "command " + std::to_string(ack->command) + " answered MAV_RESULT " +
+                  std::to_string(ack->result);
+    return;
+  }
+  if (auto ts = bridge::unpack<bridge::Timesync>(f)) {
+    const auto mine = static_cast<std::int64_t>((now - t_start_) * 1e9);
+    if (ts->tc1_ns == 0) {  // a request: answer with our clock
+      bridge::Timesync reply;
+      reply.tc1_ns = mine;
+      reply.ts1_ns = ts->ts1_ns;
+      send(pack(reply), out);
+    } else if (ts->ts1_ns > 0 && ts->ts1_ns <= mine) {
+      stats_.last_rtt_s = static_cast<double>(mine - ts->ts1_ns) * 1e-9;
+      stats_.max_rtt_s = std::max(stats_.max_rtt_s, stats_.last_rtt_s);
+      ++stats_.timesync_replies;
+    }
+    return;
+  }
+  if (auto s = decoder_.push(f)) on_state(*s, now, out);
+}
+
+void OffboardClient::on_state(const VehicleState& s, double now, Outbox& out) {
+  ++stats_.states;
+  t_last_state_ = now;
+  have_state_ = true;
+  last_state_ = s;
+  if (phase_ == Phase::kConnecting) {
+    if (!heard_) return;
+    // Refused here, before any mode change, when the trajectory cannot be flown from here.
+    if (auto why = plan_mission(s); !why.empty()) {
+      finish(1, why);
+      return;
+    }
+    mission_.reset();
+    controller_.reset();
+    HoverParams h;
+    h.p_ned_m = s.x.head<3>();
+    h.heading.psi0_rad = s.x(6);
+    hold_ = std::make_unique<Hover>(h);
+    hold_controller_ = make_controller_(*hold_);
+    phase_ = Phase::kStreaming;
+    t_phase_ = now;
+  }
+  if (phase_ == Phase::kFlying && !mission_) {
+    // From where the vehicle is now (armed, in offboard mode): a refusal is a failsafe.
+    if (auto why = plan_mission(s); !why.empty()) {
+      failsafe(why, now, out);
+      return;
+    }
+    vehicle_t0_ = s.time_s;
+  }
+  stream_setpoint(s, out);
+  if (phase_ == Phase::kFlying && mission_ && s.time_s - vehicle_t0_ > mission_->end_s()) {
+    phase_ = Phase::kHandover;
+    t_phase_ = now;
+    t_repeat_ = -1e9;
+  }
+}
+
+std::string OffboardClient::plan_mission(const VehicleState& s) {
+  FlatOutput start;
+  start.p_ned_m = s.x.head<3>();
+  start.psi_rad = s.x(6);
+  const Vec3 first = trajectory_.sample(0.0).p_ned_m;
+  const double distance = (first - start.p_ned_m).norm();
+  if (distance > p_.max_start_distance_m)
+    return "the vehicle is " + fixed(distance) + " m from the trajectory's start (" +
+           fixed(first.x()) + ", " + fixed(first.y()) + ", " + fixed(first.z()) +
+           " NED), more than link.max_start_distance_m = " + fixed(p_.max_start_distance_m) + " m";
+  auto mission = std::make_unique<Mission>(trajectory_, duration_s_, start, p_.ramp, p_.hold_s);
+  try {
+    check_feasible(*mission, vehicle_, 0.0, mission->end_s(), 1.0 / p_.telemetry_rate_hz);
+  } catch (const InfeasibleTrajectoryError& e) {
+    return std::string("the mission (ramp, trajectory, stop) is not feasible: ") + e.what();
+  }
+  mission_ = std::move(mission);
+  controller_ = make_controller_(*mission_);
+  return {};
+}
+
+void OffboardClient::update_hover_estimate(const VehicleState& s) {
+  if (!p_.hover_estimator) return;
+  if (!est_ready_) {
+    est_ready_ = true;
+    est_t_ = s.time_s;
+    est_vd_ = s.x(5);
+    return;
+  }
+  const double dt = s.time_s - est_t_;
+  if (dt < kEstimatorWindow_s) return;
+  const double a_up = -(s.x(5) - est_vd_) / dt;
+  if (estimator_.update(dt, sent_fraction_z_, a_up))
+    thrust_.set_hover_throttle(thrust_.throttle_of_fraction(estimator_.hover_fraction()));
+  stats_.hover_throttle = thrust_.hover_throttle();
+  est_t_ = s.time_s;
+  est_vd_ = s.x(5);
+}
+
+void OffboardClient::stream_setpoint(const VehicleState& s, Outbox& out) {
+  const bool flying = phase_ == Phase::kFlying || phase_ == Phase::kHandover;
+  PositionController& c = flying ? *controller_ : *hold_controller_;
+  const double t = flying ? s.time_s - vehicle_t0_ : s.time_s;
+  if (flying) update_hover_estimate(s);
+  const ControlOutput o = c.step_with_attitude(t, s.x, s.attitude);
+  const Command& cmd = o.command;
+  // PX4 flies the heading of the quaternion plus psi' about world z: the measured heading and
+  // the r of the command as psi' = r / (cos phi cos theta) (level turn) leave the heading loop
+  // to this controller, as in the paper. ArduPilot flies the quaternion's heading: the
+  // reference's.
+  const bool px4 = p_.autopilot == bridge::Autopilot::kPx4;
+  const double c_tilt = std::cos(cmd.roll_rad) * std::cos(cmd.pitch_rad);
+  const double psi = px4 ? s.x(6) : o.x_ref(6);
+  const double psi_rate = c_tilt > 0.1 ? cmd.yaw_rate_radps / c_tilt : cmd.yaw_rate_radps;
+  const auto time_ms = static_cast<std::uint32_t>(std::max(0.0, s.time_s) * 1e3);
+  const bridge::Setpoint sp = bridge::attitude_setpoint(p_.autopilot, cmd, psi, psi_rate, thrust_,
+                                                        time_ms, target_system_, target_component_);
+  if (sp.thrust_flags & bridge::kThrottleClamped) ++stats_.throttle_clamped;
+  if (sp.thrust_flags & bridge::kThrottleInvalid) ++stats_.throttle_invalid;
+  sent_fraction_z_ = thrust_.fraction(sp.message.thrust) * std::cos(s.attitude.roll_rad) *
+                     std::cos(s.attitude.pitch_rad);
+  send(pack(sp.message), out);
+  ++stats_.setpoints;
+  if (!flying) return;
+  LogRow row;
+  row.t_s = t;
+  row.x_ref = o.x_ref;
+  row.x_ref(6) = wrap_angle(row.x_ref(6));
+  row.x = s.x;
+  row.attitude = s.attitude;
+  row.omega_b_radps = s.omega_b_radps;
+  row.command = cmd;
+  row.error << s.x.head<3>() - o.x_ref.head<3>(), wrap_angle(s.x(6) - o.x_ref(6));
+  row.flags = o.flags;
+  log_.push_back(row);
+  const double e = row.error.head<3>().norm();
+  if (phase_ == Phase::kFlying && !(e <= p_.max_position_error_m)) {
+    out.pop_back();  // the setpoint of a flight gone wrong is not sent
+    --stats_.setpoints;
+    failsafe("position error " + fixed(e, 3) + " m at t = " + fixed(t) +
+                 " s exceeds link.max_position_error_m = " + fixed(p_.max_position_error_m) + " m",
+             0.0, out);
+  }
+}
+
+FlightSummary OffboardClient::trajectory_summary(double metrics_start_s) const {
+  if (!mission_) return summarize({}, 0.0);
+  std::vector<LogRow> rows;
+  for (const LogRow& r : log_)
+    if (r.t_s >= mission_->trajectory_start_s() - 1e-9 && r.t_s <= mission_->trajectory_end_s())
+      rows.push_back(r);
+  FlightSummary s = summarize(rows, mission_->trajectory_start_s() + metrics_start_s);
+  // The ramp and the stop count in the whole-flight maxima.
+  s.max_abs_error_whole_flight_m = summarize(log_, 0.0).max_abs_error_whole_flight_m;
+  return s;
+}
+
+}  // namespace flatflight::offboard

@@ -1,0 +1,37 @@
+#include "flatflight/offboard/offboard_params.h"
+
+#include "flatflight/core/validation.h"
+
+namespace flatflight::offboard {
+
+std::string OffboardParams::validate() const {
+  using bridge::FlightMode;
+  if (auto m = first_error(
+          {check_range("telemetry_rate_hz", telemetry_rate_hz, 2.0, 1000.0,
+                       "must be in [2, 1000] Hz"),
+           check_range("telemetry_timeout_s", telemetry_timeout_s, 0.01, 10.0,
+                       "must be in [0.01, 10] s"),
+           check_range("connect_timeout_s", connect_timeout_s, 0.1, 3600.0,
+                       "must be in [0.1, 3600] s"),
+           check_range("stream_before_mode_s", stream_before_mode_s, 0.5, 60.0,
+                       "must be in [0.5, 60] s (PX4 wants setpoints before the switch)"),
+           check_range("command_timeout_s", command_timeout_s, 0.1, 60.0, "must be in [0.1, 60] s"),
+           check_range("arm_wait_s", arm_wait_s, 0.1, 3600.0, "must be in [0.1, 3600] s"),
+           check_positive("max_start_distance_m", max_start_distance_m),
+           check_positive("ramp_speed_mps", ramp.max_speed_mps),
+           check_positive("ramp_accel_mps2", ramp.max_accel_mps2),
+           check_positive("ramp_yaw_rate_radps", ramp.max_yaw_rate_radps),
+           check_range("hold_s", hold_s, 0.0, 3600.0, "must be in [0, 3600] s"),
+           check_positive("max_position_error_m", max_position_error_m)});
+      !m.empty())
+    return m;
+  if (end_mode != FlightMode::kHold && end_mode != FlightMode::kLand)
+    return "end is not allowed: use hold or land";
+  if (failsafe_mode != FlightMode::kHold && failsafe_mode != FlightMode::kLand)
+    return "failsafe is not allowed: use hold or land";
+  if (auto m = thrust.validate(); !m.empty()) return "thrust." + m;
+  if (auto m = estimator.validate(); !m.empty()) return "hover_estimator." + m;
+  return {};
+}
+
+}  // namespace flatflight::offboard

@@ -1,0 +1,60 @@
+#include "flatflight/offboard/telemetry.h"
+
+#include "flatflight/bridge/mavlink_messages.h"
+
+namespace flatflight::offboard {
+namespace {
+
+Eigen::Quaterniond quaternion(const std::array<float, 4>& q) {
+  return Eigen::Quaterniond(q[0], q[1], q[2], q[3]);
+}
+
+}  // namespace
+
+std::optional<VehicleState> TelemetryDecoder::push(const bridge::MavlinkFrame& f) {
+  using namespace bridge;
+  std::optional<VehicleState> s;
+  if (auto m = unpack<Odometry>(f)) {
+    VehicleState v;
+    v.time_s = static_cast<double>(m->time_usec) * 1e-6;
+    v.q_ib = quaternion(m->q);
+    Vec3 vel(m->vx_mps, m->vy_mps, m->vz_mps);
+    if (m->frame_id != 1 || (m->child_frame_id != 12 && m->child_frame_id != 1)) {
+      ++rejected_;
+      return std::nullopt;
+    }
+    if (m->child_frame_id == 12) vel = v.q_ib.normalized() * vel;
+    v.x << m->x_m, m->y_m, m->z_m, vel, 0.0;
+    v.omega_b_radps << m->rollspeed_radps, m->pitchspeed_radps, m->yawspeed_radps;
+    s = v;
+  } else if (auto a = unpack<AttitudeQuaternion>(f)) {
+    VehicleState v;
+    v.time_s = a->time_boot_ms * 1e-3;
+    v.q_ib = quaternion(a->q);
+    v.omega_b_radps << a->rollspeed_radps, a->pitchspeed_radps, a->yawspeed_radps;
+    if (v.q_ib.coeffs().allFinite() && v.q_ib.norm() > 0.5 && v.omega_b_radps.allFinite())
+      attitude_ = v;
+    else
+      ++rejected_;
+    return std::nullopt;
+  } else if (auto p = unpack<LocalPositionNed>(f)) {
+    if (!attitude_) return std::nullopt;
+    VehicleState v = *attitude_;
+    v.time_s = p->time_boot_ms * 1e-3;
+    v.x << p->x_m, p->y_m, p->z_m, p->vx_mps, p->vy_mps, p->vz_mps, 0.0;
+    s = v;
+  } else {
+    return std::nullopt;
+  }
+  if (!(s->x.allFinite() && s->q_ib.coeffs().allFinite() && s->q_ib.norm() > 0.5 &&
+        s->omega_b_radps.allFinite())) {
+    ++rejected_;
+    return std::nullopt;
+  }
+  s->q_ib.normalize();
+  s->attitude = euler_from_rotation(s->q_ib.toRotationMatrix());
+  s->x(6) = s->attitude.yaw_rad;
+  return s;
+}
+
+}  // namespace flatflight::offboard

@@ -1,0 +1,362 @@
+#include "flatflight/sitl/simulated_autopilot.h"
+
+#include <cmath>
+#include <sstream>
+
+#include "flatflight/core/errors.h"
+#include "flatflight/core/rotation.h"
+#include "flatflight/core/trajectories.h"
+#include "flatflight/core/validation.h"
+
+namespace flatflight::sitl {
+namespace {
+
+using bridge::FlightMode;
+
+constexpr std::uint16_t kPx4ForceDisarm = 21196;
+constexpr double kLandedDisarm_s = 1.0;
+
+// Straight down at a constant speed from p0 to below the ground (the ground stops it).
+class Descent final : public Trajectory {
+ public:
+  Descent(const Vec3& p0, double psi, double speed, double ground_down_m)
+      : p0_(p0), psi_(psi), v_(speed), end_(std::max(p0.z(), ground_down_m + 0.3)) {}
+  FlatOutput sample(double t) const override {
+    FlatOutput y;
+    y.t_s = t;
+    y.psi_rad = psi_;
+    const double d = p0_.z() + v_ * std::max(0.0, t);
+    y.p_ned_m = Vec3(p0_.x(), p0_.y(), std::min(d, end_));
+    if (t >= 0.0 && d < end_) y.v_ned_mps.z() = v_;
+    return y;
+  }
+  double period_s() const override { return 0.0; }
+
+ private:
+  Vec3 p0_;
+  double psi_, v_, end_;
+};
+
+}  // namespace
+
+std::string SitlParams::validate() const {
+  if (!spawn_ned_m.allFinite()) return "spawn_ned_m must be finite";
+  return first_error(
+      {check_range("setpoint_timeout_s", setpoint_timeout_s, 0.01, 60.0, "must be in [0.01, 60] s"),
+       check_range("stream_required_s", stream_required_s, 0.0, 60.0, "must be in [0, 60] s"),
+       check_range("thrust_curve_factor", thrust_curve_factor, 0.0, 1.0, "must be in [0, 1]"),
+       check_positive("land_speed_mps", land_speed_mps),
+       check_nonnegative("yaw_gain_per_s", yaw_gain_per_s),
+       failsafe_mode == FlightMode::kHold || failsafe_mode == FlightMode::kLand
+           ? std::string()
+           : std::string("failsafe_mode must be hold or land")});
+}
+
+SimulatedAutopilot::SimulatedAutopilot(const sim::VehicleModel& vehicle,
+                                       const sim::ScenarioParams& scenario,
+                                       sim::SimulationParams simulation, const SitlParams& params)
+    : vehicle_(vehicle), p_(params), tick_s_(1.0 / vehicle.attitude.rate_hz) {
+  if (auto m = p_.validate(); !m.empty()) throw ConfigError("sitl: " + m);
+  simulation.control_rate_hz = vehicle.attitude.rate_hz;
+  simulator_ = std::make_unique<sim::Simulator>(vehicle, scenario, simulation);
+  HoverParams h;
+  h.p_ned_m = p_.spawn_ned_m;
+  h.heading.psi0_rad = p_.spawn_heading_rad;
+  spawn_ = std::make_unique<Hover>(h);
+  session_ = std::make_unique<sim::FlightSession>(*simulator_, *spawn_);
+  session_->set_ground(p_.spawn_ned_m.z());
+  session_->set_logging(false);
+  set_mode(FlightMode::kHold, "boot");
+}
+
+void SimulatedAutopilot::event(const std::string& text) { events_.push_back({t_, text}); }
+
+void SimulatedAutopilot::set_mode(FlightMode m, const std::string& why) {
+  if (m != mode_ || !own_) event(std::string("mode ") + bridge::to_string(m) + " (" + why + ")");
+  mode_ = m;
+  if (m == FlightMode::kOffboard) return;
+  // Hold where it is now; land from there.
+  const sim::Measurement& s = session_->measurement();
+  const Vec3 p = s.x.head<3>();
+  if (m == FlightMode::kHold) {
+    HoverParams h;
+    h.p_ned_m = p;
+    h.heading.psi0_rad = s.x(6);
+    target_ = std::make_unique<Hover>(h);
+  } else {
+    target_ = std::make_unique<Descent>(p, s.x(6), p_.land_speed_mps, p_.spawn_ned_m.z());
+  }
+  PidParams pid = PidParams::tuned(PidParams::kDefaultBandwidth_radps,
+                                   PidParams::kDefaultIntegratorAuthority_mps2);
+  pid.feed_forward = true;
+  own_ = std::make_unique<PidPositionController>(vehicle_.controller_view({}), pid, *target_);
+  own_t0_ = t_;
+}
+
+bool SimulatedAutopilot::streaming() const {
+  return t_ - t_setpoint_ <= p_.setpoint_timeout_s &&
+         t_setpoint_ - t_stream_start_ >= p_.stream_required_s;
+}
+
+void SimulatedAutopilot::on_frame(const bridge::MavlinkFrame& f,
+                                  std::vector<bridge::Payload>& out) {
+  using namespace bridge;
+  if (auto c = unpack<CommandLong>(f)) {
+    if (c->target_system != p_.system_id) return;
+    CommandAck ack;
+    ack.command = c->command;
+    ack.target_system = f.system_id;
+    ack.target_component = f.component_id;
+    ack.result = on_command(*c);
+    out.push_back(pack(ack));
+    return;
+  }
+  if (auto s = unpack<SetAttitudeTarget>(f)) {
+    if (s->target_system != p_.system_id) return;
+    on_setpoint(*s);
+    return;
+  }
+  if (auto ts = unpack<Timesync>(f)) {
+    if (ts->tc1_ns != 0) return;  // a reply to a request of ours: we make none
+    Timesync reply;
+    reply.tc1_ns = static_cast<std::int64_t>(t_ * 1e9);
+    reply.ts1_ns = ts->ts1_ns;
+    reply.target_system = f.system_id;
+    reply.target_component = f.component_id;
+    out.push_back(pack(reply));
+  }
+}
+
+std::uint8_t SimulatedAutopilot::on_command(const bridge::CommandLong& c) {
+  using namespace bridge;
+  switch (c.command) {
+    case kCmdDoSetMode: {
+      Heartbeat probe;
+      probe.custom_mode = (static_cast<std::uint32_t>(c.param[1]) << 16) |
+                          (static_cast<std::uint32_t>(c.param[2]) << 24);
+      const FlightMode m = flight_mode(Autopilot::kPx4, probe);
+      if (m == FlightMode::kOther || !(static_cast<int>(c.param[0]) & kModeFlagCustomModeEnabled))
+        return kResultUnsupported;
+      if (m == FlightMode::kOffboard && !streaming()) {
+        event("offboard refused: no setpoint stream (" +
+              std::string(has_setpoint_ ? "stream too short or stale" : "none received") + ")");
+        return kResultTemporarilyRejected;
+      }
+      set_mode(m, "commanded");
+      return kResultAccepted;
+    }
+    case kCmdNavLand:
+      set_mode(FlightMode::kLand, "MAV_CMD_NAV_LAND");
+      return kResultAccepted;
+    case kCmdComponentArmDisarm: {
+      const bool arm = c.param[0] > 0.5f;
+      if (arm && !armed_) {
+        if (mode_ == FlightMode::kOffboard && !streaming()) {
+          event("arming refused: offboard without a setpoint stream");
+          return kResultTemporarilyRejected;
+        }
+        armed_ = true;
+        set_mode(mode_, "armed");  // the hold target becomes where it is now
+        event("armed");
+      } else if (!arm && armed_) {
+        if (!session_->on_ground() && static_cast<int>(c.param[1]) != kPx4ForceDisarm) {
+          event("disarm refused: in the air");
+          return kResultDenied;
+        }
+        armed_ = false;
+        event("disarmed (commanded)");
+      }
+      return kResultAccepted;
+    }
+    case kCmdSetMessageInterval: {
+      const auto id = static_cast<std::uint32_t>(c.param[0]);
+      if (id != AttitudeQuaternion::kId && id != LocalPositionNed::kId && id != Odometry::kId &&
+          id != AttitudeTargetReport::kId)
+        return kResultUnsupported;
+      const double us = c.param[1];
+      std::erase_if(streams_, [&](const Stream& s) { return s.id == id; });
+      if (us > 0.0) streams_.push_back({id, std::max(us * 1e-6, tick_s_), t_});
+      return kResultAccepted;
+    }
+    default:
+      return kResultUnsupported;
+  }
+}
+
+void SimulatedAutopilot::on_setpoint(const bridge::SetAttitudeTarget& s) {
+  using namespace bridge;
+  const Eigen::Quaterniond q = Eigen::Quaterniond(s.q[0], s.q[1], s.q[2], s.q[3]);
+  const Vec3 rates(s.body_roll_rate_radps, s.body_pitch_rate_radps, s.body_yaw_rate_radps);
+  if (!(q.coeffs().allFinite() && q.norm() > 0.5 && rates.allFinite() && std::isfinite(s.thrust) &&
+        s.thrust >= 0.0f && s.thrust <= 1.0f)) {
+    ++rejected_;
+    event("setpoint rejected: not finite or thrust outside [0, 1]");
+    return;
+  }
+  const Eigen::Quaterniond qn = q.normalized();
+  const EulerAngles e = euler_from_rotation(qn.toRotationMatrix());
+  Command c;
+  const double f = p_.thrust_curve_factor, u = s.thrust;
+  c.thrust_N = vehicle_.airframe.max_thrust_N() * ((1.0 - f) * u + f * u * u);
+  c.roll_rad = e.roll_rad;
+  c.pitch_rad = e.pitch_rad;
+  c.q_ib = qn;
+  const std::uint8_t m =
+      s.type_mask & (kIgnoreRollRate | kIgnorePitchRate | kIgnoreYawRate | kIgnoreAttitude);
+  const sim::Measurement& now = session_->measurement();
+  const double heading_error = wrap_angle(e.yaw_rad - now.x(6));
+  const bool quaternion_loop =
+      vehicle_.attitude.type == sim::AttitudeControllerParams::Type::kQuaternion;
+  Vec3 omega = Vec3::Zero();
+  if (m == kIgnoreAttitude) {
+    if (!quaternion_loop) {
+      ++rejected_;
+      event("setpoint rejected: body rates only, but this vehicle has no rate-loop interface");
+      return;
+    }
+    c.mode = CommandMode::kRates;
+    omega = rates;
+  } else if (m == (kIgnoreRollRate | kIgnorePitchRate)) {
+    // PX4: the yaw rate is psi' about world z: its part along each body axis, R^T e_z psi'.
+    omega = qn.conjugate() * Vec3(0.0, 0.0, rates.z());
+    c.mode = CommandMode::kAttitudeRates;
+  } else if (m == 0) {
+    omega = rates;
+    c.mode = CommandMode::kAttitudeRates;
+  } else if (m == (kIgnoreRollRate | kIgnorePitchRate | kIgnoreYawRate)) {
+    c.mode = CommandMode::kAttitudeRates;
+  } else {
+    ++rejected_;
+    event("setpoint rejected: type_mask " + std::to_string(s.type_mask) + " not flown");
+    return;
+  }
+  c.omega_b_radps = omega;
+  // The paper's yaw-rate interface (Euler cascade): r, with PX4's heading P term.
+  c.yaw_rate_radps =
+      omega.z() + p_.yaw_gain_per_s * heading_error * std::cos(e.roll_rad) * std::cos(e.pitch_rad);
+  if (!quaternion_loop) c.mode = CommandMode::kAttitudeYawRate;
+  if (t_ - t_setpoint_ > p_.setpoint_timeout_s) t_stream_start_ = t_;
+  t_setpoint_ = t_;
+  setpoint_ = c;
+  has_setpoint_ = new_setpoint_ = true;
+  ++setpoints_;
+}
+
+Command SimulatedAutopilot::own_controller_command() {
+  own_->report_actuator_saturation(session_->mixer_saturated());
+  const sim::Measurement& m = session_->measurement();
+  return own_->step_with_attitude(t_ - own_t0_, m.x, m.attitude).command;
+}
+
+void SimulatedAutopilot::step(std::vector<bridge::Payload>& out) {
+  if (session_->done()) return;
+  if (mode_ == FlightMode::kOffboard && armed_ && t_ - t_setpoint_ > p_.setpoint_timeout_s) {
+    std::ostringstream s;
+    s.precision(3);
+    s << "failsafe: offboard setpoints lost for " << t_ - t_setpoint_
+      << " s (setpoint_timeout_s = " << p_.setpoint_timeout_s << ")";
+    event(s.str());
+    set_mode(p_.failsafe_mode, "failsafe");
+  }
+  ControlOutput o;
+  bool fresh = true;
+  if (!armed_) {
+    o.command.thrust_N = 0.0;  // motors idle
+  } else if (mode_ == FlightMode::kOffboard) {
+    o.command = setpoint_;
+    fresh = new_setpoint_;
+    new_setpoint_ = false;
+  } else {
+    o.command = own_controller_command();
+  }
+  if (armed_ && mode_ == FlightMode::kLand) {
+    if (!session_->on_ground()) t_on_ground_ = t_;
+    if (t_ - t_on_ground_ >= kLandedDisarm_s) {
+      armed_ = false;
+      event("landed: disarmed");
+    }
+  }
+  o.x_ref = session_->measurement().x;  // the reference is the offboard side's, not known here
+  telemetry(out);
+  session_->step(o, fresh);
+  t_ = session_->t_s();
+  if (session_->done()) event("simulation ended (the vehicle's state is no longer finite)");
+}
+
+void SimulatedAutopilot::telemetry(std::vector<bridge::Payload>& out) {
+  using namespace bridge;
+  const sim::Measurement& m = session_->measurement();
+  const Eigen::Quaterniond q(rotation_ib(m.attitude));
+  const Vec3& w = session_->true_omega_b_radps();
+  const auto usec = static_cast<std::uint64_t>(std::llround(t_ * 1e6));
+  const auto ms = static_cast<std::uint32_t>(usec / 1000);
+  const std::array<float, 4> qf = {static_cast<float>(q.w()), static_cast<float>(q.x()),
+                                   static_cast<float>(q.y()), static_cast<float>(q.z())};
+  if (heartbeat_next_ <= t_ + 1e-9) {
+    Heartbeat hb;
+    const int n = static_cast<int>(vehicle_.airframe.rotors.size());
+    hb.type = n == 4 ? 2 : n == 6 ? 13 : n == 8 ? 14 : 2;
+    hb.autopilot = 12;  // MAV_AUTOPILOT_PX4
+    hb.base_mode = kModeFlagCustomModeEnabled | (armed_ ? kModeFlagArmed : 0);
+    hb.custom_mode = custom_mode(Autopilot::kPx4, mode_);
+    hb.system_status = armed_ ? 4 : 3;  // ACTIVE, STANDBY
+    out.push_back(pack(hb));
+    heartbeat_next_ += 1.0;
+  }
+  for (Stream& s : streams_) {
+    if (s.next_s > t_ + 1e-9) continue;
+    s.next_s += s.interval_s;
+    if (s.next_s <= t_) s.next_s = t_ + s.interval_s;
+    if (s.id == Odometry::kId) {
+      Odometry o;
+      o.time_usec = usec;
+      o.x_m = static_cast<float>(m.x(0));
+      o.y_m = static_cast<float>(m.x(1));
+      o.z_m = static_cast<float>(m.x(2));
+      o.q = qf;
+      const Vec3 vb = q.conjugate() * Vec3(m.x.segment<3>(3));
+      o.vx_mps = static_cast<float>(vb.x());
+      o.vy_mps = static_cast<float>(vb.y());
+      o.vz_mps = static_cast<float>(vb.z());
+      o.rollspeed_radps = static_cast<float>(w.x());
+      o.pitchspeed_radps = static_cast<float>(w.y());
+      o.yawspeed_radps = static_cast<float>(w.z());
+      o.frame_id = 1;         // MAV_FRAME_LOCAL_NED
+      o.child_frame_id = 12;  // MAV_FRAME_BODY_FRD
+      o.estimator_type = 6;   // MAV_ESTIMATOR_TYPE_MOCAP... as PX4 fills it from its source
+      o.quality = 100;
+      out.push_back(pack(o));
+    } else if (s.id == LocalPositionNed::kId) {
+      LocalPositionNed p;
+      p.time_boot_ms = ms;
+      p.x_m = static_cast<float>(m.x(0));
+      p.y_m = static_cast<float>(m.x(1));
+      p.z_m = static_cast<float>(m.x(2));
+      p.vx_mps = static_cast<float>(m.x(3));
+      p.vy_mps = static_cast<float>(m.x(4));
+      p.vz_mps = static_cast<float>(m.x(5));
+      out.push_back(pack(p));
+    } else if (s.id == AttitudeQuaternion::kId) {
+      AttitudeQuaternion a;
+      a.time_boot_ms = ms;
+      a.q = qf;
+      a.rollspeed_radps = static_cast<float>(w.x());
+      a.pitchspeed_radps = static_cast<float>(w.y());
+      a.yawspeed_radps = static_cast<float>(w.z());
+      out.push_back(pack(a));
+    } else {
+      AttitudeTargetReport r;
+      r.time_boot_ms = ms;
+      const Command& c = setpoint_;
+      r.q = {static_cast<float>(c.q_ib.w()), static_cast<float>(c.q_ib.x()),
+             static_cast<float>(c.q_ib.y()), static_cast<float>(c.q_ib.z())};
+      r.body_roll_rate_radps = static_cast<float>(c.omega_b_radps.x());
+      r.body_pitch_rate_radps = static_cast<float>(c.omega_b_radps.y());
+      r.body_yaw_rate_radps = static_cast<float>(c.omega_b_radps.z());
+      r.thrust = static_cast<float>(c.thrust_N / vehicle_.airframe.max_thrust_N());
+      out.push_back(pack(r));
+    }
+  }
+}
+
+}  // namespace flatflight::sitl

@@ -1,0 +1,279 @@
+// The offboard client against the simulated autopilot in one process, in lockstep (frames
+// framed and parsed as on the wire, no sockets): deterministic, fast, every phase reachable.
+
+#include "flatflight/offboard/offboard_client.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+#include <numbers>
+
+#include "flatflight/core/trajectories.h"
+#include "flatflight/io/config.h"
+#include "flatflight/offboard/mission.h"
+#include "flatflight/offboard/telemetry.h"
+#include "flatflight/sitl/simulated_autopilot.h"
+
+namespace flatflight::offboard {
+namespace {
+
+using bridge::FlightMode;
+
+// Frames payloads as a sender would and parses them as the receiver's stream.
+class Wire {
+ public:
+  Wire(std::uint8_t sys, std::uint8_t comp) : writer_(sys, comp) {}
+  std::vector<bridge::MavlinkFrame> carry(std::vector<bridge::Payload>& payloads) {
+    std::vector<bridge::MavlinkFrame> frames;
+    std::uint8_t buf[bridge::kMaxFrameBytes];
+    for (const auto& p : payloads) parser_.push(buf, bridge::write(writer_, p, buf), frames);
+    payloads.clear();
+    return frames;
+  }
+
+ private:
+  bridge::FrameWriter writer_;
+  bridge::MavlinkParser parser_;
+};
+
+struct Rig {
+  io::Config config;
+  std::unique_ptr<Trajectory> trajectory;
+  std::unique_ptr<sitl::SimulatedAutopilot> autopilot;
+  std::unique_ptr<OffboardClient> client;
+  Wire to_client{1, 1}, to_autopilot{245, 191};
+  std::vector<std::string> events;
+  // The sitl's (simulated) time doubles as the client's wall clock: lockstep.
+  explicit Rig(const std::vector<std::string>& overrides, bool arm = true,
+               const sitl::SitlParams& sp = {}) {
+    config = io::parse_config("", overrides);
+    trajectory = io::make_trajectory(config.trajectory);
+    sim::SimulationParams simulation = config.simulation;
+    simulation.duration_s = 300.0;  // the autopilot runs beyond the mission
+    autopilot =
+        std::make_unique<sitl::SimulatedAutopilot>(config.vehicle, config.scenario, simulation, sp);
+    const io::Config& c = config;
+    client = std::make_unique<OffboardClient>(
+        c.link, c.vehicle.controller_view(c.scenario.mismatch),
+        [&c](const Trajectory& t) { return io::make_controller(c, t); }, *trajectory,
+        c.simulation.duration_s, arm);
+  }
+  // Runs until the client finishes or max_s of simulated time; true when it finished.
+  bool run(double max_s, const std::function<void()>& each_tick = {}) {
+    std::vector<bridge::Payload> a, b;
+    while (!client->finished() && autopilot->t_s() < max_s && !autopilot->done()) {
+      client->on_tick(autopilot->t_s(), b);
+      for (const auto& f : to_autopilot.carry(b)) autopilot->on_frame(f, a);
+      autopilot->step(a);
+      for (const auto& f : to_client.carry(a)) client->on_frame(f, autopilot->t_s(), b);
+      for (const auto& f : to_autopilot.carry(b)) autopilot->on_frame(f, a);
+      for (auto& e : autopilot->events()) events.push_back(e.text);
+      autopilot->events().clear();
+      if (each_tick) each_tick();
+    }
+    return client->finished();
+  }
+  bool saw(const std::string& text) const {
+    for (const auto& e : events)
+      if (e.find(text) != std::string::npos) return true;
+    return false;
+  }
+};
+
+TEST(OffboardClient, FliesThePapersEightOnTheSimulatedAutopilotAndHandsOverToHold) {
+  Rig rig({});
+  // The true state against the client's reference, as the e2e test measures it over UDP.
+  double sum = 0.0, worst = 0.0;
+  std::size_t n = 0;
+  const double settle = rig.config.simulation.metrics_start_s;
+  std::size_t rows = 0;
+  ASSERT_TRUE(rig.run(80.0, [&] {
+    const Mission* m = rig.client->mission();
+    if (!m || rig.client->log().size() == rows || rig.client->phase() != Phase::kFlying) return;
+    rows = rig.client->log().size();
+    const LogRow& r = rig.client->log().back();
+    if (r.t_s < m->trajectory_start_s() + settle || r.t_s > m->trajectory_end_s()) return;
+    // The log row's reference is for the state the sitl measured at this tick; the true state
+    // has flown one tick since.
+    const double e = (rig.autopilot->session().true_p_ned_m() - r.x_ref.head<3>()).norm();
+    sum += e * e;
+    worst = std::max(worst, e);
+    ++n;
+  }));
+  EXPECT_EQ(rig.client->exit_code(), 0) << rig.client->message();
+  EXPECT_EQ(rig.autopilot->mode(), FlightMode::kHold);
+  EXPECT_TRUE(rig.autopilot->armed());
+  const double rms = std::sqrt(sum / static_cast<double>(n));
+  std::cout << "lockstep: rms " << rms << " m, max " << worst << " m over " << n << "\n";
+  // Measured 0.0116 m rms, 0.0186 m max (true state); fly's bounds are 1.3 x 0.0173 / 0.0280.
+  EXPECT_EQ(n, 2500u);  // 25 s at 100 Hz
+  EXPECT_LT(rms, 1.3 * 0.0116);
+  EXPECT_LT(worst, 1.3 * 0.0186);
+  // The order PX4 needs: setpoints before the mode, the mode before arming.
+  const auto at = [&](const std::string& s) {
+    return std::find_if(rig.events.begin(), rig.events.end(),
+                        [&](const std::string& e) { return e.find(s) != std::string::npos; });
+  };
+  EXPECT_LT(at("mode offboard"), at("armed"));
+  EXPECT_FALSE(rig.saw("refused"));
+  EXPECT_FALSE(rig.saw("failsafe"));
+  const ClientStats& st = rig.client->stats();
+  EXPECT_EQ(st.throttle_invalid, 0u);
+  EXPECT_GT(st.timesync_replies, 30u);
+}
+
+TEST(OffboardClient, RefusesAStartFartherThanAllowedBeforeAskingForAnyMode) {
+  sitl::SitlParams sp;
+  sp.spawn_ned_m = Vec3(10.0, 0.0, 0.0);
+  Rig rig({}, true, sp);
+  ASSERT_TRUE(rig.run(20.0));
+  EXPECT_EQ(rig.client->exit_code(), 1);
+  EXPECT_NE(rig.client->message().find("link.max_start_distance_m = 3.00"), std::string::npos)
+      << rig.client->message();
+  EXPECT_FALSE(rig.saw("offboard"));
+  EXPECT_FALSE(rig.autopilot->armed());
+  EXPECT_EQ(rig.client->mission(), nullptr);
+}
+
+TEST(OffboardClient, APositionErrorBeyondTheLimitIsAFailsafeToHold) {
+  // A 20% heavier vehicle than believed, without the hover estimator, sags beyond 3 cm.
+  Rig rig({"link.max_position_error_m=0.03", "link.hover_estimator=false",
+           "environment.mismatch.mass_fraction=-0.2"});
+  ASSERT_TRUE(rig.run(60.0));
+  EXPECT_EQ(rig.client->exit_code(), kExitFailsafe);
+  EXPECT_NE(rig.client->message().find("exceeds link.max_position_error_m = 0.03"),
+            std::string::npos)
+      << rig.client->message();
+  rig.run(rig.autopilot->t_s() + 0.1);
+  EXPECT_EQ(rig.autopilot->mode(), FlightMode::kHold);
+  EXPECT_TRUE(rig.saw("mode hold (commanded)"));
+}
+
+TEST(OffboardClient, WithoutArmItWaitsForThePilotAndGivesUp) {
+  Rig rig({"link.arm_wait_s=2"}, false);
+  ASSERT_TRUE(rig.run(30.0));
+  EXPECT_EQ(rig.client->exit_code(), 1);
+  EXPECT_NE(rig.client->message().find("link.arm_wait_s = 2.0"), std::string::npos);
+  EXPECT_FALSE(rig.autopilot->armed());
+  EXPECT_TRUE(rig.saw("mode offboard"));
+}
+
+TEST(OffboardClient, InterruptMidFlightAsksForTheFailsafeModeAndStopsTheSetpoints) {
+  Rig rig({"link.failsafe=land"});
+  bool interrupted = false;
+  rig.run(60.0, [&] {
+    if (!interrupted && rig.client->phase() == Phase::kFlying && rig.client->log().size() > 500) {
+      std::vector<bridge::Payload> b;
+      rig.client->interrupt(rig.autopilot->t_s(), b);
+      std::vector<bridge::Payload> a;
+      for (const auto& f : rig.to_autopilot.carry(b)) rig.autopilot->on_frame(f, a);
+      interrupted = true;
+    }
+  });
+  ASSERT_TRUE(interrupted);
+  EXPECT_EQ(rig.client->exit_code(), kExitFailsafe);
+  EXPECT_NE(rig.client->message().find("interrupted"), std::string::npos);
+  EXPECT_EQ(rig.autopilot->mode(), FlightMode::kLand);
+  // The autopilot lands it on its own: down at its land speed, then disarmed on the ground.
+  std::vector<bridge::Payload> a;
+  while (rig.autopilot->armed() && rig.autopilot->t_s() < 120.0 && !rig.autopilot->done())
+    rig.autopilot->step(a);
+  EXPECT_FALSE(rig.autopilot->armed());
+  EXPECT_NEAR(rig.autopilot->session().true_p_ned_m().z(), 0.0, 1e-9);
+}
+
+TEST(Mission, RampsFromRestJoinsTheTrajectoryAndStopsAtRest) {
+  const FigureEight eight({});
+  FlatOutput start;
+  start.p_ned_m = Vec3(0.5, -0.5, 0.0);
+  start.psi_rad = 3.0;
+  const Mission m(eight, 20.0, start, {1.0, 1.0, 1.0}, 2.0);
+  const FlatOutput a = m.sample(0.0);
+  EXPECT_LT((a.p_ned_m - start.p_ned_m).norm(), 1e-12);
+  EXPECT_LT(a.v_ned_mps.norm(), 1e-12);
+  // Continuous where the ramp meets the trajectory (its heading by whole turns).
+  const FlatOutput before = m.sample(m.ramp_s() - 1e-9), after = m.sample(m.ramp_s() + 1e-9);
+  EXPECT_LT((before.p_ned_m - after.p_ned_m).norm(), 1e-6);
+  EXPECT_LT((before.v_ned_mps - after.v_ned_mps).norm(), 1e-6);
+  EXPECT_LT((before.a_ned_mps2 - after.a_ned_mps2).norm(), 1e-5);
+  EXPECT_NEAR(before.psi_rad, after.psi_rad, 1e-6);
+  EXPECT_NEAR(std::remainder(after.psi_rad - eight.sample(0.0).psi_rad, 2 * std::numbers::pi), 0.0,
+              1e-9);
+  const FlatOutput end = m.sample(m.end_s());
+  EXPECT_LT(end.v_ned_mps.norm(), 1e-12);
+  EXPECT_LT((m.sample(m.trajectory_end_s() - 1e-9).p_ned_m -
+             m.sample(m.trajectory_end_s() + 1e-9).p_ned_m)
+                .norm(),
+            1e-6);
+  // The ramp within its limits.
+  for (double t = 0.0; t < m.ramp_s(); t += 0.01) {
+    EXPECT_LE(m.sample(t).v_ned_mps.norm(), 1.0 + 1e-9) << t;
+    EXPECT_LE(m.sample(t).a_ned_mps2.norm(), 1.0 + 1e-9) << t;
+  }
+}
+
+TEST(Telemetry, OdometryVelocityInTheBodyFrameIsTurnedIntoNed) {
+  // Heading east (psi = +90 deg about down): forward (body x) is east in NED.
+  bridge::Odometry o;
+  const Eigen::Quaterniond q(Eigen::AngleAxisd(std::numbers::pi / 2, Vec3::UnitZ()));
+  o.q = {static_cast<float>(q.w()), 0.0f, 0.0f, static_cast<float>(q.z())};
+  o.vx_mps = 2.0f;
+  o.x_m = 1.0f;
+  o.child_frame_id = 12;
+  o.time_usec = 1500000;
+  bridge::FrameWriter w(1, 1);
+  bridge::MavlinkParser p;
+  std::vector<bridge::MavlinkFrame> frames;
+  std::uint8_t buf[bridge::kMaxFrameBytes];
+  p.push(buf, bridge::write(w, bridge::pack(o), buf), frames);
+  o.child_frame_id = 1;  // LOCAL_NED: as it is
+  p.push(buf, bridge::write(w, bridge::pack(o), buf), frames);
+  o.frame_id = 20;  // LOCAL_FRD: unknown heading, not decoded
+  p.push(buf, bridge::write(w, bridge::pack(o), buf), frames);
+  ASSERT_EQ(frames.size(), 3u);
+  TelemetryDecoder d;
+  const auto body = d.push(frames[0]);
+  ASSERT_TRUE(body);
+  EXPECT_NEAR(body->x(3), 0.0, 1e-6);
+  EXPECT_NEAR(body->x(4), 2.0, 1e-6);  // east
+  EXPECT_NEAR(body->x(6), std::numbers::pi / 2, 1e-6);
+  EXPECT_NEAR(body->time_s, 1.5, 1e-12);
+  const auto ned = d.push(frames[1]);
+  ASSERT_TRUE(ned);
+  EXPECT_NEAR(ned->x(3), 2.0, 1e-6);
+  EXPECT_FALSE(d.push(frames[2]));
+  EXPECT_EQ(d.rejected(), 1u);
+  // A NaN position is not a state.
+  o.frame_id = 1;
+  o.x_m = std::numeric_limits<float>::quiet_NaN();
+  frames.clear();
+  p.push(buf, bridge::write(w, bridge::pack(o), buf), frames);
+  EXPECT_FALSE(d.push(frames[0]));
+  EXPECT_EQ(d.rejected(), 2u);
+}
+
+TEST(OffboardParams, ConfigErrorsNameTheKey) {
+  EXPECT_THROW(io::parse_config("", {"link.telemetry_rate_hz=1"}), ConfigError);
+  try {
+    io::parse_config("", {"link.end=rtl"});
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("link.end = 'rtl' is not allowed: use hold or land"),
+              std::string::npos)
+        << e.what();
+  }
+  try {
+    io::parse_config("", {"link.thrust.hover_throttle=1.5"});
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("link.thrust.hover_throttle"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(io::parse_config("", {"link.autopilot=betaflight"}), ConfigError);
+  EXPECT_THROW(io::parse_config("", {"link.nonsense=1"}), ConfigError);
+  EXPECT_FALSE(io::parse_config("", {"link.thrust.hover_throttle=0.4"}).link.hover_throttle_auto);
+}
+
+}  // namespace
+}  // namespace flatflight::offboard

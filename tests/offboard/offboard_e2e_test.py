@@ -1,0 +1,277 @@
+#!/usr/bin/env python3
+"""End to end over real loopback UDP: `flatflight sitl` (the simulator as a PX4-like vehicle)
+and `flatflight offboard` as two processes.
+
+  offboard_e2e_test.py FLATFLIGHT CASE
+  CASE: nominal | drop | offboard_killed | telemetry_stopped
+
+The errors are those of the true state (the sitl's truth.csv, on the telemetry's clock)
+against the offboard side's reference (its log.csv), over the trajectory part after the
+settling time, as `fly` counts them.
+"""
+import csv
+import json
+import math
+import os
+import re
+import signal
+import socket
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+
+# The bounds `fly` meets for this flight (tests/sim/closed_loop_test.cpp: 1.3 x its measured
+# rms 3-D 0.0173 m and largest 3-D error 0.0280 m, scenario paper, seed 1), and the paper's
+# 0.15 m (rotating heading). Measured over the link (README, "Flying a vehicle"): nominal rms
+# 0.0123 m, max 0.0212 m; 10% dropped 0.0122 / 0.0202 m.
+FLY_RMS3D_M = 0.0173
+FLY_MAX3D_M = 0.0280
+REGRESSION = 1.3
+PAPER_MAX_M = 0.15
+SPEED = 2.0  # simulated seconds per wall second
+
+
+def free_port():
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def fail(msg):
+    print("FAIL:", msg)
+    sys.exit(1)
+
+
+class Proc:
+    """A process whose output lines are collected by a thread (nothing lost to buffering)."""
+
+    def __init__(self, args):
+        self.p = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                                  text=True)
+        self.lines = []
+        self.thread = threading.Thread(target=self._read, daemon=True)
+        self.thread.start()
+
+    def _read(self):
+        for line in self.p.stdout:
+            self.lines.append(line)
+
+    def text(self):
+        return "".join(self.lines)
+
+    def wait_for(self, pattern, timeout):
+        """The first line matching pattern, waiting up to timeout s (fails otherwise)."""
+        end = time.time() + timeout
+        while time.time() < end:
+            for line in list(self.lines):
+                if re.search(pattern, line):
+                    return line
+            if self.p.poll() is not None and not self.thread.is_alive():
+                break
+            time.sleep(0.01)
+        fail(f"'{pattern}' not seen within {timeout} s:\n" + self.text())
+
+    def wait(self, timeout):
+        """Waits for the exit; its output (fails when it does not exit in time)."""
+        try:
+            self.p.wait(timeout=timeout)
+        except subprocess.TimeoutExpired:
+            self.p.kill()
+            self.p.wait()
+            self.thread.join()
+            return None
+        self.thread.join()
+        return self.text()
+
+    def stop(self, timeout=20):
+        if self.p.poll() is None:
+            self.p.send_signal(signal.SIGTERM)
+        out = self.wait(timeout)
+        if out is None:
+            fail("a process did not stop on SIGTERM:\n" + self.text())
+        return out
+
+
+def start_sitl(binary, port, out, extra=()):
+    return Proc([binary, "sitl", "--listen", f"udp://127.0.0.1:{port}", "--speed", str(SPEED),
+                 "--duration", "300", "--out", out, *extra])
+
+
+def start_offboard(binary, port, out, extra=()):
+    return Proc([binary, "offboard", "--connect", f"udp://127.0.0.1:{port}", "--arm", "--out",
+                 out, *extra])
+
+
+def read_csv(path):
+    with open(path) as f:
+        return list(csv.DictReader(f))
+
+
+def true_errors(log_dir, truth_dir):
+    summary = json.load(open(os.path.join(log_dir, "summary.json")))
+    ob = summary["offboard"]
+    t0, start, end = ob["vehicle_t0_s"], ob["trajectory_start_s"], ob["trajectory_end_s"]
+    settle = summary["metrics_start_s"]
+    truth = read_csv(os.path.join(truth_dir, "truth.csv"))
+    tt = [float(r["t_s"]) for r in truth]
+    errors = []
+    j = 0
+    for r in read_csv(os.path.join(log_dir, "log.csv")):
+        t = float(r["t_s"])
+        if t < settle - 1e-9 or t > end:
+            continue
+        tv = t + t0  # on the vehicle's clock
+        while j + 1 < len(tt) and tt[j + 1] <= tv:
+            j += 1
+        if j + 1 >= len(tt):
+            break
+        w = (tv - tt[j]) / (tt[j + 1] - tt[j])
+        e = []
+        for axis, ref in (("p_n_m", "pn_ref_m"), ("p_e_m", "pe_ref_m"), ("p_d_m", "pd_ref_m")):
+            p = (1 - w) * float(truth[j][axis]) + w * float(truth[j + 1][axis])
+            e.append(p - float(r[ref]))
+        errors.append(e)
+    if len(errors) < 100:
+        fail(f"only {len(errors)} samples of the trajectory matched the truth")
+    n = len(errors)
+    rms3d = math.sqrt(sum(sum(x * x for x in e) for e in errors) / n)
+    max3d = max(math.sqrt(sum(x * x for x in e)) for e in errors)
+    return rms3d, max3d, n, summary
+
+
+def fly_case(binary, name, sitl_extra=()):
+    port = free_port()
+    with tempfile.TemporaryDirectory() as tmp:
+        sitl_out, ob_out = os.path.join(tmp, "sitl"), os.path.join(tmp, "ob")
+        sitl = start_sitl(binary, port, sitl_out, sitl_extra)
+        time.sleep(0.3)
+        ob = start_offboard(binary, port, ob_out, tuple(os.environ.get("FF_OB_EXTRA", "").split()))
+        ob_text = ob.wait(120)
+        if ob_text is None:
+            fail("offboard did not finish:\n" + ob.text() + sitl.stop())
+        sitl_text = sitl.stop()
+        print(ob_text)
+        print(sitl_text)
+        if ob.p.returncode != 0:
+            fail(f"offboard exited {ob.p.returncode}")
+        if "mode offboard (commanded)" not in sitl_text or "armed" not in sitl_text:
+            fail("the sitl never flew offboard")
+        if "mode hold (commanded)" not in sitl_text:
+            fail("offboard did not hand over to hold at the end")
+        rms3d, max3d, n, summary = true_errors(ob_out, sitl_out)
+        print(f"{name}: true-state error over {n} samples: rms 3-D {rms3d:.4f} m, "
+              f"max 3-D {max3d:.4f} m (fly's bounds {REGRESSION * FLY_RMS3D_M:.4f} / "
+              f"{REGRESSION * FLY_MAX3D_M:.4f}; paper {PAPER_MAX_M}); against the reported "
+              f"state: rms {summary['rms_error_m']['3d']:.4f} m")
+        if not rms3d <= REGRESSION * FLY_RMS3D_M:
+            fail(f"rms {rms3d} above fly's bound {REGRESSION} x {FLY_RMS3D_M}")
+        if not max3d <= min(REGRESSION * FLY_MAX3D_M, PAPER_MAX_M):
+            fail(f"max {max3d} above fly's bound {REGRESSION} x {FLY_MAX3D_M}")
+        if name == "drop":
+            dropped = int(re.search(r"datagrams dropped in (\d+)", sitl_text).group(1))
+            setpoints = summary["offboard"]["setpoints"]
+            received = int(re.search(r"setpoints received (\d+)", sitl_text).group(1))
+            # 10% dropped on the way in: between 7% and 13% of the setpoints never arrive.
+            lost = 1.0 - received / setpoints
+            print(f"drop: {dropped} datagrams dropped in, setpoints lost {lost:.3f}")
+            if not 0.07 <= lost <= 0.13:
+                fail(f"setpoint loss {lost} is not about 10%")
+
+
+def offboard_killed(binary):
+    # The offboard process dies mid-flight (SIGKILL: no goodbye): the sitl's setpoints stop
+    # and it must fail safe to hold within its timeout, and hold the vehicle in the air.
+    port = free_port()
+    timeout_s = 0.5
+    with tempfile.TemporaryDirectory() as tmp:
+        sitl = start_sitl(binary, port, os.path.join(tmp, "sitl"),
+                          ("--setpoint-timeout", str(timeout_s)))
+        time.sleep(0.3)
+        ob = start_offboard(binary, port, os.path.join(tmp, "ob"))
+        ob.wait_for(r"offboard: flying", 30)
+        time.sleep(8.0 / SPEED)  # into the figure eight
+        ob.p.kill()
+        ob.wait(10)
+        line = sitl.wait_for(r"failsafe: offboard setpoints lost", 10)
+        time.sleep(3.0 / SPEED)
+        text = sitl.stop()
+        print(text)
+        lost_for = float(re.search(r"lost for ([0-9.e-]+) s", line).group(1))
+        tick = 0.002
+        if not timeout_s < lost_for <= timeout_s + 2 * tick:
+            fail(f"the failsafe came after {lost_for} s, not at the {timeout_s} s timeout")
+        if "mode hold (failsafe)" not in text:
+            fail("the sitl did not switch to hold")
+        truth = read_csv(os.path.join(tmp, "sitl", "truth.csv"))
+        t_fs = float(re.search(r"t=([0-9.]+) s: failsafe", line).group(1))
+        after = [r for r in truth if float(r["t_s"]) >= t_fs]
+        at = after[0]
+        last = after[-1]
+        drift = math.dist([float(at[k]) for k in ("p_n_m", "p_e_m", "p_d_m")],
+                          [float(last[k]) for k in ("p_n_m", "p_e_m", "p_d_m")])
+        print(f"offboard_killed: failsafe after {lost_for:.3f} s; held from "
+              f"({float(at['p_n_m']):.2f}, {float(at['p_e_m']):.2f}, {float(at['p_d_m']):.2f}), "
+              f"{drift:.3f} m away {float(last['t_s']) - t_fs:.1f} s later, still at "
+              f"{-float(last['p_d_m']):.2f} m height")
+        # Moving at 0.9 m/s when the stream stopped: it brakes and stays within a metre.
+        if not (drift < 1.0 and float(last["p_d_m"]) < -0.5 and last["armed"] == "1"):
+            fail("the vehicle did not hold in the air after the failsafe")
+
+
+def telemetry_stopped(binary):
+    # The sitl freezes (SIGSTOP: no telemetry, no answers): offboard must fail safe within its
+    # telemetry timeout, ask for hold and exit non-zero; the sitl, resumed, gets the request.
+    port = free_port()
+    with tempfile.TemporaryDirectory() as tmp:
+        sitl = start_sitl(binary, port, os.path.join(tmp, "sitl"))
+        time.sleep(0.3)
+        ob = start_offboard(binary, port, os.path.join(tmp, "ob"),
+                            ("--set", "link.telemetry_timeout_s=0.3"))
+        ob.wait_for(r"offboard: flying", 30)
+        time.sleep(4.0 / SPEED)
+        sitl.p.send_signal(signal.SIGSTOP)
+        t_stop = time.time()
+        rest = ob.wait(10)
+        waited = time.time() - t_stop
+        sitl.p.send_signal(signal.SIGCONT)
+        if rest is None:
+            sitl.stop()
+            fail("offboard did not exit after the telemetry stopped")
+        time.sleep(1.0)
+        text = sitl.stop()
+        print(rest)
+        print(text)
+        print(f"telemetry_stopped: offboard exited {ob.p.returncode} {waited:.2f} s after the "
+              f"telemetry stopped")
+        if ob.p.returncode != 4:
+            fail(f"offboard exit code {ob.p.returncode}, expected 4 (failsafe)")
+        if "telemetry lost" not in rest:
+            fail("offboard's message does not say the telemetry was lost")
+        if not waited < 0.3 + 1.5:
+            fail(f"offboard took {waited} s to fail safe (timeout 0.3 s)")
+        if "mode hold (commanded)" not in text:
+            fail("the failsafe's hold request did not reach the sitl")
+        log = read_csv(os.path.join(tmp, "ob", "log.csv"))
+        if not log:
+            fail("offboard wrote no log")
+
+
+def main():
+    binary, case = sys.argv[1], sys.argv[2]
+    if case in ("nominal",):
+        fly_case(binary, "nominal")
+    elif case == "drop":
+        fly_case(binary, "drop", ("--drop", "0.1"))
+    elif case == "offboard_killed":
+        offboard_killed(binary)
+    elif case == "telemetry_stopped":
+        telemetry_stopped(binary)
+    else:
+        fail("unknown case " + case)
+    print("PASS")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,120 @@
+#include "flatflight/sitl/simulated_autopilot.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "flatflight/io/config.h"
+
+namespace flatflight::sitl {
+namespace {
+
+using namespace bridge;
+
+struct Vehicle {
+  io::Config c = io::parse_config("", {"scenario=ideal"});
+  SimulatedAutopilot ap{c.vehicle, c.scenario, c.simulation, SitlParams{}};
+  std::vector<Payload> out;
+  // A command as a frame from the offboard side; the autopilot's ACK result.
+  std::uint8_t command(const CommandLong& cmd) {
+    out.clear();
+    ap.on_frame(frame(pack(cmd)), out);
+    for (const Payload& p : out)
+      if (p.message_id == CommandAck::kId) return p.bytes[2];  // result after the command id
+    ADD_FAILURE() << "no COMMAND_ACK";
+    return 255;
+  }
+  MavlinkFrame frame(const Payload& p) {
+    std::uint8_t buf[kMaxFrameBytes];
+    std::vector<MavlinkFrame> f;
+    parser.push(buf, write(writer, p, buf), f);
+    return f.at(0);
+  }
+  void setpoint(double throttle) {
+    SetAttitudeTarget s;
+    s.thrust = static_cast<float>(throttle);
+    s.type_mask = kIgnoreRollRate | kIgnorePitchRate;
+    out.clear();
+    ap.on_frame(frame(pack(s)), out);
+  }
+  void fly(double seconds, double throttle = -1.0) {
+    const double end = ap.t_s() + seconds;
+    while (ap.t_s() < end && !ap.done()) {
+      if (throttle >= 0.0) setpoint(throttle);
+      out.clear();
+      ap.step(out);
+    }
+  }
+  FrameWriter writer{245, 191};
+  MavlinkParser parser;
+};
+
+TEST(SimulatedAutopilot, OffboardIsRefusedUntilSetpointsHaveStreamed) {
+  Vehicle v;
+  v.fly(0.1);
+  EXPECT_EQ(v.command(set_mode(Autopilot::kPx4, FlightMode::kOffboard)),
+            kResultTemporarilyRejected);
+  EXPECT_EQ(v.ap.mode(), FlightMode::kHold);
+  v.fly(0.2, 0.0);  // streaming, but not yet for stream_required_s = 0.5 s
+  EXPECT_EQ(v.command(set_mode(Autopilot::kPx4, FlightMode::kOffboard)),
+            kResultTemporarilyRejected);
+  v.fly(0.4, 0.0);
+  EXPECT_EQ(v.command(set_mode(Autopilot::kPx4, FlightMode::kOffboard)), kResultAccepted);
+  EXPECT_EQ(v.ap.mode(), FlightMode::kOffboard);
+  // Unknown commands and modes are answered, not ignored.
+  CommandLong odd;
+  odd.command = 12345;
+  EXPECT_EQ(v.command(odd), kResultUnsupported);
+}
+
+TEST(SimulatedAutopilot, ThrottleLiftsOnlyAnArmedVehicleAndASetpointTimeoutFailsSafe) {
+  Vehicle v;
+  v.fly(0.6, 0.0);
+  ASSERT_EQ(v.command(set_mode(Autopilot::kPx4, FlightMode::kOffboard)), kResultAccepted);
+  // Linear thrust curve: the hover throttle is the weight over the largest thrust.
+  const double hover = v.c.vehicle.body.mass_kg * v.c.vehicle.body.gravity_mps2 /
+                       v.c.vehicle.airframe.max_thrust_N();
+  v.fly(1.0, 1.3 * hover);  // disarmed: it stays on the ground
+  EXPECT_TRUE(v.ap.session().on_ground());
+  ASSERT_EQ(v.command(arm_disarm(true)), kResultAccepted);
+  v.fly(1.0, 1.3 * hover);  // up is -down: about 0.3 g for 1 s, 1.5 m
+  EXPECT_LT(v.ap.session().true_p_ned_m().z(), -0.5);
+  EXPECT_EQ(v.command(arm_disarm(false)), kResultDenied);  // not in the air
+  // The stream stops: after setpoint_timeout_s (1 s) it holds where it was.
+  v.fly(0.9);
+  EXPECT_EQ(v.ap.mode(), FlightMode::kOffboard);
+  v.fly(0.2);
+  EXPECT_EQ(v.ap.mode(), FlightMode::kHold);
+  const Vec3 p = v.ap.session().true_p_ned_m();
+  v.fly(5.0);
+  EXPECT_LT((v.ap.session().true_p_ned_m() - p).norm(), 1.5);  // braked from 3 m/s up
+  EXPECT_TRUE(v.ap.armed());
+  EXPECT_LT(v.ap.session().true_p_ned_m().z(), -0.5);
+}
+
+TEST(SimulatedAutopilot, TelemetryComesAtTheRequestedRatesOnly) {
+  Vehicle v;
+  std::size_t odometry = 0, heartbeats = 0;
+  const auto count = [&](double seconds) {
+    odometry = heartbeats = 0;
+    const double end = v.ap.t_s() + seconds;
+    while (v.ap.t_s() < end - 1e-9 && !v.ap.done()) {
+      v.out.clear();
+      v.ap.step(v.out);
+      for (const Payload& p : v.out) {
+        odometry += p.message_id == Odometry::kId;
+        heartbeats += p.message_id == Heartbeat::kId;
+      }
+    }
+  };
+  count(2.0);
+  EXPECT_EQ(odometry, 0u);
+  EXPECT_EQ(heartbeats, 2u);
+  ASSERT_EQ(v.command(set_message_interval(Odometry::kId, 50.0)), kResultAccepted);
+  count(2.0);
+  EXPECT_EQ(odometry, 100u);
+  EXPECT_EQ(v.command(set_message_interval(999, 50.0)), kResultUnsupported);
+}
+
+}  // namespace
+}  // namespace flatflight::sitl
