@@ -1,7 +1,8 @@
 // Speed targets of flatflight, measured (never asserted in unit tests):
 //   tracking-controller step <= 1 us, with the full feed-forward too; 11-state Riccati solve +
 //   gain <= 100 us;
-//   the default 30 s flight (1 kHz physics) >= 2000 x real time.
+//   the default 30 s flight (1 kHz physics) >= 2000 x real time;
+//   offboard: one telemetry frame in (bytes) to its setpoint frame out (bytes) <= 50 us.
 // Run: build/bench/flatflight_bench --benchmark_repetitions=9
 // --benchmark_report_aggregates_only=true
 
@@ -9,11 +10,15 @@
 
 #include <cmath>
 
+#include "flatflight/bridge/mavlink_frame.h"
+#include "flatflight/bridge/mavlink_messages.h"
 #include "flatflight/core/tracking_controller.h"
 #include "flatflight/core/trajectories.h"
 #include "flatflight/io/config.h"
+#include "flatflight/offboard/offboard_client.h"
 #include "flatflight/planning/min_snap_trajectory.h"
 #include "flatflight/planning/time_allocation.h"
+#include "flatflight/sitl/simulated_autopilot.h"
 
 namespace {
 using namespace flatflight;
@@ -136,6 +141,83 @@ void BM_TimeAllocation50(benchmark::State& state) {
   state.counters["solves"] = evaluations;
 }
 BENCHMARK(BM_TimeAllocation50)->Unit(benchmark::kMillisecond);
+
+// Telemetry in to setpoint out, as `flatflight offboard` does it per state message: an
+// ODOMETRY frame's bytes parsed, decoded, one flatness-controller step on the mission, the
+// SET_ATTITUDE_TARGET packed and framed into bytes. The client is brought into its flying
+// phase first by the simulated autopilot in lockstep; the frames then come pre-encoded (the
+// autopilot's work), 100 Hz apart.
+void BM_OffboardTelemetryToSetpoint(benchmark::State& state) {
+  const io::Config c = io::parse_config("", {});
+  const auto trajectory = io::make_trajectory(c.trajectory);
+  sim::SimulationParams simulation = c.simulation;
+  simulation.duration_s = 600.0;
+  sitl::SimulatedAutopilot ap(c.vehicle, c.scenario, simulation, {});
+  offboard::OffboardClient client(
+      c.link, c.vehicle.controller_view(c.scenario.mismatch),
+      [&c](const Trajectory& t) { return io::make_controller(c, t); }, *trajectory,
+      c.simulation.duration_s, true);
+  bridge::FrameWriter to_client(1, 1), to_ap(245, 191);
+  bridge::MavlinkParser client_parser, ap_parser;
+  std::vector<bridge::Payload> a, b;
+  std::vector<bridge::MavlinkFrame> frames;
+  std::uint8_t buf[bridge::kMaxFrameBytes];
+  const auto carry = [&](std::vector<bridge::Payload>& from, bridge::FrameWriter& w,
+                         bridge::MavlinkParser& p) {
+    frames.clear();
+    for (const auto& m : from) p.push(buf, bridge::write(w, m, buf), frames);
+    from.clear();
+  };
+  while (client.phase() != offboard::Phase::kFlying || client.log().size() < 100) {
+    client.on_tick(ap.t_s(), b);
+    carry(b, to_ap, ap_parser);
+    for (const auto& f : frames) ap.on_frame(f, a);
+    ap.step(a);
+    carry(a, to_client, client_parser);
+    for (const auto& f : frames) client.on_frame(f, ap.t_s(), b);
+    carry(b, to_ap, ap_parser);
+    for (const auto& f : frames) ap.on_frame(f, a);
+    a.clear();
+  }
+  // 20 s of ODOMETRY frames at 100 Hz of a vehicle on the mission's reference (they cycle every
+  // 2000 iterations: the clock then steps back, which the controller takes as a zero-length step).
+  std::vector<std::vector<std::uint8_t>> inbound;
+  const double t0 = ap.t_s();
+  const double mission_t0 = client.log().back().t_s;
+  for (int i = 0; i < 2000; ++i) {
+    bridge::Odometry o;
+    o.time_usec = static_cast<std::uint64_t>((t0 + 0.01 * i) * 1e6);
+    const FlatOutput y = client.mission()->sample(mission_t0 + 0.01 * i);
+    o.x_m = static_cast<float>(y.p_ned_m.x());
+    o.y_m = static_cast<float>(y.p_ned_m.y());
+    o.z_m = static_cast<float>(y.p_ned_m.z());
+    o.child_frame_id = 1;  // velocity in NED
+    o.vx_mps = static_cast<float>(y.v_ned_mps.x());
+    o.vy_mps = static_cast<float>(y.v_ned_mps.y());
+    o.vz_mps = static_cast<float>(y.v_ned_mps.z());
+    const std::size_t n = bridge::write(to_client, bridge::pack(o), buf);
+    inbound.emplace_back(buf, buf + n);
+  }
+  bridge::MavlinkParser parser;
+  bridge::FrameWriter writer(245, 191);
+  std::vector<bridge::MavlinkFrame> in;
+  std::vector<bridge::Payload> out;
+  std::uint8_t outbound[bridge::kMaxFrameBytes];
+  std::size_t i = 0, sent = 0;
+  for (auto _ : state) {
+    const auto& bytes = inbound[i++ % inbound.size()];
+    in.clear();
+    parser.push(bytes.data(), bytes.size(), in);
+    for (const auto& f : in) client.on_frame(f, t0 + 0.01 * static_cast<double>(i), out);
+    for (const auto& p : out) sent += bridge::write(writer, p, outbound);
+    out.clear();
+    benchmark::DoNotOptimize(outbound);
+  }
+  if (client.phase() == offboard::Phase::kDone) state.SkipWithError(client.message().c_str());
+  state.counters["bytes_out"] = static_cast<double>(sent) / static_cast<double>(i);
+}
+// Fixed iterations: the client logs every step (about 0.3 kB).
+BENCHMARK(BM_OffboardTelemetryToSetpoint)->Iterations(20000)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
