@@ -65,6 +65,25 @@ void emit() {
   cl.target_system = 1;
   cl.target_component = 1;
   msgs.push_back(pack(cl));
+  AttitudeQuaternion aq;
+  aq.time_boot_ms = 4242;
+  aq.q = {0.0f, 1.0f, 0.0f, 0.0f};
+  aq.rollspeed_radps = -0.5f;
+  aq.yawspeed_radps = 2.0f;
+  msgs.push_back(pack(aq));
+  AttitudeTargetReport at;
+  at.time_boot_ms = 777;
+  at.q = {0.5f, -0.5f, 0.5f, 0.5f};
+  at.body_pitch_rate_radps = 0.125f;
+  at.thrust = 0.375f;
+  at.type_mask = 128;
+  msgs.push_back(pack(at));
+  CommandAck ack;
+  ack.command = 176;
+  ack.result = 1;
+  ack.target_system = 245;
+  ack.target_component = 191;
+  msgs.push_back(pack(ack));
   std::vector<std::uint8_t> out(kMaxFrameBytes);
   for (const Payload& p : msgs) {
     const std::size_t n = write(w, p, out.data());

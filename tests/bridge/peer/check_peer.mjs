@@ -30,8 +30,8 @@ async function parseWithNode(buffer) {
 // 1. flatflight writes, node-mavlink reads.
 const emitted = execFileSync(tool, ['emit']);
 const packets = await parseWithNode(emitted);
-check('node-mavlink reads all 7 frames flatflight wrote', packets.length === 7, `got ${packets.length}`);
-const [hb, st, lp, od, ts, mo, cl] = packets.map((p) => p.data);
+check('node-mavlink reads all 10 frames flatflight wrote', packets.length === 10, `got ${packets.length}`);
+const [hb, st, lp, od, ts, mo, cl, aq, at, ak] = packets.map((p) => p.data);
 check('sequence numbers count from 200, sender ids',
   packets.every((p, i) => p.header.seq === 200 + i && p.header.sysid === 7 && p.header.compid === 42));
 check('HEARTBEAT fields', hb.type === 13 && hb.autopilot === 12 && hb.baseMode === 129 &&
@@ -49,6 +49,12 @@ check('ATT_POS_MOCAP fields', BigInt(mo.timeUsec) === 55n && near(mo.q[3], 1) &&
   near(mo.z, -1));
 check('COMMAND_LONG fields', cl.command === 400 && near(cl._param1, 1) && near(cl._param2, 21196) &&
   cl.targetSystem === 1);
+check('ATTITUDE_QUATERNION fields', aq.timeBootMs === 4242 && near(aq.q1, 0) && near(aq.q2, 1) &&
+  near(aq.rollspeed, -0.5) && near(aq.yawspeed, 2), JSON.stringify(aq));
+check('ATTITUDE_TARGET fields', at.timeBootMs === 777 && near(at.q[1], -0.5) && near(at.q[3], 0.5) &&
+  near(at.bodyPitchRate, 0.125) && near(at.thrust, 0.375) && at.typeMask === 128, JSON.stringify(at));
+check("COMMAND_ACK fields", ak.command === 176 && ak.result === 1 && ak.targetSystem === 245 &&
+  ak.targetComponent === 191, JSON.stringify(ak));
 
 // 2. node-mavlink writes (MAVLink 1 and 2, signed, extensions, garbage between), flatflight reads.
 const v2 = new MavLinkProtocolV2(9, 1);
