@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Seeded mutations: applies each bug below to the sources, one at a time, rebuilds the fast
 # tests (the GoogleTest binaries), runs them and reports whether a test caught the bug. Every
-# listed mutation must be caught. A developer tool, not part of CI (about 10 minutes here).
+# listed mutation must be caught. A developer tool, not part of CI (about 40 minutes here).
 # Usage: bash scripts/mutate.sh [BUILD_DIR]   (the sources are restored after each mutation;
-# do not edit or build the tree while it runs)
+# do not edit or build the tree while it runs: run it in a clone to keep working)
+# MUTATE_ONLY=text runs only the mutations whose name contains text.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BUILD="${1:-build-mutate}"
@@ -11,7 +12,7 @@ cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFLATFLIGHT_B
   -DFLATFLIGHT_BUILD_BENCHMARKS=OFF -DFLATFLIGHT_BUILD_APP=OFF >/dev/null
 cmake --build "$BUILD" -j "$(nproc)" >/dev/null
 python3 - "$BUILD" <<'PY'
-import subprocess, sys, pathlib
+import os, subprocess, sys, pathlib
 build = sys.argv[1]
 # (name, [(file, original text, mutated text), ...]); each original must occur exactly once.
 MUTATIONS = [
@@ -111,16 +112,42 @@ MUTATIONS = [
      "limited.z() = -std::min(up, a_max);")]),
   ("airmode: the collective not shifted up near idle", [
     ("src/sim/mixer.cpp", "f += up * per_newton;", "f += 0.0 * up * per_newton;")]),
+  ("sitl: offboard mode accepted without a setpoint stream", [
+    ("src/sitl/simulated_autopilot.cpp", "m == FlightMode::kOffboard && !streaming()", "false")]),
+  ("sitl: PX4's world-z yaw rate taken as the body yaw rate", [
+    ("src/sitl/simulated_autopilot.cpp", "omega = qn.conjugate() * Vec3(0.0, 0.0, rates.z());",
+     "omega = Vec3(0.0, 0.0, rates.z());")]),
+  ("sitl: no failsafe when the setpoints stop", [
+    ("src/sitl/simulated_autopilot.cpp",
+     "mode_ == FlightMode::kOffboard && armed_ && t_ - t_setpoint_ > p_.setpoint_timeout_s",
+     "false")]),
+  ("sitl: the ground lets the vehicle sink", [
+    ("src/sim/simulator.cpp", "if (!std::isnan(ground_down_m_)) touch_ground();", "")]),
+  ("telemetry: ODOMETRY's body-frame velocity taken as NED", [
+    ("src/offboard/telemetry.cpp", "vel = v.q_ib.normalized() * vel;", "(void)0;")]),
+  ("offboard: the mode requested before the setpoints have streamed", [
+    ("src/offboard/offboard_client.cpp", "in_phase >= p_.stream_before_mode_s && ", "")]),
+  ("offboard: no failsafe on a large position error", [
+    ("src/offboard/offboard_client.cpp", "!(e <= p_.max_position_error_m)", "false")]),
+  ("offboard: no failsafe on lost telemetry", [
+    ("src/offboard/offboard_client.cpp", "now - t_last_state_ > p_.telemetry_timeout_s", "false")]),
+  ("mission: the trajectory's heading not shifted by the ramp's whole turns", [
+    ("src/offboard/mission.cpp", "    y.psi_rad += psi_offset_;\n", "")]),
+  ("state join: the jerk at the end not matched", [
+    ("src/planning/state_join.cpp", "to.j_ned_mps3(ax) * T * T * T", "0.0")]),
 ]
 TESTS = ["core_tests", "core_allocation_tests", "planning_tests", "sim_tests", "io_tests",
-         "bridge_tests"]
+         "bridge_tests", "offboard_tests"]
 # The unmutated sources must pass, or every mutation would look caught.
 broken = [t for t in TESTS if subprocess.run([f"{build}/tests/{t}", "--gtest_brief=1"],
                                              capture_output=True).returncode != 0]
 if broken:
     raise SystemExit(f"the unmutated tests fail ({', '.join(broken)}): fix them first")
 caught = survived = 0
+only = os.environ.get("MUTATE_ONLY", "")
 for name, edits in MUTATIONS:
+    if only not in name:
+        continue
     originals = {}
     try:
         for f, old, new in edits:

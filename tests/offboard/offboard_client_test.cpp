@@ -183,11 +183,30 @@ TEST(OffboardClient, InterruptMidFlightAsksForTheFailsafeModeAndStopsTheSetpoint
   EXPECT_NEAR(rig.autopilot->session().true_p_ned_m().z(), 0.0, 1e-9);
 }
 
+TEST(OffboardClient, TelemetryStoppingMidFlightIsAFailsafe) {
+  Rig mid({"link.telemetry_timeout_s=0.3"});
+  mid.run(15.0);  // flying by now
+  ASSERT_EQ(mid.client->phase(), Phase::kFlying);
+  std::vector<bridge::Payload> b;
+  const double now = mid.autopilot->t_s();
+  mid.client->on_tick(now + 0.29, b);
+  EXPECT_FALSE(mid.client->finished());
+  mid.client->on_tick(now + 0.31, b);
+  ASSERT_TRUE(mid.client->finished());
+  EXPECT_EQ(mid.client->exit_code(), kExitFailsafe);
+  EXPECT_NE(mid.client->message().find("telemetry lost"), std::string::npos);
+  // The hold request goes out (to a link that may be gone: three times).
+  int hold_requests = 0;
+  for (const auto& p : b)
+    hold_requests += p.message_id == bridge::CommandLong::kId;
+  EXPECT_EQ(hold_requests, 3);
+}
+
 TEST(Mission, RampsFromRestJoinsTheTrajectoryAndStopsAtRest) {
   const FigureEight eight({});
   FlatOutput start;
   start.p_ned_m = Vec3(0.5, -0.5, 0.0);
-  start.psi_rad = 3.0;
+  start.psi_rad = 5.0;  // the short way to the eight's heading 0 is +1.28 rad, through 2 pi
   const Mission m(eight, 20.0, start, {1.0, 1.0, 1.0}, 2.0);
   const FlatOutput a = m.sample(0.0);
   EXPECT_LT((a.p_ned_m - start.p_ned_m).norm(), 1e-12);

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
 
 #include "flatflight/io/config.h"
 
@@ -90,6 +91,36 @@ TEST(SimulatedAutopilot, ThrottleLiftsOnlyAnArmedVehicleAndASetpointTimeoutFails
   EXPECT_LT((v.ap.session().true_p_ned_m() - p).norm(), 1.5);  // braked from 3 m/s up
   EXPECT_TRUE(v.ap.armed());
   EXPECT_LT(v.ap.session().true_p_ned_m().z(), -0.5);
+}
+
+TEST(SimulatedAutopilot, Px4sYawRateIsAboutWorldDownAndFlownAsBodyRates) {
+  // Rolled 30 deg right, psi' = 1 rad/s about world down: in the body frame that rate is
+  // R^T e_z = (0, sin 30, cos 30) (PX4 turns yaw_sp_move_rate into body rates this way).
+  Vehicle v;
+  ASSERT_EQ(v.command(set_message_interval(AttitudeTargetReport::kId, 500.0)), kResultAccepted);
+  SetAttitudeTarget s;
+  const double roll = 30.0 * kDegToRad;
+  const Eigen::Quaterniond q(Eigen::AngleAxisd(roll, Vec3::UnitX()));
+  s.q = {static_cast<float>(q.w()), static_cast<float>(q.x()), 0.0f, 0.0f};
+  s.body_yaw_rate_radps = 1.0f;
+  s.thrust = 0.5f;
+  s.type_mask = kIgnoreRollRate | kIgnorePitchRate;
+  v.out.clear();
+  v.ap.on_frame(v.frame(pack(s)), v.out);
+  v.out.clear();
+  v.ap.step(v.out);
+  std::optional<AttitudeTargetReport> r;
+  for (const Payload& p : v.out)
+    if (p.message_id == AttitudeTargetReport::kId) {
+      std::uint8_t buf[kMaxFrameBytes];
+      std::vector<MavlinkFrame> f;
+      v.parser.push(buf, write(v.writer, p, buf), f);
+      r = unpack<AttitudeTargetReport>(f.at(0));
+    }
+  ASSERT_TRUE(r);
+  EXPECT_NEAR(r->body_roll_rate_radps, 0.0, 1e-6);
+  EXPECT_NEAR(r->body_pitch_rate_radps, std::sin(roll), 1e-6);
+  EXPECT_NEAR(r->body_yaw_rate_radps, std::cos(roll), 1e-6);
 }
 
 TEST(SimulatedAutopilot, TelemetryComesAtTheRequestedRatesOnly) {
