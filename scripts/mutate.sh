@@ -4,7 +4,7 @@
 # listed mutation must be caught. A developer tool, not part of CI (about 40 minutes here).
 # Usage: bash scripts/mutate.sh [BUILD_DIR]   (the sources are restored after each mutation;
 # do not edit or build the tree while it runs: run it in a clone to keep working)
-# MUTATE_ONLY=text runs only the mutations whose name contains text.
+# MUTATE_ONLY=a,b runs only the mutations whose name contains a or b.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BUILD="${1:-build-mutate}"
@@ -144,9 +144,9 @@ broken = [t for t in TESTS if subprocess.run([f"{build}/tests/{t}", "--gtest_bri
 if broken:
     raise SystemExit(f"the unmutated tests fail ({', '.join(broken)}): fix them first")
 caught = survived = 0
-only = os.environ.get("MUTATE_ONLY", "")
+only = [o for o in os.environ.get("MUTATE_ONLY", "").split(",") if o]
 for name, edits in MUTATIONS:
-    if only not in name:
+    if only and not any(o in name for o in only):
         continue
     originals = {}
     try:
