@@ -55,7 +55,11 @@ std::string SitlParams::validate() const {
 SimulatedAutopilot::SimulatedAutopilot(const sim::VehicleModel& vehicle,
                                        const sim::ScenarioParams& scenario,
                                        sim::SimulationParams simulation, const SitlParams& params)
-    : vehicle_(vehicle), p_(params), tick_s_(1.0 / vehicle.attitude.rate_hz) {
+    : vehicle_(vehicle),
+      p_(params),
+      tick_s_(1.0 / vehicle.attitude.rate_hz),
+      believed_max_thrust_N_(vehicle.airframe.max_thrust_N() *
+                             (1.0 + scenario.mismatch.kf_fraction)) {
   if (auto m = p_.validate(); !m.empty()) throw ConfigError("sitl: " + m);
   simulation.control_rate_hz = vehicle.attitude.rate_hz;
   simulator_ = std::make_unique<sim::Simulator>(vehicle, scenario, simulation);
@@ -197,7 +201,10 @@ void SimulatedAutopilot::on_setpoint(const bridge::SetAttitudeTarget& s) {
   const EulerAngles e = euler_from_rotation(qn.toRotationMatrix());
   Command c;
   const double f = p_.thrust_curve_factor, u = s.thrust;
-  c.thrust_N = vehicle_.airframe.max_thrust_N() * ((1.0 - f) * u + f * u * u);
+  // The throttle makes the true largest thrust's fraction k(u); the simulated mixer turns newtons
+  // into rotor speeds with the firmware's belief of the rotor constant, so it is asked for the
+  // believed newtons of that throttle.
+  c.thrust_N = believed_max_thrust_N_ * ((1.0 - f) * u + f * u * u);
   c.roll_rad = e.roll_rad;
   c.pitch_rad = e.pitch_rad;
   c.q_ib = qn;
@@ -353,7 +360,7 @@ void SimulatedAutopilot::telemetry(std::vector<bridge::Payload>& out) {
       r.body_roll_rate_radps = static_cast<float>(c.omega_b_radps.x());
       r.body_pitch_rate_radps = static_cast<float>(c.omega_b_radps.y());
       r.body_yaw_rate_radps = static_cast<float>(c.omega_b_radps.z());
-      r.thrust = static_cast<float>(c.thrust_N / vehicle_.airframe.max_thrust_N());
+      r.thrust = static_cast<float>(c.thrust_N / believed_max_thrust_N_);
       out.push_back(pack(r));
     }
   }

@@ -91,6 +91,7 @@ class SimulatedAutopilot {
   sim::VehicleModel vehicle_;
   SitlParams p_;
   double tick_s_;
+  double believed_max_thrust_N_;  // the simulated firmware's, with the scenario's mismatch
   std::unique_ptr<sim::Simulator> simulator_;
   std::unique_ptr<Trajectory> spawn_, target_;
   std::unique_ptr<PositionController> own_;
