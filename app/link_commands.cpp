@@ -179,14 +179,13 @@ int run_offboard(const CommonOptions& o, const OffboardOptions& opt) {
 int run_sitl(const CommonOptions& o, const SitlOptions& opt) {
   const io::Config c = io::load_config(o.config_paths, o.overrides);
   if (!(opt.speed > 0.0 && opt.speed <= 100.0))
-    throw ConfigError("--speed = " + std::to_string(opt.speed) +
-                      " is not allowed: must be in (0, 100]");
+    throw ConfigError(fmt::format("--speed = {} is not allowed: must be in (0, 100]", opt.speed));
   if (!(opt.drop_fraction >= 0.0 && opt.drop_fraction < 1.0))
-    throw ConfigError("--drop = " + std::to_string(opt.drop_fraction) +
-                      " is not allowed: must be in [0, 1)");
+    throw ConfigError(
+        fmt::format("--drop = {} is not allowed: must be in [0, 1)", opt.drop_fraction));
   if (!(opt.duration_s > 0.0 && opt.duration_s <= 1800.0))
-    throw ConfigError("--duration = " + std::to_string(opt.duration_s) +
-                      " is not allowed: must be in (0, 1800] s");
+    throw ConfigError(
+        fmt::format("--duration = {} is not allowed: must be in (0, 1800] s", opt.duration_s));
   sitl::SitlParams p;
   p.spawn_ned_m = parse_spawn(opt.spawn);
   p.setpoint_timeout_s = opt.setpoint_timeout_s;

@@ -188,5 +188,22 @@ expect_error "unknown suite" "--suite = 'gentle' is not allowed: use aggressive"
 expect_error "suite with --plot" "--plot does not apply to --suite" compare --suite aggressive --plot
 expect_error "rates mode on the Euler cascade" "accepts only attitude_yaw_rate" fly --set controller.output=rates
 
+# offboard and sitl: bad input named, nothing written; no autopilot answering is a clear error.
+expect_error "offboard: bad address" "--connect = 'tcp://1.2.3.4:5' is not allowed" \
+  offboard --connect tcp://1.2.3.4:5 --out "$TMP/ob0"
+expect_error "offboard: bad baud" "--connect = 'serial:///dev/ttyS0:1234' is not allowed" \
+  offboard --connect serial:///dev/ttyS0:1234 --out "$TMP/ob0"
+expect_error "offboard: bad link key" "link.end = 'rtl' is not allowed: use hold or land" \
+  offboard --set link.end=rtl --out "$TMP/ob0"
+expect_error "offboard: nobody answers" "no heartbeat from an autopilot within link.connect_timeout_s = 0.5 s" \
+  offboard --connect udp://127.0.0.1:9 --set link.connect_timeout_s=0.5 --out "$TMP/ob0"
+[ ! -e "$TMP/ob0" ] && ok "offboard: nothing written when nothing was flown" || bad "offboard wrote $TMP/ob0"
+expect_error "sitl: drop out of range" "--drop = 1.5 is not allowed: must be in [0, 1)" sitl --drop 1.5
+expect_error "sitl: bad spawn" "--spawn = '1,2' is not allowed: give N,E,D in metres" sitl --spawn 1,2
+expect_error "sitl: bad failsafe" "--failsafe = 'rtl' is not allowed: use hold or land" sitl --failsafe rtl
+expect_error "sitl: bad duration" "--duration = 5000 is not allowed" sitl --duration 5000
+expect_error "sitl: bad speed" "--speed = 0 is not allowed" sitl --speed 0
+expect_error "sitl: an address it cannot bind" "cannot bind" sitl --listen udp://1.2.3.4:14540
+
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]
