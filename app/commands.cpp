@@ -1,6 +1,7 @@
 #include "commands.h"
 
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -25,6 +26,20 @@ io::Config load(const CommonOptions& o, HeadingProfile::Mode heading) {
 }
 
 const char* heading_name(const io::Config& c) { return to_string(c.trajectory.heading().mode); }
+
+const char* trajectory_name(const io::TrajectoryConfig& t) {
+  switch (t.type) {
+    case io::TrajectoryConfig::Type::kFigureEight:
+      return "figure eight";
+    case io::TrajectoryConfig::Type::kCircle:
+      return "circle";
+    case io::TrajectoryConfig::Type::kHover:
+      return "hover";
+    case io::TrajectoryConfig::Type::kWaypoints:
+      break;
+  }
+  return "waypoint path";
+}
 
 struct Flight {
   sim::FlightResult result;
@@ -65,7 +80,8 @@ int plot(const std::string& args) {
 
 }  // namespace
 
-int run_reference(const CommonOptions& o, const std::optional<std::string>& out_file) {
+int run_reference(const CommonOptions& o, const std::optional<std::string>& out_file,
+                  const std::optional<std::string>& plot_file) {
   const io::Config c = load(o, HeadingProfile::Mode::kConstant);
   const auto trajectory = io::make_trajectory(c.trajectory);
   const double period = trajectory->period_s();
@@ -83,9 +99,34 @@ int run_reference(const CommonOptions& o, const std::optional<std::string>& out_
     io::throw_with_fix(e, c.trajectory);
   }
   const std::string csv = io::reference_csv(*trajectory, v, c.reference.rate_hz, duration);
+  if (plot_file) {
+    // The figure first, from a private copy of the CSV, into a temporary name renamed over
+    // the target: a failed plot leaves neither a figure nor the CSV.
+    namespace fs = std::filesystem;
+    if (fs::path(*plot_file).extension() != ".png")
+      throw Error("--plot '" + *plot_file + "': name a .png file");
+    const fs::path target(*plot_file);
+    const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+    const fs::path tmp_csv = dir / (".flatflight-reference-" + std::to_string(::getpid()) + ".csv");
+    const fs::path tmp_png = dir / (".flatflight-reference-" + std::to_string(::getpid()) + ".png");
+    io::write_file_atomically(tmp_csv.string(), csv);
+    const std::string title =
+        fmt::format("the {} (heading {})", trajectory_name(c.trajectory), heading_name(c));
+    try {
+      plot("reference '" + tmp_csv.string() + "' '" + tmp_png.string() + "' '" + title + "'");
+    } catch (...) {
+      std::error_code ec;
+      fs::remove(tmp_csv, ec);
+      fs::remove(tmp_png, ec);
+      throw;
+    }
+    fs::remove(tmp_csv);
+    fs::rename(tmp_png, target);
+    std::cout << "wrote " << *plot_file << " (the paper's Fig. 4 of the reference)\n";
+  }
   if (out_file)
     io::write_file_atomically(*out_file, csv);
-  else
+  else if (!plot_file)
     std::fwrite(csv.data(), 1, csv.size(), stdout);
   return 0;
 }

@@ -13,7 +13,10 @@ struct CommonOptions {
   std::vector<std::string> overrides;
 };
 
-int run_reference(const CommonOptions& o, const std::optional<std::string>& out_file);
+/// The feed-forward profile as CSV (to out_file, else standard output unless plot_file); with
+/// plot_file also the paper's Fig. 4 of it as a PNG.
+int run_reference(const CommonOptions& o, const std::optional<std::string>& out_file,
+                  const std::optional<std::string>& plot_file = std::nullopt);
 int run_gains(const CommonOptions& o, bool json);
 /// Prints every limited quantity's peak and the fix; exit 0 when feasible, 1 when not.
 int run_check(const CommonOptions& o);

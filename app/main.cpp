@@ -37,6 +37,10 @@ int main(int argc, char** argv) {
       "reference", "write the feed-forward profile (the data of the paper's Fig. 4) as CSV");
   add_common(reference);
   reference->add_option("--out", reference_out, "write to FILE instead of standard output");
+  std::optional<std::string> reference_plot;
+  reference->add_option("--plot", reference_plot,
+                        "write the paper's Fig. 4 of the profile to this PNG (then the CSV goes "
+                        "only to --out)");
 
   bool gains_json = false;
   auto* gains = app.add_subcommand("gains", "print the LQR gain and closed-loop eigenvalues");
@@ -120,7 +124,7 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   try {
-    if (*reference) return run_reference(common, reference_out);
+    if (*reference) return run_reference(common, reference_out, reference_plot);
     if (*gains) return run_gains(common, gains_json);
     if (*check) return run_check(common);
     if (*plan) return run_plan(common, plan_out);

@@ -2,7 +2,8 @@
 """Writes the PNG figures of a flatflight run directory.
 
 Usage: flatflight_plot.py fly RUN_DIR | flatflight_plot.py compare COMPARE_DIR
-(called by `flatflight fly --plot` and `flatflight compare --plot`).
+       flatflight_plot.py reference CSV PNG TITLE
+(called by `flatflight fly --plot`, `compare --plot` and `reference --plot`).
 """
 
 import importlib.util
@@ -24,16 +25,23 @@ def _plot_module():
 
 
 def main(argv):
-    if len(argv) != 3 or argv[1] not in ("fly", "compare"):
+    if not ((len(argv) == 3 and argv[1] in ("fly", "compare")) or
+            (len(argv) == 5 and argv[1] == "reference")):
         print(__doc__.strip(), file=sys.stderr)
         return 2
     plot = _plot_module()
     try:
-        paths = plot.plot_run(argv[2]) if argv[1] == "fly" else plot.plot_compare(argv[2])
+        if argv[1] == "reference":
+            paths = [plot.plot_reference(argv[2], argv[3], argv[4])]
+        elif argv[1] == "fly":
+            paths = plot.plot_run(argv[2])
+        else:
+            paths = plot.plot_compare(argv[2])
     except (OSError, ValueError, KeyError) as e:
         print(f"flatflight_plot: cannot plot {argv[2]}: {e}", file=sys.stderr)
         return 1
-    print("wrote " + ", ".join(os.path.basename(p) for p in paths))
+    if argv[1] != "reference":  # the program names the figure it renames into place
+        print("wrote " + ", ".join(os.path.basename(p) for p in paths))
     return 0
 
 

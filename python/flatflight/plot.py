@@ -104,6 +104,28 @@ def plot_commands(log, summary, config, path):
     return _save(fig, path)
 
 
+def plot_reference(csv_path, path, title="the configured trajectory"):
+    """The paper's Fig. 4 from `flatflight reference`: the feed-forward roll and pitch [deg],
+    the speed [m/s] and the thrust [N] of the reference, on separate axes."""
+    ref = read_log(csv_path)
+    t = ref["t_s"]
+    fig, (a1, a2, a3) = plt.subplots(3, 1, figsize=(8, 7.5), sharex=True)
+    a1.plot(t, np.degrees(ref["roll_rad"]), label="roll")
+    a1.plot(t, np.degrees(ref["pitch_rad"]), label="pitch")
+    a1.set_ylabel("angle [deg]")
+    speed = np.sqrt(ref["vn_mps"] ** 2 + ref["ve_mps"] ** 2 + ref["vd_mps"] ** 2)
+    a2.plot(t, speed, "k", label="speed")
+    a2.set_ylabel("speed [m/s]")
+    a3.plot(t, ref["thrust_N"], "tab:red", label="thrust")
+    a3.set_ylabel("thrust [N]")
+    a3.set_xlabel("time [s]")
+    for a in (a1, a2, a3):
+        a.grid(True, alpha=0.3)
+        a.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    a1.set_title(f"Feed-forward reference of {title} (paper Fig. 4)")
+    return _save(fig, path)
+
+
 def _waypoints(config):
     traj = config.get("trajectory", {})
     if traj.get("type") != "waypoints":

@@ -33,6 +33,15 @@ awk -F, 'NR>1 { if ($10 > 0.0873 || $10 < -0.0873 || $11 > 0.0873 || $11 < -0.08
 "$BIN" reference --set trajectory.heading=rotating | awk -F, 'NR>2 && $8 != 0 { moved=1 } END { exit !moved }' \
   && ok "reference with rotating heading" || bad "reference rotating"
 
+# reference --plot: the paper's Fig. 4 as a PNG, no CSV on stdout without --out.
+out=$("$BIN" reference --plot "$TMP/fig4.png")
+[ -s "$TMP/fig4.png" ] && [ "$(head -c 4 "$TMP/fig4.png" | tail -c 3)" = "PNG" ] \
+  && grep -q "wrote $TMP/fig4.png" <<<"$out" && ! grep -q "t_s," <<<"$out" \
+  && ok "reference --plot writes Fig. 4" || bad "reference --plot ($out)"
+expect_error "reference --plot needs .png" "name a .png file" reference --plot "$TMP/fig4.jpg"
+[ -z "$(ls -A "$TMP" | grep flatflight-reference)" ] && ok "reference --plot leaves no temporary" \
+  || bad "reference --plot temporary left"
+
 # gains
 "$BIN" gains | grep -q "closed-loop eigenvalues" && ok "gains prints eigenvalues" || bad "gains"
 
