@@ -199,7 +199,8 @@ int run_config(const CommonOptions& o) {
   return 0;
 }
 
-int run_fly(const CommonOptions& o, const std::string& out_dir, bool with_plot) {
+int run_fly(const CommonOptions& o, const std::string& out_dir, const FlyOutputs& extra) {
+  const bool with_plot = extra.plot;
   const io::Config c = load(o, HeadingProfile::Mode::kRotating);
   io::RunDirectory out(out_dir);  // refuses a directory it may not replace before flying
   const Flight f = fly_once(c);
@@ -209,11 +210,15 @@ int run_fly(const CommonOptions& o, const std::string& out_dir, bool with_plot) 
                        heading_name(c), f.result.diverged, f.result.message);
   out.write("summary.json", j.dump(2) + "\n");
   out.write("config.yaml", io::dump_config(c));
-  if (with_plot) plot("fly '" + out.staging() + "'");  // a diverged flight's too
+  // A diverged flight's too (up to the divergence).
+  if (with_plot) plot("fly '" + out.staging() + "'");
+  if (extra.report) plot("report '" + out.staging() + "'");
+  if (extra.animate) plot("animate '" + out.staging() + "'");
   out.commit();
   std::cout << io::summary_table(f.result.summary, f.title);
   std::cout << "wrote " << out_dir << "/log.csv, summary.json, config.yaml"
-            << (with_plot ? " and figures" : "") << "\n";
+            << (with_plot ? ", figures" : "") << (extra.report ? ", report.html" : "")
+            << (extra.animate ? ", flight.mp4" : "") << "\n";
   if (f.result.diverged) {
     std::cerr << "flatflight fly: " << f.result.message << " (log written up to that time)\n";
     return kExitDiverged;

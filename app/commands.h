@@ -24,7 +24,13 @@ int run_config(const CommonOptions& o);
 /// Plans the waypoint path and prints it; with out_dir also writes pieces.csv (each segment's
 /// polynomial coefficients) and profile.csv (the path and every derivative at rate_hz).
 int run_plan(const CommonOptions& o, const std::optional<std::string>& out_dir);
-int run_fly(const CommonOptions& o, const std::string& out_dir, bool plot);
+/// What `fly` writes beyond log.csv, summary.json and config.yaml.
+struct FlyOutputs {
+  bool plot = false;     ///< the PNG figures
+  bool report = false;   ///< report.html (Plotly, self-contained)
+  bool animate = false;  ///< flight.mp4 (ffmpeg)
+};
+int run_fly(const CommonOptions& o, const std::string& out_dir, const FlyOutputs& extra);
 int run_compare(const CommonOptions& o, const std::string& out_dir, bool plot);
 /// `compare --suite NAME`: the flights of a benchmark suite (io/benchmark_suite.h) as a table,
 /// suite.csv and suite.json.

@@ -67,6 +67,11 @@ int main(int argc, char** argv) {
   add_common(fly);
   fly->add_option("--out", fly_out, "output directory")->capture_default_str();
   fly->add_flag("--plot", fly_plot, "also write PNG figures into the output directory");
+  FlyOutputs fly_extra;
+  fly->add_flag("--report", fly_extra.report,
+                "also write report.html: the path, errors and commands, interactive (Plotly)");
+  fly->add_flag("--animate", fly_extra.animate,
+                "also write flight.mp4: the flight in 3-D with the body axes (ffmpeg)");
 
   std::string compare_out = "out/compare";
   bool compare_plot = false;
@@ -129,7 +134,10 @@ int main(int argc, char** argv) {
     if (*check) return run_check(common);
     if (*plan) return run_plan(common, plan_out);
     if (*config) return run_config(common);
-    if (*fly) return run_fly(common, fly_out, fly_plot);
+    if (*fly) {
+      fly_extra.plot = fly_plot;
+      return run_fly(common, fly_out, fly_extra);
+    }
     if (*compare && compare_suite) {
       if (compare_plot) throw flatflight::Error("compare: --plot does not apply to --suite");
       return run_suite(common, *compare_suite, compare_out);

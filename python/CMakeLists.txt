@@ -12,15 +12,18 @@ set_target_properties(_flatflight PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${FLATFLIG
 # The package's Python files beside the module, copied whenever one of them changes.
 set(FLATFLIGHT_PY_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/flatflight/__init__.py
                           ${CMAKE_CURRENT_SOURCE_DIR}/flatflight/identify.py
-                          ${CMAKE_CURRENT_SOURCE_DIR}/flatflight/plot.py)
+                          ${CMAKE_CURRENT_SOURCE_DIR}/flatflight/plot.py
+                          ${CMAKE_CURRENT_SOURCE_DIR}/flatflight/report.py
+                          ${CMAKE_CURRENT_SOURCE_DIR}/flatflight/animate.py)
 add_custom_command(OUTPUT ${FLATFLIGHT_PY_DIR}/__init__.py ${FLATFLIGHT_PY_DIR}/identify.py
-                          ${FLATFLIGHT_PY_DIR}/plot.py
+                          ${FLATFLIGHT_PY_DIR}/plot.py ${FLATFLIGHT_PY_DIR}/report.py
+                          ${FLATFLIGHT_PY_DIR}/animate.py
   COMMAND ${CMAKE_COMMAND} -E make_directory ${FLATFLIGHT_PY_DIR}
   COMMAND ${CMAKE_COMMAND} -E copy_if_different ${FLATFLIGHT_PY_SOURCES} ${FLATFLIGHT_PY_DIR}/
   DEPENDS ${FLATFLIGHT_PY_SOURCES})
 add_custom_target(flatflight_python_files ALL
   DEPENDS ${FLATFLIGHT_PY_DIR}/__init__.py ${FLATFLIGHT_PY_DIR}/identify.py
-          ${FLATFLIGHT_PY_DIR}/plot.py)
+          ${FLATFLIGHT_PY_DIR}/plot.py ${FLATFLIGHT_PY_DIR}/report.py ${FLATFLIGHT_PY_DIR}/animate.py)
 
 if(FLATFLIGHT_BUILD_TESTS)
   add_test(NAME python_tests

@@ -2,8 +2,10 @@
 """Writes the PNG figures of a flatflight run directory.
 
 Usage: flatflight_plot.py fly RUN_DIR | flatflight_plot.py compare COMPARE_DIR
+       flatflight_plot.py report RUN_DIR | flatflight_plot.py animate RUN_DIR
        flatflight_plot.py reference CSV PNG TITLE
-(called by `flatflight fly --plot`, `compare --plot` and `reference --plot`).
+(called by `flatflight fly --plot / --report / --animate`, `compare --plot` and
+`reference --plot`).
 """
 
 import importlib.util
@@ -11,32 +13,35 @@ import os
 import sys
 
 
-def _plot_module():
-    # Files only, no window: the Agg backend, chosen before the figures module imports pyplot.
+def _module(name):
+    # Files only, no window: the Agg backend, chosen before a figures module imports pyplot.
     import matplotlib
 
     matplotlib.use("Agg")
     # Loaded by path so that the figures need no compiled module.
-    path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "flatflight", "plot.py")
-    spec = importlib.util.spec_from_file_location("flatflight_plot_figures", path)
+    path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "flatflight", name + ".py")
+    spec = importlib.util.spec_from_file_location("flatflight_figures_" + name, path)
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     return module
 
 
 def main(argv):
-    if not ((len(argv) == 3 and argv[1] in ("fly", "compare")) or
+    if not ((len(argv) == 3 and argv[1] in ("fly", "compare", "report", "animate")) or
             (len(argv) == 5 and argv[1] == "reference")):
         print(__doc__.strip(), file=sys.stderr)
         return 2
-    plot = _plot_module()
     try:
         if argv[1] == "reference":
-            paths = [plot.plot_reference(argv[2], argv[3], argv[4])]
+            paths = [_module("plot").plot_reference(argv[2], argv[3], argv[4])]
         elif argv[1] == "fly":
-            paths = plot.plot_run(argv[2])
+            paths = _module("plot").plot_run(argv[2])
+        elif argv[1] == "compare":
+            paths = _module("plot").plot_compare(argv[2])
+        elif argv[1] == "report":
+            paths = [_module("report").write_report(argv[2])]
         else:
-            paths = plot.plot_compare(argv[2])
+            paths = [_module("animate").write_animation(argv[2])]
     except (OSError, ValueError, KeyError) as e:
         print(f"flatflight_plot: cannot plot {argv[2]}: {e}", file=sys.stderr)
         return 1

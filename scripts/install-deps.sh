@@ -20,6 +20,9 @@ PACKAGES=(
   pybind11-dev python3-dev python3-numpy  # Python module
   python3-matplotlib python3-pytest python3-yaml  # figures and Python tests
   python3-pip python3-venv python3-setuptools  # pip install . into a venv (its test)
+  python3-plotly       # fly --report: the interactive page (plotly.js embedded, no network)
+  ffmpeg               # fly --animate: the MP4 (matplotlib's ffmpeg writer)
+  chromium             # the report's test: loaded in a real headless browser
   clang-format
   clang libclang-rt-14-dev  # AddressSanitizer + UBSan build and libFuzzer targets (test.sh)
 )
