@@ -269,36 +269,74 @@ py::dict lqr_dict(const LqrResult& r) {
   return d;
 }
 
+// The trajectory a Python call names: None (the configuration's), a flatflight trajectory
+// (kept alive by a reference to its Python object), or any object with sample(t) (adapted).
+struct HeldTrajectory {
+  std::shared_ptr<const Trajectory> owned;
+  py::object keep;
+  const Trajectory* get() const { return owned.get(); }
+};
+
+HeldTrajectory hold_trajectory(const py::object& trajectory, const io::Config& c) {
+  HeldTrajectory h;
+  if (trajectory.is_none()) {
+    h.owned = io::make_trajectory(c.trajectory);
+  } else if (py::isinstance<Trajectory>(trajectory)) {
+    h.keep = trajectory;
+    h.owned = std::shared_ptr<const Trajectory>(trajectory.cast<const Trajectory*>(),
+                                                [](const Trajectory*) {});
+  } else {
+    if (!py::hasattr(trajectory, "sample"))
+      throw ConfigError(
+          "trajectory must be a flatflight trajectory or an object with sample(t_s) returning "
+          "a dict of p_ned_m, v_ned_mps, ... (see flatflight.fly)");
+    h.owned = std::make_shared<PythonTrajectory>(trajectory);
+  }
+  return h;
+}
+
+// A given trajectory's flight lasts duration_s (default: io::default_duration_s), the
+// settling start shortened if the flight is shorter.
+void set_duration(io::Config& c, const Trajectory& t, const py::object& duration_s) {
+  const double d = duration_s.is_none() ? io::default_duration_s(t) : duration_s.cast<double>();
+  c.simulation.duration_s = d;
+  if (!(c.simulation.metrics_start_s < d)) c.simulation.metrics_start_s = std::min(5.0, 0.25 * d);
+}
+
 // A configured controller with the trajectory it follows (kept alive together).
 struct ConfiguredController {
   io::Config config;
-  std::unique_ptr<Trajectory> trajectory;
+  HeldTrajectory trajectory;
   std::unique_ptr<PositionController> controller;
 };
 
 std::shared_ptr<ConfiguredController> make_configured(const std::string& yaml,
-                                                      const std::vector<std::string>& overrides) {
+                                                      const std::vector<std::string>& overrides,
+                                                      const py::object& trajectory) {
   auto c = std::make_shared<ConfiguredController>();
   c->config = io::parse_config(yaml, overrides);
-  c->trajectory = io::make_trajectory(c->config.trajectory);
-  c->controller = io::make_controller(c->config, *c->trajectory);
+  c->trajectory = hold_trajectory(trajectory, c->config);
+  c->controller = io::make_controller(c->config, *c->trajectory.get());
   return c;
 }
 
 // A stepped flight (sim::FlightSession) of a configuration, for Python loops.
 struct SteppedFlight {
   io::Config config;
-  std::unique_ptr<Trajectory> trajectory;
+  HeldTrajectory trajectory;
   std::unique_ptr<sim::Simulator> simulator;
   std::unique_ptr<sim::FlightSession> session;
-  void reset() { session = std::make_unique<sim::FlightSession>(*simulator, *trajectory); }
+  void reset() { session = std::make_unique<sim::FlightSession>(*simulator, *trajectory.get()); }
 };
 
 std::shared_ptr<SteppedFlight> make_stepped(const std::string& yaml,
-                                            const std::vector<std::string>& overrides) {
+                                            const std::vector<std::string>& overrides,
+                                            const py::object& trajectory,
+                                            const py::object& duration_s) {
   auto f = std::make_shared<SteppedFlight>();
   f->config = io::parse_config(yaml, overrides);
-  f->trajectory = io::make_trajectory(f->config.trajectory);
+  f->trajectory = hold_trajectory(trajectory, f->config);
+  if (!trajectory.is_none()) set_duration(f->config, *f->trajectory.get(), duration_s);
   f->simulator =
       std::make_unique<sim::Simulator>(f->config.vehicle, f->config.scenario, f->config.simulation);
   return f;
@@ -660,7 +698,8 @@ PYBIND11_MODULE(_flatflight, m) {
       py::arg("yaml"), py::arg("overrides"));
 
   py::class_<ConfiguredController, std::shared_ptr<ConfiguredController>>(m, "_Controller")
-      .def(py::init(&make_configured), py::arg("yaml"), py::arg("overrides"))
+      .def(py::init(&make_configured), py::arg("yaml"), py::arg("overrides"),
+           py::arg("trajectory") = py::none())
       .def(
           "step",
           [](ConfiguredController& c, double t_s, const ControlState& x) {
@@ -677,7 +716,8 @@ PYBIND11_MODULE(_flatflight, m) {
       .def("reset", [](ConfiguredController& c) { c.controller->reset(); });
 
   py::class_<SteppedFlight, std::shared_ptr<SteppedFlight>>(m, "_Simulator")
-      .def(py::init(&make_stepped), py::arg("yaml"), py::arg("overrides"))
+      .def(py::init(&make_stepped), py::arg("yaml"), py::arg("overrides"),
+           py::arg("trajectory") = py::none(), py::arg("duration_s") = py::none())
       .def("reset",
            [](SteppedFlight& f) {
              f.reset();
@@ -689,7 +729,7 @@ PYBIND11_MODULE(_flatflight, m) {
             if (!f.session) throw ConfigError("Simulator.step: call reset() first");
             if (f.session->done())
               throw ConfigError("Simulator.step: the flight is over (see done); reset() it");
-            f.session->step(control_output_from(command, *f.trajectory, f.session->t_s()));
+            f.session->step(control_output_from(command, *f.trajectory.get(), f.session->t_s()));
             return measurement_dict(*f.session);
           },
           py::arg("command"))
@@ -733,24 +773,9 @@ PYBIND11_MODULE(_flatflight, m) {
          const py::object& trajectory, const py::object& duration_s) {
         io::Config c = io::parse_config(yaml, overrides);
         // A flatflight trajectory is flown as it is; any other object through its sample(t).
-        std::shared_ptr<Trajectory> owned;
-        const Trajectory* traj = nullptr;
-        if (py::isinstance<Trajectory>(trajectory)) {
-          traj = trajectory.cast<const Trajectory*>();
-        } else {
-          if (!py::hasattr(trajectory, "sample"))
-            throw ConfigError(
-                "trajectory must be a flatflight trajectory or an object with "
-                "sample(t_s) returning a dict of p_ned_m, v_ned_mps, ... (see "
-                "flatflight.fly)");
-          owned = std::make_shared<PythonTrajectory>(trajectory);
-          traj = owned.get();
-        }
-        const double d =
-            duration_s.is_none() ? io::default_duration_s(*traj) : duration_s.cast<double>();
-        c.simulation.duration_s = d;
-        if (!(c.simulation.metrics_start_s < d))
-          c.simulation.metrics_start_s = std::min(5.0, 0.25 * d);
+        const HeldTrajectory held = hold_trajectory(trajectory, c);
+        const Trajectory* traj = held.get();
+        set_duration(c, *traj, duration_s);
         sim::FlightResult r;
         {
           py::gil_scoped_release release;

@@ -138,11 +138,12 @@ class TrackingController:
     yaw_rate_radps, the command's mode, q_ib (w, x, y, z), omega_b_radps and torque_b_Nm
     (``controller.output``), x_ref, error, u_ref, u, flags and saturated.
     ``step_with_attitude(t_s, x, attitude_rad)`` also passes the measured roll, pitch and yaw
-    [rad], which the ``rates`` mode closes.
+    [rad], which the ``rates`` mode closes. ``trajectory``: track this one instead of the
+    configured one (a flatflight trajectory or an object with ``sample(t_s)``, as for ``fly``).
     """
 
-    def __init__(self, config=None, overrides=()):
-        self._c = _flatflight._Controller(_yaml_text(config), _overrides(overrides))
+    def __init__(self, config=None, overrides=(), trajectory=None):
+        self._c = _flatflight._Controller(_yaml_text(config), _overrides(overrides), trajectory)
 
     def step(self, t_s, x):
         return self._c.step(float(t_s), x)
@@ -165,10 +166,13 @@ class Simulator:
     hand with thrust_N, roll_rad, pitch_rad, yaw_rate_radps (or mode, q_ib, omega_b_radps,
     torque_b_Nm for the quaternion attitude loop). ``result()`` returns (log, summary) as
     ``fly`` does. Driven by the configured TrackingController it reproduces ``fly`` exactly.
+    ``trajectory`` and ``duration_s``: start on and log against this trajectory instead of the
+    configured one, as for ``fly``.
     """
 
-    def __init__(self, config=None, overrides=()):
-        self._s = _flatflight._Simulator(_yaml_text(config), _overrides(overrides))
+    def __init__(self, config=None, overrides=(), trajectory=None, duration_s=None):
+        self._s = _flatflight._Simulator(_yaml_text(config), _overrides(overrides), trajectory,
+                                         duration_s)
 
     def reset(self):
         return self._s.reset()
@@ -200,16 +204,16 @@ def fly(config=None, overrides=(), trajectory=None, duration_s=None, controller=
     ``controller``: fly this Python controller instead of the configured one, a callable
     ``controller(t_s, x, attitude_rad)`` of the time [s], the measured 7-state and the measured
     roll, pitch, yaw [rad] returning a command dict as for ``Simulator.step`` (thrust_N,
-    roll_rad, pitch_rad, yaw_rate_radps, ...). It flies the configured trajectory (the log's
-    reference and errors are the trajectory's unless the command carries x_ref).
+    roll_rad, pitch_rad, yaw_rate_radps, ...). It flies the given (or configured) trajectory:
+    the log's reference and errors are the trajectory's unless the command carries x_ref.
     """
     if controller is not None:
-        if trajectory is not None or duration_s is not None:
-            raise ConfigError("controller= flies the configured trajectory: give the trajectory "
-                              "and duration in the configuration, not as trajectory=/duration_s=")
         if not callable(controller):
             raise ConfigError("controller must be callable as controller(t_s, x, attitude_rad)")
-        sim = Simulator(config, overrides)
+        if trajectory is None and duration_s is not None:
+            raise ConfigError("duration_s is for a given trajectory; use the override "
+                              "'simulation.duration_s=...' for the configured one")
+        sim = Simulator(config, overrides, trajectory, duration_s)
         m = sim.reset()
         while not m["done"]:
             command = controller(m["t_s"], m["x"], m["attitude_rad"])

@@ -70,3 +70,45 @@ def test_a_bad_trajectory_object_is_refused_clearly():
         flatflight.fly(None, trajectory=Broken(), duration_s=1.0)
     with pytest.raises(flatflight.ConfigError, match="duration_s is for a given trajectory"):
         flatflight.fly(None, duration_s=3.0)
+
+
+class PaperEight:
+    """The paper's figure eight, eq. (29), written out here with its derivatives: pn = a cos(w t
+    / 2), pe = b sin(w t), pd = -c sin(w t) - eta, psi = (w / 2) t (the rotating heading); one
+    lap is one period of pn, 4 pi / w."""
+
+    def __init__(self, lap_s=15.0, a=1.0, b=0.75, c=0.5, eta=1.0):
+        self.w, self.a, self.b, self.c, self.eta = 4 * math.pi / lap_s, a, b, c, eta
+        self.period_s = lap_s
+
+    def sample(self, t):
+        w, h = self.w, self.w / 2
+        ch, sh, cw, sw = math.cos(h * t), math.sin(h * t), math.cos(w * t), math.sin(w * t)
+        a, b, c = self.a, self.b, self.c
+        # d^k/dt^k of cos(h t) and sin(w t), k = 0..4.
+        cos_d = [ch, -h * sh, -h**2 * ch, h**3 * sh, h**4 * ch]
+        sin_d = [sw, w * cw, -w**2 * sw, -w**3 * cw, w**4 * sw]
+        p = [[a * cos_d[k], b * sin_d[k], -c * sin_d[k]] for k in range(5)]
+        p[0][2] -= self.eta
+        return {"p_ned_m": p[0], "v_ned_mps": p[1], "a_ned_mps2": p[2], "j_ned_mps3": p[3],
+                "s_ned_mps4": p[4], "psi_rad": h * t, "psi_rate_radps": h}
+
+
+def test_a_python_trajectory_with_a_python_controller_flies_as_the_cpp_ones():
+    # The paper's flight in C++ (configured figure eight, rotating heading, configured
+    # controller) against the same definitions from Python: the trajectory sampled in Python,
+    # the controller stepped from a Python callable (tracking that Python trajectory).
+    over = ["simulation.duration_s=8", "simulation.metrics_start_s=2"]
+    cpp_log, cpp_summary = flatflight.fly(None, over)
+    eight = PaperEight()
+    c = flatflight.TrackingController(None, over, trajectory=eight)
+    log, summary = flatflight.fly(None, over, trajectory=eight, duration_s=8.0,
+                                  controller=lambda t, x, att: c.step_with_attitude(t, x, att))
+    assert log["t_s"].shape == cpp_log["t_s"].shape
+    for key in ("x", "x_ref", "command", "error"):
+        np.testing.assert_allclose(log[key], cpp_log[key], rtol=0, atol=1e-12, err_msg=key)
+    assert summary["rms_error_m"]["3d"] == pytest.approx(cpp_summary["rms_error_m"]["3d"],
+                                                         abs=1e-12)
+    # And it is a real flight: measured 0.0491 m largest error from 2 s on (the start transient
+    # of this short flight included).
+    assert summary["max_abs_error_m"]["3d"] < 1.3 * 0.0491
