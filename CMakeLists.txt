@@ -159,10 +159,23 @@ target_link_libraries(flatflight_io PUBLIC flatflight_sim flatflight_planning fl
                                      PRIVATE yaml-cpp fmt::fmt)
 flatflight_warnings(flatflight_io)
 
+# --- flatflight::campaign: randomised flights in parallel (spec, counter RNG, runner, report) --
+add_library(flatflight_campaign src/campaign/counter_rng.cpp src/campaign/campaign_spec.cpp
+  src/campaign/batch_runner.cpp src/campaign/campaign_report.cpp)
+add_library(flatflight::campaign ALIAS flatflight_campaign)
+set_target_properties(flatflight_campaign PROPERTIES EXPORT_NAME campaign
+                                                     OUTPUT_NAME flatflight_campaign)
+find_package(Threads REQUIRED)
+target_link_libraries(flatflight_campaign PUBLIC flatflight_io PRIVATE yaml-cpp fmt::fmt
+                                          Threads::Threads)
+flatflight_warnings(flatflight_campaign)
+
 if(FLATFLIGHT_BUILD_APP)
   find_package(CLI11 CONFIG REQUIRED)
-  add_executable(flatflight app/main.cpp app/commands.cpp app/link_commands.cpp)
-  target_link_libraries(flatflight PRIVATE flatflight_io flatflight_sitl CLI11::CLI11 fmt::fmt)
+  add_executable(flatflight app/main.cpp app/commands.cpp app/link_commands.cpp
+                            app/campaign_command.cpp)
+  target_link_libraries(flatflight PRIVATE flatflight_io flatflight_sitl flatflight_campaign
+                                           CLI11::CLI11 fmt::fmt)
   set(FLATFLIGHT_PYTHON "/usr/bin/python3" CACHE FILEPATH "Python interpreter with numpy")
   target_compile_definitions(flatflight PRIVATE
     FLATFLIGHT_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/python/flatflight_plot.py"
@@ -195,7 +208,7 @@ endif()
 # --- install and package config so that find_package(flatflight) works -------------------------
 include(CMakePackageConfigHelpers)
 install(TARGETS flatflight_core flatflight_planning flatflight_sim flatflight_bridge
-  flatflight_offboard flatflight_sitl flatflight_io EXPORT flatflightTargets
+  flatflight_offboard flatflight_sitl flatflight_io flatflight_campaign EXPORT flatflightTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/flatflight DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

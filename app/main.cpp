@@ -6,6 +6,7 @@
 
 #include "commands.h"
 #include "flatflight/core/errors.h"
+#include "campaign_command.h"
 #include "link_commands.h"
 
 int main(int argc, char** argv) {
@@ -122,6 +123,21 @@ int main(int argc, char** argv) {
   sitl->add_option("--out", sitl_opt.out_dir,
                    "write truth.csv (the true state at 100 Hz) and events.txt here at the end");
 
+  CampaignOptions campaign_opt;
+  auto* campaign = app.add_subcommand(
+      "campaign", "fly a robustness campaign (randomised flights, in parallel) or replay one");
+  campaign->add_option("spec", campaign_opt.spec, "the campaign file (YAML)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  campaign->add_option("--out", campaign_opt.out_dir, "output directory")->capture_default_str();
+  campaign->add_option("--threads", campaign_opt.threads, "threads (0: every core)")
+      ->capture_default_str();
+  campaign->add_option("--replay", campaign_opt.replay,
+                       "fly flight I alone: its config.yaml, log.csv and summary.json");
+  campaign->add_option("--controller", campaign_opt.controller,
+                       "the replayed flight's controller (default: the campaign's first)");
+  campaign->add_option("--flights", campaign_opt.flights, "override the campaign's flights");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -145,6 +161,7 @@ int main(int argc, char** argv) {
     if (*compare) return run_compare(common, compare_out, compare_plot);
     if (*offboard) return run_offboard(common, offboard_opt);
     if (*sitl) return run_sitl(common, sitl_opt);
+    if (*campaign) return run_campaign(campaign_opt);
   } catch (const flatflight::Error& e) {
     std::cerr << "flatflight: error: " << e.what() << "\n";
     return 1;

@@ -44,6 +44,8 @@ flatflight_test(bridge_tests bridge/mavlink_attitude_target_test.cpp bridge/mavl
   bridge/autopilot_dialect_test.cpp bridge/serial_link_test.cpp)
 target_link_libraries(bridge_tests PRIVATE flatflight_bridge)
 flatflight_test(offboard_tests offboard/offboard_client_test.cpp sitl/simulated_autopilot_test.cpp)
+flatflight_test(campaign_tests campaign/campaign_test.cpp)
+target_link_libraries(campaign_tests PRIVATE flatflight_campaign)
 target_link_libraries(offboard_tests PRIVATE flatflight_offboard flatflight_sitl)
 # Cross-check against an independent MAVLink implementation (npm node-mavlink, installed by
 # scripts/install-deps.sh into tests/bridge/peer/node_modules).

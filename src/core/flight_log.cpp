@@ -8,49 +8,59 @@
 
 namespace flatflight {
 
-FlightSummary summarize(const std::vector<LogRow>& log, double t0) {
-  FlightSummary s;
-  double sn = 0, se = 0, sd = 0, s3 = 0, sh = 0;
-  std::size_t saturated = 0;
-  s.thrust_min_N = std::numeric_limits<double>::infinity();
-  s.thrust_max_N = -std::numeric_limits<double>::infinity();
-  s.metrics_start_s = t0;
-  for (const LogRow& r : log) {
-    const Vec3 whole = r.error.head<3>();
-    auto& w = s.max_abs_error_whole_flight_m;
-    w.north = std::max(w.north, std::abs(whole.x()));
-    w.east = std::max(w.east, std::abs(whole.y()));
-    w.down = std::max(w.down, std::abs(whole.z()));
-    w.norm3d = std::max(w.norm3d, whole.norm());
-    if (r.t_s < t0 - 1e-9) continue;
-    ++s.samples;
-    const Vec3 e = r.error.head<3>();
-    sn += e.x() * e.x();
-    se += e.y() * e.y();
-    sd += e.z() * e.z();
-    s3 += e.squaredNorm();
-    sh += r.error(3) * r.error(3);
-    s.max_abs_error_m.north = std::max(s.max_abs_error_m.north, std::abs(e.x()));
-    s.max_abs_error_m.east = std::max(s.max_abs_error_m.east, std::abs(e.y()));
-    s.max_abs_error_m.down = std::max(s.max_abs_error_m.down, std::abs(e.z()));
-    s.max_abs_error_m.norm3d = std::max(s.max_abs_error_m.norm3d, e.norm());
-    s.max_abs_heading_error_rad = std::max(s.max_abs_heading_error_rad, std::abs(r.error(3)));
-    s.max_speed_mps = std::max(s.max_speed_mps, r.x.segment<3>(3).norm());
-    const double tilt = tilt_rad(r.attitude.roll_rad, r.attitude.pitch_rad);
-    s.max_tilt_rad = std::max(s.max_tilt_rad, tilt);
-    s.thrust_min_N = std::min(s.thrust_min_N, r.command.thrust_N);
-    s.thrust_max_N = std::max(s.thrust_max_N, r.command.thrust_N);
-    if ((r.flags & (kThrustSaturated | kTiltSaturated | kYawRateSaturated)) || r.mixer_saturated)
-      ++saturated;
-  }
+SummaryAccumulator::SummaryAccumulator(double metrics_start_s) : t0_(metrics_start_s) {
+  s_.thrust_min_N = std::numeric_limits<double>::infinity();
+  s_.thrust_max_N = -std::numeric_limits<double>::infinity();
+  s_.metrics_start_s = metrics_start_s;
+}
+
+void SummaryAccumulator::add(const LogRow& r) {
+  FlightSummary& s = s_;
+  const Vec3 whole = r.error.head<3>();
+  auto& w = s.max_abs_error_whole_flight_m;
+  w.north = std::max(w.north, std::abs(whole.x()));
+  w.east = std::max(w.east, std::abs(whole.y()));
+  w.down = std::max(w.down, std::abs(whole.z()));
+  w.norm3d = std::max(w.norm3d, whole.norm());
+  if (r.t_s < t0_ - 1e-9) return;
+  ++s.samples;
+  const Vec3 e = r.error.head<3>();
+  sn_ += e.x() * e.x();
+  se_ += e.y() * e.y();
+  sd_ += e.z() * e.z();
+  s3_ += e.squaredNorm();
+  sh_ += r.error(3) * r.error(3);
+  s.max_abs_error_m.north = std::max(s.max_abs_error_m.north, std::abs(e.x()));
+  s.max_abs_error_m.east = std::max(s.max_abs_error_m.east, std::abs(e.y()));
+  s.max_abs_error_m.down = std::max(s.max_abs_error_m.down, std::abs(e.z()));
+  s.max_abs_error_m.norm3d = std::max(s.max_abs_error_m.norm3d, e.norm());
+  s.max_abs_heading_error_rad = std::max(s.max_abs_heading_error_rad, std::abs(r.error(3)));
+  s.max_speed_mps = std::max(s.max_speed_mps, r.x.segment<3>(3).norm());
+  const double tilt = tilt_rad(r.attitude.roll_rad, r.attitude.pitch_rad);
+  s.max_tilt_rad = std::max(s.max_tilt_rad, tilt);
+  s.thrust_min_N = std::min(s.thrust_min_N, r.command.thrust_N);
+  s.thrust_max_N = std::max(s.thrust_max_N, r.command.thrust_N);
+  if ((r.flags & (kThrustSaturated | kTiltSaturated | kYawRateSaturated)) || r.mixer_saturated)
+    ++saturated_;
+}
+
+FlightSummary SummaryAccumulator::result() const {
+  FlightSummary s = s_;
   if (s.samples == 0) s.thrust_min_N = s.thrust_max_N = 0.0;
   if (s.samples > 0) {
     const double n = static_cast<double>(s.samples);
-    s.rms_error_m = {std::sqrt(sn / n), std::sqrt(se / n), std::sqrt(sd / n), std::sqrt(s3 / n)};
-    s.rms_heading_error_rad = std::sqrt(sh / n);
-    s.saturated_fraction = static_cast<double>(saturated) / n;
+    s.rms_error_m = {std::sqrt(sn_ / n), std::sqrt(se_ / n), std::sqrt(sd_ / n),
+                     std::sqrt(s3_ / n)};
+    s.rms_heading_error_rad = std::sqrt(sh_ / n);
+    s.saturated_fraction = static_cast<double>(saturated_) / n;
   }
   return s;
+}
+
+FlightSummary summarize(const std::vector<LogRow>& log, double t0) {
+  SummaryAccumulator a(t0);
+  for (const LogRow& r : log) a.add(r);
+  return a.result();
 }
 
 }  // namespace flatflight

@@ -936,11 +936,12 @@ std::string slower_trajectory(const TrajectoryConfig& c, double k) {
   return s.str();
 }
 
-sim::FlightResult fly(const Config& c, const std::function<void()>& poll) {
+sim::FlightResult fly(const Config& c, const std::function<void()>& poll, bool keep_log) {
   const auto trajectory = make_trajectory(c.trajectory);
   const auto controller = make_controller(c, *trajectory);
   try {
-    return sim::Simulator(c.vehicle, c.scenario, c.simulation).run(*controller, *trajectory, poll);
+    return sim::Simulator(c.vehicle, c.scenario, c.simulation)
+        .run(*controller, *trajectory, poll, keep_log);
   } catch (const InfeasibleTrajectoryError& e) {
     throw_with_fix(e, c.trajectory);
   }

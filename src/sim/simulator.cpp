@@ -131,7 +131,8 @@ FlightSession::FlightSession(const Simulator& simulator, const Trajectory& traje
       attitude_(vehicle_.attitude, vehicle_.airframe.motor_tau_s, vehicle_.body.Jx_kgm2,
                 vehicle_.body.Jy_kgm2, vehicle_.body.Jz_kgm2),
       wind_(scenario_.wind, sim_.seed),
-      mocap_(scenario_.motion_capture, dt_, sim_.seed ^ 0x9E3779B97F4A7C15ull) {
+      mocap_(scenario_.motion_capture, dt_, sim_.seed ^ 0x9E3779B97F4A7C15ull),
+      stats_(sim_.metrics_start_s) {
   const VehicleParams believed = vehicle_.controller_view(scenario_.mismatch);
   if (!sim_.force)
     check_feasible(trajectory, believed, 0.0, sim_.duration_s, 1.0 / sim_.control_rate_hz);
@@ -227,6 +228,8 @@ void FlightSession::step(const ControlOutput& out, bool new_command) {
   row.error << row.x.head<3>() - out.x_ref.head<3>(), wrap_angle(row.x(6) - out.x_ref(6));
   row.flags = out.flags;
   row.mixer_saturated = mixer_saturated_;
+  stats_.add(row);
+  last_t_s_ = t;
   if (logging_) result_.log.push_back(row);
   if (!row.x.allFinite() || row.error.head<3>().norm() > sim_.divergence_limit_m) {
     std::ostringstream msg;
@@ -250,8 +253,8 @@ void FlightSession::step(const ControlOutput& out, bool new_command) {
 }
 
 FlightResult FlightSession::finish() {
-  result_.summary = summarize(result_.log, sim_.metrics_start_s);
-  result_.summary.flown_s = result_.log.empty() ? 0.0 : result_.log.back().t_s;
+  result_.summary = stats_.result();
+  result_.summary.flown_s = last_t_s_;
   result_.summary.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
   result_.summary.realtime_factor =
@@ -261,8 +264,9 @@ FlightResult FlightSession::finish() {
 }
 
 FlightResult Simulator::run(PositionController& controller, const Trajectory& trajectory,
-                            const std::function<void()>& poll) const {
+                            const std::function<void()>& poll, bool keep_log) const {
   FlightSession session(*this, trajectory, poll);
+  session.set_logging(keep_log);
   controller.reset();
   while (!session.done()) {
     controller.report_actuator_saturation(session.mixer_saturated());

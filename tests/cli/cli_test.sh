@@ -214,5 +214,33 @@ expect_error "sitl: bad duration" "--duration = 5000 is not allowed" sitl --dura
 expect_error "sitl: bad speed" "--speed = 0 is not allowed" sitl --speed 0
 expect_error "sitl: an address it cannot bind" "cannot bind" sitl --listen udp://1.2.3.4:14540
 
+# campaign: the same spec gives the same bytes, on 1 and 2 threads; --replay I repeats row I.
+cat >"$TMP/camp.yaml" <<'YAML'
+set: [simulation.duration_s=4, simulation.metrics_start_s=1]
+flights: 6
+seed: 11
+controllers: [flatness, pid]
+parameters:
+  vehicle.mass_kg: {dist: uniform, low: 0.8, high: 1.2, scale_base: true}
+  environment.wind.mean_ned_mps: {dist: normal, mean: [0, 0, 0], std: [1, 1, 0]}
+YAML
+"$BIN" campaign "$TMP/camp.yaml" --threads 1 --out "$TMP/c1" >/dev/null 2>&1 \
+  && "$BIN" campaign "$TMP/camp.yaml" --threads 2 --out "$TMP/c2" >/dev/null 2>&1 \
+  && cmp -s "$TMP/c1/flights.csv" "$TMP/c2/flights.csv" \
+  && [ "$(wc -l <"$TMP/c1/flights.csv")" -eq 13 ] \
+  && ok "campaign: 12 rows, the same bytes on 1 and 2 threads" || bad "campaign determinism"
+"$BIN" campaign "$TMP/camp.yaml" --replay 4 --controller pid --out "$TMP/r4" >/dev/null \
+  && row=$(awk -F, '$1 == 4 && $2 == "pid" { print $12 }' "$TMP/c1/flights.csv") \
+  && /usr/bin/python3 -c "import json,sys; s=json.load(open('$TMP/r4/summary.json')); \
+       sys.exit(0 if repr(s['rms_error_m']['3d']) == repr(float('$row')) else 1)" \
+  && grep -q "type: pid" "$TMP/r4/config.yaml" \
+  && ok "campaign --replay 4 repeats row 4 exactly" || bad "campaign replay (row $row)"
+expect_error "campaign: replay out of range" "--replay = 6 is not allowed: the campaign has flights 0 to 5" \
+  campaign "$TMP/camp.yaml" --replay 6 --out "$TMP/r6"
+printf 'parameters:\n  vehicle.mass_kg: {dist: uniform, low: 2, high: 1}\n' >"$TMP/bad.yaml"
+expect_error "campaign: low > high" "low = '2' is not allowed: must be <= high (1)" \
+  campaign "$TMP/bad.yaml" --out "$TMP/cb"
+[ ! -e "$TMP/cb" ] && ok "campaign: nothing written for a bad spec" || bad "campaign wrote $TMP/cb"
+
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -52,6 +52,22 @@ struct FlightSummary {
   std::size_t samples = 0;  ///< samples counted in the statistics
 };
 
+/// The statistics of FlightSummary row by row, without keeping the rows (a flight's summary
+/// with logging off, a campaign's fast path). summarize() is this over a log.
+class SummaryAccumulator {
+ public:
+  explicit SummaryAccumulator(double metrics_start_s);
+  void add(const LogRow& row);
+  /// The statistics of the rows added so far (wall time and flown time left to the caller).
+  FlightSummary result() const;
+
+ private:
+  double t0_;
+  FlightSummary s_;
+  double sn_ = 0.0, se_ = 0.0, sd_ = 0.0, s3_ = 0.0, sh_ = 0.0;
+  std::size_t saturated_ = 0;
+};
+
 /// Statistics of the log rows with t >= metrics_start_s, and the whole-flight maxima.
 FlightSummary summarize(const std::vector<LogRow>& log, double metrics_start_s);
 

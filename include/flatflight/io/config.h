@@ -128,9 +128,10 @@ std::string slower_trajectory(const TrajectoryConfig& c, double k);
 /// Rethrows e with slower_trajectory's fix appended.
 [[noreturn]] void throw_with_fix(const InfeasibleTrajectoryError& e, const TrajectoryConfig& c);
 
-/// `poll` as in sim::Simulator::run. An infeasible trajectory's error names the fix in the
-/// configuration's own keys (slower_trajectory).
-sim::FlightResult fly(const Config& c, const std::function<void()>& poll = {});
+/// `poll` and `keep_log` as in sim::Simulator::run. An infeasible trajectory's error names the
+/// fix in the configuration's own keys (slower_trajectory).
+sim::FlightResult fly(const Config& c, const std::function<void()>& poll = {},
+                      bool keep_log = true);
 
 /// The same flight along another trajectory (which must outlive the call): a planned one, or
 /// any Trajectory. The configuration's own trajectory is not flown; its simulation section

@@ -77,8 +77,9 @@ class Simulator {
   /// infeasible trajectory first (InfeasibleTrajectoryError naming the time and limit).
   /// `poll`, when given, is called about every 1e5 physics steps; it may throw to stop the
   /// flight (the Python module raises KeyboardInterrupt from it on Ctrl-C).
+  /// keep_log = false: the summary only (the same numbers), no log rows kept.
   FlightResult run(PositionController& controller, const Trajectory& trajectory,
-                   const std::function<void()>& poll = {}) const;
+                   const std::function<void()>& poll = {}, bool keep_log = true) const;
 
  private:
   friend class FlightSession;
@@ -116,8 +117,8 @@ class FlightSession {
   /// A flat ground at this depth [m, NED down]: the vehicle cannot sink below it, and resting
   /// on it it is level (its heading kept) and still. None by default (the flights of `fly`).
   void set_ground(double down_m) { ground_down_m_ = down_m; }
-  /// false: step() keeps no log rows (a long-running simulated autopilot); finish() then
-  /// summarises nothing.
+  /// false: step() keeps no log rows (a long-running simulated autopilot, a campaign's
+  /// flights); finish()'s summary is the same, accumulated row by row.
   void set_logging(bool on) { logging_ = on; }
   /// The true state (for telemetry of what an autopilot's estimator would know).
   const Vec3& true_p_ned_m() const { return p_; }
@@ -154,6 +155,8 @@ class FlightSession {
   EulerAngles e_;
   Measurement measurement_;
   FlightResult result_;
+  SummaryAccumulator stats_;
+  double last_t_s_ = 0.0;
   long k_ = 0, control_phase_ = 0, attitude_phase_ = 0;
   double t_command_ = 0.0;
   double ground_down_m_ = std::numeric_limits<double>::quiet_NaN();

@@ -1,0 +1,121 @@
+#include "flatflight/campaign/batch_runner.h"
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <mutex>
+#include <thread>
+
+#include "flatflight/core/assert.h"
+#include "flatflight/core/errors.h"
+
+namespace flatflight::campaign {
+
+const char* to_string(FlightRecord::Status s) {
+  switch (s) {
+    case FlightRecord::Status::kOk:
+      return "ok";
+    case FlightRecord::Status::kDiverged:
+      return "diverged";
+    case FlightRecord::Status::kInfeasible:
+      return "infeasible";
+    case FlightRecord::Status::kInvalid:
+      break;
+  }
+  return "invalid";
+}
+
+FlightConfig flight_config(const CampaignSpec& spec, std::size_t flight, std::size_t controller) {
+  FlightConfig f;
+  for (int attempt = 0; attempt < spec.max_attempts; ++attempt) {
+    f.draw = draw(spec, flight, attempt);
+    f.attempts = attempt + 1;
+    std::vector<std::string> o = f.draw.overrides;
+    o.push_back("controller.type=" + spec.controllers[controller]);
+    try {
+      f.config = io::parse_config(spec.base_yaml, o, {}, spec.name);
+      f.valid = true;
+      f.message.clear();
+      return f;
+    } catch (const ConfigError& e) {
+      f.message = e.what();
+    }
+  }
+  return f;
+}
+
+FlightRecord run_job(const CampaignSpec& spec, std::size_t job) {
+  const std::size_t nc = spec.controllers.size();
+  FlightRecord r;
+  r.flight = job / nc;
+  r.controller = spec.controllers[job % nc];
+  FlightConfig f = flight_config(spec, r.flight, job % nc);
+  r.attempts = f.attempts;
+  r.draw = std::move(f.draw);
+  if (!f.valid) {
+    r.status = FlightRecord::Status::kInvalid;
+    r.message = f.message;
+    return r;
+  }
+  try {
+    sim::FlightResult res = io::fly(f.config, {}, /*keep_log=*/false);
+    r.summary = res.summary;
+    r.summary.wall_time_s = r.summary.realtime_factor = 0.0;  // machine-dependent: not recorded
+    if (res.diverged) {
+      r.status = FlightRecord::Status::kDiverged;
+      r.diverged_at_s = res.summary.flown_s;
+      r.message = res.message;
+    }
+  } catch (const InfeasibleTrajectoryError& e) {
+    r.status = FlightRecord::Status::kInfeasible;
+    r.message = e.what();
+  } catch (const ConfigError& e) {  // refused by the simulator's own validation
+    r.status = FlightRecord::Status::kInvalid;
+    r.message = e.what();
+  }
+  return r;
+}
+
+std::vector<FlightRecord> run_jobs(const CampaignSpec& spec, std::size_t first, std::size_t last,
+                                   const RunOptions& options) {
+  FF_DEMAND(first <= last);
+  const std::size_t n = last - first;
+  std::vector<FlightRecord> out(n);
+  unsigned threads = options.threads ? options.threads : std::thread::hardware_concurrency();
+  threads =
+      std::max(1u, std::min<unsigned>(threads, static_cast<unsigned>(std::max<std::size_t>(n, 1))));
+  std::atomic<std::size_t> next{0}, done{0};
+  std::mutex error_mutex;
+  std::exception_ptr error;
+  const auto worker = [&] {
+    for (std::size_t i; (i = next.fetch_add(1)) < n;) {
+      try {
+        out[i] = run_job(spec, first + i);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(error_mutex);
+        if (!error) error = std::current_exception();
+        next = n;
+      }
+      done.fetch_add(1);
+    }
+  };
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(worker);
+  if (options.progress) {
+    // The calling thread reports while the pool flies; then it joins the work.
+    std::thread reporter_work(worker);
+    while (done.load() < n && !error) {
+      options.progress(done.load(), n);
+      std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    }
+    reporter_work.join();
+    options.progress(done.load(), n);
+  } else {
+    worker();
+  }
+  for (auto& t : pool) t.join();
+  if (error) std::rethrow_exception(error);
+  return out;
+}
+
+}  // namespace flatflight::campaign

@@ -1,0 +1,145 @@
+#include "flatflight/campaign/campaign_report.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace flatflight::campaign {
+namespace {
+
+// The error statistics reported, by name, from a flight's summary.
+struct Metric {
+  const char* name;
+  double (*get)(const FlightSummary&);
+};
+const Metric kMetrics[] = {
+    {"rms_3d_m", [](const FlightSummary& s) { return s.rms_error_m.norm3d; }},
+    {"max_3d_m", [](const FlightSummary& s) { return s.max_abs_error_m.norm3d; }},
+    {"max_3d_whole_flight_m",
+     [](const FlightSummary& s) { return s.max_abs_error_whole_flight_m.norm3d; }},
+    {"rms_heading_rad", [](const FlightSummary& s) { return s.rms_heading_error_rad; }},
+    {"saturated_fraction", [](const FlightSummary& s) { return s.saturated_fraction; }},
+};
+
+std::string csv_text(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c == '\n' ? ' ' : c);
+  return q + "\"";
+}
+
+}  // namespace
+
+std::string flights_csv(const CampaignSpec& spec, const std::vector<FlightRecord>& records) {
+  std::string out = "flight,controller,status,attempts";
+  for (const auto& c : value_columns(spec)) {
+    out += ',';
+    out += csv_text(c);
+  }
+  out +=
+      ",rms_n_m,rms_e_m,rms_d_m,rms_3d_m,max_n_m,max_e_m,max_d_m,max_3d_m,"
+      "max_3d_whole_flight_m,rms_heading_rad,max_heading_rad,saturated_fraction,flown_s,"
+      "diverged_at_s,message\n";
+  for (const FlightRecord& r : records) {
+    out += fmt::format("{},{},{},{}", r.flight, r.controller, to_string(r.status), r.attempts);
+    for (double v : r.draw.values) out += fmt::format(",{}", v);
+    const FlightSummary& s = r.summary;
+    out += fmt::format(",{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", s.rms_error_m.north,
+                       s.rms_error_m.east, s.rms_error_m.down, s.rms_error_m.norm3d,
+                       s.max_abs_error_m.north, s.max_abs_error_m.east, s.max_abs_error_m.down,
+                       s.max_abs_error_m.norm3d, s.max_abs_error_whole_flight_m.norm3d,
+                       s.rms_heading_error_rad, s.max_abs_heading_error_rad, s.saturated_fraction,
+                       s.flown_s, r.diverged_at_s, csv_text(r.message));
+  }
+  return out;
+}
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::sort(v.begin(), v.end());
+  const auto rank = static_cast<std::size_t>(std::ceil(p / 100.0 * static_cast<double>(v.size())));
+  return v[std::clamp<std::size_t>(rank, 1, v.size()) - 1];
+}
+
+nlohmann::json summary_json(const CampaignSpec& spec, const std::vector<FlightRecord>& records) {
+  nlohmann::json j;
+  j["campaign"] = spec.name;
+  j["flights"] = spec.flights;
+  j["seed"] = spec.seed;
+  for (const std::string& c : spec.controllers) {
+    nlohmann::json k;
+    std::size_t n = 0, diverged = 0, infeasible = 0, invalid = 0;
+    std::vector<std::vector<double>> values(std::size(kMetrics));
+    for (const FlightRecord& r : records) {
+      if (r.controller != c) continue;
+      ++n;
+      diverged += r.status == FlightRecord::Status::kDiverged;
+      infeasible += r.status == FlightRecord::Status::kInfeasible;
+      invalid += r.status == FlightRecord::Status::kInvalid;
+      if (r.failed()) continue;
+      for (std::size_t m = 0; m < std::size(kMetrics); ++m)
+        values[m].push_back(kMetrics[m].get(r.summary));
+    }
+    k["flights"] = n;
+    k["diverged"] = diverged;
+    k["infeasible"] = infeasible;
+    k["invalid"] = invalid;
+    k["failure_rate"] =
+        n ? static_cast<double>(diverged + infeasible) / static_cast<double>(n) : 0.0;
+    for (std::size_t m = 0; m < std::size(kMetrics); ++m) {
+      nlohmann::json q;
+      for (double p : {50.0, 90.0, 99.0, 100.0}) {
+        const double v = percentile(values[m], p);
+        q[p == 100.0 ? "max" : fmt::format("p{}", static_cast<int>(p))] =
+            std::isnan(v) ? nlohmann::json(nullptr) : nlohmann::json(v);
+      }
+      k[kMetrics[m].name] = q;
+    }
+    j["controllers"][c] = k;
+  }
+  return j;
+}
+
+std::string summary_table(const CampaignSpec& spec, const std::vector<FlightRecord>& records,
+                          const std::string& spec_path, std::size_t worst) {
+  const nlohmann::json j = summary_json(spec, records);
+  std::string t = fmt::format(
+      "campaign {}: {} flights x {} controller(s), seed {}; errors over the flights that did not "
+      "fail\n",
+      spec.name, spec.flights, spec.controllers.size(), spec.seed);
+  t += fmt::format("  {:<12}{:>10}{:>10}{:>10}{:>10}{:>10}{:>12}{:>10}\n", "controller", "rms p50",
+                   "rms p90", "rms p99", "rms max", "max p99", "failures", "invalid");
+  const auto num = [](const nlohmann::json& v) {
+    return v.is_null() ? std::string("-") : fmt::format("{:.4f}", v.get<double>());
+  };
+  for (const std::string& c : spec.controllers) {
+    const auto& k = j["controllers"][c];
+    t +=
+        fmt::format("  {:<12}{:>10}{:>10}{:>10}{:>10}{:>10}{:>11.1f}%{:>10}\n", c,
+                    num(k["rms_3d_m"]["p50"]), num(k["rms_3d_m"]["p90"]), num(k["rms_3d_m"]["p99"]),
+                    num(k["rms_3d_m"]["max"]), num(k["max_3d_m"]["p99"]),
+                    100.0 * k["failure_rate"].get<double>(), k["invalid"].get<std::size_t>());
+  }
+  // The worst: failures first (earliest divergence first), then the largest rms error.
+  std::vector<const FlightRecord*> order;
+  for (const FlightRecord& r : records)
+    if (r.status != FlightRecord::Status::kInvalid) order.push_back(&r);
+  std::stable_sort(order.begin(), order.end(), [](const FlightRecord* a, const FlightRecord* b) {
+    if (a->failed() != b->failed()) return a->failed();
+    return a->summary.rms_error_m.norm3d > b->summary.rms_error_m.norm3d;
+  });
+  if (!order.empty()) t += "worst flights (replay one alone: its config.yaml and log.csv):\n";
+  for (std::size_t i = 0; i < std::min(worst, order.size()); ++i) {
+    const FlightRecord& r = *order[i];
+    t += fmt::format(
+        "  flight {:>6} {:<12} {:<10} rms {:.4f} m   flatflight campaign {} --replay {} "
+        "--controller {} --out out/replay\n",
+        r.flight, r.controller, to_string(r.status), r.summary.rms_error_m.norm3d, spec_path,
+        r.flight, r.controller);
+  }
+  return t;
+}
+
+}  // namespace flatflight::campaign

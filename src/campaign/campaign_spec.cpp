@@ -1,0 +1,317 @@
+#include "flatflight/campaign/campaign_spec.h"
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include "flatflight/campaign/counter_rng.h"
+#include "flatflight/core/errors.h"
+
+namespace flatflight::campaign {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr int kTruncationTries = 64;
+
+[[noreturn]] void fail(const std::string& key, const std::string& value, const std::string& rule) {
+  throw ConfigError("campaign: " + key + " = '" + value.substr(0, 80) +
+                    "' is not allowed: " + rule);
+}
+
+std::string text_of(const YAML::Node& n) {
+  if (n.IsScalar()) return n.Scalar();
+  YAML::Emitter e;
+  e << YAML::Flow << n;
+  return e.c_str();
+}
+
+double number(const YAML::Node& n, const std::string& key) {
+  if (!n.IsScalar()) fail(key, text_of(n), "must be a number");
+  const std::string t = n.Scalar();
+  std::size_t used = 0;
+  double v = kNaN;
+  try {
+    v = std::stod(t, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != t.size() || !std::isfinite(v)) fail(key, t, "must be a finite number");
+  return v;
+}
+
+// A number or a list of 3: per-axis values (size 1 or 3).
+std::vector<double> per_axis(const YAML::Node& n, const std::string& key) {
+  if (n.IsSequence()) {
+    if (n.size() != 3) fail(key, text_of(n), "must be a number or a list of 3 numbers");
+    return {number(n[0], key + "[0]"), number(n[1], key + "[1]"), number(n[2], key + "[2]")};
+  }
+  return {number(n, key)};
+}
+
+// The base configuration's value of a dotted key, per axis (empty if not a number or vector).
+std::vector<double> base_value(const YAML::Node& root, const std::string& key) {
+  YAML::Node n = YAML::Clone(root);
+  std::stringstream ss(key);
+  for (std::string part; std::getline(ss, part, '.');) {
+    if (!n.IsMap() || !n[part]) return {};
+    n = n[part];
+  }
+  try {
+    if (n.IsSequence() && n.size() == 3)
+      return {n[0].as<double>(), n[1].as<double>(), n[2].as<double>()};
+    if (n.IsScalar()) return {n.as<double>()};
+  } catch (const YAML::Exception&) {
+  }
+  return {};
+}
+
+std::string format_value(const std::vector<double>& v) {
+  if (v.size() == 1) return fmt::format("{}", v[0]);
+  return fmt::format("[{}, {}, {}]", v[0], v[1], v[2]);
+}
+
+Parameter parse_parameter(const std::string& key, const YAML::Node& n, const YAML::Node& base) {
+  const std::string where = "parameters." + key;
+  if (!n.IsMap()) fail(where, text_of(n), "must be a map with dist and its values");
+  Parameter p;
+  p.key = key;
+  Distribution& d = p.dist;
+  static const char* const kKeys[] = {"dist", "low", "high", "mean", "std", "values", "scale_base"};
+  for (const auto& kv : n) {
+    const std::string k = kv.first.Scalar();
+    if (std::find(std::begin(kKeys), std::end(kKeys), k) == std::end(kKeys))
+      fail(where + "." + k, text_of(kv.second),
+           "unknown key (use dist, low, high, mean, std, values, scale_base)");
+  }
+  if (!n["dist"]) fail(where + ".dist", "", "is required: uniform, normal, log_uniform or choice");
+  const std::string dist = text_of(n["dist"]);
+  if (dist == "uniform")
+    d.kind = Distribution::Kind::kUniform;
+  else if (dist == "normal")
+    d.kind = Distribution::Kind::kNormal;
+  else if (dist == "log_uniform")
+    d.kind = Distribution::Kind::kLogUniform;
+  else if (dist == "choice")
+    d.kind = Distribution::Kind::kChoice;
+  else
+    fail(where + ".dist", dist, "use uniform, normal, log_uniform or choice");
+  if (n["scale_base"]) d.scale_base = text_of(n["scale_base"]) == "true";
+  if (d.kind == Distribution::Kind::kChoice) {
+    const YAML::Node v = n["values"];
+    if (!v || !v.IsSequence() || v.size() == 0)
+      fail(where + ".values", v ? text_of(v) : "", "must be a non-empty list");
+    for (const auto& c : v) d.choices.push_back(text_of(c));
+    if (d.scale_base) fail(where + ".scale_base", "true", "does not apply to a choice");
+    return p;
+  }
+  const auto get = [&](const char* k, bool required) -> std::vector<double> {
+    if (!n[k]) {
+      if (required) fail(where + "." + k, "", std::string("is required for dist ") + dist);
+      return {};
+    }
+    return per_axis(n[k], where + "." + k);
+  };
+  const bool normal = d.kind == Distribution::Kind::kNormal;
+  d.low = get("low", !normal);
+  d.high = get("high", !normal);
+  d.mean = get("mean", normal);
+  d.std_dev = get("std", normal);
+  for (const auto* v : {&d.low, &d.high, &d.mean, &d.std_dev}) d.axes = std::max(d.axes, v->size());
+  for (auto* v : {&d.low, &d.high, &d.mean, &d.std_dev}) {
+    if (v->empty()) v->assign(d.axes, kNaN);
+    if (v->size() == 1 && d.axes == 3) v->assign(3, (*v)[0]);
+  }
+  for (std::size_t i = 0; i < d.axes; ++i) {
+    const std::string ax = d.axes == 3 ? fmt::format("[{}]", i) : "";
+    if (!std::isnan(d.low[i]) && !std::isnan(d.high[i]) && d.low[i] > d.high[i])
+      fail(where + ".low" + ax, fmt::format("{}", d.low[i]),
+           fmt::format("must be <= high ({})", d.high[i]));
+    if (normal && !(d.std_dev[i] >= 0.0))
+      fail(where + ".std" + ax, fmt::format("{}", d.std_dev[i]), "must be >= 0");
+    if (d.kind == Distribution::Kind::kLogUniform && !(d.low[i] > 0.0))
+      fail(where + ".low" + ax, fmt::format("{}", d.low[i]), "must be > 0 for log_uniform");
+  }
+  if (d.scale_base) {
+    p.base = base_value(base, key);
+    if (p.base.size() != d.axes)
+      fail(where + ".scale_base", "true",
+           "needs a base value of the key with " + std::to_string(d.axes) + " number(s)");
+  }
+  return p;
+}
+
+}  // namespace
+
+CampaignSpec parse_campaign(const std::string& text, const std::string& base_dir,
+                            const std::string& name) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError("campaign " + name + ": not valid YAML: " + e.what());
+  }
+  if (!root.IsMap()) throw ConfigError("campaign " + name + ": the top level must be a map");
+  static const char* const kKeys[] = {"base",        "set",        "flights",     "seed",
+                                      "controllers", "parameters", "max_attempts"};
+  for (const auto& kv : root) {
+    const std::string k = kv.first.Scalar();
+    if (std::find(std::begin(kKeys), std::end(kKeys), k) == std::end(kKeys))
+      fail(k, text_of(kv.second),
+           "unknown key (use base, set, flights, seed, controllers, parameters, max_attempts)");
+  }
+  CampaignSpec s;
+  s.name = name;
+  std::vector<std::string> files, overrides;
+  if (root["base"]) {
+    const YAML::Node b = root["base"];
+    const auto add = [&](const std::string& f) {
+      const std::filesystem::path p(f);
+      files.push_back(p.is_absolute() ? f : (std::filesystem::path(base_dir) / p).string());
+    };
+    if (b.IsSequence())
+      for (const auto& f : b) add(text_of(f));
+    else
+      add(text_of(b));
+  }
+  if (root["set"]) {
+    if (!root["set"].IsSequence()) fail("set", text_of(root["set"]), "must be a list of key=value");
+    for (const auto& o : root["set"]) overrides.push_back(text_of(o));
+  }
+  const io::Config base = io::load_config(files, overrides);
+  s.base_yaml = io::dump_config(base);
+  if (root["flights"]) {
+    const double f = number(root["flights"], "flights");
+    if (!(f >= 1 && f <= static_cast<double>(kMaxCampaignFlights) && f == std::floor(f)))
+      fail("flights", text_of(root["flights"]), "must be a whole number in [1, 1e6]");
+    s.flights = static_cast<std::size_t>(f);
+  }
+  if (root["seed"]) {
+    const std::string t = text_of(root["seed"]);
+    if (t.empty() || t.find_first_not_of("0123456789") != std::string::npos || t.size() > 19)
+      fail("seed", t, "must be a whole number >= 0");
+    s.seed = std::stoull(t);
+  }
+  if (root["max_attempts"]) {
+    const double a = number(root["max_attempts"], "max_attempts");
+    if (!(a >= 1 && a <= 100 && a == std::floor(a)))
+      fail("max_attempts", text_of(root["max_attempts"]), "must be a whole number in [1, 100]");
+    s.max_attempts = static_cast<int>(a);
+  }
+  if (root["controllers"]) {
+    const YAML::Node c = root["controllers"];
+    if (!c.IsSequence() || c.size() == 0)
+      fail("controllers", text_of(c), "must be a non-empty list of controller types");
+    for (const auto& t : c) {
+      if (!io::parse_controller_type(text_of(t)))
+        fail("controllers", text_of(t), "use flatness, lqr_no_ff, pid, pid_ff, se3 or small_angle");
+      s.controllers.push_back(text_of(t));
+    }
+  } else {
+    s.controllers.push_back(io::to_string(base.controller.type));
+  }
+  const YAML::Node base_tree = YAML::Load(s.base_yaml);
+  if (root["parameters"]) {
+    const YAML::Node ps = root["parameters"];
+    if (!ps.IsMap()) fail("parameters", text_of(ps), "must be a map of configuration keys");
+    for (const auto& kv : ps) {
+      Parameter p = parse_parameter(kv.first.Scalar(), kv.second, base_tree);
+      s.parameters.push_back(std::move(p));
+    }
+  }
+  // Every key must be one the configuration has: one draw of flight 0 is parsed (a value the
+  // configuration refuses is fine here; an unknown key is not).
+  for (const Parameter& p : s.parameters) {
+    CampaignSpec one = s;
+    one.parameters = {p};
+    try {
+      io::parse_config(s.base_yaml, draw(one, 0, 0).overrides);
+    } catch (const ConfigError& e) {
+      const std::string m = e.what();
+      if (m.find("unknown key") != std::string::npos ||
+          m.find("holds a value, not a section") != std::string::npos)
+        fail("parameters." + p.key, "", "is not a configuration key: " + m);
+    }
+  }
+  return s;
+}
+
+CampaignSpec load_campaign(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ConfigError("campaign " + path + ": cannot read the file");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (text.size() > io::kMaxConfigBytes)
+    throw ConfigError("campaign " + path + ": larger than the 1 MiB a campaign may have");
+  const std::filesystem::path p(path);
+  return parse_campaign(text, p.has_parent_path() ? p.parent_path().string() : ".",
+                        p.filename().string());
+}
+
+Draw draw(const CampaignSpec& spec, std::size_t flight, int attempt) {
+  Draw d;
+  for (const Parameter& p : spec.parameters) {
+    const CounterRng rng{spec.seed, flight,
+                         stream_of(p.key) ^ mix64(static_cast<std::uint64_t>(attempt))};
+    const Distribution& dist = p.dist;
+    if (dist.kind == Distribution::Kind::kChoice) {
+      const auto n = dist.choices.size();
+      const auto i = static_cast<std::size_t>(rng.uniform(0) * static_cast<double>(n));
+      const std::size_t k = std::min(i, n - 1);
+      d.values.push_back(static_cast<double>(k));
+      d.texts.push_back(dist.choices[k]);
+      d.overrides.push_back(p.key + "=" + dist.choices[k]);
+      continue;
+    }
+    std::vector<double> v(dist.axes);
+    for (std::size_t a = 0; a < dist.axes; ++a) {
+      const std::uint64_t base_counter = a * 1024;
+      const double lo = dist.low[a], hi = dist.high[a];
+      double x = 0.0;
+      switch (dist.kind) {
+        case Distribution::Kind::kUniform:
+          x = lo + (hi - lo) * rng.uniform(base_counter);
+          break;
+        case Distribution::Kind::kLogUniform:
+          x = std::exp(std::log(lo) + (std::log(hi) - std::log(lo)) * rng.uniform(base_counter));
+          break;
+        case Distribution::Kind::kNormal: {
+          int k = 0;
+          do {
+            x = dist.mean[a] + dist.std_dev[a] * rng.normal(base_counter / 2 + k);
+          } while (++k < kTruncationTries &&
+                   ((!std::isnan(lo) && x < lo) || (!std::isnan(hi) && x > hi)));
+          if (!std::isnan(lo)) x = std::max(x, lo);
+          if (!std::isnan(hi)) x = std::min(x, hi);
+          break;
+        }
+        case Distribution::Kind::kChoice:
+          break;
+      }
+      if (dist.scale_base) x *= p.base[a];
+      v[a] = x;
+    }
+    d.values.insert(d.values.end(), v.begin(), v.end());
+    const std::string text = format_value(v);
+    d.texts.push_back(text);
+    d.overrides.push_back(p.key + "=" + text);
+  }
+  return d;
+}
+
+std::vector<std::string> value_columns(const CampaignSpec& spec) {
+  std::vector<std::string> c;
+  for (const Parameter& p : spec.parameters) {
+    if (p.dist.axes == 1)
+      c.push_back(p.key);
+    else
+      for (std::size_t i = 0; i < p.dist.axes; ++i) c.push_back(fmt::format("{}[{}]", p.key, i));
+  }
+  return c;
+}
+
+}  // namespace flatflight::campaign

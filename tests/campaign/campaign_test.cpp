@@ -1,0 +1,170 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numeric>
+#include <set>
+
+#include "flatflight/campaign/batch_runner.h"
+#include "flatflight/campaign/campaign_report.h"
+#include "flatflight/campaign/campaign_spec.h"
+#include "flatflight/campaign/counter_rng.h"
+#include "support/matchers.h"
+
+namespace flatflight::campaign {
+namespace {
+
+const char* kSpec = R"(
+set: [simulation.duration_s=6, simulation.metrics_start_s=1]
+flights: 12
+seed: 7
+controllers: [flatness, pid_ff]
+parameters:
+  vehicle.mass_kg: {dist: uniform, low: 0.7, high: 1.3, scale_base: true}
+  environment.wind.mean_ned_mps: {dist: uniform, low: [-3, -3, 0], high: [3, 3, 0]}
+  vehicle.motor_tau_s: {dist: log_uniform, low: 0.015, high: 0.06}
+  environment.mismatch.kf_fraction: {dist: normal, mean: 0, std: 0.05, low: -0.1, high: 0.1}
+)";
+
+CampaignSpec spec(const std::string& text = kSpec) { return parse_campaign(text, ".", "test"); }
+
+TEST(CounterRng, IsAFunctionOfItsCounterAndLooksUniform) {
+  const CounterRng a{7, 3, stream_of("vehicle.mass_kg")};
+  EXPECT_EQ(a.word(5), a.word(5));  // no state
+  const CounterRng b{7, 4, stream_of("vehicle.mass_kg")}, c{8, 3, stream_of("vehicle.mass_kg")};
+  EXPECT_NE(a.word(5), b.word(5));
+  EXPECT_NE(a.word(5), c.word(5));
+  double sum = 0.0, sq = 0.0, nsum = 0.0, nsq = 0.0;
+  const int n = 200000;
+  for (int i = 0; i < n; ++i) {
+    const double u = a.uniform(i);
+    ASSERT_GE(u, 0.0);
+    ASSERT_LT(u, 1.0);
+    sum += u;
+    sq += u * u;
+    const double z = a.normal(i);
+    nsum += z;
+    nsq += z * z;
+  }
+  // Mean 1/2 and variance 1/12 within 5 standard errors; the normal's 0 and 1.
+  EXPECT_NEAR(sum / n, 0.5, 5 * std::sqrt(1.0 / 12 / n));
+  EXPECT_NEAR(sq / n - (sum / n) * (sum / n), 1.0 / 12, 0.002);
+  EXPECT_NEAR(nsum / n, 0.0, 5.0 / std::sqrt(n));
+  EXPECT_NEAR(nsq / n, 1.0, 0.02);
+}
+
+TEST(CampaignSpec, DrawsAreWithinTheirDistributionsAndScaleTheBase) {
+  const CampaignSpec s = spec();
+  ASSERT_EQ(s.parameters.size(), 4u);
+  const double base_mass = s.parameters[0].base.at(0);
+  EXPECT_DOUBLE_EQ(base_mass, io::parse_config("", {}).vehicle.body.mass_kg);
+  for (std::size_t f = 0; f < 200; ++f) {
+    const Draw d = draw(s, f, 0);
+    ASSERT_EQ(d.values.size(), 6u);  // mass, wind x 3, tau, kf
+    EXPECT_GE(d.values[0], 0.7 * base_mass);
+    EXPECT_LT(d.values[0], 1.3 * base_mass);
+    EXPECT_GE(d.values[1], -3.0);
+    EXPECT_LT(d.values[2], 3.0);
+    EXPECT_EQ(d.values[3], 0.0);  // low = high = 0: that axis does not move
+    EXPECT_GE(d.values[4], 0.015);
+    EXPECT_LE(d.values[4], 0.06);
+    EXPECT_GE(d.values[5], -0.1);
+    EXPECT_LE(d.values[5], 0.1);
+  }
+}
+
+TEST(CampaignSpec, AParametersDrawsDoNotDependOnTheOthers) {
+  const CampaignSpec all = spec();
+  CampaignSpec only_tau = all;
+  only_tau.parameters = {all.parameters[2]};
+  for (std::size_t f = 0; f < 20; ++f)
+    EXPECT_EQ(draw(all, f, 0).values[4], draw(only_tau, f, 0).values[0]) << f;
+}
+
+TEST(CampaignSpec, BadSpecsNameTheKeyTheValueAndTheRule) {
+  using flatflight::testing::ThrowsWithMessage;
+  const auto bad = [](const std::string& text, const std::string& needle) {
+    return ThrowsWithMessage<ConfigError>([&] { parse_campaign(text, ".", "t"); }, needle);
+  };
+  EXPECT_TRUE(bad("flightz: 3\n", "campaign: flightz = '3' is not allowed: unknown key"));
+  EXPECT_TRUE(bad("parameters:\n  vehicle.mass_kg: {dist: uniform, low: 2, high: 1}\n",
+                  "parameters.vehicle.mass_kg.low = '2' is not allowed: must be <= high (1)"));
+  EXPECT_TRUE(bad("parameters:\n  vehicle.mass_kg: {dist: normal, mean: 1, std: -0.1}\n",
+                  "parameters.vehicle.mass_kg.std = '-0.1' is not allowed: must be >= 0"));
+  EXPECT_TRUE(bad("parameters:\n  vehicle.mass_kgg: {dist: uniform, low: 1, high: 2}\n",
+                  "parameters.vehicle.mass_kgg = '' is not allowed: is not a configuration key"));
+  EXPECT_TRUE(bad("parameters:\n  vehicle.mass_kg: {dist: gamma, low: 1, high: 2}\n",
+                  "use uniform, normal, log_uniform or choice"));
+  EXPECT_TRUE(bad("controllers: [flatness, mpc]\n", "controllers = 'mpc' is not allowed"));
+  EXPECT_TRUE(bad("flights: 0\n", "flights = '0' is not allowed: must be a whole number"));
+  EXPECT_TRUE(bad("parameters:\n  vehicle.motor_tau_s: {dist: log_uniform, low: 0, high: 1}\n",
+                  "must be > 0 for log_uniform"));
+}
+
+TEST(BatchRunner, ADrawTheConfigurationRefusesIsDrawnAgainThenCountedInvalid) {
+  // Mass ~ N(0.2, 1) kg: negative masses are refused and drawn again (attempts > 1).
+  const CampaignSpec s = spec(
+      "set: [simulation.duration_s=2, simulation.metrics_start_s=0.5]\nflights: 30\n"
+      "parameters:\n  vehicle.mass_kg: {dist: normal, mean: 0.2, std: 1}\n");
+  int redrawn = 0;
+  for (std::size_t f = 0; f < 30; ++f) {
+    const FlightConfig c = flight_config(s, f, 0);
+    if (c.attempts > 1) ++redrawn;
+    if (c.valid) {
+      EXPECT_GT(c.config.vehicle.body.mass_kg, 0.0);
+      EXPECT_EQ(c.draw.values[0], c.config.vehicle.body.mass_kg);
+    }
+  }
+  EXPECT_GT(redrawn, 5);
+  // With one attempt allowed, a negative draw is a flight recorded as invalid, with the reason.
+  CampaignSpec once = s;
+  once.max_attempts = 1;
+  const auto records = run_jobs(once, 0, 30, {});
+  std::size_t invalid = 0;
+  for (const FlightRecord& r : records)
+    if (r.status == FlightRecord::Status::kInvalid) {
+      ++invalid;
+      EXPECT_NE(r.message.find("vehicle.mass_kg"), std::string::npos) << r.message;
+    }
+  EXPECT_GT(invalid, 5u);
+}
+
+TEST(BatchRunner, ResultsAreTheSameBytesOnAnyThreadCountAndAJobAloneRepeatsItsRow) {
+  const CampaignSpec s = spec();
+  const std::size_t jobs = s.flights * s.controllers.size();
+  RunOptions one, two;
+  one.threads = 1;
+  two.threads = 2;
+  const auto a = run_jobs(s, 0, jobs, one);
+  const auto b = run_jobs(s, 0, jobs, two);
+  const std::string csv = flights_csv(s, a);
+  EXPECT_EQ(csv, flights_csv(s, b));
+  // A slice starting elsewhere gives the same rows (what a Dask task computes).
+  const auto tail = run_jobs(s, 10, jobs, two);
+  for (std::size_t i = 0; i < tail.size(); ++i)
+    EXPECT_EQ(flights_csv(s, {tail[i]}), flights_csv(s, {a[10 + i]})) << i;
+  // The replay: the configuration alone, flown with its log, has the row's statistics.
+  const FlightConfig f = flight_config(s, 5, 1);
+  const sim::FlightResult full = io::fly(f.config);
+  EXPECT_EQ(full.summary.rms_error_m.norm3d, a[11].summary.rms_error_m.norm3d);
+  EXPECT_EQ(full.summary.max_abs_error_m.norm3d, a[11].summary.max_abs_error_m.norm3d);
+  EXPECT_EQ(a[11].controller, "pid_ff");
+  EXPECT_EQ(f.config.controller.type, io::ControllerType::kPidFF);
+  // No NaN anywhere; paired controllers flew the same draws.
+  EXPECT_EQ(csv.find("nan"), std::string::npos);
+  for (std::size_t i = 0; i + 1 < a.size(); i += 2)
+    EXPECT_EQ(a[i].draw.values, a[i + 1].draw.values);
+}
+
+TEST(CampaignReport, PercentilesAreNearestRank) {
+  std::vector<double> v(100);
+  std::iota(v.begin(), v.end(), 1.0);  // 1..100
+  EXPECT_EQ(percentile(v, 50), 50.0);
+  EXPECT_EQ(percentile(v, 90), 90.0);
+  EXPECT_EQ(percentile(v, 99), 99.0);
+  EXPECT_EQ(percentile(v, 100), 100.0);
+  EXPECT_EQ(percentile({3.0}, 50), 3.0);
+  EXPECT_TRUE(std::isnan(percentile({}, 50)));
+}
+
+}  // namespace
+}  // namespace flatflight::campaign
