@@ -179,7 +179,8 @@ if(FLATFLIGHT_BUILD_APP)
   set(FLATFLIGHT_PYTHON "/usr/bin/python3" CACHE FILEPATH "Python interpreter with numpy")
   target_compile_definitions(flatflight PRIVATE
     FLATFLIGHT_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/python/flatflight_plot.py"
-    FLATFLIGHT_PYTHON="${FLATFLIGHT_PYTHON}")
+    FLATFLIGHT_PYTHON="${FLATFLIGHT_PYTHON}"
+    FLATFLIGHT_BUILD_PYTHON_DIR="${CMAKE_BINARY_DIR}/python")
   flatflight_warnings(flatflight)
   install(TARGETS flatflight RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
   # The plotting script and the figures module it loads by path, beside the program's data.

@@ -1,11 +1,13 @@
 #include "campaign_command.h"
 
 #include <fmt/format.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <thread>
 
@@ -67,6 +69,27 @@ int run_campaign(const CampaignOptions& o) {
     spec.flights = *o.flights;
   }
   if (o.replay) return replay(spec, o);
+  if (o.dask) {
+    // The Dask client is Python's: the package's module drives the cluster (the installed
+    // package, or the build tree's beside this program).
+    if (o.flights)
+      throw ConfigError("--flights does not apply with --dask: set flights in the spec");
+    const auto quote = [](const std::string& s) {
+      std::string q = "'";
+      for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+      return q + "'";
+    };
+    std::string env;
+    if (std::filesystem::exists(FLATFLIGHT_BUILD_PYTHON_DIR "/flatflight/campaign.py"))
+      env = "PYTHONPATH=" + quote(std::string(FLATFLIGHT_BUILD_PYTHON_DIR)) +
+            "${PYTHONPATH:+:$PYTHONPATH} ";
+    const std::string cmd = env + FLATFLIGHT_PYTHON + std::string(" -m flatflight.campaign ") +
+                            quote(o.spec) + " --dask " + quote(*o.dask) + " --out " +
+                            quote(o.out_dir);
+    std::cout.flush();
+    const int rc = std::system(cmd.c_str());
+    return WIFEXITED(rc) ? WEXITSTATUS(rc) : 1;
+  }
   io::RunDirectory out(o.out_dir);
   const std::size_t jobs = spec.flights * spec.controllers.size();
   const auto start = std::chrono::steady_clock::now();

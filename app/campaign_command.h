@@ -14,6 +14,7 @@ struct CampaignOptions {
   std::optional<std::size_t> replay;      ///< fly this flight alone, with its log
   std::optional<std::string> controller;  ///< the replayed flight's controller (default first)
   std::optional<std::size_t> flights;     ///< override the spec's number of flights
+  std::optional<std::string> dask;        ///< a Dask scheduler: fly there (flatflight.campaign)
 };
 /// Writes flights.csv and summary.json (or, replaying, fly's run directory); prints the table.
 int run_campaign(const CampaignOptions& o);

@@ -4,9 +4,9 @@
 #include <iostream>
 #include <new>
 
+#include "campaign_command.h"
 #include "commands.h"
 #include "flatflight/core/errors.h"
-#include "campaign_command.h"
 #include "link_commands.h"
 
 int main(int argc, char** argv) {
@@ -137,6 +137,8 @@ int main(int argc, char** argv) {
   campaign->add_option("--controller", campaign_opt.controller,
                        "the replayed flight's controller (default: the campaign's first)");
   campaign->add_option("--flights", campaign_opt.flights, "override the campaign's flights");
+  campaign->add_option("--dask", campaign_opt.dask,
+                       "fly on the Dask cluster of this scheduler, e.g. tcp://127.0.0.1:8786");
 
   try {
     app.parse(argc, argv);

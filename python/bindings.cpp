@@ -9,6 +9,9 @@
 
 #include <memory>
 
+#include "flatflight/campaign/batch_runner.h"
+#include "flatflight/campaign/campaign_report.h"
+#include "flatflight/campaign/campaign_spec.h"
 #include "flatflight/core/errors.h"
 #include "flatflight/core/feasibility.h"
 #include "flatflight/core/flatness_map.h"
@@ -791,4 +794,49 @@ PYBIND11_MODULE(_flatflight, m) {
         return py::make_tuple(log_arrays(r.log), summary);
       },
       py::arg("yaml"), py::arg("overrides"), py::arg("trajectory"), py::arg("duration_s"));
+
+  // Campaigns (campaign/): a spec resolved into one text, run slice by slice (a Dask task's
+  // work) with the GIL released, and the report of the gathered table.
+  m.def(
+      "_campaign_resolve",
+      [](const std::string& path) {
+        const campaign::CampaignSpec s = campaign::load_campaign(path);
+        return py::make_tuple(campaign::resolved_yaml(s), s.flights * s.controllers.size(), s.name);
+      },
+      py::arg("path"));
+  m.def(
+      "_campaign_header",
+      [](const std::string& resolved) {
+        return campaign::flights_csv_header(campaign::parse_campaign(resolved, ".", "campaign"));
+      },
+      py::arg("resolved"));
+  m.def(
+      "_campaign_run",
+      [](const std::string& resolved, std::size_t first, std::size_t last, unsigned threads) {
+        const campaign::CampaignSpec s = campaign::parse_campaign(resolved, ".", "campaign");
+        const std::size_t jobs = s.flights * s.controllers.size();
+        if (!(first <= last && last <= jobs))
+          throw ConfigError("campaign: jobs [" + std::to_string(first) + ", " +
+                            std::to_string(last) + ") are not allowed: the campaign has " +
+                            std::to_string(jobs));
+        std::string rows;
+        {
+          py::gil_scoped_release release;
+          campaign::RunOptions o;
+          o.threads = threads;
+          rows = campaign::flights_csv_rows(campaign::run_jobs(s, first, last, o));
+        }
+        return rows;
+      },
+      py::arg("resolved"), py::arg("first"), py::arg("last"), py::arg("threads") = 1);
+  m.def(
+      "_campaign_report",
+      [](const std::string& resolved, const std::string& csv, const std::string& spec_path,
+         const std::string& name) {
+        campaign::CampaignSpec s = campaign::parse_campaign(resolved, ".", name);
+        const auto records = campaign::records_from_csv(s, csv);
+        return py::make_tuple(campaign::summary_json(s, records).dump(2),
+                              campaign::summary_table(s, records, spec_path));
+      },
+      py::arg("resolved"), py::arg("csv"), py::arg("spec_path"), py::arg("name"));
 }

@@ -23,6 +23,7 @@ PACKAGES=(
   python3-plotly       # fly --report: the interactive page (plotly.js embedded, no network)
   ffmpeg               # fly --animate: the MP4 (matplotlib's ffmpeg writer)
   chromium             # the report's test: loaded in a real headless browser
+  python3-distributed  # campaigns on a Dask cluster (and its tests: a real LocalCluster)
   clang-format
   clang libclang-rt-14-dev  # AddressSanitizer + UBSan build and libFuzzer targets (test.sh)
 )

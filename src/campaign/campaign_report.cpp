@@ -4,7 +4,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
+
+#include "flatflight/core/errors.h"
 
 namespace flatflight::campaign {
 namespace {
@@ -33,6 +36,10 @@ std::string csv_text(const std::string& s) {
 }  // namespace
 
 std::string flights_csv(const CampaignSpec& spec, const std::vector<FlightRecord>& records) {
+  return flights_csv_header(spec) + flights_csv_rows(records);
+}
+
+std::string flights_csv_header(const CampaignSpec& spec) {
   std::string out = "flight,controller,status,attempts";
   for (const auto& c : value_columns(spec)) {
     out += ',';
@@ -42,6 +49,11 @@ std::string flights_csv(const CampaignSpec& spec, const std::vector<FlightRecord
       ",rms_n_m,rms_e_m,rms_d_m,rms_3d_m,max_n_m,max_e_m,max_d_m,max_3d_m,"
       "max_3d_whole_flight_m,rms_heading_rad,max_heading_rad,saturated_fraction,flown_s,"
       "diverged_at_s,message\n";
+  return out;
+}
+
+std::string flights_csv_rows(const std::vector<FlightRecord>& records) {
+  std::string out;
   for (const FlightRecord& r : records) {
     out += fmt::format("{},{},{},{}", r.flight, r.controller, to_string(r.status), r.attempts);
     for (double v : r.draw.values) out += fmt::format(",{}", v);
@@ -52,6 +64,90 @@ std::string flights_csv(const CampaignSpec& spec, const std::vector<FlightRecord
                        s.max_abs_error_m.norm3d, s.max_abs_error_whole_flight_m.norm3d,
                        s.rms_heading_error_rad, s.max_abs_heading_error_rad, s.saturated_fraction,
                        s.flown_s, r.diverged_at_s, csv_text(r.message));
+  }
+  return out;
+}
+
+namespace {
+// Splits one CSV line (the quoting csv_text writes).
+std::vector<std::string> split_csv(const std::string& line) {
+  std::vector<std::string> f(1);
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+        f.back() += '"';
+        ++i;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        f.back() += c;
+      }
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      f.emplace_back();
+    } else {
+      f.back() += c;
+    }
+  }
+  return f;
+}
+}  // namespace
+
+std::vector<FlightRecord> records_from_csv(const CampaignSpec& spec, const std::string& csv) {
+  const std::size_t nv = value_columns(spec).size();
+  const std::size_t fields = 4 + nv + 15;
+  std::vector<FlightRecord> out;
+  std::size_t pos = csv.find('\n');
+  if (pos == std::string::npos) throw ConfigError("campaign results: no header line");
+  std::size_t line_no = 1;
+  while (++pos < csv.size()) {
+    const std::size_t end = csv.find('\n', pos);
+    const std::string line =
+        csv.substr(pos, end == std::string::npos ? std::string::npos : end - pos);
+    pos = end == std::string::npos ? csv.size() : end;
+    ++line_no;
+    if (line.empty()) continue;
+    const auto f = split_csv(line);
+    if (f.size() != fields)
+      throw ConfigError(fmt::format("campaign results: line {} has {} fields, not {}", line_no,
+                                    f.size(), fields));
+    const auto num = [&](std::size_t i) {
+      char* e = nullptr;
+      const double v = std::strtod(f[i].c_str(), &e);
+      if (e == f[i].c_str() || *e != 0)
+        throw ConfigError(fmt::format("campaign results: line {} field {} = '{}' is not a number",
+                                      line_no, i + 1, f[i]));
+      return v;
+    };
+    FlightRecord r;
+    r.flight = static_cast<std::size_t>(num(0));
+    r.controller = f[1];
+    bool known = false;
+    for (auto st : {FlightRecord::Status::kOk, FlightRecord::Status::kDiverged,
+                    FlightRecord::Status::kInfeasible, FlightRecord::Status::kInvalid})
+      if (f[2] == to_string(st)) {
+        r.status = st;
+        known = true;
+      }
+    if (!known)
+      throw ConfigError(fmt::format("campaign results: line {}: status '{}'", line_no, f[2]));
+    r.attempts = static_cast<int>(num(3));
+    for (std::size_t i = 0; i < nv; ++i) r.draw.values.push_back(num(4 + i));
+    std::size_t k = 4 + nv;
+    FlightSummary& s = r.summary;
+    s.rms_error_m = {num(k), num(k + 1), num(k + 2), num(k + 3)};
+    s.max_abs_error_m = {num(k + 4), num(k + 5), num(k + 6), num(k + 7)};
+    s.max_abs_error_whole_flight_m.norm3d = num(k + 8);
+    s.rms_heading_error_rad = num(k + 9);
+    s.max_abs_heading_error_rad = num(k + 10);
+    s.saturated_fraction = num(k + 11);
+    s.flown_s = num(k + 12);
+    r.diverged_at_s = num(k + 13);
+    r.message = f[k + 14];
+    out.push_back(std::move(r));
   }
   return out;
 }

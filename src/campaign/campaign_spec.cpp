@@ -157,13 +157,14 @@ CampaignSpec parse_campaign(const std::string& text, const std::string& base_dir
     throw ConfigError("campaign " + name + ": not valid YAML: " + e.what());
   }
   if (!root.IsMap()) throw ConfigError("campaign " + name + ": the top level must be a map");
-  static const char* const kKeys[] = {"base",        "set",        "flights",     "seed",
-                                      "controllers", "parameters", "max_attempts"};
+  static const char* const kKeys[] = {"base", "base_config", "set",        "flights",
+                                      "seed", "controllers", "parameters", "max_attempts"};
   for (const auto& kv : root) {
     const std::string k = kv.first.Scalar();
     if (std::find(std::begin(kKeys), std::end(kKeys), k) == std::end(kKeys))
       fail(k, text_of(kv.second),
-           "unknown key (use base, set, flights, seed, controllers, parameters, max_attempts)");
+           "unknown key (use base, base_config, set, flights, seed, controllers, parameters, "
+           "max_attempts)");
   }
   CampaignSpec s;
   s.name = name;
@@ -183,7 +184,18 @@ CampaignSpec parse_campaign(const std::string& text, const std::string& base_dir
     if (!root["set"].IsSequence()) fail("set", text_of(root["set"]), "must be a list of key=value");
     for (const auto& o : root["set"]) overrides.push_back(text_of(o));
   }
-  const io::Config base = io::load_config(files, overrides);
+  if (root["base"] && root["base_config"])
+    fail("base_config", "", "give base or base_config, not both");
+  io::Config base;
+  if (root["base_config"]) {
+    if (!root["base_config"].IsMap())
+      fail("base_config", text_of(root["base_config"]), "must be a map");
+    YAML::Emitter e;
+    e << root["base_config"];
+    base = io::parse_config(e.c_str(), overrides, {}, name + " base_config");
+  } else {
+    base = io::load_config(files, overrides);
+  }
   s.base_yaml = io::dump_config(base);
   if (root["flights"]) {
     const double f = number(root["flights"], "flights");
@@ -219,6 +231,9 @@ CampaignSpec parse_campaign(const std::string& text, const std::string& base_dir
   if (root["parameters"]) {
     const YAML::Node ps = root["parameters"];
     if (!ps.IsMap()) fail("parameters", text_of(ps), "must be a map of configuration keys");
+    YAML::Emitter e;
+    e << ps;
+    s.parameters_yaml = e.c_str();
     for (const auto& kv : ps) {
       Parameter p = parse_parameter(kv.first.Scalar(), kv.second, base_tree);
       s.parameters.push_back(std::move(p));
@@ -250,6 +265,20 @@ CampaignSpec load_campaign(const std::string& path) {
   const std::filesystem::path p(path);
   return parse_campaign(text, p.has_parent_path() ? p.parent_path().string() : ".",
                         p.filename().string());
+}
+
+std::string resolved_yaml(const CampaignSpec& s) {
+  YAML::Emitter e;
+  e << YAML::BeginMap;
+  e << YAML::Key << "base_config" << YAML::Value << YAML::Load(s.base_yaml);
+  e << YAML::Key << "flights" << YAML::Value << s.flights;
+  e << YAML::Key << "seed" << YAML::Value << s.seed;
+  e << YAML::Key << "max_attempts" << YAML::Value << s.max_attempts;
+  e << YAML::Key << "controllers" << YAML::Value << YAML::Flow << s.controllers;
+  if (!s.parameters_yaml.empty())
+    e << YAML::Key << "parameters" << YAML::Value << YAML::Load(s.parameters_yaml);
+  e << YAML::EndMap;
+  return std::string(e.c_str()) + "\n";
 }
 
 Draw draw(const CampaignSpec& spec, std::size_t flight, int attempt) {

@@ -155,6 +155,19 @@ TEST(BatchRunner, ResultsAreTheSameBytesOnAnyThreadCountAndAJobAloneRepeatsItsRo
     EXPECT_EQ(a[i].draw.values, a[i + 1].draw.values);
 }
 
+TEST(CampaignSpec, TheResolvedTextIsTheSameCampaignWithoutItsFiles) {
+  const CampaignSpec s = spec();
+  const CampaignSpec r = parse_campaign(resolved_yaml(s), "/nonexistent", "test");
+  EXPECT_EQ(r.base_yaml, s.base_yaml);
+  EXPECT_EQ(r.controllers, s.controllers);
+  for (std::size_t f = 0; f < 30; ++f) EXPECT_EQ(draw(r, f, 0).values, draw(s, f, 0).values);
+  const auto a = run_jobs(s, 0, 4, {});
+  EXPECT_EQ(flights_csv(s, a), flights_csv(r, run_jobs(r, 0, 4, {})));
+  // And the table read back gives the same summary.
+  EXPECT_EQ(summary_json(s, records_from_csv(s, flights_csv(s, a))), summary_json(s, a));
+  EXPECT_THROW(records_from_csv(s, "header\n1,2,3\n"), ConfigError);
+}
+
 TEST(CampaignReport, PercentilesAreNearestRank) {
   std::vector<double> v(100);
   std::iota(v.begin(), v.end(), 1.0);  // 1..100

@@ -15,6 +15,12 @@
 namespace flatflight::campaign {
 
 std::string flights_csv(const CampaignSpec& spec, const std::vector<FlightRecord>& records);
+/// The header line of flights.csv alone, and its rows alone (what a cluster's task returns).
+std::string flights_csv_header(const CampaignSpec& spec);
+std::string flights_csv_rows(const std::vector<FlightRecord>& records);
+/// The records of flights.csv text (what summary_json and summary_table need of them; the
+/// drawn values' texts are not restored). Throws ConfigError for a malformed table.
+std::vector<FlightRecord> records_from_csv(const CampaignSpec& spec, const std::string& csv);
 
 /// The nearest-rank percentile of values (p in (0, 100]); NaN for no values.
 double percentile(std::vector<double> values, double p);

@@ -2,7 +2,8 @@
 // A robustness campaign (YAML, e.g. config/robustness.yaml):
 //
 //   base: paper.yaml            # a configuration file or a list of them (relative to the spec;
-//                               # absent: the defaults), merged as --config merges them
+//                               # absent: the defaults), merged as --config merges them; or
+//   base_config: {...}          # the configuration inline (what a resolved spec carries)
 //   set: [scenario=paper]       # overrides applied to the base, as --set
 //   flights: 1000               # flights per controller, at most 1e6
 //   seed: 1
@@ -60,6 +61,7 @@ struct CampaignSpec {
   std::vector<std::string> controllers;  ///< controller.type per pass; one entry at least
   std::vector<Parameter> parameters;
   int max_attempts = 10;
+  std::string parameters_yaml;  ///< the parameters section as given (for resolved_yaml)
 };
 
 constexpr std::size_t kMaxCampaignFlights = 1000000;
@@ -71,6 +73,10 @@ CampaignSpec parse_campaign(const std::string& text, const std::string& base_dir
                             const std::string& name);
 /// Reads and parses a campaign file (ConfigError if unreadable or over 1 MiB).
 CampaignSpec load_campaign(const std::string& path);
+
+/// The campaign as one self-contained text (the base inline as base_config, no file to read):
+/// what is sent to the workers of a cluster. Parses back to the same campaign.
+std::string resolved_yaml(const CampaignSpec& spec);
 
 /// One flight's draw: the overrides (drawn values as --set strings, then controller.type) and
 /// the values for the results table (per parameter and axis; a choice as its index).
