@@ -218,7 +218,7 @@ std::string summary_table(const CampaignSpec& spec, const std::vector<FlightReco
                     num(k["rms_3d_m"]["max"]), num(k["max_3d_m"]["p99"]),
                     100.0 * k["failure_rate"].get<double>(), k["invalid"].get<std::size_t>());
   }
-  // The worst: failures first (earliest divergence first), then the largest rms error.
+  // The worst: the failures first, then the largest rms error (of a failure: up to its end).
   std::vector<const FlightRecord*> order;
   for (const FlightRecord& r : records)
     if (r.status != FlightRecord::Status::kInvalid) order.push_back(&r);

@@ -26,9 +26,11 @@
 // negative mass) is drawn again, attempt 1, 2, ... up to max_attempts (10), then recorded as
 // invalid with the message; the attempts are in the results.
 //
-// The base is resolved once into its full configuration (every value explicit): a drawn
-// vehicle or environment value changes the vehicle, not what the controller believes or
-// compensates (its mass, its latency_compensation_s), unless those keys are drawn too.
+// The base is resolved once into its full configuration (every value explicit). A drawn
+// vehicle value changes the vehicle and what the controller is designed for (the controller
+// knows its vehicle); environment.mismatch.* is what it does not know (the true vehicle
+// heavier, its rotors weaker); a drawn environment value changes the world, not what the
+// controller compensates (its latency_compensation_s stays the base's unless drawn too).
 
 #include <cstdint>
 #include <string>

@@ -48,7 +48,7 @@ struct TrajectoryConfig {
 };
 
 /// Every controller tracks the reference position and velocity; they differ in what else
-/// they use (README, "The baselines").
+/// they use (README, the table after `flatflight compare`).
 enum class ControllerType {
   kFlatness,    ///< the paper's LQR + flatness feed-forward + exact inverse map
   kLqrNoFF,     ///< same LQR, hover input instead of the acceleration/heading-rate feed-forward
