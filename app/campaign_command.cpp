@@ -117,6 +117,8 @@ int run_campaign(const CampaignOptions& o) {
   out.write("flights.csv", campaign::flights_csv(spec, records));
   out.write("summary.json", campaign::summary_json(spec, records).dump(2) + "\n");
   out.write("base.yaml", spec.base_yaml);
+  if (o.plot)
+    plot("campaign '" + out.staging() + "'" + (o.map_keys ? " '" + *o.map_keys + "'" : ""));
   out.commit();
   std::cout << campaign::summary_table(spec, records, o.spec);
   double simulated = 0.0;
@@ -125,7 +127,8 @@ int run_campaign(const CampaignOptions& o) {
       "{} flights in {:.2f} s wall: {:.0f} simulated seconds per wall second ({} threads)\n", jobs,
       wall, simulated / std::max(wall, 1e-9),
       o.threads ? o.threads : std::thread::hardware_concurrency());
-  std::cout << "wrote " << o.out_dir << "/flights.csv, summary.json, base.yaml\n";
+  std::cout << "wrote " << o.out_dir << "/flights.csv, summary.json, base.yaml"
+            << (o.plot ? " and figures" : "") << "\n";
   return 0;
 }
 

@@ -57,6 +57,8 @@ Flight fly_once(const io::Config& c) {
   return f;
 }
 
+}  // namespace
+
 int plot(const std::string& args) {
   // The plotting script: $FLATFLIGHT_PLOT_SCRIPT, else the installed copy in
   // BIN/../share/flatflight, else the source tree's (a build tree's program).
@@ -77,8 +79,6 @@ int plot(const std::string& args) {
   if (rc != 0) throw Error("--plot: the plotting script failed (" + cmd + ")");
   return 0;
 }
-
-}  // namespace
 
 int run_reference(const CommonOptions& o, const std::optional<std::string>& out_file,
                   const std::optional<std::string>& plot_file) {

@@ -36,6 +36,10 @@ int run_compare(const CommonOptions& o, const std::string& out_dir, bool plot);
 /// suite.csv and suite.json.
 int run_suite(const CommonOptions& o, const std::string& suite, const std::string& out_dir);
 
+/// Runs the plotting script (python/flatflight_plot.py) with these arguments; throws
+/// flatflight::Error when it is missing or fails.
+int plot(const std::string& args);
+
 /// Exit code of a flight that diverged (its partial log is still written).
 constexpr int kExitDiverged = 3;
 

@@ -137,6 +137,10 @@ int main(int argc, char** argv) {
   campaign->add_option("--controller", campaign_opt.controller,
                        "the replayed flight's controller (default: the campaign's first)");
   campaign->add_option("--flights", campaign_opt.flights, "override the campaign's flights");
+  campaign->add_flag("--plot", campaign_opt.plot,
+                     "also write the figures: error CDF, error against each value, failure map");
+  campaign->add_option("--map", campaign_opt.map_keys,
+                       "the failure map's two drawn values, KEY_X,KEY_Y (default: the first two)");
   campaign->add_option("--dask", campaign_opt.dask,
                        "fly on the Dask cluster of this scheduler, e.g. tcp://127.0.0.1:8786");
 

@@ -3,6 +3,7 @@
 
 Usage: flatflight_plot.py fly RUN_DIR | flatflight_plot.py compare COMPARE_DIR
        flatflight_plot.py report RUN_DIR | flatflight_plot.py animate RUN_DIR
+       flatflight_plot.py campaign OUT_DIR [KEY_X,KEY_Y]
        flatflight_plot.py reference CSV PNG TITLE
 (called by `flatflight fly --plot / --report / --animate`, `compare --plot` and
 `reference --plot`).
@@ -27,8 +28,9 @@ def _module(name):
 
 
 def main(argv):
-    if not ((len(argv) == 3 and argv[1] in ("fly", "compare", "report", "animate")) or
-            (len(argv) == 5 and argv[1] == "reference")):
+    if not ((len(argv) == 3 and argv[1] in ("fly", "compare", "report", "animate", "campaign"))
+            or (len(argv) == 4 and argv[1] == "campaign")
+            or (len(argv) == 5 and argv[1] == "reference")):
         print(__doc__.strip(), file=sys.stderr)
         return 2
     try:
@@ -38,6 +40,9 @@ def main(argv):
             paths = _module("plot").plot_run(argv[2])
         elif argv[1] == "compare":
             paths = _module("plot").plot_compare(argv[2])
+        elif argv[1] == "campaign":
+            keys = argv[3].split(",") if len(argv) == 4 else None
+            paths = _module("plot").plot_campaign(argv[2], keys)
         elif argv[1] == "report":
             paths = [_module("report").write_report(argv[2])]
         else:

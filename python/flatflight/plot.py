@@ -304,3 +304,87 @@ def plot_compare(compare_dir):
     ax.set_title(f"Position error of each controller\nscenario {first['scenario']}, "
                  f"heading {first['heading']}")
     return [_save(fig, os.path.join(compare_dir, "compare_errors.png"))]
+
+
+def _campaign_table(out_dir):
+    import csv
+
+    with open(os.path.join(out_dir, "flights.csv"), encoding="utf-8") as f:
+        rows = list(csv.DictReader(f))
+    if not rows:
+        raise ValueError(f"{out_dir}/flights.csv: no rows")
+    fixed = ("flight", "controller", "status", "attempts")
+    first_stat = list(rows[0]).index("rms_n_m")
+    params = [c for c in list(rows[0])[len(fixed):first_stat]]
+    # A column that never varies (an axis drawn from [0, 0]) tells nothing: left out.
+    params = [c for c in params if len({r[c] for r in rows}) > 1]
+    return rows, params
+
+
+CAMPAIGN_FIGURES = ("campaign_cdf.png", "campaign_vs_values.png", "campaign_failure_map.png")
+
+
+def plot_campaign(out_dir, map_keys=None):
+    """The figures of a `flatflight campaign` directory: the CDF of the rms 3-D error per
+    controller, the rms error against each drawn value, and the failure map over two drawn
+    values (map_keys, default the first two); returns their paths."""
+    rows, params = _campaign_table(out_dir)
+    controllers = list(dict.fromkeys(r["controller"] for r in rows))
+    ok = lambda r: r["status"] == "ok"  # noqa: E731
+    paths = []
+    fig, ax = plt.subplots(figsize=(8, 5))
+    for c in controllers:
+        e = np.sort([float(r["rms_3d_m"]) for r in rows if r["controller"] == c and ok(r)])
+        n = sum(r["controller"] == c for r in rows)
+        if len(e):  # the fraction of all of the controller's flights: failures never arrive
+            ax.step(e, np.arange(1, len(e) + 1) / n, where="post",
+                    label=f"{c} ({100 * (1 - len(e) / n):.1f}% failed)")
+    ax.set_xscale("log")
+    ax.set_xlabel("rms 3-D position error [m]")
+    ax.set_ylabel("fraction of flights")
+    ax.set_ylim(0, 1.02)
+    ax.grid(True, alpha=0.3, which="both")
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8)
+    ax.set_title("Campaign: error distribution per controller")
+    paths.append(_save(fig, os.path.join(out_dir, "campaign_cdf.png")))
+
+    cols = min(3, max(1, len(params)))
+    nrows = max(1, -(-len(params) // cols))
+    fig, axes = plt.subplots(nrows, cols, figsize=(4.2 * cols, 3.2 * nrows), squeeze=False)
+    for k, p in enumerate(params):
+        a = axes[k // cols][k % cols]
+        for c in controllers:
+            sel = [r for r in rows if r["controller"] == c and ok(r)]
+            a.scatter([float(r[p]) for r in sel], [float(r["rms_3d_m"]) for r in sel], s=4,
+                      alpha=0.5, label=c)
+        a.set_xlabel(p, fontsize=8)
+        a.set_ylabel("rms 3-D [m]", fontsize=8)
+        a.set_yscale("log")
+        a.grid(True, alpha=0.3)
+    for k in range(len(params), nrows * cols):
+        axes[k // cols][k % cols].axis("off")
+    if params:
+        axes[0][0].legend(fontsize=7, markerscale=3)
+    fig.suptitle("Campaign: rms error against each drawn value (flights that did not fail)")
+    paths.append(_save(fig, os.path.join(out_dir, "campaign_vs_values.png")))
+
+    keys = list(map_keys) if map_keys else params[:2]
+    if len(keys) != 2 or any(k not in params for k in keys):
+        raise ValueError(f"the failure map needs two drawn values of {params}, got {keys}")
+    fig, axes = plt.subplots(1, len(controllers), figsize=(3.6 * len(controllers), 3.6),
+                             squeeze=False)
+    for a, c in zip(axes[0], controllers):
+        sel = [r for r in rows if r["controller"] == c and r["status"] != "invalid"]
+        good = [r for r in sel if ok(r)]
+        bad = [r for r in sel if not ok(r)]
+        a.scatter([float(r[keys[0]]) for r in good], [float(r[keys[1]]) for r in good], s=4,
+                  color="0.7", label="flown")
+        a.scatter([float(r[keys[0]]) for r in bad], [float(r[keys[1]]) for r in bad], s=14,
+                  color="tab:red", marker="x", label="failed")
+        a.set_title(f"{c}: {len(bad)} of {len(sel)} failed", fontsize=9)
+        a.set_xlabel(keys[0], fontsize=8)
+        a.set_ylabel(keys[1], fontsize=8)
+    axes[0][0].legend(fontsize=7)
+    fig.suptitle("Campaign: failures over two drawn values")
+    paths.append(_save(fig, os.path.join(out_dir, "campaign_failure_map.png")))
+    return paths

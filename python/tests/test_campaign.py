@@ -119,3 +119,23 @@ def test_the_command_line_flies_on_a_scheduler_and_workers_started_as_programs(t
             p.terminate()
         for p in procs:
             p.wait(timeout=30)
+
+
+def test_campaign_plot_writes_the_three_figures(tmp_path):
+    import subprocess
+
+    from flatflight.plot import CAMPAIGN_FIGURES
+
+    s = spec(tmp_path, 10, 4)
+    binary = os.environ.get("FLATFLIGHT_BIN", "build/flatflight")
+    res = subprocess.run([binary, "campaign", str(s), "--plot", "--map",
+                          "vehicle.mass_kg,environment.motion_capture.latency_s", "--out",
+                          str(tmp_path / "out")], capture_output=True, text=True, timeout=300)
+    assert res.returncode == 0, res.stderr
+    for name in CAMPAIGN_FIGURES:
+        p = tmp_path / "out" / name
+        assert p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and p.stat().st_size > 10_000, name
+    bad = subprocess.run([binary, "campaign", str(s), "--plot", "--map", "vehicle.nothing,x",
+                          "--out", str(tmp_path / "bad")], capture_output=True, text=True)
+    assert bad.returncode != 0 and "failure map needs two drawn values" in bad.stderr
+    assert not (tmp_path / "bad").exists()
