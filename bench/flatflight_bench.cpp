@@ -2,7 +2,9 @@
 //   tracking-controller step <= 1 us, with the full feed-forward too; 11-state Riccati solve +
 //   gain <= 100 us;
 //   the default 30 s flight (1 kHz physics) >= 2000 x real time;
-//   offboard: one telemetry frame in (bytes) to its setpoint frame out (bytes) <= 50 us.
+//   offboard: one telemetry frame in (bytes) to its setpoint frame out (bytes) <= 50 us;
+//   campaign: 200 flights of the paper's 30 s experiment on 1 and 2 threads (the issue's
+//   target: >= 5000 simulated seconds per wall second per core).
 // Run: build/bench/flatflight_bench --benchmark_repetitions=9
 // --benchmark_report_aggregates_only=true
 
@@ -12,6 +14,8 @@
 
 #include "flatflight/bridge/mavlink_frame.h"
 #include "flatflight/bridge/mavlink_messages.h"
+#include "flatflight/campaign/batch_runner.h"
+#include "flatflight/campaign/campaign_spec.h"
 #include "flatflight/core/tracking_controller.h"
 #include "flatflight/core/trajectories.h"
 #include "flatflight/io/config.h"
@@ -218,6 +222,18 @@ void BM_OffboardTelemetryToSetpoint(benchmark::State& state) {
 }
 // Fixed iterations: the client logs every step (about 0.3 kB).
 BENCHMARK(BM_OffboardTelemetryToSetpoint)->Iterations(20000)->Unit(benchmark::kMicrosecond);
+
+// The campaign runner's fast path (no logs) over the paper's experiment, no value drawn.
+void BM_Campaign200Flights(benchmark::State& state) {
+  const campaign::CampaignSpec spec = campaign::parse_campaign("flights: 200\n", ".", "bench");
+  campaign::RunOptions o;
+  o.threads = static_cast<unsigned>(state.range(0));
+  for (auto _ : state) benchmark::DoNotOptimize(campaign::run_jobs(spec, 0, 200, o));
+  const double simulated = 200.0 * 30.0 * static_cast<double>(state.iterations());
+  state.counters["sim_s_per_s_per_core"] = benchmark::Counter(
+      simulated / static_cast<double>(state.range(0)), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_Campaign200Flights)->Arg(1)->Arg(2)->Unit(benchmark::kSecond)->UseRealTime();
 
 }  // namespace
 
