@@ -120,7 +120,7 @@ int run_offboard(const CommonOptions& o, const OffboardOptions& opt) {
             << std::flush;
   while (!client.finished()) {
     const double now = wall_s();
-    if (signals.stopped()) client.interrupt(now, out);
+    if (signals.stopped()) client.interrupt(out);
     client.on_tick(now, out);
     if (link->wait(0.002)) {
       for (std::size_t n; (n = link->receive(rx, sizeof rx)) > 0;) {

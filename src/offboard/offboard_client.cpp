@@ -88,7 +88,7 @@ void OffboardClient::finish(int code, const std::string& why) {
   message_ = why;
 }
 
-void OffboardClient::failsafe(const std::string& why, double, Outbox& out, bool ask_mode) {
+void OffboardClient::failsafe(const std::string& why, Outbox& out, bool ask_mode) {
   if (ask_mode && heard_) {
     // The link may be failing: the request goes out three times, the setpoints stop.
     for (int i = 0; i < 3; ++i)
@@ -102,9 +102,9 @@ void OffboardClient::failsafe(const std::string& why, double, Outbox& out, bool 
   finish(kExitFailsafe, "failsafe: " + why);
 }
 
-void OffboardClient::interrupt(double now_s, Outbox& out) {
+void OffboardClient::interrupt(Outbox& out) {
   if (phase_ == Phase::kDone) return;
-  failsafe("interrupted (Ctrl-C) in phase " + std::string(to_string(phase_)), now_s, out);
+  failsafe("interrupted (Ctrl-C) in phase " + std::string(to_string(phase_)), out);
 }
 
 void OffboardClient::on_tick(double now, Outbox& out) {
@@ -154,7 +154,7 @@ void OffboardClient::on_tick(double now, Outbox& out) {
   if (now - t_last_state_ > p_.telemetry_timeout_s) {
     failsafe("telemetry lost: no vehicle state for " + fixed(now - t_last_state_, 3) +
                  " s (link.telemetry_timeout_s = " + fixed(p_.telemetry_timeout_s, 3) + ")",
-             now, out);
+             out);
     return;
   }
   const double in_phase = now - t_phase_;
@@ -233,7 +233,7 @@ void OffboardClient::on_frame(const bridge::MavlinkFrame& f, double now, Outbox&
     if ((phase_ == Phase::kFlying && mission_) && (!armed_ || mode_ != FlightMode::kOffboard)) {
       failsafe(std::string("the autopilot left offboard mode (now ") + bridge::to_string(mode_) +
                    (armed_ ? ", armed" : ", disarmed") + "): the pilot has it",
-               now, out, false);
+               out, false);
     }
     return;
   }
@@ -264,8 +264,6 @@ void OffboardClient::on_frame(const bridge::MavlinkFrame& f, double now, Outbox&
 void OffboardClient::on_state(const VehicleState& s, double now, Outbox& out) {
   ++stats_.states;
   t_last_state_ = now;
-  have_state_ = true;
-  last_state_ = s;
   if (phase_ == Phase::kConnecting) {
     if (!heard_) return;
     // Refused here, before any mode change, when the trajectory cannot be flown from here.
@@ -286,7 +284,7 @@ void OffboardClient::on_state(const VehicleState& s, double now, Outbox& out) {
   if (phase_ == Phase::kFlying && !mission_) {
     // From where the vehicle is now (armed, in offboard mode): a refusal is a failsafe.
     if (auto why = plan_mission(s); !why.empty()) {
-      failsafe(why, now, out);
+      failsafe(why, out);
       return;
     }
     vehicle_t0_ = s.time_s;
@@ -380,7 +378,7 @@ void OffboardClient::stream_setpoint(const VehicleState& s, Outbox& out) {
     --stats_.setpoints;
     failsafe("position error " + fixed(e, 3) + " m at t = " + fixed(t) +
                  " s exceeds link.max_position_error_m = " + fixed(p_.max_position_error_m) + " m",
-             0.0, out);
+             out);
   }
 }
 

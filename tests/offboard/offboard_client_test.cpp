@@ -165,7 +165,7 @@ TEST(OffboardClient, InterruptMidFlightAsksForTheFailsafeModeAndStopsTheSetpoint
   rig.run(60.0, [&] {
     if (!interrupted && rig.client->phase() == Phase::kFlying && rig.client->log().size() > 500) {
       std::vector<bridge::Payload> b;
-      rig.client->interrupt(rig.autopilot->t_s(), b);
+      rig.client->interrupt(b);
       std::vector<bridge::Payload> a;
       for (const auto& f : rig.to_autopilot.carry(b)) rig.autopilot->on_frame(f, a);
       interrupted = true;
@@ -197,8 +197,7 @@ TEST(OffboardClient, TelemetryStoppingMidFlightIsAFailsafe) {
   EXPECT_NE(mid.client->message().find("telemetry lost"), std::string::npos);
   // The hold request goes out (to a link that may be gone: three times).
   int hold_requests = 0;
-  for (const auto& p : b)
-    hold_requests += p.message_id == bridge::CommandLong::kId;
+  for (const auto& p : b) hold_requests += p.message_id == bridge::CommandLong::kId;
   EXPECT_EQ(hold_requests, 3);
 }
 

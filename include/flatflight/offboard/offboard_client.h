@@ -69,7 +69,7 @@ class OffboardClient {
   /// The clock: call at least every 10 ms (heartbeat, repeats, timeouts).
   void on_tick(double now_s, Outbox& out);
   /// Ctrl-C: failsafe.
-  void interrupt(double now_s, Outbox& out);
+  void interrupt(Outbox& out);
 
   Phase phase() const { return phase_; }
   bool finished() const { return phase_ == Phase::kDone; }
@@ -95,7 +95,7 @@ class OffboardClient {
   void stream_setpoint(const VehicleState& s, Outbox& out);
   /// Builds the mission from the vehicle's state and its controller; the reason when refused.
   std::string plan_mission(const VehicleState& s);
-  void failsafe(const std::string& why, double now_s, Outbox& out, bool ask_mode = true);
+  void failsafe(const std::string& why, Outbox& out, bool ask_mode = true);
   void finish(int code, const std::string& why);
   void update_hover_estimate(const VehicleState& s);
 
@@ -113,7 +113,7 @@ class OffboardClient {
   std::string message_;
   std::string last_ack_;  // the last refusal, for the messages
   std::uint8_t target_system_ = 1, target_component_ = 1;
-  bool heard_ = false, have_state_ = false, armed_ = false;
+  bool heard_ = false, armed_ = false;
   bridge::FlightMode mode_ = bridge::FlightMode::kOther;
   double t_start_ = 0.0;  // wall clock at construction's first call
   bool clock_started_ = false;
@@ -121,7 +121,6 @@ class OffboardClient {
   double t_last_state_ = 0.0;  // wall clock of the last state
   double t_heartbeat_ = -1e9, t_request_ = -1e9, t_repeat_ = -1e9, t_timesync_ = -1e9;
   double vehicle_t0_ = 0.0;  // the autopilot's clock when the mission began
-  VehicleState last_state_;
   std::unique_ptr<Trajectory> hold_;
   std::unique_ptr<PositionController> hold_controller_;
   std::unique_ptr<Mission> mission_;
