@@ -54,23 +54,53 @@ double wall_s() {
   return duration<double>(steady_clock::now().time_since_epoch()).count();
 }
 
-// Frames and sends each message as its own datagram (as PX4 and MAVSDK do).
+// Frames and sends each message of the outbox as its own datagram (as PX4 and MAVSDK do),
+// then empties the outbox; `drop`, when given, may lose any of them.
 class Sender {
  public:
   Sender(bridge::Link& link, std::uint8_t sys, std::uint8_t comp)
       : link_(link), writer_(sys, comp) {}
-  void send(const std::vector<bridge::Payload>& out, const std::function<bool()>& drop = {}) {
+  void send(std::vector<bridge::Payload>& out, const std::function<bool()>& drop = {}) {
     std::uint8_t frame[bridge::kMaxFrameBytes];
     for (const bridge::Payload& p : out) {
       const std::size_t n = bridge::write(writer_, p, frame);
       if (drop && drop()) continue;
       link_.send(frame, n);
     }
+    out.clear();
   }
 
  private:
   bridge::Link& link_;
   bridge::FrameWriter writer_;
+};
+
+// Reads every datagram waiting on the link and hands each valid frame to on_frame; `drop`,
+// when given, may lose whole datagrams (counted in dropped()).
+class Receiver {
+ public:
+  explicit Receiver(bridge::Link& link) : link_(link) {}
+  void receive(const std::function<void(const bridge::MavlinkFrame&)>& on_frame,
+               const std::function<bool()>& drop = {}) {
+    for (std::size_t n; (n = link_.receive(rx_, sizeof rx_)) > 0;) {
+      if (drop && drop()) {
+        ++dropped_;
+        continue;
+      }
+      frames_.clear();
+      parser_.push(rx_, n, frames_);
+      for (const auto& f : frames_) on_frame(f);
+    }
+  }
+  std::size_t dropped() const { return dropped_; }
+  const bridge::MavlinkParser::Stats& stats() const { return parser_.stats(); }
+
+ private:
+  bridge::Link& link_;
+  bridge::MavlinkParser parser_;
+  std::vector<bridge::MavlinkFrame> frames_;
+  std::uint8_t rx_[4096];
+  std::size_t dropped_ = 0;
 };
 
 Vec3 parse_spawn(const std::string& s) {
@@ -108,10 +138,8 @@ int run_offboard(const CommonOptions& o, const OffboardOptions& opt) {
       c.simulation.duration_s, opt.arm);
   auto link = bridge::open_link(opt.connect);
   Sender sender(*link, c.link.system_id, c.link.component_id);
-  bridge::MavlinkParser parser;
-  std::vector<bridge::MavlinkFrame> frames;
+  Receiver receiver(*link);
   std::vector<bridge::Payload> out;
-  std::uint8_t rx[4096];
   StopSignals signals;
   const double wall_start = wall_s();
   offboard::Phase shown = client.phase();
@@ -122,15 +150,9 @@ int run_offboard(const CommonOptions& o, const OffboardOptions& opt) {
     const double now = wall_s();
     if (signals.stopped()) client.interrupt(out);
     client.on_tick(now, out);
-    if (link->wait(0.002)) {
-      for (std::size_t n; (n = link->receive(rx, sizeof rx)) > 0;) {
-        frames.clear();
-        parser.push(rx, n, frames);
-        for (const auto& f : frames) client.on_frame(f, wall_s(), out);
-      }
-    }
+    if (link->wait(0.002))
+      receiver.receive([&](const bridge::MavlinkFrame& f) { client.on_frame(f, wall_s(), out); });
     sender.send(out);
-    out.clear();
     if (client.phase() != shown) {
       shown = client.phase();
       std::cout << "offboard: " << offboard::to_string(shown) << "\n" << std::flush;
@@ -163,7 +185,7 @@ int run_offboard(const CommonOptions& o, const OffboardOptions& opt) {
                    {"timesync_replies", st.timesync_replies},
                    {"max_rtt_s", st.max_rtt_s},
                    {"hover_throttle", st.hover_throttle},
-                   {"parser_bad_checksum", parser.stats().bad_checksum}};
+                   {"parser_bad_checksum", receiver.stats().bad_checksum}};
   dir.write("summary.json", j.dump(2) + "\n");
   dir.write("config.yaml", io::dump_config(c));
   dir.commit();
@@ -216,13 +238,10 @@ int run_sitl(const CommonOptions& o, const SitlOptions& opt) {
   std::mt19937_64 rng(c.simulation.seed ^ 0xD1B54A32D192ED03ull);
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
   const auto drop = [&] { return opt.drop_fraction > 0.0 && uniform(rng) < opt.drop_fraction; };
-  bridge::MavlinkParser parser;
-  std::vector<bridge::MavlinkFrame> frames;
+  Receiver receiver(*link);
   std::vector<bridge::Payload> out;
-  std::uint8_t rx[4096];
   StopSignals signals;
   const double start = wall_s();
-  std::size_t dropped_in = 0;
   std::string truth =
       "t_s,p_n_m,p_e_m,p_d_m,v_n_mps,v_e_mps,v_d_mps,roll_rad,pitch_rad,yaw_rad,armed,mode\n";
   std::string events;
@@ -237,15 +256,7 @@ int run_sitl(const CommonOptions& o, const SitlOptions& opt) {
         if (wall_s() >= due) break;
         continue;
       }
-      for (std::size_t n; (n = link->receive(rx, sizeof rx)) > 0;) {
-        if (drop()) {
-          ++dropped_in;
-          continue;
-        }
-        frames.clear();
-        parser.push(rx, n, frames);
-        for (const auto& f : frames) autopilot.on_frame(f, out);
-      }
+      receiver.receive([&](const bridge::MavlinkFrame& f) { autopilot.on_frame(f, out); }, drop);
       if (wall_s() >= due) break;
     }
     if (opt.out_dir && ticks++ % truth_every == 0) {
@@ -260,7 +271,6 @@ int run_sitl(const CommonOptions& o, const SitlOptions& opt) {
     }
     autopilot.step(out);
     sender.send(out, drop);
-    out.clear();
     for (const sitl::SitlEvent& e : autopilot.events()) {
       const std::string line = fmt::format("sitl: t={:.3f} s: {}", e.t_s, e.text);
       std::cout << line << "\n";
@@ -274,8 +284,9 @@ int run_sitl(const CommonOptions& o, const SitlOptions& opt) {
                    "sitl: stopped at t={:.3f} s; setpoints received {}, rejected {}, datagrams "
                    "dropped in {}; vehicle at ({:.3f}, {:.3f}, {:.3f}) NED, {}, {}",
                    autopilot.t_s(), autopilot.setpoints_received(), autopilot.setpoints_rejected(),
-                   dropped_in, s.true_p_ned_m().x(), s.true_p_ned_m().y(), s.true_p_ned_m().z(),
-                   autopilot.armed() ? "armed" : "disarmed", bridge::to_string(autopilot.mode()))
+                   receiver.dropped(), s.true_p_ned_m().x(), s.true_p_ned_m().y(),
+                   s.true_p_ned_m().z(), autopilot.armed() ? "armed" : "disarmed",
+                   bridge::to_string(autopilot.mode()))
             << "\n";
   if (opt.out_dir) {
     io::RunDirectory dir(*opt.out_dir);
