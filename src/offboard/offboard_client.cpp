@@ -271,8 +271,7 @@ void OffboardClient::on_state(const VehicleState& s, double now, Outbox& out) {
       finish(1, why);
       return;
     }
-    mission_.reset();
-    controller_.reset();
+    mission_.reset();  // checked only: the flight starts from where the vehicle is by then
     HoverParams h;
     h.p_ned_m = s.x.head<3>();
     h.heading.psi0_rad = s.x(6);
@@ -287,6 +286,7 @@ void OffboardClient::on_state(const VehicleState& s, double now, Outbox& out) {
       failsafe(why, out);
       return;
     }
+    controller_ = make_controller_(*mission_);
     vehicle_t0_ = s.time_s;
   }
   stream_setpoint(s, out);
@@ -314,7 +314,6 @@ std::string OffboardClient::plan_mission(const VehicleState& s) {
     return std::string("the mission (ramp, trajectory, stop) is not feasible: ") + e.what();
   }
   mission_ = std::move(mission);
-  controller_ = make_controller_(*mission_);
   return {};
 }
 

@@ -93,7 +93,7 @@ class OffboardClient {
   void send(const bridge::Payload& p, Outbox& out) const { out.push_back(p); }
   void on_state(const VehicleState& s, double now_s, Outbox& out);
   void stream_setpoint(const VehicleState& s, Outbox& out);
-  /// Builds the mission from the vehicle's state and its controller; the reason when refused.
+  /// Builds (and checks) the mission from the vehicle's state; the reason when refused.
   std::string plan_mission(const VehicleState& s);
   void failsafe(const std::string& why, Outbox& out, bool ask_mode = true);
   void finish(int code, const std::string& why);
