@@ -14,28 +14,14 @@
 #include "flatflight/offboard/mission.h"
 #include "flatflight/offboard/telemetry.h"
 #include "flatflight/sitl/simulated_autopilot.h"
+#include "support/mavlink_wire.h"
 
 namespace flatflight::offboard {
 namespace {
 
 using bridge::FlightMode;
 
-// Frames payloads as a sender would and parses them as the receiver's stream.
-class Wire {
- public:
-  Wire(std::uint8_t sys, std::uint8_t comp) : writer_(sys, comp) {}
-  std::vector<bridge::MavlinkFrame> carry(std::vector<bridge::Payload>& payloads) {
-    std::vector<bridge::MavlinkFrame> frames;
-    std::uint8_t buf[bridge::kMaxFrameBytes];
-    for (const auto& p : payloads) parser_.push(buf, bridge::write(writer_, p, buf), frames);
-    payloads.clear();
-    return frames;
-  }
-
- private:
-  bridge::FrameWriter writer_;
-  bridge::MavlinkParser parser_;
-};
+using Wire = flatflight::testing::MavlinkWire;
 
 struct Rig {
   io::Config config;
@@ -240,16 +226,12 @@ TEST(Telemetry, OdometryVelocityInTheBodyFrameIsTurnedIntoNed) {
   o.x_m = 1.0f;
   o.child_frame_id = 12;
   o.time_usec = 1500000;
-  bridge::FrameWriter w(1, 1);
-  bridge::MavlinkParser p;
-  std::vector<bridge::MavlinkFrame> frames;
-  std::uint8_t buf[bridge::kMaxFrameBytes];
-  p.push(buf, bridge::write(w, bridge::pack(o), buf), frames);
+  Wire w(1, 1);
+  std::vector<bridge::MavlinkFrame> frames = {w.frame(bridge::pack(o))};
   o.child_frame_id = 1;  // LOCAL_NED: as it is
-  p.push(buf, bridge::write(w, bridge::pack(o), buf), frames);
+  frames.push_back(w.frame(bridge::pack(o)));
   o.frame_id = 20;  // LOCAL_FRD: unknown heading, not decoded
-  p.push(buf, bridge::write(w, bridge::pack(o), buf), frames);
-  ASSERT_EQ(frames.size(), 3u);
+  frames.push_back(w.frame(bridge::pack(o)));
   TelemetryDecoder d;
   const auto body = d.push(frames[0]);
   ASSERT_TRUE(body);
@@ -265,9 +247,7 @@ TEST(Telemetry, OdometryVelocityInTheBodyFrameIsTurnedIntoNed) {
   // A NaN position is not a state.
   o.frame_id = 1;
   o.x_m = std::numeric_limits<float>::quiet_NaN();
-  frames.clear();
-  p.push(buf, bridge::write(w, bridge::pack(o), buf), frames);
-  EXPECT_FALSE(d.push(frames[0]));
+  EXPECT_FALSE(d.push(w.frame(bridge::pack(o))));
   EXPECT_EQ(d.rejected(), 2u);
 }
 

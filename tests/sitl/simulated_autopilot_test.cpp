@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "flatflight/io/config.h"
+#include "support/mavlink_wire.h"
 
 namespace flatflight::sitl {
 namespace {
@@ -25,12 +26,7 @@ struct Vehicle {
     ADD_FAILURE() << "no COMMAND_ACK";
     return 255;
   }
-  MavlinkFrame frame(const Payload& p) {
-    std::uint8_t buf[kMaxFrameBytes];
-    std::vector<MavlinkFrame> f;
-    parser.push(buf, write(writer, p, buf), f);
-    return f.at(0);
-  }
+  MavlinkFrame frame(const Payload& p) { return wire.frame(p); }
   void setpoint(double throttle) {
     SetAttitudeTarget s;
     s.thrust = static_cast<float>(throttle);
@@ -46,8 +42,7 @@ struct Vehicle {
       ap.step(out);
     }
   }
-  FrameWriter writer{245, 191};
-  MavlinkParser parser;
+  flatflight::testing::MavlinkWire wire{245, 191};
 };
 
 TEST(SimulatedAutopilot, OffboardIsRefusedUntilSetpointsHaveStreamed) {
@@ -111,12 +106,7 @@ TEST(SimulatedAutopilot, Px4sYawRateIsAboutWorldDownAndFlownAsBodyRates) {
   v.ap.step(v.out);
   std::optional<AttitudeTargetReport> r;
   for (const Payload& p : v.out)
-    if (p.message_id == AttitudeTargetReport::kId) {
-      std::uint8_t buf[kMaxFrameBytes];
-      std::vector<MavlinkFrame> f;
-      v.parser.push(buf, write(v.writer, p, buf), f);
-      r = unpack<AttitudeTargetReport>(f.at(0));
-    }
+    if (p.message_id == AttitudeTargetReport::kId) r = unpack<AttitudeTargetReport>(v.frame(p));
   ASSERT_TRUE(r);
   EXPECT_NEAR(r->body_roll_rate_radps, 0.0, 1e-6);
   EXPECT_NEAR(r->body_pitch_rate_radps, std::sin(roll), 1e-6);
