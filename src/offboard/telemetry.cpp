@@ -9,6 +9,11 @@ Eigen::Quaterniond quaternion(const std::array<float, 4>& q) {
   return Eigen::Quaterniond(q[0], q[1], q[2], q[3]);
 }
 
+// A finite attitude far enough from the zero quaternion to normalise, and finite rates.
+bool attitude_usable(const VehicleState& v) {
+  return v.q_ib.coeffs().allFinite() && v.q_ib.norm() > 0.5 && v.omega_b_radps.allFinite();
+}
+
 }  // namespace
 
 std::optional<VehicleState> TelemetryDecoder::push(const bridge::MavlinkFrame& f) {
@@ -32,7 +37,7 @@ std::optional<VehicleState> TelemetryDecoder::push(const bridge::MavlinkFrame& f
     v.time_s = a->time_boot_ms * 1e-3;
     v.q_ib = quaternion(a->q);
     v.omega_b_radps << a->rollspeed_radps, a->pitchspeed_radps, a->yawspeed_radps;
-    if (v.q_ib.coeffs().allFinite() && v.q_ib.norm() > 0.5 && v.omega_b_radps.allFinite())
+    if (attitude_usable(v))
       attitude_ = v;
     else
       ++rejected_;
@@ -46,8 +51,7 @@ std::optional<VehicleState> TelemetryDecoder::push(const bridge::MavlinkFrame& f
   } else {
     return std::nullopt;
   }
-  if (!(s->x.allFinite() && s->q_ib.coeffs().allFinite() && s->q_ib.norm() > 0.5 &&
-        s->omega_b_radps.allFinite())) {
+  if (!(s->x.allFinite() && attitude_usable(*s))) {
     ++rejected_;
     return std::nullopt;
   }
