@@ -1,17 +1,15 @@
 #include "flatflight/bridge/serial_link.h"
 
 #include <fcntl.h>
-#include <poll.h>
 #include <termios.h>
 #include <unistd.h>
 
 #include <cerrno>
-#include <cmath>
 #include <cstring>
 #include <utility>
 
-#include "flatflight/bridge/udp_link.h"
 #include "flatflight/core/errors.h"
+#include "link_internal.h"
 
 namespace flatflight::bridge {
 namespace {
@@ -99,20 +97,5 @@ std::size_t SerialLink::receive(std::uint8_t* buffer, std::size_t capacity) {
   return got > 0 ? static_cast<std::size_t>(got) : 0;
 }
 
-bool SerialLink::wait(double timeout_s) const {
-  pollfd p{fd_, POLLIN, 0};
-  const int ms = static_cast<int>(std::ceil(std::max(0.0, timeout_s) * 1000.0));
-  return ::poll(&p, 1, ms) > 0 && (p.revents & POLLIN) != 0;
-}
-
-std::unique_ptr<Link> open_link(const std::string& url, bool listen) {
-  if (url.rfind("serial://", 0) == 0) return std::make_unique<SerialLink>(url);
-  if (listen && url.rfind("udp://", 0) == 0)
-    return std::make_unique<UdpLink>("udpin://" + url.substr(6));
-  if (url.rfind("udp", 0) == 0) return std::make_unique<UdpLink>(url);
-  throw ConfigError("--connect = '" + url.substr(0, 80) +
-                    "' is not allowed: use udpin://HOST:PORT, udpout://HOST:PORT, "
-                    "udp://HOST:PORT or serial:///PATH[:BAUD]");
-}
-
+bool SerialLink::wait(double timeout_s) const { return wait_readable(fd_, timeout_s); }
 }  // namespace flatflight::bridge

@@ -3,15 +3,14 @@
 #include <arpa/inet.h>
 #include <fcntl.h>
 #include <netinet/in.h>
-#include <poll.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
 #include <cerrno>
-#include <cmath>
 #include <cstring>
 
 #include "flatflight/core/errors.h"
+#include "link_internal.h"
 
 namespace flatflight::bridge {
 namespace {
@@ -112,10 +111,6 @@ std::size_t UdpLink::receive(std::uint8_t* buffer, std::size_t capacity) {
   return static_cast<std::size_t>(got);
 }
 
-bool UdpLink::wait(double timeout_s) const {
-  pollfd p{fd_, POLLIN, 0};
-  const int ms = static_cast<int>(std::ceil(std::max(0.0, timeout_s) * 1000.0));
-  return ::poll(&p, 1, ms) > 0 && (p.revents & POLLIN) != 0;
-}
+bool UdpLink::wait(double timeout_s) const { return wait_readable(fd_, timeout_s); }
 
 }  // namespace flatflight::bridge

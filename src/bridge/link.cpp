@@ -1,0 +1,31 @@
+#include "flatflight/bridge/link.h"
+
+#include <poll.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "flatflight/bridge/serial_link.h"
+#include "flatflight/bridge/udp_link.h"
+#include "flatflight/core/errors.h"
+#include "link_internal.h"
+
+namespace flatflight::bridge {
+
+bool wait_readable(int fd, double timeout_s) {
+  pollfd p{fd, POLLIN, 0};
+  const int ms = static_cast<int>(std::ceil(std::max(0.0, timeout_s) * 1000.0));
+  return ::poll(&p, 1, ms) > 0 && (p.revents & POLLIN) != 0;
+}
+
+std::unique_ptr<Link> open_link(const std::string& url, bool listen) {
+  if (url.rfind("serial://", 0) == 0) return std::make_unique<SerialLink>(url);
+  if (listen && url.rfind("udp://", 0) == 0)
+    return std::make_unique<UdpLink>("udpin://" + url.substr(6));
+  if (url.rfind("udp", 0) == 0) return std::make_unique<UdpLink>(url);
+  throw ConfigError("--connect = '" + url.substr(0, 80) +
+                    "' is not allowed: use udpin://HOST:PORT, udpout://HOST:PORT, "
+                    "udp://HOST:PORT or serial:///PATH[:BAUD]");
+}
+
+}  // namespace flatflight::bridge
