@@ -135,9 +135,16 @@ MUTATIONS = [
     ("src/offboard/mission.cpp", "    y.psi_rad += psi_offset_;\n", "")]),
   ("state join: the jerk at the end not matched", [
     ("src/planning/state_join.cpp", "to.j_ned_mps3(ax) * T * T * T", "0.0")]),
+  ("plant: the fused rotor drag taken in NED instead of the body frame", [
+    ("src/sim/plant.cpp", "-rotor_drag_(0) * (R00 * ux + R10 * uy + R20 * uz)",
+     "-rotor_drag_(0) * ux")]),
+  ("plant: the body drag pushing along the air-relative velocity", [
+    ("src/sim/plant.cpp", "const double k = -half_rho_cda_", "const double k = half_rho_cda_")]),
+  ("config template: the parsed base shared, not cloned, so overrides pile up", [
+    ("src/io/config.cpp", "return YAML::Clone(tree_->root);", "return YAML::Node(tree_->root);")]),
 ]
 TESTS = ["core_tests", "core_allocation_tests", "planning_tests", "sim_tests", "io_tests",
-         "bridge_tests", "offboard_tests"]
+         "bridge_tests", "offboard_tests", "campaign_tests"]
 # The unmutated sources must pass, or every mutation would look caught.
 broken = [t for t in TESTS if subprocess.run([f"{build}/tests/{t}", "--gtest_brief=1"],
                                              capture_output=True).returncode != 0]

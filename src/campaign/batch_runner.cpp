@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include "flatflight/core/assert.h"
@@ -26,6 +27,11 @@ const char* to_string(FlightRecord::Status s) {
 }
 
 FlightConfig flight_config(const CampaignSpec& spec, std::size_t flight, std::size_t controller) {
+  return flight_config(spec, io::ConfigTemplate(spec.base_yaml, {}, spec.name), flight, controller);
+}
+
+FlightConfig flight_config(const CampaignSpec& spec, const io::ConfigTemplate& base,
+                           std::size_t flight, std::size_t controller) {
   FlightConfig f;
   for (int attempt = 0; attempt < spec.max_attempts; ++attempt) {
     f.draw = draw(spec, flight, attempt);
@@ -33,7 +39,7 @@ FlightConfig flight_config(const CampaignSpec& spec, std::size_t flight, std::si
     std::vector<std::string> o = f.draw.overrides;
     o.push_back("controller.type=" + spec.controllers[controller]);
     try {
-      f.config = io::parse_config(spec.base_yaml, o, {}, spec.name);
+      f.config = base.parse(o);
       f.valid = true;
       f.message.clear();
       return f;
@@ -45,11 +51,15 @@ FlightConfig flight_config(const CampaignSpec& spec, std::size_t flight, std::si
 }
 
 FlightRecord run_job(const CampaignSpec& spec, std::size_t job) {
+  return run_job(spec, io::ConfigTemplate(spec.base_yaml, {}, spec.name), job);
+}
+
+FlightRecord run_job(const CampaignSpec& spec, const io::ConfigTemplate& base, std::size_t job) {
   const std::size_t nc = spec.controllers.size();
   FlightRecord r;
   r.flight = job / nc;
   r.controller = spec.controllers[job % nc];
-  FlightConfig f = flight_config(spec, r.flight, job % nc);
+  FlightConfig f = flight_config(spec, base, r.flight, job % nc);
   r.attempts = f.attempts;
   r.draw = std::move(f.draw);
   if (!f.valid) {
@@ -88,9 +98,12 @@ std::vector<FlightRecord> run_jobs(const CampaignSpec& spec, std::size_t first, 
   std::mutex error_mutex;
   std::exception_ptr error;
   const auto worker = [&] {
+    // Each thread parses the base once (yaml-cpp's trees are not shared between threads).
+    std::optional<io::ConfigTemplate> base;
     for (std::size_t i; (i = next.fetch_add(1)) < n;) {
       try {
-        out[i] = run_job(spec, first + i);
+        if (!base) base.emplace(spec.base_yaml, io::ConfigDefaults{}, spec.name);
+        out[i] = run_job(spec, *base, first + i);
       } catch (...) {
         std::lock_guard<std::mutex> lock(error_mutex);
         if (!error) error = std::current_exception();

@@ -744,8 +744,10 @@ void ControllerConfig::select(ControllerType t) {
 }
 
 namespace {
-Config parse_config_tree(const std::string& text, const std::vector<std::string>& overrides,
-                         const ConfigDefaults& defaults, const std::string& source) {
+YAML::Node load_root(const std::string& text, const std::string& source) {
+  if (text.size() > kMaxConfigBytes)
+    throw ConfigError(source + ": " + std::to_string(text.size()) +
+                      " bytes is not allowed: a configuration may have at most 1 MiB");
   YAML::Node root;
   try {
     root = text.empty() ? YAML::Node(YAML::NodeType::Map) : YAML::Load(text);
@@ -754,6 +756,11 @@ Config parse_config_tree(const std::string& text, const std::vector<std::string>
   }
   if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
   if (!root.IsMap()) throw ConfigError(source + ": the top level must be a map of sections");
+  return root;
+}
+
+Config parse_config_tree(YAML::Node root, const std::vector<std::string>& overrides,
+                         const ConfigDefaults& defaults) {
   for (const auto& o : overrides) apply_override(root, o);
 
   Config c;
@@ -788,22 +795,47 @@ Config parse_config_tree(const std::string& text, const std::vector<std::string>
   top.finish();
   return c;
 }
-}  // namespace
 
-Config parse_config(const std::string& text, const std::vector<std::string>& overrides,
-                    const ConfigDefaults& defaults, const std::string& source) {
-  if (text.size() > kMaxConfigBytes)
-    throw ConfigError(source + ": " + std::to_string(text.size()) +
-                      " bytes is not allowed: a configuration may have at most 1 MiB");
+// The checks and the error channel shared by parse_config and ConfigTemplate: `root` is called
+// for the tree the overrides go onto.
+template <class Root>
+Config parse_with_overrides(const Root& root, const std::vector<std::string>& overrides,
+                            const ConfigDefaults& defaults, const std::string& source) {
   for (const auto& o : overrides)
     if (o.size() > kMaxConfigBytes)
       throw ConfigError("--set '" + echo(o) + "' is not allowed: at most 1 MiB");
   try {
-    return parse_config_tree(text, overrides, defaults, source);
+    return parse_config_tree(root(), overrides, defaults);
   } catch (const YAML::Exception& e) {
     // Anything yaml-cpp still objects to (a construct no rule above names) stays a config error.
     throw ConfigError(source + ": " + echo(e.what()));
   }
+}
+
+}  // namespace
+
+Config parse_config(const std::string& text, const std::vector<std::string>& overrides,
+                    const ConfigDefaults& defaults, const std::string& source) {
+  return parse_with_overrides([&] { return load_root(text, source); }, overrides, defaults, source);
+}
+
+struct ConfigTemplate::Tree {
+  YAML::Node root;
+};
+
+ConfigTemplate::ConfigTemplate(const std::string& text, const ConfigDefaults& defaults,
+                               const std::string& source)
+    : defaults_(defaults), source_(source) {
+  try {
+    tree_ = std::make_shared<const Tree>(Tree{load_root(text, source)});
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(source + ": " + echo(e.what()));
+  }
+}
+
+Config ConfigTemplate::parse(const std::vector<std::string>& overrides) const {
+  return parse_with_overrides([&] { return YAML::Clone(tree_->root); }, overrides, defaults_,
+                              source_);
 }
 
 namespace {

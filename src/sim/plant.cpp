@@ -33,7 +33,10 @@ Plant::Plant(const RigidBodyParams& body, const AirframeParams& a, const DragPar
       n_(static_cast<int>(a.rotors.size())),
       tau_(a.motor_tau_s),
       w_min_(a.min_speed_radps),
-      w_max_(a.max_speed_radps) {
+      w_max_(a.max_speed_radps),
+      inv_mass_(1.0 / body.mass_kg),
+      half_rho_cda_(0.5 * drag.air_density_kgpm3 * drag.body_cda_m2),
+      rotor_drag_(drag.rotor_drag_b_Nspm) {
   FF_DEMAND(n_ >= 1 && n_ <= kMaxRotors);
   W_.setZero();
   active_.setZero();
@@ -53,27 +56,48 @@ RotorSlots Plant::slots(const RotorVector& per_rotor) const {
   return s;
 }
 
-Plant::BodyVector Plant::body_derivative(const BodyVector& xb, const RotorSlots& w,
+Plant::BodyVector Plant::body_derivative(const BodyVector& xb, const Eigen::Vector4d& wrench,
                                          const Vec3& wind) const {
-  RigidBodyState s;
-  s.p_ned_m = xb.segment<3>(0);
-  s.v_ned_mps = xb.segment<3>(3);
-  s.q_ib = Eigen::Quaterniond(xb(6), xb(7), xb(8), xb(9));
-  s.omega_b_radps = xb.segment<3>(10);
-  const Eigen::Vector4d wrench = W_ * w.cwiseAbs2();
-  const Mat3 R_ib = s.q_ib.toRotationMatrix();
-  const Vec3 drag = drag_force_ned(drag_, s.v_ned_mps, wind, R_ib);
-  const RigidBodyDerivative d =
-      rigid_body_derivative(body_, G_, s, R_ib, wrench(0), drag, wrench.tail<3>());
+  // rigid_body_derivative (rigid_body.h) with drag_force_ned (environment.h), fused: the
+  // rotation, the drag and the translational chain sit on every RK4 stage's critical path, so
+  // they are written out in scalars with the divisions done once in the constructor
+  // (tests/sim/plant_test.cpp holds this equal to the two reference functions).
+  const double qw = xb(6), qx = xb(7), qy = xb(8), qz = xb(9);
+  // R_ib of the stage quaternion (unit to O(h^5); renormalised after each step).
+  const double tx = 2.0 * qx, ty = 2.0 * qy, tz = 2.0 * qz;
+  const double twx = tx * qw, twy = ty * qw, twz = tz * qw, txx = tx * qx, txy = ty * qx,
+               txz = tz * qx, tyy = ty * qy, tyz = tz * qy, tzz = tz * qz;
+  const double R00 = 1.0 - (tyy + tzz), R01 = txy - twz, R02 = txz + twy;
+  const double R10 = txy + twz, R11 = 1.0 - (txx + tzz), R12 = tyz - twx;
+  const double R20 = txz - twy, R21 = tyz + twx, R22 = 1.0 - (txx + tyy);
+  double fx = 0.0, fy = 0.0, fz = 0.0;  // drag [N, NED]
+  if (drag_.enabled) {
+    const double ux = xb(3) - wind.x(), uy = xb(4) - wind.y(), uz = xb(5) - wind.z();
+    // Rotor drag -R D R^T v_rel, then body drag -1/2 rho CdA |v_rel| v_rel.
+    const double bx = -rotor_drag_(0) * (R00 * ux + R10 * uy + R20 * uz);
+    const double by = -rotor_drag_(1) * (R01 * ux + R11 * uy + R21 * uz);
+    const double bz = -rotor_drag_(2) * (R02 * ux + R12 * uy + R22 * uz);
+    const double k = -half_rho_cda_ * std::sqrt(ux * ux + uy * uy + uz * uz);
+    fx = (R00 * bx + R01 * by + R02 * bz) + k * ux;
+    fy = (R10 * bx + R11 * by + R12 * bz) + k * uy;
+    fz = (R20 * bx + R21 * by + R22 * bz) + k * uz;
+  }
+  const double T = wrench(0);
   BodyVector xd;
-  xd << d.p_dot, d.v_dot, d.q_dot, d.omega_dot;
+  xd.segment<3>(0) = xb.segment<3>(3);
+  xd(3) = (fx - R02 * T) * inv_mass_;
+  xd(4) = (fy - R12 * T) * inv_mass_;
+  xd(5) = (fz - R22 * T) * inv_mass_ + body_.gravity_mps2;
+  const Vec3 omega = xb.segment<3>(10);
+  xd.segment<4>(6) = quaternion_derivative(Eigen::Quaterniond(qw, qx, qy, qz), omega);
+  xd.segment<3>(10) = angular_acceleration(G_, body_.Jy_kgm2, omega, wrench.tail<3>());
   return xd;
 }
 
 PlantVector Plant::derivative(const PlantVector& x, const RotorSlots& cmd, const Vec3& wind) const {
   const RotorSlots w = x.segment<kMaxRotors>(13);
   PlantVector xd;
-  xd.head<13>() = body_derivative(x.head<13>(), w, wind);
+  xd.head<13>() = body_derivative(x.head<13>(), W_ * w.cwiseAbs2(), wind);
   xd.segment<kMaxRotors>(13) = (cmd - w) / tau_;
   return xd;
 }
@@ -103,12 +127,14 @@ void Plant::step(PlantVector& x, const RotorSlots& speed_cmd, const Vec3& wind, 
   const RotorSlots w_half =
       ((6.0 * mean_w2 - w0.cwiseAbs2() - w_full.cwiseAbs2()) * 0.25).cwiseMax(0.0).cwiseSqrt();
   const BodyVector xb = x.head<13>();
-  const BodyVector k1 = body_derivative(xb, w0, wind);
-  const BodyVector k2 = body_derivative(xb + (h / 2) * k1, w_half, wind);
-  const BodyVector k3 = body_derivative(xb + (h / 2) * k2, w_half, wind);
-  const BodyVector k4 = body_derivative(xb + h * k3, w_full, wind);
+  const Eigen::Vector4d wrench_half = W_ * w_half.cwiseAbs2();
+  const BodyVector k1 = body_derivative(xb, W_ * w0.cwiseAbs2(), wind);
+  const BodyVector k2 = body_derivative(xb + (h / 2) * k1, wrench_half, wind);
+  const BodyVector k3 = body_derivative(xb + (h / 2) * k2, wrench_half, wind);
+  const BodyVector k4 = body_derivative(xb + h * k3, W_ * w_full.cwiseAbs2(), wind);
   x.head<13>() += (h / 6) * (k1 + 2 * k2 + 2 * k3 + k4);
-  x.segment<4>(6).normalize();
+  const double q_norm2 = x.segment<4>(6).squaredNorm();
+  if (q_norm2 > 0.0) x.segment<4>(6) *= 1.0 / std::sqrt(q_norm2);  // one division, not four
   x.segment<kMaxRotors>(13) = w_full;
 }
 

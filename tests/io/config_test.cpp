@@ -85,6 +85,35 @@ TEST(Config, DumpParsesBackToTheSameConfig) {
   EXPECT_EQ(b.controller.type, ControllerType::kPid);
 }
 
+TEST(Config, ATemplateParsedOnceGivesWhatParsingTheTextGives) {
+  const std::string text = dump_config(parse_config("", {"scenario=fast"}));
+  const ConfigTemplate base(text, {}, "base.yaml");
+  const std::vector<std::vector<std::string>> cases = {
+      {},
+      {"vehicle.mass_kg=1.8", "controller.type=se3"},
+      {"environment.wind.mean_ned_mps=[1, 2, 0]", "simulation.seed=7"},
+      {"vehicle.mass_kg=2.1"},  // the earlier instantiation's values must not stay behind
+  };
+  for (const auto& o : cases)
+    EXPECT_EQ(dump_config(base.parse(o)), dump_config(parse_config(text, o)));
+  EXPECT_EQ(base.parse({}).vehicle.body.mass_kg, parse_config(text, {}).vehicle.body.mass_kg);
+  // The same refusal, naming the same key.
+  const auto message = [](const auto& f) {
+    try {
+      f();
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::vector<std::string> bad = {"vehicle.mass_kg=-1"};
+  const std::string expected = message([&] { parse_config(text, bad, {}, "base.yaml"); });
+  EXPECT_NE(expected.find("mass_kg"), std::string::npos) << expected;
+  EXPECT_EQ(message([&] { base.parse(bad); }), expected);
+  EXPECT_THROW(ConfigTemplate("[1, 2]"), ConfigError);
+  EXPECT_THROW(ConfigTemplate("a: [1"), ConfigError);
+}
+
 struct BadCase {
   std::vector<std::string> overrides;
   std::string yaml;

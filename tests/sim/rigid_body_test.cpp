@@ -125,6 +125,41 @@ TEST(Plant, RungeKuttaWithTheMotorsMatchesAFineStepReference) {
   EXPECT_GT((fine.head<3>() - s.body.p_ned_m).norm(), 0.1);
 }
 
+TEST(Plant, ItsFusedDerivativeIsTheRigidBodyWithRotorsAndDrag) {
+  // Plant::derivative writes rigid_body_derivative and drag_force_ned out in scalars; here
+  // both are evaluated on random states (tilted, turning, in wind, with drag) and must agree.
+  VehicleModel v = default_hexacopter();
+  v.body.Jxz_kgm2 = 0.002;
+  DragParams drag;
+  drag.enabled = true;
+  drag.rotor_drag_b_Nspm = Vec3(0.3, 0.2, 0.1);
+  const Plant plant(v.body, v.airframe, drag);
+  const GammaTerms G = gamma_terms(v.body);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int trial = 0; trial < 50; ++trial) {
+    PlantState s;
+    s.body.p_ned_m = Vec3(u(rng), u(rng), u(rng));
+    s.body.v_ned_mps = 8.0 * Vec3(u(rng), u(rng), u(rng));
+    s.body.q_ib = Eigen::Quaterniond(u(rng), u(rng), u(rng), u(rng)).normalized();
+    s.body.omega_b_radps = 3.0 * Vec3(u(rng), u(rng), u(rng));
+    s.rotor_speed_radps = RotorVector(6);
+    for (int i = 0; i < 6; ++i) s.rotor_speed_radps(i) = 500.0 + 100.0 * u(rng);
+    const Vec3 wind = 4.0 * Vec3(u(rng), u(rng), u(rng));
+    const PlantVector xd = plant.derivative(pack(s), plant.slots(s.rotor_speed_radps), wind);
+    const Mat3 R = s.body.q_ib.toRotationMatrix();
+    const Eigen::Vector4d w = rotor_wrench(v.airframe, s.rotor_speed_radps);
+    const RigidBodyDerivative d = rigid_body_derivative(
+        v.body, G, s.body, R, w(0), drag_force_ned(drag, s.body.v_ned_mps, wind, R), w.tail<3>());
+    EXPECT_TRUE(AllNear(xd.segment<3>(0), d.p_dot, 1e-13));
+    EXPECT_TRUE(AllNear(xd.segment<3>(3), d.v_dot, 1e-12)) << xd.segment<3>(3).transpose();
+    EXPECT_TRUE(AllNear(xd.segment<4>(6), d.q_dot, 1e-13));
+    EXPECT_TRUE(AllNear(xd.segment<3>(10), d.omega_dot, 1e-9));
+    // Motors relax toward the command they hold (here equal: no change).
+    EXPECT_LE(xd.segment<6>(13).cwiseAbs().maxCoeff(), 1e-9);
+  }
+}
+
 }  // namespace
 }  // namespace flatflight::sim
 

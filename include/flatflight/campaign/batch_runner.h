@@ -45,6 +45,9 @@ struct FlightConfig {
   std::string message;
 };
 FlightConfig flight_config(const CampaignSpec& spec, std::size_t flight, std::size_t controller);
+/// The same from the base parsed once (spec.base_yaml; what the batch runner's threads do).
+FlightConfig flight_config(const CampaignSpec& spec, const io::ConfigTemplate& base,
+                           std::size_t flight, std::size_t controller);
 
 /// Flies jobs [first, last) of the campaign (job = flight * controllers + controller).
 std::vector<FlightRecord> run_jobs(const CampaignSpec& spec, std::size_t first, std::size_t last,
@@ -52,5 +55,6 @@ std::vector<FlightRecord> run_jobs(const CampaignSpec& spec, std::size_t first, 
 
 /// One job, on the calling thread.
 FlightRecord run_job(const CampaignSpec& spec, std::size_t job);
+FlightRecord run_job(const CampaignSpec& spec, const io::ConfigTemplate& base, std::size_t job);
 
 }  // namespace flatflight::campaign

@@ -107,6 +107,24 @@ constexpr double kMaxReferenceRows = 1e7;
 Config parse_config(const std::string& yaml_text, const std::vector<std::string>& overrides,
                     const ConfigDefaults& defaults = {}, const std::string& source = "config");
 
+/// A configuration text parsed once and then instantiated with different overrides (a
+/// campaign's flights): parse(overrides) is parse_config(text, overrides, defaults, source),
+/// the same Config or the same ConfigError, without reading the text again. The constructor
+/// throws what parse_config throws for the text itself (not YAML, over 1 MiB, not a map).
+/// Not thread-safe (yaml-cpp's nodes are not): one per thread.
+class ConfigTemplate {
+ public:
+  explicit ConfigTemplate(const std::string& yaml_text, const ConfigDefaults& defaults = {},
+                          const std::string& source = "config");
+  Config parse(const std::vector<std::string>& overrides) const;
+
+ private:
+  struct Tree;
+  std::shared_ptr<const Tree> tree_;
+  ConfigDefaults defaults_;
+  std::string source_;
+};
+
 /// Reads the files (ConfigError if one is unreadable, not YAML or over 1 MiB) and merges them
 /// in order, later keys winning (maps merge key by key, a value or list replaces the earlier
 /// one), then parse_config with the overrides last. No file: the defaults.

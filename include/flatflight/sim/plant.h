@@ -44,7 +44,8 @@ class Plant {
 
  private:
   using BodyVector = Eigen::Matrix<double, 13, 1>;
-  BodyVector body_derivative(const BodyVector& xb, const RotorSlots& rotor_speed_radps,
+  /// The rigid body's derivative under the rotors' wrench (thrust, l, m, n) [N, N m].
+  BodyVector body_derivative(const BodyVector& xb, const Eigen::Vector4d& wrench,
                              const Vec3& wind_ned_mps) const;
 
   RigidBodyParams body_;
@@ -52,6 +53,9 @@ class Plant {
   GammaTerms G_;
   int n_;
   double tau_, w_min_, w_max_;
+  double inv_mass_;                         ///< 1 / mass: a product per stage instead of a division
+  double half_rho_cda_;                     ///< 1/2 rho CdA of the body drag
+  Vec3 rotor_drag_;                         ///< D of the rotor drag
   Eigen::Matrix<double, 4, kMaxRotors> W_;  ///< wrench per squared rotor speed
   RotorSlots active_;                       ///< 1 for present rotors, 0 for empty slots
   mutable double cached_h_ = -1.0, decay_full_ = 0.0, mean_lin_ = 0.0, mean_sq_ = 0.0;
