@@ -111,6 +111,7 @@ add_library(flatflight_sim
   src/sim/scenario.cpp
   src/sim/plant.cpp
   src/sim/simulator.cpp
+  src/sim/lockstep_flights.cpp
   src/sim/vehicle_presets.cpp)
 add_library(flatflight::sim ALIAS flatflight_sim)
 set_target_properties(flatflight_sim PROPERTIES EXPORT_NAME sim OUTPUT_NAME flatflight_sim)

@@ -140,6 +140,11 @@ MUTATIONS = [
      "-rotor_drag_(0) * ux")]),
   ("plant: the body drag pushing along the air-relative velocity", [
     ("src/sim/plant.cpp", "const double k = -half_rho_cda_", "const double k = half_rho_cda_")]),
+  ("lockstep: every flight given lane 0's plant step", [
+    ("src/sim/lockstep_flights.cpp", "s.x_(j) = x[j](i);", "s.x_(j) = x[j](0);")]),
+  ("plant lanes: the element-wise max taking the smaller", [
+    ("include/flatflight/sim/plant_kernel.h", "return {a.v < b.v ? b.v : a.v};",
+     "return {a.v < b.v ? a.v : b.v};")]),
   ("config template: the parsed base shared, not cloned, so overrides pile up", [
     ("src/io/config.cpp", "return YAML::Clone(tree_->root);", "return YAML::Node(tree_->root);")]),
 ]

@@ -36,6 +36,7 @@ flatflight_test(sim_tests
   sim/attitude_controller_test.cpp
   sim/environment_test.cpp
   sim/closed_loop_test.cpp
+  sim/lockstep_flights_test.cpp
   sim/vehicle_presets_test.cpp)
 flatflight_test(io_tests io/config_test.cpp io/flight_report_test.cpp io/path_file_test.cpp
   io/benchmark_suite_test.cpp)

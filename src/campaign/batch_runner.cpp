@@ -1,14 +1,17 @@
 #include "flatflight/campaign/batch_runner.h"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <thread>
 
 #include "flatflight/core/assert.h"
 #include "flatflight/core/errors.h"
+#include "flatflight/sim/lockstep_flights.h"
 
 namespace flatflight::campaign {
 
@@ -50,13 +53,21 @@ FlightConfig flight_config(const CampaignSpec& spec, const io::ConfigTemplate& b
   return f;
 }
 
-FlightRecord run_job(const CampaignSpec& spec, std::size_t job) {
-  return run_job(spec, io::ConfigTemplate(spec.base_yaml, {}, spec.name), job);
-}
+namespace {
 
-FlightRecord run_job(const CampaignSpec& spec, const io::ConfigTemplate& base, std::size_t job) {
+// One job made ready to fly: its record (final already when the configuration was refused or
+// the trajectory is infeasible) and, otherwise, its flight.
+struct PreparedJob {
+  FlightRecord record;
+  std::unique_ptr<Trajectory> trajectory;
+  std::unique_ptr<PositionController> controller;
+  std::unique_ptr<sim::FlightSession> session;
+};
+
+PreparedJob prepare_job(const CampaignSpec& spec, const io::ConfigTemplate& base, std::size_t job) {
   const std::size_t nc = spec.controllers.size();
-  FlightRecord r;
+  PreparedJob p;
+  FlightRecord& r = p.record;
   r.flight = job / nc;
   r.controller = spec.controllers[job % nc];
   FlightConfig f = flight_config(spec, base, r.flight, job % nc);
@@ -65,17 +76,19 @@ FlightRecord run_job(const CampaignSpec& spec, const io::ConfigTemplate& base, s
   if (!f.valid) {
     r.status = FlightRecord::Status::kInvalid;
     r.message = f.message;
-    return r;
+    return p;
   }
+  // What io::fly does, with the session kept to be flown in lockstep with others.
   try {
-    sim::FlightResult res = io::fly(f.config, {}, /*keep_log=*/false);
-    r.summary = res.summary;
-    r.summary.wall_time_s = r.summary.realtime_factor = 0.0;  // machine-dependent: not recorded
-    if (res.diverged) {
-      r.status = FlightRecord::Status::kDiverged;
-      r.diverged_at_s = res.summary.flown_s;
-      r.message = res.message;
+    p.trajectory = io::make_trajectory(f.config.trajectory);
+    p.controller = io::make_controller(f.config, *p.trajectory);
+    const sim::Simulator simulator(f.config.vehicle, f.config.scenario, f.config.simulation);
+    try {
+      p.session = std::make_unique<sim::FlightSession>(simulator, *p.trajectory);
+    } catch (const InfeasibleTrajectoryError& e) {
+      io::throw_with_fix(e, f.config.trajectory);  // the message fly gives (with its fix)
     }
+    p.session->set_logging(false);
   } catch (const InfeasibleTrajectoryError& e) {
     r.status = FlightRecord::Status::kInfeasible;
     r.message = e.what();
@@ -83,6 +96,46 @@ FlightRecord run_job(const CampaignSpec& spec, const io::ConfigTemplate& base, s
     r.status = FlightRecord::Status::kInvalid;
     r.message = e.what();
   }
+  return p;
+}
+
+FlightRecord finish_job(PreparedJob& p) {
+  FlightRecord r = std::move(p.record);
+  if (!p.session) return r;
+  sim::FlightResult res = p.session->finish();
+  r.summary = res.summary;
+  r.summary.wall_time_s = r.summary.realtime_factor = 0.0;  // machine-dependent: not recorded
+  if (res.diverged) {
+    r.status = FlightRecord::Status::kDiverged;
+    r.diverged_at_s = res.summary.flown_s;
+    r.message = res.message;
+  }
+  return r;
+}
+
+// Jobs [first, first + count) on the calling thread, up to LockstepFlights::kLanes at once.
+void fly_group(const CampaignSpec& spec, const io::ConfigTemplate& base, std::size_t first,
+               std::size_t count, FlightRecord* out) {
+  std::vector<PreparedJob> jobs;
+  jobs.reserve(count);
+  sim::LockstepFlights lockstep;
+  for (std::size_t j = 0; j < count; ++j) {
+    jobs.push_back(prepare_job(spec, base, first + j));
+    if (jobs.back().session) lockstep.add(*jobs.back().session, *jobs.back().controller);
+  }
+  lockstep.run();
+  for (std::size_t j = 0; j < count; ++j) out[j] = finish_job(jobs[j]);
+}
+
+}  // namespace
+
+FlightRecord run_job(const CampaignSpec& spec, std::size_t job) {
+  return run_job(spec, io::ConfigTemplate(spec.base_yaml, {}, spec.name), job);
+}
+
+FlightRecord run_job(const CampaignSpec& spec, const io::ConfigTemplate& base, std::size_t job) {
+  FlightRecord r;
+  fly_group(spec, base, job, 1, &r);
   return r;
 }
 
@@ -94,22 +147,25 @@ std::vector<FlightRecord> run_jobs(const CampaignSpec& spec, std::size_t first, 
   unsigned threads = options.threads ? options.threads : std::thread::hardware_concurrency();
   threads =
       std::max(1u, std::min<unsigned>(threads, static_cast<unsigned>(std::max<std::size_t>(n, 1))));
+  // Threads take groups of consecutive jobs, each group flown in lockstep.
+  const std::size_t group = static_cast<std::size_t>(sim::LockstepFlights::kLanes);
   std::atomic<std::size_t> next{0}, done{0};
   std::mutex error_mutex;
   std::exception_ptr error;
   const auto worker = [&] {
     // Each thread parses the base once (yaml-cpp's trees are not shared between threads).
     std::optional<io::ConfigTemplate> base;
-    for (std::size_t i; (i = next.fetch_add(1)) < n;) {
+    for (std::size_t i; (i = next.fetch_add(group)) < n;) {
+      const std::size_t count = std::min(group, n - i);
       try {
         if (!base) base.emplace(spec.base_yaml, io::ConfigDefaults{}, spec.name);
-        out[i] = run_job(spec, *base, first + i);
+        fly_group(spec, *base, first + i, count, &out[i]);
       } catch (...) {
         std::lock_guard<std::mutex> lock(error_mutex);
         if (!error) error = std::current_exception();
         next = n;
       }
-      done.fetch_add(1);
+      done.fetch_add(count);
     }
   };
   std::vector<std::thread> pool;

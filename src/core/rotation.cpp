@@ -49,6 +49,9 @@ Vec3 body_rates_from_euler_rates(const EulerAngles& e, const Vec3& d) {
 }
 
 double wrap_angle(double a) {
+  // Already in (-pi, pi]: remainder would return it unchanged (|a / 2 pi| <= 1/2 rounds to 0),
+  // so skip it (a control loop wraps angles that are inside at nearly every step).
+  if (a > -kPi && a <= kPi) return a;
   double w = std::remainder(a, 2.0 * kPi);  // in [-pi, pi]
   if (w <= -kPi) w += 2.0 * kPi;
   return w;

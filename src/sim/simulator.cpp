@@ -177,11 +177,11 @@ void FlightSession::arrive() {
       done_ = true;
       return;
     }
-    physics();
+    if (!physics()) return;
   }
 }
 
-void FlightSession::physics() {
+bool FlightSession::physics() {
   if (poll_ && (k_ & 0x1FFFF) == 0x1FFFF) poll_();
   if (attitude_tick_) {
     const Vec3 M = attitude_.moments(command_, q_, e_, omega_, t_s() - t_command_);
@@ -192,9 +192,25 @@ void FlightSession::physics() {
   // Gusts change over seconds: advancing them at the control rate is exact for the
   // Gauss-Markov process and holds them in between.
   if (control_tick_) wind_now_ = wind_.advance(1.0 / sim_.control_rate_hz);
+  if (plant_outside_) {
+    plant_pending_ = true;  // LockstepFlights steps the plant, then calls plant_stepped()
+    return false;
+  }
   plant_.step(x_, speed_cmd_, wind_now_, dt_);
+  after_plant();
+  return true;
+}
+
+void FlightSession::after_plant() {
   if (!std::isnan(ground_down_m_)) touch_ground();
   ++k_;
+}
+
+void FlightSession::plant_stepped() {
+  FF_DEMAND(plant_pending_);
+  plant_pending_ = false;
+  after_plant();
+  arrive();
 }
 
 void FlightSession::touch_ground() {
@@ -248,8 +264,7 @@ void FlightSession::step(const ControlOutput& out, bool new_command) {
     done_ = true;
     return;
   }
-  physics();
-  arrive();
+  if (physics()) arrive();
 }
 
 FlightResult FlightSession::finish() {

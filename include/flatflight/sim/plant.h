@@ -10,10 +10,10 @@
 
 #include "flatflight/sim/airframe.h"
 #include "flatflight/sim/environment.h"
+#include "flatflight/sim/plant_kernel.h"
 #include "flatflight/sim/rigid_body.h"
 
 namespace flatflight::sim {
-
 constexpr int kPlantStateSize = 13 + kMaxRotors;
 using PlantVector = Eigen::Matrix<double, kPlantStateSize, 1>;
 using RotorSlots = Eigen::Matrix<double, kMaxRotors, 1>;
@@ -43,22 +43,13 @@ class Plant {
   int rotor_count() const { return n_; }
 
  private:
-  using BodyVector = Eigen::Matrix<double, 13, 1>;
-  /// The rigid body's derivative under the rotors' wrench (thrust, l, m, n) [N, N m].
-  BodyVector body_derivative(const BodyVector& xb, const Eigen::Vector4d& wrench,
-                             const Vec3& wind_ned_mps) const;
+  friend class LockstepFlights;
+  /// The step's coefficients for h (the motors' solution is cached for the last h).
+  const kernel::PlantCoefficients<double>& coefficients(double h_s) const;
 
-  RigidBodyParams body_;
-  DragParams drag_;
-  GammaTerms G_;
   int n_;
-  double tau_, w_min_, w_max_;
-  double inv_mass_;                         ///< 1 / mass: a product per stage instead of a division
-  double half_rho_cda_;                     ///< 1/2 rho CdA of the body drag
-  Vec3 rotor_drag_;                         ///< D of the rotor drag
-  Eigen::Matrix<double, 4, kMaxRotors> W_;  ///< wrench per squared rotor speed
-  RotorSlots active_;                       ///< 1 for present rotors, 0 for empty slots
-  mutable double cached_h_ = -1.0, decay_full_ = 0.0, mean_lin_ = 0.0, mean_sq_ = 0.0;
+  double tau_;
+  mutable kernel::PlantCoefficients<double> c_;
 };
 
 }  // namespace flatflight::sim

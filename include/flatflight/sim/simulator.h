@@ -131,8 +131,13 @@ class FlightSession {
   FlightResult finish();
 
  private:
-  void arrive();   // take in the state of step k_, run physics until a control step
-  void physics();  // one physics step from k_ to k_ + 1
+  friend class LockstepFlights;
+  void arrive();  // take in the state of step k_, run physics until a control step
+  // One physics step from k_ to k_ + 1; false when the plant is left to LockstepFlights
+  // (plant_outside_), which steps it and calls plant_stepped().
+  bool physics();
+  void after_plant();
+  void plant_stepped();
   void touch_ground();
   VehicleModel vehicle_;
   ScenarioParams scenario_;
@@ -160,7 +165,7 @@ class FlightSession {
   long k_ = 0, control_phase_ = 0, attitude_phase_ = 0;
   double t_command_ = 0.0;
   double ground_down_m_ = std::numeric_limits<double>::quiet_NaN();
-  bool logging_ = true, on_ground_ = false;
+  bool logging_ = true, on_ground_ = false, plant_outside_ = false, plant_pending_ = false;
   bool control_tick_ = false, attitude_tick_ = false, mixer_saturated_ = false, done_ = false;
 };
 

@@ -1,0 +1,80 @@
+#include "flatflight/sim/lockstep_flights.h"
+
+#include "flatflight/core/assert.h"
+
+namespace flatflight::sim {
+namespace {
+
+// The lanes' step with everything it calls inlined into one body.
+__attribute__((flatten)) void step_lanes(
+    const kernel::PlantCoefficients<kernel::Lanes<LockstepFlights::kLanes>>& c,
+    kernel::Lanes<LockstepFlights::kLanes>* x, const kernel::Lanes<LockstepFlights::kLanes>* cmd,
+    const kernel::Lanes<LockstepFlights::kLanes>* wind) {
+  kernel::step(c, x, cmd, wind);
+}
+
+}  // namespace
+
+void LockstepFlights::add(FlightSession& session, PositionController& controller) {
+  FF_DEMAND(size() < kLanes && !session.done() && session.k_ == 0);
+  flights_.push_back({&session, &controller});
+}
+
+void LockstepFlights::load_lane(int lane, const Flight& f) {
+  const kernel::PlantCoefficients<double>& c = f.session->plant_.coefficients(f.session->dt_);
+  kernel::for_each_coefficient(c_, c, [lane](T& dst, const double& src) { dst(lane) = src; });
+}
+
+void LockstepFlights::run() {
+  if (flights_.empty()) return;
+  std::array<int, kLanes> source{};  // the flight whose plant each lane holds
+  for (int i = 0; i < kLanes; ++i) {
+    source[static_cast<std::size_t>(i)] = i % size();
+    load_lane(i, flights_[static_cast<std::size_t>(source[static_cast<std::size_t>(i)])]);
+  }
+  for (const Flight& f : flights_) {
+    f.session->plant_outside_ = true;
+    f.controller->reset();
+  }
+  T x[kPlantStateSize], cmd[kMaxRotors], wind[3];
+  std::array<bool, kLanes> stepping{};
+  for (;;) {
+    // Each flight flies to its next physics step (its controller's turns on the way).
+    int any = -1;
+    for (int i = 0; i < size(); ++i) {
+      const Flight& f = flights_[static_cast<std::size_t>(i)];
+      FlightSession& s = *f.session;
+      while (!s.done() && !s.plant_pending_) {
+        f.controller->report_actuator_saturation(s.mixer_saturated());
+        const Measurement& m = s.measurement();
+        s.step(f.controller->step_with_attitude(s.t_s(), m.x, m.attitude));
+      }
+      stepping[static_cast<std::size_t>(i)] = s.plant_pending_;
+      if (s.plant_pending_ && any < 0) any = i;
+    }
+    if (any < 0) return;
+    for (int i = 0; i < kLanes; ++i) {
+      // A lane without a flight stepping computes a copy of one that is (its result unused):
+      // finite, ordinary numbers, whatever its own flight ended with.
+      const bool own = i < size() && stepping[static_cast<std::size_t>(i)];
+      const int from = own ? i : any;
+      if (source[static_cast<std::size_t>(i)] != from) {
+        source[static_cast<std::size_t>(i)] = from;
+        load_lane(i, flights_[static_cast<std::size_t>(from)]);
+      }
+      const FlightSession& s = *flights_[static_cast<std::size_t>(from)].session;
+      for (int j = 0; j < kPlantStateSize; ++j) x[j](i) = s.x_(j);
+      for (int j = 0; j < kMaxRotors; ++j) cmd[j](i) = s.speed_cmd_(j);
+      for (int j = 0; j < 3; ++j) wind[j](i) = s.wind_now_(j);
+    }
+    step_lanes(c_, x, cmd, wind);
+    for (int i = 0; i < size(); ++i) {
+      if (!stepping[static_cast<std::size_t>(i)]) continue;
+      FlightSession& s = *flights_[static_cast<std::size_t>(i)].session;
+      for (int j = 0; j < kPlantStateSize; ++j) s.x_(j) = x[j](i);
+      s.plant_stepped();
+    }
+  }
+}
+
+}  // namespace flatflight::sim
