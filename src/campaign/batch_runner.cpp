@@ -59,9 +59,7 @@ namespace {
 // the trajectory is infeasible) and, otherwise, its flight.
 struct PreparedJob {
   FlightRecord record;
-  std::unique_ptr<Trajectory> trajectory;
-  std::unique_ptr<PositionController> controller;
-  std::unique_ptr<sim::FlightSession> session;
+  io::StartedFlight flight;
 };
 
 PreparedJob prepare_job(const CampaignSpec& spec, const io::ConfigTemplate& base, std::size_t job) {
@@ -78,17 +76,9 @@ PreparedJob prepare_job(const CampaignSpec& spec, const io::ConfigTemplate& base
     r.message = f.message;
     return p;
   }
-  // What io::fly does, with the session kept to be flown in lockstep with others.
   try {
-    p.trajectory = io::make_trajectory(f.config.trajectory);
-    p.controller = io::make_controller(f.config, *p.trajectory);
-    const sim::Simulator simulator(f.config.vehicle, f.config.scenario, f.config.simulation);
-    try {
-      p.session = std::make_unique<sim::FlightSession>(simulator, *p.trajectory);
-    } catch (const InfeasibleTrajectoryError& e) {
-      io::throw_with_fix(e, f.config.trajectory);  // the message fly gives (with its fix)
-    }
-    p.session->set_logging(false);
+    p.flight = io::start_flight(f.config);
+    p.flight.session->set_logging(false);
   } catch (const InfeasibleTrajectoryError& e) {
     r.status = FlightRecord::Status::kInfeasible;
     r.message = e.what();
@@ -101,8 +91,8 @@ PreparedJob prepare_job(const CampaignSpec& spec, const io::ConfigTemplate& base
 
 FlightRecord finish_job(PreparedJob& p) {
   FlightRecord r = std::move(p.record);
-  if (!p.session) return r;
-  sim::FlightResult res = p.session->finish();
+  if (!p.flight.session) return r;
+  sim::FlightResult res = p.flight.session->finish();
   r.summary = res.summary;
   r.summary.wall_time_s = r.summary.realtime_factor = 0.0;  // machine-dependent: not recorded
   if (res.diverged) {
@@ -121,7 +111,8 @@ void fly_group(const CampaignSpec& spec, const io::ConfigTemplate& base, std::si
   sim::LockstepFlights lockstep;
   for (std::size_t j = 0; j < count; ++j) {
     jobs.push_back(prepare_job(spec, base, first + j));
-    if (jobs.back().session) lockstep.add(*jobs.back().session, *jobs.back().controller);
+    const io::StartedFlight& f = jobs.back().flight;
+    if (f.session) lockstep.add(*f.session, *f.controller);
   }
   lockstep.run();
   for (std::size_t j = 0; j < count; ++j) out[j] = finish_job(jobs[j]);

@@ -968,15 +968,23 @@ std::string slower_trajectory(const TrajectoryConfig& c, double k) {
   return s.str();
 }
 
-sim::FlightResult fly(const Config& c, const std::function<void()>& poll, bool keep_log) {
-  const auto trajectory = make_trajectory(c.trajectory);
-  const auto controller = make_controller(c, *trajectory);
+StartedFlight start_flight(const Config& c, const std::function<void()>& poll) {
+  StartedFlight f;
+  f.trajectory = make_trajectory(c.trajectory);
+  f.controller = make_controller(c, *f.trajectory);
+  const sim::Simulator simulator(c.vehicle, c.scenario, c.simulation);
   try {
-    return sim::Simulator(c.vehicle, c.scenario, c.simulation)
-        .run(*controller, *trajectory, poll, keep_log);
+    f.session = std::make_unique<sim::FlightSession>(simulator, *f.trajectory, poll);
   } catch (const InfeasibleTrajectoryError& e) {
     throw_with_fix(e, c.trajectory);
   }
+  return f;
+}
+
+sim::FlightResult fly(const Config& c, const std::function<void()>& poll, bool keep_log) {
+  StartedFlight f = start_flight(c, poll);
+  f.session->set_logging(keep_log);
+  return sim::fly_session(*f.session, *f.controller);
 }
 
 sim::FlightResult fly(const Config& c, const Trajectory& trajectory,

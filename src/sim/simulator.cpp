@@ -282,6 +282,10 @@ FlightResult Simulator::run(PositionController& controller, const Trajectory& tr
                             const std::function<void()>& poll, bool keep_log) const {
   FlightSession session(*this, trajectory, poll);
   session.set_logging(keep_log);
+  return fly_session(session, controller);
+}
+
+FlightResult fly_session(FlightSession& session, PositionController& controller) {
   controller.reset();
   while (!session.done()) {
     controller.report_actuator_saturation(session.mixer_saturated());

@@ -146,6 +146,17 @@ std::string slower_trajectory(const TrajectoryConfig& c, double k);
 /// Rethrows e with slower_trajectory's fix appended.
 [[noreturn]] void throw_with_fix(const InfeasibleTrajectoryError& e, const TrajectoryConfig& c);
 
+/// The configured flight made ready to be stepped (what fly flies): the trajectory, the
+/// controller tracking it, and the session started on it (the feasibility check passed; an
+/// infeasible trajectory's error names the fix in the configuration's own keys). A caller
+/// steps the session itself (sim::fly_session, or sim::LockstepFlights beside others).
+struct StartedFlight {
+  std::unique_ptr<Trajectory> trajectory;
+  std::unique_ptr<PositionController> controller;
+  std::unique_ptr<sim::FlightSession> session;
+};
+StartedFlight start_flight(const Config& c, const std::function<void()>& poll = {});
+
 /// `poll` and `keep_log` as in sim::Simulator::run. An infeasible trajectory's error names the
 /// fix in the configuration's own keys (slower_trajectory).
 sim::FlightResult fly(const Config& c, const std::function<void()>& poll = {},

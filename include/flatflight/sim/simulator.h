@@ -169,4 +169,8 @@ class FlightSession {
   bool control_tick_ = false, attitude_tick_ = false, mixer_saturated_ = false, done_ = false;
 };
 
+/// Simulator::run's loop on a session made by the caller: the controller reset, then stepped
+/// at every control step with the measurement, to the end; the session's result.
+FlightResult fly_session(FlightSession& session, PositionController& controller);
+
 }  // namespace flatflight::sim
