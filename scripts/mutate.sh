@@ -136,10 +136,10 @@ MUTATIONS = [
   ("state join: the jerk at the end not matched", [
     ("src/planning/state_join.cpp", "to.j_ned_mps3(ax) * T * T * T", "0.0")]),
   ("plant: the fused rotor drag taken in NED instead of the body frame", [
-    ("src/sim/plant.cpp", "-rotor_drag_(0) * (R00 * ux + R10 * uy + R20 * uz)",
-     "-rotor_drag_(0) * ux")]),
+    ("include/flatflight/sim/plant_kernel.h", "-c.rotor_drag[0] * (R00 * ux + R10 * uy + R20 * uz)",
+     "-c.rotor_drag[0] * ux")]),
   ("plant: the body drag pushing along the air-relative velocity", [
-    ("src/sim/plant.cpp", "const double k = -half_rho_cda_", "const double k = half_rho_cda_")]),
+    ("include/flatflight/sim/plant_kernel.h", "const T k = -c.half_rho_cda", "const T k = c.half_rho_cda")]),
   ("lockstep: every flight given lane 0's plant step", [
     ("src/sim/lockstep_flights.cpp", "s.x_(j) = x[j](i);", "s.x_(j) = x[j](0);")]),
   ("plant lanes: the element-wise max taking the smaller", [

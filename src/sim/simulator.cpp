@@ -148,7 +148,6 @@ FlightSession::FlightSession(const Simulator& simulator, const Trajectory& traje
   const Mixer true_mixer(vehicle_.airframe, vehicle_.airframe.kf_N_per_radps2);
   s0.rotor_speed_radps = true_mixer.mix(ff0.command.thrust_N, Vec3::Zero()).speed_cmd_radps;
   x_ = pack(s0);
-  result_.log.reserve(static_cast<std::size_t>(steps_ / control_div_ + 1));
   command_ = ff0.command;
   speed_cmd_ = plant_.slots(s0.rotor_speed_radps);
   wind_now_ = wind_.current();
@@ -246,7 +245,13 @@ void FlightSession::step(const ControlOutput& out, bool new_command) {
   row.mixer_saturated = mixer_saturated_;
   stats_.add(row);
   last_t_s_ = t;
-  if (logging_) result_.log.push_back(row);
+  if (logging_) {
+    // Reserved at the first row, not before: a session without a log (set_logging) asks for
+    // no memory.
+    if (result_.log.empty())
+      result_.log.reserve(static_cast<std::size_t>(steps_ / control_div_ + 1));
+    result_.log.push_back(row);
+  }
   if (!row.x.allFinite() || row.error.head<3>().norm() > sim_.divergence_limit_m) {
     std::ostringstream msg;
     msg << "flight diverged at t = " << t << " s: ";
