@@ -117,6 +117,10 @@ add_library(flatflight::sim ALIAS flatflight_sim)
 set_target_properties(flatflight_sim PROPERTIES EXPORT_NAME sim OUTPUT_NAME flatflight_sim)
 target_link_libraries(flatflight_sim PUBLIC flatflight_core)
 flatflight_warnings(flatflight_sim)
+# No fused multiply-add contraction (a no-op for the default x86-64 target, which has no FMA):
+# the plant's scalar step and its lanes (sim/lockstep_flights.h) must stay the same arithmetic
+# under any -march, so a flight flown beside another gives the bits it gives alone.
+target_compile_options(flatflight_sim PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-ffp-contract=off>)
 
 # --- flatflight::bridge: MAVLink messages, autopilot dialects, UDP and serial links ------------
 add_library(flatflight_bridge src/bridge/mavlink_attitude_target.cpp src/bridge/mavlink_frame.cpp
