@@ -146,7 +146,8 @@ MUTATIONS = [
     ("include/flatflight/sim/plant_kernel.h", "return {a.v < b.v ? b.v : a.v};",
      "return {a.v < b.v ? a.v : b.v};")]),
   ("config template: the parsed base shared, not cloned, so overrides pile up", [
-    ("src/io/config.cpp", "return YAML::Clone(tree_->root);", "return YAML::Node(tree_->root);")]),
+    ("src/io/config.cpp", "parse_with_overrides(YAML::Clone(tree_->root),",
+     "parse_with_overrides(YAML::Node(tree_->root),")]),
 ]
 TESTS = ["core_tests", "core_allocation_tests", "planning_tests", "sim_tests", "io_tests",
          "bridge_tests", "offboard_tests", "campaign_tests"]

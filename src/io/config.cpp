@@ -796,16 +796,15 @@ Config parse_config_tree(YAML::Node root, const std::vector<std::string>& overri
   return c;
 }
 
-// The checks and the error channel shared by parse_config and ConfigTemplate: `root` is called
-// for the tree the overrides go onto.
-template <class Root>
-Config parse_with_overrides(const Root& root, const std::vector<std::string>& overrides,
+// The checks and the error channel shared by parse_config and ConfigTemplate, on the tree the
+// overrides go onto.
+Config parse_with_overrides(YAML::Node root, const std::vector<std::string>& overrides,
                             const ConfigDefaults& defaults, const std::string& source) {
   for (const auto& o : overrides)
     if (o.size() > kMaxConfigBytes)
       throw ConfigError("--set '" + echo(o) + "' is not allowed: at most 1 MiB");
   try {
-    return parse_config_tree(root(), overrides, defaults);
+    return parse_config_tree(std::move(root), overrides, defaults);
   } catch (const YAML::Exception& e) {
     // Anything yaml-cpp still objects to (a construct no rule above names) stays a config error.
     throw ConfigError(source + ": " + echo(e.what()));
@@ -816,7 +815,7 @@ Config parse_with_overrides(const Root& root, const std::vector<std::string>& ov
 
 Config parse_config(const std::string& text, const std::vector<std::string>& overrides,
                     const ConfigDefaults& defaults, const std::string& source) {
-  return parse_with_overrides([&] { return load_root(text, source); }, overrides, defaults, source);
+  return parse_with_overrides(load_root(text, source), overrides, defaults, source);
 }
 
 struct ConfigTemplate::Tree {
@@ -825,17 +824,12 @@ struct ConfigTemplate::Tree {
 
 ConfigTemplate::ConfigTemplate(const std::string& text, const ConfigDefaults& defaults,
                                const std::string& source)
-    : defaults_(defaults), source_(source) {
-  try {
-    tree_ = std::make_shared<const Tree>(Tree{load_root(text, source)});
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(source + ": " + echo(e.what()));
-  }
-}
+    : tree_(std::make_shared<const Tree>(Tree{load_root(text, source)})),
+      defaults_(defaults),
+      source_(source) {}
 
 Config ConfigTemplate::parse(const std::vector<std::string>& overrides) const {
-  return parse_with_overrides([&] { return YAML::Clone(tree_->root); }, overrides, defaults_,
-                              source_);
+  return parse_with_overrides(YAML::Clone(tree_->root), overrides, defaults_, source_);
 }
 
 namespace {
