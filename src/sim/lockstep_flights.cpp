@@ -44,11 +44,7 @@ void LockstepFlights::run() {
     for (int i = 0; i < size(); ++i) {
       const Flight& f = flights_[static_cast<std::size_t>(i)];
       FlightSession& s = *f.session;
-      while (!s.done() && !s.plant_pending_) {
-        f.controller->report_actuator_saturation(s.mixer_saturated());
-        const Measurement& m = s.measurement();
-        s.step(f.controller->step_with_attitude(s.t_s(), m.x, m.attitude));
-      }
+      while (!s.done() && !s.plant_pending_) s.step(*f.controller);
       stepping[static_cast<std::size_t>(i)] = s.plant_pending_;
       if (s.plant_pending_ && any < 0) any = i;
     }

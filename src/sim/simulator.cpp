@@ -272,6 +272,11 @@ void FlightSession::step(const ControlOutput& out, bool new_command) {
   if (physics()) arrive();
 }
 
+void FlightSession::step(PositionController& controller) {
+  controller.report_actuator_saturation(mixer_saturated_);
+  step(controller.step_with_attitude(t_s(), measurement_.x, measurement_.attitude));
+}
+
 FlightResult FlightSession::finish() {
   result_.summary = stats_.result();
   result_.summary.flown_s = last_t_s_;
@@ -292,11 +297,7 @@ FlightResult Simulator::run(PositionController& controller, const Trajectory& tr
 
 FlightResult fly_session(FlightSession& session, PositionController& controller) {
   controller.reset();
-  while (!session.done()) {
-    controller.report_actuator_saturation(session.mixer_saturated());
-    const Measurement& m = session.measurement();
-    session.step(controller.step_with_attitude(session.t_s(), m.x, m.attitude));
-  }
+  while (!session.done()) session.step(controller);
   return session.finish();
 }
 

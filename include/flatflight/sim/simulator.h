@@ -114,6 +114,9 @@ class FlightSession {
   /// vehicle already holds, received earlier (its setpoint keeps propagating from then on).
   /// Precondition: !done().
   void step(const ControlOutput& out, bool new_command = true);
+  /// The controller's turn as Simulator::run takes it: the mixer's saturation reported to it,
+  /// it stepped with this step's measurement, and its output flown. Precondition: !done().
+  void step(PositionController& controller);
   /// A flat ground at this depth [m, NED down]: the vehicle cannot sink below it, and resting
   /// on it it is level (its heading kept) and still. None by default (the flights of `fly`).
   void set_ground(double down_m) { ground_down_m_ = down_m; }
