@@ -29,8 +29,6 @@ PlantState unpack(const PlantVector& x, int n) {
 Plant::Plant(const RigidBodyParams& body, const AirframeParams& a, const DragParams& drag)
     : n_(static_cast<int>(a.rotors.size())), tau_(a.motor_tau_s) {
   FF_DEMAND(n_ >= 1 && n_ <= kMaxRotors);
-  // Zero in every field first: the empty rotor slots and, with drag off, the drag terms.
-  kernel::for_each_coefficient(c_, c_, [](double& x, double&) { x = 0.0; });
   c_.inv_mass = 1.0 / body.mass_kg;
   c_.gravity = body.gravity_mps2;
   c_.inv_Jy = 1.0 / body.Jy_kgm2;

@@ -49,7 +49,8 @@ class Plant {
 
   int n_;
   double tau_;
-  mutable kernel::PlantCoefficients<double> c_;
+  /// Zero where not set: the empty rotor slots and, with drag off, the drag terms.
+  mutable kernel::PlantCoefficients<double> c_{};
 };
 
 }  // namespace flatflight::sim
