@@ -5,26 +5,30 @@
 
 #include <gtest/gtest.h>
 
-#include <memory>
+#include <utility>
 
 #include "flatflight/io/config.h"
 
 namespace flatflight::sim {
 namespace {
 
+// A configured flight, started, and the same flight flown alone for comparison.
 struct Flight {
   io::Config config;
-  std::unique_ptr<Trajectory> trajectory;
-  std::unique_ptr<PositionController> controller;
-  std::unique_ptr<FlightSession> session;
+  io::StartedFlight started;
   explicit Flight(const std::vector<std::string>& overrides)
-      : config(io::parse_config("", overrides)),
-        trajectory(io::make_trajectory(config.trajectory)),
-        controller(io::make_controller(config, *trajectory)),
-        session(std::make_unique<FlightSession>(
-            Simulator(config.vehicle, config.scenario, config.simulation), *trajectory)) {}
+      : config(io::parse_config("", overrides)), started(io::start_flight(config)) {}
   FlightResult alone() const { return io::fly(config); }
 };
+
+// Both flights flown side by side in one lockstep; their results.
+std::pair<FlightResult, FlightResult> fly_in_lockstep(Flight& a, Flight& b) {
+  LockstepFlights lockstep;
+  lockstep.add(*a.started.session, *a.started.controller);
+  lockstep.add(*b.started.session, *b.started.controller);
+  lockstep.run();
+  return {a.started.session->finish(), b.started.session->finish()};
+}
 
 void expect_same_flight(const FlightResult& a, const FlightResult& b) {
   ASSERT_EQ(a.log.size(), b.log.size());
@@ -53,11 +57,7 @@ TEST(LockstepFlights, EachFlightGetsWhatItGetsFlownAlone) {
   Flight b({"vehicle.preset=racer_5in", "scenario=ideal", "controller.type=se3",
             "simulation.duration_s=7.5"});
   ASSERT_LT(LockstepFlights::kLanes, 3);  // two flights fill the lanes (or more than fill)
-  LockstepFlights lockstep;
-  lockstep.add(*a.session, *a.controller);
-  lockstep.add(*b.session, *b.controller);
-  lockstep.run();
-  const FlightResult ra = a.session->finish(), rb = b.session->finish();
+  const auto [ra, rb] = fly_in_lockstep(a, b);
   EXPECT_FALSE(ra.diverged);
   EXPECT_EQ(rb.summary.flown_s, 7.5);
   expect_same_flight(ra, a.alone());
@@ -70,11 +70,7 @@ TEST(LockstepFlights, AFlightThatDivergesLeavesItsNeighbourUntouched) {
   // flies on to its end with the very numbers it gets alone.
   Flight bad({"controller.type=small_angle"});
   Flight good({"simulation.seed=5"});
-  LockstepFlights lockstep;
-  lockstep.add(*bad.session, *bad.controller);
-  lockstep.add(*good.session, *good.controller);
-  lockstep.run();
-  const FlightResult rbad = bad.session->finish(), rgood = good.session->finish();
+  const auto [rbad, rgood] = fly_in_lockstep(bad, good);
   ASSERT_TRUE(rbad.diverged);
   EXPECT_LT(rbad.summary.flown_s, 29.0);
   expect_same_flight(rbad, bad.alone());
