@@ -1,16 +1,19 @@
 #include "flatflight/sim/lockstep_flights.h"
 
+#include <algorithm>
+
 #include "flatflight/core/assert.h"
 
 namespace flatflight::sim {
 namespace {
 
-// The lanes' step with everything it calls inlined into one body.
+// The lanes' step over N rotor slots with everything it calls inlined into one body.
+template <int N>
 __attribute__((flatten)) void step_lanes(
     const kernel::PlantCoefficients<kernel::Lanes<LockstepFlights::kLanes>>& c,
     kernel::Lanes<LockstepFlights::kLanes>* x, const kernel::Lanes<LockstepFlights::kLanes>* cmd,
     const kernel::Lanes<LockstepFlights::kLanes>* wind) {
-  kernel::step(c, x, cmd, wind);
+  kernel::step<N>(c, x, cmd, wind);
 }
 
 }  // namespace
@@ -32,7 +35,9 @@ void LockstepFlights::run() {
     source[static_cast<std::size_t>(i)] = i % size();
     load_lane(i, flights_[static_cast<std::size_t>(source[static_cast<std::size_t>(i)])]);
   }
+  int rotors = 0;  // the most of any flight: every lane steps that many slots
   for (const Flight& f : flights_) {
+    rotors = std::max(rotors, f.session->plant_.rotor_count());
     f.session->plant_outside_ = true;
     f.controller->reset();
   }
@@ -63,7 +68,7 @@ void LockstepFlights::run() {
       for (int j = 0; j < kMaxRotors; ++j) cmd[j](i) = s.speed_cmd_(j);
       for (int j = 0; j < 3; ++j) wind[j](i) = s.wind_now_(j);
     }
-    step_lanes(c_, x, cmd, wind);
+    kernel::with_slot_count(rotors, [&](auto slots) { step_lanes<slots()>(c_, x, cmd, wind); });
     for (int i = 0; i < size(); ++i) {
       if (!stepping[static_cast<std::size_t>(i)]) continue;
       FlightSession& s = *flights_[static_cast<std::size_t>(i)].session;

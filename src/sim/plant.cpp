@@ -62,7 +62,7 @@ RotorSlots Plant::slots(const RotorVector& per_rotor) const {
 PlantVector Plant::derivative(const PlantVector& x, const RotorSlots& cmd, const Vec3& wind) const {
   const RotorSlots w = x.segment<kMaxRotors>(13);
   double u[4];
-  kernel::wrench(c_, w.data(), u);
+  kernel::wrench<kMaxRotors>(c_, w.data(), u);
   PlantVector xd;
   kernel::body_derivative(c_, x.data(), u, wind.data(), xd.data());
   xd.segment<kMaxRotors>(13) = (cmd - w) / tau_;
@@ -91,7 +91,10 @@ const kernel::PlantCoefficients<double>& Plant::coefficients(double h) const {
 }
 
 void Plant::step(PlantVector& x, const RotorSlots& speed_cmd, const Vec3& wind, double h) const {
-  kernel::step(coefficients(h), x.data(), speed_cmd.data(), wind.data());
+  const kernel::PlantCoefficients<double>& c = coefficients(h);
+  kernel::with_slot_count(n_, [&](auto slots) {
+    kernel::step<slots()>(c, x.data(), speed_cmd.data(), wind.data());
+  });
 }
 
 }  // namespace flatflight::sim
