@@ -6,30 +6,48 @@
 
 namespace flatflight {
 
+ReferenceAttitude reference_attitude(const FlatOutput& y, double gravity_mps2) {
+  ReferenceAttitude out;
+  const double psi = y.psi_rad;
+  out.cos_psi = std::cos(psi), out.sin_psi = std::sin(psi);
+  const Vec3 y_c(-out.sin_psi, out.cos_psi, 0.0);
+  const Vec3 t = y.a_ned_mps2 - gravity_mps2 * Vec3::UnitZ();
+  const double c = t.norm();
+  out.thrust_accel_mps2 = c;
+  if (c < kFreeFallAccel_mps2) {
+    out.R_ib = rotation_z(psi);
+    out.status = MapStatus::kFreeFall;
+    return out;
+  }
+  const Vec3 z_b = -t / c;
+  const Vec3 n = y_c.cross(z_b);
+  if (n.norm() < kMinCosRoll) {
+    out.R_ib = rotation_z(psi);
+    out.status = MapStatus::kRollSingular;
+    return out;
+  }
+  const Vec3 x_b = n / n.norm();
+  out.R_ib.col(0) = x_b;
+  out.R_ib.col(1) = z_b.cross(x_b);
+  out.R_ib.col(2) = z_b;
+  return out;
+}
+
 FullFeedForward full_feed_forward(const FlatOutput& y, double mass_kg, double gravity_mps2,
                                   const Mat3& J) {
   FullFeedForward out;
-  const double psi = y.psi_rad, cpsi = std::cos(psi), spsi = std::sin(psi);
-  const Vec3 x_c(cpsi, spsi, 0.0), y_c(-spsi, cpsi, 0.0);
-  const Vec3 t = y.a_ned_mps2 - gravity_mps2 * Vec3::UnitZ();
-  const double c = t.norm();
-  auto level = [&](MapStatus status) {
-    out.R_ib = rotation_z(psi);
+  const ReferenceAttitude att = reference_attitude(y, gravity_mps2);
+  const double c = att.thrust_accel_mps2;
+  out.R_ib = att.R_ib;
+  out.thrust_N = mass_kg * c;
+  out.status = att.status;
+  if (att.status != MapStatus::kOk) {
     out.q_ib = Eigen::Quaterniond(out.R_ib);
-    out.thrust_N = mass_kg * c;
-    out.status = status;
     return out;
-  };
-  if (c < kFreeFallAccel_mps2) return level(MapStatus::kFreeFall);
-  const Vec3 z_b = -t / c;
-  const Vec3 n = y_c.cross(z_b);
-  if (n.norm() < kMinCosRoll) return level(MapStatus::kRollSingular);
-  const Vec3 x_b = n / n.norm();
-  const Vec3 y_b = z_b.cross(x_b);
-  out.R_ib.col(0) = x_b;
-  out.R_ib.col(1) = y_b;
-  out.R_ib.col(2) = z_b;
+  }
   out.q_ib = Eigen::Quaterniond(out.R_ib).normalized();
+  const Vec3 x_c(att.cos_psi, att.sin_psi, 0.0), y_c(-att.sin_psi, att.cos_psi, 0.0);
+  const Vec3 x_b = out.R_ib.col(0), y_b = out.R_ib.col(1), z_b = out.R_ib.col(2);
 
   const Vec3& j = y.j_ned_mps3;
   const Vec3& s = y.s_ned_mps4;
@@ -49,7 +67,6 @@ FullFeedForward full_feed_forward(const FlatOutput& y, double mass_kg, double gr
   out.omega_b_radps = Vec3(p, q, r);
   out.omega_dot_b_radps2 = Vec3(p_dot, q_dot, r_dot);
   out.torque_b_Nm = J * out.omega_dot_b_radps2 + out.omega_b_radps.cross(J * out.omega_b_radps);
-  out.thrust_N = mass_kg * c;
   out.thrust_rate_Nps = mass_kg * c_dot;
   return out;
 }

@@ -42,9 +42,8 @@ ControlOutput LatencyCompensatedController::step_with_attitude(double t_s, const
   const FlatOutput y_then = reference_.sample(t_s - latency_s_);
   // The attitude turns by the reference's body-frame rotation over the latency:
   // R_pred = R_meas R_r(t - L)^T R_r(t), the reference attitudes of the full flatness map.
-  const Mat3 J = Mat3::Identity();  // only the attitude is used
-  const FullFeedForward now = full_feed_forward(y_now, 1.0, gravity_mps2_, J);
-  const FullFeedForward then = full_feed_forward(y_then, 1.0, gravity_mps2_, J);
+  const ReferenceAttitude now = reference_attitude(y_now, gravity_mps2_);
+  const ReferenceAttitude then = reference_attitude(y_then, gravity_mps2_);
   EulerAngles a = attitude;
   if (now.status == MapStatus::kOk && then.status == MapStatus::kOk &&
       std::isfinite(attitude.roll_rad) && std::isfinite(attitude.pitch_rad) &&

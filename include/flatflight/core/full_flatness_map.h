@@ -41,6 +41,17 @@ struct FullFeedForward {
   MapStatus status = MapStatus::kOk;
 };
 
+/// The reference attitude alone (the first lines of the map above): R_ib from t = a - g e3 and
+/// psi, with c = |t| and the heading's cosine and sine (which the rates reuse). Singular cases
+/// as above: the level attitude at heading psi.
+struct ReferenceAttitude {
+  Mat3 R_ib = Mat3::Identity();   ///< body (FRD) -> NED
+  double thrust_accel_mps2 = 0.0;  ///< c = |a - g e3| [m/s^2]
+  double cos_psi = 1.0, sin_psi = 0.0;
+  MapStatus status = MapStatus::kOk;
+};
+ReferenceAttitude reference_attitude(const FlatOutput& y, double gravity_mps2);
+
 /// Precondition: mass_kg > 0, J_b_kgm2 symmetric (the body's inertia about its centre of
 /// mass, FRD axes). Does not allocate.
 FullFeedForward full_feed_forward(const FlatOutput& y, double mass_kg, double gravity_mps2,
