@@ -148,6 +148,14 @@ MUTATIONS = [
   ("config template: the parsed base shared, not cloned, so overrides pile up", [
     ("src/io/config.cpp", "parse_with_overrides(YAML::Clone(tree_->root),",
      "parse_with_overrides(YAML::Node(tree_->root),")]),
+  ("feasibility cache: the last report given again whatever the trajectory's samples", [
+    ("src/core/feasibility.cpp",
+     "if (same && std::memcmp(&samples_[j], &y, sizeof y) == 0) continue;", "if (same) continue;")]),
+  ("plant kernel: a hexacopter stepped on four rotor slots", [
+    ("include/flatflight/sim/plant_kernel.h", "n <= 4 ? 4 : n <= 6 ? 6 : kMaxRotors",
+     "n <= 6 ? 4 : kMaxRotors")]),
+  ("latency compensation: the predicted attitude from the reference at t - L only", [
+    ("src/core/latency_compensation.cpp", "then.R_ib.transpose() * now.R_ib", "then.R_ib.transpose()")]),
 ]
 TESTS = ["core_tests", "core_allocation_tests", "planning_tests", "sim_tests", "io_tests",
          "bridge_tests", "offboard_tests", "campaign_tests"]

@@ -62,7 +62,8 @@ struct PreparedJob {
   io::StartedFlight flight;
 };
 
-PreparedJob prepare_job(const CampaignSpec& spec, const io::ConfigTemplate& base, std::size_t job) {
+PreparedJob prepare_job(const CampaignSpec& spec, const io::ConfigTemplate& base, std::size_t job,
+                        FeasibilityCache& feasibility) {
   const std::size_t nc = spec.controllers.size();
   PreparedJob p;
   FlightRecord& r = p.record;
@@ -77,7 +78,7 @@ PreparedJob prepare_job(const CampaignSpec& spec, const io::ConfigTemplate& base
     return p;
   }
   try {
-    p.flight = io::start_flight(f.config);
+    p.flight = io::start_flight(f.config, {}, &feasibility);
     p.flight.session->set_logging(false);
   } catch (const InfeasibleTrajectoryError& e) {
     r.status = FlightRecord::Status::kInfeasible;
@@ -104,13 +105,14 @@ FlightRecord finish_job(PreparedJob& p) {
 }
 
 // Jobs [first, first + count) on the calling thread, up to LockstepFlights::kLanes at once.
+// The thread's feasibility cache: its flights mostly check one trajectory for one vehicle.
 void fly_group(const CampaignSpec& spec, const io::ConfigTemplate& base, std::size_t first,
-               std::size_t count, FlightRecord* out) {
+               std::size_t count, FlightRecord* out, FeasibilityCache& feasibility) {
   std::vector<PreparedJob> jobs;
   jobs.reserve(count);
   sim::LockstepFlights lockstep;
   for (std::size_t j = 0; j < count; ++j) {
-    jobs.push_back(prepare_job(spec, base, first + j));
+    jobs.push_back(prepare_job(spec, base, first + j, feasibility));
     const io::StartedFlight& f = jobs.back().flight;
     if (f.session) lockstep.add(*f.session, *f.controller);
   }
@@ -126,7 +128,8 @@ FlightRecord run_job(const CampaignSpec& spec, std::size_t job) {
 
 FlightRecord run_job(const CampaignSpec& spec, const io::ConfigTemplate& base, std::size_t job) {
   FlightRecord r;
-  fly_group(spec, base, job, 1, &r);
+  FeasibilityCache feasibility;
+  fly_group(spec, base, job, 1, &r, feasibility);
   return r;
 }
 
@@ -146,11 +149,12 @@ std::vector<FlightRecord> run_jobs(const CampaignSpec& spec, std::size_t first, 
   const auto worker = [&] {
     // Each thread parses the base once (yaml-cpp's trees are not shared between threads).
     std::optional<io::ConfigTemplate> base;
+    FeasibilityCache feasibility;
     for (std::size_t i; (i = next.fetch_add(group)) < n;) {
       const std::size_t count = std::min(group, n - i);
       try {
         if (!base) base.emplace(spec.base_yaml, io::ConfigDefaults{}, spec.name);
-        fly_group(spec, *base, first + i, count, &out[i]);
+        fly_group(spec, *base, first + i, count, &out[i], feasibility);
       } catch (...) {
         std::lock_guard<std::mutex> lock(error_mutex);
         if (!error) error = std::current_exception();

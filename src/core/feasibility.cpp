@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <limits>
 #include <sstream>
 
@@ -178,10 +179,17 @@ std::string FeasibilityReport::summary() const {
   return s.str();
 }
 
-FeasibilityReport feasibility_report(const Trajectory& trajectory, const VehicleParams& v,
-                                     double t0, double t1, double dt, const PathLimits& limits) {
+namespace {
+
+long sample_count(double t0, double t1, double dt) {
   FF_DEMAND(dt > 0.0 && t1 >= t0);
-  const long n = static_cast<long>(std::floor((t1 - t0) / dt + 1e-9));
+  return static_cast<long>(std::floor((t1 - t0) / dt + 1e-9));
+}
+
+// The report from samples i = 0..n at t0 + i dt, given by sample(i).
+template <class Sample>
+FeasibilityReport report_from(const Sample& sample, long n, const VehicleParams& v, double t0,
+                              double dt, const PathLimits& limits) {
   QuantityPeak thrust_max{"thrust (largest)", "vehicle.max_speed_radps", "N", -1e300, t0,
                           v.max_thrust_N};
   QuantityPeak thrust_min{"thrust (smallest)", "vehicle.min_speed_radps", "N", 1e300, t0,
@@ -201,7 +209,7 @@ FeasibilityReport feasibility_report(const Trajectory& trajectory, const Vehicle
   };
   for (long i = 0; i <= n; ++i) {
     const double t = t0 + static_cast<double>(i) * dt;
-    const FlatOutput y = trajectory.sample(t);
+    const FlatOutput y = sample(i);
     const FeedForward ff = feed_forward(y, v.mass_kg, v.gravity_mps2);
     if (ff.status != MapStatus::kOk && !r.singular) r.singular = violation_at(y, t, v);
     raise(thrust_max, ff.command.thrust_N, t);
@@ -226,8 +234,7 @@ FeasibilityReport feasibility_report(const Trajectory& trajectory, const Vehicle
   }
   auto fits = [&](double k) {
     for (long i = 0; i <= n; ++i)
-      // Sampled again rather than stored: memory stays O(1) for a 1e9-sample report.
-      if (violation_at(slowed(trajectory.sample(t0 + static_cast<double>(i) * dt), k),
+      if (violation_at(slowed(sample(i), k),
                        t0 + static_cast<double>(i) * dt, v, limits))
         return false;
     return true;
@@ -259,9 +266,64 @@ FeasibilityReport feasibility_report(const Trajectory& trajectory, const Vehicle
   return r;
 }
 
+}  // namespace
+
+FeasibilityReport feasibility_report(const Trajectory& trajectory, const VehicleParams& v,
+                                     double t0, double t1, double dt, const PathLimits& limits) {
+  // Sampled where needed rather than stored: memory stays O(1) for a 1e9-sample report.
+  const auto sample = [&](long i) { return trajectory.sample(t0 + static_cast<double>(i) * dt); };
+  return report_from(sample, sample_count(t0, t1, dt), v, t0, dt, limits);
+}
+
+const FeasibilityReport& FeasibilityCache::report(const Trajectory& trajectory,
+                                                  const VehicleParams& v, double t0, double t1,
+                                                  double dt, const PathLimits& limits) {
+  const long n = sample_count(t0, t1, dt);
+  const std::vector<double> key = {v.mass_kg,
+                                   v.gravity_mps2,
+                                   v.max_thrust_N,
+                                   v.min_thrust_N,
+                                   v.max_tilt_rad,
+                                   v.max_yaw_rate_radps,
+                                   t0,
+                                   t1,
+                                   dt,
+                                   limits.max_speed_mps,
+                                   limits.max_accel_mps2,
+                                   limits.max_body_rate_radps};
+  // Bit for bit (NaN limits included: memcmp, not ==).
+  static_assert(sizeof(FlatOutput) == 19 * sizeof(double), "FlatOutput is compared as 19 doubles");
+  bool same = key_.size() == key.size() &&
+              std::memcmp(key_.data(), key.data(), key.size() * sizeof(double)) == 0 &&
+              samples_.size() == static_cast<std::size_t>(n + 1);
+  if (!same) samples_.clear();
+  for (long i = 0; i <= n; ++i) {
+    const FlatOutput y = trajectory.sample(t0 + static_cast<double>(i) * dt);
+    const auto j = static_cast<std::size_t>(i);
+    if (same && std::memcmp(&samples_[j], &y, sizeof y) == 0) continue;
+    if (same) samples_.resize(j), same = false;
+    samples_.push_back(y);
+  }
+  if (same) {
+    ++reused_;
+    return last_;
+  }
+  key_ = key;
+  last_ = report_from([&](long i) { return samples_[static_cast<std::size_t>(i)]; }, n, v, t0, dt,
+                      limits);
+  return last_;
+}
+
 void check_feasible(const Trajectory& trajectory, const VehicleParams& vehicle, double t0,
                     double t1, double dt, const PathLimits& limits) {
   const FeasibilityReport r = feasibility_report(trajectory, vehicle, t0, t1, dt, limits);
+  if (!r.feasible()) throw InfeasibleTrajectoryError(r.summary(), r.time_scale);
+}
+
+void check_feasible(FeasibilityCache* cache, const Trajectory& trajectory,
+                    const VehicleParams& vehicle, double t0, double t1, double dt) {
+  if (!cache) return check_feasible(trajectory, vehicle, t0, t1, dt);
+  const FeasibilityReport& r = cache->report(trajectory, vehicle, t0, t1, dt);
   if (!r.feasible()) throw InfeasibleTrajectoryError(r.summary(), r.time_scale);
 }
 }  // namespace flatflight

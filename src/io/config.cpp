@@ -962,13 +962,14 @@ std::string slower_trajectory(const TrajectoryConfig& c, double k) {
   return s.str();
 }
 
-StartedFlight start_flight(const Config& c, const std::function<void()>& poll) {
+StartedFlight start_flight(const Config& c, const std::function<void()>& poll,
+                           FeasibilityCache* feasibility) {
   StartedFlight f;
   f.trajectory = make_trajectory(c.trajectory);
   f.controller = make_controller(c, *f.trajectory);
   const sim::Simulator simulator(c.vehicle, c.scenario, c.simulation);
   try {
-    f.session = std::make_unique<sim::FlightSession>(simulator, *f.trajectory, poll);
+    f.session = std::make_unique<sim::FlightSession>(simulator, *f.trajectory, poll, feasibility);
   } catch (const InfeasibleTrajectoryError& e) {
     throw_with_fix(e, c.trajectory);
   }

@@ -114,7 +114,7 @@ Simulator::Simulator(const VehicleModel& vehicle, const ScenarioParams& scenario
 }
 
 FlightSession::FlightSession(const Simulator& simulator, const Trajectory& trajectory,
-                             std::function<void()> poll)
+                             std::function<void()> poll, FeasibilityCache* feasibility)
     : vehicle_(simulator.vehicle_),
       scenario_(simulator.scenario_),
       sim_(simulator.sim_),
@@ -135,7 +135,8 @@ FlightSession::FlightSession(const Simulator& simulator, const Trajectory& traje
       stats_(sim_.metrics_start_s) {
   const VehicleParams believed = vehicle_.controller_view(scenario_.mismatch);
   if (!sim_.force)
-    check_feasible(trajectory, believed, 0.0, sim_.duration_s, 1.0 / sim_.control_rate_hz);
+    check_feasible(feasibility, trajectory, believed, 0.0, sim_.duration_s,
+                   1.0 / sim_.control_rate_hz);
   // Start on the reference: position, velocity, attitude and body rates of the flatness map.
   const FlatOutput y0 = trajectory.sample(0.0);
   const FeedForward ff0 = feed_forward(y0, vehicle_.body.mass_kg, vehicle_.body.gravity_mps2);

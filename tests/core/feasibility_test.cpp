@@ -119,5 +119,41 @@ TEST(FeasibilityReport, NoSlowerFlightHelpsAVehicleThatCannotHover) {
   EXPECT_NE(r.summary().find("no slower flight fits"), std::string::npos);
 }
 
+TEST(FeasibilityCache, GivesTheReportOfItsInputsAndReusesItOnlyWhenEveryInputRepeats) {
+  // The paper's eight (feasible) and the same eight at a 4 s lap (infeasible: tilt), built as
+  // separate objects each time, as a campaign's flights build theirs.
+  FigureEightParams fast;
+  fast.lap_s = 4.0;
+  const VehicleParams v;
+  VehicleParams heavy = v;
+  heavy.mass_kg *= 1.5;
+  FeasibilityCache cache;
+  const auto same_as_fresh = [&](const Trajectory& t, const VehicleParams& vehicle, double t1) {
+    const FeasibilityReport want = feasibility_report(t, vehicle, 0.0, t1, 0.01);
+    const FeasibilityReport& got = cache.report(t, vehicle, 0.0, t1, 0.01);
+    EXPECT_EQ(got.table(), want.table());
+    EXPECT_EQ(got.feasible(), want.feasible());
+    EXPECT_EQ(got.time_scale, want.time_scale);
+    return got.feasible();
+  };
+  EXPECT_TRUE(same_as_fresh(FigureEight(FigureEightParams{}), v, 30.0));
+  EXPECT_EQ(cache.reused(), 0u);
+  EXPECT_TRUE(same_as_fresh(FigureEight(FigureEightParams{}), v, 30.0));  // a new, equal object
+  EXPECT_EQ(cache.reused(), 1u);
+  // Another trajectory for the same vehicle and interval: its own (infeasible) report.
+  EXPECT_FALSE(same_as_fresh(FigureEight(fast), v, 30.0));
+  EXPECT_EQ(cache.reused(), 1u);
+  EXPECT_FALSE(same_as_fresh(FigureEight(fast), v, 30.0));
+  EXPECT_EQ(cache.reused(), 2u);
+  // The same trajectory for a heavier vehicle, over a shorter interval: recomputed each.
+  EXPECT_FALSE(same_as_fresh(FigureEight(fast), heavy, 30.0));
+  EXPECT_FALSE(same_as_fresh(FigureEight(fast), heavy, 20.0));
+  EXPECT_EQ(cache.reused(), 2u);
+  // check_feasible through it throws as without it.
+  EXPECT_TRUE(testing::ThrowsWithMessage<InfeasibleTrajectoryError>(
+      [&] { check_feasible(&cache, FigureEight(fast), v, 0.0, 30.0, 0.01); }, "tilt needs"));
+  EXPECT_NO_THROW(check_feasible(&cache, FigureEight(FigureEightParams{}), v, 0.0, 30.0, 0.01));
+}
+
 }  // namespace
 }  // namespace flatflight

@@ -73,9 +73,34 @@ FeasibilityReport feasibility_report(const Trajectory& trajectory, const Vehicle
                                      double t0_s, double t1_s, double dt_s,
                                      const PathLimits& limits = {});
 
+/// feasibility_report for checks that mostly repeat (the flights of a campaign: one trajectory,
+/// one believed vehicle): the last report is given again when every input is the same, bit for
+/// bit: the vehicle's mass, gravity and limits, the interval, the path limits and the
+/// trajectory's samples. The samples are compared instead of the trajectories (two trajectory
+/// objects, built from the same configuration, are not otherwise known to be equal); sampling
+/// is about a quarter of a check's cost, the flatness maps the rest. Keeps the samples (about
+/// 150 bytes each) for the next check. Not thread-safe: one per thread.
+class FeasibilityCache {
+ public:
+  const FeasibilityReport& report(const Trajectory& trajectory, const VehicleParams& vehicle,
+                                  double t0_s, double t1_s, double dt_s,
+                                  const PathLimits& limits = {});
+  /// How many reports were given again (for tests and benchmarks).
+  std::size_t reused() const { return reused_; }
+
+ private:
+  std::vector<FlatOutput> samples_;
+  std::vector<double> key_;  ///< every input but the samples
+  FeasibilityReport last_;
+  std::size_t reused_ = 0;
+};
+
 /// Throws InfeasibleTrajectoryError with the report's summary (the peak, its time, the limit
 /// in the unit of its key, and the time scale that fixes it).
 void check_feasible(const Trajectory& trajectory, const VehicleParams& vehicle, double t0_s,
                     double t1_s, double dt_s, const PathLimits& limits = {});
+/// The same through a cache (nullptr: none).
+void check_feasible(FeasibilityCache* cache, const Trajectory& trajectory,
+                    const VehicleParams& vehicle, double t0_s, double t1_s, double dt_s);
 
 }  // namespace flatflight

@@ -155,7 +155,9 @@ struct StartedFlight {
   std::unique_ptr<PositionController> controller;
   std::unique_ptr<sim::FlightSession> session;
 };
-StartedFlight start_flight(const Config& c, const std::function<void()>& poll = {});
+/// `feasibility`: a cache for the pre-flight check (a campaign's thread keeps one), or none.
+StartedFlight start_flight(const Config& c, const std::function<void()>& poll = {},
+                           FeasibilityCache* feasibility = nullptr);
 
 /// `poll` and `keep_log` as in sim::Simulator::run. An infeasible trajectory's error names the
 /// fix in the configuration's own keys (slower_trajectory).

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "flatflight/core/feasibility.h"
 #include "flatflight/core/flight_log.h"
 #include "flatflight/core/position_controller.h"
 #include "flatflight/core/trajectory.h"
@@ -98,9 +99,10 @@ class Simulator {
 class FlightSession {
  public:
   /// Starts on the reference at t = 0 (as Simulator::run; the same feasibility check, unless
-  /// simulation.force). The trajectory is only read here (the controller tracks it).
+  /// simulation.force, through `feasibility` when given). The trajectory is only read here
+  /// (the controller tracks it).
   FlightSession(const Simulator& simulator, const Trajectory& trajectory,
-                std::function<void()> poll = {});
+                std::function<void()> poll = {}, FeasibilityCache* feasibility = nullptr);
   /// Time of the current control step [s].
   double t_s() const { return static_cast<double>(k_) * dt_; }
   /// The motion-capture measurement of this control step (the scenario's noise and latency).
