@@ -11,13 +11,19 @@ namespace flatflight::sim {
 namespace {
 
 // Largest s in [0, 1] with lo <= base + s d <= hi element-wise (base assumed inside).
+// A rotor whose room is at least its d (room / d >= 1, exactly when room >= d for d > 0 and
+// room <= d for d < 0) cannot lower s below 1: its division is skipped, the same s results,
+// and an unsaturated request (the common case) divides nothing.
 double largest_scale(const RotorVector& base, const RotorVector& d, double lo, double hi) {
   double s = 1.0;
   for (Eigen::Index i = 0; i < base.size(); ++i) {
-    if (d(i) > 0.0)
-      s = std::min(s, (hi - base(i)) / d(i));
-    else if (d(i) < 0.0)
-      s = std::min(s, (lo - base(i)) / d(i));
+    if (d(i) > 0.0) {
+      const double room = hi - base(i);
+      if (room < d(i)) s = std::min(s, room / d(i));
+    } else if (d(i) < 0.0) {
+      const double room = lo - base(i);
+      if (room > d(i)) s = std::min(s, room / d(i));
+    }
   }
   return std::max(0.0, s);
 }
