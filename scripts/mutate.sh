@@ -154,6 +154,9 @@ MUTATIONS = [
   ("plant kernel: a hexacopter stepped on four rotor slots", [
     ("include/flatflight/sim/plant_kernel.h", "n <= 4 ? 4 : n <= 6 ? 6 : kMaxRotors",
      "n <= 6 ? 4 : kMaxRotors")]),
+  ("attitude loop: the cascade given the quaternion loop's angles (yaw only)", [
+    ("src/sim/attitude_controller.cpp", "if (type_ == AttitudeControllerParams::Type::kQuaternion) return",
+     "if (type_ != AttitudeControllerParams::Type::kQuaternion) return")]),
   ("latency compensation: the predicted attitude from the reference at t - L only", [
     ("src/core/latency_compensation.cpp", "then.R_ib.transpose() * now.R_ib", "then.R_ib.transpose()")]),
 ]

@@ -27,11 +27,15 @@ Mat3 rotation_ib(const EulerAngles& e) {
   return R;
 }
 
+double roll_from_rotation(const Mat3& R) { return std::atan2(R(2, 1), R(2, 2)); }
+double pitch_from_rotation(const Mat3& R) { return -std::asin(std::clamp(R(2, 0), -1.0, 1.0)); }
+double yaw_from_rotation(const Mat3& R) { return std::atan2(R(1, 0), R(0, 0)); }
+
 EulerAngles euler_from_rotation(const Mat3& R) {
   EulerAngles e;
-  e.pitch_rad = -std::asin(std::clamp(R(2, 0), -1.0, 1.0));
-  e.roll_rad = std::atan2(R(2, 1), R(2, 2));
-  e.yaw_rad = std::atan2(R(1, 0), R(0, 0));
+  e.pitch_rad = pitch_from_rotation(R);
+  e.roll_rad = roll_from_rotation(R);
+  e.yaw_rad = yaw_from_rotation(R);
   return e;
 }
 

@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <complex>
+#include <limits>
 #include <sstream>
 
 #include "flatflight/core/assert.h"
@@ -105,6 +106,12 @@ Vec3 AttitudeController::quaternion_moments(const Command& cmd, const Eigen::Qua
   const Vec3 gains(k_rate_, k_rate_, k_yaw_);
   return J_.cwiseProduct(gains.cwiseProduct(rate_sp - w)) + J_alpha_ff +
          w.cross(J_.cwiseProduct(w));
+}
+
+EulerAngles AttitudeController::angles_read(const Mat3& R) const {
+  constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+  if (type_ == AttitudeControllerParams::Type::kQuaternion) return {nan, nan, yaw_from_rotation(R)};
+  return {roll_from_rotation(R), pitch_from_rotation(R), nan};
 }
 
 Vec3 AttitudeController::moments(const Command& cmd, const Eigen::Quaterniond& q,

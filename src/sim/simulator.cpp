@@ -168,7 +168,12 @@ void FlightSession::arrive() {
     attitude_tick_ = attitude_phase_ == 0 && k_ != steps_;
     if (++control_phase_ == control_div_) control_phase_ = 0;
     if (++attitude_phase_ == attitude_div_) attitude_phase_ = 0;
-    if (control_tick_ || attitude_tick_) e_ = euler_from_rotation(q_.toRotationMatrix());
+    // Every angle for the controller's turn (logged); between, only those the attitude loop
+    // reads (an atan2 per tick saved).
+    if (control_tick_)
+      e_ = euler_from_rotation(q_.toRotationMatrix());
+    else if (attitude_tick_)
+      e_ = attitude_.angles_read(q_.toRotationMatrix());
     if (control_tick_) {
       measurement_ = mocap_.read();
       return;  // the controller's turn

@@ -21,6 +21,11 @@ Mat3 rotation_z(double psi_rad);
 
 /// Inverse of rotation_ib for pitch in (-pi/2, pi/2); roll and yaw in (-pi, pi].
 EulerAngles euler_from_rotation(const Mat3& R_ib);
+/// Its angles one by one (each exactly as euler_from_rotation gives it), for a caller that
+/// needs only some: roll = atan2(R21, R22), pitch = -asin(R20), yaw = atan2(R10, R00).
+double roll_from_rotation(const Mat3& R_ib);
+double pitch_from_rotation(const Mat3& R_ib);
+double yaw_from_rotation(const Mat3& R_ib);
 
 /// Euler-angle rates from body rates, the paper's eq. (11). Precondition: cos(theta) != 0.
 Vec3 euler_rates_from_body_rates(const EulerAngles& e, const Vec3& omega_b_radps);

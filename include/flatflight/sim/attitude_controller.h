@@ -76,6 +76,10 @@ class AttitudeController {
   /// command_age_s: time since the command arrived [s].
   Vec3 moments(const Command& cmd, const Eigen::Quaterniond& q_ib, const EulerAngles& attitude,
                const Vec3& omega_b_radps, double command_age_s = 0.0) const;
+  /// The ZYX angles of R_ib that moments() reads (the cascade: roll and pitch; the quaternion
+  /// loop: the yaw), the others NaN: the loop at its rate skips the inverse trigonometry it
+  /// does not use (a NaN read by mistake would end the flight as diverged, not pass unseen).
+  EulerAngles angles_read(const Mat3& R_ib) const;
 
  private:
   Vec3 quaternion_moments(const Command& cmd, const Eigen::Quaterniond& q_ib,
