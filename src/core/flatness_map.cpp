@@ -68,8 +68,9 @@ TiltRates tilt_rates(const Vec3& u_p, const Vec3& u_p_dot, double psi, double ps
   const double c = std::cos(psi), s = std::sin(psi);
   Mat3 dRzT;  // d/dpsi of Rz(psi)^T
   dRzT << -s, c, 0.0, -c, -s, 0.0, 0.0, 0.0, 0.0;
-  const Vec3 w = rotation_z(psi).transpose() * n;
-  const Vec3 w_dot = psi_rate * (dRzT * n) + rotation_z(psi).transpose() * n_dot;
+  const Mat3 RzT = rotation_z(c, s).transpose();
+  const Vec3 w = RzT * n;
+  const Vec3 w_dot = psi_rate * (dRzT * n) + RzT * n_dot;
   const double xz2 = w.x() * w.x() + w.z() * w.z();
   TiltRates r;
   r.roll_rate_radps = -w_dot.y() / std::sqrt(xz2);

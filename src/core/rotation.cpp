@@ -9,8 +9,9 @@ double tilt_rad(double roll_rad, double pitch_rad) {
   return std::acos(std::clamp(std::cos(roll_rad) * std::cos(pitch_rad), -1.0, 1.0));
 }
 
-Mat3 rotation_z(double psi_rad) {
-  const double c = std::cos(psi_rad), s = std::sin(psi_rad);
+Mat3 rotation_z(double psi_rad) { return rotation_z(std::cos(psi_rad), std::sin(psi_rad)); }
+
+Mat3 rotation_z(double c, double s) {
   Mat3 R;
   R << c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0;
   return R;

@@ -18,6 +18,8 @@ Mat3 rotation_ib(const EulerAngles& e);
 
 /// Rz(psi): rotation about the inertial down axis.
 Mat3 rotation_z(double psi_rad);
+/// The same from cos(psi) and sin(psi) already at hand.
+Mat3 rotation_z(double cos_psi, double sin_psi);
 
 /// Inverse of rotation_ib for pitch in (-pi/2, pi/2); roll and yaw in (-pi, pi].
 EulerAngles euler_from_rotation(const Mat3& R_ib);
