@@ -19,9 +19,9 @@ MotionCapture::MotionCapture(const MotionCaptureParams& p, double dt, std::uint6
   buffer_.resize(delay_steps_ + 1);
 }
 
-void MotionCapture::push(const Vec3& p, const Vec3& v, const Eigen::Quaterniond& q) {
+void MotionCapture::push(const Vec3& p, const Vec3& v, const Eigen::Vector4d& q_wxyz) {
   if (++head_ == buffer_.size()) head_ = 0;
-  buffer_[head_] = Sample{p, v, q};
+  buffer_[head_] = Sample{p, v, q_wxyz};
   if (count_ < buffer_.size()) ++count_;
 }
 
@@ -30,7 +30,8 @@ Measurement MotionCapture::read() {
   const std::size_t back = std::min(delay_steps_, count_ == 0 ? 0 : count_ - 1);
   const Sample& s = buffer_[(head_ + buffer_.size() - back) % buffer_.size()];
   Measurement m;
-  m.attitude = euler_from_rotation(s.q.toRotationMatrix());
+  const Eigen::Quaterniond q(s.q_wxyz(0), s.q_wxyz(1), s.q_wxyz(2), s.q_wxyz(3));
+  m.attitude = euler_from_rotation(q.toRotationMatrix());
   m.x << s.p, s.v, m.attitude.yaw_rad;
   if (!p_.enabled) return m;
   for (int i = 0; i < 3; ++i) m.x(i) += p_.position_sigma_m * normal_(rng_);

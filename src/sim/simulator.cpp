@@ -162,7 +162,9 @@ void FlightSession::arrive() {
     v_ = x_.segment<3>(3);
     q_ = Eigen::Quaterniond(x_(6), x_(7), x_(8), x_(9));
     omega_ = x_.segment<3>(10);
-    mocap_.push(p_, v_, q_);
+    // From the state itself, not from q_ just stored in Eigen's order: reading those four
+    // stores back at once stalled the loop (store forwarding), 5% of a flight.
+    mocap_.push(p_, v_, x_.segment<4>(6));
     // Counters instead of k % div: a division per physics step is measurable here.
     control_tick_ = control_phase_ == 0;
     attitude_tick_ = attitude_phase_ == 0 && k_ != steps_;

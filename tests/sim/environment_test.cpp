@@ -75,9 +75,16 @@ TEST(MotionCapture, DeliversTheStateAfterTheLatency) {
   p.position_sigma_m = p.velocity_sigma_mps = p.attitude_sigma_rad = 0.0;
   p.latency_s = 0.02;
   MotionCapture m(p, 1e-3, 1);
-  for (int k = 0; k <= 100; ++k)
-    m.push(Vec3(k, 0, 0), Vec3::Zero(), Eigen::Quaterniond::Identity());
-  EXPECT_DOUBLE_EQ(m.read().x(0), 80.0);
+  // Heading 0.01 k rad at step k, the attitude given as the plant's state holds it (w, x, y, z).
+  for (int k = 0; k <= 100; ++k) {
+    const double a = 0.01 * k;
+    m.push(Vec3(k, 0, 0), Vec3::Zero(), Eigen::Vector4d(std::cos(a / 2), 0, 0, std::sin(a / 2)));
+  }
+  const Measurement got = m.read();
+  EXPECT_DOUBLE_EQ(got.x(0), 80.0);
+  EXPECT_NEAR(got.attitude.yaw_rad, 0.8, 1e-12);
+  EXPECT_NEAR(got.x(6), 0.8, 1e-12);
+  EXPECT_NEAR(got.attitude.roll_rad, 0.0, 1e-12);
 }
 
 TEST(MotionCapture, NoiseHasTheConfiguredSpread) {
@@ -86,7 +93,7 @@ TEST(MotionCapture, NoiseHasTheConfiguredSpread) {
   p.latency_s = 0.0;
   p.position_sigma_m = 0.01;
   MotionCapture m(p, 1e-3, 9);
-  m.push(Vec3::Zero(), Vec3::Zero(), Eigen::Quaterniond::Identity());
+  m.push(Vec3::Zero(), Vec3::Zero(), Eigen::Vector4d(1, 0, 0, 0));
   double sq = 0;
   const int n = 50000;
   for (int i = 0; i < n; ++i) sq += std::pow(m.read().x(1), 2);

@@ -35,8 +35,9 @@ class MotionCapture {
  public:
   /// physics_dt_s: the period at which push() is called.
   MotionCapture(const MotionCaptureParams& p, double physics_dt_s, std::uint64_t seed);
-  /// Stores the true state of this physics step (converted to a Measurement only on read).
-  void push(const Vec3& p_ned_m, const Vec3& v_ned_mps, const Eigen::Quaterniond& q_ib);
+  /// Stores the true state of this physics step (converted to a Measurement only on read);
+  /// the attitude as the plant's state holds it, q_ib as (w, x, y, z).
+  void push(const Vec3& p_ned_m, const Vec3& v_ned_mps, const Eigen::Vector4d& q_ib_wxyz);
   /// The measurement the controller sees now: the state latency_s ago, plus noise.
   Measurement read();
 
@@ -44,7 +45,7 @@ class MotionCapture {
   MotionCaptureParams p_;
   struct Sample {
     Vec3 p, v;
-    Eigen::Quaterniond q;
+    Eigen::Vector4d q_wxyz;
   };
   std::vector<Sample> buffer_;  ///< ring buffer, sized once at construction
   std::size_t head_ = 0;
