@@ -151,6 +151,8 @@ MUTATIONS = [
   ("feasibility cache: the last report given again whatever the trajectory's samples", [
     ("src/core/feasibility.cpp",
      "if (same && std::memcmp(&samples_[j], &y, sizeof y) == 0) continue;", "if (same) continue;")]),
+  ("feasibility cache: an uncached long check leaves the stored key matching", [
+    ("src/core/feasibility.cpp", "    key_.clear();  // last_ is no longer the report of the stored samples\n", "")]),
   ("plant kernel: a hexacopter stepped on four rotor slots", [
     ("include/flatflight/sim/plant_kernel.h", "n <= 4 ? 4 : n <= 6 ? 6 : kMaxRotors",
      "n <= 6 ? 4 : kMaxRotors")]),

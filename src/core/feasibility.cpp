@@ -279,6 +279,10 @@ const FeasibilityReport& FeasibilityCache::report(const Trajectory& trajectory,
                                                   const VehicleParams& v, double t0, double t1,
                                                   double dt, const PathLimits& limits) {
   const long n = sample_count(t0, t1, dt);
+  if (n >= kMaxSamples) {
+    key_.clear();  // last_ is no longer the report of the stored samples
+    return last_ = feasibility_report(trajectory, v, t0, t1, dt, limits);
+  }
   const std::vector<double> key = {v.mass_kg,
                                    v.gravity_mps2,
                                    v.max_thrust_N,

@@ -149,6 +149,11 @@ TEST(FeasibilityCache, GivesTheReportOfItsInputsAndReusesItOnlyWhenEveryInputRep
   EXPECT_FALSE(same_as_fresh(FigureEight(fast), heavy, 30.0));
   EXPECT_FALSE(same_as_fresh(FigureEight(fast), heavy, 20.0));
   EXPECT_EQ(cache.reused(), 2u);
+  // A check longer than it keeps (1500 s at 100 Hz) is computed uncached, and the next short
+  // one is not mistaken for the check before it.
+  EXPECT_TRUE(same_as_fresh(FigureEight(FigureEightParams{}), v, 1500.0));
+  EXPECT_FALSE(same_as_fresh(FigureEight(fast), heavy, 20.0));
+  EXPECT_EQ(cache.reused(), 2u);
   // check_feasible through it throws as without it.
   EXPECT_TRUE(testing::ThrowsWithMessage<InfeasibleTrajectoryError>(
       [&] { check_feasible(&cache, FigureEight(fast), v, 0.0, 30.0, 0.01); }, "tilt needs"));

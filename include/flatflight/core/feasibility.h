@@ -79,9 +79,11 @@ FeasibilityReport feasibility_report(const Trajectory& trajectory, const Vehicle
 /// trajectory's samples. The samples are compared instead of the trajectories (two trajectory
 /// objects, built from the same configuration, are not otherwise known to be equal); sampling
 /// is about a quarter of a check's cost, the flatness maps the rest. Keeps the samples (about
-/// 150 bytes each) for the next check. Not thread-safe: one per thread.
+/// 150 bytes each) for the next check, at most kMaxSamples of them (15 MB; a check of more is
+/// computed as feasibility_report does, uncached). Not thread-safe: one per thread.
 class FeasibilityCache {
  public:
+  static constexpr long kMaxSamples = 100000;  ///< a 1000 s flight checked at 100 Hz
   const FeasibilityReport& report(const Trajectory& trajectory, const VehicleParams& vehicle,
                                   double t0_s, double t1_s, double dt_s,
                                   const PathLimits& limits = {});
