@@ -70,7 +70,7 @@ void LockstepFlights::run() {
     }
     kernel::with_slot_count(rotors, [&](auto slots) { step_lanes<slots()>(c_, x, cmd, wind); });
     // Every state stored before any is read: a flight's state read right after its lanes
-    // were stored waits for the stores (a store-forwarding stall, 10% of a flight's time).
+    // were stored waits for the stores (a store-forwarding stall; measured 2% of a flight).
     for (int i = 0; i < size(); ++i) {
       if (!stepping[static_cast<std::size_t>(i)]) continue;
       FlightSession& s = *flights_[static_cast<std::size_t>(i)].session;

@@ -163,7 +163,7 @@ void FlightSession::arrive() {
     q_ = Eigen::Quaterniond(x_(6), x_(7), x_(8), x_(9));
     omega_ = x_.segment<3>(10);
     // From the state itself, not from q_ just stored in Eigen's order: reading those four
-    // stores back at once stalled the loop (store forwarding), 5% of a flight.
+    // stores back at once stalled the loop (store forwarding; measured 1% of a flight).
     mocap_.push(p_, v_, x_.segment<4>(6));
     // Counters instead of k % div: a division per physics step is measurable here.
     control_tick_ = control_phase_ == 0;
