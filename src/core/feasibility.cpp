@@ -318,16 +318,20 @@ const FeasibilityReport& FeasibilityCache::report(const Trajectory& trajectory,
   return last_;
 }
 
+namespace {
+void throw_unless_feasible(const FeasibilityReport& r) {
+  if (!r.feasible()) throw InfeasibleTrajectoryError(r.summary(), r.time_scale);
+}
+}  // namespace
+
 void check_feasible(const Trajectory& trajectory, const VehicleParams& vehicle, double t0,
                     double t1, double dt, const PathLimits& limits) {
-  const FeasibilityReport r = feasibility_report(trajectory, vehicle, t0, t1, dt, limits);
-  if (!r.feasible()) throw InfeasibleTrajectoryError(r.summary(), r.time_scale);
+  throw_unless_feasible(feasibility_report(trajectory, vehicle, t0, t1, dt, limits));
 }
 
 void check_feasible(FeasibilityCache* cache, const Trajectory& trajectory,
                     const VehicleParams& vehicle, double t0, double t1, double dt) {
   if (!cache) return check_feasible(trajectory, vehicle, t0, t1, dt);
-  const FeasibilityReport& r = cache->report(trajectory, vehicle, t0, t1, dt);
-  if (!r.feasible()) throw InfeasibleTrajectoryError(r.summary(), r.time_scale);
+  throw_unless_feasible(cache->report(trajectory, vehicle, t0, t1, dt));
 }
 }  // namespace flatflight

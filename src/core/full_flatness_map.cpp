@@ -8,24 +8,20 @@ namespace flatflight {
 
 ReferenceAttitude reference_attitude(const FlatOutput& y, double gravity_mps2) {
   ReferenceAttitude out;
-  const double psi = y.psi_rad;
-  out.cos_psi = std::cos(psi), out.sin_psi = std::sin(psi);
+  out.cos_psi = std::cos(y.psi_rad), out.sin_psi = std::sin(y.psi_rad);
   const Vec3 y_c(-out.sin_psi, out.cos_psi, 0.0);
   const Vec3 t = y.a_ned_mps2 - gravity_mps2 * Vec3::UnitZ();
   const double c = t.norm();
   out.thrust_accel_mps2 = c;
-  if (c < kFreeFallAccel_mps2) {
-    out.R_ib = rotation_z(psi);
-    out.status = MapStatus::kFreeFall;
+  auto level = [&](MapStatus status) {
+    out.R_ib = rotation_z(out.cos_psi, out.sin_psi);
+    out.status = status;
     return out;
-  }
+  };
+  if (c < kFreeFallAccel_mps2) return level(MapStatus::kFreeFall);
   const Vec3 z_b = -t / c;
   const Vec3 n = y_c.cross(z_b);
-  if (n.norm() < kMinCosRoll) {
-    out.R_ib = rotation_z(psi);
-    out.status = MapStatus::kRollSingular;
-    return out;
-  }
+  if (n.norm() < kMinCosRoll) return level(MapStatus::kRollSingular);
   const Vec3 x_b = n / n.norm();
   out.R_ib.col(0) = x_b;
   out.R_ib.col(1) = z_b.cross(x_b);
