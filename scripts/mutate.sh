@@ -153,6 +153,9 @@ MUTATIONS = [
      "if (same && std::memcmp(&samples_[j], &y, sizeof y) == 0) continue;", "if (same) continue;")]),
   ("feasibility cache: an uncached long check leaves the stored key matching", [
     ("src/core/feasibility.cpp", "    key_.clear();  // last_ is no longer the report of the stored samples\n", "")]),
+  ("reference attitude: the singular cases' level attitude with cosine and sine swapped", [
+    ("src/core/full_flatness_map.cpp", "out.R_ib = rotation_z(out.cos_psi, out.sin_psi);",
+     "out.R_ib = rotation_z(out.sin_psi, out.cos_psi);")]),
   ("plant kernel: a hexacopter stepped on four rotor slots", [
     ("include/flatflight/sim/plant_kernel.h", "n <= 4 ? 4 : n <= 6 ? 6 : kMaxRotors",
      "n <= 6 ? 4 : kMaxRotors")]),

@@ -98,11 +98,24 @@ TEST(FullFlatnessMap, SingularCasesAreFlaggedWithoutNaN) {
   const FullFeedForward f = full_feed_forward(fall, 1.0, 9.80665, kJ);
   EXPECT_EQ(f.status, MapStatus::kFreeFall);
   EXPECT_TRUE(f.omega_b_radps.allFinite() && f.torque_b_Nm.allFinite());
+  // The level attitude at the heading, every rate zero (the header's promise), and the same
+  // attitude from reference_attitude alone.
+  fall.psi_rad = 0.7;
+  const FullFeedForward fh = full_feed_forward(fall, 1.0, 9.80665, kJ);
+  EXPECT_LE((fh.R_ib - rotation_z(0.7)).norm(), 1e-15);
+  EXPECT_LE((fh.q_ib.toRotationMatrix() - rotation_z(0.7)).norm(), 1e-15);
+  EXPECT_EQ(fh.omega_b_radps.norm(), 0.0);
+  EXPECT_EQ(fh.torque_b_Nm.norm(), 0.0);
+  const ReferenceAttitude ra = reference_attitude(fall, 9.80665);
+  EXPECT_EQ(ra.status, MapStatus::kFreeFall);
+  EXPECT_LE((ra.R_ib - rotation_z(0.7)).norm(), 1e-15);
   FlatOutput side;  // thrust along east: a roll of 90 deg for a north heading
   side.a_ned_mps2 = Vec3(0, -20, 9.80665);
   const FullFeedForward s = full_feed_forward(side, 1.0, 9.80665, kJ);
   EXPECT_EQ(s.status, MapStatus::kRollSingular);
   EXPECT_TRUE(s.omega_dot_b_radps2.allFinite());
+  EXPECT_LE((s.R_ib - Mat3::Identity()).norm(), 1e-15);  // level, heading north
+  EXPECT_EQ(s.omega_b_radps.norm(), 0.0);
 }
 
 }  // namespace
