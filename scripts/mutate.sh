@@ -156,6 +156,8 @@ MUTATIONS = [
   ("reference attitude: the singular cases' level attitude with cosine and sine swapped", [
     ("src/core/full_flatness_map.cpp", "out.R_ib = rotation_z(out.cos_psi, out.sin_psi);",
      "out.R_ib = rotation_z(out.sin_psi, out.cos_psi);")]),
+  ("plant kernel: the third and fourth lanes' square roots swapped", [
+    ("include/flatflight/sim/plant_kernel.h", "lo[0], lo[1], hi[0], hi[1]", "lo[0], lo[1], hi[1], hi[0]")]),
   ("plant kernel: a hexacopter stepped on four rotor slots", [
     ("include/flatflight/sim/plant_kernel.h", "n <= 4 ? 4 : n <= 6 ? 6 : kMaxRotors",
      "n <= 6 ? 4 : kMaxRotors")]),

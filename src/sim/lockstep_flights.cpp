@@ -7,14 +7,34 @@
 namespace flatflight::sim {
 namespace {
 
-// The lanes' step over N rotor slots with everything it calls inlined into one body.
+using Lanes = kernel::Lanes<LockstepFlights::kLanes>;
+
+// The lanes' step over N rotor slots with everything it calls inlined into one body, compiled
+// twice: for any x86-64 (SSE2: a four-lane operation is two instructions) and for AVX (one).
+// AVX alone adds no fused multiply-add, and this target compiles with -ffp-contract=off: both
+// give each lane the scalar step's numbers.
 template <int N>
-__attribute__((flatten)) void step_lanes(
-    const kernel::PlantCoefficients<kernel::Lanes<LockstepFlights::kLanes>>& c,
-    kernel::Lanes<LockstepFlights::kLanes>* x, const kernel::Lanes<LockstepFlights::kLanes>* cmd,
-    const kernel::Lanes<LockstepFlights::kLanes>* wind) {
+__attribute__((flatten)) void step_lanes(const kernel::PlantCoefficients<Lanes>& c, Lanes* x,
+                                         const Lanes* cmd, const Lanes* wind) {
   kernel::step<N>(c, x, cmd, wind);
 }
+#if defined(__x86_64__) && defined(__GNUC__)
+constexpr bool kHaveAvxBuild = true;
+template <int N>
+__attribute__((flatten, target("avx"))) void step_lanes_avx(
+    const kernel::PlantCoefficients<Lanes>& c, Lanes* x, const Lanes* cmd, const Lanes* wind) {
+  step_lanes<N>(c, x, cmd, wind);  // inlined whole, compiled for AVX
+}
+bool cpu_has_avx() { return __builtin_cpu_supports("avx"); }
+#else
+constexpr bool kHaveAvxBuild = false;
+template <int N>
+void step_lanes_avx(const kernel::PlantCoefficients<Lanes>& c, Lanes* x, const Lanes* cmd,
+                    const Lanes* wind) {
+  step_lanes<N>(c, x, cmd, wind);
+}
+bool cpu_has_avx() { return false; }
+#endif
 
 }  // namespace
 
@@ -41,6 +61,7 @@ void LockstepFlights::run() {
     f.session->plant_outside_ = true;
     f.controller->reset();
   }
+  const bool avx = instructions_ == Instructions::kBest && kHaveAvxBuild && cpu_has_avx();
   T x[kPlantStateSize], cmd[kMaxRotors], wind[3];
   std::array<bool, kLanes> stepping{};
   for (;;) {
@@ -68,7 +89,12 @@ void LockstepFlights::run() {
       for (int j = 0; j < kMaxRotors; ++j) cmd[j](i) = s.speed_cmd_(j);
       for (int j = 0; j < 3; ++j) wind[j](i) = s.wind_now_(j);
     }
-    kernel::with_slot_count(rotors, [&](auto slots) { step_lanes<slots()>(c_, x, cmd, wind); });
+    kernel::with_slot_count(rotors, [&](auto slots) {
+      if (avx)
+        step_lanes_avx<slots()>(c_, x, cmd, wind);
+      else
+        step_lanes<slots()>(c_, x, cmd, wind);
+    });
     // Every state stored before any is read: a flight's state read right after its lanes
     // were stored waits for the stores (a store-forwarding stall; measured 2% of a flight).
     for (int i = 0; i < size(); ++i) {

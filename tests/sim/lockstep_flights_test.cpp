@@ -5,7 +5,8 @@
 
 #include <gtest/gtest.h>
 
-#include <utility>
+#include <string>
+#include <vector>
 
 #include "flatflight/io/config.h"
 
@@ -17,17 +18,24 @@ struct Flight {
   io::Config config;
   io::StartedFlight started;
   explicit Flight(const std::vector<std::string>& overrides)
-      : config(io::parse_config("", overrides)), started(io::start_flight(config)) {}
+      : config(io::parse_config("", overrides)) {}
   FlightResult alone() const { return io::fly(config); }
 };
 
-// Both flights flown side by side in one lockstep; their results.
-std::pair<FlightResult, FlightResult> fly_in_lockstep(Flight& a, Flight& b) {
-  LockstepFlights lockstep;
-  lockstep.add(*a.started.session, *a.started.controller);
-  lockstep.add(*b.started.session, *b.started.controller);
+// The flights flown side by side in one lockstep with the given build of the lanes' step;
+// their results. The flights are started afresh, so one list can be flown more than once.
+std::vector<FlightResult> fly_in_lockstep(
+    std::vector<Flight>& flights,
+    LockstepFlights::Instructions instructions = LockstepFlights::Instructions::kBest) {
+  LockstepFlights lockstep(instructions);
+  for (Flight& f : flights) {
+    f.started = io::start_flight(f.config);
+    lockstep.add(*f.started.session, *f.started.controller);
+  }
   lockstep.run();
-  return {a.started.session->finish(), b.started.session->finish()};
+  std::vector<FlightResult> out;
+  for (Flight& f : flights) out.push_back(f.started.session->finish());
+  return out;
 }
 
 void expect_same_flight(const FlightResult& a, const FlightResult& b) {
@@ -50,31 +58,48 @@ void expect_same_flight(const FlightResult& a, const FlightResult& b) {
 }
 
 TEST(LockstepFlights, EachFlightGetsWhatItGetsFlownAlone) {
-  // Different vehicles (a hexacopter and a quadrotor racer), scenarios (noise, wind, drag or
-  // none), controllers and lengths, side by side.
-  Flight a({"simulation.seed=3", "environment.wind.enabled=true",
-            "environment.wind.mean_ned_mps=[2, -1, 0]", "environment.wind.gust_sigma_mps=0.5"});
-  Flight b({"vehicle.preset=racer_5in", "scenario=ideal", "controller.type=se3",
-            "simulation.duration_s=7.5"});
-  ASSERT_LT(LockstepFlights::kLanes, 3);  // two flights fill the lanes (or more than fill)
-  const auto [ra, rb] = fly_in_lockstep(a, b);
-  EXPECT_FALSE(ra.diverged);
-  EXPECT_EQ(rb.summary.flown_s, 7.5);
-  expect_same_flight(ra, a.alone());
-  expect_same_flight(rb, b.alone());
-  EXPECT_NE(ra.summary.rms_error_m.norm3d, rb.summary.rms_error_m.norm3d);
+  // As many flights as lanes, all different: vehicles with 6, 4 and 8 rotors (the lanes step
+  // the most slots of any), scenarios (noise, wind, drag or none), controllers and lengths.
+  std::vector<Flight> flights;
+  flights.emplace_back(std::vector<std::string>{
+      "simulation.seed=3", "environment.wind.enabled=true",
+      "environment.wind.mean_ned_mps=[2, -1, 0]", "environment.wind.gust_sigma_mps=0.5"});
+  flights.emplace_back(std::vector<std::string>{"vehicle.preset=racer_5in", "scenario=ideal",
+                                                "controller.type=se3",
+                                                "simulation.duration_s=7.5"});
+  flights.emplace_back(std::vector<std::string>{"vehicle.airframe=octo_x", "controller.type=pid",
+                                                "simulation.seed=9"});
+  flights.emplace_back(std::vector<std::string>{"simulation.seed=4", "simulation.duration_s=12"});
+  ASSERT_EQ(static_cast<int>(flights.size()), LockstepFlights::kLanes);  // every lane its own
+  for (auto instructions :
+       {LockstepFlights::Instructions::kBest, LockstepFlights::Instructions::kPortable}) {
+    const std::vector<FlightResult> r = fly_in_lockstep(flights, instructions);
+    EXPECT_FALSE(r[0].diverged);
+    EXPECT_EQ(r[1].summary.flown_s, 7.5);
+    EXPECT_EQ(r[3].summary.flown_s, 12.0);
+    for (std::size_t i = 0; i < flights.size(); ++i) {
+      SCOPED_TRACE("flight " + std::to_string(i));
+      expect_same_flight(r[i], flights[i].alone());
+    }
+    EXPECT_NE(r[0].summary.rms_error_m.norm3d, r[3].summary.rms_error_m.norm3d);
+  }
 }
 
 TEST(LockstepFlights, AFlightThatDivergesLeavesItsNeighbourUntouched) {
-  // small_angle cannot follow the rotating heading and diverges early; the flight beside it
-  // flies on to its end with the very numbers it gets alone.
-  Flight bad({"controller.type=small_angle"});
-  Flight good({"simulation.seed=5"});
-  const auto [rbad, rgood] = fly_in_lockstep(bad, good);
-  ASSERT_TRUE(rbad.diverged);
-  EXPECT_LT(rbad.summary.flown_s, 29.0);
-  expect_same_flight(rbad, bad.alone());
-  expect_same_flight(rgood, good.alone());
+  // small_angle cannot follow the rotating heading and diverges early; the flights beside it
+  // fly on to their end with the very numbers they get alone (three flights: one lane spare).
+  std::vector<Flight> flights;
+  flights.emplace_back(std::vector<std::string>{"controller.type=small_angle"});
+  flights.emplace_back(std::vector<std::string>{"simulation.seed=5"});
+  flights.emplace_back(std::vector<std::string>{"vehicle.preset=hummingbird", "simulation.seed=6"});
+  ASSERT_LT(static_cast<int>(flights.size()), LockstepFlights::kLanes);
+  const std::vector<FlightResult> r = fly_in_lockstep(flights);
+  ASSERT_TRUE(r[0].diverged);
+  EXPECT_LT(r[0].summary.flown_s, 29.0);
+  for (std::size_t i = 0; i < flights.size(); ++i) {
+    SCOPED_TRACE("flight " + std::to_string(i));
+    expect_same_flight(r[i], flights[i].alone());
+  }
 }
 
 }  // namespace

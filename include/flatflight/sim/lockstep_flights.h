@@ -1,12 +1,12 @@
 #pragma once
 // Several flights flown on one thread in lockstep: at every physics step the plants of all of
 // them advance together, flight i in lane i of one kernel::step over element-wise arrays
-// (plant_kernel.h). The lanes share the step's instructions (one SSE2 instruction for two
+// (plant_kernel.h). The lanes share the step's instructions (one AVX instruction for four
 // flights) and, since one flight's RK4 stages are a chain of dependent operations, hide each
-// other's latency: a physics step costs about half as much per flight (README, "Robustness
-// campaigns"). Everything else (controllers, attitude loops, mixers, sensors) stays per
-// flight, and each flight gets the very numbers Simulator::run gives it, bit for bit
-// (tests/sim/lockstep_flights_test.cpp): a lane computes exactly what the scalar step does.
+// other's latency (README, "Robustness campaigns"). Everything else (controllers, attitude loops,
+// mixers, sensors) stays per flight, and each flight gets the very numbers Simulator::run gives it,
+// bit for bit (tests/sim/lockstep_flights_test.cpp): a lane computes exactly what the scalar step
+// does.
 
 #include <array>
 #include <vector>
@@ -19,8 +19,16 @@ namespace flatflight::sim {
 
 class LockstepFlights {
  public:
-  /// Flights per batch: two measured fastest here (four: 4% slower per flight).
-  static constexpr int kLanes = 2;
+  /// Flights per batch. Four with AVX measured fastest here: 13% less time per campaign
+  /// flight than two lanes of SSE2; eight (AVX or AVX-512) 4-6% slower than four. Without AVX
+  /// four cost what two do.
+  static constexpr int kLanes = 4;
+  /// Which build of the lanes' step runs: the best the processor has (AVX where it has it), or
+  /// the SSE2 one every x86-64 runs. Both give the same numbers (tests).
+  enum class Instructions { kBest, kPortable };
+
+  explicit LockstepFlights(Instructions instructions = Instructions::kBest)
+      : instructions_(instructions) {}
 
   /// Adds a flight: a session just made (not yet stepped) and its controller, both outliving
   /// run(). At most kLanes flights.
@@ -37,6 +45,7 @@ class LockstepFlights {
     PositionController* controller;
   };
   void load_lane(int lane, const Flight& f);
+  Instructions instructions_;
   std::vector<Flight> flights_;
   kernel::PlantCoefficients<T> c_;
 };

@@ -82,6 +82,13 @@ Lanes<K> sqrt_of(const Lanes<K>& x) {
   // One SSE2 square root for two lanes: IEEE square roots are correctly rounded, so each lane
   // gets exactly std::sqrt's value (measured: the step 10% faster than two scalar roots).
   if constexpr (K == 2) return {_mm_sqrt_pd(x.v)};
+  if constexpr (K == 4) {
+    // Two halves of two lanes: SSE2 is in every x86-64 build, and an AVX build turns the
+    // halves' moves into register extracts.
+    const __m128d lo = _mm_sqrt_pd(__m128d{x.v[0], x.v[1]});
+    const __m128d hi = _mm_sqrt_pd(__m128d{x.v[2], x.v[3]});
+    return {typename VectorOf<4>::type{lo[0], lo[1], hi[0], hi[1]}};
+  }
 #endif
   Lanes<K> r;
   for (int i = 0; i < K; ++i) r.v[i] = std::sqrt(x.v[i]);
