@@ -156,6 +156,11 @@ MUTATIONS = [
   ("reference attitude: the singular cases' level attitude with cosine and sine swapped", [
     ("src/core/full_flatness_map.cpp", "out.R_ib = rotation_z(out.cos_psi, out.sin_psi);",
      "out.R_ib = rotation_z(out.sin_psi, out.cos_psi);")]),
+  ("tracking controller: the feed-forward's pitch rate dropped on a regular reference", [
+    ("src/core/tracking_controller.cpp", "thrust_attitude_status(u_r, y_ff.psi_rad) == MapStatus::kOk",
+     "thrust_attitude_status(u_r, y_ff.psi_rad) != MapStatus::kOk")]),
+  ("inverse map: the status-only test without the roll singularity", [
+    ("src/core/flatness_map.cpp", "if (d.cos_roll < kMinCosRoll) d.status", "if (false) d.status")]),
   ("plant kernel: the third and fourth lanes' square roots swapped", [
     ("include/flatflight/sim/plant_kernel.h", "lo[0], lo[1], hi[0], hi[1]", "lo[0], lo[1], hi[1], hi[0]")]),
   ("plant kernel: a hexacopter stepped on four rotor slots", [

@@ -36,29 +36,41 @@ Vec3 thrust_acceleration(double thrust_N, double roll, double pitch, double psi,
 }
 
 namespace {
-// w = -Rz(psi)^T u_p / ||u_p||.
-Vec3 tilt_direction(const Vec3& u_p, double psi, double norm) {
-  return -(rotation_z(psi).transpose() * u_p) / norm;
+// The map's regularity tests (eqs. 18-22): |u_p|, then w = -Rz(psi)^T u_p / |u_p| and the
+// cosine of the roll, hypot(w_x, w_z). Fills what it computed before the status is known.
+struct TiltDirection {
+  double norm = 0.0;
+  Vec3 w = Vec3::Zero();
+  double cos_roll = 0.0;
+  MapStatus status = MapStatus::kOk;
+};
+TiltDirection tilt_direction(const Vec3& u_p, double psi) {
+  TiltDirection d;
+  d.norm = u_p.norm();
+  if (!(d.norm >= kFreeFallAccel_mps2)) {
+    d.status = MapStatus::kFreeFall;
+    return d;
+  }
+  d.w = -(rotation_z(psi).transpose() * u_p) / d.norm;
+  d.cos_roll = std::hypot(d.w.x(), d.w.z());
+  if (d.cos_roll < kMinCosRoll) d.status = MapStatus::kRollSingular;
+  return d;
 }
 }  // namespace
 
 ThrustAttitude thrust_attitude_from_acceleration(const Vec3& u_p, double psi, double mass) {
   ThrustAttitude out;
-  const double norm = u_p.norm();
-  out.thrust_N = mass * norm;
-  if (!(norm >= kFreeFallAccel_mps2)) {
-    out.status = MapStatus::kFreeFall;
-    return out;
-  }
-  const Vec3 w = tilt_direction(u_p, psi, norm);
-  const double cos_roll = std::hypot(w.x(), w.z());
-  if (cos_roll < kMinCosRoll) {
-    out.status = MapStatus::kRollSingular;
-    return out;
-  }
-  out.roll_rad = std::atan2(-w.y(), cos_roll);
-  out.pitch_rad = std::atan2(w.x(), w.z());
+  const TiltDirection d = tilt_direction(u_p, psi);
+  out.thrust_N = mass * d.norm;
+  out.status = d.status;
+  if (d.status != MapStatus::kOk) return out;
+  out.roll_rad = std::atan2(-d.w.y(), d.cos_roll);
+  out.pitch_rad = std::atan2(d.w.x(), d.w.z());
   return out;
+}
+
+MapStatus thrust_attitude_status(const Vec3& u_p, double psi) {
+  return tilt_direction(u_p, psi).status;
 }
 
 TiltRates tilt_rates(const Vec3& u_p, const Vec3& u_p_dot, double psi, double psi_rate) {

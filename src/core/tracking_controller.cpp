@@ -174,10 +174,8 @@ ControlOutput TrackingController::run(double t_s, const ControlState& x,
       y_ff.a_ned_mps2.z() = trajectory_.sample(t_s + params_.thrust_lead_s).a_ned_mps2.z();
     y_ff = with_drag(t_s + params_.tilt_lead_s, y_ff);
     out.u_ref = reference_input(y_ff, g);
-    const ThrustAttitude ref_att =
-        thrust_attitude_from_acceleration(out.u_ref.head<3>(), y_ff.psi_rad, vehicle_.mass_kg);
     const Vec3 u_r = out.u_ref.head<3>();
-    if (ref_att.status == MapStatus::kOk) {
+    if (thrust_attitude_status(u_r, y_ff.psi_rad) == MapStatus::kOk) {
       ff_pitch_rate =
           tilt_rates(u_r, y_ff.j_ned_mps3, y_ff.psi_rad, y_ff.psi_rate_radps).pitch_rate_radps;
     } else {

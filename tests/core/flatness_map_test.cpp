@@ -1,6 +1,7 @@
 #include "flatflight/core/flatness_map.h"
 
 #include <random>
+#include <vector>
 
 #include "flatflight/core/control_model.h"
 #include "flatflight/core/rotation.h"
@@ -61,6 +62,35 @@ TEST(InverseMap, SingularCasesAreReportedNotNaN) {
   const ThrustAttitude nan = thrust_attitude_from_acceleration(Vec3(std::nan(""), 0, 0), 0, kMass);
   EXPECT_EQ(nan.status, MapStatus::kFreeFall);
   EXPECT_NE(std::string(to_string(MapStatus::kFreeFall)).find("free fall"), std::string::npos);
+}
+
+TEST(InverseMap, StatusAloneIsTheMapsStatus) {
+  // Regular, free fall (by a hair either side of the threshold), roll 90 deg and just off it,
+  // NaN: the status-only test agrees with the whole map's, whatever the heading.
+  const double e = kMinCosRoll * 5.0;
+  const std::vector<Vec3> cases = {Vec3(1.0, -2.0, -kG),
+                                   Vec3::Zero(),
+                                   Vec3(0.9 * kFreeFallAccel_mps2, 0.0, 0.0),
+                                   Vec3(0.0, 0.0, -1.1 * kFreeFallAccel_mps2),
+                                   Vec3(0.0, 5.0, 0.0),
+                                   Vec3(e, 5.0, 0.0),
+                                   Vec3(0.0, 5.0, 0.2 * kMinCosRoll),
+                                   Vec3(std::nan(""), 0.0, -kG),
+                                   Vec3(3.0, 0.0, 1.0)};
+  int singular = 0, regular = 0;
+  for (const Vec3& u : cases) {
+    for (double psi : {0.0, 0.7, -2.5, kPi / 2}) {
+      const MapStatus whole = thrust_attitude_from_acceleration(u, psi, kMass).status;
+      EXPECT_EQ(thrust_attitude_status(u, psi), whole) << u.transpose() << " psi " << psi;
+      (whole == MapStatus::kOk ? regular : singular)++;
+    }
+  }
+  EXPECT_GT(regular, 0);
+  EXPECT_GT(singular, 0);
+  EXPECT_EQ(thrust_attitude_status(Vec3(0.0, 5.0, 0.0), 0.0), MapStatus::kRollSingular);
+  EXPECT_EQ(thrust_attitude_status(Vec3(5.0, 0.0, 0.0), kPi / 2), MapStatus::kRollSingular);
+  EXPECT_EQ(thrust_attitude_status(Vec3(5.0, 0.0, 0.0), 0.0), MapStatus::kOk);  // pitch 90 deg
+  EXPECT_EQ(thrust_attitude_status(Vec3::Zero(), 0.0), MapStatus::kFreeFall);
 }
 
 FigureEight paper_path(HeadingProfile::Mode mode) {

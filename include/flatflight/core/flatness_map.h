@@ -8,7 +8,8 @@
 //                    w = -Rz(psi)^T u_p / ||u_p|| = Ry(theta) Rx(phi) e3
 //                      = (sin(theta) cos(phi), -sin(phi), cos(theta) cos(phi))
 //                    phi = asin(-w2), theta = atan2(w1, w3)              eqs. (19)-(22), derived
-//                                                                        from eq. (5), docs/paper.md erratum 3
+//                                                                        from eq. (5),
+//                                                                        docs/paper.md erratum 3
 //   yaw rate         r = psi' cos(theta) cos(phi) - theta' sin(phi)      eq. (23)
 //                    with theta' from the derivative of u_p (the jerk).
 //
@@ -58,6 +59,10 @@ struct ThrustAttitude {
 /// f_p^-1: thrust, roll and pitch from u_p [m/s^2, NED] at heading psi [rad], eqs. (18)-(22).
 ThrustAttitude thrust_attitude_from_acceleration(const Vec3& u_p_mps2, double psi_rad,
                                                  double mass_kg);
+/// The status thrust_attitude_from_acceleration(u_p, psi, m) gives, for any mass, without its
+/// angles: the same tests on the same numbers (no atan2), for a caller that needs only whether
+/// the map is regular.
+MapStatus thrust_attitude_status(const Vec3& u_p_mps2, double psi_rad);
 
 /// Roll and pitch rates [rad/s] of the inverse map, from u_p, its time derivative u_p'
 /// [m/s^3] and the heading and heading rate. Precondition: status of the same inputs is kOk.
