@@ -156,6 +156,10 @@ MUTATIONS = [
   ("reference attitude: the singular cases' level attitude with cosine and sine swapped", [
     ("src/core/full_flatness_map.cpp", "out.R_ib = rotation_z(out.cos_psi, out.sin_psi);",
      "out.R_ib = rotation_z(out.sin_psi, out.cos_psi);")]),
+  ("LQR cache: R's weights left out of the key", [
+    ("src/core/tracking_controller.cpp", "  key.insert(key.end(), r.data(), r.data() + r.size());\n", "")]),
+  ("LQR cache: a refused design's key stored", [
+    ("src/core/tracking_controller.cpp", "  if (reused_) return result_;\n", "  if (reused_) return result_;\n  key_ = key;\n")]),
   ("tracking controller: the feed-forward's pitch rate dropped on a regular reference", [
     ("src/core/tracking_controller.cpp", "thrust_attitude_status(u_r, y_ff.psi_rad) == MapStatus::kOk",
      "thrust_attitude_status(u_r, y_ff.psi_rad) != MapStatus::kOk")]),

@@ -63,7 +63,7 @@ struct PreparedJob {
 };
 
 PreparedJob prepare_job(const CampaignSpec& spec, const io::ConfigTemplate& base, std::size_t job,
-                        FeasibilityCache& feasibility) {
+                        io::FlightCaches& caches) {
   const std::size_t nc = spec.controllers.size();
   PreparedJob p;
   FlightRecord& r = p.record;
@@ -78,7 +78,7 @@ PreparedJob prepare_job(const CampaignSpec& spec, const io::ConfigTemplate& base
     return p;
   }
   try {
-    p.flight = io::start_flight(f.config, {}, &feasibility);
+    p.flight = io::start_flight(f.config, {}, &caches);
     p.flight.session->set_logging(false);
   } catch (const InfeasibleTrajectoryError& e) {
     r.status = FlightRecord::Status::kInfeasible;
@@ -105,14 +105,14 @@ FlightRecord finish_job(PreparedJob& p) {
 }
 
 // Jobs [first, first + count) on the calling thread, up to LockstepFlights::kLanes at once.
-// The thread's feasibility cache: its flights mostly check one trajectory for one vehicle.
+// The thread's caches: its flights mostly check one trajectory and design one LQR.
 void fly_group(const CampaignSpec& spec, const io::ConfigTemplate& base, std::size_t first,
-               std::size_t count, FlightRecord* out, FeasibilityCache& feasibility) {
+               std::size_t count, FlightRecord* out, io::FlightCaches& caches) {
   std::vector<PreparedJob> jobs;
   jobs.reserve(count);
   sim::LockstepFlights lockstep;
   for (std::size_t j = 0; j < count; ++j) {
-    jobs.push_back(prepare_job(spec, base, first + j, feasibility));
+    jobs.push_back(prepare_job(spec, base, first + j, caches));
     const io::StartedFlight& f = jobs.back().flight;
     if (f.session) lockstep.add(*f.session, *f.controller);
   }
@@ -128,8 +128,8 @@ FlightRecord run_job(const CampaignSpec& spec, std::size_t job) {
 
 FlightRecord run_job(const CampaignSpec& spec, const io::ConfigTemplate& base, std::size_t job) {
   FlightRecord r;
-  FeasibilityCache feasibility;
-  fly_group(spec, base, job, 1, &r, feasibility);
+  io::FlightCaches caches;
+  fly_group(spec, base, job, 1, &r, caches);
   return r;
 }
 
@@ -149,12 +149,12 @@ std::vector<FlightRecord> run_jobs(const CampaignSpec& spec, std::size_t first, 
   const auto worker = [&] {
     // Each thread parses the base once (yaml-cpp's trees are not shared between threads).
     std::optional<io::ConfigTemplate> base;
-    FeasibilityCache feasibility;
+    io::FlightCaches caches;
     for (std::size_t i; (i = next.fetch_add(group)) < n;) {
       const std::size_t count = std::min(group, n - i);
       try {
         if (!base) base.emplace(spec.base_yaml, io::ConfigDefaults{}, spec.name);
-        fly_group(spec, *base, first + i, count, &out[i], feasibility);
+        fly_group(spec, *base, first + i, count, &out[i], caches);
       } catch (...) {
         std::lock_guard<std::mutex> lock(error_mutex);
         if (!error) error = std::current_exception();

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "flatflight/core/command_limits.h"
 #include "flatflight/core/control_model.h"
@@ -29,12 +30,25 @@ LqrResult design_tracking_lqr(const ControllerParams& p) {
   return linear_quadratic_regulator(m.A_bar, m.B_bar, lqr_state_weight(p), lqr_input_weight(p));
 }
 
+const LqrResult& TrackingLqrCache::design(const ControllerParams& p) {
+  const Eigen::VectorXd q = lqr_state_weight(p).diagonal(), r = lqr_input_weight(p).diagonal();
+  std::vector<double> key(q.data(), q.data() + q.size());
+  key.insert(key.end(), r.data(), r.data() + r.size());
+  // Bit for bit (-0 is not 0); a NaN weight is refused by the design, so never stored.
+  reused_ = key.size() == key_.size() &&
+            std::memcmp(key.data(), key_.data(), key.size() * sizeof(double)) == 0;
+  if (reused_) return result_;
+  result_ = design_tracking_lqr(p);  // a throw leaves the stored key and design as they were
+  key_ = std::move(key);
+  return result_;
+}
+
 TrackingController::TrackingController(const VehicleParams& vehicle, const ControllerParams& params,
-                                       const Trajectory& trajectory)
+                                       const Trajectory& trajectory, TrackingLqrCache* lqr)
     : vehicle_(vehicle), params_(params), trajectory_(trajectory) {
   vehicle_.check();
   params_.check();
-  design_ = design_tracking_lqr(params_);
+  design_ = lqr ? lqr->design(params_) : design_tracking_lqr(params_);
   K1_ = design_.K.leftCols(7);
   K2_ = design_.K.rightCols(4);
   integral_limit_ << params_.integrator_limit_position, params_.integrator_limit_heading;

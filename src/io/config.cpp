@@ -902,7 +902,8 @@ std::unique_ptr<Trajectory> make_trajectory(const TrajectoryConfig& c) {
 }
 
 namespace {
-std::unique_ptr<PositionController> make_bare_controller(const Config& c, const Trajectory& t) {
+std::unique_ptr<PositionController> make_bare_controller(const Config& c, const Trajectory& t,
+                                                         TrackingLqrCache* lqr) {
   const VehicleParams believed = c.vehicle.controller_view(c.scenario.mismatch);
   switch (c.controller.type) {
     case ControllerType::kPid:
@@ -915,12 +916,13 @@ std::unique_ptr<PositionController> make_bare_controller(const Config& c, const 
     case ControllerType::kSmallAngle:
       break;
   }
-  return std::make_unique<TrackingController>(believed, c.controller.lqr, t);
+  return std::make_unique<TrackingController>(believed, c.controller.lqr, t, lqr);
 }
 }  // namespace
 
-std::unique_ptr<PositionController> make_controller(const Config& c, const Trajectory& t) {
-  auto bare = make_bare_controller(c, t);
+std::unique_ptr<PositionController> make_controller(const Config& c, const Trajectory& t,
+                                                    TrackingLqrCache* lqr) {
+  auto bare = make_bare_controller(c, t, lqr);
   if (c.controller.latency_compensation_s == 0.0) return bare;
   return std::make_unique<LatencyCompensatedController>(
       std::move(bare), t, c.controller.latency_compensation_s, c.vehicle.body.gravity_mps2);
@@ -963,13 +965,14 @@ std::string slower_trajectory(const TrajectoryConfig& c, double k) {
 }
 
 StartedFlight start_flight(const Config& c, const std::function<void()>& poll,
-                           FeasibilityCache* feasibility) {
+                           FlightCaches* caches) {
   StartedFlight f;
   f.trajectory = make_trajectory(c.trajectory);
-  f.controller = make_controller(c, *f.trajectory);
+  f.controller = make_controller(c, *f.trajectory, caches ? &caches->lqr : nullptr);
   const sim::Simulator simulator(c.vehicle, c.scenario, c.simulation);
   try {
-    f.session = std::make_unique<sim::FlightSession>(simulator, *f.trajectory, poll, feasibility);
+    f.session = std::make_unique<sim::FlightSession>(simulator, *f.trajectory, poll,
+                                                     caches ? &caches->feasibility : nullptr);
   } catch (const InfeasibleTrajectoryError& e) {
     throw_with_fix(e, c.trajectory);
   }

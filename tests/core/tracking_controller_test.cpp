@@ -1,6 +1,7 @@
 #include "flatflight/core/tracking_controller.h"
 
 #include <atomic>
+#include <cmath>
 #include <cstdlib>
 #include <new>
 #include <random>
@@ -331,6 +332,46 @@ TEST(TrackingController, BadParametersAreRejected) {
   p.r_yaw_rate = 0.0;
   EXPECT_TRUE(testing::ThrowsWithMessage<ConfigError>(
       [&] { TrackingController(VehicleParams{}, p, traj); }, "r_yaw_rate"));
+}
+
+TEST(TrackingLqrCache, GivesTheDesignAgainOnlyForTheSameWeights) {
+  TrackingLqrCache cache;
+  const ControllerParams p;
+  const LqrResult fresh = design_tracking_lqr(p);
+  EXPECT_EQ(cache.design(p).K, fresh.K);
+  EXPECT_FALSE(cache.reused());
+  EXPECT_EQ(cache.design(p).K, fresh.K);
+  EXPECT_TRUE(cache.reused());
+  // What the design does not read leaves it reused.
+  ControllerParams limits = p;
+  limits.integrator_limit_position *= 3.0;
+  limits.tilt_lead_s = 0.1;
+  EXPECT_EQ(cache.design(limits).K, fresh.K);
+  EXPECT_TRUE(cache.reused());
+  // One weight one ulp away, in Q and in R: designed again.
+  ControllerParams q = p;
+  q.q_position_integral.z() = std::nextafter(q.q_position_integral.z(), 100.0);
+  const LqrResult other = design_tracking_lqr(q);
+  EXPECT_EQ(cache.design(q).K, other.K);
+  EXPECT_FALSE(cache.reused());
+  ControllerParams r = q;
+  r.r_yaw_rate = 4.0;
+  EXPECT_EQ(cache.design(r).K, design_tracking_lqr(r).K);
+  EXPECT_FALSE(cache.reused());
+  EXPECT_NE(design_tracking_lqr(r).K, other.K);
+  // A refused design throws as design_tracking_lqr does; the stored one stays.
+  ControllerParams bad = r;
+  bad.r_acceleration.x() = 0.0;
+  EXPECT_THROW(cache.design(bad), LqrError);
+  EXPECT_FALSE(cache.reused());
+  EXPECT_THROW(cache.design(bad), LqrError);  // never stored
+  EXPECT_EQ(cache.design(r).K, design_tracking_lqr(r).K);
+  EXPECT_TRUE(cache.reused());
+  // A controller built through the cache flies the cached gain.
+  const FigureEight traj = rotating_eight();
+  const TrackingController c(VehicleParams{}, r, traj, &cache);
+  EXPECT_TRUE(cache.reused());
+  EXPECT_EQ(c.design().K, design_tracking_lqr(r).K);
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 // the controller's) holds the heading, so the LQR's heading channel goes unused.
 
 #include <Eigen/Core>
+#include <vector>
 
 #include "flatflight/core/controller_params.h"
 #include "flatflight/core/lqr.h"
@@ -26,12 +27,28 @@ Eigen::MatrixXd lqr_input_weight(const ControllerParams& p);
 /// Designs the 11-state LQR of eqs. (32)-(35) for the paper's model. Throws LqrError.
 LqrResult design_tracking_lqr(const ControllerParams& p);
 
+/// The last design_tracking_lqr result, given again while the weights (the diagonals of Q_z and
+/// R) stay the same bit for bit: the design depends on nothing else, and a campaign's flights
+/// vary the vehicle, not the weights. One per thread (not synchronised).
+class TrackingLqrCache {
+ public:
+  /// design_tracking_lqr(p), computed or reused. Throws LqrError as it does.
+  const LqrResult& design(const ControllerParams& p);
+  /// Whether the last design() reused the stored result.
+  bool reused() const { return reused_; }
+
+ private:
+  std::vector<double> key_;
+  LqrResult result_;
+  bool reused_ = false;
+};
+
 class TrackingController final : public PositionController {
  public:
-  /// Validates the parameters (ConfigError) and designs the gain (LqrError). The trajectory
-  /// must outlive the controller.
+  /// Validates the parameters (ConfigError) and designs the gain (LqrError), through `lqr` when
+  /// given. The trajectory must outlive the controller.
   TrackingController(const VehicleParams& vehicle, const ControllerParams& params,
-                     const Trajectory& trajectory);
+                     const Trajectory& trajectory, TrackingLqrCache* lqr = nullptr);
 
   /// In rates mode without the measured attitude, the body-rate setpoint is the feed-forward
   /// alone (no attitude feedback): use step_with_attitude there.

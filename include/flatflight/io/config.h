@@ -12,8 +12,10 @@
 
 #include "flatflight/core/controller_params.h"
 #include "flatflight/core/errors.h"
+#include "flatflight/core/feasibility.h"
 #include "flatflight/core/pid_controller.h"
 #include "flatflight/core/position_controller.h"
+#include "flatflight/core/tracking_controller.h"
 #include "flatflight/core/trajectories.h"
 #include "flatflight/offboard/offboard_params.h"
 #include "flatflight/planning/min_snap_trajectory.h"
@@ -135,8 +137,10 @@ Config load_config(const std::vector<std::string>& paths, const std::vector<std:
 std::unique_ptr<Trajectory> make_trajectory(const TrajectoryConfig& c);
 
 /// Builds the configured controller for the trajectory (which must outlive it), with the
-/// vehicle as the controller believes it (scenario mismatch applied).
-std::unique_ptr<PositionController> make_controller(const Config& c, const Trajectory& trajectory);
+/// vehicle as the controller believes it (scenario mismatch applied); an LQR design through
+/// `lqr` when given.
+std::unique_ptr<PositionController> make_controller(const Config& c, const Trajectory& trajectory,
+                                                    TrackingLqrCache* lqr = nullptr);
 
 /// Flies the configured controller along the configured trajectory in the configured
 /// scenario (the one flight that `flatflight fly`, the Python module and the tests make).
@@ -155,9 +159,16 @@ struct StartedFlight {
   std::unique_ptr<PositionController> controller;
   std::unique_ptr<sim::FlightSession> session;
 };
-/// `feasibility`: a cache for the pre-flight check (a campaign's thread keeps one), or none.
+/// What a thread starting many flights keeps from one to the next (a campaign's threads): the
+/// pre-flight check's report and the LQR design. Each is given again only for inputs equal bit
+/// for bit, so passing them never changes a flight.
+struct FlightCaches {
+  FeasibilityCache feasibility;
+  TrackingLqrCache lqr;
+};
+/// `caches`: kept by the caller across flights, or none.
 StartedFlight start_flight(const Config& c, const std::function<void()>& poll = {},
-                           FeasibilityCache* feasibility = nullptr);
+                           FlightCaches* caches = nullptr);
 
 /// `poll` and `keep_log` as in sim::Simulator::run. An infeasible trajectory's error names the
 /// fix in the configuration's own keys (slower_trajectory).
