@@ -8,7 +8,7 @@
 //                    w = -Rz(psi)^T u_p / ||u_p|| = Ry(theta) Rx(phi) e3
 //                      = (sin(theta) cos(phi), -sin(phi), cos(theta) cos(phi))
 //                    phi = asin(-w2), theta = atan2(w1, w3)              eqs. (19)-(22), derived
-//                                                                        from eq. (5),
+//                                                                        from eq. (5):
 //                                                                        docs/paper.md erratum 3
 //   yaw rate         r = psi' cos(theta) cos(phi) - theta' sin(phi)      eq. (23)
 //                    with theta' from the derivative of u_p (the jerk).
