@@ -19,22 +19,18 @@ __attribute__((flatten)) void step_lanes(const kernel::PlantCoefficients<Lanes>&
   kernel::step<N>(c, x, cmd, wind);
 }
 #if defined(__x86_64__) && defined(__GNUC__)
-constexpr bool kHaveAvxBuild = true;
+#define FLATFLIGHT_TARGET_AVX __attribute__((target("avx")))
+bool cpu_has_avx() { return __builtin_cpu_supports("avx"); }
+#else
+#define FLATFLIGHT_TARGET_AVX
+bool cpu_has_avx() { return false; }  // the portable build only
+#endif
 template <int N>
-__attribute__((flatten, target("avx"))) void step_lanes_avx(
+__attribute__((flatten)) FLATFLIGHT_TARGET_AVX void step_lanes_avx(
     const kernel::PlantCoefficients<Lanes>& c, Lanes* x, const Lanes* cmd, const Lanes* wind) {
   step_lanes<N>(c, x, cmd, wind);  // inlined whole, compiled for AVX
 }
-bool cpu_has_avx() { return __builtin_cpu_supports("avx"); }
-#else
-constexpr bool kHaveAvxBuild = false;
-template <int N>
-void step_lanes_avx(const kernel::PlantCoefficients<Lanes>& c, Lanes* x, const Lanes* cmd,
-                    const Lanes* wind) {
-  step_lanes<N>(c, x, cmd, wind);
-}
-bool cpu_has_avx() { return false; }
-#endif
+#undef FLATFLIGHT_TARGET_AVX
 
 }  // namespace
 
@@ -61,7 +57,7 @@ void LockstepFlights::run() {
     f.session->plant_outside_ = true;
     f.controller->reset();
   }
-  const bool avx = instructions_ == Instructions::kBest && kHaveAvxBuild && cpu_has_avx();
+  const bool avx = instructions_ == Instructions::kBest && cpu_has_avx();
   T x[kPlantStateSize], cmd[kMaxRotors], wind[3];
   std::array<bool, kLanes> stepping{};
   for (;;) {

@@ -3,10 +3,10 @@
 // them advance together, flight i in lane i of one kernel::step over element-wise arrays
 // (plant_kernel.h). The lanes share the step's instructions (one AVX instruction for four
 // flights) and, since one flight's RK4 stages are a chain of dependent operations, hide each
-// other's latency (README, "Robustness campaigns"). Everything else (controllers, attitude loops,
-// mixers, sensors) stays per flight, and each flight gets the very numbers Simulator::run gives it,
-// bit for bit (tests/sim/lockstep_flights_test.cpp): a lane computes exactly what the scalar step
-// does.
+// other's latency (README, "Robustness campaigns"). Everything else (controllers, attitude
+// loops, mixers, sensors) stays per flight, and each flight gets the very numbers
+// Simulator::run gives it, bit for bit (tests/sim/lockstep_flights_test.cpp): a lane computes
+// exactly what the scalar step does.
 
 #include <array>
 #include <vector>
