@@ -1,0 +1,115 @@
+scenario: fast
+vehicle:
+  preset: racer_5in  # derived: thrust-to-weight 5, hover rotor speed 1342 rad/s, hover throttle 0.2 of max thrust (0.447 of max speed)
+  mass_kg: 0.80000000000000004
+  gravity_mps2: 9.8066499999999994
+  Jx_kgm2: 0.0025168000000000005
+  Jy_kgm2: 0.0025168000000000005
+  Jz_kgm2: 0.0044528000000000007
+  Jxz_kgm2: 0
+  rotors:
+    - {position_b_m: [0.07778174593052023, 0.077781745930520216, 0], spin: 1}
+    - {position_b_m: [-0.077781745930520216, 0.07778174593052023, 0], spin: -1}
+    - {position_b_m: [-0.077781745930520244, -0.077781745930520216, 0], spin: 1}
+    - {position_b_m: [0.077781745930520216, -0.077781745930520244, 0], spin: -1}
+  kf_N_per_radps2: 1.0888888888888889e-06
+  km_Nm_per_radps2: 1.3066666666666666e-08
+  motor_tau_s: 0.02
+  min_speed_radps: 300
+  max_speed_radps: 3000
+  mixer: thrust_first
+  max_tilt_deg: 70
+  max_yaw_rate_radps: 10
+  max_body_rate_radps: 20
+  attitude:
+    type: quaternion
+    rate_hz: 500
+    bandwidth_radps: 25
+    damping: 0.70710678118654757
+    yaw_rate_bandwidth_radps: 15
+trajectory:
+  type: figure_eight
+  heading: rotating
+  psi0_rad: 0
+  alpha_m: 5
+  beta_m: 5
+  gamma_m: 0
+  eta_m: 1
+  lap_s: 6.2831999999999999
+controller:
+  type: pid_ff
+  output: attitude_yaw_rate
+  rates_tilt_gain_per_s: 15
+  rates_yaw_gain_per_s: 3
+  q_position: [16, 16, 25]
+  q_velocity: [2, 2, 2]
+  q_heading: 9
+  q_position_integral: [9, 9, 36]
+  q_heading_integral: 1
+  r_acceleration: [1, 1, 1]
+  r_yaw_rate: 1
+  integrator_limit_position: [0.5, 0.5, 0.5]
+  integrator_limit_heading: 0.5
+  drag_compensation_b_per_s: [0, 0, 0]
+  drag_compensation_quadratic_per_m: 0
+  thrust_adaptation_gain: 0
+  latency_compensation_s: 0.02
+  tilt_lead_s: 0
+  thrust_lead_s: 0.025000000000000001
+  pid:
+    kp: [48, 48, 48]
+    ki: [64, 64, 64]
+    kd: [12, 12, 12]
+    k_heading: 3
+    integrator_limit: [0.046875, 0.046875, 0.046875]
+environment:
+  drag:
+    enabled: true
+    rotor_drag_b_Nspm: [0.14999999999999999, 0.14999999999999999, 0.050000000000000003]
+    body_cda_m2: 0.01
+    air_density_kgpm3: 1.2250000000000001
+  wind:
+    enabled: true
+    mean_ned_mps: [1, 0, 0]
+    gust_sigma_mps: 0.29999999999999999
+    gust_tau_s: 2
+  motion_capture:
+    enabled: true
+    position_sigma_m: 0.00050000000000000001
+    velocity_sigma_mps: 0.01
+    attitude_sigma_rad: 0.0050000000000000001
+    latency_s: 0.02
+  mismatch:
+    mass_fraction: -0.047619047619047616
+    kf_fraction: 0.052631578947368425
+simulation:
+  physics_rate_hz: 1000
+  control_rate_hz: 100
+  duration_s: 12.5664
+  metrics_start_s: 3.1415999999999999
+  seed: 1
+  divergence_limit_m: 5
+  force: false
+link:
+  autopilot: px4
+  telemetry_rate_hz: 100
+  telemetry_timeout_s: 0.5
+  connect_timeout_s: 10
+  stream_before_mode_s: 1
+  command_timeout_s: 5
+  arm_wait_s: 60
+  max_start_distance_m: 3
+  ramp_speed_mps: 1
+  ramp_accel_mps2: 1
+  ramp_yaw_rate_radps: 1
+  hold_s: 2
+  max_position_error_m: 1
+  end: hold
+  failsafe: hold
+  hover_estimator: true
+  thrust:
+    hover_throttle: auto
+    curve_factor: 0
+reference:
+  rate_hz: 100
+  duration_s: 0
