@@ -8,13 +8,15 @@
 
 namespace flatflight::bridge {
 
-const char* to_string(Autopilot a) { return a == Autopilot::kPx4 ? "px4" : "ardupilot"; }
-
-std::optional<Autopilot> parse_autopilot(const std::string& s) {
-  if (s == "px4") return Autopilot::kPx4;
-  if (s == "ardupilot") return Autopilot::kArduPilot;
-  return std::nullopt;
+std::span<const EnumName<Autopilot>> enum_names(Autopilot) {
+  static constexpr EnumName<Autopilot> kNames[] = {{Autopilot::kPx4, "px4"},
+                                                   {Autopilot::kArduPilot, "ardupilot"}};
+  return kNames;
 }
+
+const char* to_string(Autopilot a) { return enum_name(a); }
+
+std::optional<Autopilot> parse_autopilot(const std::string& s) { return parse_enum<Autopilot>(s); }
 
 Setpoint attitude_setpoint(Autopilot a, const Command& c, double psi, double psi_rate,
                            const ThrustCurve& thrust, std::uint32_t time_boot_ms,
@@ -70,19 +72,15 @@ CommandLong command_long(std::uint16_t command, std::uint8_t sys, std::uint8_t c
 }
 }  // namespace
 
-const char* to_string(FlightMode m) {
-  switch (m) {
-    case FlightMode::kOffboard:
-      return "offboard";
-    case FlightMode::kHold:
-      return "hold";
-    case FlightMode::kLand:
-      return "land";
-    case FlightMode::kOther:
-      break;
-  }
-  return "other";
+std::span<const EnumName<FlightMode>> enum_names(FlightMode) {
+  static constexpr EnumName<FlightMode> kNames[] = {{FlightMode::kOffboard, "offboard"},
+                                                    {FlightMode::kHold, "hold"},
+                                                    {FlightMode::kLand, "land"},
+                                                    {FlightMode::kOther, "other"}};
+  return kNames;
 }
+
+const char* to_string(FlightMode m) { return enum_name(m); }
 
 namespace {
 struct ModeNumbers {

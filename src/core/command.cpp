@@ -2,23 +2,18 @@
 
 namespace flatflight {
 
-const char* to_string(CommandMode m) {
-  switch (m) {
-    case CommandMode::kAttitudeYawRate:
-      return "attitude_yaw_rate";
-    case CommandMode::kAttitudeRates:
-      return "attitude_rates";
-    case CommandMode::kRates:
-      return "rates";
-  }
-  return "?";
+std::span<const EnumName<CommandMode>> enum_names(CommandMode) {
+  static constexpr EnumName<CommandMode> kNames[] = {
+      {CommandMode::kAttitudeYawRate, "attitude_yaw_rate"},
+      {CommandMode::kAttitudeRates, "attitude_rates"},
+      {CommandMode::kRates, "rates"}};
+  return kNames;
 }
 
+const char* to_string(CommandMode m) { return enum_name(m); }
+
 std::optional<CommandMode> parse_command_mode(const std::string& s) {
-  for (CommandMode m :
-       {CommandMode::kAttitudeYawRate, CommandMode::kAttitudeRates, CommandMode::kRates})
-    if (s == to_string(m)) return m;
-  return std::nullopt;
+  return parse_enum<CommandMode>(s);
 }
 
 }  // namespace flatflight

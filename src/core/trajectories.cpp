@@ -59,28 +59,20 @@ void throw_if(const std::string& message, const char* what) {
 
 }  // namespace
 
-const char* to_string(HeadingProfile::Mode mode) {
-  switch (mode) {
-    case HeadingProfile::Mode::kRotating:
-      return "rotating";
-    case HeadingProfile::Mode::kRate:
-      return "rate";
-    case HeadingProfile::Mode::kWaypoints:
-      return "waypoints";
-    case HeadingProfile::Mode::kAlongPath:
-      return "along_path";
-    case HeadingProfile::Mode::kConstant:
-      break;
-  }
-  return "constant";
+std::span<const EnumName<HeadingProfile::Mode>> enum_names(HeadingProfile::Mode) {
+  using M = HeadingProfile::Mode;
+  static constexpr EnumName<M> kNames[] = {{M::kConstant, "constant"},
+                                           {M::kRotating, "rotating"},
+                                           {M::kRate, "rate"},
+                                           {M::kWaypoints, "waypoints"},
+                                           {M::kAlongPath, "along_path"}};
+  return kNames;
 }
 
+const char* to_string(HeadingProfile::Mode mode) { return enum_name(mode); }
+
 std::optional<HeadingProfile::Mode> parse_heading_mode(const std::string& name) {
-  for (auto m : {HeadingProfile::Mode::kConstant, HeadingProfile::Mode::kRotating,
-                 HeadingProfile::Mode::kRate, HeadingProfile::Mode::kWaypoints,
-                 HeadingProfile::Mode::kAlongPath})
-    if (name == to_string(m)) return m;
-  return std::nullopt;
+  return parse_enum<HeadingProfile::Mode>(name);
 }
 
 std::string FigureEightParams::validate() const {

@@ -38,9 +38,14 @@ constexpr double kMargin = 1.001;
 
 }  // namespace
 
-const char* to_string(TimeAllocationParams::Objective objective) {
-  return objective == TimeAllocationParams::Objective::kWeighted ? "weighted" : "fastest";
+std::span<const EnumName<TimeAllocationParams::Objective>> enum_names(
+    TimeAllocationParams::Objective) {
+  using O = TimeAllocationParams::Objective;
+  static constexpr EnumName<O> kNames[] = {{O::kFastest, "fastest"}, {O::kWeighted, "weighted"}};
+  return kNames;
 }
+
+const char* to_string(TimeAllocationParams::Objective objective) { return enum_name(objective); }
 
 std::string TimeAllocationParams::validate() const {
   if (auto m = limits.validate(); !m.empty()) return m;

@@ -103,4 +103,11 @@ std::vector<Rotor> rotor_layout(const std::string& preset, double arm) {
   return rotors;
 }
 
+std::span<const EnumName<AirframeParams::MixerPriority>> enum_names(AirframeParams::MixerPriority) {
+  using P = AirframeParams::MixerPriority;
+  static constexpr EnumName<P> kNames[] = {{P::kThrustFirst, "thrust_first"},
+                                           {P::kAirmode, "airmode"}};
+  return kNames;
+}
+
 }  // namespace flatflight::sim

@@ -35,15 +35,18 @@ bool AttitudeControllerParams::accepts(CommandMode mode) const {
   return type == Type::kQuaternion || mode == CommandMode::kAttitudeYawRate;
 }
 
-const char* to_string(AttitudeControllerParams::Type t) {
-  return t == AttitudeControllerParams::Type::kQuaternion ? "quaternion" : "euler_cascade";
+std::span<const EnumName<AttitudeControllerParams::Type>> enum_names(
+    AttitudeControllerParams::Type) {
+  using T = AttitudeControllerParams::Type;
+  static constexpr EnumName<T> kNames[] = {{T::kEulerCascade, "euler_cascade"},
+                                           {T::kQuaternion, "quaternion"}};
+  return kNames;
 }
 
+const char* to_string(AttitudeControllerParams::Type t) { return enum_name(t); }
+
 std::optional<AttitudeControllerParams::Type> parse_attitude_type(const std::string& s) {
-  using T = AttitudeControllerParams::Type;
-  for (T t : {T::kEulerCascade, T::kQuaternion})
-    if (s == to_string(t)) return t;
-  return std::nullopt;
+  return parse_enum<AttitudeControllerParams::Type>(s);
 }
 
 AttitudeGains design_attitude_gains(const AttitudeControllerParams& p, double tau) {

@@ -29,6 +29,7 @@ namespace flatflight::bridge {
 
 enum class Autopilot { kPx4, kArduPilot };
 /// "px4", "ardupilot".
+std::span<const EnumName<Autopilot>> enum_names(Autopilot);
 const char* to_string(Autopilot a);
 std::optional<Autopilot> parse_autopilot(const std::string& s);
 
@@ -54,6 +55,7 @@ Setpoint attitude_setpoint(Autopilot a, const Command& c, double psi_rad, double
 /// GUIDED), and the autopilot's own position hold (PX4 AUTO.LOITER, ArduPilot LOITER) and
 /// landing (PX4 AUTO.LAND, ArduPilot LAND) it hands over to at the end or in a failsafe.
 enum class FlightMode { kOffboard, kHold, kLand, kOther };
+std::span<const EnumName<FlightMode>> enum_names(FlightMode);
 const char* to_string(FlightMode m);
 /// MAV_CMD_DO_SET_MODE for a mode (kOther: precondition violated).
 CommandLong set_mode(Autopilot a, FlightMode m, std::uint8_t target_system = 1,

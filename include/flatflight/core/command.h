@@ -17,6 +17,7 @@
 #include <optional>
 #include <string>
 
+#include "flatflight/core/enum_names.h"
 #include "flatflight/core/types.h"
 
 namespace flatflight {
@@ -24,6 +25,7 @@ namespace flatflight {
 enum class CommandMode { kAttitudeYawRate, kAttitudeRates, kRates };
 
 /// "attitude_yaw_rate", "attitude_rates", "rates".
+std::span<const EnumName<CommandMode>> enum_names(CommandMode);
 const char* to_string(CommandMode m);
 std::optional<CommandMode> parse_command_mode(const std::string& s);
 

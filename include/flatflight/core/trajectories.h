@@ -4,6 +4,7 @@
 #include <optional>
 #include <string>
 
+#include "flatflight/core/enum_names.h"
 #include "flatflight/core/trajectory.h"
 
 namespace flatflight {
@@ -25,6 +26,7 @@ struct HeadingProfile {
 };
 
 /// "constant", "rotating", "rate", "waypoints" or "along_path".
+std::span<const EnumName<HeadingProfile::Mode>> enum_names(HeadingProfile::Mode);
 const char* to_string(HeadingProfile::Mode mode);
 /// Parses to_string's names; nullopt for anything else.
 std::optional<HeadingProfile::Mode> parse_heading_mode(const std::string& name);

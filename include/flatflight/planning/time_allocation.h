@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "flatflight/core/enum_names.h"
 #include "flatflight/core/feasibility.h"
 #include "flatflight/core/vehicle_params.h"
 #include "flatflight/planning/min_snap_trajectory.h"
@@ -44,6 +45,8 @@ struct TimeAllocationParams {
 };
 
 /// "fastest" or "weighted".
+std::span<const EnumName<TimeAllocationParams::Objective>> enum_names(
+    TimeAllocationParams::Objective);
 const char* to_string(TimeAllocationParams::Objective objective);
 
 struct TimeAllocation {

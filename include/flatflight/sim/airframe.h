@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "flatflight/core/enum_names.h"
 #include "flatflight/core/flight_log.h"
 #include "flatflight/core/types.h"
 
@@ -37,6 +38,9 @@ struct AirframeParams {
   double max_thrust_N() const;
   double min_thrust_N() const;
 };
+
+std::span<const EnumName<AirframeParams::MixerPriority>> enum_names(
+    AirframeParams::MixerPriority);
 
 /// Named layouts: "quad_plus", "quad_x", "hexa_plus", "hexa_x", "octo_plus", "octo_x". Rotor k
 /// sits at azimuth offset + 2 pi k / N from body x towards body y (plus: offset 0, x: pi / N),

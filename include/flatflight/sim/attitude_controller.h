@@ -50,6 +50,8 @@ struct AttitudeControllerParams {
 };
 
 /// "euler_cascade", "quaternion".
+std::span<const EnumName<AttitudeControllerParams::Type>> enum_names(
+    AttitudeControllerParams::Type);
 const char* to_string(AttitudeControllerParams::Type t);
 std::optional<AttitudeControllerParams::Type> parse_attitude_type(const std::string& s);
 
