@@ -152,7 +152,12 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(fmt REQUIRED)
 add_library(flatflight_io
+  src/io/yaml_reader.cpp
   src/io/config.cpp
+  src/io/config_vehicle.cpp
+  src/io/config_trajectory.cpp
+  src/io/config_controller.cpp
+  src/io/flight_setup.cpp
   src/io/output_file.cpp
   src/io/flight_report.cpp
   src/io/path_file.cpp
@@ -173,12 +178,14 @@ set_target_properties(flatflight_campaign PROPERTIES EXPORT_NAME campaign
 find_package(Threads REQUIRED)
 target_link_libraries(flatflight_campaign PUBLIC flatflight_io PRIVATE yaml-cpp fmt::fmt
                                           Threads::Threads)
+# io's internal headers (its YAML reader), which are not installed.
+target_include_directories(flatflight_campaign PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 flatflight_warnings(flatflight_campaign)
 
 if(FLATFLIGHT_BUILD_APP)
   find_package(CLI11 CONFIG REQUIRED)
   add_executable(flatflight app/main.cpp app/commands.cpp app/link_commands.cpp
-                            app/campaign_command.cpp)
+                            app/campaign_command.cpp app/subprocess.cpp)
   target_link_libraries(flatflight PRIVATE flatflight_io flatflight_sitl flatflight_campaign
                                            CLI11::CLI11 fmt::fmt)
   set(FLATFLIGHT_PYTHON "/usr/bin/python3" CACHE FILEPATH "Python interpreter with numpy")

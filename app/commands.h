@@ -20,7 +20,8 @@ int run_reference(const CommonOptions& o, const std::optional<std::string>& out_
 int run_gains(const CommonOptions& o, bool json);
 /// Prints every limited quantity's peak and the fix; exit 0 when feasible, 1 when not.
 int run_check(const CommonOptions& o);
-int run_config(const CommonOptions& o);
+/// The effective configuration as YAML; with `reference` every key's description instead.
+int run_config(const CommonOptions& o, bool reference = false);
 /// Plans the waypoint path and prints it; with out_dir also writes pieces.csv (each segment's
 /// polynomial coefficients) and profile.csv (the path and every derivative at rate_hz).
 int run_plan(const CommonOptions& o, const std::optional<std::string>& out_dir);
@@ -36,9 +37,9 @@ int run_compare(const CommonOptions& o, const std::string& out_dir, bool plot);
 /// suite.csv and suite.json.
 int run_suite(const CommonOptions& o, const std::string& suite, const std::string& out_dir);
 
-/// Runs the plotting script (python/flatflight_plot.py) with these arguments; throws
-/// flatflight::Error when it is missing or fails.
-int plot(const std::string& args);
+/// Runs the plotting script (python/flatflight_plot.py) with these arguments (no shell
+/// between: each is passed as it is); throws flatflight::Error when it is missing or fails.
+int plot(const std::vector<std::string>& args);
 
 /// Exit code of a flight that diverged (its partial log is still written).
 constexpr int kExitDiverged = 3;

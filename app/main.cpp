@@ -58,8 +58,11 @@ int main(int argc, char** argv) {
   add_common(plan);
   plan->add_option("--out", plan_out, "write pieces.csv and profile.csv into this directory");
 
+  bool config_reference = false;
   auto* config = app.add_subcommand("config", "print the effective configuration as YAML");
   add_common(config);
+  config->add_flag("--reference", config_reference,
+                   "print every key instead: kind, default and meaning (docs/configuration.md)");
 
   std::string fly_out = "out/fly";
   bool fly_plot = false;
@@ -155,7 +158,7 @@ int main(int argc, char** argv) {
     if (*gains) return run_gains(common, gains_json);
     if (*check) return run_check(common);
     if (*plan) return run_plan(common, plan_out);
-    if (*config) return run_config(common);
+    if (*config) return run_config(common, config_reference);
     if (*fly) {
       fly_extra.plot = fly_plot;
       return run_fly(common, fly_out, fly_extra);

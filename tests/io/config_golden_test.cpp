@@ -40,8 +40,9 @@ std::vector<GoldenCase> golden_cases() {
        {},
        {"vehicle.attitude.type=quaternion", "controller.output=attitude_rates",
         "controller.thrust_lead_s=0.035", "controller.tilt_lead_s=0.01"}},
-      {"circle", {}, {"trajectory.type=circle", "trajectory.heading=rate",
-                      "trajectory.heading_rate_radps=0.3"}},
+      {"circle",
+       {},
+       {"trajectory.type=circle", "trajectory.heading=rate", "trajectory.heading_rate_radps=0.3"}},
       {"hover", {}, {"trajectory.type=hover", "trajectory.position_ned_m=[1,2,-3]"}},
       {"waypoints_constraints",
        {},
@@ -54,8 +55,10 @@ std::vector<GoldenCase> golden_cases() {
        {"trajectory.type=waypoints", "trajectory.heading=along_path",
         "trajectory.heading_min_speed_mps=0.2", "trajectory.time_allocation=weighted",
         "trajectory.time_weight=2", "trajectory.max_speed_mps=1.5", "trajectory.corridor_m=0.2"}},
-      {"quad_reshaped", {}, {"vehicle.airframe=quad_x", "vehicle.arm_length_m=0.25",
-                             "vehicle.mass_kg=1.2", "vehicle.mixer=airmode"}},
+      {"quad_reshaped",
+       {},
+       {"vehicle.airframe=quad_x", "vehicle.arm_length_m=0.25", "vehicle.mass_kg=1.2",
+        "vehicle.mixer=airmode"}},
       {"link",
        {},
        {"link.autopilot=ardupilot", "link.end=land", "link.failsafe=land",
@@ -72,7 +75,8 @@ std::vector<GoldenCase> golden_cases() {
                      {},
                      {std::string("vehicle.preset=") + preset, "scenario=ideal"}});
   for (const char* type : {"lqr_no_ff", "pid", "pid_ff", "se3", "small_angle"})
-    cases.push_back({std::string("controller_") + type, {}, {std::string("controller.type=") + type}});
+    cases.push_back(
+        {std::string("controller_") + type, {}, {std::string("controller.type=") + type}});
   int i = 0;
   for (const SuiteFlight& f : benchmark_suite("aggressive"))
     cases.push_back({"suite_" + std::to_string(i++), {}, f.overrides});

@@ -59,6 +59,7 @@ enum class ControllerType {
   kSe3,         ///< Lee, Leok & McClamroch (2010) SE(3) position loop, PID gains, feed-forward
   kSmallAngle,  ///< LQR + feed-forward through a small-angle, zero-yaw inverse map
 };
+std::span<const EnumName<ControllerType>> enum_names(ControllerType);
 const char* to_string(ControllerType t);
 /// Every controller type, in the order `compare` flies them.
 const std::vector<ControllerType>& controller_types();
@@ -188,5 +189,17 @@ double default_duration_s(const Trajectory& trajectory);
 
 /// The config as YAML text, every value explicit (for `flatflight config` and run records).
 std::string dump_config(const Config& c);
+
+/// One configuration key, as the field lists describe it (docs/configuration.md).
+struct ConfigKey {
+  std::string path;           ///< dotted, e.g. "controller.pid.kp"
+  std::string kind;           ///< "number", "3 numbers", "true / false", "a / b / c", ...
+  std::string default_value;  ///< in the default configuration; empty: set by a rule
+  std::string doc;
+};
+/// Every key of the configuration, in the order `flatflight config` prints them.
+std::vector<ConfigKey> config_keys();
+/// config_keys() as the Markdown table of docs/configuration.md.
+std::string config_reference_markdown();
 
 }  // namespace flatflight::io

@@ -1,0 +1,74 @@
+// The controller section: its field list (config_fields.h), the controller types' names and the
+// rules between its keys (an output the type or the attitude loop cannot fly, the PID tuning
+// rule before explicit gains).
+
+#include "config_sections.h"
+#include "config_visitors.h"
+
+namespace flatflight::io {
+
+std::span<const EnumName<ControllerType>> enum_names(ControllerType) {
+  using T = ControllerType;
+  static constexpr EnumName<T> kNames[] = {
+      {T::kFlatness, "flatness"}, {T::kLqrNoFF, "lqr_no_ff"}, {T::kPid, "pid"},
+      {T::kPidFF, "pid_ff"},      {T::kSe3, "se3"},           {T::kSmallAngle, "small_angle"}};
+  return kNames;
+}
+
+const char* to_string(ControllerType t) { return enum_name(t); }
+
+const std::vector<ControllerType>& controller_types() {
+  static const std::vector<ControllerType> all = [] {
+    std::vector<ControllerType> v;
+    for (const auto& row : enum_names(ControllerType{})) v.push_back(row.value);
+    return v;
+  }();
+  return all;
+}
+
+std::optional<ControllerType> parse_controller_type(const std::string& s) {
+  return parse_enum<ControllerType>(s);
+}
+
+void ControllerConfig::select(ControllerType t) {
+  type = t;
+  lqr.feed_forward = t != ControllerType::kLqrNoFF;
+  lqr.inverse_map = t == ControllerType::kSmallAngle
+                        ? ControllerParams::InverseMap::kSmallAngleZeroYaw
+                        : ControllerParams::InverseMap::kExact;
+  pid.feed_forward = t == ControllerType::kPidFF;
+}
+
+bool parse_controller(Section s, ControllerConfig& c, const sim::VehicleModel& v) {
+  // The tuning rule first: explicit gains override what it sets.
+  Section pid = s.sub("pid");
+  if (pid.has("bandwidth_radps")) {
+    double w = PidParams::kDefaultBandwidth_radps;
+    pid.number("bandwidth_radps", w);
+    if (!(w > 0.0 && w <= 100.0))
+      fail(pid.key("bandwidth_radps"), scalar_text(pid.raw("bandwidth_radps")),
+           "must be in (0, 100] rad/s");
+    c.pid = PidParams::tuned(w, PidParams::kDefaultIntegratorAuthority_mps2);
+  }
+  bool latency_auto = true;
+  FieldReader r(s);
+  visit_fields(r, c, latency_auto);
+  s.finish();
+  const std::string output = to_string(c.lqr.output);
+  if (c.lqr.output != CommandMode::kAttitudeYawRate && c.type != ControllerType::kFlatness)
+    fail(s.key("output"), output,
+         "only controller.type = flatness flies it; the baselines send attitude_yaw_rate");
+  if (!v.attitude.accepts(c.lqr.output))
+    fail(s.key("output"), output,
+         std::string("vehicle.attitude.type = ") + sim::to_string(v.attitude.type) +
+             " accepts only attitude_yaw_rate; set vehicle.attitude.type = quaternion");
+  if (!(c.latency_compensation_s >= 0.0 && c.latency_compensation_s <= 1.0))
+    fail(s.key("latency_compensation_s"), std::to_string(c.latency_compensation_s),
+         "must be in [0, 1] s (0: none)");
+  c.select(c.type);
+  check(c.lqr.validate(), "controller.");
+  check(c.pid.validate(), "controller.pid.");
+  return latency_auto;
+}
+
+}  // namespace flatflight::io

@@ -1,0 +1,29 @@
+#pragma once
+// Internal to flatflight (not installed): the configuration's sections whose rules between keys
+// are written by hand around the field lists (config_fields.h), one file each.
+
+#include <yaml-cpp/yaml.h>
+
+#include "flatflight/io/config.h"
+#include "yaml_reader.h"
+
+namespace flatflight::io {
+
+/// vehicle: a preset first; airframe and arm_length_m give the rotors; changing the mass or
+/// the rotors without the inertia takes the point-mass model's inertia (config_vehicle.cpp).
+void parse_vehicle(Section s, sim::VehicleModel& v);
+
+/// trajectory: its type decides which keys apply (config_trajectory.cpp).
+void parse_trajectory(Section s, TrajectoryConfig& t, const ConfigDefaults& d);
+void write_trajectory(YAML::Emitter& e, const TrajectoryConfig& t);
+/// The trajectory's keys for config_keys(), prefixed "trajectory.".
+void list_trajectory_keys(std::vector<ConfigKey>& out);
+/// Waypoints with time allocation or a corridor: planned once, with the vehicle the controller
+/// believes; the result (times, inserted points) becomes the configuration flown.
+void plan_trajectory(Config& c);
+
+/// controller: returns true when latency_compensation_s is left to the scenario (absent or
+/// "auto"); `v` decides which outputs its attitude loop accepts (config_controller.cpp).
+bool parse_controller(Section s, ControllerConfig& c, const sim::VehicleModel& v);
+
+}  // namespace flatflight::io

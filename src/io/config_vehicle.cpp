@@ -1,0 +1,70 @@
+// The vehicle section: its field list (config_fields.h) and the rules between its keys.
+
+#include "config_sections.h"
+#include "config_visitors.h"
+#include "flatflight/sim/vehicle_presets.h"
+
+namespace flatflight::io {
+
+void FieldReader::field(const char* k, std::vector<sim::Rotor>& rotors, const char*) {
+  if (!s_.has(k)) return;
+  const YAML::Node list = s_.raw(k);
+  if (!list.IsSequence())
+    fail(s_.key(k), scalar_text(list), "must be a list of {position_b_m, spin}");
+  rotors.clear();
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    Section r(list[i], s_.key(k) + "[" + std::to_string(i) + "]");
+    sim::Rotor rotor;
+    double spin = 1.0;
+    r.vec3("position_b_m", rotor.position_b_m);
+    r.number("spin", spin);
+    if (spin != 1.0 && spin != -1.0) fail(r.key("spin"), std::to_string(spin), "must be 1 or -1");
+    rotor.spin = static_cast<int>(spin);
+    r.finish();
+    rotors.push_back(rotor);
+  }
+}
+
+void FieldWriter::field(const char* k, const std::vector<sim::Rotor>& rotors, const char*) {
+  e_ << YAML::Key << k << YAML::Value << YAML::BeginSeq;
+  for (const auto& r : rotors) {
+    e_ << YAML::Flow << YAML::BeginMap;
+    field("position_b_m", r.position_b_m, "");
+    field("spin", r.spin, "");
+    e_ << YAML::EndMap;
+  }
+  e_ << YAML::EndSeq;
+}
+
+void parse_vehicle(Section s, sim::VehicleModel& v) {
+  // A preset first; every other key overrides it.
+  std::string preset = v.preset;
+  s.text("preset", preset);
+  v = sim::vehicle_preset(preset);
+  const bool reshaped =
+      s.has("mass_kg") || s.has("airframe") || s.has("arm_length_m") || s.has("rotors");
+  const bool inertia_given =
+      s.has("Jx_kgm2") || s.has("Jy_kgm2") || s.has("Jz_kgm2") || s.has("Jxz_kgm2");
+  if (s.has("airframe") || s.has("arm_length_m")) {
+    std::string airframe = v.preset == "hexa_paper" ? "hexa_x" : "quad_x";
+    double arm = 0.0;
+    for (const auto& r : v.airframe.rotors) arm = std::max(arm, r.position_b_m.head<2>().norm());
+    s.text("airframe", airframe);
+    s.number("arm_length_m", arm);
+    v.airframe.rotors = sim::rotor_layout(airframe, arm);
+  }
+  double tilt_deg = v.max_tilt_rad / kDegToRad;
+  s.number("max_tilt_deg", tilt_deg);
+  if (!(tilt_deg > 0.0 && tilt_deg < 90.0))
+    fail(s.key("max_tilt_deg"), std::to_string(tilt_deg), "must be in (0, 90)");
+  FieldReader r(s);
+  visit_fields(r, v);
+  s.finish();
+  // Changing the mass or the rotors without giving the inertia takes the point-mass model's
+  // inertia (vehicle_presets.h), not the preset's.
+  if (reshaped && !inertia_given && v.body.mass_kg > 0.0 && v.airframe.validate().empty())
+    sim::set_point_mass_inertia(v.body, v.airframe.rotors);
+  check(v.validate(), "vehicle.");
+}
+
+}  // namespace flatflight::io
