@@ -12,6 +12,7 @@
 
 #include "flatflight/campaign/counter_rng.h"
 #include "flatflight/core/errors.h"
+#include "io/yaml_reader.h"
 
 namespace flatflight::campaign {
 namespace {
@@ -31,18 +32,34 @@ std::string text_of(const YAML::Node& n) {
   return e.c_str();
 }
 
+// The configuration's reader of numbers and words (io/yaml_reader.h), with this file's prefix.
 double number(const YAML::Node& n, const std::string& key) {
-  if (!n.IsScalar()) fail(key, text_of(n), "must be a number");
-  const std::string t = n.Scalar();
-  std::size_t used = 0;
-  double v = kNaN;
   try {
-    v = std::stod(t, &used);
-  } catch (const std::exception&) {
-    used = 0;
+    return io::parse_number(n, key);
+  } catch (const ConfigError& e) {
+    throw ConfigError(std::string("campaign: ") + e.what());
   }
-  if (used != t.size() || !std::isfinite(v)) fail(key, t, "must be a finite number");
-  return v;
+}
+
+bool boolean(const YAML::Node& n, const std::string& key) {
+  const std::string t = text_of(n);
+  if (t != "true" && t != "false") fail(key, t, "must be true or false");
+  return t == "true";
+}
+
+// A parameter must be one value of the configuration: a listed key (docs/configuration.md)
+// that holds a number, a list of 3, a switch or a word, not a section, a list or a file.
+void check_parameter_key(const std::string& key) {
+  static const std::vector<io::ConfigKey> keys = io::config_keys();
+  for (const io::ConfigKey& k : keys)
+    if (k.path == key) {
+      if (k.kind == "list" || k.kind == "file" || k.kind == "text")
+        fail("parameters." + key, "", "is a " + k.kind + ", not a value a campaign can draw");
+      return;
+    }
+  fail("parameters." + key, "",
+       "is not a configuration key (a dotted key such as vehicle.mass_kg; every key is in "
+       "docs/configuration.md and `flatflight config --reference`)");
 }
 
 // A number or a list of 3: per-axis values (size 1 or 3).
@@ -101,7 +118,7 @@ Parameter parse_parameter(const std::string& key, const YAML::Node& n, const YAM
     d.kind = Distribution::Kind::kChoice;
   else
     fail(where + ".dist", dist, "use uniform, normal, log_uniform or choice");
-  if (n["scale_base"]) d.scale_base = text_of(n["scale_base"]) == "true";
+  if (n["scale_base"]) d.scale_base = boolean(n["scale_base"], where + ".scale_base");
   if (d.kind == Distribution::Kind::kChoice) {
     const YAML::Node v = n["values"];
     if (!v || !v.IsSequence() || v.size() == 0)
@@ -235,6 +252,8 @@ CampaignSpec parse_campaign(const std::string& text, const std::string& base_dir
     e << ps;
     s.parameters_yaml = e.c_str();
     for (const auto& kv : ps) {
+      if (!kv.first.IsScalar()) fail("parameters", text_of(kv.first), "keys must be plain words");
+      check_parameter_key(kv.first.Scalar());
       Parameter p = parse_parameter(kv.first.Scalar(), kv.second, base_tree);
       s.parameters.push_back(std::move(p));
     }

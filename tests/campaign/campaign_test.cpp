@@ -98,6 +98,21 @@ TEST(CampaignSpec, BadSpecsNameTheKeyTheValueAndTheRule) {
   EXPECT_TRUE(bad("flights: 0\n", "flights = '0' is not allowed: must be a whole number"));
   EXPECT_TRUE(bad("parameters:\n  vehicle.motor_tau_s: {dist: log_uniform, low: 0, high: 1}\n",
                   "must be > 0 for log_uniform"));
+  // Once silently false, or flown with every flight invalid and exit 0.
+  EXPECT_TRUE(
+      bad("parameters:\n  vehicle.mass_kg: {dist: uniform, low: 1, high: 2, "
+          "scale_base: ture}\n",
+          "parameters.vehicle.mass_kg.scale_base = 'ture' is not allowed: must be true "
+          "or false"));
+  for (const char* key : {"vehicle", ".mass_kg", "vehicle.mass_kg=1", "vehicle.attitude"})
+    EXPECT_TRUE(bad(std::string("parameters:\n  '") + key + "': {dist: uniform, low: 1, high: 2}\n",
+                    std::string("parameters.") + key +
+                        " = '' is not allowed: is not a "
+                        "configuration key"))
+        << key;
+  EXPECT_TRUE(bad("parameters:\n  trajectory.segment_s: {dist: uniform, low: 1, high: 2}\n",
+                  "is a list, not a value a campaign can draw"));
+  EXPECT_TRUE(bad("flights: 1e400\n", "flights = '1e400' is not allowed: must be a finite number"));
 }
 
 TEST(BatchRunner, ADrawTheConfigurationRefusesIsDrawnAgainThenCountedInvalid) {
