@@ -17,6 +17,7 @@
 #include "flatflight/core/errors.h"
 #include "flatflight/io/flight_report.h"
 #include "flatflight/io/output_file.h"
+#include "subprocess.h"
 
 namespace flatflight::app {
 namespace {
@@ -74,21 +75,16 @@ int run_campaign(const CampaignOptions& o) {
     // package, or the build tree's beside this program).
     if (o.flights)
       throw ConfigError("--flights does not apply with --dask: set flights in the spec");
-    const auto quote = [](const std::string& s) {
-      std::string q = "'";
-      for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-      return q + "'";
-    };
-    std::string env;
-    if (std::filesystem::exists(FLATFLIGHT_BUILD_PYTHON_DIR "/flatflight/campaign.py"))
-      env = "PYTHONPATH=" + quote(std::string(FLATFLIGHT_BUILD_PYTHON_DIR)) +
-            "${PYTHONPATH:+:$PYTHONPATH} ";
-    const std::string cmd = env + FLATFLIGHT_PYTHON + std::string(" -m flatflight.campaign ") +
-                            quote(o.spec) + " --dask " + quote(*o.dask) + " --out " +
-                            quote(o.out_dir);
+    std::vector<std::pair<std::string, std::string>> env;
+    if (std::filesystem::exists(FLATFLIGHT_BUILD_PYTHON_DIR "/flatflight/campaign.py")) {
+      const char* path = std::getenv("PYTHONPATH");
+      env.emplace_back("PYTHONPATH", std::string(FLATFLIGHT_BUILD_PYTHON_DIR) +
+                                         (path && *path ? std::string(":") + path : ""));
+    }
     std::cout.flush();
-    const int rc = std::system(cmd.c_str());
-    return WIFEXITED(rc) ? WEXITSTATUS(rc) : 1;
+    return app::run_program({FLATFLIGHT_PYTHON, "-m", "flatflight.campaign", o.spec, "--dask",
+                             *o.dask, "--out", o.out_dir},
+                            env);
   }
   io::RunDirectory out(o.out_dir);
   const std::size_t jobs = spec.flights * spec.controllers.size();
@@ -117,8 +113,11 @@ int run_campaign(const CampaignOptions& o) {
   out.write("flights.csv", campaign::flights_csv(spec, records));
   out.write("summary.json", campaign::summary_json(spec, records).dump(2) + "\n");
   out.write("base.yaml", spec.base_yaml);
-  if (o.plot)
-    plot("campaign '" + out.staging() + "'" + (o.map_keys ? " '" + *o.map_keys + "'" : ""));
+  if (o.plot) {
+    std::vector<std::string> args = {"campaign", out.staging()};
+    if (o.map_keys) args.push_back(*o.map_keys);
+    plot(args);
+  }
   out.commit();
   std::cout << campaign::summary_table(spec, records, o.spec);
   double simulated = 0.0;

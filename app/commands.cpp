@@ -15,6 +15,7 @@
 #include "flatflight/io/config.h"
 #include "flatflight/io/flight_report.h"
 #include "flatflight/io/output_file.h"
+#include "subprocess.h"
 
 namespace flatflight::app {
 namespace {
@@ -59,7 +60,7 @@ Flight fly_once(const io::Config& c) {
 
 }  // namespace
 
-int plot(const std::string& args) {
+int plot(const std::vector<std::string>& args) {
   // The plotting script: $FLATFLIGHT_PLOT_SCRIPT, else the installed copy in
   // BIN/../share/flatflight, else the source tree's (a build tree's program).
   namespace fs = std::filesystem;
@@ -74,9 +75,12 @@ int plot(const std::string& args) {
   }
   if (!fs::exists(script)) throw Error("--plot: the plotting script '" + script + "' is missing");
   std::cout.flush();
-  const std::string cmd = std::string(FLATFLIGHT_PYTHON) + " '" + script + "' " + args;
-  const int rc = std::system(cmd.c_str());
-  if (rc != 0) throw Error("--plot: the plotting script failed (" + cmd + ")");
+  std::vector<std::string> argv = {FLATFLIGHT_PYTHON, script};
+  argv.insert(argv.end(), args.begin(), args.end());
+  const int rc = app::run_program(argv);
+  if (rc != 0)
+    throw Error("--plot: the plotting script failed (exit " + std::to_string(rc) + ": " +
+                FLATFLIGHT_PYTHON + " " + script + " " + args.at(0) + " ...)");
   return 0;
 }
 
@@ -113,7 +117,7 @@ int run_reference(const CommonOptions& o, const std::optional<std::string>& out_
     const std::string title =
         fmt::format("the {} (heading {})", trajectory_name(c.trajectory), heading_name(c));
     try {
-      plot("reference '" + tmp_csv.string() + "' '" + tmp_png.string() + "' '" + title + "'");
+      plot({"reference", tmp_csv.string(), tmp_png.string(), title});
     } catch (...) {
       std::error_code ec;
       fs::remove(tmp_csv, ec);
@@ -194,7 +198,11 @@ int run_gains(const CommonOptions& o, bool json) {
   return 0;
 }
 
-int run_config(const CommonOptions& o) {
+int run_config(const CommonOptions& o, bool reference) {
+  if (reference) {
+    std::cout << io::config_reference_markdown();
+    return 0;
+  }
   std::cout << io::dump_config(load(o, HeadingProfile::Mode::kRotating));
   return 0;
 }
@@ -211,9 +219,9 @@ int run_fly(const CommonOptions& o, const std::string& out_dir, const FlyOutputs
   out.write("summary.json", j.dump(2) + "\n");
   out.write("config.yaml", io::dump_config(c));
   // A diverged flight's too (up to the divergence).
-  if (with_plot) plot("fly '" + out.staging() + "'");
-  if (extra.report) plot("report '" + out.staging() + "'");
-  if (extra.animate) plot("animate '" + out.staging() + "'");
+  if (with_plot) plot({"fly", out.staging()});
+  if (extra.report) plot({"report", out.staging()});
+  if (extra.animate) plot({"animate", out.staging()});
   out.commit();
   std::cout << io::summary_table(f.result.summary, f.title);
   std::cout << "wrote " << out_dir << "/log.csv, summary.json, config.yaml"
@@ -264,7 +272,7 @@ int run_compare(const CommonOptions& o, const std::string& out_dir, bool with_pl
   table += "  (ratio: rms 3d error over the flatness controller's)\n";
   out.write("compare.csv", csv);
   out.write("compare.json", rows.dump(2) + "\n");
-  if (with_plot) plot("compare '" + out.staging() + "'");
+  if (with_plot) plot({"compare", out.staging()});
   out.commit();
   std::cout << table << "wrote " << out_dir << "/compare.csv, compare.json, log_*.csv\n";
   return 0;

@@ -42,6 +42,20 @@ expect_error "reference --plot needs .png" "name a .png file" reference --plot "
 [ -z "$(ls -A "$TMP" | grep flatflight-reference)" ] && ok "reference --plot leaves no temporary" \
   || bad "reference --plot temporary left"
 
+# No shell between flatflight and the plotting script: a quote in a path is a character.
+mkdir -p "$TMP/it's"
+"$BIN" reference --plot "$TMP/it's/fig4 \$(touch pwned).png" >/dev/null 2>&1 \
+  && [ -s "$TMP/it's/fig4 \$(touch pwned).png" ] && [ ! -e pwned ] && [ ! -e "$TMP/pwned" ] \
+  && ok "reference --plot into a path with a quote and \$()" || bad "reference --plot quoted path"
+"$BIN" fly --set simulation.duration_s=2 --plot --out "$TMP/it's/run" >/dev/null 2>&1 \
+  && [ -s "$TMP/it's/run/errors.png" -o -n "$(ls "$TMP/it's/run/"*.png 2>/dev/null)" ] \
+  && ok "fly --plot --out with a quote in the path" || bad "fly --plot --out it's"
+
+# config --reference: the field lists' table of every key.
+"$BIN" config --reference | grep -qF '| `controller.pid.kp` | 3 numbers | `[18.75, 18.75, 18.75]` |' \
+  && ok "config --reference lists every key" || bad "config --reference"
+expect_error "negative PID gains" "controller.pid." config --set 'controller.pid.kp=[-5,-5,-5]'
+
 # gains
 "$BIN" gains | grep -q "closed-loop eigenvalues" && ok "gains prints eigenvalues" || bad "gains"
 
