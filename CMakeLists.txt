@@ -65,6 +65,8 @@ add_library(flatflight_core
   src/core/pid_controller.cpp
   src/core/se3_controller.cpp
   src/core/controller_params.cpp
+  src/core/controller_registry.cpp
+  src/core/example_controller.cpp
   src/core/command_limits.cpp
   src/core/validation.cpp
   src/core/feasibility.cpp

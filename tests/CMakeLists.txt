@@ -20,7 +20,8 @@ flatflight_test(core_tests
   core/lqr_test.cpp
   core/feasibility_test.cpp
   core/validation_test.cpp
-  core/pid_controller_test.cpp)
+  core/pid_controller_test.cpp
+  core/example_controller_test.cpp)
 flatflight_test(planning_tests
   planning/min_snap_solver_test.cpp
   planning/along_path_test.cpp

@@ -7,23 +7,14 @@
 
 namespace flatflight::io {
 
-std::span<const EnumName<ControllerType>> enum_names(ControllerType) {
-  using T = ControllerType;
-  static constexpr EnumName<T> kNames[] = {
-      {T::kFlatness, "flatness"}, {T::kLqrNoFF, "lqr_no_ff"}, {T::kPid, "pid"},
-      {T::kPidFF, "pid_ff"},      {T::kSe3, "se3"},           {T::kSmallAngle, "small_angle"}};
-  return kNames;
-}
-
-const char* to_string(ControllerType t) { return enum_name(t); }
-
 const std::vector<ControllerType>& controller_types() {
-  static const std::vector<ControllerType> all = [] {
+  static const std::vector<ControllerType> compared = [] {
     std::vector<ControllerType> v;
-    for (const auto& row : enum_names(ControllerType{})) v.push_back(row.value);
+    for (const ControllerKind& k : controller_kinds())
+      if (k.compared) v.push_back(k.type);
     return v;
   }();
-  return all;
+  return compared;
 }
 
 std::optional<ControllerType> parse_controller_type(const std::string& s) {
@@ -32,11 +23,7 @@ std::optional<ControllerType> parse_controller_type(const std::string& s) {
 
 void ControllerConfig::select(ControllerType t) {
   type = t;
-  lqr.feed_forward = t != ControllerType::kLqrNoFF;
-  lqr.inverse_map = t == ControllerType::kSmallAngle
-                        ? ControllerParams::InverseMap::kSmallAngleZeroYaw
-                        : ControllerParams::InverseMap::kExact;
-  pid.feed_forward = t == ControllerType::kPidFF;
+  controller_kind(t).configure(lqr, pid);
 }
 
 bool parse_controller(Section s, ControllerConfig& c, const sim::VehicleModel& v) {
@@ -55,9 +42,13 @@ bool parse_controller(Section s, ControllerConfig& c, const sim::VehicleModel& v
   visit_fields(r, c, latency_auto);
   s.finish();
   const std::string output = to_string(c.lqr.output);
-  if (c.lqr.output != CommandMode::kAttitudeYawRate && c.type != ControllerType::kFlatness)
+  if (c.lqr.output != CommandMode::kAttitudeYawRate && !controller_kind(c.type).attitude_modes) {
+    std::string flying;
+    for (const ControllerKind& k : controller_kinds())
+      if (k.attitude_modes) flying += std::string(flying.empty() ? "" : " or ") + k.name;
     fail(s.key("output"), output,
-         "only controller.type = flatness flies it; the baselines send attitude_yaw_rate");
+         "only controller.type = " + flying + " flies it; the others send attitude_yaw_rate");
+  }
   if (!v.attitude.accepts(c.lqr.output))
     fail(s.key("output"), output,
          std::string("vehicle.attitude.type = ") + sim::to_string(v.attitude.type) +

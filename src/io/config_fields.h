@@ -152,7 +152,8 @@ template <class V>
 void visit_fields(V& v, ControllerConfig& c, bool& latency_auto) {
   ControllerParams& p = c.lqr;
   v.field("type", c.type,
-          "flatness (the paper), lqr_no_ff, pid, pid_ff, se3, small_angle (README, `compare`)");
+          "the position controller: flatness is the paper's, the rest are baselines and the "
+          "template pd_ff (core/controller_registry.h; README, `compare`)");
   v.field("output", p.output,
           "the command sent: attitude_yaw_rate (the paper's), attitude_rates, rates (flatness "
           "only; the last two need vehicle.attitude.type=quaternion)");

@@ -4,7 +4,6 @@
 #include <cmath>
 
 #include "flatflight/core/latency_compensation.h"
-#include "flatflight/core/se3_controller.h"
 #include "flatflight/io/config.h"
 
 namespace flatflight::io {
@@ -27,18 +26,8 @@ namespace {
 std::unique_ptr<PositionController> make_bare_controller(const Config& c, const Trajectory& t,
                                                          TrackingLqrCache* lqr) {
   const VehicleParams believed = c.vehicle.controller_view(c.scenario.mismatch);
-  switch (c.controller.type) {
-    case ControllerType::kPid:
-    case ControllerType::kPidFF:
-      return std::make_unique<PidPositionController>(believed, c.controller.pid, t);
-    case ControllerType::kSe3:
-      return std::make_unique<Se3PositionController>(believed, c.controller.pid, t);
-    case ControllerType::kFlatness:
-    case ControllerType::kLqrNoFF:
-    case ControllerType::kSmallAngle:
-      break;
-  }
-  return std::make_unique<TrackingController>(believed, c.controller.lqr, t, lqr);
+  return controller_kind(c.controller.type)
+      .make(believed, c.controller.lqr, c.controller.pid, t, lqr);
 }
 }  // namespace
 

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "flatflight/core/controller_params.h"
+#include "flatflight/core/controller_registry.h"
 #include "flatflight/core/errors.h"
 #include "flatflight/core/feasibility.h"
 #include "flatflight/core/pid_controller.h"
@@ -49,21 +50,12 @@ struct TrajectoryConfig {
   const HeadingProfile& heading() const;
 };
 
-/// Every controller tracks the reference position and velocity; they differ in what else
-/// they use (README, the table after `flatflight compare`).
-enum class ControllerType {
-  kFlatness,    ///< the paper's LQR + flatness feed-forward + exact inverse map
-  kLqrNoFF,     ///< same LQR, hover input instead of the acceleration/heading-rate feed-forward
-  kPid,         ///< PID on position and velocity error, no acceleration feed-forward
-  kPidFF,       ///< the same PID plus the reference acceleration and heading rate
-  kSe3,         ///< Lee, Leok & McClamroch (2010) SE(3) position loop, PID gains, feed-forward
-  kSmallAngle,  ///< LQR + feed-forward through a small-angle, zero-yaw inverse map
-};
-std::span<const EnumName<ControllerType>> enum_names(ControllerType);
-const char* to_string(ControllerType t);
-/// Every controller type, in the order `compare` flies them.
+/// The position controllers and their names: core/controller_registry.h.
+using flatflight::ControllerType;
+using flatflight::to_string;
+/// Every controller type `compare` flies, in its order (the template pd_ff is not flown).
 const std::vector<ControllerType>& controller_types();
-/// Parses "flatness", "lqr_no_ff", "pid", "pid_ff", "se3", "small_angle"; nullopt otherwise.
+/// A controller's name (controller_registry.h); nullopt for any other word.
 std::optional<ControllerType> parse_controller_type(const std::string& s);
 
 struct ControllerConfig {
