@@ -24,7 +24,7 @@ PACKAGES=(
   ffmpeg               # fly --animate: the MP4 (matplotlib's ffmpeg writer)
   chromium             # the report's test: loaded in a real headless browser
   python3-distributed  # campaigns on a Dask cluster (and its tests: a real LocalCluster)
-  clang-format
+  clang-format python3-pyflakes  # scripts/lint.sh: formatting and Python checks
   clang libclang-rt-14-dev  # AddressSanitizer + UBSan build and libFuzzer targets (test.sh)
 )
 missing=()

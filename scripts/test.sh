@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Configures, builds and runs every test from clean build directories:
+# Checks the formatting and the Python (scripts/lint.sh), then configures, builds and runs every
+# test from clean build directories:
 #   1. Release build (gcc): C++ unit tests, CLI tests, Python tests, install + find_package;
 #   2. AddressSanitizer + UndefinedBehaviorSanitizer build (clang): the unit and CLI tests
 #      again, and the libFuzzer targets for FLATFLIGHT_FUZZ_SECONDS (30) seconds each.
@@ -7,6 +8,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BUILD="${1:-build-test}"
+bash scripts/lint.sh  # clang-format and pyflakes, before anything is built
 rm -rf "$BUILD" "$BUILD-asan"
 cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Release -DFLATFLIGHT_BUILD_PYTHON=ON
 cmake --build "$BUILD" -j "$(nproc)"

@@ -234,8 +234,7 @@ FeasibilityReport report_from(const Sample& sample, long n, const VehicleParams&
   }
   auto fits = [&](double k) {
     for (long i = 0; i <= n; ++i)
-      if (violation_at(slowed(sample(i), k),
-                       t0 + static_cast<double>(i) * dt, v, limits))
+      if (violation_at(slowed(sample(i), k), t0 + static_cast<double>(i) * dt, v, limits))
         return false;
     return true;
   };

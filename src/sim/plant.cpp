@@ -92,9 +92,8 @@ const kernel::PlantCoefficients<double>& Plant::coefficients(double h) const {
 
 void Plant::step(PlantVector& x, const RotorSlots& speed_cmd, const Vec3& wind, double h) const {
   const kernel::PlantCoefficients<double>& c = coefficients(h);
-  kernel::with_slot_count(n_, [&](auto slots) {
-    kernel::step<slots()>(c, x.data(), speed_cmd.data(), wind.data());
-  });
+  kernel::with_slot_count(
+      n_, [&](auto slots) { kernel::step<slots()>(c, x.data(), speed_cmd.data(), wind.data()); });
 }
 
 }  // namespace flatflight::sim

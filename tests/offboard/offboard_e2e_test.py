@@ -112,7 +112,7 @@ def read_csv(path):
 def true_errors(log_dir, truth_dir):
     summary = json.load(open(os.path.join(log_dir, "summary.json")))
     ob = summary["offboard"]
-    t0, start, end = ob["vehicle_t0_s"], ob["trajectory_start_s"], ob["trajectory_end_s"]
+    t0, end = ob["vehicle_t0_s"], ob["trajectory_end_s"]
     settle = summary["metrics_start_s"]
     truth = read_csv(os.path.join(truth_dir, "truth.csv"))
     tt = [float(r["t_s"]) for r in truth]

@@ -45,7 +45,7 @@ struct FullFeedForward {
 /// psi, with c = |t| and the heading's cosine and sine (which the rates reuse). Singular cases
 /// as above: the level attitude at heading psi.
 struct ReferenceAttitude {
-  Mat3 R_ib = Mat3::Identity();   ///< body (FRD) -> NED
+  Mat3 R_ib = Mat3::Identity();    ///< body (FRD) -> NED
   double thrust_accel_mps2 = 0.0;  ///< c = |a - g e3| [m/s^2]
   double cos_psi = 1.0, sin_psi = 0.0;
   MapStatus status = MapStatus::kOk;

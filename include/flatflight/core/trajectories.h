@@ -32,7 +32,8 @@ const char* to_string(HeadingProfile::Mode mode);
 std::optional<HeadingProfile::Mode> parse_heading_mode(const std::string& name);
 
 /// Eq. (29): pn = alpha cos(omega t / 2), pe = beta sin(omega t), pd = -gamma sin(omega t) - eta,
-/// with omega = 4 pi / lap_s so that one lap (the period of pn) lasts lap_s (docs/paper.md, erratum 5).
+/// with omega = 4 pi / lap_s so that one lap (the period of pn) lasts lap_s (docs/paper.md, erratum
+/// 5).
 struct FigureEightParams {
   double alpha_m = 1.0;    ///< north amplitude [m]
   double beta_m = 0.75;    ///< east amplitude [m]

@@ -39,8 +39,7 @@ struct AirframeParams {
   double min_thrust_N() const;
 };
 
-std::span<const EnumName<AirframeParams::MixerPriority>> enum_names(
-    AirframeParams::MixerPriority);
+std::span<const EnumName<AirframeParams::MixerPriority>> enum_names(AirframeParams::MixerPriority);
 
 /// Named layouts: "quad_plus", "quad_x", "hexa_plus", "hexa_x", "octo_plus", "octo_x". Rotor k
 /// sits at azimuth offset + 2 pi k / N from body x towards body y (plus: offset 0, x: pi / N),
