@@ -159,7 +159,7 @@ add_library(flatflight_io
   src/io/config_vehicle.cpp
   src/io/config_trajectory.cpp
   src/io/config_controller.cpp
-  src/io/flight_setup.cpp
+  src/io/flight_length.cpp
   src/io/output_file.cpp
   src/io/flight_report.cpp
   src/io/path_file.cpp
@@ -171,6 +171,14 @@ target_link_libraries(flatflight_io PUBLIC flatflight_sim flatflight_planning fl
                                      PRIVATE yaml-cpp fmt::fmt)
 flatflight_warnings(flatflight_io)
 
+# --- flatflight::flight: a configuration made ready to fly (belief, planning, set-up) -------
+add_library(flatflight_flight src/flight/belief.cpp src/flight/flight_config.cpp
+  src/flight/flight_setup.cpp)
+add_library(flatflight::flight ALIAS flatflight_flight)
+set_target_properties(flatflight_flight PROPERTIES EXPORT_NAME flight OUTPUT_NAME flatflight_flight)
+target_link_libraries(flatflight_flight PUBLIC flatflight_io)
+flatflight_warnings(flatflight_flight)
+
 # --- flatflight::campaign: randomised flights in parallel (spec, counter RNG, runner, report) --
 add_library(flatflight_campaign src/campaign/counter_rng.cpp src/campaign/campaign_spec.cpp
   src/campaign/batch_runner.cpp src/campaign/campaign_report.cpp)
@@ -178,7 +186,7 @@ add_library(flatflight::campaign ALIAS flatflight_campaign)
 set_target_properties(flatflight_campaign PROPERTIES EXPORT_NAME campaign
                                                      OUTPUT_NAME flatflight_campaign)
 find_package(Threads REQUIRED)
-target_link_libraries(flatflight_campaign PUBLIC flatflight_io PRIVATE yaml-cpp fmt::fmt
+target_link_libraries(flatflight_campaign PUBLIC flatflight_flight PRIVATE yaml-cpp fmt::fmt
                                           Threads::Threads)
 # io's internal headers (its YAML reader), which are not installed.
 target_include_directories(flatflight_campaign PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
@@ -188,7 +196,7 @@ if(FLATFLIGHT_BUILD_APP)
   find_package(CLI11 CONFIG REQUIRED)
   add_executable(flatflight app/main.cpp app/commands.cpp app/link_commands.cpp
                             app/campaign_command.cpp app/subprocess.cpp)
-  target_link_libraries(flatflight PRIVATE flatflight_io flatflight_sitl flatflight_campaign
+  target_link_libraries(flatflight PRIVATE flatflight_flight flatflight_sitl flatflight_campaign
                                            CLI11::CLI11 fmt::fmt)
   set(FLATFLIGHT_PYTHON "/usr/bin/python3" CACHE FILEPATH "Python interpreter with numpy")
   target_compile_definitions(flatflight PRIVATE
@@ -223,7 +231,7 @@ endif()
 # --- install and package config so that find_package(flatflight) works -------------------------
 include(CMakePackageConfigHelpers)
 install(TARGETS flatflight_core flatflight_planning flatflight_sim flatflight_bridge
-  flatflight_offboard flatflight_sitl flatflight_io flatflight_campaign EXPORT flatflightTargets
+  flatflight_offboard flatflight_sitl flatflight_io flatflight_flight flatflight_campaign EXPORT flatflightTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/flatflight DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -15,6 +15,8 @@
 #include "flatflight/campaign/batch_runner.h"
 #include "flatflight/campaign/campaign_report.h"
 #include "flatflight/core/errors.h"
+#include "flatflight/flight/flight_config.h"
+#include "flatflight/flight/flight_setup.h"
 #include "flatflight/io/flight_report.h"
 #include "flatflight/io/output_file.h"
 #include "subprocess.h"
@@ -42,7 +44,7 @@ int replay(const campaign::CampaignSpec& spec, const CampaignOptions& o) {
                                   f.attempts, f.message));
   io::RunDirectory out(o.out_dir);
   out.write("config.yaml", io::dump_config(f.config));
-  const sim::FlightResult r = io::fly(f.config);
+  const sim::FlightResult r = flight::fly(f.config);
   out.write("log.csv", io::flight_log_csv(r.log));
   out.write(
       "summary.json",

@@ -11,6 +11,8 @@
 #include "flatflight/core/errors.h"
 #include "flatflight/core/feasibility.h"
 #include "flatflight/core/tracking_controller.h"
+#include "flatflight/flight/flight_config.h"
+#include "flatflight/flight/flight_setup.h"
 #include "flatflight/io/benchmark_suite.h"
 #include "flatflight/io/config.h"
 #include "flatflight/io/flight_report.h"
@@ -23,7 +25,7 @@ namespace {
 io::Config load(const CommonOptions& o, HeadingProfile::Mode heading) {
   io::ConfigDefaults d;
   d.heading = heading;
-  return io::load_config(o.config_paths, o.overrides, d);
+  return flight::load_config(o.config_paths, o.overrides, d);
 }
 
 const char* heading_name(const io::Config& c) { return to_string(c.trajectory.heading().mode); }
@@ -49,7 +51,7 @@ struct Flight {
 
 Flight fly_once(const io::Config& c) {
   Flight f;
-  f.result = io::fly(c);
+  f.result = flight::fly(c);
   f.title = fmt::format(
       "flight: scenario {}, controller {}, heading {}, {:.1f} s (errors from {:.1f} s = "
       "simulation.metrics_start_s)",
@@ -100,7 +102,7 @@ int run_reference(const CommonOptions& o, const std::optional<std::string>& out_
   try {
     check_feasible(*trajectory, v, 0.0, duration, 1.0 / c.reference.rate_hz);
   } catch (const InfeasibleTrajectoryError& e) {
-    io::throw_with_fix(e, c.trajectory);
+    flight::throw_with_fix(e, c.trajectory);
   }
   const std::string csv = io::reference_csv(*trajectory, v, c.reference.rate_hz, duration);
   if (plot_file) {
@@ -292,8 +294,8 @@ int run_suite(const CommonOptions& o, const std::string& suite, const std::strin
     overrides.insert(overrides.end(), o.overrides.begin(), o.overrides.end());
     io::ConfigDefaults d;
     d.heading = HeadingProfile::Mode::kRotating;
-    const io::Config c = io::load_config(o.config_paths, overrides, d);
-    const sim::FlightResult r = io::fly(c);
+    const io::Config c = flight::load_config(o.config_paths, overrides, d);
+    const sim::FlightResult r = flight::fly(c);
     const auto& s = r.summary;
     const std::string here = f.trajectory + ", scenario " + f.scenario;
     if (here != group) {

@@ -16,6 +16,8 @@
 #include "flatflight/bridge/udp_link.h"
 #include "flatflight/core/errors.h"
 #include "flatflight/core/rotation.h"
+#include "flatflight/flight/flight_config.h"
+#include "flatflight/flight/flight_setup.h"
 #include "flatflight/io/config.h"
 #include "flatflight/io/flight_report.h"
 #include "flatflight/io/output_file.h"
@@ -129,12 +131,16 @@ Vec3 parse_spawn(const std::string& s) {
 }  // namespace
 
 int run_offboard(const CommonOptions& o, const OffboardOptions& opt) {
-  const io::Config c = io::load_config(o.config_paths, o.overrides);
+  // A real vehicle: the controller and the planner believe the vehicle as described; the
+  // simulation's scenario (its mismatch) is not theirs.
+  io::Config c = io::load_config(o.config_paths, o.overrides);
+  const flight::Belief belief = flight::real_vehicle_belief(c);
+  flight::plan(c, belief);
   { io::RunDirectory probe(opt.out_dir); }  // refuses a directory it may not replace, first
   const auto trajectory = io::make_trajectory(c.trajectory);
-  const VehicleParams believed = c.vehicle.controller_view(c.scenario.mismatch);
   offboard::OffboardClient client(
-      c.link, believed, [&](const Trajectory& t) { return io::make_controller(c, t); }, *trajectory,
+      c.link, belief.vehicle,
+      [&](const Trajectory& t) { return flight::make_controller(c, belief, t); }, *trajectory,
       c.simulation.duration_s, opt.arm);
   auto link = bridge::open_link(opt.connect);
   Sender sender(*link, c.link.system_id, c.link.component_id);
@@ -199,7 +205,7 @@ int run_offboard(const CommonOptions& o, const OffboardOptions& opt) {
 }
 
 int run_sitl(const CommonOptions& o, const SitlOptions& opt) {
-  const io::Config c = io::load_config(o.config_paths, o.overrides);
+  const io::Config c = flight::load_config(o.config_paths, o.overrides);
   if (!(opt.speed > 0.0 && opt.speed <= 100.0))
     throw ConfigError(fmt::format("--speed = {} is not allowed: must be in (0, 100]", opt.speed));
   if (!(opt.drop_fraction >= 0.0 && opt.drop_fraction < 1.0))

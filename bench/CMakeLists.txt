@@ -1,4 +1,4 @@
 find_package(benchmark REQUIRED)
 add_executable(flatflight_bench flatflight_bench.cpp)
-target_link_libraries(flatflight_bench PRIVATE flatflight_io flatflight_sitl flatflight_campaign benchmark::benchmark)
+target_link_libraries(flatflight_bench PRIVATE flatflight_flight flatflight_sitl flatflight_campaign benchmark::benchmark)
 flatflight_warnings(flatflight_bench)

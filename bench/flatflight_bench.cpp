@@ -18,6 +18,8 @@
 #include "flatflight/campaign/campaign_spec.h"
 #include "flatflight/core/tracking_controller.h"
 #include "flatflight/core/trajectories.h"
+#include "flatflight/flight/flight_config.h"
+#include "flatflight/flight/flight_setup.h"
 #include "flatflight/io/config.h"
 #include "flatflight/offboard/offboard_client.h"
 #include "flatflight/planning/min_snap_trajectory.h"
@@ -90,9 +92,9 @@ void BM_RiccatiSolve11States(benchmark::State& state) {
 BENCHMARK(BM_RiccatiSolve11States)->Unit(benchmark::kMicrosecond);
 
 void BM_DefaultFlight30s(benchmark::State& state) {
-  const io::Config c = io::parse_config("", {});
+  const io::Config c = flight::parse_config("", {});
   const auto traj = io::make_trajectory(c.trajectory);
-  const auto ctrl = io::make_controller(c, *traj);
+  const auto ctrl = flight::make_controller(c, *traj);
   const sim::Simulator simulator(c.vehicle, c.scenario, c.simulation);
   double flown = 0.0;
   for (auto _ : state) {
@@ -152,14 +154,14 @@ BENCHMARK(BM_TimeAllocation50)->Unit(benchmark::kMillisecond);
 // phase first by the simulated autopilot in lockstep; the frames then come pre-encoded (the
 // autopilot's work), 100 Hz apart.
 void BM_OffboardTelemetryToSetpoint(benchmark::State& state) {
-  const io::Config c = io::parse_config("", {});
+  const io::Config c = flight::parse_config("", {});
   const auto trajectory = io::make_trajectory(c.trajectory);
   sim::SimulationParams simulation = c.simulation;
   simulation.duration_s = 600.0;
   sitl::SimulatedAutopilot ap(c.vehicle, c.scenario, simulation, {});
   offboard::OffboardClient client(
       c.link, c.vehicle.controller_view(c.scenario.mismatch),
-      [&c](const Trajectory& t) { return io::make_controller(c, t); }, *trajectory,
+      [&c](const Trajectory& t) { return flight::make_controller(c, t); }, *trajectory,
       c.simulation.duration_s, true);
   bridge::FrameWriter to_client(1, 1), to_ap(245, 191);
   bridge::MavlinkParser client_parser, ap_parser;

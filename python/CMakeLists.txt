@@ -7,7 +7,7 @@ find_package(pybind11 CONFIG REQUIRED)
 
 set(FLATFLIGHT_PY_DIR ${CMAKE_BINARY_DIR}/python/flatflight)
 pybind11_add_module(_flatflight bindings.cpp)
-target_link_libraries(_flatflight PRIVATE flatflight_io flatflight_campaign)
+target_link_libraries(_flatflight PRIVATE flatflight_flight flatflight_campaign)
 set_target_properties(_flatflight PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${FLATFLIGHT_PY_DIR})
 # The package's Python files beside the module, copied whenever one of them changes.
 set(FLATFLIGHT_PY_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/flatflight/__init__.py

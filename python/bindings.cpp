@@ -19,6 +19,8 @@
 #include "flatflight/core/rotation.h"
 #include "flatflight/core/tracking_controller.h"
 #include "flatflight/core/trajectories.h"
+#include "flatflight/flight/flight_config.h"
+#include "flatflight/flight/flight_setup.h"
 #include "flatflight/io/config.h"
 #include "flatflight/io/flight_report.h"
 #include "flatflight/planning/min_snap_trajectory.h"
@@ -317,9 +319,9 @@ std::shared_ptr<ConfiguredController> make_configured(const std::string& yaml,
                                                       const std::vector<std::string>& overrides,
                                                       const py::object& trajectory) {
   auto c = std::make_shared<ConfiguredController>();
-  c->config = io::parse_config(yaml, overrides);
+  c->config = flight::parse_config(yaml, overrides);
   c->trajectory = hold_trajectory(trajectory, c->config);
-  c->controller = io::make_controller(c->config, *c->trajectory.get());
+  c->controller = flight::make_controller(c->config, *c->trajectory.get());
   return c;
 }
 
@@ -337,7 +339,7 @@ std::shared_ptr<SteppedFlight> make_stepped(const std::string& yaml,
                                             const py::object& trajectory,
                                             const py::object& duration_s) {
   auto f = std::make_shared<SteppedFlight>();
-  f->config = io::parse_config(yaml, overrides);
+  f->config = flight::parse_config(yaml, overrides);
   f->trajectory = hold_trajectory(trajectory, f->config);
   if (!trajectory.is_none()) set_duration(f->config, *f->trajectory.get(), duration_s);
   f->simulator =
@@ -690,13 +692,13 @@ PYBIND11_MODULE(_flatflight, m) {
   m.def(
       "_design_gains",
       [](const std::string& yaml, const std::vector<std::string>& overrides) {
-        return lqr_dict(design_tracking_lqr(io::parse_config(yaml, overrides).controller.lqr));
+        return lqr_dict(design_tracking_lqr(flight::parse_config(yaml, overrides).controller.lqr));
       },
       py::arg("yaml"), py::arg("overrides"));
   m.def(
       "_config_yaml",
       [](const std::string& yaml, const std::vector<std::string>& overrides) {
-        return io::dump_config(io::parse_config(yaml, overrides));
+        return io::dump_config(flight::parse_config(yaml, overrides));
       },
       py::arg("yaml"), py::arg("overrides"));
 
@@ -751,12 +753,12 @@ PYBIND11_MODULE(_flatflight, m) {
   m.def(
       "_fly",
       [](const std::string& yaml, const std::vector<std::string>& overrides) {
-        const io::Config c = io::parse_config(yaml, overrides);
+        const io::Config c = flight::parse_config(yaml, overrides);
         sim::FlightResult r;
         {
           py::gil_scoped_release release;
           // Ctrl-C: the interpreter's signal check, with the GIL taken back for it.
-          r = io::fly(c, [] {
+          r = flight::fly(c, [] {
             py::gil_scoped_acquire acquire;
             if (PyErr_CheckSignals() != 0) throw py::error_already_set();
           });
@@ -774,7 +776,7 @@ PYBIND11_MODULE(_flatflight, m) {
       "_fly_trajectory",
       [](const std::string& yaml, const std::vector<std::string>& overrides,
          const py::object& trajectory, const py::object& duration_s) {
-        io::Config c = io::parse_config(yaml, overrides);
+        io::Config c = flight::parse_config(yaml, overrides);
         // A flatflight trajectory is flown as it is; any other object through its sample(t).
         const HeldTrajectory held = hold_trajectory(trajectory, c);
         const Trajectory* traj = held.get();
@@ -782,7 +784,7 @@ PYBIND11_MODULE(_flatflight, m) {
         sim::FlightResult r;
         {
           py::gil_scoped_release release;
-          r = io::fly(c, *traj, [] {
+          r = flight::fly(c, *traj, [] {
             py::gil_scoped_acquire acquire;
             if (PyErr_CheckSignals() != 0) throw py::error_already_set();
           });

@@ -175,9 +175,42 @@ MUTATIONS = [
      "if (type_ != AttitudeControllerParams::Type::kQuaternion) return")]),
   ("latency compensation: the predicted attitude from the reference at t - L only", [
     ("src/core/latency_compensation.cpp", "then.R_ib.transpose() * now.R_ib", "then.R_ib.transpose()")]),
+  ("config: the PID gains read and not validated (the bug the field lists fixed)", [
+    ("src/io/config_controller.cpp", '  check(c.pid.validate(), "controller.pid.");\n', "")]),
+  ("config: max_tilt_deg read without its conversion to radians", [
+    ("src/io/config_visitors.h", "x.radians = degrees * kDegToRad;", "x.radians = degrees;")]),
+  ("config: a number given after 'auto' keeps the auto flag", [
+    ("src/io/config_visitors.h", "    s_.number(k, x.value);\n    x.is_auto = false;",
+     "    s_.number(k, x.value);")]),
+  ("config: an absent planner limit printed (as NaN)", [
+    ("src/io/config_visitors.h", "    if (!std::isnan(x.value)) field(k, x.value, doc);",
+     "    field(k, x.value, doc);")]),
+  ("config: a hand-over mode 'land' read as hold", [
+    ("src/io/config_visitors.h", "    else if (t == \"land\")\n      x.mode = bridge::FlightMode::kLand;",
+     "    else if (t == \"land\")\n      x.mode = bridge::FlightMode::kHold;")]),
+  ("campaign: scale_base any word (false unless 'true')", [
+    ("src/campaign/campaign_spec.cpp", '  if (t != "true" && t != "false") fail(key, t, "must be true or false");\n', "")]),
+  ("campaign: parameter keys not checked against the field lists", [
+    ("src/campaign/campaign_spec.cpp", "  static const std::vector<io::ConfigKey> keys = io::config_keys();\n",
+     "  static const std::vector<io::ConfigKey> keys = io::config_keys();\n  if (!keys.empty()) return;\n")]),
+  ("registry: the template controller flown by compare", [
+    ("src/core/controller_registry.cpp", "     false, false, pid_family<false>, make_example},",
+     "     false, true, pid_family<false>, make_example},")]),
+  ("template controller: hover input instead of the reference's feed-forward", [
+    ("src/core/example_controller.cpp", "  out.u_ref = reference_input(y, vehicle_.gravity_mps2);",
+     "  out.u_ref << 0.0, 0.0, -vehicle_.gravity_mps2, 0.0;")]),
+  ("belief: a real vehicle believed with the scenario's mismatch", [
+    ("src/flight/belief.cpp", "return {c.vehicle.controller_view({})};",
+     "return {c.vehicle.controller_view(c.scenario.mismatch)};")]),
+  ("planning: the simulated belief instead of the one given", [
+    ("src/flight/flight_config.cpp", "plan_waypoints(p, belief.vehicle);",
+     "plan_waypoints(p, simulated_belief(c).vehicle);")]),
+  ("planning: the flight's default length not resolved after the plan", [
+    ("src/flight/flight_config.cpp", "  t.waypoints = plan.path;\n  io::resolve_flight_length(c);",
+     "  t.waypoints = plan.path;")]),
 ]
 TESTS = ["core_tests", "core_allocation_tests", "planning_tests", "sim_tests", "io_tests",
-         "bridge_tests", "offboard_tests", "campaign_tests"]
+         "flight_tests", "bridge_tests", "offboard_tests", "campaign_tests"]
 # The unmutated sources must pass, or every mutation would look caught.
 broken = [t for t in TESTS if subprocess.run([f"{build}/tests/{t}", "--gtest_brief=1"],
                                              capture_output=True).returncode != 0]

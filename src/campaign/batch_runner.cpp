@@ -11,6 +11,8 @@
 
 #include "flatflight/core/assert.h"
 #include "flatflight/core/errors.h"
+#include "flatflight/flight/flight_config.h"
+#include "flatflight/flight/flight_setup.h"
 #include "flatflight/sim/lockstep_flights.h"
 
 namespace flatflight::campaign {
@@ -30,10 +32,11 @@ const char* to_string(FlightRecord::Status s) {
 }
 
 FlightConfig flight_config(const CampaignSpec& spec, std::size_t flight, std::size_t controller) {
-  return flight_config(spec, io::ConfigTemplate(spec.base_yaml, {}, spec.name), flight, controller);
+  return flight_config(spec, flight::ConfigTemplate(spec.base_yaml, {}, spec.name), flight,
+                       controller);
 }
 
-FlightConfig flight_config(const CampaignSpec& spec, const io::ConfigTemplate& base,
+FlightConfig flight_config(const CampaignSpec& spec, const flight::ConfigTemplate& base,
                            std::size_t flight, std::size_t controller) {
   FlightConfig f;
   for (int attempt = 0; attempt < spec.max_attempts; ++attempt) {
@@ -59,11 +62,11 @@ namespace {
 // the trajectory is infeasible) and, otherwise, its flight.
 struct PreparedJob {
   FlightRecord record;
-  io::StartedFlight flight;
+  flight::StartedFlight flight;
 };
 
-PreparedJob prepare_job(const CampaignSpec& spec, const io::ConfigTemplate& base, std::size_t job,
-                        io::FlightCaches& caches) {
+PreparedJob prepare_job(const CampaignSpec& spec, const flight::ConfigTemplate& base,
+                        std::size_t job, flight::FlightCaches& caches) {
   const std::size_t nc = spec.controllers.size();
   PreparedJob p;
   FlightRecord& r = p.record;
@@ -78,7 +81,7 @@ PreparedJob prepare_job(const CampaignSpec& spec, const io::ConfigTemplate& base
     return p;
   }
   try {
-    p.flight = io::start_flight(f.config, {}, &caches);
+    p.flight = flight::start_flight(f.config, {}, &caches);
     p.flight.session->set_logging(false);
   } catch (const InfeasibleTrajectoryError& e) {
     r.status = FlightRecord::Status::kInfeasible;
@@ -106,14 +109,14 @@ FlightRecord finish_job(PreparedJob& p) {
 
 // Jobs [first, first + count) on the calling thread, up to LockstepFlights::kLanes at once.
 // The thread's caches: its flights mostly check one trajectory and design one LQR.
-void fly_group(const CampaignSpec& spec, const io::ConfigTemplate& base, std::size_t first,
-               std::size_t count, FlightRecord* out, io::FlightCaches& caches) {
+void fly_group(const CampaignSpec& spec, const flight::ConfigTemplate& base, std::size_t first,
+               std::size_t count, FlightRecord* out, flight::FlightCaches& caches) {
   std::vector<PreparedJob> jobs;
   jobs.reserve(count);
   sim::LockstepFlights lockstep;
   for (std::size_t j = 0; j < count; ++j) {
     jobs.push_back(prepare_job(spec, base, first + j, caches));
-    const io::StartedFlight& f = jobs.back().flight;
+    const flight::StartedFlight& f = jobs.back().flight;
     if (f.session) lockstep.add(*f.session, *f.controller);
   }
   lockstep.run();
@@ -123,12 +126,13 @@ void fly_group(const CampaignSpec& spec, const io::ConfigTemplate& base, std::si
 }  // namespace
 
 FlightRecord run_job(const CampaignSpec& spec, std::size_t job) {
-  return run_job(spec, io::ConfigTemplate(spec.base_yaml, {}, spec.name), job);
+  return run_job(spec, flight::ConfigTemplate(spec.base_yaml, {}, spec.name), job);
 }
 
-FlightRecord run_job(const CampaignSpec& spec, const io::ConfigTemplate& base, std::size_t job) {
+FlightRecord run_job(const CampaignSpec& spec, const flight::ConfigTemplate& base,
+                     std::size_t job) {
   FlightRecord r;
-  io::FlightCaches caches;
+  flight::FlightCaches caches;
   fly_group(spec, base, job, 1, &r, caches);
   return r;
 }
@@ -148,8 +152,8 @@ std::vector<FlightRecord> run_jobs(const CampaignSpec& spec, std::size_t first, 
   std::exception_ptr error;
   const auto worker = [&] {
     // Each thread parses the base once (yaml-cpp's trees are not shared between threads).
-    std::optional<io::ConfigTemplate> base;
-    io::FlightCaches caches;
+    std::optional<flight::ConfigTemplate> base;
+    flight::FlightCaches caches;
     for (std::size_t i; (i = next.fetch_add(group)) < n;) {
       const std::size_t count = std::min(group, n - i);
       try {

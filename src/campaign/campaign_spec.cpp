@@ -12,6 +12,8 @@
 
 #include "flatflight/campaign/counter_rng.h"
 #include "flatflight/core/errors.h"
+#include "flatflight/flight/flight_config.h"
+#include "flatflight/flight/flight_setup.h"
 #include "io/yaml_reader.h"
 
 namespace flatflight::campaign {
@@ -209,9 +211,9 @@ CampaignSpec parse_campaign(const std::string& text, const std::string& base_dir
       fail("base_config", text_of(root["base_config"]), "must be a map");
     YAML::Emitter e;
     e << root["base_config"];
-    base = io::parse_config(e.c_str(), overrides, {}, name + " base_config");
+    base = flight::parse_config(e.c_str(), overrides, {}, name + " base_config");
   } else {
-    base = io::load_config(files, overrides);
+    base = flight::load_config(files, overrides);
   }
   s.base_yaml = io::dump_config(base);
   if (root["flights"]) {
@@ -264,7 +266,7 @@ CampaignSpec parse_campaign(const std::string& text, const std::string& base_dir
     CampaignSpec one = s;
     one.parameters = {p};
     try {
-      io::parse_config(s.base_yaml, draw(one, 0, 0).overrides);
+      flight::parse_config(s.base_yaml, draw(one, 0, 0).overrides);
     } catch (const ConfigError& e) {
       const std::string m = e.what();
       if (m.find("unknown key") != std::string::npos ||

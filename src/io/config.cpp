@@ -25,36 +25,26 @@ void parse_environment(Section s, sim::ScenarioParams& sc) {
   check(sc.validate(), "environment.");
 }
 
-void parse_simulation(Section s, sim::SimulationParams& p, const TrajectoryConfig& t) {
-  const double period = make_trajectory(t)->period_s();
-  // Two laps of a periodic trajectory; a waypoint path once, then 5 s at the last point.
-  p.duration_s = t.type == TrajectoryConfig::Type::kWaypoints ? period + 5.0
-                 : period > 0.0                               ? 2.0 * period
-                                                              : 30.0;
-  double laps = 0.0;
-  s.number("laps", laps);
-  if (s.has("laps")) {
-    if (!(laps > 0.0 && period > 0.0))
-      fail(s.key("laps"), std::to_string(laps), "must be > 0, for a trajectory with a period");
-    p.duration_s = laps * period;
-    if (p.duration_s > sim::kMaxDuration_s)
-      fail(s.key("laps"), scalar_text(s.raw("laps")),
-           "laps of " + std::to_string(period) + " s must last at most 1e5 s");
-  }
-  s.number("duration_s", p.duration_s);
-  if (s.has("laps") && s.has("duration_s"))
-    fail(s.key("duration_s"), std::to_string(p.duration_s), "give laps or duration_s, not both");
-  p.metrics_start_s = std::min(5.0, 0.25 * p.duration_s);  // a settling start, shorter if short
+// What was given is kept (length_given) so that planning can resolve the defaults again.
+void parse_simulation(Section s, Config& c) {
+  FlightLengthGiven& g = c.length_given;
+  g = {};
+  const auto given = [&](const char* k, std::optional<double>& out) {
+    if (!s.has(k)) return;
+    double v = 0.0;
+    s.number(k, v);
+    out = v;
+  };
+  given("laps", g.laps);
+  if (g.laps) g.laps_text = scalar_text(s.raw("laps"));
+  given("duration_s", g.duration_s);
+  given("metrics_start_s", g.metrics_start_s);
+  if (g.laps && g.duration_s)
+    fail(s.key("duration_s"), std::to_string(*g.duration_s), "give laps or duration_s, not both");
   FieldReader r(s);
-  visit_fields(r, p);
+  visit_fields(r, c.simulation);
   s.finish();
-  // A path longer than a flight may be (a 100,000-waypoint plan) is still a valid trajectory
-  // to plan and check: its defaulted duration is refused when it is flown (the simulator
-  // validates again), not here.
-  const bool defaulted = !s.has("duration_s") && !s.has("laps");
-  const std::string problem = p.validate();
-  if (!problem.empty() && !(defaulted && problem.rfind("duration_s", 0) == 0))
-    check(problem, "simulation.");
+  resolve_flight_length(c);
 }
 
 void parse_link(Section s, offboard::OffboardParams& p) {
@@ -146,8 +136,7 @@ Config parse_config_tree(YAML::Node root, const std::vector<std::string>& overri
   if (latency_auto)
     c.controller.latency_compensation_s =
         c.scenario.motion_capture.enabled ? c.scenario.motion_capture.latency_s : 0.0;
-  plan_trajectory(c);
-  parse_simulation(top.sub("simulation"), c.simulation, c.trajectory);
+  parse_simulation(top.sub("simulation"), c);
   parse_link(top.sub("link"), c.link);
   parse_reference(top.sub("reference"), c.reference);
   top.finish();

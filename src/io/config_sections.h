@@ -18,9 +18,6 @@ void parse_trajectory(Section s, TrajectoryConfig& t, const ConfigDefaults& d);
 void write_trajectory(YAML::Emitter& e, const TrajectoryConfig& t);
 /// The trajectory's keys for config_keys(), prefixed "trajectory.".
 void list_trajectory_keys(std::vector<ConfigKey>& out);
-/// Waypoints with time allocation or a corridor: planned once, with the vehicle the controller
-/// believes; the result (times, inserted points) becomes the configuration flown.
-void plan_trajectory(Config& c);
 
 /// controller: returns true when latency_compensation_s is left to the scenario (absent or
 /// "auto"); `v` decides which outputs its attitude loop accepts (config_controller.cpp).

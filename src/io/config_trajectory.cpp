@@ -218,28 +218,6 @@ void parse_trajectory(Section s, TrajectoryConfig& t, const ConfigDefaults& d) {
   }
 }
 
-void plan_trajectory(Config& c) {
-  TrajectoryConfig& t = c.trajectory;
-  if (t.type != TrajectoryConfig::Type::kWaypoints || (!t.allocation && std::isnan(t.corridor_m)))
-    return;
-  WaypointPlanParams p;
-  p.path = t.waypoints;
-  p.allocation = t.allocation;
-  p.corridor_m = t.corridor_m;
-  const WaypointPlan plan = plan_waypoints(p, c.vehicle.controller_view(c.scenario.mismatch));
-  std::ostringstream note;
-  if (t.allocation)
-    note << "segment_s chosen by time_allocation=" << to_string(t.allocation->objective)
-         << (t.allocation->objective == TimeAllocationParams::Objective::kWeighted
-                 ? " (time_weight " + std::to_string(t.allocation->time_weight) + ")"
-                 : "");
-  const std::size_t added = plan.path.waypoints_ned_m.size() - t.waypoints.waypoints_ned_m.size();
-  if (added > 0)
-    note << (t.allocation ? "; " : "") << added << " waypoints inserted to meet corridor_m";
-  if (!note.str().empty()) t.plan_note = note.str();  // else keep the recorded one
-  t.waypoints = plan.path;
-}
-
 const HeadingProfile& TrajectoryConfig::heading() const {
   switch (type) {
     case Type::kCircle:

@@ -8,6 +8,8 @@
 #include "flatflight/campaign/campaign_report.h"
 #include "flatflight/campaign/campaign_spec.h"
 #include "flatflight/campaign/counter_rng.h"
+#include "flatflight/flight/flight_config.h"
+#include "flatflight/flight/flight_setup.h"
 #include "support/matchers.h"
 
 namespace flatflight::campaign {
@@ -56,7 +58,7 @@ TEST(CampaignSpec, DrawsAreWithinTheirDistributionsAndScaleTheBase) {
   const CampaignSpec s = spec();
   ASSERT_EQ(s.parameters.size(), 4u);
   const double base_mass = s.parameters[0].base.at(0);
-  EXPECT_DOUBLE_EQ(base_mass, io::parse_config("", {}).vehicle.body.mass_kg);
+  EXPECT_DOUBLE_EQ(base_mass, flight::parse_config("", {}).vehicle.body.mass_kg);
   for (std::size_t f = 0; f < 200; ++f) {
     const Draw d = draw(s, f, 0);
     ASSERT_EQ(d.values.size(), 6u);  // mass, wind x 3, tau, kf
@@ -159,7 +161,7 @@ TEST(BatchRunner, ResultsAreTheSameBytesOnAnyThreadCountAndAJobAloneRepeatsItsRo
     EXPECT_EQ(flights_csv(s, {tail[i]}), flights_csv(s, {a[10 + i]})) << i;
   // The replay: the configuration alone, flown with its log, has the row's statistics.
   const FlightConfig f = flight_config(s, 5, 1);
-  const sim::FlightResult full = io::fly(f.config);
+  const sim::FlightResult full = flight::fly(f.config);
   EXPECT_EQ(full.summary.rms_error_m.norm3d, a[11].summary.rms_error_m.norm3d);
   EXPECT_EQ(full.summary.max_abs_error_m.norm3d, a[11].summary.max_abs_error_m.norm3d);
   EXPECT_EQ(a[11].controller, "pid_ff");

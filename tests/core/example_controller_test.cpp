@@ -7,13 +7,15 @@
 #include <gtest/gtest.h>
 
 #include "flatflight/core/controller_registry.h"
+#include "flatflight/flight/flight_config.h"
+#include "flatflight/flight/flight_setup.h"
 #include "flatflight/io/config.h"
 
 namespace flatflight {
 namespace {
 
 io::Config hover(const std::string& type) {
-  return io::parse_config(
+  return flight::parse_config(
       "", {"scenario=ideal", "trajectory.type=hover", "environment.mismatch.mass_fraction=-0.1",
            "controller.type=" + type, "simulation.duration_s=20"});
 }
@@ -25,13 +27,13 @@ TEST(ExampleController, IsBuiltFromItsRegistryRowAndNotCompared) {
   EXPECT_FALSE(k.attitude_modes);
   const io::Config c = hover("pd_ff");
   const auto t = io::make_trajectory(c.trajectory);
-  const auto controller = io::make_controller(c, *t);
+  const auto controller = flight::make_controller(c, *t);
   EXPECT_NE(dynamic_cast<ExamplePdController*>(controller.get()), nullptr);
 }
 
 TEST(ExampleController, AHeavierVehicleSagsByTheStaticErrorOfAPdLaw) {
   const io::Config c = hover("pd_ff");
-  const sim::FlightResult r = io::fly(c);
+  const sim::FlightResult r = flight::fly(c);
   ASSERT_FALSE(r.diverged) << r.message;
   // The controller believes m_b = 0.9 m_t: T = m_b (g + kp e) = m_t g.
   const double kp = c.controller.pid.kp.z();
@@ -40,17 +42,17 @@ TEST(ExampleController, AHeavierVehicleSagsByTheStaticErrorOfAPdLaw) {
   EXPECT_GT(down_error_m, 0.0);  // NED: below the reference
   EXPECT_NEAR(down_error_m, sag_m, 0.03 * sag_m);
   // The same hover with the PID's integrator: no static error.
-  const sim::FlightResult pid = io::fly(hover("pid"));
+  const sim::FlightResult pid = flight::fly(hover("pid"));
   EXPECT_LT(std::abs(pid.log.back().error(2)), 0.02 * sag_m);
 }
 
 TEST(ExampleController, TracksTheFigureEightWithItsFeedForward) {
   const sim::FlightResult r =
-      io::fly(io::parse_config("", {"scenario=ideal", "controller.type=pd_ff"}));
+      flight::fly(flight::parse_config("", {"scenario=ideal", "controller.type=pd_ff"}));
   ASSERT_FALSE(r.diverged);
   EXPECT_LT(r.summary.rms_error_m.norm3d, 0.003);  // measured 0.0022 m
   const sim::FlightResult no_ff =
-      io::fly(io::parse_config("", {"scenario=ideal", "controller.type=pid"}));
+      flight::fly(flight::parse_config("", {"scenario=ideal", "controller.type=pid"}));
   EXPECT_GT(no_ff.summary.rms_error_m.norm3d, 5 * r.summary.rms_error_m.norm3d);
 }
 

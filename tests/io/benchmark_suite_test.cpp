@@ -7,6 +7,8 @@
 
 #include <map>
 
+#include "flatflight/flight/flight_config.h"
+#include "flatflight/flight/flight_setup.h"
 #include "flatflight/io/config.h"
 #include "support/matchers.h"
 
@@ -33,7 +35,7 @@ const std::map<std::string, Measured> kMeasured = {
 };
 
 sim::FlightResult fly_entry(const SuiteFlight& f) {
-  return fly(parse_config("", f.overrides, ConfigDefaults{}));
+  return flight::fly(flight::parse_config("", f.overrides, ConfigDefaults{}));
 }
 
 TEST(AggressiveSuite, FullFeedForwardMeetsTheIssueBoundsAndThePapersInterfaceDoesNot) {
@@ -81,7 +83,7 @@ TEST(AggressiveSuite, ThrustAdaptationAbsorbsTheMismatchTheIntegratorsCannot) {
     const std::string no_adaptation = "controller.thrust_adaptation_gain=0";
     std::vector<std::string> off = f.overrides;
     off.push_back(no_adaptation);
-    const double without = fly(parse_config("", off)).summary.rms_error_m.norm3d;
+    const double without = flight::fly(flight::parse_config("", off)).summary.rms_error_m.norm3d;
     const double with = fly_entry(f).summary.rms_error_m.norm3d;
     EXPECT_GE(without, 0.75 * 0.32);
     EXPECT_LE(with, without / 10.0);

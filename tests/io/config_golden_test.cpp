@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "flatflight/flight/flight_config.h"
+#include "flatflight/flight/flight_setup.h"
 #include "flatflight/io/benchmark_suite.h"
 #include "flatflight/io/config.h"
 
@@ -97,7 +99,7 @@ TEST(ConfigGolden, EveryShippedConfigDumpsToItsRecordedBytes) {
     std::vector<std::string> paths;
     for (const auto& p : g.configs) paths.push_back(root + "/" + p);
     SCOPED_TRACE(g.name);
-    const std::string dumped = dump_config(load_config(paths, g.overrides));
+    const std::string dumped = dump_config(flight::load_config(paths, g.overrides));
     const std::string file = root + "/tests/io/golden/" + g.name + ".yaml";
     if (write) {
       std::ofstream(file, std::ios::binary) << dumped;

@@ -9,6 +9,8 @@
 #include <set>
 #include <sstream>
 
+#include "flatflight/flight/flight_config.h"
+#include "flatflight/flight/flight_setup.h"
 #include "flatflight/io/config.h"
 #include "support/matchers.h"
 
@@ -54,7 +56,7 @@ TEST(ConfigKeys, EveryPrintedValueIsAListedKey) {
   };
   for (const auto& o : configs) {
     std::set<std::string> printed;
-    leaf_paths(YAML::Load(dump_config(parse_config("", o))), "", printed);
+    leaf_paths(YAML::Load(dump_config(flight::parse_config("", o))), "", printed);
     for (const auto& p : printed) EXPECT_TRUE(listed.count(p)) << p << " is printed, not listed";
   }
 }
@@ -64,13 +66,14 @@ TEST(ConfigKeys, EveryListedKeyWithADefaultIsAcceptedAtIt) {
     if (k.default_value.empty() || k.default_value == "none" || k.kind == "list" ||
         k.path.rfind("trajectory.", 0) == 0)
       continue;
-    EXPECT_NO_THROW(parse_config("", {k.path + "=" + k.default_value})) << k.path;
+    EXPECT_NO_THROW(flight::parse_config("", {k.path + "=" + k.default_value})) << k.path;
   }
 }
 
 TEST(ConfigKeys, AnUnlistedKeyIsRefusedWithTheListedOnes) {
-  EXPECT_TRUE(ThrowsWithMessage<ConfigError>([] { parse_config("", {"environment.wind.speed=3"}); },
-                                             "unknown key 'environment.wind.speed'"));
+  EXPECT_TRUE(
+      ThrowsWithMessage<ConfigError>([] { flight::parse_config("", {"environment.wind.speed=3"}); },
+                                     "unknown key 'environment.wind.speed'"));
 }
 
 TEST(ConfigKeys, TheReferenceInDocsIsTheFieldLists) {
@@ -87,8 +90,8 @@ TEST(ConfigKeys, TheReferenceInDocsIsTheFieldLists) {
 // The PID gains were read and never validated (the check sat after a return).
 TEST(ConfigKeys, PidGainsAreValidated) {
   EXPECT_TRUE(ThrowsWithMessage<ConfigError>(
-      [] { parse_config("", {"controller.pid.kp=[-5,-5,-5]"}); }, "controller.pid."));
-  EXPECT_NO_THROW(parse_config("", {"controller.pid.kp=[5,5,5]"}));
+      [] { flight::parse_config("", {"controller.pid.kp=[-5,-5,-5]"}); }, "controller.pid."));
+  EXPECT_NO_THROW(flight::parse_config("", {"controller.pid.kp=[5,5,5]"}));
 }
 
 }  // namespace

@@ -6,6 +6,8 @@
 #include <fstream>
 
 #include "flatflight/core/errors.h"
+#include "flatflight/flight/flight_config.h"
+#include "flatflight/flight/flight_setup.h"
 #include "support/matchers.h"
 
 namespace flatflight::io {
@@ -13,7 +15,7 @@ namespace {
 using flatflight::testing::ThrowsWithMessage;
 
 TEST(Config, DefaultsAreThePapersExperiment) {
-  const Config c = parse_config("", {});
+  const Config c = flight::parse_config("", {});
   EXPECT_EQ(c.scenario.name, "paper");
   EXPECT_EQ(c.trajectory.type, TrajectoryConfig::Type::kFigureEight);
   EXPECT_EQ(c.trajectory.figure_eight.lap_s, 15.0);
@@ -22,15 +24,15 @@ TEST(Config, DefaultsAreThePapersExperiment) {
   EXPECT_EQ(c.vehicle.airframe.rotors.size(), 6u);
   ConfigDefaults reference_defaults;
   reference_defaults.heading = HeadingProfile::Mode::kConstant;
-  EXPECT_EQ(parse_config("", {}, reference_defaults).trajectory.heading().mode,
+  EXPECT_EQ(flight::parse_config("", {}, reference_defaults).trajectory.heading().mode,
             HeadingProfile::Mode::kConstant);
 }
 
 TEST(Config, OverridesSetAnyValue) {
   const Config c =
-      parse_config("", {"trajectory.lap_s=12", "trajectory.heading=constant", "vehicle.mass_kg=2.0",
-                        "controller.q_position=[1, 2, 3]", "scenario=ideal",
-                        "vehicle.airframe=quad_x", "simulation.seed=77"});
+      flight::parse_config("", {"trajectory.lap_s=12", "trajectory.heading=constant",
+                                "vehicle.mass_kg=2.0", "controller.q_position=[1, 2, 3]",
+                                "scenario=ideal", "vehicle.airframe=quad_x", "simulation.seed=77"});
   EXPECT_EQ(c.trajectory.figure_eight.lap_s, 12.0);
   EXPECT_EQ(c.simulation.duration_s, 24.0);
   EXPECT_EQ(c.trajectory.heading().mode, HeadingProfile::Mode::kConstant);
@@ -46,7 +48,7 @@ TEST(Config, FileValuesAndOverridesCombine) {
       "scenario: paper\n"
       "trajectory:\n  lap_s: 20\n  alpha_m: 1.5\n"
       "environment:\n  wind:\n    enabled: false\n";
-  const Config c = parse_config(yaml, {"trajectory.lap_s=18"});
+  const Config c = flight::parse_config(yaml, {"trajectory.lap_s=18"});
   EXPECT_EQ(c.trajectory.figure_eight.lap_s, 18.0);
   EXPECT_EQ(c.trajectory.figure_eight.alpha_m, 1.5);
   EXPECT_FALSE(c.scenario.wind.enabled);
@@ -54,7 +56,7 @@ TEST(Config, FileValuesAndOverridesCombine) {
 }
 
 TEST(Config, WaypointTrajectory) {
-  const Config c = parse_config(
+  const Config c = flight::parse_config(
       "trajectory:\n  type: waypoints\n  waypoints_ned_m: [[0, 0, -1], [2, 0, -1], [2, 2, -2]]\n"
       "  segment_s: [3, 4]\n",
       {});
@@ -62,23 +64,26 @@ TEST(Config, WaypointTrajectory) {
   EXPECT_EQ(c.trajectory.waypoints.waypoints_ned_m.size(), 3u);
   EXPECT_EQ(c.trajectory.heading().mode, HeadingProfile::Mode::kConstant);
   EXPECT_EQ(c.simulation.duration_s, 7.0 + 5.0);
-  EXPECT_EQ(dump_config(parse_config(dump_config(c), {})), dump_config(c));
+  EXPECT_EQ(dump_config(flight::parse_config(dump_config(c), {})), dump_config(c));
   EXPECT_TRUE(ThrowsWithMessage<ConfigError>(
       [] {
-        parse_config("", {"trajectory.type=waypoints", "trajectory.waypoints_ned_m=[[0, 0]]"});
+        flight::parse_config("",
+                             {"trajectory.type=waypoints", "trajectory.waypoints_ned_m=[[0, 0]]"});
       },
       "trajectory.waypoints_ned_m[0] = '[0, 0]' is not allowed: must be a list of 3 numbers"));
   EXPECT_TRUE(ThrowsWithMessage<ConfigError>(
       [] {
-        parse_config("", {"trajectory.type=waypoints", "trajectory.waypoints_ned_m=[[0, 0, -1]]"});
+        flight::parse_config(
+            "", {"trajectory.type=waypoints", "trajectory.waypoints_ned_m=[[0, 0, -1]]"});
       },
       "need at least 2"));
 }
 
 TEST(Config, DumpParsesBackToTheSameConfig) {
-  const Config a = parse_config("", {"trajectory.heading=rate", "trajectory.heading_rate_radps=0.2",
-                                     "vehicle.Jxz_kgm2=0.002", "controller.type=pid"});
-  const Config b = parse_config(dump_config(a), {});
+  const Config a =
+      flight::parse_config("", {"trajectory.heading=rate", "trajectory.heading_rate_radps=0.2",
+                                "vehicle.Jxz_kgm2=0.002", "controller.type=pid"});
+  const Config b = flight::parse_config(dump_config(a), {});
   EXPECT_EQ(dump_config(a), dump_config(b));
   EXPECT_EQ(b.trajectory.heading().rate_radps, 0.2);
   EXPECT_EQ(b.vehicle.body.Jxz_kgm2, 0.002);
@@ -86,8 +91,8 @@ TEST(Config, DumpParsesBackToTheSameConfig) {
 }
 
 TEST(Config, ATemplateParsedOnceGivesWhatParsingTheTextGives) {
-  const std::string text = dump_config(parse_config("", {"scenario=fast"}));
-  const ConfigTemplate base(text, {}, "base.yaml");
+  const std::string text = dump_config(flight::parse_config("", {"scenario=fast"}));
+  const flight::ConfigTemplate base(text, {}, "base.yaml");
   const std::vector<std::vector<std::string>> cases = {
       {},
       {"vehicle.mass_kg=1.8", "controller.type=se3"},
@@ -95,8 +100,9 @@ TEST(Config, ATemplateParsedOnceGivesWhatParsingTheTextGives) {
       {"vehicle.mass_kg=2.1"},  // the earlier instantiation's values must not stay behind
   };
   for (const auto& o : cases)
-    EXPECT_EQ(dump_config(base.parse(o)), dump_config(parse_config(text, o)));
-  EXPECT_EQ(base.parse({}).vehicle.body.mass_kg, parse_config(text, {}).vehicle.body.mass_kg);
+    EXPECT_EQ(dump_config(base.parse(o)), dump_config(flight::parse_config(text, o)));
+  EXPECT_EQ(base.parse({}).vehicle.body.mass_kg,
+            flight::parse_config(text, {}).vehicle.body.mass_kg);
   // The same refusal, naming the same key.
   const auto message = [](const auto& f) {
     try {
@@ -107,11 +113,11 @@ TEST(Config, ATemplateParsedOnceGivesWhatParsingTheTextGives) {
     return std::string("no error");
   };
   const std::vector<std::string> bad = {"vehicle.mass_kg=-1"};
-  const std::string expected = message([&] { parse_config(text, bad, {}, "base.yaml"); });
+  const std::string expected = message([&] { flight::parse_config(text, bad, {}, "base.yaml"); });
   EXPECT_NE(expected.find("mass_kg"), std::string::npos) << expected;
   EXPECT_EQ(message([&] { base.parse(bad); }), expected);
-  EXPECT_THROW(ConfigTemplate("[1, 2]"), ConfigError);
-  EXPECT_THROW(ConfigTemplate("a: [1"), ConfigError);
+  EXPECT_THROW(flight::ConfigTemplate("[1, 2]"), ConfigError);
+  EXPECT_THROW(flight::ConfigTemplate("a: [1"), ConfigError);
 }
 
 struct BadCase {
@@ -203,8 +209,8 @@ TEST(Config, BadInputNamesTheKeyTheValueAndTheRule) {
       {{"controller.pid.bandwidth_radps=0"}, "", "controller.pid.bandwidth_radps = '0'"},
   };
   for (const auto& c : cases)
-    EXPECT_TRUE(
-        ThrowsWithMessage<ConfigError>([&] { parse_config(c.yaml, c.overrides); }, c.needle))
+    EXPECT_TRUE(ThrowsWithMessage<ConfigError>([&] { flight::parse_config(c.yaml, c.overrides); },
+                                               c.needle))
         << (c.overrides.empty() ? c.yaml : c.overrides.front()) << " / " << c.needle;
 }
 
@@ -213,7 +219,7 @@ TEST(Config, AHugeValueIsNotEchoedWhole) {
   for (int i = 0; i < 200000; ++i) list += "1, ";
   list += "1]";
   try {
-    parse_config("", {"vehicle.mass_kg=" + list});
+    flight::parse_config("", {"vehicle.mass_kg=" + list});
     FAIL() << "accepted a list as the mass";
   } catch (const ConfigError& e) {
     const std::string m = e.what();
@@ -225,15 +231,18 @@ TEST(Config, AHugeValueIsNotEchoedWhole) {
 
 TEST(Config, ATooLargeConfigurationIsRefusedBeforeParsing) {
   const std::string big(kMaxConfigBytes + 1, '#');
-  EXPECT_TRUE(ThrowsWithMessage<ConfigError>([&] { parse_config(big, {}); }, "at most 1 MiB"));
+  EXPECT_TRUE(
+      ThrowsWithMessage<ConfigError>([&] { flight::parse_config(big, {}); }, "at most 1 MiB"));
   const auto path = std::filesystem::temp_directory_path() / "flatflight_big_config.yaml";
   std::ofstream(path) << big;
-  EXPECT_TRUE(ThrowsWithMessage<ConfigError>([&] { load_config({path.string()}, {}); }, "1 MiB"));
+  EXPECT_TRUE(
+      ThrowsWithMessage<ConfigError>([&] { flight::load_config({path.string()}, {}); }, "1 MiB"));
   std::filesystem::remove(path);
 }
 
 TEST(Config, PidBandwidthSetsTheGainsByTheTuningRule) {
-  const Config c = parse_config("", {"controller.type=pid_ff", "controller.pid.bandwidth_radps=2"});
+  const Config c =
+      flight::parse_config("", {"controller.type=pid_ff", "controller.pid.bandwidth_radps=2"});
   EXPECT_EQ(c.controller.pid.kp, Vec3::Constant(12.0));
   EXPECT_EQ(c.controller.pid.kd, Vec3::Constant(6.0));
   EXPECT_EQ(c.controller.pid.ki, Vec3::Constant(8.0));
@@ -250,7 +259,7 @@ TEST(Config, PidBandwidthSetsTheGainsByTheTuningRule) {
 }
 
 TEST(Config, WaypointsWithStopsHoldsAndVelocitiesParseAndDumpBack) {
-  const Config c = parse_config(
+  const Config c = flight::parse_config(
       "", {"trajectory.type=waypoints",
            "trajectory.waypoints_ned_m=[[0, 0, -1], {position_ned_m: [1, 0, -1], stop: true, "
            "hold_s: 2}, {position_ned_m: [1, 1, -1], velocity_ned_mps: [0, 0.5, 0]}, [0, 1, -1]]"});
@@ -260,25 +269,28 @@ TEST(Config, WaypointsWithStopsHoldsAndVelocitiesParseAndDumpBack) {
   EXPECT_EQ(w.constraints[1].hold_s, 2.0);
   ASSERT_TRUE(w.constraints[2].velocity_ned_mps.has_value());
   EXPECT_EQ(*w.constraints[2].velocity_ned_mps, Vec3(0, 0.5, 0));
-  EXPECT_EQ(dump_config(parse_config(dump_config(c), {})), dump_config(c));
+  EXPECT_EQ(dump_config(flight::parse_config(dump_config(c), {})), dump_config(c));
   EXPECT_TRUE(ThrowsWithMessage<ConfigError>(
       [] {
-        parse_config("", {"trajectory.type=waypoints",
-                          "trajectory.waypoints_ned_m=[[0, 0, -1], {stop: true}, [1, 1, -1]]"});
+        flight::parse_config("",
+                             {"trajectory.type=waypoints",
+                              "trajectory.waypoints_ned_m=[[0, 0, -1], {stop: true}, [1, 1, -1]]"});
       },
       "trajectory.waypoints_ned_m[1]"));
   EXPECT_TRUE(ThrowsWithMessage<ConfigError>(
       [] {
-        parse_config("", {"trajectory.type=waypoints",
-                          "trajectory.waypoints_ned_m=[[0, 0, -1], {position_ned_m: [1, 0, -1], "
-                          "halt: 1}, [1, 1, -1]]"});
+        flight::parse_config(
+            "", {"trajectory.type=waypoints",
+                 "trajectory.waypoints_ned_m=[[0, 0, -1], {position_ned_m: [1, 0, -1], "
+                 "halt: 1}, [1, 1, -1]]"});
       },
       "unknown key 'trajectory.waypoints_ned_m[1].halt'"));
 }
 
 TEST(Config, UnreadableFile) {
   EXPECT_TRUE(ThrowsWithMessage<ConfigError>(
-      [] { load_config({std::string("/nonexistent/flatflight.yaml")}, {}); }, "cannot read"));
+      [] { flight::load_config({std::string("/nonexistent/flatflight.yaml")}, {}); },
+      "cannot read"));
 }
 
 }  // namespace
@@ -297,18 +309,19 @@ TEST(Config, SeveralFilesMergeInOrderLaterKeysWinAndSetComesLast) {
                             "trajectory:\n  lap_s: 20\n";
   std::ofstream(mission) << "trajectory:\n  type: circle\n  radius_m: 1.5\n"
                             "vehicle:\n  max_tilt_deg: 45\n";
-  const Config c = load_config({vehicle, mission}, {"trajectory.radius_m=2"});
+  const Config c = flight::load_config({vehicle, mission}, {"trajectory.radius_m=2"});
   EXPECT_EQ(c.vehicle.preset, "hummingbird");                     // from the first only
   EXPECT_NEAR(c.vehicle.max_tilt_rad, 45.0 * kDegToRad, 1e-12);   // the later file wins
   EXPECT_EQ(c.trajectory.type, TrajectoryConfig::Type::kCircle);  // maps merge key by key
   EXPECT_EQ(c.trajectory.figure_eight.lap_s, 20.0);               // ... keeping earlier keys
   EXPECT_EQ(c.trajectory.circle.radius_m, 2.0);                   // --set comes last
   // The other order: the first file's tilt wins now.
-  EXPECT_NEAR(load_config({mission, vehicle}, {}).vehicle.max_tilt_rad, 40.0 * kDegToRad, 1e-12);
+  EXPECT_NEAR(flight::load_config({mission, vehicle}, {}).vehicle.max_tilt_rad, 40.0 * kDegToRad,
+              1e-12);
   std::ofstream(mission) << "trajectory: [1, 2\n";
   EXPECT_TRUE(ThrowsWithMessage<ConfigError>(
       [&] {
-        load_config({vehicle, mission}, {});
+        flight::load_config({vehicle, mission}, {});
       },
       mission + ": not valid YAML"));
 }
@@ -323,12 +336,12 @@ TEST(Config, APlannedConfigDumpsToTextThatReplaysItExactly) {
   // The fuzzer's property for planned paths: the planner's times and points, and its note,
   // survive dump -> parse -> dump byte for byte (the replayed config does not plan again).
   const Config c =
-      parse_config("", {"trajectory.type=waypoints", "trajectory.time_allocation=fastest",
-                        "trajectory.corridor_m=0.05"});
+      flight::parse_config("", {"trajectory.type=waypoints", "trajectory.time_allocation=fastest",
+                                "trajectory.corridor_m=0.05"});
   const std::string once = dump_config(c);
   EXPECT_NE(once.find("planned: segment_s chosen by time_allocation=fastest; 4 waypoints inserted"),
             std::string::npos);
-  EXPECT_EQ(dump_config(parse_config(once, {})), once);
+  EXPECT_EQ(dump_config(flight::parse_config(once, {})), once);
 }
 
 }  // namespace

@@ -6,6 +6,8 @@
 
 #include "flatflight/core/errors.h"
 #include "flatflight/core/trajectories.h"
+#include "flatflight/flight/flight_config.h"
+#include "flatflight/flight/flight_setup.h"
 #include "flatflight/io/output_file.h"
 #include "support/matchers.h"
 

@@ -8,6 +8,8 @@
 
 #include "flatflight/core/errors.h"
 #include "flatflight/core/trajectories.h"
+#include "flatflight/flight/flight_config.h"
+#include "flatflight/flight/flight_setup.h"
 #include "flatflight/io/config.h"
 #include "support/matchers.h"
 
@@ -27,7 +29,7 @@ TEST(PathFile, WaypointsFromACsvWithHeaderCommentsAndHeadings) {
                                    "pn_m,pe_m,pd_m,psi_rad\n# the box\n0,0,-1,0\n\n"
                                    "1, 0, -1.5, 1.5\n1,1,-1,3\n");
   const Config c =
-      parse_config("", {"trajectory.type=waypoints", "trajectory.waypoints_file=" + f});
+      flight::parse_config("", {"trajectory.type=waypoints", "trajectory.waypoints_file=" + f});
   const auto& w = c.trajectory.waypoints;
   ASSERT_EQ(w.waypoints_ned_m.size(), 3u);
   EXPECT_EQ(w.waypoints_ned_m[1], Vec3(1, 0, -1.5));
@@ -42,7 +44,7 @@ TEST(PathFile, WaypointsFromAYamlFileInTheConfigsOwnForm) {
                  "waypoints_ned_m:\n  - [0, 0, -1]\n  - {position_ned_m: [2, 0, -1], stop: true}\n"
                  "  - [2, 2, -1]\n");
   const Config c =
-      parse_config("", {"trajectory.type=waypoints", "trajectory.waypoints_file=" + f});
+      flight::parse_config("", {"trajectory.type=waypoints", "trajectory.waypoints_file=" + f});
   ASSERT_EQ(c.trajectory.waypoints.waypoints_ned_m.size(), 3u);
   EXPECT_TRUE(c.trajectory.waypoints.constraints[1].stop);
 }
@@ -51,7 +53,7 @@ TEST(PathFile, AMalformedFileNamesItsLine) {
   const std::string f = write_temp("bad.csv", "pn,pe,pd\n0,0,-1\n1,x,-1\n");
   EXPECT_TRUE(ThrowsWithMessage<ConfigError>(
       [&] {
-        parse_config("", {"trajectory.type=waypoints", "trajectory.waypoints_file=" + f});
+        flight::parse_config("", {"trajectory.type=waypoints", "trajectory.waypoints_file=" + f});
       },
       f + ":3: '1,x,-1' is not pn_m, pe_m, pd_m [, psi_rad] (numbers)"));
   const std::string g = write_temp("short.csv", "0,0,-1\n1,0\n");
@@ -65,7 +67,7 @@ TEST(PathFile, AMalformedFileNamesItsLine) {
   const std::string dup = write_temp("dup.csv", "0,0,-1\n0,0,-1\n1,0,-1\n");
   EXPECT_TRUE(ThrowsWithMessage<ConfigError>(
       [&] {
-        parse_config("", {"trajectory.type=waypoints", "trajectory.waypoints_file=" + dup});
+        flight::parse_config("", {"trajectory.type=waypoints", "trajectory.waypoints_file=" + dup});
       },
       "waypoints_ned_m[1] repeats the one before"));
 }
@@ -84,7 +86,8 @@ TEST(PathFile, SamplesOfAnotherPlannerAreInterpolatedThroughEverySample) {
            std::to_string(y.psi_rad) + "\n";
   }
   const std::string f = write_temp("s.csv", csv);
-  const Config c = parse_config("", {"trajectory.type=samples", "trajectory.samples_file=" + f});
+  const Config c =
+      flight::parse_config("", {"trajectory.type=samples", "trajectory.samples_file=" + f});
   const auto traj = make_trajectory(c.trajectory);
   EXPECT_NEAR(traj->period_s(), 15.0, 1e-9);
   double worst_v = 0.0;
@@ -98,11 +101,11 @@ TEST(PathFile, SamplesOfAnotherPlannerAreInterpolatedThroughEverySample) {
   // The config records the file, and replays through it.
   const std::string dumped = dump_config(c);
   EXPECT_NE(dumped.find("samples_file: " + f), std::string::npos);
-  EXPECT_EQ(parse_config(dumped, {}).trajectory.waypoints.waypoints_ned_m.size(), 301u);
+  EXPECT_EQ(flight::parse_config(dumped, {}).trajectory.waypoints.waypoints_ned_m.size(), 301u);
   EXPECT_TRUE(ThrowsWithMessage<ConfigError>(
       [&] {
-        parse_config("", {"trajectory.type=samples", "trajectory.samples_file=" + f,
-                          "trajectory.heading=constant"});
+        flight::parse_config("", {"trajectory.type=samples", "trajectory.samples_file=" + f,
+                                  "trajectory.heading=constant"});
       },
       "the heading is the samples' psi_rad"));
 }

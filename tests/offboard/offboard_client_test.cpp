@@ -10,6 +10,8 @@
 #include <numbers>
 
 #include "flatflight/core/trajectories.h"
+#include "flatflight/flight/flight_config.h"
+#include "flatflight/flight/flight_setup.h"
 #include "flatflight/io/config.h"
 #include "flatflight/offboard/mission.h"
 #include "flatflight/offboard/telemetry.h"
@@ -33,7 +35,7 @@ struct Rig {
   // The sitl's (simulated) time doubles as the client's wall clock: lockstep.
   explicit Rig(const std::vector<std::string>& overrides, bool arm = true,
                const sitl::SitlParams& sp = {}) {
-    config = io::parse_config("", overrides);
+    config = flight::parse_config("", overrides);
     trajectory = io::make_trajectory(config.trajectory);
     sim::SimulationParams simulation = config.simulation;
     simulation.duration_s = 300.0;  // the autopilot runs beyond the mission
@@ -42,7 +44,7 @@ struct Rig {
     const io::Config& c = config;
     client = std::make_unique<OffboardClient>(
         c.link, c.vehicle.controller_view(c.scenario.mismatch),
-        [&c](const Trajectory& t) { return io::make_controller(c, t); }, *trajectory,
+        [&c](const Trajectory& t) { return flight::make_controller(c, t); }, *trajectory,
         c.simulation.duration_s, arm);
   }
   // Runs until the client finishes or max_s of simulated time; true when it finished.
@@ -252,9 +254,9 @@ TEST(Telemetry, OdometryVelocityInTheBodyFrameIsTurnedIntoNed) {
 }
 
 TEST(OffboardParams, ConfigErrorsNameTheKey) {
-  EXPECT_THROW(io::parse_config("", {"link.telemetry_rate_hz=1"}), ConfigError);
+  EXPECT_THROW(flight::parse_config("", {"link.telemetry_rate_hz=1"}), ConfigError);
   try {
-    io::parse_config("", {"link.end=rtl"});
+    flight::parse_config("", {"link.end=rtl"});
     FAIL();
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("link.end = 'rtl' is not allowed: use hold or land"),
@@ -262,15 +264,16 @@ TEST(OffboardParams, ConfigErrorsNameTheKey) {
         << e.what();
   }
   try {
-    io::parse_config("", {"link.thrust.hover_throttle=1.5"});
+    flight::parse_config("", {"link.thrust.hover_throttle=1.5"});
     FAIL();
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("link.thrust.hover_throttle"), std::string::npos)
         << e.what();
   }
-  EXPECT_THROW(io::parse_config("", {"link.autopilot=betaflight"}), ConfigError);
-  EXPECT_THROW(io::parse_config("", {"link.nonsense=1"}), ConfigError);
-  EXPECT_FALSE(io::parse_config("", {"link.thrust.hover_throttle=0.4"}).link.hover_throttle_auto);
+  EXPECT_THROW(flight::parse_config("", {"link.autopilot=betaflight"}), ConfigError);
+  EXPECT_THROW(flight::parse_config("", {"link.nonsense=1"}), ConfigError);
+  EXPECT_FALSE(
+      flight::parse_config("", {"link.thrust.hover_throttle=0.4"}).link.hover_throttle_auto);
 }
 
 }  // namespace

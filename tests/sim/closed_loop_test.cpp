@@ -6,6 +6,8 @@
 
 #include "flatflight/core/errors.h"
 #include "flatflight/core/tracking_controller.h"
+#include "flatflight/flight/flight_config.h"
+#include "flatflight/flight/flight_setup.h"
 #include "flatflight/io/config.h"
 #include "support/matchers.h"
 
@@ -36,7 +38,7 @@ const std::vector<std::string> kFastStack = {"vehicle.attitude.type=quaternion",
 constexpr double kMeasuredFastStackIdealMaxAxis_m = 0.000039;
 
 FlightResult fly(const std::vector<std::string>& overrides) {
-  return io::fly(io::parse_config("", overrides));
+  return flight::fly(flight::parse_config("", overrides));
 }
 
 // The flight with the fast-flight stack's settings first.
@@ -411,7 +413,7 @@ class NanController final : public PositionController {
 };
 
 TEST(ClosedLoop, ANonFiniteStateStopsTheFlightWithAClearMessage) {
-  const io::Config c = io::parse_config("", {"scenario=ideal"});
+  const io::Config c = flight::parse_config("", {"scenario=ideal"});
   const auto traj = io::make_trajectory(c.trajectory);
   NanController nan;
   const FlightResult r = Simulator(c.vehicle, c.scenario, c.simulation).run(nan, *traj);
@@ -458,7 +460,7 @@ namespace flatflight::sim {
 namespace {
 
 TEST(FlightSessionGround, AVehicleWithoutThrustRestsLevelOnTheGroundAndLiftsOffWithIt) {
-  const io::Config c = io::parse_config("", {"scenario=ideal"});
+  const io::Config c = flight::parse_config("", {"scenario=ideal"});
   const Simulator simulator(c.vehicle, c.scenario, c.simulation);
   HoverParams hp;
   hp.p_ned_m = Vec3(1.0, 2.0, 0.0);

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "flatflight/flight/flight_config.h"
+#include "flatflight/flight/flight_setup.h"
 #include "flatflight/io/config.h"
 
 namespace flatflight::sim {
@@ -16,10 +18,10 @@ namespace {
 // A configured flight, started, and the same flight flown alone for comparison.
 struct Flight {
   io::Config config;
-  io::StartedFlight started;
+  flight::StartedFlight started;
   explicit Flight(const std::vector<std::string>& overrides)
-      : config(io::parse_config("", overrides)) {}
-  FlightResult alone() const { return io::fly(config); }
+      : config(flight::parse_config("", overrides)) {}
+  FlightResult alone() const { return flight::fly(config); }
 };
 
 // The flights flown side by side in one lockstep with the given build of the lanes' step;
@@ -29,7 +31,7 @@ std::vector<FlightResult> fly_in_lockstep(
     LockstepFlights::Instructions instructions = LockstepFlights::Instructions::kBest) {
   LockstepFlights lockstep(instructions);
   for (Flight& f : flights) {
-    f.started = io::start_flight(f.config);
+    f.started = flight::start_flight(f.config);
     lockstep.add(*f.started.session, *f.started.controller);
   }
   lockstep.run();

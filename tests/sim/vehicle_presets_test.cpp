@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include "flatflight/core/errors.h"
+#include "flatflight/flight/flight_config.h"
+#include "flatflight/flight/flight_setup.h"
 #include "flatflight/io/config.h"
 #include "support/matchers.h"
 
@@ -55,16 +57,18 @@ TEST(VehiclePresets, ThePointMassInertiaIsTheStatedModel) {
 }
 
 TEST(VehiclePresets, AChangedMassWithoutInertiaTakesTheModelNotTheOldInertia) {
-  const io::Config heavy = io::parse_config("", {"vehicle.mass_kg=3.0"});
+  const io::Config heavy = flight::parse_config("", {"vehicle.mass_kg=3.0"});
   EXPECT_NEAR(heavy.vehicle.body.Jz_kgm2, 2 * 0.0621, 1e-12);  // linear in the mass
-  const io::Config given = io::parse_config("", {"vehicle.mass_kg=3.0", "vehicle.Jz_kgm2=0.05"});
+  const io::Config given =
+      flight::parse_config("", {"vehicle.mass_kg=3.0", "vehicle.Jz_kgm2=0.05"});
   EXPECT_EQ(given.vehicle.body.Jz_kgm2, 0.05);
   EXPECT_EQ(given.vehicle.body.Jx_kgm2, 0.030);  // the preset's, since one moment was given
-  const io::Config plain = io::parse_config("", {"vehicle.preset=hummingbird"});
+  const io::Config plain = flight::parse_config("", {"vehicle.preset=hummingbird"});
   EXPECT_EQ(plain.vehicle.body.Jy_kgm2, 3.68e-3);
   // The dump replays the preset exactly.
-  const io::Config racer = io::parse_config("", {"vehicle.preset=racer_5in"});
-  EXPECT_EQ(io::dump_config(io::parse_config(io::dump_config(racer), {})), io::dump_config(racer));
+  const io::Config racer = flight::parse_config("", {"vehicle.preset=racer_5in"});
+  EXPECT_EQ(io::dump_config(flight::parse_config(io::dump_config(racer), {})),
+            io::dump_config(racer));
 }
 
 TEST(VehiclePresets, EachFliesThePapersFigureEightInScenarioIdeal) {
@@ -74,14 +78,14 @@ TEST(VehiclePresets, EachFliesThePapersFigureEightInScenarioIdeal) {
   // motor time constant plus half the command period) 0.017-0.052 mm.
   for (const char* name : {"hexa_paper", "racer_5in", "crazyflie", "hummingbird"}) {
     const std::string preset = std::string("vehicle.preset=") + name;
-    const auto r = io::fly(io::parse_config("", {preset, "scenario=ideal"}));
+    const auto r = flight::fly(flight::parse_config("", {preset, "scenario=ideal"}));
     ASSERT_FALSE(r.diverged) << name << ": " << r.message;
     EXPECT_LE(r.summary.rms_error_m.norm3d, 1.3 * 0.0115) << name;
-    const double tau = io::parse_config("", {preset}).vehicle.airframe.motor_tau_s;
-    const auto f =
-        io::fly(io::parse_config("", {preset, "scenario=ideal", "vehicle.attitude.type=quaternion",
-                                      "controller.output=attitude_rates",
-                                      "controller.thrust_lead_s=" + std::to_string(tau + 0.005)}));
+    const double tau = flight::parse_config("", {preset}).vehicle.airframe.motor_tau_s;
+    const auto f = flight::fly(
+        flight::parse_config("", {preset, "scenario=ideal", "vehicle.attitude.type=quaternion",
+                                  "controller.output=attitude_rates",
+                                  "controller.thrust_lead_s=" + std::to_string(tau + 0.005)}));
     ASSERT_FALSE(f.diverged) << name << ": " << f.message;
     EXPECT_LE(f.summary.rms_error_m.norm3d, 1.3 * 0.000052) << name;
   }

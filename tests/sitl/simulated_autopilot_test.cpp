@@ -5,6 +5,8 @@
 #include <cmath>
 #include <optional>
 
+#include "flatflight/flight/flight_config.h"
+#include "flatflight/flight/flight_setup.h"
 #include "flatflight/io/config.h"
 #include "support/mavlink_wire.h"
 
@@ -14,7 +16,7 @@ namespace {
 using namespace bridge;
 
 struct Vehicle {
-  io::Config c = io::parse_config("", {"scenario=ideal"});
+  io::Config c = flight::parse_config("", {"scenario=ideal"});
   SimulatedAutopilot ap{c.vehicle, c.scenario, c.simulation, SitlParams{}};
   std::vector<Payload> out;
   // A command as a frame from the offboard side; the autopilot's ACK result.

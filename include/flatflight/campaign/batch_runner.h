@@ -11,6 +11,7 @@
 
 #include "flatflight/campaign/campaign_spec.h"
 #include "flatflight/core/flight_log.h"
+#include "flatflight/flight/flight_config.h"
 
 namespace flatflight::campaign {
 
@@ -46,7 +47,7 @@ struct FlightConfig {
 };
 FlightConfig flight_config(const CampaignSpec& spec, std::size_t flight, std::size_t controller);
 /// The same from the base parsed once (spec.base_yaml; what the batch runner's threads do).
-FlightConfig flight_config(const CampaignSpec& spec, const io::ConfigTemplate& base,
+FlightConfig flight_config(const CampaignSpec& spec, const flight::ConfigTemplate& base,
                            std::size_t flight, std::size_t controller);
 
 /// Flies jobs [first, last) of the campaign (job = flight * controllers + controller).
@@ -55,6 +56,6 @@ std::vector<FlightRecord> run_jobs(const CampaignSpec& spec, std::size_t first, 
 
 /// One job, on the calling thread.
 FlightRecord run_job(const CampaignSpec& spec, std::size_t job);
-FlightRecord run_job(const CampaignSpec& spec, const io::ConfigTemplate& base, std::size_t job);
+FlightRecord run_job(const CampaignSpec& spec, const flight::ConfigTemplate& base, std::size_t job);
 
 }  // namespace flatflight::campaign

@@ -4,7 +4,6 @@
 // can be overridden by "section.key=value" strings (the command line's --set). The keys are listed
 // in the README, "Configuration".
 
-#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -75,6 +74,15 @@ struct ReferenceConfig {
   double duration_s = 0.0;  ///< 0: one period of the trajectory (hover: 10 s)
 };
 
+/// What the simulation section said of the flight's length. The defaults follow the trajectory
+/// (resolve_flight_length), so planning, which changes a path's duration, resolves them again.
+struct FlightLengthGiven {
+  std::optional<double> laps;             ///< simulation.laps
+  std::string laps_text;                  ///< simulation.laps as written (for messages)
+  std::optional<double> duration_s;       ///< simulation.duration_s
+  std::optional<double> metrics_start_s;  ///< simulation.metrics_start_s
+};
+
 struct Config {
   sim::VehicleModel vehicle = sim::default_hexacopter();
   TrajectoryConfig trajectory;
@@ -84,7 +92,15 @@ struct Config {
   ReferenceConfig reference;
   /// `flatflight offboard`: the MAVLink link to the autopilot (offboard_params.h).
   offboard::OffboardParams link;
+  FlightLengthGiven length_given;
 };
+
+/// Sets simulation.duration_s (given, laps x the period, or default_duration_s) and
+/// metrics_start_s (given, or min(5 s, a quarter of the flight)) for the configured trajectory,
+/// and validates the simulation section. A defaulted duration longer than a flight may be is
+/// left for the simulator to refuse (a 100,000-waypoint path may still be planned and checked).
+/// ConfigError naming the key otherwise.
+void resolve_flight_length(Config& c);
 
 /// What differs between the commands when the user says nothing.
 struct ConfigDefaults {
@@ -97,7 +113,9 @@ constexpr std::size_t kMaxConfigBytes = 1u << 20;
 constexpr double kMaxReferenceRows = 1e7;
 
 /// Loads the YAML text (empty: all defaults), applies the overrides ("a.b=value", the value
-/// parsed as YAML) and validates. Throws ConfigError naming the key, the value and what is
+/// parsed as YAML) and validates. It does not plan: a waypoint path's time allocation and
+/// corridor are flight::plan's (flight/flight_config.h), which also gives the loaders that do
+/// both. Throws ConfigError naming the key, the value and what is
 /// allowed. `source` names the text in messages (a file path).
 Config parse_config(const std::string& yaml_text, const std::vector<std::string>& overrides,
                     const ConfigDefaults& defaults = {}, const std::string& source = "config");
@@ -126,54 +144,13 @@ class ConfigTemplate {
 Config load_config(const std::vector<std::string>& paths, const std::vector<std::string>& overrides,
                    const ConfigDefaults& defaults = {});
 
-/// Builds the configured trajectory.
+/// Builds the configured trajectory (a waypoint path's minimum-snap solve; no planning: that is
+/// flight::plan's).
 std::unique_ptr<Trajectory> make_trajectory(const TrajectoryConfig& c);
 
-/// Builds the configured controller for the trajectory (which must outlive it), with the
-/// vehicle as the controller believes it (scenario mismatch applied); an LQR design through
-/// `lqr` when given.
-std::unique_ptr<PositionController> make_controller(const Config& c, const Trajectory& trajectory,
-                                                    TrackingLqrCache* lqr = nullptr);
-
-/// Flies the configured controller along the configured trajectory in the configured
-/// scenario (the one flight that `flatflight fly`, the Python module and the tests make).
 /// The configuration change that flies the trajectory k times slower, e.g.
 /// "trajectory.lap_s = 19.05" (empty for a hover, which has no speed).
 std::string slower_trajectory(const TrajectoryConfig& c, double k);
-/// Rethrows e with slower_trajectory's fix appended.
-[[noreturn]] void throw_with_fix(const InfeasibleTrajectoryError& e, const TrajectoryConfig& c);
-
-/// The configured flight made ready to be stepped (what fly flies): the trajectory, the
-/// controller tracking it, and the session started on it (the feasibility check passed; an
-/// infeasible trajectory's error names the fix in the configuration's own keys). A caller
-/// steps the session itself (sim::fly_session, or sim::LockstepFlights beside others).
-struct StartedFlight {
-  std::unique_ptr<Trajectory> trajectory;
-  std::unique_ptr<PositionController> controller;
-  std::unique_ptr<sim::FlightSession> session;
-};
-/// What a thread starting many flights keeps from one to the next (a campaign's threads): the
-/// pre-flight check's report and the LQR design. Each is given again only for inputs equal bit
-/// for bit, so passing them never changes a flight.
-struct FlightCaches {
-  FeasibilityCache feasibility;
-  TrackingLqrCache lqr;
-};
-/// `caches`: kept by the caller across flights, or none.
-StartedFlight start_flight(const Config& c, const std::function<void()>& poll = {},
-                           FlightCaches* caches = nullptr);
-
-/// `poll` and `keep_log` as in sim::Simulator::run. An infeasible trajectory's error names the
-/// fix in the configuration's own keys (slower_trajectory).
-sim::FlightResult fly(const Config& c, const std::function<void()>& poll = {},
-                      bool keep_log = true);
-
-/// The same flight along another trajectory (which must outlive the call): a planned one, or
-/// any Trajectory. The configuration's own trajectory is not flown; its simulation section
-/// (duration, rates, seed) is used as it is. An infeasible trajectory's error names no
-/// configuration key to change (the trajectory is not the configuration's).
-sim::FlightResult fly(const Config& c, const Trajectory& trajectory,
-                      const std::function<void()>& poll = {});
 
 /// Default flight duration for a trajectory: a path with a single pass (a planned path) once
 /// and 5 s at its end, a periodic one two periods, a hover 30 s [s].
