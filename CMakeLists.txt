@@ -1,5 +1,8 @@
 cmake_minimum_required(VERSION 3.20)
-project(flatflight VERSION 0.1.0 LANGUAGES CXX)
+# The one version: the file VERSION (CMake, the package config, the program, the Python
+# package and pyproject.toml all read it).
+file(STRINGS "${CMAKE_CURRENT_SOURCE_DIR}/VERSION" FLATFLIGHT_VERSION LIMIT_COUNT 1)
+project(flatflight VERSION ${FLATFLIGHT_VERSION} LANGUAGES CXX)
 
 option(FLATFLIGHT_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(FLATFLIGHT_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
@@ -202,7 +205,8 @@ if(FLATFLIGHT_BUILD_APP)
   target_compile_definitions(flatflight PRIVATE
     FLATFLIGHT_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/python/flatflight_plot.py"
     FLATFLIGHT_PYTHON="${FLATFLIGHT_PYTHON}"
-    FLATFLIGHT_BUILD_PYTHON_DIR="${CMAKE_BINARY_DIR}/python")
+    FLATFLIGHT_BUILD_PYTHON_DIR="${CMAKE_BINARY_DIR}/python"
+    FLATFLIGHT_VERSION="${PROJECT_VERSION}")
   flatflight_warnings(flatflight)
   install(TARGETS flatflight RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
   # The plotting script and the figures module it loads by path, beside the program's data.

@@ -12,6 +12,7 @@
 int main(int argc, char** argv) {
   using namespace flatflight::app;
   CLI::App app{"flatflight: fly multirotors along trajectories with differential flatness"};
+  app.set_version_flag("--version", FLATFLIGHT_VERSION);
   app.require_subcommand(1);
 
   CommonOptions common;

@@ -454,6 +454,7 @@ py::dict log_arrays(const std::vector<LogRow>& log) {
 
 PYBIND11_MODULE(_flatflight, m) {
   m.doc() = "flatflight: differential-flatness trajectory tracking for multirotors (C++ core)";
+  m.attr("__version__") = FLATFLIGHT_VERSION;
 
   static py::exception<Error> error(m, "Error", PyExc_ValueError);
   static py::exception<ConfigError> config_error(m, "ConfigError", error.ptr());

@@ -23,6 +23,7 @@ from ._flatflight import (  # noqa: F401
     LqrError,
     MinSnapTrajectory,
     Trajectory,
+    __version__,
     check,
     lqr,
     plan_waypoints,

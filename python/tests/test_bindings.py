@@ -257,3 +257,8 @@ def test_the_maps_take_the_arrays_a_trajectory_samples():
     bad["psi_rad"] = many["psi_rad"][:5]
     with pytest.raises(flatflight.ConfigError, match="psi_rad: 5 samples"):
         flatflight.feed_forward(bad, 1.5)
+
+
+def test_the_version_is_the_projects_one():
+    with open(os.path.join(SOURCE, "VERSION")) as f:
+        assert flatflight.__version__ == f.read().strip()

@@ -51,6 +51,10 @@ mkdir -p "$TMP/it's"
   && [ -s "$TMP/it's/run/errors.png" -o -n "$(ls "$TMP/it's/run/"*.png 2>/dev/null)" ] \
   && ok "fly --plot --out with a quote in the path" || bad "fly --plot --out it's"
 
+# One version: the file VERSION.
+[ "$("$BIN" --version)" = "$(cat "$(dirname "$0")/../../VERSION")" ] && ok "--version is VERSION" \
+  || bad "--version: $("$BIN" --version)"
+
 # config --reference: the field lists' table of every key.
 "$BIN" config --reference | grep -qF '| `controller.pid.kp` | 3 numbers | `[18.75, 18.75, 18.75]` |' \
   && ok "config --reference lists every key" || bad "config --reference"

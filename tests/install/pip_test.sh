@@ -17,5 +17,7 @@ import flatflight
 assert flatflight.__file__.startswith('$TMP/venv'), flatflight.__file__
 log, s = flatflight.fly({'scenario': 'ideal', 'simulation': {'duration_s': 3}})
 assert not s['diverged'] and len(log['t_s']) == 301
-print('pip-installed package flew', round(s['rms_error_m']['3d'], 4))"
+print('pip-installed package flew', round(s['rms_error_m']['3d'], 4))
+from importlib.metadata import version
+assert version('flatflight') == flatflight.__version__ == open('$SRC/VERSION').read().strip()"
 echo "1 passed, 0 failed"
