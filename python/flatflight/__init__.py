@@ -88,6 +88,7 @@ __all__ = [
     "LqrError", "MinSnapTrajectory", "Simulator", "Trajectory", "TrackingController", "check", "config_yaml",
     "design_gains", "feed_forward", "fly", "lqr", "plan_waypoints", "reference_input", "reference_state",
     "thrust_acceleration", "thrust_attitude_from_acceleration", "wrap_angle", "yaw_rate_command",
+    "__version__",
 ]
 
 
