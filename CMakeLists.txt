@@ -156,7 +156,27 @@ flatflight_warnings(flatflight_sitl)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(fmt REQUIRED)
+# Data compiled into flatflight_io: the vehicle presets and the flight suites, read with the
+# configuration's own reader (io/vehicle_presets.h, io/benchmark_suite.h).
+set(FLATFLIGHT_VEHICLE_FILES hexa_paper racer_5in crazyflie hummingbird)
+set(FLATFLIGHT_SUITE_FILES aggressive)
+function(flatflight_embed out dir)
+  set(entries "")
+  foreach(name ${ARGN})
+    set(path "${CMAKE_CURRENT_SOURCE_DIR}/config/${dir}/${name}.yaml")
+    file(READ "${path}" text)
+    string(APPEND entries "    {\"${name}\", R\"flatflight_yaml(${text})flatflight_yaml\"},\n")
+    set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${path}")
+  endforeach()
+  set(${out} "${entries}" PARENT_SCOPE)
+endfunction()
+flatflight_embed(FLATFLIGHT_EMBEDDED_VEHICLES vehicles ${FLATFLIGHT_VEHICLE_FILES})
+flatflight_embed(FLATFLIGHT_EMBEDDED_SUITES suites ${FLATFLIGHT_SUITE_FILES})
+configure_file(cmake/embedded_files.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_files.cpp
+               @ONLY)
+
 add_library(flatflight_io
+  ${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_files.cpp
   src/io/yaml_reader.cpp
   src/io/config.cpp
   src/io/config_vehicle.cpp
@@ -173,6 +193,7 @@ target_link_libraries(flatflight_io PUBLIC flatflight_sim flatflight_planning fl
                                      nlohmann_json::nlohmann_json
                                      PRIVATE yaml-cpp fmt::fmt)
 flatflight_warnings(flatflight_io)
+target_include_directories(flatflight_io PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src/io)
 
 # --- flatflight::flight: a configuration made ready to fly (belief, planning, set-up) -------
 add_library(flatflight_flight src/flight/belief.cpp src/flight/flight_config.cpp

@@ -1,77 +1,105 @@
 #include "flatflight/io/benchmark_suite.h"
 
-#include "flatflight/core/errors.h"
+#include "embedded_files.h"
+#include "yaml_reader.h"
 
 namespace flatflight::io {
 namespace {
 
-struct Entry {
-  const char* label;
-  const char* type;
-  const char* output;
-  const char* tuning;  ///< extra override, or nullptr
+// A list of key=value overrides at `key` of section s (absent: none).
+std::vector<std::string> overrides_at(Section& s, const std::string& key) {
+  std::vector<std::string> out;
+  if (!s.has(key)) return out;
+  const YAML::Node list = s.raw(key);
+  if (!list.IsSequence()) fail(s.key(key), scalar_text(list), "must be a list of key=value");
+  for (const auto& o : list) out.push_back(scalar_text(o));
+  return out;
+}
+
+// The entries of the list at `key`, each read by f(Section&) and then finished.
+template <class F>
+void each_entry(Section& s, const std::string& key, F&& f) {
+  const YAML::Node list = s.raw(key);
+  if (!list.IsSequence() || list.size() == 0)
+    fail(s.key(key), scalar_text(list), "must be a non-empty list");
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    Section e(list[i], s.key(key) + "[" + std::to_string(i) + "]");
+    f(e);
+    e.finish();
+  }
+}
+
+struct Scenario {
+  std::string name;
+  std::vector<std::string> set;
+  std::vector<std::pair<std::string, std::vector<std::string>>> set_for;  ///< controller type
 };
-// The flatness controller in each interface, then the baselines (attitude_yaw_rate only). The
-// PID family is re-tuned for the racer by its own rule: each takes the bandwidth of
-// 2, 2.5, ..., 5 rad/s with the smallest sum of the four rms errors of this suite and no
-// divergence (pid_ff 4, pid 3.5; se3 2.5, the only one at which it flies the figure eight).
-constexpr Entry kControllers[] = {
-    {"flatness attitude_rates", "flatness", "attitude_rates", nullptr},
-    {"flatness rates", "flatness", "rates", nullptr},
-    {"flatness attitude_yaw_rate", "flatness", "attitude_yaw_rate", nullptr},
-    {"pid_ff", "pid_ff", "attitude_yaw_rate", "controller.pid.bandwidth_radps=4"},
-    {"se3", "se3", "attitude_yaw_rate", "controller.pid.bandwidth_radps=2.5"},
-    {"pid", "pid", "attitude_yaw_rate", "controller.pid.bandwidth_radps=3.5"},
-    {"lqr_no_ff", "lqr_no_ff", "attitude_yaw_rate", nullptr},
+struct Controller {
+  std::string label, type, output;
+  std::vector<std::string> set;
 };
 
-// The racer's motor time constant (20 ms) plus half of the 10 ms command period: what lies
-// between a command and the force it asks for.
-constexpr const char* kVehicle[] = {"vehicle.preset=racer_5in", "vehicle.attitude.type=quaternion",
-                                    "controller.thrust_lead_s=0.025",
-                                    "controller.rates_tilt_gain_per_s=15"};
-// Scenario fast, as the racer's user would know it: rotor drag 0.15 / 0.15 / 0.05 N/(m/s) over
-// 0.8 kg, airframe drag rho C_d A / (2 m) = 1.225 * 0.01 / 1.6, the 20 ms latency.
-constexpr const char* kFastKnown[] = {"controller.latency_compensation_s=0.02"};
-constexpr const char* kFastFlatnessKnown[] = {
-    "controller.drag_compensation_b_per_s=[0.1875, 0.1875, 0.0625]",
-    "controller.drag_compensation_quadratic_per_m=0.00765625",
-    "controller.thrust_adaptation_gain=10"};
-
-}  // namespace
-
-std::vector<SuiteFlight> benchmark_suite(const std::string& name) {
-  if (name != "aggressive")
-    throw ConfigError("--suite = '" + name + "' is not allowed: use aggressive");
-  const std::vector<std::pair<const char*, std::vector<std::string>>> paths = {
-      {"figure eight 5 m at 11.2 m/s",
-       {"trajectory.type=figure_eight", "trajectory.alpha_m=5", "trajectory.beta_m=5",
-        "trajectory.gamma_m=0", "trajectory.lap_s=6.2832"}},
-      {"circle 5 m at 10 m/s",
-       {"trajectory.type=circle", "trajectory.radius_m=5", "trajectory.period_s=3.1416"}},
-  };
+std::vector<SuiteFlight> read_suite(const EmbeddedFile& file) {
+  const YAML::Node root = YAML::Load(file.text);
+  Section s(root, std::string("suite ") + file.name);
+  const std::vector<std::string> vehicle = overrides_at(s, "vehicle");
+  std::vector<std::pair<std::string, std::vector<std::string>>> paths;
+  each_entry(s, "paths", [&](Section& e) {
+    std::string name;
+    e.text("name", name);
+    paths.emplace_back(name, overrides_at(e, "set"));
+  });
+  std::vector<Scenario> scenarios;
+  each_entry(s, "scenarios", [&](Section& e) {
+    Scenario sc;
+    e.text("name", sc.name);
+    sc.set = overrides_at(e, "set");
+    Section per = e.sub("set_for");
+    if (e.has("set_for"))
+      for (const auto& kv : e.raw("set_for"))
+        sc.set_for.emplace_back(kv.first.Scalar(), overrides_at(per, kv.first.Scalar()));
+    per.finish();
+    scenarios.push_back(sc);
+  });
+  std::vector<Controller> controllers;
+  each_entry(s, "controllers", [&](Section& e) {
+    Controller c;
+    e.text("label", c.label);
+    e.text("type", c.type);
+    e.text("output", c.output);
+    c.set = overrides_at(e, "set");
+    controllers.push_back(c);
+  });
+  s.finish();
   std::vector<SuiteFlight> flights;
   for (const auto& [path, path_overrides] : paths) {
-    for (const char* scenario : {"ideal", "fast"}) {
-      for (const Entry& e : kControllers) {
-        SuiteFlight f{path, scenario, e.label, {}};
-        f.overrides.assign(std::begin(kVehicle), std::end(kVehicle));
+    for (const Scenario& sc : scenarios) {
+      for (const Controller& c : controllers) {
+        SuiteFlight f{path, sc.name, c.label, vehicle};
         f.overrides.insert(f.overrides.end(), path_overrides.begin(), path_overrides.end());
-        f.overrides.push_back(std::string("scenario=") + scenario);
-        f.overrides.push_back(std::string("controller.type=") + e.type);
-        f.overrides.push_back(std::string("controller.output=") + e.output);
-        if (e.tuning != nullptr) f.overrides.push_back(e.tuning);
-        if (std::string(scenario) == "fast") {
-          f.overrides.insert(f.overrides.end(), std::begin(kFastKnown), std::end(kFastKnown));
-          if (std::string(e.type) == "flatness")
-            f.overrides.insert(f.overrides.end(), std::begin(kFastFlatnessKnown),
-                               std::end(kFastFlatnessKnown));
-        }
+        f.overrides.push_back("scenario=" + sc.name);
+        f.overrides.push_back("controller.type=" + c.type);
+        f.overrides.push_back("controller.output=" + c.output);
+        f.overrides.insert(f.overrides.end(), c.set.begin(), c.set.end());
+        f.overrides.insert(f.overrides.end(), sc.set.begin(), sc.set.end());
+        for (const auto& [type, extra] : sc.set_for)
+          if (type == c.type) f.overrides.insert(f.overrides.end(), extra.begin(), extra.end());
         flights.push_back(std::move(f));
       }
     }
   }
   return flights;
+}
+
+}  // namespace
+
+std::vector<SuiteFlight> benchmark_suite(const std::string& name) {
+  std::string names;
+  for (const EmbeddedFile& f : suite_files()) {
+    if (name == f.name) return read_suite(f);
+    names += (names.empty() ? "" : ", ") + std::string(f.name);
+  }
+  throw ConfigError("--suite = '" + name + "' is not allowed: use " + names);
 }
 
 }  // namespace flatflight::io

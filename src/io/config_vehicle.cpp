@@ -2,6 +2,8 @@
 
 #include "config_sections.h"
 #include "config_visitors.h"
+#include "embedded_files.h"
+#include "flatflight/io/vehicle_presets.h"
 #include "flatflight/sim/vehicle_presets.h"
 
 namespace flatflight::io {
@@ -36,17 +38,18 @@ void FieldWriter::field(const char* k, const std::vector<sim::Rotor>& rotors, co
   e_ << YAML::EndSeq;
 }
 
-void parse_vehicle(Section s, sim::VehicleModel& v) {
-  // A preset first; every other key overrides it.
-  std::string preset = v.preset;
-  s.text("preset", preset);
-  v = sim::vehicle_preset(preset);
+namespace {
+
+// A vehicle section's rules over v: `airframe` and `arm_length_m` lay out the rotors (the
+// airframe defaulting to `airframe`, the arm to the longest of v's), then the field list, then
+// the point-mass inertia (sim/vehicle_presets.h) when the mass or the rotors changed without
+// the inertia.
+void apply_vehicle_section(Section& s, sim::VehicleModel& v, std::string& airframe) {
   const bool reshaped =
       s.has("mass_kg") || s.has("airframe") || s.has("arm_length_m") || s.has("rotors");
   const bool inertia_given =
       s.has("Jx_kgm2") || s.has("Jy_kgm2") || s.has("Jz_kgm2") || s.has("Jxz_kgm2");
   if (s.has("airframe") || s.has("arm_length_m")) {
-    std::string airframe = v.preset == "hexa_paper" ? "hexa_x" : "quad_x";
     double arm = 0.0;
     for (const auto& r : v.airframe.rotors) arm = std::max(arm, r.position_b_m.head<2>().norm());
     s.text("airframe", airframe);
@@ -60,10 +63,53 @@ void parse_vehicle(Section s, sim::VehicleModel& v) {
   FieldReader r(s);
   visit_fields(r, v);
   s.finish();
-  // Changing the mass or the rotors without giving the inertia takes the point-mass model's
-  // inertia (vehicle_presets.h), not the preset's.
   if (reshaped && !inertia_given && v.body.mass_kg > 0.0 && v.airframe.validate().empty())
     sim::set_point_mass_inertia(v.body, v.airframe.rotors);
+}
+
+const EmbeddedFile* preset_file(const std::string& name) {
+  for (const EmbeddedFile& f : vehicle_preset_files())
+    if (name == f.name) return &f;
+  return nullptr;
+}
+
+// The preset and the airframe its file names.
+sim::VehicleModel read_preset(const std::string& name, std::string& airframe) {
+  const EmbeddedFile* f = preset_file(name);
+  if (!f) fail("vehicle.preset", name, "use one of " + vehicle_preset_names());
+  const YAML::Node root = YAML::Load(f->text);
+  Section file(root, "");
+  Section s = file.sub("vehicle");
+  sim::VehicleModel v;
+  v.preset = name;
+  airframe = "quad_x";
+  apply_vehicle_section(s, v, airframe);
+  file.finish();
+  check(v.validate(), "vehicle preset " + name + ": ");
+  return v;
+}
+
+}  // namespace
+
+sim::VehicleModel vehicle_preset(const std::string& name) {
+  std::string airframe;
+  return read_preset(name, airframe);
+}
+
+std::string vehicle_preset_names() {
+  std::string names;
+  for (const EmbeddedFile& f : vehicle_preset_files())
+    names += (names.empty() ? "" : ", ") + std::string(f.name);
+  return names;
+}
+
+void parse_vehicle(Section s, sim::VehicleModel& v) {
+  // A preset first; every other key overrides it.
+  std::string preset = v.preset;
+  s.text("preset", preset);
+  std::string airframe;
+  v = read_preset(preset, airframe);
+  apply_vehicle_section(s, v, airframe);
   check(v.validate(), "vehicle.");
 }
 

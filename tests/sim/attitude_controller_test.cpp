@@ -5,6 +5,7 @@
 
 #include "flatflight/core/full_flatness_map.h"
 #include "flatflight/core/trajectories.h"
+#include "flatflight/io/vehicle_presets.h"
 #include "flatflight/sim/mixer.h"
 #include "flatflight/sim/plant.h"
 #include "flatflight/sim/simulator.h"
@@ -204,7 +205,7 @@ QuaternionRun fly_quaternion_loop(const VehicleModel& v, double t_end, double t_
 TEST(QuaternionAttitudeLoop, HoldsALargeTiltWithZeroSteadyError) {
   // 60 deg of tilt at a 120 deg heading from level: the error decays to nothing (no integrator
   // is needed: nothing pushes the attitude away on the ideal body).
-  const VehicleModel v = vehicle_preset("racer_5in");
+  const VehicleModel v = io::vehicle_preset("racer_5in");
   Command c;
   c.mode = CommandMode::kAttitudeRates;
   c.thrust_N = 2.0 * v.body.mass_kg * v.body.gravity_mps2;
@@ -215,7 +216,7 @@ TEST(QuaternionAttitudeLoop, HoldsALargeTiltWithZeroSteadyError) {
 
 TEST(QuaternionAttitudeLoop, TurnsTheShortWayWithoutUnwinding) {
   // From yaw 0 to yaw 350 deg = -10 deg: the body turns by -10 deg, never through +180.
-  const VehicleModel v = vehicle_preset("racer_5in");
+  const VehicleModel v = io::vehicle_preset("racer_5in");
   Command c;
   c.mode = CommandMode::kAttitudeRates;
   c.thrust_N = v.body.mass_kg * v.body.gravity_mps2;
@@ -233,7 +234,7 @@ TEST(QuaternionAttitudeLoop, TracksAnAggressiveAttitudeTrajectoryWithItsFeedForw
   // 2.07 g) from the full flatness map, fed to the loop with fast motors: it follows within a
   // milliradian (measured 7.6e-4 rad); without the rate and torque feed-forward it lags by
   // 0.24 rad.
-  VehicleModel v = vehicle_preset("racer_5in");
+  VehicleModel v = io::vehicle_preset("racer_5in");
   v.airframe.motor_tau_s = 0.002;
   FigureEightParams e8;
   e8.alpha_m = 5.0;

@@ -1,4 +1,4 @@
-#include "flatflight/sim/vehicle_presets.h"
+#include "flatflight/io/vehicle_presets.h"
 
 #include <gtest/gtest.h>
 
@@ -6,6 +6,7 @@
 #include "flatflight/flight/flight_config.h"
 #include "flatflight/flight/flight_setup.h"
 #include "flatflight/io/config.h"
+#include "flatflight/sim/vehicle_presets.h"
 #include "support/matchers.h"
 
 namespace flatflight::sim {
@@ -13,29 +14,29 @@ namespace {
 
 TEST(VehiclePresets, EachIsAPhysicalVehicleWithItsStatedNumbers) {
   for (const char* name : {"hexa_paper", "racer_5in", "crazyflie", "hummingbird"}) {
-    const VehicleModel v = vehicle_preset(name);
+    const VehicleModel v = io::vehicle_preset(name);
     EXPECT_EQ(v.validate(), "") << name;
     EXPECT_EQ(v.preset, name);
   }
   // Thrust-to-weight from the rotor constants, by hand: N kf w_max^2 / (m g).
   const double g = 9.80665;
-  EXPECT_NEAR(derived_quantities(vehicle_preset("racer_5in")).thrust_to_weight,
+  EXPECT_NEAR(derived_quantities(io::vehicle_preset("racer_5in")).thrust_to_weight,
               4 * (9.8 / 9e6) * 9e6 / (0.8 * g), 1e-12);
-  EXPECT_GE(derived_quantities(vehicle_preset("racer_5in")).thrust_to_weight, 4.99);
-  EXPECT_NEAR(derived_quantities(vehicle_preset("hummingbird")).thrust_to_weight,
+  EXPECT_GE(derived_quantities(io::vehicle_preset("racer_5in")).thrust_to_weight, 4.99);
+  EXPECT_NEAR(derived_quantities(io::vehicle_preset("hummingbird")).thrust_to_weight,
               4 * 5.57e-6 * 1500.0 * 1500.0 / (0.5 * g), 1e-12);
-  EXPECT_NEAR(derived_quantities(vehicle_preset("crazyflie")).thrust_to_weight,
+  EXPECT_NEAR(derived_quantities(io::vehicle_preset("crazyflie")).thrust_to_weight,
               4 * 2.3e-8 * 2500.0 * 2500.0 / (0.03 * g), 1e-12);
   // Hover: each of the N rotors carries m g / N at kf w^2.
-  const VehicleDerived d = derived_quantities(vehicle_preset("hexa_paper"));
+  const VehicleDerived d = derived_quantities(io::vehicle_preset("hexa_paper"));
   EXPECT_NEAR(6 * 8.642e-6 * d.hover_speed_radps * d.hover_speed_radps, 1.5 * g, 1e-9);
-  const VehicleModel h = vehicle_preset("hummingbird");
+  const VehicleModel h = io::vehicle_preset("hummingbird");
   EXPECT_EQ(h.body.Jx_kgm2, 3.65e-3);
   EXPECT_EQ(h.body.Jz_kgm2, 7.03e-3);
   EXPECT_EQ(h.airframe.motor_tau_s, 0.005);
   EXPECT_NEAR(h.airframe.rotors[0].position_b_m.head<2>().norm(), 0.17, 1e-12);
   EXPECT_TRUE(testing::ThrowsWithMessage<ConfigError>(
-      [] { vehicle_preset("x500"); },
+      [] { io::vehicle_preset("x500"); },
       "vehicle.preset = 'x500' is not allowed: use one of hexa_paper, racer_5in, crazyflie, "
       "hummingbird"));
 }

@@ -1,6 +1,7 @@
 #pragma once
-// Named benchmark suites: each a table of flights, every flight a list of configuration
-// overrides on top of the user's configuration (so `--set simulation.seed=2` reaches them all).
+// Named benchmark suites: the files config/suites/NAME.yaml (compiled in), each a table of
+// flights, every flight a list of configuration overrides on top of the user's configuration
+// (so `--set simulation.seed=2` reaches them all).
 //
 // `aggressive` (the fast-flight benchmark): the racer_5in preset with the quaternion attitude
 // loop, on (a) a flat figure eight alpha = beta = 5 m, lap 2 pi s (peak 11.2 m/s, 2.07 g) and
