@@ -1,6 +1,7 @@
 #include "flatflight/bridge/autopilot_dialect.h"
 
 #include <Eigen/Geometry>
+#include <array>
 #include <cmath>
 
 #include "flatflight/core/assert.h"
@@ -8,10 +9,43 @@
 
 namespace flatflight::bridge {
 
+namespace {
+constexpr DialectTraits kDialects[] = {
+    {Autopilot::kPx4,
+     "px4",
+     {kPx4MainModeOffboard, 0},
+     {kPx4MainModeAuto, kPx4AutoSubModeLoiter},
+     {kPx4MainModeAuto, kPx4AutoSubModeLand},
+     true,
+     true,
+     true},
+    {Autopilot::kArduPilot,
+     "ardupilot",
+     {kArduCopterModeGuided, 0},
+     {kArduCopterModeLoiter, 0},
+     {kArduCopterModeLand, 0},
+     false,
+     false,
+     false},
+};
+}  // namespace
+
+std::span<const DialectTraits> dialect_traits() { return kDialects; }
+
+const DialectTraits& dialect(Autopilot a) {
+  for (const DialectTraits& d : kDialects)
+    if (d.autopilot == a) return d;
+  FF_DEMAND(!"every Autopilot has a row");
+  return kDialects[0];
+}
+
 std::span<const EnumName<Autopilot>> enum_names(Autopilot) {
-  static constexpr EnumName<Autopilot> kNames[] = {{Autopilot::kPx4, "px4"},
-                                                   {Autopilot::kArduPilot, "ardupilot"}};
-  return kNames;
+  static const auto names = [] {
+    std::array<EnumName<Autopilot>, std::size(kDialects)> n{};
+    for (std::size_t i = 0; i < n.size(); ++i) n[i] = {kDialects[i].autopilot, kDialects[i].name};
+    return n;
+  }();
+  return names;
 }
 
 const char* to_string(Autopilot a) { return enum_name(a); }
@@ -38,7 +72,7 @@ Setpoint attitude_setpoint(Autopilot a, const Command& c, double psi, double psi
     m.type_mask = kIgnoreRollRate | kIgnorePitchRate | kIgnoreYawRate;  // level, no rates
   } else if (c.mode == CommandMode::kAttitudeYawRate) {
     q = Eigen::Quaterniond(rotation_ib({c.roll_rad, c.pitch_rad, psi}));
-    if (a == Autopilot::kPx4) {
+    if (dialect(a).yaw_rate_with_attitude) {
       m.type_mask = kIgnoreRollRate | kIgnorePitchRate;
       rates.z() = psi_rate;  // PX4 turns the yaw setpoint at this rate about world z
     } else {
@@ -83,17 +117,10 @@ std::span<const EnumName<FlightMode>> enum_names(FlightMode) {
 const char* to_string(FlightMode m) { return enum_name(m); }
 
 namespace {
-struct ModeNumbers {
-  std::uint32_t main, sub;  // PX4: main and sub mode; ArduPilot: mode number, 0
-};
 ModeNumbers mode_numbers(Autopilot a, FlightMode m) {
   FF_DEMAND(m != FlightMode::kOther);
-  if (a == Autopilot::kPx4) {
-    if (m == FlightMode::kOffboard) return {kPx4MainModeOffboard, 0};
-    return {kPx4MainModeAuto, m == FlightMode::kHold ? kPx4AutoSubModeLoiter : kPx4AutoSubModeLand};
-  }
-  if (m == FlightMode::kOffboard) return {kArduCopterModeGuided, 0};
-  return {m == FlightMode::kHold ? kArduCopterModeLoiter : kArduCopterModeLand, 0};
+  const DialectTraits& d = dialect(a);
+  return m == FlightMode::kOffboard ? d.offboard : m == FlightMode::kHold ? d.hold : d.land;
 }
 }  // namespace
 
@@ -108,7 +135,7 @@ CommandLong set_mode(Autopilot a, FlightMode m, std::uint8_t sys, std::uint8_t c
 
 std::uint32_t custom_mode(Autopilot a, FlightMode m) {
   const ModeNumbers n = mode_numbers(a, m);
-  return a == Autopilot::kPx4 ? (n.main << 16) | (n.sub << 24) : n.main;
+  return dialect(a).packs_sub_mode ? (n.main << 16) | (n.sub << 24) : n.main;
 }
 
 FlightMode flight_mode(Autopilot a, const Heartbeat& hb) {

@@ -137,7 +137,7 @@ void OffboardClient::on_tick(double now, Outbox& out) {
                                                target_component_)),
              out);
       };
-      if (p_.autopilot == bridge::Autopilot::kPx4) {
+      if (bridge::dialect(p_.autopilot).streams_odometry) {
         ask(bridge::Odometry::kId);
       } else {
         ask(bridge::AttitudeQuaternion::kId);
@@ -346,9 +346,9 @@ void OffboardClient::stream_setpoint(const VehicleState& s, Outbox& out) {
   // the r of the command as psi' = r / (cos phi cos theta) (level turn) leave the heading loop
   // to this controller, as in the paper. ArduPilot flies the quaternion's heading: the
   // reference's.
-  const bool px4 = p_.autopilot == bridge::Autopilot::kPx4;
+  const bool own_heading_loop = bridge::dialect(p_.autopilot).yaw_rate_with_attitude;
   const double c_tilt = std::cos(cmd.roll_rad) * std::cos(cmd.pitch_rad);
-  const double psi = px4 ? s.x(6) : o.x_ref(6);
+  const double psi = own_heading_loop ? s.x(6) : o.x_ref(6);
   const double psi_rate = c_tilt > 0.1 ? cmd.yaw_rate_radps / c_tilt : cmd.yaw_rate_radps;
   const auto time_ms = static_cast<std::uint32_t>(std::max(0.0, s.time_s) * 1e3);
   const bridge::Setpoint sp = bridge::attitude_setpoint(p_.autopilot, cmd, psi, psi_rate, thrust_,

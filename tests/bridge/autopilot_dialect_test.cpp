@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <limits>
+#include <set>
 
 #include "flatflight/core/rotation.h"
 
@@ -111,6 +112,36 @@ TEST(AutopilotDialect, HeartbeatModesDecodeAsEachAutopilotPacksThem) {
   EXPECT_TRUE(is_armed(hb));
   hb.base_mode = kModeFlagCustomModeEnabled;
   EXPECT_FALSE(is_armed(hb));
+}
+
+}  // namespace
+}  // namespace flatflight::bridge
+
+namespace flatflight::bridge {
+namespace {
+
+// The traits table is the one description of a dialect: every autopilot has a row whose name
+// parses back to it, and each of its modes survives the HEARTBEAT round trip under its numbers.
+TEST(DialectTraits, EveryRowNamesItsAutopilotAndItsModesRoundTrip) {
+  ASSERT_EQ(dialect_traits().size(), 2u);
+  for (const DialectTraits& d : dialect_traits()) {
+    EXPECT_EQ(&dialect(d.autopilot), &d);
+    EXPECT_EQ(parse_autopilot(d.name), d.autopilot);
+    std::set<std::uint32_t> seen;
+    for (FlightMode m : {FlightMode::kOffboard, FlightMode::kHold, FlightMode::kLand}) {
+      Heartbeat hb;
+      hb.custom_mode = custom_mode(d.autopilot, m);
+      EXPECT_EQ(flight_mode(d.autopilot, hb), m) << d.name << " " << to_string(m);
+      EXPECT_TRUE(seen.insert(hb.custom_mode).second) << d.name;
+      const CommandLong c = set_mode(d.autopilot, m);
+      EXPECT_EQ(c.param[1], static_cast<float>(m == FlightMode::kOffboard ? d.offboard.main
+                                               : m == FlightMode::kHold   ? d.hold.main
+                                                                          : d.land.main));
+    }
+  }
+  // PX4 packs main << 16 | sub << 24 (AUTO.LOITER = 4, 3); ArduPilot sends LOITER's 5.
+  EXPECT_EQ(custom_mode(Autopilot::kPx4, FlightMode::kHold), (4u << 16) | (3u << 24));
+  EXPECT_EQ(custom_mode(Autopilot::kArduPilot, FlightMode::kHold), 5u);
 }
 
 }  // namespace

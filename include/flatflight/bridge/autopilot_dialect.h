@@ -28,7 +28,7 @@
 namespace flatflight::bridge {
 
 enum class Autopilot { kPx4, kArduPilot };
-/// "px4", "ardupilot".
+/// "px4", "ardupilot": the names of dialect_traits().
 std::span<const EnumName<Autopilot>> enum_names(Autopilot);
 const char* to_string(Autopilot a);
 std::optional<Autopilot> parse_autopilot(const std::string& s);
@@ -57,6 +57,30 @@ Setpoint attitude_setpoint(Autopilot a, const Command& c, double psi_rad, double
 enum class FlightMode { kOffboard, kHold, kLand, kOther };
 std::span<const EnumName<FlightMode>> enum_names(FlightMode);
 const char* to_string(FlightMode m);
+/// A mode as an autopilot numbers it: PX4 a main and a sub mode, ArduPilot Copter a mode
+/// number (sub 0).
+struct ModeNumbers {
+  std::uint32_t main = 0, sub = 0;
+};
+/// What differs between the autopilots, one row each: what a new dialect fills in.
+struct DialectTraits {
+  Autopilot autopilot;
+  const char* name;                  ///< link.autopilot
+  ModeNumbers offboard, hold, land;  ///< the FlightMode values' numbers
+  /// HEARTBEAT custom_mode as main << 16 | sub << 24 (PX4), else the mode number (ArduPilot).
+  bool packs_sub_mode;
+  /// In attitude_yaw_rate mode the body yaw-rate field carries the heading rate PX4 turns its
+  /// yaw setpoint at (ArduPilot ignores the rates there: they are masked off).
+  /// With it the autopilot flies the quaternion's heading plus psi' (PX4): the offboard program
+  /// sends the measured heading and keeps the heading loop; without it the reference's.
+  bool yaw_rate_with_attitude;
+  /// The vehicle state to ask for: ODOMETRY (PX4) or LOCAL_POSITION_NED and
+  /// ATTITUDE_QUATERNION (ArduPilot).
+  bool streams_odometry;
+};
+std::span<const DialectTraits> dialect_traits();
+const DialectTraits& dialect(Autopilot a);
+
 /// MAV_CMD_DO_SET_MODE for a mode (kOther: precondition violated).
 CommandLong set_mode(Autopilot a, FlightMode m, std::uint8_t target_system = 1,
                      std::uint8_t target_component = 1);
