@@ -13,6 +13,7 @@
 
 #include "flatflight/bridge/link.h"
 #include "flatflight/bridge/mavlink_frame.h"
+#include "flatflight/bridge/message_link.h"
 #include "flatflight/bridge/udp_link.h"
 #include "flatflight/core/errors.h"
 #include "flatflight/core/rotation.h"
@@ -56,76 +57,14 @@ double wall_s() {
   return duration<double>(steady_clock::now().time_since_epoch()).count();
 }
 
-// Frames and sends each message of the outbox as its own datagram (as PX4 and MAVSDK do),
-// then empties the outbox; `drop`, when given, may lose any of them.
-class Sender {
- public:
-  Sender(bridge::Link& link, std::uint8_t sys, std::uint8_t comp)
-      : link_(link), writer_(sys, comp) {}
-  void send(std::vector<bridge::Payload>& out, const std::function<bool()>& drop = {}) {
-    std::uint8_t frame[bridge::kMaxFrameBytes];
-    for (const bridge::Payload& p : out) {
-      const std::size_t n = bridge::write(writer_, p, frame);
-      if (drop && drop()) continue;
-      link_.send(frame, n);
-    }
-    out.clear();
-  }
-
- private:
-  bridge::Link& link_;
-  bridge::FrameWriter writer_;
-};
-
-// Reads every datagram waiting on the link and hands each valid frame to on_frame; `drop`,
-// when given, may lose whole datagrams (counted in dropped()).
-class Receiver {
- public:
-  explicit Receiver(bridge::Link& link) : link_(link) {}
-  void receive(const std::function<void(const bridge::MavlinkFrame&)>& on_frame,
-               const std::function<bool()>& drop = {}) {
-    for (std::size_t n; (n = link_.receive(rx_, sizeof rx_)) > 0;) {
-      if (drop && drop()) {
-        ++dropped_;
-        continue;
-      }
-      frames_.clear();
-      parser_.push(rx_, n, frames_);
-      for (const auto& f : frames_) on_frame(f);
-    }
-  }
-  std::size_t dropped() const { return dropped_; }
-  const bridge::MavlinkParser::Stats& stats() const { return parser_.stats(); }
-
- private:
-  bridge::Link& link_;
-  bridge::MavlinkParser parser_;
-  std::vector<bridge::MavlinkFrame> frames_;
-  std::uint8_t rx_[4096];
-  std::size_t dropped_ = 0;
-};
-
+// --spawn N,E,D: the three numbers through the configuration's reader.
 Vec3 parse_spawn(const std::string& s) {
-  Vec3 v;
-  std::stringstream ss(s);
-  std::string part;
-  int i = 0;
-  while (std::getline(ss, part, ',')) {
-    if (i >= 3) break;
-    try {
-      std::size_t used = 0;
-      v(i) = std::stod(part, &used);
-      if (used != part.size() || !std::isfinite(v(i))) throw std::invalid_argument(part);
-    } catch (const std::exception&) {
-      i = -1;
-      break;
-    }
-    ++i;
-  }
-  if (i != 3)
+  try {
+    return io::parse_vec3_value("[" + s + "]", "--spawn");
+  } catch (const ConfigError&) {
     throw ConfigError("--spawn = '" + s.substr(0, 80) +
                       "' is not allowed: give N,E,D in metres, e.g. 0,0,0");
-  return v;
+  }
 }
 
 }  // namespace
@@ -143,8 +82,8 @@ int run_offboard(const CommonOptions& o, const OffboardOptions& opt) {
       [&](const Trajectory& t) { return flight::make_controller(c, belief, t); }, *trajectory,
       c.simulation.duration_s, opt.arm);
   auto link = bridge::open_link(opt.connect);
-  Sender sender(*link, c.link.system_id, c.link.component_id);
-  Receiver receiver(*link);
+  bridge::MessageSender sender(*link, c.link.system_id, c.link.component_id);
+  bridge::MessageReceiver receiver(*link);
   std::vector<bridge::Payload> out;
   StopSignals signals;
   const double wall_start = wall_s();
@@ -240,11 +179,11 @@ int run_sitl(const CommonOptions& o, const SitlOptions& opt) {
                    opt.listen, c.vehicle.preset, c.scenario.name, opt.speed, opt.drop_fraction)
             << "\n"
             << std::flush;
-  Sender sender(*link, p.system_id, p.component_id);
+  bridge::MessageSender sender(*link, p.system_id, p.component_id);
   std::mt19937_64 rng(c.simulation.seed ^ 0xD1B54A32D192ED03ull);
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
   const auto drop = [&] { return opt.drop_fraction > 0.0 && uniform(rng) < opt.drop_fraction; };
-  Receiver receiver(*link);
+  bridge::MessageReceiver receiver(*link);
   std::vector<bridge::Payload> out;
   StopSignals signals;
   const double start = wall_s();

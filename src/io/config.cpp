@@ -234,6 +234,22 @@ Config load_config(const std::vector<std::string>& paths, const std::vector<std:
   return parse_config(e.c_str(), overrides, defaults, sources);
 }
 
+Vec3 parse_vec3_value(const std::string& text, const std::string& what) {
+  YAML::Node n;
+  try {
+    n = YAML::Load(text);
+  } catch (const YAML::Exception&) {
+    fail(what, text, "must be a list of 3 numbers");
+  }
+  YAML::Node wrapper(YAML::NodeType::Map);
+  wrapper[what] = n;
+  Section s(wrapper, "");
+  Vec3 v = Vec3::Zero();
+  if (!s.has(what)) fail(what, text, "must be a list of 3 numbers");
+  s.vec3(what, v);
+  return v;
+}
+
 std::string dump_config(const Config& config) {
   Config c = config;  // the field lists take the values they read or print by reference
   YAML::Emitter e;

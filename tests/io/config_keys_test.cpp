@@ -96,3 +96,19 @@ TEST(ConfigKeys, PidGainsAreValidated) {
 
 }  // namespace
 }  // namespace flatflight::io
+
+namespace flatflight::io {
+namespace {
+// Command-line values go through the configuration's own reader.
+TEST(ConfigValues, AVectorOnTheCommandLineIsReadAsTheConfigurationReadsOne) {
+  EXPECT_EQ(parse_vec3_value("[1, -2, 3.5]", "--spawn"), Vec3(1, -2, 3.5));
+  EXPECT_TRUE(flatflight::testing::ThrowsWithMessage<ConfigError>(
+      [] { parse_vec3_value("[1, .nan, 2]", "--spawn"); },
+      "--spawn[1] = '.nan' is not allowed: must be a finite number"));
+  for (const char* bad : {"[1, 2]", "[1, 2, 3, 4]", "x", "[1, 2, 0x10]", "[1, 2"})
+    EXPECT_TRUE(flatflight::testing::ThrowsWithMessage<ConfigError>(
+        [&] { parse_vec3_value(bad, "--spawn"); }, "--spawn"))
+        << bad;
+}
+}  // namespace
+}  // namespace flatflight::io

@@ -156,6 +156,10 @@ std::string slower_trajectory(const TrajectoryConfig& c, double k);
 /// and 5 s at its end, a periodic one two periods, a hover 30 s [s].
 double default_duration_s(const Trajectory& trajectory);
 
+/// A list of 3 finite numbers written as YAML (e.g. "[1, 2, -3]"), read as the configuration
+/// reads one (a command-line value's reader); ConfigError naming `what` otherwise.
+Vec3 parse_vec3_value(const std::string& yaml_text, const std::string& what);
+
 /// The config as YAML text, every value explicit (for `flatflight config` and run records).
 std::string dump_config(const Config& c);
 
