@@ -11,6 +11,7 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <fstream>
 
 #include "flatflight/bridge/mavlink_frame.h"
 #include "flatflight/bridge/mavlink_messages.h"
@@ -226,6 +227,24 @@ void BM_OffboardTelemetryToSetpoint(benchmark::State& state) {
 BENCHMARK(BM_OffboardTelemetryToSetpoint)->Iterations(20000)->Unit(benchmark::kMicrosecond);
 
 // The campaign runner's fast path (no logs) over the paper's experiment, no value drawn.
+// The parameters block of config/robustness.yaml, as it is in the file.
+std::string robustness_parameters() {
+  std::ifstream in(std::string(FLATFLIGHT_SOURCE_DIR) + "/config/robustness.yaml");
+  std::string line, out;
+  bool inside = false;
+  while (std::getline(in, line)) {
+    if (line.rfind("parameters:", 0) == 0) {
+      inside = true;
+      continue;
+    }
+    if (inside && line.rfind("  ", 0) == 0)
+      out += line + "\n";
+    else if (inside && !line.empty() && line[0] != '#')
+      break;
+  }
+  return out;
+}
+
 void BM_Campaign200Flights(benchmark::State& state) {
   const campaign::CampaignSpec spec = campaign::parse_campaign("flights: 200\n", ".", "bench");
   campaign::RunOptions o;
@@ -236,6 +255,27 @@ void BM_Campaign200Flights(benchmark::State& state) {
       simulated / static_cast<double>(state.range(0)), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_Campaign200Flights)->Arg(1)->Arg(2)->Unit(benchmark::kSecond)->UseRealTime();
+
+// The same flights with config/robustness.yaml's draws (the flatness controller only): every
+// flight a different vehicle and world, so no cache of the repeated flight above helps. On one
+// thread, simulated seconds per wall second is per CPU second.
+void BM_CampaignWithDraws200Flights(benchmark::State& state) {
+  const std::string spec_text = std::string("base: ") + FLATFLIGHT_SOURCE_DIR +
+                                "/config/paper.yaml\n"
+                                "set: [environment.wind.enabled=true]\n"
+                                "flights: 200\nseed: 1\ncontrollers: [flatness]\n"
+                                "parameters:\n" +
+                                robustness_parameters();
+  const campaign::CampaignSpec spec = campaign::parse_campaign(spec_text, ".", "bench");
+  campaign::RunOptions o;
+  o.threads = static_cast<unsigned>(state.range(0));
+  double simulated = 0.0;
+  for (auto _ : state)
+    for (const auto& r : campaign::run_jobs(spec, 0, 200, o)) simulated += r.summary.flown_s;
+  state.counters["sim_s_per_s_per_core"] = benchmark::Counter(
+      simulated / static_cast<double>(state.range(0)), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_CampaignWithDraws200Flights)->Arg(1)->Arg(2)->Unit(benchmark::kSecond)->UseRealTime();
 
 }  // namespace
 

@@ -703,6 +703,23 @@ PYBIND11_MODULE(_flatflight, m) {
       },
       py::arg("yaml"), py::arg("overrides"));
 
+  m.def(
+      "config_keys",
+      [] {
+        py::list keys;
+        for (const io::ConfigKey& k : io::config_keys()) {
+          py::dict d;
+          d["path"] = k.path;
+          d["kind"] = k.kind;
+          d["default"] = k.default_value;
+          d["doc"] = k.doc;
+          keys.append(d);
+        }
+        return keys;
+      },
+      "Every configuration key (path, kind, default, doc) from the field lists the reader and "
+      "the writer use, in the order `flatflight config` prints them (docs/configuration.md).");
+
   py::class_<ConfiguredController, std::shared_ptr<ConfiguredController>>(m, "_Controller")
       .def(py::init(&make_configured), py::arg("yaml"), py::arg("overrides"),
            py::arg("trajectory") = py::none())

@@ -25,6 +25,7 @@ from ._flatflight import (  # noqa: F401
     Trajectory,
     __version__,
     check,
+    config_keys,
     lqr,
     plan_waypoints,
     thrust_acceleration,
@@ -85,7 +86,8 @@ def thrust_attitude_from_acceleration(u_p_mps2, psi_rad, mass_kg):
 
 __all__ = [
     "Circle", "ConfigError", "Error", "FigureEight", "Hover", "InfeasibleTrajectoryError",
-    "LqrError", "MinSnapTrajectory", "Simulator", "Trajectory", "TrackingController", "check", "config_yaml",
+    "LqrError", "MinSnapTrajectory", "Simulator", "Trajectory", "TrackingController", "check",
+    "config_keys", "config_yaml",
     "design_gains", "feed_forward", "fly", "lqr", "plan_waypoints", "reference_input", "reference_state",
     "thrust_acceleration", "thrust_attitude_from_acceleration", "wrap_angle", "yaw_rate_command",
     "__version__",

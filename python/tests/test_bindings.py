@@ -8,6 +8,7 @@ import sys
 
 import numpy as np
 import pytest
+import yaml
 
 import flatflight
 
@@ -262,3 +263,23 @@ def test_the_maps_take_the_arrays_a_trajectory_samples():
 def test_the_version_is_the_projects_one():
     with open(os.path.join(SOURCE, "VERSION")) as f:
         assert flatflight.__version__ == f.read().strip()
+
+
+def test_config_keys_are_the_field_lists_and_each_sets_its_value():
+    keys = flatflight.config_keys()
+    paths = [k["path"] for k in keys]
+    assert len(paths) == len(set(paths)) > 100
+    reference = subprocess.run([BIN, "config", "--reference"], capture_output=True, text=True,
+                               check=True).stdout
+    for k in keys:
+        assert f"| `{k['path']}` | {k['kind']} |" in reference
+    # Every number key with a default: setting another value reaches the configuration.
+    for k in keys:
+        if k["kind"] != "number" or k["default"] in ("", "none") or not k["path"].startswith(
+                ("controller.q_", "environment.wind.", "simulation.divergence")):
+            continue
+        value = float(k["default"]) * 1.5 + 0.25
+        node = yaml.safe_load(flatflight.config_yaml(None, [f"{k['path']}={value}"]))
+        for part in k["path"].split("."):
+            node = node[part]
+        assert node == value, k["path"]

@@ -125,8 +125,7 @@ class FieldLister {
 
   void field(const char* k, double x, const char* doc) { add(k, "number", number(x), doc); }
   void field(const char* k, const Vec3& x, const char* doc) {
-    add(k, "3 numbers", "[" + number(x.x()) + ", " + number(x.y()) + ", " + number(x.z()) + "]",
-        doc);
+    add(k, "3 numbers", fmt::format("[{}, {}, {}]", x.x(), x.y(), x.z()), doc);
   }
   void field(const char* k, bool x, const char* doc) {
     add(k, "true / false", x ? "true" : "false", doc);
