@@ -183,6 +183,7 @@ add_library(flatflight_io
   src/io/config_trajectory.cpp
   src/io/config_controller.cpp
   src/io/flight_length.cpp
+  src/io/input_file.cpp
   src/io/output_file.cpp
   src/io/flight_report.cpp
   src/io/path_file.cpp

@@ -205,6 +205,11 @@ MUTATIONS = [
   ("planning: the simulated belief instead of the one given", [
     ("src/flight/flight_config.cpp", "plan_waypoints(p, belief.vehicle);",
      "plan_waypoints(p, simulated_belief(c).vehicle);")]),
+  ("input files: a FIFO or directory not refused by its type", [
+    ("src/io/input_file.cpp", "  if (!S_ISREG(st.st_mode))\n", "  if (false)\n")]),
+  ("input files: the size limit not checked before reading", [
+    ("src/io/input_file.cpp", "  if (static_cast<std::size_t>(st.st_size) > max_bytes)\n",
+     "  if (false)\n")]),
   ("planning: the flight's default length not resolved after the plan", [
     ("src/flight/flight_config.cpp", "  t.waypoints = plan.path;\n  io::resolve_flight_length(c);",
      "  t.waypoints = plan.path;")]),

@@ -14,6 +14,7 @@
 #include "flatflight/core/errors.h"
 #include "flatflight/flight/flight_config.h"
 #include "flatflight/flight/flight_setup.h"
+#include "flatflight/io/input_file.h"
 #include "io/yaml_reader.h"
 
 namespace flatflight::campaign {
@@ -278,11 +279,7 @@ CampaignSpec parse_campaign(const std::string& text, const std::string& base_dir
 }
 
 CampaignSpec load_campaign(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ConfigError("campaign " + path + ": cannot read the file");
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (text.size() > io::kMaxConfigBytes)
-    throw ConfigError("campaign " + path + ": larger than the 1 MiB a campaign may have");
+  const std::string text = io::read_input_file(path, "campaign", io::kMaxConfigBytes);
   const std::filesystem::path p(path);
   return parse_campaign(text, p.has_parent_path() ? p.parent_path().string() : ".",
                         p.filename().string());

@@ -14,6 +14,7 @@
 
 #include "config_sections.h"
 #include "config_visitors.h"
+#include "flatflight/io/input_file.h"
 
 namespace flatflight::io {
 namespace {
@@ -181,18 +182,9 @@ Config ConfigTemplate::parse(const std::vector<std::string>& overrides) const {
 
 namespace {
 
-// The file's text; at most one byte past the limit is read, so a huge file is refused without
-// loading it.
+// The file's text, refused by type or size before it is loaded (io/input_file.h).
 std::string read_config_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ConfigError("--config " + path + ": cannot read the file");
-  std::string text(kMaxConfigBytes + 1, '\0');
-  in.read(text.data(), static_cast<std::streamsize>(text.size()));
-  text.resize(static_cast<std::size_t>(in.gcount()));
-  if (text.size() > kMaxConfigBytes)
-    throw ConfigError("--config " + path +
-                      ": the file is larger than the 1 MiB a configuration may have");
-  return text;
+  return read_input_file(path, "--config", kMaxConfigBytes);
 }
 
 // Later maps win key by key; anything else (a value, a list) replaces the earlier one whole.

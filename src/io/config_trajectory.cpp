@@ -6,6 +6,7 @@
 
 #include "config_sections.h"
 #include "config_visitors.h"
+#include "flatflight/io/input_file.h"
 #include "flatflight/io/path_file.h"
 
 namespace flatflight::io {
@@ -120,11 +121,11 @@ void parse_trajectory(Section s, TrajectoryConfig& t, const ConfigDefaults& d) {
       fail(s.key("waypoints_file"), file, "only used with trajectory.type=waypoints");
     const bool yaml = file.size() > 5 && (file.ends_with(".yaml") || file.ends_with(".yml"));
     if (yaml) {
+      // Bounded before parsing: 4 MiB holds 100,001 waypoints as [n, e, d] rows.
+      const std::string text = read_input_file(file, s.key("waypoints_file"), 4u << 20);
       YAML::Node doc;
       try {
-        doc = YAML::LoadFile(file);
-      } catch (const YAML::BadFile&) {
-        throw ConfigError(s.key("waypoints_file") + " = '" + file + "': cannot be read");
+        doc = YAML::Load(text);
       } catch (const YAML::Exception& e) {
         throw ConfigError(file + ": not valid YAML: " + e.what());
       }

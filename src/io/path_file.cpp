@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "flatflight/core/errors.h"
+#include "flatflight/io/input_file.h"
 
 namespace flatflight::io {
 namespace {
@@ -15,17 +16,7 @@ namespace {
 }
 
 std::string read_all(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ConfigError(path + ": cannot be read");
-  in.seekg(0, std::ios::end);
-  const auto size = static_cast<std::size_t>(in.tellg());
-  if (size > kMaxPathFileBytes)
-    throw ConfigError(path + ": " + std::to_string(size) +
-                      " bytes is not allowed: a path file may have at most 64 MiB");
-  in.seekg(0);
-  std::string text(size, '\0');
-  in.read(text.data(), static_cast<std::streamsize>(size));
-  return text;
+  return read_input_file(path, "path file", kMaxPathFileBytes);
 }
 
 // Comma-separated numbers of one line; nullopt when a field is not a number.

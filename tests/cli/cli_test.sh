@@ -55,6 +55,19 @@ mkdir -p "$TMP/it's"
 [ "$("$BIN" --version)" = "$(cat "$(dirname "$0")/../../VERSION")" ] && ok "--version is VERSION" \
   || bad "--version: $("$BIN" --version)"
 
+# A FIFO or a directory named as an input file is refused by its type, never read (no hang).
+mkfifo "$TMP/spec.fifo"
+err=$(timeout 10 "$BIN" campaign "$TMP/spec.fifo" --out "$TMP/fifo-out" 2>&1)
+rc=$?
+[ "$rc" -eq 1 ] && grep -qF "is a FIFO, not a regular file" <<<"$err" \
+  && ok "campaign spec as a FIFO: refused" || bad "campaign FIFO (rc=$rc: $err)"
+err=$(timeout 10 "$BIN" plan --set trajectory.type=waypoints --set "trajectory.waypoints_file=$TMP/spec.fifo" 2>&1)
+rc=$?
+[ "$rc" -eq 1 ] && grep -qF "is a FIFO" <<<"$err" && ok "waypoints_file as a FIFO: refused" \
+  || bad "waypoints FIFO (rc=$rc: $err)"
+expect_error "a directory as a samples file" "is a directory, not a regular file" \
+  plan --set trajectory.type=samples --set "trajectory.samples_file=$TMP"
+
 # config --reference: the field lists' table of every key.
 "$BIN" config --reference | grep -qF '| `controller.pid.kp` | 3 numbers | `[18.75, 18.75, 18.75]` |' \
   && ok "config --reference lists every key" || bad "config --reference"

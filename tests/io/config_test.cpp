@@ -290,7 +290,7 @@ TEST(Config, WaypointsWithStopsHoldsAndVelocitiesParseAndDumpBack) {
 TEST(Config, UnreadableFile) {
   EXPECT_TRUE(ThrowsWithMessage<ConfigError>(
       [] { flight::load_config({std::string("/nonexistent/flatflight.yaml")}, {}); },
-      "cannot read"));
+      "--config = '/nonexistent/flatflight.yaml' is not allowed: cannot be read"));
 }
 
 }  // namespace

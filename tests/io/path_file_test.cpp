@@ -1,6 +1,7 @@
 #include "flatflight/io/path_file.h"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -11,6 +12,7 @@
 #include "flatflight/flight/flight_config.h"
 #include "flatflight/flight/flight_setup.h"
 #include "flatflight/io/config.h"
+#include "flatflight/io/input_file.h"
 #include "support/matchers.h"
 
 namespace flatflight::io {
@@ -63,7 +65,7 @@ TEST(PathFile, AMalformedFileNamesItsLine) {
   EXPECT_TRUE(ThrowsWithMessage<ConfigError>([&] { read_samples_csv(t); },
                                              t + ":3: t_s = 1.000000 is not allowed"));
   EXPECT_TRUE(ThrowsWithMessage<ConfigError>([&] { read_samples_csv("/nonexistent.csv"); },
-                                             "/nonexistent.csv: cannot be read"));
+                                             "'/nonexistent.csv' is not allowed: cannot be read"));
   const std::string dup = write_temp("dup.csv", "0,0,-1\n0,0,-1\n1,0,-1\n");
   EXPECT_TRUE(ThrowsWithMessage<ConfigError>(
       [&] {
@@ -121,6 +123,51 @@ TEST(PathFile, SamplesAtOnePointBecomeAHold) {
   const MinSnapTrajectory traj(p);
   EXPECT_NEAR(traj.period_s(), 4.0, 1e-12);
   EXPECT_NEAR(traj.sample(2.5).v_ned_mps.norm(), 0.0, 1e-12);
+}
+
+}  // namespace
+}  // namespace flatflight::io
+
+namespace flatflight::io {
+namespace {
+
+// A FIFO, a directory or a device named as an input file is refused by its type, before
+// anything could block on it; an oversized waypoint YAML before it is parsed.
+TEST(InputFile, OnlyARegularFileOfBoundedSizeIsRead) {
+  const std::string dir = ::testing::TempDir() + "/flatflight_input_" + std::to_string(::getpid());
+  std::filesystem::create_directories(dir);
+  const std::string fifo = dir + "/path.csv";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  EXPECT_TRUE(flatflight::testing::ThrowsWithMessage<ConfigError>([&] { read_waypoints_csv(fifo); },
+                                                                  "is a FIFO, not a regular file"));
+  EXPECT_TRUE(flatflight::testing::ThrowsWithMessage<ConfigError>(
+      [&] {
+        flight::parse_config("",
+                             {"trajectory.type=waypoints", "trajectory.waypoints_file=" + fifo});
+      },
+      "is a FIFO, not a regular file"));
+  EXPECT_TRUE(flatflight::testing::ThrowsWithMessage<ConfigError>(
+      [&] { read_samples_csv(dir); }, "is a directory, not a regular file"));
+  EXPECT_TRUE(flatflight::testing::ThrowsWithMessage<ConfigError>(
+      [&] { load_config({"/dev/zero"}, {}); },
+      "--config = '/dev/zero' is not allowed: is a device"));
+  const std::string big = dir + "/big.yaml";
+  {
+    std::ofstream out(big);
+    out << "waypoints_ned_m:\n";
+    for (int i = 0; i < 200000; ++i) out << "  - [" << i << ".125, 0.5, -1.25]\n";
+  }
+  EXPECT_TRUE(flatflight::testing::ThrowsWithMessage<ConfigError>(
+      [&] {
+        flight::parse_config("", {"trajectory.type=waypoints", "trajectory.waypoints_file=" + big});
+      },
+      "a file here may have at most 4 MiB"));
+  const std::string small = dir + "/small.txt";
+  std::ofstream(small) << "0123456789";
+  EXPECT_EQ(read_input_file(small, "f", 10), "0123456789");
+  EXPECT_TRUE(flatflight::testing::ThrowsWithMessage<ConfigError>(
+      [&] { read_input_file(small, "f", 9); }, "10 bytes; a file here may have at most 9 bytes"));
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
