@@ -67,26 +67,40 @@ void apply_vehicle_section(Section& s, sim::VehicleModel& v, std::string& airfra
     sim::set_point_mass_inertia(v.body, v.airframe.rotors);
 }
 
-const EmbeddedFile* preset_file(const std::string& name) {
-  for (const EmbeddedFile& f : vehicle_preset_files())
-    if (name == f.name) return &f;
-  return nullptr;
+struct Preset {
+  std::string name;
+  sim::VehicleModel vehicle;
+  std::string airframe;  ///< the airframe its file names (the default of arm_length_m alone)
+};
+
+// Every preset file read once (thread-safe: a campaign's threads parse at once).
+const std::vector<Preset>& presets() {
+  static const std::vector<Preset> all = [] {
+    std::vector<Preset> out;
+    for (const EmbeddedFile& f : vehicle_preset_files()) {
+      Preset p{f.name, {}, "quad_x"};
+      const YAML::Node root = YAML::Load(f.text);
+      Section file(root, "");
+      Section s = file.sub("vehicle");
+      p.vehicle.preset = p.name;
+      apply_vehicle_section(s, p.vehicle, p.airframe);
+      file.finish();
+      check(p.vehicle.validate(), "vehicle preset " + p.name + ": ");
+      out.push_back(std::move(p));
+    }
+    return out;
+  }();
+  return all;
 }
 
 // The preset and the airframe its file names.
 sim::VehicleModel read_preset(const std::string& name, std::string& airframe) {
-  const EmbeddedFile* f = preset_file(name);
-  if (!f) fail("vehicle.preset", name, "use one of " + vehicle_preset_names());
-  const YAML::Node root = YAML::Load(f->text);
-  Section file(root, "");
-  Section s = file.sub("vehicle");
-  sim::VehicleModel v;
-  v.preset = name;
-  airframe = "quad_x";
-  apply_vehicle_section(s, v, airframe);
-  file.finish();
-  check(v.validate(), "vehicle preset " + name + ": ");
-  return v;
+  for (const Preset& p : presets())
+    if (p.name == name) {
+      airframe = p.airframe;
+      return p.vehicle;
+    }
+  fail("vehicle.preset", name, "use one of " + vehicle_preset_names());
 }
 
 }  // namespace
