@@ -33,18 +33,14 @@ constexpr DialectTraits kDialects[] = {
 std::span<const DialectTraits> dialect_traits() { return kDialects; }
 
 const DialectTraits& dialect(Autopilot a) {
-  for (const DialectTraits& d : kDialects)
-    if (d.autopilot == a) return d;
-  FF_DEMAND(!"every Autopilot has a row");
-  return kDialects[0];
+  const DialectTraits* d = find_row(kDialects, &DialectTraits::autopilot, a);
+  FF_DEMAND(d != nullptr);  // every Autopilot has a row
+  return *d;
 }
 
 std::span<const EnumName<Autopilot>> enum_names(Autopilot) {
-  static const auto names = [] {
-    std::array<EnumName<Autopilot>, std::size(kDialects)> n{};
-    for (std::size_t i = 0; i < n.size(); ++i) n[i] = {kDialects[i].autopilot, kDialects[i].name};
-    return n;
-  }();
+  static const auto names =
+      names_of_rows(kDialects, &DialectTraits::autopilot, &DialectTraits::name);
   return names;
 }
 

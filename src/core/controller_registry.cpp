@@ -79,18 +79,13 @@ constexpr ControllerKind kKinds[] = {
 std::span<const ControllerKind> controller_kinds() { return kKinds; }
 
 const ControllerKind& controller_kind(ControllerType type) {
-  for (const ControllerKind& k : kKinds)
-    if (k.type == type) return k;
-  FF_DEMAND(!"every ControllerType has a row");
-  return kKinds[0];
+  const ControllerKind* k = find_row(kKinds, &ControllerKind::type, type);
+  FF_DEMAND(k != nullptr);  // every ControllerType has a row
+  return *k;
 }
 
 std::span<const EnumName<ControllerType>> enum_names(ControllerType) {
-  static const auto names = [] {
-    std::array<EnumName<ControllerType>, std::size(kKinds)> n{};
-    for (std::size_t i = 0; i < n.size(); ++i) n[i] = {kKinds[i].type, kKinds[i].name};
-    return n;
-  }();
+  static const auto names = names_of_rows(kKinds, &ControllerKind::type, &ControllerKind::name);
   return names;
 }
 

@@ -9,6 +9,8 @@
 //     std::span<const EnumName<E>> enum_names(E);
 // whose rows list every value that has a name (a value without a row prints as "?").
 
+#include <array>
+#include <cstddef>
 #include <optional>
 #include <span>
 #include <string>
@@ -45,6 +47,24 @@ std::string enum_choices() {
   for (const EnumName<E>& row : enum_names(E{}))
     s += (s.empty() ? "" : ", ") + std::string(row.name);
   return s;
+}
+
+/// The name table of a table of rows that each carry their value and name (a registry such as
+/// controller_registry.h's), in the rows' order.
+template <class Row, class E, std::size_t N>
+std::array<EnumName<E>, N> names_of_rows(const Row (&rows)[N], E Row::*value,
+                                         const char* Row::*name) {
+  std::array<EnumName<E>, N> names{};
+  for (std::size_t i = 0; i < N; ++i) names[i] = {rows[i].*value, rows[i].*name};
+  return names;
+}
+
+/// The row whose `value` member is v; nullptr when none is.
+template <class Row, class E, std::size_t N>
+const Row* find_row(const Row (&rows)[N], E Row::*value, E v) {
+  for (const Row& r : rows)
+    if (r.*value == v) return &r;
+  return nullptr;
 }
 
 }  // namespace flatflight
