@@ -14,8 +14,11 @@ cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Release -DFLATFLIGHT_BUILD_PY
 cmake --build "$BUILD" -j "$(nproc)"
 ctest --test-dir "$BUILD" -j "$(nproc)" --output-on-failure
 
-CC=clang CXX=clang++ cmake -S . -B "$BUILD-asan" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DFLATFLIGHT_BUILD_FUZZERS=ON -DFLATFLIGHT_BUILD_PYTHON=OFF -DFLATFLIGHT_BUILD_BENCHMARKS=OFF
+# -O1 with line tables only: the sanitizers' usual level, quicker to compile than -O2 -g (the
+# builds dominate the test command's time on a 2-core machine).
+CC=clang CXX=clang++ cmake -S . -B "$BUILD-asan" -G Ninja -DCMAKE_BUILD_TYPE=None \
+  -DCMAKE_CXX_FLAGS="-O1 -gline-tables-only" -DFLATFLIGHT_BUILD_FUZZERS=ON \
+  -DFLATFLIGHT_BUILD_PYTHON=OFF -DFLATFLIGHT_BUILD_BENCHMARKS=OFF
 cmake --build "$BUILD-asan" -j "$(nproc)"
 # halt_on_error: the first report fails the test. The install test is the Release build's.
 ASAN_OPTIONS=halt_on_error=1:detect_leaks=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
