@@ -35,9 +35,8 @@ HeadingProfile heading_from(const std::string& mode, double psi0, double rate,
                             double min_speed = 0.1) {
   const auto parsed = parse_heading_mode(mode);
   if (!parsed)
-    throw ConfigError("heading = '" + mode +
-                      "' is not allowed: use one of constant, rotating, rate, waypoints, "
-                      "along_path");
+    throw ConfigError("heading = '" + mode + "' is not allowed: use one of " +
+                      enum_choices<HeadingProfile::Mode>());
   return HeadingProfile{*parsed, psi0, rate, min_speed};
 }
 

@@ -241,7 +241,7 @@ CampaignSpec parse_campaign(const std::string& text, const std::string& base_dir
       fail("controllers", text_of(c), "must be a non-empty list of controller types");
     for (const auto& t : c) {
       if (!io::parse_controller_type(text_of(t)))
-        fail("controllers", text_of(t), "use flatness, lqr_no_ff, pid, pid_ff, se3 or small_angle");
+        fail("controllers", text_of(t), "use one of " + enum_choices<ControllerType>());
       s.controllers.push_back(text_of(t));
     }
   } else {

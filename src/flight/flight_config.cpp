@@ -31,19 +31,23 @@ void plan(io::Config& c, const Belief& belief) {
   io::resolve_flight_length(c);
 }
 
-io::Config parse_config(const std::string& text, const std::vector<std::string>& overrides,
-                        const io::ConfigDefaults& defaults, const std::string& source) {
-  io::Config c = io::parse_config(text, overrides, defaults, source);
+namespace {
+// A parsed configuration planned for the flight the loaders make: a simulated one.
+io::Config planned_for_simulation(io::Config c) {
   plan(c, simulated_belief(c));
   return c;
+}
+}  // namespace
+
+io::Config parse_config(const std::string& text, const std::vector<std::string>& overrides,
+                        const io::ConfigDefaults& defaults, const std::string& source) {
+  return planned_for_simulation(io::parse_config(text, overrides, defaults, source));
 }
 
 io::Config load_config(const std::vector<std::string>& paths,
                        const std::vector<std::string>& overrides,
                        const io::ConfigDefaults& defaults) {
-  io::Config c = io::load_config(paths, overrides, defaults);
-  plan(c, simulated_belief(c));
-  return c;
+  return planned_for_simulation(io::load_config(paths, overrides, defaults));
 }
 
 ConfigTemplate::ConfigTemplate(const std::string& text, const io::ConfigDefaults& defaults,
@@ -51,9 +55,7 @@ ConfigTemplate::ConfigTemplate(const std::string& text, const io::ConfigDefaults
     : parsed_(text, defaults, source) {}
 
 io::Config ConfigTemplate::parse(const std::vector<std::string>& overrides) const {
-  io::Config c = parsed_.parse(overrides);
-  plan(c, simulated_belief(c));
-  return c;
+  return planned_for_simulation(parsed_.parse(overrides));
 }
 
 }  // namespace flatflight::flight

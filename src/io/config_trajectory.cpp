@@ -85,8 +85,7 @@ void parse_trajectory(Section s, TrajectoryConfig& t, const ConfigDefaults& d) {
   s.text("heading", mode);
   if (!mode.empty()) {
     const auto parsed = parse_heading_mode(mode);
-    if (!parsed)
-      fail(s.key("heading"), mode, "use one of constant, rotating, rate, waypoints, along_path");
+    if (!parsed) fail(s.key("heading"), mode, "use one of " + enum_choices<HeadingProfile::Mode>());
     h.mode = *parsed;
   }
   s.number("psi0_rad", h.psi0_rad);

@@ -96,7 +96,9 @@ TEST(CampaignSpec, BadSpecsNameTheKeyTheValueAndTheRule) {
                   "parameters.vehicle.mass_kgg = '' is not allowed: is not a configuration key"));
   EXPECT_TRUE(bad("parameters:\n  vehicle.mass_kg: {dist: gamma, low: 1, high: 2}\n",
                   "use uniform, normal, log_uniform or choice"));
-  EXPECT_TRUE(bad("controllers: [flatness, mpc]\n", "controllers = 'mpc' is not allowed"));
+  EXPECT_TRUE(bad("controllers: [flatness, mpc]\n",
+                  "controllers = 'mpc' is not allowed: use one of flatness, lqr_no_ff, pid, "
+                  "pid_ff, se3, small_angle, pd_ff"));
   EXPECT_TRUE(bad("flights: 0\n", "flights = '0' is not allowed: must be a whole number"));
   EXPECT_TRUE(bad("parameters:\n  vehicle.motor_tau_s: {dist: log_uniform, low: 0, high: 1}\n",
                   "must be > 0 for log_uniform"));
