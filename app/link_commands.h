@@ -11,7 +11,8 @@
 namespace flatflight::app {
 
 struct OffboardOptions {
-  std::string connect = "udp://127.0.0.1:14540";
+  /// MAVSDK's and PX4 SITL's offboard port: PX4 sends from 14580 to 14540.
+  std::string connect = "udpin://0.0.0.0:14540";
   bool arm = false;
   std::string out_dir = "out/offboard";
 };
@@ -20,7 +21,10 @@ struct OffboardOptions {
 int run_offboard(const CommonOptions& o, const OffboardOptions& opt);
 
 struct SitlOptions {
-  std::string listen = "udp://127.0.0.1:14540";
+  /// As PX4 SITL's offboard link: bound to 14580, streaming to 127.0.0.1:14540 from boot
+  /// until a peer speaks; the first peer is kept ("none": wait for a peer).
+  std::string listen = "udpin://127.0.0.1:14580";
+  std::string partner = "udpout://127.0.0.1:14540";
   double speed = 1.0;          ///< simulated seconds per wall second
   double duration_s = 600.0;   ///< simulated time after which it stops
   double drop_fraction = 0.0;  ///< of datagrams, in and out

@@ -96,7 +96,8 @@ int main(int argc, char** argv) {
   add_common(offboard);
   offboard
       ->add_option("--connect", offboard_opt.connect,
-                   "the autopilot: udp://HOST:PORT, udpin://, udpout://, serial:///DEV:BAUD")
+                   "the autopilot: udpin://HOST:PORT (bind; udp:// the same), "
+                   "udpout://HOST:PORT (send to), serial:///DEV:BAUD")
       ->capture_default_str();
   offboard->add_flag("--arm", offboard_opt.arm, "arm the vehicle (otherwise the pilot arms it)");
   offboard->add_option("--out", offboard_opt.out_dir, "output directory")->capture_default_str();
@@ -105,7 +106,10 @@ int main(int argc, char** argv) {
   auto* sitl = app.add_subcommand(
       "sitl", "run the simulator as a MAVLink vehicle with PX4's offboard semantics");
   add_common(sitl);
-  sitl->add_option("--listen", sitl_opt.listen, "bind here: udp://HOST:PORT or serial:///DEV")
+  sitl->add_option("--listen", sitl_opt.listen, "bind here: udpin://HOST:PORT or serial:///DEV")
+      ->capture_default_str();
+  sitl->add_option("--partner", sitl_opt.partner,
+                   "stream telemetry here until a peer speaks (udpout://HOST:PORT, or none)")
       ->capture_default_str();
   sitl->add_option("--speed", sitl_opt.speed, "simulated seconds per wall-clock second")
       ->capture_default_str();

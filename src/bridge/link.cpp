@@ -18,10 +18,8 @@ bool wait_readable(int fd, double timeout_s) {
   return ::poll(&p, 1, ms) > 0 && (p.revents & POLLIN) != 0;
 }
 
-std::unique_ptr<Link> open_link(const std::string& url, bool listen) {
+std::unique_ptr<Link> open_link(const std::string& url) {
   if (url.rfind("serial://", 0) == 0) return std::make_unique<SerialLink>(url);
-  if (listen && url.rfind("udp://", 0) == 0)
-    return std::make_unique<UdpLink>("udpin://" + url.substr(6));
   if (url.rfind("udp", 0) == 0) return std::make_unique<UdpLink>(url);
   throw ConfigError("--connect = '" + url.substr(0, 80) +
                     "' is not allowed: use udpin://HOST:PORT, udpout://HOST:PORT, "

@@ -52,7 +52,7 @@ std::optional<UdpAddress> parse_udp_address(const std::string& url) {
   a.port = static_cast<std::uint16_t>(p);
   in_addr probe{};
   if (inet_pton(AF_INET, a.host.c_str(), &probe) != 1) return std::nullopt;
-  a.listen = scheme == 1 || (scheme == 3 && a.host == "0.0.0.0");
+  a.listen = scheme != 2;
   if (!a.listen && a.port == 0) return std::nullopt;  // nowhere to send to
   return a;
 }
@@ -67,14 +67,13 @@ UdpLink::UdpLink(const std::string& url) {
   if (fd_ < 0) throw Error(std::string("UDP socket: ") + std::strerror(errno));
   listen_ = a->listen;
   sockaddr_in local = listen_ ? to_sockaddr(a->host, a->port) : to_sockaddr("0.0.0.0", 0);
-  if (listen_) {
-    const int yes = 1;
-    ::setsockopt(fd_, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
-  }
   if (::bind(fd_, reinterpret_cast<sockaddr*>(&local), sizeof local) != 0) {
-    const std::string why = std::strerror(errno);
+    const int code = errno;
+    const std::string why = std::strerror(code);
     ::close(fd_);
-    throw Error("UDP " + url.substr(0, 80) + ": cannot bind: " + why);
+    throw Error(
+        "UDP " + url.substr(0, 80) + ": cannot bind: " + why +
+        (code == EADDRINUSE ? " (another program, or another flatflight, has the port)" : ""));
   }
   socklen_t len = sizeof local;
   ::getsockname(fd_, reinterpret_cast<sockaddr*>(&local), &len);
@@ -104,11 +103,18 @@ std::size_t UdpLink::receive(std::uint8_t* buffer, std::size_t capacity) {
   const ssize_t got =
       ::recvfrom(fd_, buffer, capacity, 0, reinterpret_cast<sockaddr*>(&from), &len);
   if (got <= 0) return 0;
-  if (listen_) {  // answer whoever spoke last
+  if (listen_ && !peer_heard_) {  // the first sender is the peer from now on
     std::memcpy(peer_, &from, sizeof from);
-    has_peer_ = true;
+    has_peer_ = peer_heard_ = true;
   }
   return static_cast<std::size_t>(got);
+}
+
+void UdpLink::set_default_peer(const std::string& host, std::uint16_t port) {
+  if (!listen_ || peer_heard_) return;
+  const sockaddr_in peer = to_sockaddr(host, port);
+  std::memcpy(peer_, &peer, sizeof peer);
+  has_peer_ = true;
 }
 
 bool UdpLink::wait(double timeout_s) const { return wait_readable(fd_, timeout_s); }

@@ -236,7 +236,7 @@ expect_error "offboard: bad baud" "--connect = 'serial:///dev/ttyS0:1234' is not
 expect_error "offboard: bad link key" "link.end = 'rtl' is not allowed: use hold or land" \
   offboard --set link.end=rtl --out "$TMP/ob0"
 expect_error "offboard: nobody answers" "no heartbeat from an autopilot within link.connect_timeout_s = 0.5 s" \
-  offboard --connect udp://127.0.0.1:9 --set link.connect_timeout_s=0.5 --out "$TMP/ob0"
+  offboard --connect udpout://127.0.0.1:9 --set link.connect_timeout_s=0.5 --out "$TMP/ob0"
 [ ! -e "$TMP/ob0" ] && ok "offboard: nothing written when nothing was flown" || bad "offboard wrote $TMP/ob0"
 expect_error "sitl: drop out of range" "--drop = 1.5 is not allowed: must be in [0, 1)" sitl --drop 1.5
 expect_error "sitl: bad spawn" "--spawn = '1,2' is not allowed: give N,E,D in metres" sitl --spawn 1,2
@@ -244,6 +244,19 @@ expect_error "sitl: bad failsafe" "--failsafe = 'rtl' is not allowed: use hold o
 expect_error "sitl: bad duration" "--duration = 5000 is not allowed" sitl --duration 5000
 expect_error "sitl: bad speed" "--speed = 0 is not allowed" sitl --speed 0
 expect_error "sitl: an address it cannot bind" "cannot bind" sitl --listen udp://1.2.3.4:14540
+expect_error "sitl: a partner that is not a destination" "--partner = 'udpin://0.0.0.0:5' is not allowed: use udpout://HOST:PORT" \
+  sitl --partner udpin://0.0.0.0:5
+expect_error "sitl: --spawn with four values" "--spawn = '1,2,3,4' is not allowed" sitl --spawn 1,2,3,4
+# Two programs on one port: the second is refused (no SO_REUSEADDR sharing the datagrams).
+port=$(python3 -c 'import socket; s=socket.socket(socket.AF_INET, socket.SOCK_DGRAM); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
+"$BIN" sitl --listen "udpin://127.0.0.1:$port" --partner none --duration 3 --speed 1 >/dev/null 2>&1 &
+first=$!
+sleep 0.5
+expect_error "sitl: a port another sitl has" "cannot bind: Address already in use (another program" \
+  sitl --listen "udpin://127.0.0.1:$port" --partner none --duration 1
+expect_error "offboard: a port a sitl has" "cannot bind: Address already in use" \
+  offboard --connect "udpin://127.0.0.1:$port" --set link.connect_timeout_s=0.5 --out "$TMP/ob0"
+kill "$first" 2>/dev/null; wait "$first" 2>/dev/null
 
 # campaign: the same spec gives the same bytes, on 1 and 2 threads; --replay I repeats row I.
 cat >"$TMP/camp.yaml" <<'YAML'

@@ -3,7 +3,12 @@
 and `flatflight offboard` as two processes.
 
   offboard_e2e_test.py FLATFLIGHT CASE
-  CASE: nominal | drop | offboard_killed | telemetry_stopped
+  CASE: nominal | drop | diverted | offboard_killed | telemetry_stopped
+
+Each case runs the sitl as PX4 SITL runs its offboard link (bound to one port, streaming to
+another from boot) and offboard listening on that other port (udpin), as against PX4;
+nominal does it on PX4's own ports (14580 and 14540) with neither program told an address, as
+the README's commands do.
 
 The errors are those of the true state (the sitl's truth.csv, on the telemetry's clock)
 against the offboard side's reference (its log.csv), over the trajectory part after the
@@ -94,14 +99,49 @@ class Proc:
         return out
 
 
-def start_sitl(binary, port, out, extra=()):
-    return Proc([binary, "sitl", "--listen", f"udp://127.0.0.1:{port}", "--speed", str(SPEED),
-                 "--duration", "300", "--out", out, *extra])
+def free_ports():
+    """(the sitl's port, offboard's port), two different free ones."""
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as a, \
+            socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as b:
+        a.bind(("127.0.0.1", 0))
+        b.bind(("127.0.0.1", 0))
+        return a.getsockname()[1], b.getsockname()[1]
 
 
-def start_offboard(binary, port, out, extra=()):
-    return Proc([binary, "offboard", "--connect", f"udp://127.0.0.1:{port}", "--arm", "--out",
-                 out, *extra])
+def start_sitl(binary, ports, out, extra=()):
+    where = () if ports is None else (
+        "--listen", f"udpin://127.0.0.1:{ports[0]}", "--partner", f"udpout://127.0.0.1:{ports[1]}")
+    return Proc([binary, "sitl", *where, "--speed", str(SPEED), "--duration", "300", "--out", out,
+                 *extra])
+
+
+def start_offboard(binary, ports, out, extra=()):
+    where = () if ports is None else ("--connect", f"udpin://127.0.0.1:{ports[1]}")
+    return Proc([binary, "offboard", *where, "--arm", "--out", out, *extra])
+
+
+class Diverter:
+    """Another program on the machine sending a datagram to the sitl every 50 ms from its own
+    port: a vehicle must keep answering its first peer."""
+
+    def __init__(self, port):
+        self.sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        self.port = port
+        self.stop_flag = False
+        self.sent = 0
+        self.thread = threading.Thread(target=self._run, daemon=True)
+        self.thread.start()
+
+    def _run(self):
+        while not self.stop_flag:
+            self.sock.sendto(b"\xfd\x09garbage", ("127.0.0.1", self.port))
+            self.sent += 1
+            time.sleep(0.05)
+
+    def stop(self):
+        self.stop_flag = True
+        self.thread.join()
+        self.sock.close()
 
 
 def read_csv(path):
@@ -141,14 +181,24 @@ def true_errors(log_dir, truth_dir):
     return rms3d, max3d, n, summary
 
 
-def fly_case(binary, name, sitl_extra=()):
-    port = free_port()
+def fly_case(binary, name, sitl_extra=(), ports="free"):
+    ports = free_ports() if ports == "free" else ports
     with tempfile.TemporaryDirectory() as tmp:
         sitl_out, ob_out = os.path.join(tmp, "sitl"), os.path.join(tmp, "ob")
-        sitl = start_sitl(binary, port, sitl_out, sitl_extra)
+        sitl = start_sitl(binary, ports, sitl_out, sitl_extra)
         time.sleep(0.3)
-        ob = start_offboard(binary, port, ob_out, tuple(os.environ.get("FF_OB_EXTRA", "").split()))
+        ob = start_offboard(binary, ports, ob_out,
+                            tuple(os.environ.get("FF_OB_EXTRA", "").split()))
+        diverter = None
+        if name == "diverted":
+            ob.wait_for(r"offboard: streaming", 30)
+            diverter = Diverter(ports[0])
         ob_text = ob.wait(120)
+        if diverter:
+            diverter.stop()
+            print(f"diverted: {diverter.sent} datagrams sent to the sitl from another port")
+            if diverter.sent < 100:
+                fail("the diverter sent too little to matter")
         if ob_text is None:
             fail("offboard did not finish:\n" + ob.text() + sitl.stop())
         sitl_text = sitl.stop()
@@ -183,7 +233,7 @@ def fly_case(binary, name, sitl_extra=()):
 def offboard_killed(binary):
     # The offboard process dies mid-flight (SIGKILL: no goodbye): the sitl's setpoints stop
     # and it must fail safe to hold within its timeout, and hold the vehicle in the air.
-    port = free_port()
+    port = free_ports()
     timeout_s = 0.5
     with tempfile.TemporaryDirectory() as tmp:
         sitl = start_sitl(binary, port, os.path.join(tmp, "sitl"),
@@ -223,7 +273,7 @@ def offboard_killed(binary):
 def telemetry_stopped(binary):
     # The sitl freezes (SIGSTOP: no telemetry, no answers): offboard must fail safe within its
     # telemetry timeout, ask for hold and exit non-zero; the sitl, resumed, gets the request.
-    port = free_port()
+    port = free_ports()
     with tempfile.TemporaryDirectory() as tmp:
         sitl = start_sitl(binary, port, os.path.join(tmp, "sitl"))
         time.sleep(0.3)
@@ -261,7 +311,9 @@ def telemetry_stopped(binary):
 def main():
     binary, case = sys.argv[1], sys.argv[2]
     if case in ("nominal",):
-        fly_case(binary, "nominal")
+        fly_case(binary, "nominal", ports=None)
+    elif case == "diverted":
+        fly_case(binary, "diverted")
     elif case == "drop":
         fly_case(binary, "drop", ("--drop", "0.1"))
     elif case == "offboard_killed":

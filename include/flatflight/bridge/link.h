@@ -26,7 +26,6 @@ class Link {
 
 /// Opens the link an address names. Throws ConfigError naming the address and the forms
 /// allowed for a malformed one, flatflight::Error when it cannot be opened (and why).
-/// listen = true makes a udp:// address bind (the autopilot's side) whatever its host.
-std::unique_ptr<Link> open_link(const std::string& url, bool listen = false);
+std::unique_ptr<Link> open_link(const std::string& url);
 
 }  // namespace flatflight::bridge

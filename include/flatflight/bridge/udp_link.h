@@ -2,12 +2,15 @@
 // A non-blocking UDP link (POSIX sockets) for MAVLink datagrams.
 //
 // Addresses, as MAVSDK spells them:
-//   udpin://HOST:PORT    bind to HOST:PORT and answer whoever sent the last datagram (the
-//                        autopilot's side of PX4 SITL's 14540 offboard port);
+//   udpin://HOST:PORT    bind to HOST:PORT and answer the first peer that sends a datagram
+//                        (PX4 SITL sends from 14580 to 14540: udpin://0.0.0.0:14540 hears it);
 //   udpout://HOST:PORT   send to HOST:PORT from an ephemeral port;
-//   udp://HOST:PORT      udpin when HOST is empty or 0.0.0.0, else udpout.
+//   udp://HOST:PORT      MAVSDK's older spelling of udpin (bind), whatever HOST is.
 // HOST is a dotted IPv4 address ("localhost" is taken as 127.0.0.1); PORT 0 on udpin picks a
-// free port (local_port() says which).
+// free port (local_port() says which). A listening link keeps its first peer, as PX4's mavlink
+// module does: datagrams from elsewhere are still read, but answers never go there (one
+// program sending from another port cannot divert the link). Ports are bound exclusively (no
+// SO_REUSEADDR): a second program on the same port is refused.
 
 #include <cstddef>
 #include <cstdint>
@@ -43,6 +46,9 @@ class UdpLink final : public Link {
   /// Waits up to timeout_s for a datagram; true when one is waiting.
   bool wait(double timeout_s) const override;
   std::uint16_t local_port() const { return local_port_; }
+  /// A listening link's peer until a datagram arrives (PX4 SITL streams to 127.0.0.1:14540
+  /// from boot, before anyone has spoken). Precondition: host is a dotted IPv4 address.
+  void set_default_peer(const std::string& host, std::uint16_t port);
   bool has_peer() const { return has_peer_; }
 
  private:
@@ -50,6 +56,7 @@ class UdpLink final : public Link {
   std::uint16_t local_port_ = 0;
   bool listen_ = false;
   bool has_peer_ = false;
+  bool peer_heard_ = false;      // the peer is the first sender (fixed from then on)
   unsigned char peer_[16] = {};  // a sockaddr_in, opaque here
 };
 
