@@ -10,6 +10,7 @@ namespace {
 // From the MAVLink message definitions (common.xml and minimal.xml).
 constexpr MessageSpec kSpecs[] = {
     {0, "HEARTBEAT", 50, 9, 9},
+    {30, "ATTITUDE", 39, 28, 28},
     {31, "ATTITUDE_QUATERNION", 246, 32, 48},
     {32, "LOCAL_POSITION_NED", 185, 28, 28},
     {76, "COMMAND_LONG", 152, 33, 33},
@@ -18,6 +19,7 @@ constexpr MessageSpec kSpecs[] = {
     {83, "ATTITUDE_TARGET", 22, 37, 37},
     {111, "TIMESYNC", 34, 16, 18},
     {138, "ATT_POS_MOCAP", 109, 36, 120},
+    {245, "EXTENDED_SYS_STATE", 130, 2, 2},
     {331, "ODOMETRY", 91, 230, 233},
 };
 
@@ -77,10 +79,16 @@ void MavlinkParser::push(const std::uint8_t* data, std::size_t n, std::vector<Ma
     stats_.skipped_bytes += k;
     pos += k;
   };
+  // A candidate where the stream says a frame starts (expected_) is counted as a corrupted or
+  // unknown frame; one elsewhere (a start byte inside a frame being skipped) as a false start.
+  const auto miscount = [&](std::size_t& at_boundary) {
+    ++(pos == expected_ ? at_boundary : stats_.false_starts);
+  };
   while (pos < buffer_.size()) {
     const std::uint8_t* b = buffer_.data() + pos;
     const std::size_t have = buffer_.size() - pos;
     if (b[0] != kMagicV2 && b[0] != kMagicV1) {
+      if (pos == expected_) expected_ = kLost;  // garbage where a frame should start
       drop(1);
       continue;
     }
@@ -89,10 +97,13 @@ void MavlinkParser::push(const std::uint8_t* data, std::size_t n, std::vector<Ma
     if (have < header) break;  // wait for the rest of the header
     const std::size_t len = b[1];
     if (v2 && (b[2] & ~kIncompatSigned) != 0) {  // a feature this parser does not know
+      miscount(stats_.bad_checksum);
+      if (pos == expected_) expected_ = kLost;
       drop(1);
       continue;
     }
     const bool is_signed = v2 && (b[2] & kIncompatSigned) != 0;
+    const std::size_t total = header + len + 2 + (is_signed ? kSignatureBytes : 0);
     const std::uint32_t id =
         v2 ? (b[7] | (b[8] << 8) | (static_cast<std::uint32_t>(b[9]) << 16)) : b[5];
     const MessageSpec* spec = message_spec(id);
@@ -100,23 +111,28 @@ void MavlinkParser::push(const std::uint8_t* data, std::size_t n, std::vector<Ma
       // Cannot be checked without its CRC_EXTRA. Skipping its claimed length would let one
       // random start byte swallow the valid frames after it, and waiting for that length
       // would hold them back: move on by one byte now (a false start inside its payload must
-      // still pass the checksum of a known message).
-      ++stats_.unknown_message;
+      // still pass the checksum of a known message), expecting the next frame at its end.
+      const bool at = pos == expected_;
+      miscount(stats_.unknown_message);
+      if (at) expected_ = pos + total;
       drop(1);
       continue;
     }
     if (len > spec->max_length || (!v2 && len != spec->min_length)) {
-      ++stats_.bad_checksum;  // cannot be this message: no need to wait for its end
+      miscount(stats_.bad_checksum);  // cannot be this message: no need to wait for its end
+      if (pos == expected_) expected_ = kLost;
       drop(1);
       continue;
     }
-    const std::size_t total = header + len + 2 + (is_signed ? kSignatureBytes : 0);
     if (have < total) break;  // wait for the rest of the frame
     std::uint16_t crc = crc16_mcrf4xx(b + 1, header - 1 + len);
     crc = crc16_mcrf4xx(&spec->crc_extra, 1, crc);
     const bool crc_ok = b[header + len] == (crc & 0xFF) && b[header + len + 1] == (crc >> 8);
     if (!crc_ok) {
-      ++stats_.bad_checksum;
+      // A corrupted frame at a boundary keeps its length: the next one follows it.
+      const bool at = pos == expected_;
+      miscount(stats_.bad_checksum);
+      if (at) expected_ = pos + total;
       drop(1);  // resynchronise on the next start byte
       continue;
     }
@@ -132,8 +148,10 @@ void MavlinkParser::push(const std::uint8_t* data, std::size_t n, std::vector<Ma
     out.push_back(f);
     ++stats_.frames;
     pos += total;
+    expected_ = pos;
   }
   buffer_.erase(buffer_.begin(), buffer_.begin() + static_cast<std::ptrdiff_t>(pos));
+  expected_ = expected_ == kLost || expected_ < pos ? kLost : expected_ - pos;
 }
 
 }  // namespace flatflight::bridge

@@ -203,6 +203,31 @@ TEST(MavlinkFrame, ACorruptedByteLosesOnlyItsFrameAndUnknownMessagesAreSkipped) 
   EXPECT_GE(p.stats().unknown_message, 1u);
 }
 
+// Finding 9 of issue 21: start bytes inside messages the parser does not know (PX4 streams
+// dozens) were counted as corrupted frames (25 in 5 s against PX4).
+TEST(MavlinkFrame, StartBytesInsideUnknownMessagesAreFalseStartsNotCorruption) {
+  FrameWriter w(1, 1);
+  Heartbeat hb;
+  // An unknown message (id 105, HIGHRES_IMU's) whose payload holds what looks like the start
+  // of a HEARTBEAT frame (0xFD, len 9, id 0) with a checksum that cannot match.
+  std::vector<std::uint8_t> unknown = {0xFD, 30, 0, 0, 0, 1, 1, 105, 0, 0};
+  const std::vector<std::uint8_t> fake = {0xFD, 9, 0, 0, 0, 1, 1, 0, 0, 0};
+  unknown.insert(unknown.end(), fake.begin(), fake.end());
+  for (int i = 0; i < 22; ++i) unknown.push_back(static_cast<std::uint8_t>(7 * i + 2));
+  std::vector<std::uint8_t> stream;
+  for (int k = 0; k < 5; ++k) {
+    const auto f = frame_of(w, pack(hb));
+    stream.insert(stream.end(), f.begin(), f.end());
+    stream.insert(stream.end(), unknown.begin(), unknown.end());
+  }
+  MavlinkParser p;
+  const auto frames = parse(stream, &p);
+  EXPECT_EQ(frames.size(), 5u);
+  EXPECT_EQ(p.stats().bad_checksum, 0u);
+  EXPECT_EQ(p.stats().unknown_message, 5u);
+  EXPECT_GE(p.stats().false_starts, 5u);
+}
+
 TEST(MavlinkFrame, SequenceNumbersWrapAndTheWaitingBufferStaysSmall) {
   FrameWriter w(1, 1, 254);
   Heartbeat hb;

@@ -71,10 +71,15 @@ class FrameWriter {
 class MavlinkParser {
  public:
   struct Stats {
-    std::size_t frames = 0;           ///< valid frames returned
-    std::size_t bad_checksum = 0;     ///< candidates of a known message with a wrong CRC or length
-    std::size_t unknown_message = 0;  ///< candidate frames of messages not in message_spec()
-    std::size_t skipped_bytes = 0;    ///< bytes outside any valid frame
+    std::size_t frames = 0;  ///< valid frames returned
+    /// Where the stream says a frame starts (after the last frame, or at the start): frames of
+    /// a known message with a wrong CRC or length (corruption), frames of messages not in
+    /// message_spec() (skipped byte by byte, the next frame expected at their end).
+    std::size_t bad_checksum = 0;
+    std::size_t unknown_message = 0;
+    /// Start bytes elsewhere (inside a frame being skipped) that began no valid frame.
+    std::size_t false_starts = 0;
+    std::size_t skipped_bytes = 0;  ///< bytes outside any valid frame
   };
   /// Appends the bytes and moves every complete valid frame into `out` (appended, in order).
   /// Memory is bounded: at most one frame's worth of bytes waits for its end.
@@ -82,7 +87,9 @@ class MavlinkParser {
   const Stats& stats() const { return stats_; }
 
  private:
+  static constexpr std::size_t kLost = static_cast<std::size_t>(-1);
   std::vector<std::uint8_t> buffer_;
+  std::size_t expected_ = 0;  // offset in buffer_ where the next frame starts, or kLost
   Stats stats_;
 };
 
