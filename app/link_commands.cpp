@@ -130,7 +130,15 @@ int run_offboard(const CommonOptions& o, const OffboardOptions& opt) {
                    {"timesync_replies", st.timesync_replies},
                    {"max_rtt_s", st.max_rtt_s},
                    {"hover_throttle", st.hover_throttle},
-                   {"parser_bad_checksum", receiver.stats().bad_checksum}};
+                   {"telemetry_rate_hz", st.telemetry_rate_hz},
+                   {"interval_acked", st.interval_acked},
+                   {"stale_states", st.stale_states},
+                   {"clock_jumps", st.clock_jumps},
+                   {"rejected_states", st.rejected_states},
+                   {"clock_offset_s", st.clock_offset_s},
+                   {"airborne_at_s", st.airborne_at_s},
+                   {"parser_bad_checksum", receiver.stats().bad_checksum},
+                   {"parser_false_starts", receiver.stats().false_starts}};
   dir.write("summary.json", j.dump(2) + "\n");
   dir.write("config.yaml", io::dump_config(c));
   dir.commit();
@@ -170,10 +178,20 @@ int run_sitl(const CommonOptions& o, const SitlOptions& opt) {
     io::RunDirectory probe(*opt.out_dir);  // refuses a directory it may not replace, first
   }
   sitl::SimulatedAutopilot autopilot(c.vehicle, c.scenario, simulation, p);
-  auto link = bridge::open_link(opt.listen, true);
+  std::optional<bridge::UdpAddress> partner;
+  if (opt.partner != "none") {
+    partner = bridge::parse_udp_address(opt.partner);
+    if (!partner || partner->listen)
+      throw ConfigError("--partner = '" + opt.partner.substr(0, 80) +
+                        "' is not allowed: use udpout://HOST:PORT (IPv4) or none");
+  }
+  auto link = bridge::open_link(opt.listen);
   std::string where = opt.listen;
-  if (auto* udp = dynamic_cast<bridge::UdpLink*>(link.get()))
-    where = fmt::format("udp port {}", udp->local_port());
+  if (auto* udp = dynamic_cast<bridge::UdpLink*>(link.get())) {
+    if (partner) udp->set_default_peer(partner->host, partner->port);
+    where = fmt::format("udp port {}{}", udp->local_port(),
+                        partner ? ", streaming to " + opt.partner + " until a peer speaks" : "");
+  }
   std::cout << fmt::format(
                    "sitl: listening on {} ({}); vehicle {}, scenario {}, speed x{}, drop {}", where,
                    opt.listen, c.vehicle.preset, c.scenario.name, opt.speed, opt.drop_fraction)

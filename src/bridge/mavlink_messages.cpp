@@ -86,6 +86,47 @@ std::optional<Heartbeat> unpack(const MavlinkFrame& f) {
   return m;
 }
 
+Payload pack(const Attitude& m) {
+  Payload p = start(m.kId);
+  put(p, 0, m.time_boot_ms);
+  put(p, 4, m.roll_rad);
+  put(p, 8, m.pitch_rad);
+  put(p, 12, m.yaw_rad);
+  put(p, 16, m.rollspeed_radps);
+  put(p, 20, m.pitchspeed_radps);
+  put(p, 24, m.yawspeed_radps);
+  return p;
+}
+template <>
+std::optional<Attitude> unpack(const MavlinkFrame& f) {
+  if (f.message_id != Attitude::kId) return std::nullopt;
+  Attitude m;
+  m.time_boot_ms = get<std::uint32_t>(f, 0);
+  m.roll_rad = get<float>(f, 4);
+  m.pitch_rad = get<float>(f, 8);
+  m.yaw_rad = get<float>(f, 12);
+  m.rollspeed_radps = get<float>(f, 16);
+  m.pitchspeed_radps = get<float>(f, 20);
+  m.yawspeed_radps = get<float>(f, 24);
+  return m;
+}
+
+Payload pack(const ExtendedSysState& m) {
+  Payload p = start(m.kId);
+  put(p, 0, m.vtol_state);
+  put(p, 1, static_cast<std::uint8_t>(m.landed_state));
+  return p;
+}
+template <>
+std::optional<ExtendedSysState> unpack(const MavlinkFrame& f) {
+  if (f.message_id != ExtendedSysState::kId) return std::nullopt;
+  ExtendedSysState m;
+  m.vtol_state = get<std::uint8_t>(f, 0);
+  const auto landed = get<std::uint8_t>(f, 1);
+  m.landed_state = landed <= 4 ? static_cast<LandedState>(landed) : LandedState::kUndefined;
+  return m;
+}
+
 Payload pack(const AttitudeQuaternion& m) {
   Payload p = start(m.kId);
   put(p, 0, m.time_boot_ms);

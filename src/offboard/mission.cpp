@@ -15,6 +15,17 @@ FlatOutput at_rest(const Vec3& p, double psi) {
   return y;
 }
 
+// The limits raised to cover a join's moving end (factor x its speed, acceleration and yaw
+// rate): a join to a state faster than the limits could never stay within them.
+JoinLimits covering(const JoinLimits& limits, const FlatOutput& end) {
+  constexpr double factor = 1.25;
+  JoinLimits l = limits;
+  l.max_speed_mps = std::max(limits.max_speed_mps, factor * end.v_ned_mps.norm());
+  l.max_accel_mps2 = std::max(limits.max_accel_mps2, factor * end.a_ned_mps2.norm());
+  l.max_yaw_rate_radps = std::max(limits.max_yaw_rate_radps, factor * std::abs(end.psi_rate_radps));
+  return l;
+}
+
 }  // namespace
 
 Mission::Mission(const Trajectory& trajectory, double duration_s, const FlatOutput& start,
@@ -23,17 +34,14 @@ Mission::Mission(const Trajectory& trajectory, double duration_s, const FlatOutp
   FF_DEMAND(duration_s > 0.0 && hold_s >= 0.0);
   const FlatOutput from = at_rest(start.p_ned_m, start.psi_rad);
   const FlatOutput first = trajectory.sample(0.0);
-  ramp_ = std::make_unique<StateJoin>(from, first, join_time_s(from, first, limits));
+  ramp_limits_ = covering(limits, first);
+  ramp_ = std::make_unique<StateJoin>(from, first, join_time_s(from, first, ramp_limits_));
   psi_offset_ = ramp_->end_offset_rad();
   FlatOutput last = trajectory.sample(duration_s);
   last.psi_rad += psi_offset_;
   // The stop starts as fast as the trajectory ends (the ramp's limits may be lower); its
   // point depends on its time, so a few rounds settle both.
-  JoinLimits brake = limits;
-  brake.max_speed_mps = std::max(limits.max_speed_mps, 1.25 * last.v_ned_mps.norm());
-  brake.max_accel_mps2 = std::max(limits.max_accel_mps2, 1.25 * last.a_ned_mps2.norm());
-  brake.max_yaw_rate_radps =
-      std::max(limits.max_yaw_rate_radps, 1.25 * std::abs(last.psi_rate_radps));
+  const JoinLimits brake = covering(limits, last);
   double T = 0.2;
   for (int i = 0; i < 8; ++i) {
     const FlatOutput stop = at_rest(last.p_ned_m + 0.5 * T * last.v_ned_mps, last.psi_rad);

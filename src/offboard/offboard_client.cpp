@@ -78,7 +78,10 @@ OffboardClient::OffboardClient(const OffboardParams& params, const VehicleParams
       duration_s_(duration_s),
       arm_(arm),
       thrust_(thrust_params(p_, vehicle), vehicle.mass_kg, vehicle.gravity_mps2),
-      estimator_(estimator_params(params, thrust_), vehicle.gravity_mps2) {
+      estimator_(estimator_params(params, thrust_), vehicle.gravity_mps2),
+      decoder_(bridge::dialect(p_.autopilot).streams_odometry
+                   ? StateSource::kOdometry
+                   : StateSource::kLocalPositionAndAttitude) {
   stats_.hover_throttle = thrust_.hover_throttle();
 }
 
@@ -130,7 +133,8 @@ void OffboardClient::on_tick(double now, Outbox& out) {
     t_timesync_ = now;
   }
   if (phase_ == Phase::kConnecting) {
-    if (heard_ && now - t_request_ >= 1.0) {
+    const bool rate_ok = stats_.interval_acked && observed_rate_hz() >= 0.8 * p_.telemetry_rate_hz;
+    if (heard_ && !rate_ok && now - t_request_ >= 1.0) {
       // PX4 sends ODOMETRY; both send LOCAL_POSITION_NED and ATTITUDE_QUATERNION.
       const auto ask = [&](std::uint32_t id) {
         send(pack(bridge::set_message_interval(id, p_.telemetry_rate_hz, target_system_,
@@ -239,6 +243,8 @@ void OffboardClient::on_frame(const bridge::MavlinkFrame& f, double now, Outbox&
   }
   if (f.system_id != target_system_ || !heard_) return;
   if (auto ack = bridge::unpack<bridge::CommandAck>(f)) {
+    if (ack->command == bridge::kCmdSetMessageInterval && ack->result == bridge::kResultAccepted)
+      stats_.interval_acked = true;
     if (ack->result != bridge::kResultAccepted)
       last_ack_ = "command " + std::to_string(ack->command) + " answered MAV_RESULT " +
                   std::to_string(ack->result);
@@ -253,12 +259,34 @@ void OffboardClient::on_frame(const bridge::MavlinkFrame& f, double now, Outbox&
       send(pack(reply), out);
     } else if (ts->ts1_ns > 0 && ts->ts1_ns <= mine) {
       stats_.last_rtt_s = static_cast<double>(mine - ts->ts1_ns) * 1e-9;
+      // The reply's clock at the middle of the round trip, less ours then.
+      stats_.clock_offset_s =
+          static_cast<double>(ts->tc1_ns) * 1e-9 - static_cast<double>(ts->ts1_ns + mine) * 0.5e-9;
       stats_.max_rtt_s = std::max(stats_.max_rtt_s, stats_.last_rtt_s);
       ++stats_.timesync_replies;
     }
     return;
   }
-  if (auto s = decoder_.push(f)) on_state(*s, now, out);
+  if (auto e = bridge::unpack<bridge::ExtendedSysState>(f)) {
+    landed_ = e->landed_state;
+    landed_known_ = landed_ != bridge::LandedState::kUndefined;
+    return;
+  }
+  auto s = decoder_.push(f, now);
+  stats_.stale_states = decoder_.stale();
+  stats_.clock_jumps = decoder_.clock_jumps();
+  stats_.rejected_states = decoder_.rejected();
+  if (s) on_state(*s, now, out);
+}
+
+double OffboardClient::observed_rate_hz() const {
+  if (state_times_.size() < 2 || state_times_.back() - state_times_.front() < 0.9) return 0.0;
+  return static_cast<double>(state_times_.size() - 1) /
+         (state_times_.back() - state_times_.front());
+}
+
+bool OffboardClient::on_ground() const {
+  return landed_known_ ? landed_ == bridge::LandedState::kOnGround : !armed_;
 }
 
 void OffboardClient::on_state(const VehicleState& s, double now, Outbox& out) {
@@ -266,6 +294,13 @@ void OffboardClient::on_state(const VehicleState& s, double now, Outbox& out) {
   t_last_state_ = now;
   if (phase_ == Phase::kConnecting) {
     if (!heard_) return;
+    if (t_first_state_ < 0.0) t_first_state_ = now;
+    state_times_.push_back(s.time_s);
+    std::erase_if(state_times_, [&](double t) { return t < s.time_s - 1.0; });
+    const double rate = observed_rate_hz();
+    const bool rate_ok = stats_.interval_acked && rate >= 0.8 * p_.telemetry_rate_hz;
+    if (!rate_ok && now - t_first_state_ < kRateWait_s) return;
+    stats_.telemetry_rate_hz = rate;
     // Refused here, before any mode change, when the trajectory cannot be flown from here.
     if (auto why = plan_mission(s); !why.empty()) {
       finish(1, why);
@@ -309,6 +344,20 @@ std::string OffboardClient::plan_mission(const VehicleState& s) {
            " NED), more than link.max_start_distance_m = " + fixed(p_.max_start_distance_m) + " m";
   auto mission = std::make_unique<Mission>(trajectory_, duration_s_, start, p_.ramp, p_.hold_s);
   try {
+    check_feasible(*mission, vehicle_, 0.0, mission->ramp_s(), 1.0 / p_.telemetry_rate_hz);
+  } catch (const InfeasibleTrajectoryError& e) {
+    const JoinLimits& l = mission->ramp_limits();
+    return "the ramp to the trajectory's start (" + fixed(mission->ramp_s()) + " s within " +
+           fixed(l.max_speed_mps) + " m/s, " + fixed(l.max_accel_mps2) + " m/s^2, " +
+           fixed(l.max_yaw_rate_radps) +
+           " rad/s: link.ramp_speed_mps, link.ramp_accel_mps2, link.ramp_yaw_rate_radps raised "
+           "to 1.25 x the start state's) is not feasible: from rest here to a start moving at " +
+           fixed(trajectory_.sample(0.0).v_ned_mps.norm()) +
+           " m/s the join has too little room (no run-up is planned yet): start the trajectory "
+           "slower, or from rest. The check: " +
+           e.what();
+  }
+  try {
     check_feasible(*mission, vehicle_, 0.0, mission->end_s(), 1.0 / p_.telemetry_rate_hz);
   } catch (const InfeasibleTrajectoryError& e) {
     return std::string("the mission (ramp, trajectory, stop) is not feasible: ") + e.what();
@@ -339,7 +388,13 @@ void OffboardClient::stream_setpoint(const VehicleState& s, Outbox& out) {
   const bool flying = phase_ == Phase::kFlying || phase_ == Phase::kHandover;
   PositionController& c = flying ? *controller_ : *hold_controller_;
   const double t = flying ? s.time_s - vehicle_t0_ : s.time_s;
-  if (flying) update_hover_estimate(s);
+  if (on_ground()) {
+    c.reset();  // nothing integrates on the ground
+    est_ready_ = false;
+  } else {
+    if (flying && stats_.airborne_at_s < 0.0) stats_.airborne_at_s = s.time_s;
+    if (flying) update_hover_estimate(s);
+  }
   const ControlOutput o = c.step_with_attitude(t, s.x, s.attitude);
   const Command& cmd = o.command;
   // PX4 flies the heading of the quaternion plus psi' about world z: the measured heading and

@@ -1,5 +1,7 @@
 #include "flatflight/offboard/telemetry.h"
 
+#include <algorithm>
+
 #include "flatflight/bridge/mavlink_messages.h"
 
 namespace flatflight::offboard {
@@ -16,9 +18,14 @@ bool attitude_usable(const VehicleState& v) {
 
 }  // namespace
 
-std::optional<VehicleState> TelemetryDecoder::push(const bridge::MavlinkFrame& f) {
+std::optional<VehicleState> TelemetryDecoder::push(const bridge::MavlinkFrame& f, double now_s) {
   using namespace bridge;
   std::optional<VehicleState> s;
+  const bool odometry = source_ == StateSource::kOdometry;
+  if (!odometry && (f.message_id == Odometry::kId)) return std::nullopt;
+  if (odometry &&
+      (f.message_id == AttitudeQuaternion::kId || f.message_id == LocalPositionNed::kId))
+    return std::nullopt;
   if (auto m = unpack<Odometry>(f)) {
     VehicleState v;
     v.time_s = static_cast<double>(m->time_usec) * 1e-6;
@@ -55,6 +62,19 @@ std::optional<VehicleState> TelemetryDecoder::push(const bridge::MavlinkFrame& f
     ++rejected_;
     return std::nullopt;
   }
+  if (has_last_) {
+    if (!(s->time_s > last_time_s_)) {
+      ++stale_;
+      return std::nullopt;
+    }
+    if (s->time_s - last_time_s_ > std::max(0.0, now_s - last_wall_s_) + kMaxClockLead_s) {
+      ++clock_jumps_;
+      return std::nullopt;
+    }
+  }
+  has_last_ = true;
+  last_time_s_ = s->time_s;
+  last_wall_s_ = now_s;
   s->q_ib.normalize();
   s->attitude = euler_from_rotation(s->q_ib.toRotationMatrix());
   s->x(6) = s->attitude.yaw_rad;

@@ -1,5 +1,6 @@
 #include "flatflight/sitl/simulated_autopilot.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -14,6 +15,21 @@ namespace {
 using bridge::FlightMode;
 
 constexpr std::uint16_t kPx4ForceDisarm = 21196;
+
+// PX4's "onboard" MAVLink mode, the streams this double knows (mavlink_main.cpp, v1.15+) [Hz].
+struct DefaultStream {
+  std::uint32_t id;
+  double rate_hz;
+};
+constexpr DefaultStream kPx4OnboardStreams[] = {
+    {bridge::Attitude::kId, 100.0},
+    {bridge::AttitudeQuaternion::kId, 50.0},
+    {bridge::LocalPositionNed::kId, 30.0},
+    {bridge::Odometry::kId, 30.0},
+    {bridge::AttitudeTargetReport::kId, 10.0},
+    {bridge::ExtendedSysState::kId, 5.0},
+    {bridge::Timesync::kId, 10.0},
+};
 constexpr double kLandedDisarm_s = 1.0;
 
 // Straight down at a constant speed from p0 to below the ground (the ground stops it).
@@ -47,6 +63,13 @@ std::string SitlParams::validate() const {
        check_range("thrust_curve_factor", thrust_curve_factor, 0.0, 1.0, "must be in [0, 1]"),
        check_positive("land_speed_mps", land_speed_mps),
        check_nonnegative("yaw_gain_per_s", yaw_gain_per_s),
+       check_range("odometry_age_s", odometry_age_s, 0.0, 0.1, "must be in [0, 0.1] s"),
+       check_range("estimate.drift_sigma_mps", estimate.drift_sigma_mps, 0.0, 1.0,
+                   "must be in [0, 1] m/s"),
+       check_range("estimate.drift_correlation_s", estimate.drift_correlation_s, 0.01, 1e4,
+                   "must be in [0.01, 1e4] s"),
+       check_range("estimate.bias_correlation_s", estimate.bias_correlation_s, 0.01, 1e4,
+                   "must be in [0.01, 1e4] s"),
        failsafe_mode == FlightMode::kHold || failsafe_mode == FlightMode::kLand
            ? std::string()
            : std::string("failsafe_mode must be hold or land")});
@@ -59,9 +82,11 @@ SimulatedAutopilot::SimulatedAutopilot(const sim::VehicleModel& vehicle,
       p_(params),
       tick_s_(1.0 / vehicle.attitude.rate_hz),
       believed_max_thrust_N_(vehicle.airframe.max_thrust_N() *
-                             (1.0 + scenario.mismatch.kf_fraction)) {
+                             (1.0 + scenario.mismatch.kf_fraction)),
+      drift_rng_(params.estimate.seed ^ 0x9E3779B97F4A7C15ull) {
   if (auto m = p_.validate(); !m.empty()) throw ConfigError("sitl: " + m);
   simulation.control_rate_hz = vehicle.attitude.rate_hz;
+  simulation.metrics_start_s = 0.0;  // no metrics here: the offboard side has the reference
   simulator_ = std::make_unique<sim::Simulator>(vehicle, scenario, simulation);
   HoverParams h;
   h.p_ned_m = p_.spawn_ned_m;
@@ -70,6 +95,8 @@ SimulatedAutopilot::SimulatedAutopilot(const sim::VehicleModel& vehicle,
   session_ = std::make_unique<sim::FlightSession>(*simulator_, *spawn_);
   session_->set_ground(p_.spawn_ned_m.z());
   session_->set_logging(false);
+  for (const DefaultStream& d : kPx4OnboardStreams)
+    streams_.push_back({d.id, 1.0 / d.rate_hz, 1.0 / d.rate_hz, 0.0});
   set_mode(FlightMode::kHold, "boot");
 }
 
@@ -80,7 +107,7 @@ void SimulatedAutopilot::set_mode(FlightMode m, const std::string& why) {
   mode_ = m;
   if (m == FlightMode::kOffboard) return;
   // Hold where it is now; land from there.
-  const sim::Measurement& s = session_->measurement();
+  const sim::Measurement s = estimate();
   const Vec3 p = s.x.head<3>();
   if (m == FlightMode::kHold) {
     HoverParams h;
@@ -173,13 +200,17 @@ std::uint8_t SimulatedAutopilot::on_command(const bridge::CommandLong& c) {
       return kResultAccepted;
     }
     case kCmdSetMessageInterval: {
+      // param2: the interval [us]; -1 stops the stream, 0 restores its default (MAVLink).
       const auto id = static_cast<std::uint32_t>(c.param[0]);
-      if (id != AttitudeQuaternion::kId && id != LocalPositionNed::kId && id != Odometry::kId &&
-          id != AttitudeTargetReport::kId)
-        return kResultUnsupported;
       const double us = c.param[1];
-      std::erase_if(streams_, [&](const Stream& s) { return s.id == id; });
-      if (us > 0.0) streams_.push_back({id, std::max(us * 1e-6, tick_s_), t_});
+      auto it = std::find_if(streams_.begin(), streams_.end(),
+                             [&](const Stream& s) { return s.id == id; });
+      if (it == streams_.end() || !std::isfinite(us) || (us < 0.0 && us != -1.0))
+        return kResultUnsupported;
+      it->interval_s = us < 0.0    ? 0.0
+                       : us == 0.0 ? it->default_interval_s
+                                   : std::max(us * 1e-6, tick_s_);
+      it->next_s = t_;
       return kResultAccepted;
     }
     default:
@@ -210,7 +241,7 @@ void SimulatedAutopilot::on_setpoint(const bridge::SetAttitudeTarget& s) {
   c.q_ib = qn;
   const std::uint8_t m =
       s.type_mask & (kIgnoreRollRate | kIgnorePitchRate | kIgnoreYawRate | kIgnoreAttitude);
-  const sim::Measurement& now = session_->measurement();
+  const sim::Measurement now = estimate();
   const double heading_error = wrap_angle(e.yaw_rad - now.x(6));
   const bool quaternion_loop =
       vehicle_.attitude.type == sim::AttitudeControllerParams::Type::kQuaternion;
@@ -251,7 +282,7 @@ void SimulatedAutopilot::on_setpoint(const bridge::SetAttitudeTarget& s) {
 
 Command SimulatedAutopilot::own_controller_command() {
   own_->report_actuator_saturation(session_->mixer_saturated());
-  const sim::Measurement& m = session_->measurement();
+  const sim::Measurement m = estimate();
   return own_->step_with_attitude(t_ - own_t0_, m.x, m.attitude).command;
 }
 
@@ -290,9 +321,28 @@ void SimulatedAutopilot::step(std::vector<bridge::Payload>& out) {
   if (session_->done()) event("simulation ended (the vehicle's state is no longer finite)");
 }
 
+sim::Measurement SimulatedAutopilot::estimate() const {
+  sim::Measurement m = session_->measurement();
+  m.x.head<3>() += bias_m_;
+  m.x.segment<3>(3) += drift_mps_;
+  return m;
+}
+
+void SimulatedAutopilot::drift_estimate() {
+  const EstimateDrift& d = p_.estimate;
+  if (d.drift_sigma_mps <= 0.0) return;
+  // Exact discretisation of the Gauss-Markov rate; the bias integrates it and leaks back.
+  const double phi = std::exp(-tick_s_ / d.drift_correlation_s);
+  const double kick = d.drift_sigma_mps * std::sqrt(1.0 - phi * phi);
+  std::normal_distribution<double> n(0.0, 1.0);
+  for (int i = 0; i < 3; ++i) drift_mps_(i) = phi * drift_mps_(i) + kick * n(drift_rng_);
+  bias_m_ += tick_s_ * (drift_mps_ - bias_m_ / d.bias_correlation_s);
+}
+
 void SimulatedAutopilot::telemetry(std::vector<bridge::Payload>& out) {
   using namespace bridge;
-  const sim::Measurement& m = session_->measurement();
+  drift_estimate();
+  const sim::Measurement m = estimate();
   const Eigen::Quaterniond q(rotation_ib(m.attitude));
   const Vec3& w = session_->true_omega_b_radps();
   const auto usec = static_cast<std::uint64_t>(std::llround(t_ * 1e6));
@@ -311,28 +361,49 @@ void SimulatedAutopilot::telemetry(std::vector<bridge::Payload>& out) {
     heartbeat_next_ += 1.0;
   }
   for (Stream& s : streams_) {
-    if (s.next_s > t_ + 1e-9) continue;
+    if (s.interval_s <= 0.0 || s.next_s > t_ + 1e-9) continue;
     s.next_s += s.interval_s;
     if (s.next_s <= t_) s.next_s = t_ + s.interval_s;
     if (s.id == Odometry::kId) {
       Odometry o;
-      o.time_usec = usec;
+      o.time_usec =
+          usec - std::min<std::uint64_t>(
+                     usec, static_cast<std::uint64_t>(std::llround(p_.odometry_age_s * 1e6)));
       o.x_m = static_cast<float>(m.x(0));
       o.y_m = static_cast<float>(m.x(1));
       o.z_m = static_cast<float>(m.x(2));
       o.q = qf;
-      const Vec3 vb = q.conjugate() * Vec3(m.x.segment<3>(3));
-      o.vx_mps = static_cast<float>(vb.x());
-      o.vy_mps = static_cast<float>(vb.y());
-      o.vz_mps = static_cast<float>(vb.z());
+      o.vx_mps = static_cast<float>(m.x(3));
+      o.vy_mps = static_cast<float>(m.x(4));
+      o.vz_mps = static_cast<float>(m.x(5));
       o.rollspeed_radps = static_cast<float>(w.x());
       o.pitchspeed_radps = static_cast<float>(w.y());
       o.yawspeed_radps = static_cast<float>(w.z());
-      o.frame_id = 1;         // MAV_FRAME_LOCAL_NED
-      o.child_frame_id = 12;  // MAV_FRAME_BODY_FRD
-      o.estimator_type = 6;   // MAV_ESTIMATOR_TYPE_MOCAP... as PX4 fills it from its source
+      o.frame_id = 1;        // MAV_FRAME_LOCAL_NED
+      o.child_frame_id = 1;  // velocity in NED, as EKF2's vehicle_odometry
+      o.estimator_type = 1;  // MAV_ESTIMATOR_TYPE_AUTOPILOT, as PX4 sets it
       o.quality = 100;
       out.push_back(pack(o));
+    } else if (s.id == Attitude::kId) {
+      Attitude a;
+      a.time_boot_ms = ms;
+      a.roll_rad = static_cast<float>(m.attitude.roll_rad);
+      a.pitch_rad = static_cast<float>(m.attitude.pitch_rad);
+      a.yaw_rad = static_cast<float>(m.attitude.yaw_rad);
+      a.rollspeed_radps = static_cast<float>(w.x());
+      a.pitchspeed_radps = static_cast<float>(w.y());
+      a.yawspeed_radps = static_cast<float>(w.z());
+      out.push_back(pack(a));
+    } else if (s.id == ExtendedSysState::kId) {
+      ExtendedSysState e;
+      e.landed_state = session_->on_ground()        ? LandedState::kOnGround
+                       : mode_ == FlightMode::kLand ? LandedState::kLanding
+                                                    : LandedState::kInAir;
+      out.push_back(pack(e));
+    } else if (s.id == Timesync::kId) {
+      Timesync request;  // as PX4 does, to learn the peer's clock (the reply is not used here)
+      request.ts1_ns = static_cast<std::int64_t>(usec) * 1000;
+      out.push_back(pack(request));
     } else if (s.id == LocalPositionNed::kId) {
       LocalPositionNed p;
       p.time_boot_ms = ms;

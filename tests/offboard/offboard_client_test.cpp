@@ -32,6 +32,8 @@ struct Rig {
   std::unique_ptr<OffboardClient> client;
   Wire to_client{1, 1}, to_autopilot{245, 191};
   std::vector<std::string> events;
+  /// Frames from the client the link loses (none unless set).
+  std::function<bool(const bridge::MavlinkFrame&)> lose_to_autopilot;
   // The sitl's (simulated) time doubles as the client's wall clock: lockstep.
   explicit Rig(const std::vector<std::string>& overrides, bool arm = true,
                const sitl::SitlParams& sp = {}) {
@@ -51,11 +53,15 @@ struct Rig {
   bool run(double max_s, const std::function<void()>& each_tick = {}) {
     std::vector<bridge::Payload> a, b;
     while (!client->finished() && autopilot->t_s() < max_s && !autopilot->done()) {
+      const auto deliver = [&] {
+        for (const auto& f : to_autopilot.carry(b))
+          if (!lose_to_autopilot || !lose_to_autopilot(f)) autopilot->on_frame(f, a);
+      };
       client->on_tick(autopilot->t_s(), b);
-      for (const auto& f : to_autopilot.carry(b)) autopilot->on_frame(f, a);
+      deliver();
       autopilot->step(a);
       for (const auto& f : to_client.carry(a)) client->on_frame(f, autopilot->t_s(), b);
-      for (const auto& f : to_autopilot.carry(b)) autopilot->on_frame(f, a);
+      deliver();
       for (auto& e : autopilot->events()) events.push_back(e.text);
       autopilot->events().clear();
       if (each_tick) each_tick();
@@ -109,6 +115,87 @@ TEST(OffboardClient, FliesThePapersEightOnTheSimulatedAutopilotAndHandsOverToHol
   const ClientStats& st = rig.client->stats();
   EXPECT_EQ(st.throttle_invalid, 0u);
   EXPECT_GT(st.timesync_replies, 30u);
+}
+
+// Finding 2 of issue 21: PX4 streams ODOMETRY at 30 Hz unasked, so the first state ended the
+// connecting phase before the 100 Hz request went out (8 of 9 flights on 60 Hz of states).
+// Here the first two requests are lost: the client asks until the rate is acknowledged and
+// observed, then flies every step at 100 Hz, on one clock that never steps back (finding 3:
+// LOCAL_POSITION_NED's states beside ODOMETRY's).
+TEST(OffboardClient, AsksForTheStateRateUntilItComesAndFliesOnOneSource) {
+  Rig rig({});
+  int lost = 0;
+  rig.lose_to_autopilot = [&](const bridge::MavlinkFrame& f) {
+    const auto c = bridge::unpack<bridge::CommandLong>(f);
+    return c && c->command == bridge::kCmdSetMessageInterval && lost++ < 2;
+  };
+  ASSERT_TRUE(rig.run(80.0));
+  ASSERT_EQ(rig.client->exit_code(), 0) << rig.client->message();
+  EXPECT_GE(lost, 3);  // two lost, then asked again
+  const ClientStats& st = rig.client->stats();
+  EXPECT_TRUE(st.interval_acked);
+  EXPECT_GE(st.telemetry_rate_hz, 80.0);  // the rule: 80% of the rate asked
+  EXPECT_LE(st.telemetry_rate_hz, 101.0);
+  EXPECT_EQ(st.stale_states, 0u);
+  const auto& log = rig.client->log();
+  ASSERT_GT(log.size(), 2500u);
+  double worst_step = 0.0;
+  for (std::size_t i = 1; i < log.size(); ++i) {
+    ASSERT_GT(log[i].t_s, log[i - 1].t_s) << i;
+    worst_step = std::max(worst_step, log[i].t_s - log[i - 1].t_s);
+  }
+  EXPECT_LT(worst_step, 0.0125);  // 100 Hz, never 30
+}
+
+// Finding 6 of issue 21 (not fixed: no run-up is planned): a figure eight with a 6 s lap starts
+// at 1.9 m/s; the ramp from rest at its start is refused before any mode change, and the
+// message says which part and why, not only "thrust needs 717.8 N at t = 5905 s".
+TEST(OffboardClient, RefusesARampToAFastStartSayingWhy) {
+  Rig rig({"trajectory.lap_s=6", "simulation.duration_s=12"});
+  ASSERT_TRUE(rig.run(60.0));
+  EXPECT_EQ(rig.client->exit_code(), 1);
+  const std::string& m = rig.client->message();
+  EXPECT_NE(m.find("the ramp to the trajectory's start"), std::string::npos) << m;
+  EXPECT_NE(m.find("a start moving at 1.89 m/s"), std::string::npos) << m;
+  EXPECT_NE(m.find("link.ramp_speed_mps"), std::string::npos) << m;
+  EXPECT_FALSE(rig.autopilot->armed());
+}
+
+// Finding 4 of issue 21, in part: against PX4 the take-off right after boot failed (the hold
+// controller integrated on the ground, the hover estimator learnt a throttle too low). Here the
+// autopilot's estimate drifts as PX4's on GPS does while the vehicle stands disarmed for 20 s;
+// it must start level, lift off and fly the eight. This double does not yet reproduce PX4's
+// wind-up: the test passes with the ground reset removed too (issue 21's note).
+TEST(OffboardClient, OnTheGroundNothingIntegratesAndItTakesOffAfterALongWait) {
+  sitl::SitlParams sp;
+  sp.estimate.drift_sigma_mps = 0.05;
+  Rig rig({"link.arm_wait_s=40", "link.max_position_error_m=0.5"}, false, sp);
+  bool armed = false;
+  double worst_tilt = 0.0;
+  ASSERT_TRUE(rig.run(90.0, [&] {
+    if (!armed && rig.autopilot->t_s() > 20.0 && rig.client->phase() == Phase::kArming) {
+      std::vector<bridge::Payload> a;
+      rig.autopilot->on_frame(rig.to_autopilot.frame(bridge::pack(bridge::arm_disarm(true))), a);
+      armed = true;
+    }
+    // The first 0.1 s of flying, before the reference has moved: what the integrators hold.
+    if (rig.client->phase() == Phase::kFlying && !rig.client->log().empty() &&
+        rig.client->log().back().t_s < 0.1) {
+      const Command& c = rig.client->log().back().command;
+      worst_tilt = std::max(worst_tilt, std::acos(std::cos(c.roll_rad) * std::cos(c.pitch_rad)));
+    }
+  }));
+  ASSERT_TRUE(armed);
+  EXPECT_EQ(rig.client->exit_code(), 0) << rig.client->message();
+  EXPECT_GT(rig.client->stats().airborne_at_s, 20.0);
+  // Level at the start (measured 0.04 rad), not the 35 deg of an integrator wound up on the
+  // ground; the hover throttle as configured when it lifted off.
+  EXPECT_LT(worst_tilt, 0.06);
+  const FlightSummary f = rig.client->trajectory_summary(rig.config.simulation.metrics_start_s);
+  std::cout << "take-off after 20 s on the ground with a drifting estimate: tilt on the ground "
+            << worst_tilt << " rad, hover throttle " << rig.client->stats().hover_throttle
+            << ", rms " << f.rms_error_m.norm3d << " m\n";
+  EXPECT_LT(f.rms_error_m.norm3d, 0.05);  // against the reported (drifting) state
 }
 
 TEST(OffboardClient, RefusesAStartFartherThanAllowedBeforeAskingForAnyMode) {
@@ -230,27 +317,82 @@ TEST(Telemetry, OdometryVelocityInTheBodyFrameIsTurnedIntoNed) {
   o.time_usec = 1500000;
   Wire w(1, 1);
   std::vector<bridge::MavlinkFrame> frames = {w.frame(bridge::pack(o))};
-  o.child_frame_id = 1;  // LOCAL_NED: as it is
+  o.child_frame_id = 1;  // LOCAL_NED (as EKF2 sends it): as it is
+  o.time_usec += 10000;
   frames.push_back(w.frame(bridge::pack(o)));
   o.frame_id = 20;  // LOCAL_FRD: unknown heading, not decoded
+  o.time_usec += 10000;
   frames.push_back(w.frame(bridge::pack(o)));
   TelemetryDecoder d;
-  const auto body = d.push(frames[0]);
+  const auto body = d.push(frames[0], 0.0);
   ASSERT_TRUE(body);
   EXPECT_NEAR(body->x(3), 0.0, 1e-6);
   EXPECT_NEAR(body->x(4), 2.0, 1e-6);  // east
   EXPECT_NEAR(body->x(6), std::numbers::pi / 2, 1e-6);
   EXPECT_NEAR(body->time_s, 1.5, 1e-12);
-  const auto ned = d.push(frames[1]);
+  const auto ned = d.push(frames[1], 0.01);
   ASSERT_TRUE(ned);
   EXPECT_NEAR(ned->x(3), 2.0, 1e-6);
-  EXPECT_FALSE(d.push(frames[2]));
+  EXPECT_FALSE(d.push(frames[2], 0.02));
   EXPECT_EQ(d.rejected(), 1u);
   // A NaN position is not a state.
   o.frame_id = 1;
   o.x_m = std::numeric_limits<float>::quiet_NaN();
-  EXPECT_FALSE(d.push(w.frame(bridge::pack(o))));
+  EXPECT_FALSE(d.push(w.frame(bridge::pack(o)), 0.03));
   EXPECT_EQ(d.rejected(), 2u);
+}
+
+// Finding 3 of issue 21: PX4 streams ODOMETRY (estimator sample time, us) and
+// LOCAL_POSITION_NED (publication time, ms); taking both stepped the controller's clock back.
+TEST(Telemetry, OneSourcePerDialectAndNoStateOlderThanTheLast) {
+  Wire w(1, 1);
+  bridge::Odometry o;
+  o.child_frame_id = 1;
+  o.time_usec = 2'000'000;
+  bridge::LocalPositionNed lp;
+  lp.time_boot_ms = 2'003;  // published 3 ms after the odometry's sample
+  bridge::AttitudeQuaternion aq;
+  aq.time_boot_ms = 2'003;
+  TelemetryDecoder px4(StateSource::kOdometry);
+  ASSERT_TRUE(px4.push(w.frame(bridge::pack(o)), 0.0));
+  EXPECT_FALSE(px4.push(w.frame(bridge::pack(aq)), 0.001));
+  EXPECT_FALSE(px4.push(w.frame(bridge::pack(lp)), 0.002));  // ignored: not PX4's source
+  o.time_usec = 2'000'000;                                   // the same sample again
+  EXPECT_FALSE(px4.push(w.frame(bridge::pack(o)), 0.003));
+  o.time_usec = 1'990'000;  // older
+  EXPECT_FALSE(px4.push(w.frame(bridge::pack(o)), 0.004));
+  EXPECT_EQ(px4.stale(), 2u);
+  o.time_usec = 2'010'000;
+  ASSERT_TRUE(px4.push(w.frame(bridge::pack(o)), 0.01));
+  // ArduPilot's source: LOCAL_POSITION_NED with the latest attitude; ODOMETRY ignored.
+  TelemetryDecoder ardupilot(StateSource::kLocalPositionAndAttitude);
+  EXPECT_FALSE(ardupilot.push(w.frame(bridge::pack(aq)), 0.0));
+  ASSERT_TRUE(ardupilot.push(w.frame(bridge::pack(lp)), 0.0));
+  o.time_usec = 3'000'000;
+  EXPECT_FALSE(ardupilot.push(w.frame(bridge::pack(o)), 0.01));
+  EXPECT_EQ(ardupilot.stale() + ardupilot.rejected(), 0u);
+}
+
+// Finding 8 of issue 21: one ODOMETRY with a UNIX-epoch stamp ended the mission as if flown.
+TEST(Telemetry, AClockJumpingAheadOfTheWallClockIsDroppedNotTaken) {
+  Wire w(1, 1);
+  bridge::Odometry o;
+  o.child_frame_id = 1;
+  o.time_usec = 20'000'000;
+  TelemetryDecoder d;
+  ASSERT_TRUE(d.push(w.frame(bridge::pack(o)), 100.0));
+  o.time_usec = 1'765'000'000'000'000ull;  // 2025 as UNIX time in us
+  EXPECT_FALSE(d.push(w.frame(bridge::pack(o)), 100.01));
+  EXPECT_EQ(d.clock_jumps(), 1u);
+  o.time_usec = 20'010'000;  // and the next true one is taken (the jump was not)
+  EXPECT_TRUE(d.push(w.frame(bridge::pack(o)), 100.02));
+  // A gap in the telemetry is not a jump: 2 s of wall clock, 2 s of the vehicle's.
+  o.time_usec = 22'010'000;
+  EXPECT_TRUE(d.push(w.frame(bridge::pack(o)), 102.02));
+  // But 0.6 s ahead of the wall clock is.
+  o.time_usec = 22'620'000;
+  EXPECT_FALSE(d.push(w.frame(bridge::pack(o)), 102.03));
+  EXPECT_EQ(d.clock_jumps(), 2u);
 }
 
 TEST(OffboardParams, ConfigErrorsNameTheKey) {

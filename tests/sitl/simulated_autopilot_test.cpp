@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 #include <optional>
 
 #include "flatflight/flight/flight_config.h"
@@ -115,28 +116,78 @@ TEST(SimulatedAutopilot, Px4sYawRateIsAboutWorldDownAndFlownAsBodyRates) {
   EXPECT_NEAR(r->body_yaw_rate_radps, std::cos(roll), 1e-6);
 }
 
-TEST(SimulatedAutopilot, TelemetryComesAtTheRequestedRatesOnly) {
+// Finding 7 of issue 21: PX4 streams its "onboard" mode's telemetry unasked; a double that
+// streamed only what was asked hid the client's mixing of two state sources.
+TEST(SimulatedAutopilot, StreamsPx4sOnboardTelemetryFromBootAndChangesRatesWhenAsked) {
   Vehicle v;
-  std::size_t odometry = 0, heartbeats = 0;
+  std::map<std::uint32_t, std::size_t> n;
+  std::vector<Odometry> odometry;
+  std::vector<LocalPositionNed> local;
   const auto count = [&](double seconds) {
-    odometry = heartbeats = 0;
+    n.clear();
+    odometry.clear();
+    local.clear();
     const double end = v.ap.t_s() + seconds;
     while (v.ap.t_s() < end - 1e-9 && !v.ap.done()) {
       v.out.clear();
       v.ap.step(v.out);
       for (const Payload& p : v.out) {
-        odometry += p.message_id == Odometry::kId;
-        heartbeats += p.message_id == Heartbeat::kId;
+        ++n[p.message_id];
+        const bridge::MavlinkFrame f = v.wire.frame(p);
+        if (auto o = unpack<Odometry>(f)) odometry.push_back(*o);
+        if (auto l = unpack<LocalPositionNed>(f)) local.push_back(*l);
       }
     }
   };
   count(2.0);
-  EXPECT_EQ(odometry, 0u);
-  EXPECT_EQ(heartbeats, 2u);
-  ASSERT_EQ(v.command(set_message_interval(Odometry::kId, 50.0)), kResultAccepted);
+  EXPECT_EQ(n[Heartbeat::kId], 2u);
+  EXPECT_EQ(n[Odometry::kId], 60u);  // 30 Hz
+  EXPECT_EQ(n[LocalPositionNed::kId], 60u);
+  EXPECT_EQ(n[AttitudeQuaternion::kId], 100u);  // 50 Hz
+  EXPECT_EQ(n[Attitude::kId], 200u);            // 100 Hz
+  EXPECT_EQ(n[ExtendedSysState::kId], 10u);     // 5 Hz
+  EXPECT_EQ(n[Timesync::kId], 20u);             // 10 Hz requests
+  // EKF2's odometry: velocity in NED, stamped with the sample time (us), older than the
+  // publication time LOCAL_POSITION_NED carries (ms).
+  ASSERT_FALSE(odometry.empty());
+  EXPECT_EQ(odometry.back().child_frame_id, 1);
+  EXPECT_EQ(odometry.back().frame_id, 1);
+  ASSERT_EQ(odometry.size(), local.size());
+  for (std::size_t i = 1; i < local.size(); ++i)  // (at t = 0 both are 0)
+    EXPECT_LT(static_cast<double>(odometry[i].time_usec) * 1e-6, local[i].time_boot_ms * 1e-3) << i;
+  ASSERT_EQ(v.command(set_message_interval(Odometry::kId, 100.0)), kResultAccepted);
+  ASSERT_EQ(v.command(set_message_interval(LocalPositionNed::kId, -1.0)), kResultAccepted);
   count(2.0);
-  EXPECT_EQ(odometry, 100u);
+  EXPECT_EQ(n[Odometry::kId], 200u);
+  EXPECT_EQ(n[LocalPositionNed::kId], 0u);
+  CommandLong restore = set_message_interval(LocalPositionNed::kId, 1.0);
+  restore.param[1] = 0.0f;  // 0: the default rate
+  ASSERT_EQ(v.command(restore), kResultAccepted);
+  count(2.0);
+  EXPECT_EQ(n[LocalPositionNed::kId], 60u);  // its default again
   EXPECT_EQ(v.command(set_message_interval(999, 50.0)), kResultUnsupported);
+}
+
+// The land detector: on the ground at boot and after landing, in the air in between.
+TEST(SimulatedAutopilot, ReportsTheLandedStateAsPx4sLandDetector) {
+  Vehicle v;
+  const auto landed = [&] {
+    std::optional<LandedState> last;
+    for (int i = 0; i < 200 && !last; ++i) {
+      v.out.clear();
+      v.ap.step(v.out);
+      for (const Payload& p : v.out)
+        if (auto e = unpack<ExtendedSysState>(v.wire.frame(p))) last = e->landed_state;
+    }
+    return last;
+  };
+  EXPECT_EQ(landed(), LandedState::kOnGround);
+  v.fly(0.6, 0.7);
+  ASSERT_EQ(v.command(set_mode(Autopilot::kPx4, FlightMode::kOffboard)), kResultAccepted);
+  ASSERT_EQ(v.command(arm_disarm(true)), kResultAccepted);
+  v.fly(1.0, 0.7);  // 0.7 of the largest thrust: up
+  ASSERT_LT(v.ap.session().true_p_ned_m().z(), -0.1);
+  EXPECT_EQ(landed(), LandedState::kInAir);
 }
 
 }  // namespace

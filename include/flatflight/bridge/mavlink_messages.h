@@ -29,6 +29,13 @@ struct Heartbeat {  // id 0
   std::uint8_t mavlink_version = 3;
 };
 
+struct Attitude {  // id 30: Euler angles (PX4 streams it at 100 Hz unasked)
+  static constexpr std::uint32_t kId = 30;
+  std::uint32_t time_boot_ms = 0;
+  float roll_rad = 0.0f, pitch_rad = 0.0f, yaw_rad = 0.0f;
+  float rollspeed_radps = 0.0f, pitchspeed_radps = 0.0f, yawspeed_radps = 0.0f;
+};
+
 struct AttitudeQuaternion {  // id 31
   static constexpr std::uint32_t kId = 31;
   std::uint32_t time_boot_ms = 0;
@@ -93,6 +100,21 @@ struct AttPosMocap {  // id 138: motion capture forwarded to the autopilot's est
   float x_m = 0.0f, y_m = 0.0f, z_m = 0.0f;           ///< NED
 };
 
+/// MAV_LANDED_STATE: what the autopilot's land detector says.
+enum class LandedState : std::uint8_t {
+  kUndefined = 0,
+  kOnGround = 1,
+  kInAir = 2,
+  kTakeoff = 3,
+  kLanding = 4
+};
+
+struct ExtendedSysState {  // id 245
+  static constexpr std::uint32_t kId = 245;
+  std::uint8_t vtol_state = 0;  ///< MAV_VTOL_STATE (0 undefined: not a VTOL)
+  LandedState landed_state = LandedState::kUndefined;
+};
+
 struct Odometry {  // id 331
   static constexpr std::uint32_t kId = 331;
   std::uint64_t time_usec = 0;
@@ -108,6 +130,7 @@ struct Odometry {  // id 331
 };
 
 Payload pack(const Heartbeat& m);
+Payload pack(const Attitude& m);
 Payload pack(const AttitudeQuaternion& m);
 Payload pack(const LocalPositionNed& m);
 Payload pack(const CommandLong& m);
@@ -116,6 +139,7 @@ Payload pack(const SetAttitudeTarget& m);
 Payload pack(const AttitudeTargetReport& m);
 Payload pack(const Timesync& m);
 Payload pack(const AttPosMocap& m);
+Payload pack(const ExtendedSysState& m);
 Payload pack(const Odometry& m);
 
 /// unpack<M>(frame): the message, or nullopt when the frame holds another message.

@@ -9,8 +9,11 @@
 //   [.., .. + brake_s)             brake: a StateJoin from the trajectory's end state to rest
 //   [end_s - hold_s, end_s]        hold at the stopping point
 //
-// Ramp and brake take the shortest times within the ramp limits (join_time_s); the brake
-// stops at p_end + v_end brake_s / 2, where an even deceleration from v_end would.
+// Ramp and brake take the shortest times within the ramp limits (join_time_s), raised to
+// 1.25 x the speed, acceleration and yaw rate of the state they join (a trajectory starting
+// faster than link.ramp_speed_mps is joined at its own speed when the distance allows it); the
+// brake stops
+// at p_end + v_end brake_s / 2, where an even deceleration from v_end would.
 
 #include <memory>
 
@@ -28,6 +31,8 @@ class Mission final : public Trajectory {
   FlatOutput sample(double t_s) const override;
   double period_s() const override { return 0.0; }
   double ramp_s() const { return ramp_->duration_s(); }
+  /// The ramp's limits as flown (the configured ones, raised to cover the start state).
+  const JoinLimits& ramp_limits() const { return ramp_limits_; }
   double duration_s() const { return duration_s_; }
   double brake_s() const { return brake_->duration_s(); }
   /// When the trajectory starts and ends on the mission's clock [s].
@@ -39,6 +44,7 @@ class Mission final : public Trajectory {
   const Trajectory& trajectory_;
   double duration_s_, hold_s_;
   double psi_offset_ = 0.0;
+  JoinLimits ramp_limits_;
   std::unique_ptr<StateJoin> ramp_, brake_;
 };
 

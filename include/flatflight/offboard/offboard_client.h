@@ -4,8 +4,12 @@
 //
 // Phases (each waits for the autopilot's heartbeat to confirm; a state message is one control
 // step, the autopilot's own clock timing the controller):
-//   connecting  HEARTBEAT at 1 Hz, telemetry requested (SET_MESSAGE_INTERVAL, repeated) until
-//               the autopilot's heartbeat and a finite state have come
+//   connecting  HEARTBEAT at 1 Hz; the state telemetry of the dialect's one source
+//               (telemetry.h) requested by SET_MESSAGE_INTERVAL, repeated every second until
+//               the autopilot acknowledged it and the states come at >= 80% of the rate asked
+//               (PX4 already streams ODOMETRY at 30 Hz: a state alone does not end this phase);
+//               after kRateWait_s of states below that rate it goes on, the rate observed in
+//               the stats
 //   streaming   setpoints holding the vehicle where it is, for stream_before_mode_s
 //   switching   DO_SET_MODE offboard (PX4 OFFBOARD / ArduPilot GUIDED), repeated every 0.5 s
 //   arming      with --arm, ARM (repeated); without it, waits arm_wait_s for the pilot
@@ -19,6 +23,13 @@
 //
 // Thrust goes out through the thrust curve (bridge/thrust_model.h) with, when enabled, the
 // hover throttle estimated from the vertical acceleration (velocity differences over 50 ms).
+//
+// On the ground (EXTENDED_SYS_STATE's landed state, which PX4 and ArduPilot stream; without
+// it, while disarmed) the controller's integrators are held at
+// zero and the hover estimator is not fed, as PX4 runs its own only in the air: a vehicle on
+// the ground neither moves nor accelerates whatever is commanded, and an estimate drifting
+// there would wind the integrators up and teach the estimator a hover throttle too low to
+// take off with.
 
 #include <functional>
 #include <memory>
@@ -36,6 +47,9 @@
 
 namespace flatflight::offboard {
 
+/// Connecting waits this long for the asked telemetry rate before going on [s].
+constexpr double kRateWait_s = 3.0;
+
 enum class Phase { kConnecting, kStreaming, kSwitching, kArming, kFlying, kHandover, kDone };
 const char* to_string(Phase p);
 
@@ -45,8 +59,13 @@ constexpr int kExitFailsafe = 4;
 using Outbox = std::vector<bridge::Payload>;
 
 struct ClientStats {
-  std::size_t states = 0;     ///< state messages decoded
-  std::size_t setpoints = 0;  ///< SET_ATTITUDE_TARGET sent
+  std::size_t states = 0;                                              ///< state messages decoded
+  std::size_t stale_states = 0, clock_jumps = 0, rejected_states = 0;  ///< dropped (telemetry.h)
+  double telemetry_rate_hz = 0.0;  ///< the state rate observed when connecting ended
+  bool interval_acked = false;     ///< the autopilot accepted SET_MESSAGE_INTERVAL
+  double clock_offset_s = 0.0;     ///< the vehicle's clock minus ours, from TIMESYNC
+  double airborne_at_s = -1.0;     ///< the vehicle's clock when it left the ground (-1: never)
+  std::size_t setpoints = 0;       ///< SET_ATTITUDE_TARGET sent
   std::size_t throttle_clamped = 0, throttle_invalid = 0;
   std::size_t timesync_replies = 0;
   double last_rtt_s = 0.0;  ///< round trip of the last TIMESYNC
@@ -98,6 +117,9 @@ class OffboardClient {
   void failsafe(const std::string& why, Outbox& out, bool ask_mode = true);
   void finish(int code, const std::string& why);
   void update_hover_estimate(const VehicleState& s);
+  /// The state rate over the last second of states [Hz] (0 until a second has come).
+  double observed_rate_hz() const;
+  bool on_ground() const;
 
   OffboardParams p_;
   VehicleParams vehicle_;
@@ -114,6 +136,10 @@ class OffboardClient {
   std::string last_ack_;  // the last refusal, for the messages
   std::uint8_t target_system_ = 1, target_component_ = 1;
   bool heard_ = false, armed_ = false;
+  bridge::LandedState landed_ = bridge::LandedState::kUndefined;
+  bool landed_known_ = false;
+  std::vector<double> state_times_;  // the vehicle's clock of the last second of states
+  double t_first_state_ = -1.0;      // wall clock of the first state
   bridge::FlightMode mode_ = bridge::FlightMode::kOther;
   double t_start_ = 0.0;  // wall clock at construction's first call
   bool clock_started_ = false;

@@ -121,7 +121,10 @@ class FlightSession {
   void step(PositionController& controller);
   /// A flat ground at this depth [m, NED down]: the vehicle cannot sink below it, and resting
   /// on it it is level (its heading kept) and still. None by default (the flights of `fly`).
-  void set_ground(double down_m) { ground_down_m_ = down_m; }
+  void set_ground(double down_m) {
+    ground_down_m_ = down_m;
+    on_ground_ = x_(2) >= down_m;
+  }
   /// false: step() keeps no log rows (a long-running simulated autopilot, a campaign's
   /// flights); finish()'s summary is the same, accumulated row by row.
   void set_logging(bool on) { logging_ = on; }

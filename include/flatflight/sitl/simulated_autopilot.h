@@ -5,10 +5,16 @@
 // What it does, as PX4 does (docs/offboard.md lists what it leaves out):
 //  - HEARTBEAT at 1 Hz: MAV_TYPE quadrotor/hexarotor/octorotor, MAV_AUTOPILOT_PX4, the armed
 //    flag and the mode as PX4's custom_mode (offboard, AUTO.LOITER = hold, AUTO.LAND = land).
-//  - Telemetry at the rates asked by MAV_CMD_SET_MESSAGE_INTERVAL (none but the heartbeat
-//    until asked): ODOMETRY (velocity in body FRD, as PX4), LOCAL_POSITION_NED,
-//    ATTITUDE_QUATERNION, ATTITUDE_TARGET; position, velocity and attitude as the scenario's
-//    motion capture measures them (its noise and latency), rates from the gyros (true).
+//  - Telemetry from boot, unasked, at the rates of PX4's "onboard" MAVLink mode (the mode of
+//    its offboard link; mavlink_main.cpp): ODOMETRY 30 Hz, LOCAL_POSITION_NED 30 Hz,
+//    ATTITUDE_QUATERNION 50 Hz, ATTITUDE 100 Hz, ATTITUDE_TARGET 10 Hz, EXTENDED_SYS_STATE
+//    5 Hz (the land detector's landed state), TIMESYNC requests 10 Hz; each rate changed by
+//    MAV_CMD_SET_MESSAGE_INTERVAL (-1 stops a stream, 0 restores its default). Position,
+//    velocity and attitude as the scenario's motion capture measures them (its noise and
+//    latency), rates from the gyros (true). ODOMETRY as EKF2 publishes it: velocity in NED
+//    (child_frame_id MAV_FRAME_LOCAL_NED), stamped with the estimator's sample time in us,
+//    odometry_age_s before the publication time that stamps LOCAL_POSITION_NED (in ms): a
+//    client mixing the two sees its clock step back.
 //  - TIMESYNC requests answered with its clock.
 //  - DO_SET_MODE to offboard is refused (MAV_RESULT_TEMPORARILY_REJECTED) unless setpoints
 //    have streamed for stream_required_s without a gap of setpoint_timeout_s; hold and land
@@ -24,6 +30,7 @@
 // The vehicle spawns disarmed on a ground plane at spawn_ned_m.
 
 #include <memory>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -34,6 +41,19 @@
 #include "flatflight/sim/simulator.h"
 
 namespace flatflight::sitl {
+
+/// The autopilot's estimate beside the measurement: a position bias that wanders as an EKF's
+/// on GPS and a barometer does (PX4 SITL's default: its estimate was off by up to 1 m in the
+/// flights of issue 21). Its rate is a Gauss-Markov process (drift_sigma_mps, drift_correlation_s)
+/// and the bias leaks back with bias_correlation_s; the reported velocity carries the rate, so
+/// estimate is consistent in itself. drift_sigma_mps = 0: the estimate is the measurement (an
+/// estimator fusing motion capture).
+struct EstimateDrift {
+  double drift_sigma_mps = 0.0;
+  double drift_correlation_s = 5.0;
+  double bias_correlation_s = 30.0;
+  std::uint64_t seed = 1;
+};
 
 struct SitlParams {
   std::uint8_t system_id = 1, component_id = 1;
@@ -48,6 +68,9 @@ struct SitlParams {
   double thrust_curve_factor = 0.0;  ///< PX4 THR_MDL_FAC, f in [0, 1]
   double land_speed_mps = 0.7;       ///< PX4 MPC_LAND_SPEED
   double yaw_gain_per_s = 2.8;       ///< PX4 MC_YAW_P: heading error of the setpoint to rate
+  /// How much older ODOMETRY's estimator sample is than the publication time [s].
+  double odometry_age_s = 0.004;
+  EstimateDrift estimate;
   std::string validate() const;
 };
 
@@ -87,6 +110,9 @@ class SimulatedAutopilot {
   bool streaming() const;
   Command own_controller_command();
   void telemetry(std::vector<bridge::Payload>& out);
+  void drift_estimate();
+  /// What its estimator believes: the measurement with the drifting bias.
+  sim::Measurement estimate() const;
 
   sim::VehicleModel vehicle_;
   SitlParams p_;
@@ -108,10 +134,13 @@ class SimulatedAutopilot {
   std::size_t setpoints_ = 0, rejected_ = 0;
   struct Stream {
     std::uint32_t id;
-    double interval_s;
+    double default_interval_s;
+    double interval_s;  ///< <= 0: stopped
     double next_s;
   };
   std::vector<Stream> streams_;
+  std::mt19937_64 drift_rng_;
+  Vec3 drift_mps_ = Vec3::Zero(), bias_m_ = Vec3::Zero();
   std::vector<SitlEvent> events_;
 };
 
