@@ -213,6 +213,28 @@ MUTATIONS = [
   ("planning: the flight's default length not resolved after the plan", [
     ("src/flight/flight_config.cpp", "  t.waypoints = plan.path;\n  io::resolve_flight_length(c);",
      "  t.waypoints = plan.path;")]),
+  ("telemetry: PX4's LOCAL_POSITION_NED taken beside ODOMETRY", [
+    ("src/offboard/telemetry.cpp", "  if (odometry &&\n      (f.message_id == AttitudeQuaternion::kId",
+     "  if (false &&\n      (f.message_id == AttitudeQuaternion::kId")]),
+  ("telemetry: a state older than the last taken", [
+    ("src/offboard/telemetry.cpp", "    if (!(s->time_s > last_time_s_)) {", "    if (false) {")]),
+  ("telemetry: a clock jump taken", [
+    ("src/offboard/telemetry.cpp", "+ kMaxClockLead_s) {", "+ 1e12) {")]),
+  ("udp: a listener answers whoever spoke last", [
+    ("src/bridge/udp_link.cpp", "  if (listen_ && !peer_heard_) {", "  if (listen_) {")]),
+  ("parser: false starts counted as corrupted frames", [
+    ("src/bridge/mavlink_frame.cpp", "++(pos == expected_ ? at_boundary : stats_.false_starts);",
+     "++at_boundary;")]),
+  ("offboard: connecting ends before the asked rate is observed", [
+    ("src/offboard/offboard_client.cpp",
+     "    if (!rate_ok && now - t_first_state_ < kRateWait_s) return;", "")]),
+  ("sitl: odometry's velocity 0.5 m/s off the estimate", [
+    ("src/sitl/simulated_autopilot.cpp", "      o.vx_mps = static_cast<float>(m.x(3));",
+     "      o.vx_mps = static_cast<float>(m.x(3) + 0.5);")]),
+  ("sitl: no telemetry until asked", [
+    ("src/sitl/simulated_autopilot.cpp",
+     "    streams_.push_back({d.id, 1.0 / d.rate_hz, 1.0 / d.rate_hz, 0.0});",
+     "    streams_.push_back({d.id, 1.0 / d.rate_hz, 0.0, 0.0});")]),
 ]
 TESTS = ["core_tests", "core_allocation_tests", "planning_tests", "sim_tests", "io_tests",
          "flight_tests", "bridge_tests", "offboard_tests", "campaign_tests"]
