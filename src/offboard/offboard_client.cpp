@@ -133,8 +133,7 @@ void OffboardClient::on_tick(double now, Outbox& out) {
     t_timesync_ = now;
   }
   if (phase_ == Phase::kConnecting) {
-    const bool rate_ok = stats_.interval_acked && observed_rate_hz() >= 0.8 * p_.telemetry_rate_hz;
-    if (heard_ && !rate_ok && now - t_request_ >= 1.0) {
+    if (heard_ && !rate_confirmed() && now - t_request_ >= 1.0) {
       // PX4 sends ODOMETRY; both send LOCAL_POSITION_NED and ATTITUDE_QUATERNION.
       const auto ask = [&](std::uint32_t id) {
         send(pack(bridge::set_message_interval(id, p_.telemetry_rate_hz, target_system_,
@@ -285,6 +284,10 @@ double OffboardClient::observed_rate_hz() const {
          (state_times_.back() - state_times_.front());
 }
 
+bool OffboardClient::rate_confirmed() const {
+  return stats_.interval_acked && observed_rate_hz() >= 0.8 * p_.telemetry_rate_hz;
+}
+
 bool OffboardClient::on_ground() const {
   return landed_known_ ? landed_ == bridge::LandedState::kOnGround : !armed_;
 }
@@ -297,10 +300,8 @@ void OffboardClient::on_state(const VehicleState& s, double now, Outbox& out) {
     if (t_first_state_ < 0.0) t_first_state_ = now;
     state_times_.push_back(s.time_s);
     std::erase_if(state_times_, [&](double t) { return t < s.time_s - 1.0; });
-    const double rate = observed_rate_hz();
-    const bool rate_ok = stats_.interval_acked && rate >= 0.8 * p_.telemetry_rate_hz;
-    if (!rate_ok && now - t_first_state_ < kRateWait_s) return;
-    stats_.telemetry_rate_hz = rate;
+    if (!rate_confirmed() && now - t_first_state_ < kRateWait_s) return;
+    stats_.telemetry_rate_hz = observed_rate_hz();
     // Refused here, before any mode change, when the trajectory cannot be flown from here.
     if (auto why = plan_mission(s); !why.empty()) {
       finish(1, why);

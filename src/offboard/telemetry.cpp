@@ -22,7 +22,7 @@ std::optional<VehicleState> TelemetryDecoder::push(const bridge::MavlinkFrame& f
   using namespace bridge;
   std::optional<VehicleState> s;
   const bool odometry = source_ == StateSource::kOdometry;
-  if (!odometry && (f.message_id == Odometry::kId)) return std::nullopt;
+  if (!odometry && f.message_id == Odometry::kId) return std::nullopt;
   if (odometry &&
       (f.message_id == AttitudeQuaternion::kId || f.message_id == LocalPositionNed::kId))
     return std::nullopt;

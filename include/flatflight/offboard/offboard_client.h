@@ -119,6 +119,8 @@ class OffboardClient {
   void update_hover_estimate(const VehicleState& s);
   /// The state rate over the last second of states [Hz] (0 until a second has come).
   double observed_rate_hz() const;
+  /// The asked state rate acknowledged and observed (>= 80% of it).
+  bool rate_confirmed() const;
   bool on_ground() const;
 
   OffboardParams p_;
