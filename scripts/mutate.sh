@@ -223,8 +223,8 @@ MUTATIONS = [
   ("udp: a listener answers whoever spoke last", [
     ("src/bridge/udp_link.cpp", "  if (listen_ && !peer_heard_) {", "  if (listen_) {")]),
   ("parser: false starts counted as corrupted frames", [
-    ("src/bridge/mavlink_frame.cpp", "++(pos == expected_ ? at_boundary : stats_.false_starts);",
-     "++at_boundary;")]),
+    ("src/bridge/mavlink_frame.cpp", "    if (pos != expected_) {\n      ++stats_.false_starts;",
+     "    if (false) {\n      ++stats_.false_starts;")]),
   ("offboard: connecting ends before the asked rate is observed", [
     ("src/offboard/offboard_client.cpp",
      "    if (!rate_ok && now - t_first_state_ < kRateWait_s) return;", "")]),

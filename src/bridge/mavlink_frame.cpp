@@ -79,10 +79,16 @@ void MavlinkParser::push(const std::uint8_t* data, std::size_t n, std::vector<Ma
     stats_.skipped_bytes += k;
     pos += k;
   };
-  // A candidate where the stream says a frame starts (expected_) is counted as a corrupted or
-  // unknown frame; one elsewhere (a start byte inside a frame being skipped) as a false start.
-  const auto miscount = [&](std::size_t& at_boundary) {
-    ++(pos == expected_ ? at_boundary : stats_.false_starts);
+  // A candidate that is no valid frame: where the stream says a frame starts (expected_) it
+  // counts as corrupted or unknown and the next frame is expected at next (kLost: nowhere
+  // known); elsewhere (a start byte inside a frame being skipped) it is a false start.
+  const auto miscount = [&](std::size_t& at_boundary, std::size_t next) {
+    if (pos != expected_) {
+      ++stats_.false_starts;
+      return;
+    }
+    ++at_boundary;
+    expected_ = next;
   };
   while (pos < buffer_.size()) {
     const std::uint8_t* b = buffer_.data() + pos;
@@ -97,8 +103,7 @@ void MavlinkParser::push(const std::uint8_t* data, std::size_t n, std::vector<Ma
     if (have < header) break;  // wait for the rest of the header
     const std::size_t len = b[1];
     if (v2 && (b[2] & ~kIncompatSigned) != 0) {  // a feature this parser does not know
-      miscount(stats_.bad_checksum);
-      if (pos == expected_) expected_ = kLost;
+      miscount(stats_.bad_checksum, kLost);
       drop(1);
       continue;
     }
@@ -112,15 +117,12 @@ void MavlinkParser::push(const std::uint8_t* data, std::size_t n, std::vector<Ma
       // random start byte swallow the valid frames after it, and waiting for that length
       // would hold them back: move on by one byte now (a false start inside its payload must
       // still pass the checksum of a known message), expecting the next frame at its end.
-      const bool at = pos == expected_;
-      miscount(stats_.unknown_message);
-      if (at) expected_ = pos + total;
+      miscount(stats_.unknown_message, pos + total);
       drop(1);
       continue;
     }
     if (len > spec->max_length || (!v2 && len != spec->min_length)) {
-      miscount(stats_.bad_checksum);  // cannot be this message: no need to wait for its end
-      if (pos == expected_) expected_ = kLost;
+      miscount(stats_.bad_checksum, kLost);  // cannot be this message: no wait for its end
       drop(1);
       continue;
     }
@@ -130,9 +132,7 @@ void MavlinkParser::push(const std::uint8_t* data, std::size_t n, std::vector<Ma
     const bool crc_ok = b[header + len] == (crc & 0xFF) && b[header + len + 1] == (crc >> 8);
     if (!crc_ok) {
       // A corrupted frame at a boundary keeps its length: the next one follows it.
-      const bool at = pos == expected_;
-      miscount(stats_.bad_checksum);
-      if (at) expected_ = pos + total;
+      miscount(stats_.bad_checksum, pos + total);
       drop(1);  // resynchronise on the next start byte
       continue;
     }
