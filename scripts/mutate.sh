@@ -231,6 +231,12 @@ MUTATIONS = [
   ("sitl: odometry's velocity 0.5 m/s off the estimate", [
     ("src/sitl/simulated_autopilot.cpp", "      o.vx_mps = static_cast<float>(m.x(3));",
      "      o.vx_mps = static_cast<float>(m.x(3) + 0.5);")]),
+  ("mission: no run-up to a start faster than the ramp", [
+    ("src/offboard/mission.cpp", "  if (first.v_ned_mps.norm() > limits.max_speed_mps) {",
+     "  if (false) {")]),
+  ("mission: no run-out from an end faster than the ramp", [
+    ("src/offboard/mission.cpp", "  if (last.v_ned_mps.norm() > limits.max_speed_mps) {",
+     "  if (false) {")]),
   ("sitl: no telemetry until asked", [
     ("src/sitl/simulated_autopilot.cpp",
      "    streams_.push_back({d.id, 1.0 / d.rate_hz, 1.0 / d.rate_hz, 0.0});",

@@ -26,6 +26,30 @@ JoinLimits covering(const JoinLimits& limits, const FlatOutput& end) {
   return l;
 }
 
+constexpr double kNoJoin_s = 1e4;  // join_time_s's answer when no time fits the limits
+
+// A point at rest on the line of a moving state's velocity, behind it (sign -1: a run-up to
+// it) or ahead (sign +1: a run-out from it), k v^2 / 2a away (an even acceleration at the
+// limit a would take k = 1): the least k of a few that admits a join within the limits (the
+// polynomial's peaks exceed the even profile's), and that join's time.
+struct RestJoin {
+  FlatOutput rest;
+  double duration_s = kNoJoin_s;
+};
+RestJoin rest_along(const FlatOutput& moving, const JoinLimits& limits, double sign) {
+  const double v = moving.v_ned_mps.norm();
+  FF_DEMAND(v > 0.0);
+  RestJoin r;
+  for (const double k : {1.5, 2.0, 3.0, 4.5}) {
+    const double d = k * v * v / (2.0 * limits.max_accel_mps2);
+    r.rest = at_rest(moving.p_ned_m + sign * moving.v_ned_mps * (d / v), moving.psi_rad);
+    r.duration_s =
+        sign < 0.0 ? join_time_s(r.rest, moving, limits) : join_time_s(moving, r.rest, limits);
+    if (r.duration_s < kNoJoin_s) break;
+  }
+  return r;
+}
+
 }  // namespace
 
 Mission::Mission(const Trajectory& trajectory, double duration_s, const FlatOutput& start,
@@ -35,13 +59,29 @@ Mission::Mission(const Trajectory& trajectory, double duration_s, const FlatOutp
   const FlatOutput from = at_rest(start.p_ned_m, start.psi_rad);
   const FlatOutput first = trajectory.sample(0.0);
   ramp_limits_ = covering(limits, first);
-  ramp_ = std::make_unique<StateJoin>(from, first, join_time_s(from, first, ramp_limits_));
-  psi_offset_ = ramp_->end_offset_rad();
+  if (first.v_ned_mps.norm() > limits.max_speed_mps) {
+    // A run-up: to rest at a point behind the start, then from there to the moving start
+    // (from rest at the start itself no join has room).
+    const RestJoin run_up = rest_along(first, ramp_limits_, -1.0);
+    FlatOutput behind = run_up.rest;
+    ramp_ = std::make_unique<StateJoin>(from, behind, join_time_s(from, behind, ramp_limits_));
+    behind.psi_rad += ramp_->end_offset_rad();
+    approach_ = std::make_unique<StateJoin>(behind, first, run_up.duration_s);
+    psi_offset_ = approach_->end_offset_rad();
+  } else {
+    ramp_ = std::make_unique<StateJoin>(from, first, join_time_s(from, first, ramp_limits_));
+    psi_offset_ = ramp_->end_offset_rad();
+  }
   FlatOutput last = trajectory.sample(duration_s);
   last.psi_rad += psi_offset_;
-  // The stop starts as fast as the trajectory ends (the ramp's limits may be lower); its
-  // point depends on its time, so a few rounds settle both.
+  // The stop starts as fast as the trajectory ends (the ramp's limits may be lower).
   const JoinLimits brake = covering(limits, last);
+  if (last.v_ned_mps.norm() > limits.max_speed_mps) {
+    const RestJoin run_out = rest_along(last, brake, 1.0);
+    brake_ = std::make_unique<StateJoin>(last, run_out.rest, run_out.duration_s);
+    return;
+  }
+  // Its point depends on its time, so a few rounds settle both.
   double T = 0.2;
   for (int i = 0; i < 8; ++i) {
     const FlatOutput stop = at_rest(last.p_ned_m + 0.5 * T * last.v_ned_mps, last.psi_rad);
@@ -55,8 +95,10 @@ Mission::Mission(const Trajectory& trajectory, double duration_s, const FlatOutp
 
 FlatOutput Mission::sample(double t) const {
   FlatOutput y;
-  if (t < ramp_s()) {
+  if (t < ramp_->duration_s()) {
     y = ramp_->sample(t);
+  } else if (t < ramp_s()) {
+    y = approach_->sample(t - ramp_->duration_s());
   } else if (t < trajectory_end_s()) {
     y = trajectory_.sample(t - ramp_s());
     y.psi_rad += psi_offset_;

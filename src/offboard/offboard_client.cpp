@@ -348,18 +348,13 @@ std::string OffboardClient::plan_mission(const VehicleState& s) {
     check_feasible(*mission, vehicle_, 0.0, mission->ramp_s(), 1.0 / p_.telemetry_rate_hz);
   } catch (const InfeasibleTrajectoryError& e) {
     const JoinLimits& l = mission->ramp_limits();
-    const double speed = trajectory_.sample(0.0).v_ned_mps.norm();
     return "the ramp to the trajectory's start (" + fixed(mission->ramp_s()) + " s within " +
            fixed(l.max_speed_mps) + " m/s, " + fixed(l.max_accel_mps2) + " m/s^2, " +
            fixed(l.max_yaw_rate_radps) +
            " rad/s: link.ramp_speed_mps, link.ramp_accel_mps2, link.ramp_yaw_rate_radps raised "
-           "to 1.25 x the start state's) is not feasible: " +
-           (speed > p_.ramp.max_speed_mps
-                ? "from rest here to a start moving at " + fixed(speed) +
-                      " m/s the join has too little room (no run-up is planned yet): start the "
-                      "trajectory slower, or from rest. The check: "
-                : std::string()) +
-           e.what();
+           "to 1.25 x the start state's" +
+           (mission->has_run_up() ? "; with a run-up, the start being faster than the ramp" : "") +
+           ") is not feasible: " + e.what();
   }
   try {
     check_feasible(*mission, vehicle_, 0.0, mission->end_s(), 1.0 / p_.telemetry_rate_hz);

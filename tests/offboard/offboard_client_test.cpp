@@ -147,18 +147,29 @@ TEST(OffboardClient, AsksForTheStateRateUntilItComesAndFliesOnOneSource) {
   EXPECT_LT(worst_step, 0.0125);  // 100 Hz, never 30
 }
 
-// Finding 6 of issue 21 (not fixed: no run-up is planned): a figure eight with a 6 s lap starts
-// at 1.9 m/s; the ramp from rest at its start is refused before any mode change, and the
-// message says which part and why, not only "thrust needs 717.8 N at t = 5905 s".
-TEST(OffboardClient, RefusesARampToAFastStartSayingWhy) {
+// Finding 6 of issue 21: the ramp refused any start faster than link.ramp_speed_mps ("thrust
+// needs 717.8 N at t = 5905 s"): a figure eight with a 6 s lap starts at 1.9 m/s from where the
+// vehicle stands. It is joined by a run-up and flown.
+TEST(OffboardClient, JoinsATrajectoryStartingFasterThanTheRampLimitsByARunUp) {
   Rig rig({"trajectory.lap_s=6", "simulation.duration_s=12"});
   ASSERT_TRUE(rig.run(60.0));
-  EXPECT_EQ(rig.client->exit_code(), 1);
-  const std::string& m = rig.client->message();
-  EXPECT_NE(m.find("the ramp to the trajectory's start"), std::string::npos) << m;
-  EXPECT_NE(m.find("a start moving at 1.89 m/s"), std::string::npos) << m;
-  EXPECT_NE(m.find("link.ramp_speed_mps"), std::string::npos) << m;
-  EXPECT_FALSE(rig.autopilot->armed());
+  EXPECT_EQ(rig.client->exit_code(), 0) << rig.client->message();
+  const Mission* m = rig.client->mission();
+  ASSERT_NE(m, nullptr);
+  EXPECT_GT(rig.trajectory->sample(0.0).v_ned_mps.norm(), rig.config.link.ramp.max_speed_mps);
+  EXPECT_TRUE(m->has_run_up());
+  // Continuous at the join to the trajectory, and within the raised limits on the way.
+  const FlatOutput before = m->sample(m->ramp_s() - 1e-9), after = m->sample(m->ramp_s() + 1e-9);
+  EXPECT_LT((before.p_ned_m - after.p_ned_m).norm(), 1e-6);
+  EXPECT_LT((before.v_ned_mps - after.v_ned_mps).norm(), 1e-5);
+  for (double t = 0.0; t < m->ramp_s(); t += 0.01)
+    EXPECT_LE(m->sample(t).v_ned_mps.norm(), m->ramp_limits().max_speed_mps + 1e-9) << t;
+  const FlightSummary s = rig.client->trajectory_summary(rig.config.simulation.metrics_start_s);
+  std::cout << "lap 6 s by a run-up: ramp " << m->ramp_s() << " s, rms " << s.rms_error_m.norm3d
+            << " m, max " << s.max_abs_error_m.norm3d << " m (reported state)\n";
+  // Measured 0.0703 m rms, 0.106 m max (the issue's table: 0.070 / 0.108 against this sitl).
+  EXPECT_LT(s.rms_error_m.norm3d, 1.15 * 0.0703);
+  EXPECT_LT(s.max_abs_error_m.norm3d, 1.15 * 0.106);
 }
 
 // Finding 4 of issue 21, in part: against PX4 the take-off right after boot failed (the hold

@@ -3,7 +3,10 @@
 // the vehicle, armed and in offboard mode, starts to move):
 //
 //   [0, ramp_s)                    ramp: a StateJoin from rest at the vehicle's position and
-//                                  heading to the trajectory's start state (p, v, a, j, psi)
+//                                  heading to the trajectory's start state (p, v, a, j, psi);
+//                                  for a start faster than the ramp's speed limit two: to
+//                                  rest at a run-up point behind the start, then from there
+//                                  to the start
 //   [ramp_s, ramp_s + duration_s)  the trajectory, its heading shifted by whole turns so that
 //                                  it continues the ramp's
 //   [.., .. + brake_s)             brake: a StateJoin from the trajectory's end state to rest
@@ -11,9 +14,11 @@
 //
 // Ramp and brake take the shortest times within the ramp limits (join_time_s), raised to
 // 1.25 x the speed, acceleration and yaw rate of the state they join (a trajectory starting
-// faster than link.ramp_speed_mps is joined at its own speed when the distance allows it); the
-// brake stops
-// at p_end + v_end brake_s / 2, where an even deceleration from v_end would.
+// faster than link.ramp_speed_mps is joined at its own speed). A start faster than the ramp's
+// speed limit gets a run-up from a point at rest k v^2 / (2 a) behind it along its velocity (a:
+// the raised acceleration limit; k the least of 1.5, 2, 3, 4.5 that admits a join), and an end
+// faster than it a run-out to a point so far ahead; otherwise the brake stops at
+// p_end + v_end brake_s / 2, where an even deceleration from v_end would.
 
 #include <memory>
 
@@ -30,7 +35,11 @@ class Mission final : public Trajectory {
           const JoinLimits& limits, double hold_s);
   FlatOutput sample(double t_s) const override;
   double period_s() const override { return 0.0; }
-  double ramp_s() const { return ramp_->duration_s(); }
+  double ramp_s() const {
+    return ramp_->duration_s() + (approach_ ? approach_->duration_s() : 0.0);
+  }
+  /// Whether the ramp has a run-up (a start faster than the ramp's speed limit).
+  bool has_run_up() const { return approach_ != nullptr; }
   /// The ramp's limits as flown (the configured ones, raised to cover the start state).
   const JoinLimits& ramp_limits() const { return ramp_limits_; }
   double duration_s() const { return duration_s_; }
@@ -45,7 +54,7 @@ class Mission final : public Trajectory {
   double duration_s_, hold_s_;
   double psi_offset_ = 0.0;
   JoinLimits ramp_limits_;
-  std::unique_ptr<StateJoin> ramp_, brake_;
+  std::unique_ptr<StateJoin> ramp_, approach_, brake_;  // approach_: after a run-up only
 };
 
 }  // namespace flatflight::offboard
