@@ -237,6 +237,9 @@ MUTATIONS = [
   ("mission: no run-out from an end faster than the ramp", [
     ("src/offboard/mission.cpp", "  if (last.v_ned_mps.norm() > limits.max_speed_mps) {",
      "  if (false) {")]),
+  ("offboard: the hover estimator fed on the ground", [
+    ("src/offboard/offboard_client.cpp", "    est_ready_ = false;\n  } else {",
+     "    if (flying) update_hover_estimate(s);\n  } else {")]),
   ("sitl: no telemetry until asked", [
     ("src/sitl/simulated_autopilot.cpp",
      "    streams_.push_back({d.id, 1.0 / d.rate_hz, 1.0 / d.rate_hz, 0.0});",

@@ -57,6 +57,8 @@ class Descent final : public Trajectory {
 
 std::string SitlParams::validate() const {
   if (!spawn_ned_m.allFinite()) return "spawn_ned_m must be finite";
+  if (!estimate.initial_bias_m.allFinite() || estimate.initial_bias_m.norm() > 10.0)
+    return "estimate.initial_bias_m must be finite and at most 10 m";
   return first_error(
       {check_range("setpoint_timeout_s", setpoint_timeout_s, 0.01, 60.0, "must be in [0.01, 60] s"),
        check_range("stream_required_s", stream_required_s, 0.0, 60.0, "must be in [0, 60] s"),
@@ -83,7 +85,8 @@ SimulatedAutopilot::SimulatedAutopilot(const sim::VehicleModel& vehicle,
       tick_s_(1.0 / vehicle.attitude.rate_hz),
       believed_max_thrust_N_(vehicle.airframe.max_thrust_N() *
                              (1.0 + scenario.mismatch.kf_fraction)),
-      drift_rng_(params.estimate.seed ^ 0x9E3779B97F4A7C15ull) {
+      drift_rng_(params.estimate.seed ^ 0x9E3779B97F4A7C15ull),
+      bias_m_(params.estimate.initial_bias_m) {
   if (auto m = p_.validate(); !m.empty()) throw ConfigError("sitl: " + m);
   simulation.control_rate_hz = vehicle.attitude.rate_hz;
   simulation.metrics_start_s = 0.0;  // no metrics here: the offboard side has the reference
@@ -330,13 +333,17 @@ sim::Measurement SimulatedAutopilot::estimate() const {
 
 void SimulatedAutopilot::drift_estimate() {
   const EstimateDrift& d = p_.estimate;
-  if (d.drift_sigma_mps <= 0.0) return;
+  if (d.drift_sigma_mps <= 0.0 && bias_m_.isZero()) return;
   // Exact discretisation of the Gauss-Markov rate; the bias integrates it and leaks back.
-  const double phi = std::exp(-tick_s_ / d.drift_correlation_s);
-  const double kick = d.drift_sigma_mps * std::sqrt(1.0 - phi * phi);
-  std::normal_distribution<double> n(0.0, 1.0);
-  for (int i = 0; i < 3; ++i) drift_mps_(i) = phi * drift_mps_(i) + kick * n(drift_rng_);
-  bias_m_ += tick_s_ * (drift_mps_ - bias_m_ / d.bias_correlation_s);
+  if (d.drift_sigma_mps > 0.0) {
+    const double phi = std::exp(-tick_s_ / d.drift_correlation_s);
+    const double kick = d.drift_sigma_mps * std::sqrt(1.0 - phi * phi);
+    std::normal_distribution<double> n(0.0, 1.0);
+    for (int i = 0; i < 3; ++i)
+      drift_rate_mps_(i) = phi * drift_rate_mps_(i) + kick * n(drift_rng_);
+  }
+  drift_mps_ = drift_rate_mps_ - bias_m_ / d.bias_correlation_s;  // the bias's rate
+  bias_m_ += tick_s_ * drift_mps_;
 }
 
 void SimulatedAutopilot::telemetry(std::vector<bridge::Payload>& out) {

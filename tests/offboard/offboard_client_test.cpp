@@ -209,6 +209,27 @@ TEST(OffboardClient, OnTheGroundNothingIntegratesAndItTakesOffAfterALongWait) {
   EXPECT_LT(f.rms_error_m.norm3d, 0.05);  // against the reported (drifting) state
 }
 
+// Finding 4 of issue 21, the hover estimator: right after boot PX4's height estimate is still
+// settling; the vehicle on the ground seems to rise, the controller sends less than hover, and
+// an estimator fed there learns the little it sends (0.49 -> 0.318 against PX4): thrust stays
+// below the weight. Here the estimate starts 0.5 m low and settles with 5 s; armed at once.
+TEST(OffboardClient, TakesOffRightAfterBootWhileTheHeightEstimateSettles) {
+  sitl::SitlParams sp;
+  sp.estimate.initial_bias_m = Vec3(0.0, 0.0, 0.5);
+  sp.estimate.bias_correlation_s = 5.0;
+  Rig rig({}, true, sp);
+  const double hover = rig.client->stats().hover_throttle;
+  double lowest = hover;
+  ASSERT_TRUE(
+      rig.run(80.0, [&] { lowest = std::min(lowest, rig.client->stats().hover_throttle); }));
+  std::cout << "take-off right after boot, height estimate settling: hover throttle " << hover
+            << " -> lowest " << lowest << ", airborne at " << rig.client->stats().airborne_at_s
+            << " s; " << rig.client->message() << "\n";
+  EXPECT_EQ(rig.client->exit_code(), 0) << rig.client->message();
+  // Measured: it never moves from 0.317 before lift-off; fed on the ground it fell to 0.281.
+  EXPECT_GT(lowest, hover - 0.005);
+}
+
 TEST(OffboardClient, RefusesAStartFartherThanAllowedBeforeAskingForAnyMode) {
   sitl::SitlParams sp;
   sp.spawn_ned_m = Vec3(10.0, 0.0, 0.0);

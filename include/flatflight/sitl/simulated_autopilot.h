@@ -46,9 +46,12 @@ namespace flatflight::sitl {
 /// on GPS and a barometer does (PX4 SITL's default: its estimate was off by up to 1 m in the
 /// flights of issue 21). Its rate is a Gauss-Markov process (drift_sigma_mps, drift_correlation_s)
 /// and the bias leaks back with bias_correlation_s; the reported velocity carries the rate, so
-/// estimate is consistent in itself. drift_sigma_mps = 0: the estimate is the measurement (an
-/// estimator fusing motion capture).
+/// estimate is consistent in itself. initial_bias_m: the bias at boot, leaking away with
+/// bias_correlation_s (a barometer and GPS settling after boot: PX4's take-off right after boot
+/// failed, 25 s later it did not); its leak shows in the reported velocity too. All zero: the
+/// estimate is the measurement (an estimator fusing motion capture).
 struct EstimateDrift {
+  Vec3 initial_bias_m = Vec3::Zero();
   double drift_sigma_mps = 0.0;
   double drift_correlation_s = 5.0;
   double bias_correlation_s = 30.0;
@@ -140,7 +143,9 @@ class SimulatedAutopilot {
   };
   std::vector<Stream> streams_;
   std::mt19937_64 drift_rng_;
-  Vec3 drift_mps_ = Vec3::Zero(), bias_m_ = Vec3::Zero();
+  Vec3 bias_m_ = Vec3::Zero();
+  Vec3 drift_rate_mps_ = Vec3::Zero();  // the Gauss-Markov part of the bias's rate
+  Vec3 drift_mps_ = Vec3::Zero();       // the bias's rate (with its leak): in the velocity
   std::vector<SitlEvent> events_;
 };
 
