@@ -240,6 +240,12 @@ MUTATIONS = [
   ("offboard: the hover estimator fed on the ground", [
     ("src/offboard/offboard_client.cpp", "    est_ready_ = false;\n  } else {",
      "    if (flying) update_hover_estimate(s);\n  } else {")]),
+  ("offboard: the hold point not following the estimate on the ground", [
+    ("src/offboard/offboard_client.cpp",
+     "    if (!flying) hold_->move_to(s.x.head<3>(), s.x(6));", "")]),
+  ("mission: no straight climb from the ground", [
+    ("src/offboard/mission.cpp", "  if (climb_first && first.p_ned_m.z() < from.p_ned_m.z()) {",
+     "  if (false) {")]),
   ("sitl: no telemetry until asked", [
     ("src/sitl/simulated_autopilot.cpp",
      "    streams_.push_back({d.id, 1.0 / d.rate_hz, 1.0 / d.rate_hz, 0.0});",

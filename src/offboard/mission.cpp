@@ -53,25 +53,37 @@ RestJoin rest_along(const FlatOutput& moving, const JoinLimits& limits, double s
 }  // namespace
 
 Mission::Mission(const Trajectory& trajectory, double duration_s, const FlatOutput& start,
-                 const JoinLimits& limits, double hold_s)
+                 const JoinLimits& limits, double hold_s, bool climb_first)
     : trajectory_(trajectory), duration_s_(duration_s), hold_s_(hold_s) {
   FF_DEMAND(duration_s > 0.0 && hold_s >= 0.0);
-  const FlatOutput from = at_rest(start.p_ned_m, start.psi_rad);
+  FlatOutput from = at_rest(start.p_ned_m, start.psi_rad);
   const FlatOutput first = trajectory.sample(0.0);
   ramp_limits_ = covering(limits, first);
+  // Each leg from `from` to `to`; `from` becomes its end (the heading kept continuous).
+  const auto leg = [&](const FlatOutput& to, double T) {
+    ramp_.emplace_back(from, to, T);
+    from = to;
+    from.psi_rad += ramp_.back().end_offset_rad();
+  };
+  if (climb_first && first.p_ned_m.z() < from.p_ned_m.z()) {
+    // Off the ground straight up to the start's height, heading kept: nothing sideways while
+    // the rotors spin up against the ground.
+    const FlatOutput above =
+        at_rest(Vec3(from.p_ned_m.x(), from.p_ned_m.y(), first.p_ned_m.z()), from.psi_rad);
+    leg(above, join_time_s(from, above, limits));
+  }
   if (first.v_ned_mps.norm() > limits.max_speed_mps) {
     // A run-up: to rest at a point behind the start, then from there to the moving start
     // (from rest at the start itself no join has room).
     const RestJoin run_up = rest_along(first, ramp_limits_, -1.0);
-    FlatOutput behind = run_up.rest;
-    ramp_ = std::make_unique<StateJoin>(from, behind, join_time_s(from, behind, ramp_limits_));
-    behind.psi_rad += ramp_->end_offset_rad();
-    approach_ = std::make_unique<StateJoin>(behind, first, run_up.duration_s);
-    psi_offset_ = approach_->end_offset_rad();
+    run_up_ = true;
+    leg(run_up.rest, join_time_s(from, run_up.rest, ramp_limits_));
+    leg(first, run_up.duration_s);
   } else {
-    ramp_ = std::make_unique<StateJoin>(from, first, join_time_s(from, first, ramp_limits_));
-    psi_offset_ = ramp_->end_offset_rad();
+    leg(first, join_time_s(from, first, ramp_limits_));
   }
+  psi_offset_ = ramp_.back().end_offset_rad();
+  for (const StateJoin& j : ramp_) ramp_s_ += j.duration_s();
   FlatOutput last = trajectory.sample(duration_s);
   last.psi_rad += psi_offset_;
   // The stop starts as fast as the trajectory ends (the ramp's limits may be lower).
@@ -95,12 +107,13 @@ Mission::Mission(const Trajectory& trajectory, double duration_s, const FlatOutp
 
 FlatOutput Mission::sample(double t) const {
   FlatOutput y;
-  if (t < ramp_->duration_s()) {
-    y = ramp_->sample(t);
-  } else if (t < ramp_s()) {
-    y = approach_->sample(t - ramp_->duration_s());
+  if (t < ramp_s_) {
+    double t0 = 0.0;
+    std::size_t i = 0;
+    while (i + 1 < ramp_.size() && t >= t0 + ramp_[i].duration_s()) t0 += ramp_[i++].duration_s();
+    y = ramp_[i].sample(t - t0);  // each leg starts at its predecessor's shifted heading
   } else if (t < trajectory_end_s()) {
-    y = trajectory_.sample(t - ramp_s());
+    y = trajectory_.sample(t - ramp_s_);
     y.psi_rad += psi_offset_;
   } else {
     y = brake_->sample(t - trajectory_end_s());  // holds its end after brake_s

@@ -48,6 +48,25 @@ std::string fixed(double v, int digits = 2) {
 
 }  // namespace
 
+// Where the streaming setpoints hold the vehicle: a point at rest that can be moved.
+class HoldPoint final : public Trajectory {
+ public:
+  HoldPoint(const Vec3& p_ned_m, double psi_rad) { move_to(p_ned_m, psi_rad); }
+  void move_to(const Vec3& p_ned_m, double psi_rad) {
+    y_.p_ned_m = p_ned_m;
+    y_.psi_rad = psi_rad;
+  }
+  FlatOutput sample(double t_s) const override {
+    FlatOutput y = y_;
+    y.t_s = t_s;
+    return y;
+  }
+  double period_s() const override { return 0.0; }
+
+ private:
+  FlatOutput y_;
+};
+
 const char* to_string(Phase p) {
   switch (p) {
     case Phase::kConnecting:
@@ -84,6 +103,8 @@ OffboardClient::OffboardClient(const OffboardParams& params, const VehicleParams
                    : StateSource::kLocalPositionAndAttitude) {
   stats_.hover_throttle = thrust_.hover_throttle();
 }
+
+OffboardClient::~OffboardClient() = default;
 
 void OffboardClient::finish(int code, const std::string& why) {
   phase_ = Phase::kDone;
@@ -308,10 +329,7 @@ void OffboardClient::on_state(const VehicleState& s, double now, Outbox& out) {
       return;
     }
     mission_.reset();  // checked only: the flight starts from where the vehicle is by then
-    HoverParams h;
-    h.p_ned_m = s.x.head<3>();
-    h.heading.psi0_rad = s.x(6);
-    hold_ = std::make_unique<Hover>(h);
+    hold_ = std::make_unique<HoldPoint>(s.x.head<3>(), s.x(6));
     hold_controller_ = make_controller_(*hold_);
     phase_ = Phase::kStreaming;
     t_phase_ = now;
@@ -343,7 +361,8 @@ std::string OffboardClient::plan_mission(const VehicleState& s) {
     return "the vehicle is " + fixed(distance) + " m from the trajectory's start (" +
            fixed(first.x()) + ", " + fixed(first.y()) + ", " + fixed(first.z()) +
            " NED), more than link.max_start_distance_m = " + fixed(p_.max_start_distance_m) + " m";
-  auto mission = std::make_unique<Mission>(trajectory_, duration_s_, start, p_.ramp, p_.hold_s);
+  auto mission =
+      std::make_unique<Mission>(trajectory_, duration_s_, start, p_.ramp, p_.hold_s, on_ground());
   try {
     check_feasible(*mission, vehicle_, 0.0, mission->ramp_s(), 1.0 / p_.telemetry_rate_hz);
   } catch (const InfeasibleTrajectoryError& e) {
@@ -388,7 +407,8 @@ void OffboardClient::stream_setpoint(const VehicleState& s, Outbox& out) {
   PositionController& c = flying ? *controller_ : *hold_controller_;
   const double t = flying ? s.time_s - vehicle_t0_ : s.time_s;
   if (on_ground()) {
-    c.reset();  // nothing integrates on the ground
+    if (!flying) hold_->move_to(s.x.head<3>(), s.x(6));  // no error to the ground's estimate
+    c.reset();                                           // nothing integrates on the ground
     est_ready_ = false;
   } else {
     if (flying && stats_.airborne_at_s < 0.0) stats_.airborne_at_s = s.time_s;

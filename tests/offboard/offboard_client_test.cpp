@@ -100,7 +100,8 @@ TEST(OffboardClient, FliesThePapersEightOnTheSimulatedAutopilotAndHandsOverToHol
   EXPECT_TRUE(rig.autopilot->armed());
   const double rms = std::sqrt(sum / static_cast<double>(n));
   std::cout << "lockstep: rms " << rms << " m, max " << worst << " m over " << n << "\n";
-  // Measured 0.0116 m rms, 0.0186 m max (true state); fly's bounds are 1.3 x 0.0173 / 0.0280.
+  // Measured 0.0116 m rms, 0.0186 m max (true state) before the climb from the ground (now
+  // 0.0117 / 0.0216: the climb changes the start); fly's bounds are 1.3 x 0.0173 / 0.0280.
   EXPECT_EQ(n, 2500u);  // 25 s at 100 Hz
   EXPECT_LT(rms, 1.3 * 0.0116);
   EXPECT_LT(worst, 1.3 * 0.0186);
@@ -172,40 +173,44 @@ TEST(OffboardClient, JoinsATrajectoryStartingFasterThanTheRampLimitsByARunUp) {
   EXPECT_LT(s.max_abs_error_m.norm3d, 1.15 * 0.106);
 }
 
-// Finding 4 of issue 21, in part: against PX4 the take-off right after boot failed (the hold
-// controller integrated on the ground, the hover estimator learnt a throttle too low). Here the
-// autopilot's estimate drifts as PX4's on GPS does while the vehicle stands disarmed for 20 s;
-// it must start level, lift off and fly the eight. This double does not yet reproduce PX4's
-// wind-up: the test passes with the ground reset removed too (issue 21's note).
+// Finding 4 of issue 21, the integrators: against PX4 the hold controller integrated on the
+// ground while disarmed (35 deg of tilt commanded there). Armed, the autopilot flies those
+// setpoints until its 1 Hz heartbeat tells the client so. Here the autopilot's estimate drifts
+// as PX4's on GPS does while the vehicle stands disarmed for 20 s; what reaches the armed
+// vehicle on the ground must be level, and it must lift off and fly the eight.
 TEST(OffboardClient, OnTheGroundNothingIntegratesAndItTakesOffAfterALongWait) {
   sitl::SitlParams sp;
   sp.estimate.drift_sigma_mps = 0.05;
   Rig rig({"link.arm_wait_s=40", "link.max_position_error_m=0.5"}, false, sp);
   bool armed = false;
-  double worst_tilt = 0.0;
+  double worst_tilt = 0.0;  // of the setpoints the armed vehicle takes on the ground
+  std::size_t on_ground_armed = 0;
+  rig.lose_to_autopilot = [&](const bridge::MavlinkFrame& f) {
+    const auto sp = bridge::unpack<bridge::SetAttitudeTarget>(f);
+    if (sp && rig.autopilot->armed() && rig.autopilot->session().on_ground()) {
+      const double xy = double(sp->q[1]) * sp->q[1] + double(sp->q[2]) * sp->q[2];
+      worst_tilt = std::max(worst_tilt, std::acos(std::clamp(1.0 - 2.0 * xy, -1.0, 1.0)));
+      ++on_ground_armed;
+    }
+    return false;
+  };
   ASSERT_TRUE(rig.run(90.0, [&] {
     if (!armed && rig.autopilot->t_s() > 20.0 && rig.client->phase() == Phase::kArming) {
       std::vector<bridge::Payload> a;
       rig.autopilot->on_frame(rig.to_autopilot.frame(bridge::pack(bridge::arm_disarm(true))), a);
       armed = true;
     }
-    // The first 0.1 s of flying, before the reference has moved: what the integrators hold.
-    if (rig.client->phase() == Phase::kFlying && !rig.client->log().empty() &&
-        rig.client->log().back().t_s < 0.1) {
-      const Command& c = rig.client->log().back().command;
-      worst_tilt = std::max(worst_tilt, std::acos(std::cos(c.roll_rad) * std::cos(c.pitch_rad)));
-    }
   }));
   ASSERT_TRUE(armed);
   EXPECT_EQ(rig.client->exit_code(), 0) << rig.client->message();
   EXPECT_GT(rig.client->stats().airborne_at_s, 20.0);
-  // Level at the start (measured 0.04 rad), not the 35 deg of an integrator wound up on the
-  // ground; the hover throttle as configured when it lifted off.
-  EXPECT_LT(worst_tilt, 0.06);
+  EXPECT_GT(on_ground_armed, 20u);
   const FlightSummary f = rig.client->trajectory_summary(rig.config.simulation.metrics_start_s);
-  std::cout << "take-off after 20 s on the ground with a drifting estimate: tilt on the ground "
-            << worst_tilt << " rad, hover throttle " << rig.client->stats().hover_throttle
-            << ", rms " << f.rms_error_m.norm3d << " m\n";
+  std::cout << "take-off after 20 s on the ground with a drifting estimate: tilt sent to the "
+            << "armed vehicle on the ground " << worst_tilt << " rad over " << on_ground_armed
+            << " setpoints, hover throttle " << rig.client->stats().hover_throttle << ", rms "
+            << f.rms_error_m.norm3d << " m\n";
+  EXPECT_LT(worst_tilt, 0.06);
   EXPECT_LT(f.rms_error_m.norm3d, 0.05);  // against the reported (drifting) state
 }
 

@@ -30,7 +30,8 @@ import time
 # The bounds `fly` meets for this flight (tests/sim/closed_loop_test.cpp: 1.3 x its measured
 # rms 3-D 0.0173 m and largest 3-D error 0.0280 m, scenario paper, seed 1), and the paper's
 # 0.15 m (rotating heading). Measured over the link (README, "Flying a vehicle"): nominal rms
-# 0.0123 m, max 0.0212 m; 10% dropped 0.0122 / 0.0202 m.
+# 0.0142 m, max 0.0232 m; 10% dropped 0.0143 / 0.0254 m (0.0124 / 0.0212 with ODOMETRY stamped
+# at publication, not 4 ms earlier at the estimator's sample as PX4 does).
 FLY_RMS3D_M = 0.0173
 FLY_MAX3D_M = 0.0280
 REGRESSION = 1.3

@@ -6,7 +6,8 @@
 //                                  heading to the trajectory's start state (p, v, a, j, psi);
 //                                  for a start faster than the ramp's speed limit two: to
 //                                  rest at a run-up point behind the start, then from there
-//                                  to the start
+//                                  to the start; from the ground a straight climb to the
+//                                  start's height before them
 //   [ramp_s, ramp_s + duration_s)  the trajectory, its heading shifted by whole turns so that
 //                                  it continues the ramp's
 //   [.., .. + brake_s)             brake: a StateJoin from the trajectory's end state to rest
@@ -21,6 +22,7 @@
 // p_end + v_end brake_s / 2, where an even deceleration from v_end would.
 
 #include <memory>
+#include <vector>
 
 #include "flatflight/core/trajectory.h"
 #include "flatflight/planning/state_join.h"
@@ -30,16 +32,17 @@ namespace flatflight::offboard {
 class Mission final : public Trajectory {
  public:
   /// trajectory must outlive the mission. start: the vehicle at rest (its velocity and
-  /// derivatives are ignored). Precondition: duration_s > 0, hold_s >= 0.
+  /// derivatives are ignored). climb_first: the vehicle is on the ground, so the ramp rises
+  /// straight up to the start's height first. Precondition: duration_s > 0, hold_s >= 0.
   Mission(const Trajectory& trajectory, double duration_s, const FlatOutput& start,
-          const JoinLimits& limits, double hold_s);
+          const JoinLimits& limits, double hold_s, bool climb_first = false);
   FlatOutput sample(double t_s) const override;
   double period_s() const override { return 0.0; }
-  double ramp_s() const {
-    return ramp_->duration_s() + (approach_ ? approach_->duration_s() : 0.0);
-  }
+  double ramp_s() const { return ramp_s_; }
   /// Whether the ramp has a run-up (a start faster than the ramp's speed limit).
-  bool has_run_up() const { return approach_ != nullptr; }
+  bool has_run_up() const { return run_up_; }
+  /// The ramp's legs: [climb,] [to the run-up point,] to the start.
+  const std::vector<StateJoin>& ramp_legs() const { return ramp_; }
   /// The ramp's limits as flown (the configured ones, raised to cover the start state).
   const JoinLimits& ramp_limits() const { return ramp_limits_; }
   double duration_s() const { return duration_s_; }
@@ -54,7 +57,10 @@ class Mission final : public Trajectory {
   double duration_s_, hold_s_;
   double psi_offset_ = 0.0;
   JoinLimits ramp_limits_;
-  std::unique_ptr<StateJoin> ramp_, approach_, brake_;  // approach_: after a run-up only
+  std::vector<StateJoin> ramp_;
+  double ramp_s_ = 0.0;
+  bool run_up_ = false;
+  std::unique_ptr<StateJoin> brake_;
 };
 
 }  // namespace flatflight::offboard

@@ -25,7 +25,9 @@
 // hover throttle estimated from the vertical acceleration (velocity differences over 50 ms).
 //
 // On the ground (EXTENDED_SYS_STATE's landed state, which PX4 and ArduPilot stream; without
-// it, while disarmed) the controller's integrators are held at
+// it, while disarmed) the hold point follows the estimate (as PX4 resets its own setpoint
+// when landed), a mission planned there climbs straight up first, the controller's
+// integrators are held at
 // zero and the hover estimator is not fed, as PX4 runs its own only in the air: a vehicle on
 // the ground neither moves nor accelerates whatever is commanded, and an estimate drifting
 // there would wind the integrators up and teach the estimator a hover throttle too low to
@@ -73,6 +75,8 @@ struct ClientStats {
   double hover_throttle = 0.0;  ///< the thrust curve's hover throttle now
 };
 
+class HoldPoint;
+
 class OffboardClient {
  public:
   using ControllerFactory = std::function<std::unique_ptr<PositionController>(const Trajectory&)>;
@@ -82,6 +86,7 @@ class OffboardClient {
   OffboardClient(const OffboardParams& params, const VehicleParams& vehicle,
                  ControllerFactory make_controller, const Trajectory& trajectory, double duration_s,
                  bool arm);
+  ~OffboardClient();
 
   /// One frame from the link; now_s: the wall clock [s].
   void on_frame(const bridge::MavlinkFrame& frame, double now_s, Outbox& out);
@@ -149,7 +154,7 @@ class OffboardClient {
   double t_last_state_ = 0.0;  // wall clock of the last state
   double t_heartbeat_ = -1e9, t_request_ = -1e9, t_repeat_ = -1e9, t_timesync_ = -1e9;
   double vehicle_t0_ = 0.0;  // the autopilot's clock when the mission began
-  std::unique_ptr<Trajectory> hold_;
+  std::unique_ptr<HoldPoint> hold_;
   std::unique_ptr<PositionController> hold_controller_;
   std::unique_ptr<Mission> mission_;
   std::unique_ptr<PositionController> controller_;
