@@ -321,7 +321,9 @@ void SimulatedAutopilot::step(std::vector<bridge::Payload>& out) {
   telemetry(out);
   session_->step(o, fresh);
   t_ = session_->t_s();
-  if (session_->done()) event("simulation ended (the vehicle's state is no longer finite)");
+  if (session_->done())
+    event(session_->divergence().empty() ? "simulation ended: its duration flown"
+                                         : "simulation ended: " + session_->divergence());
 }
 
 sim::Measurement SimulatedAutopilot::estimate() const {

@@ -247,6 +247,10 @@ expect_error "sitl: an address it cannot bind" "cannot bind" sitl --listen udp:/
 expect_error "sitl: a partner that is not a destination" "--partner = 'udpin://0.0.0.0:5' is not allowed: use udpout://HOST:PORT" \
   sitl --partner udpin://0.0.0.0:5
 expect_error "sitl: --spawn with four values" "--spawn = '1,2,3,4' is not allowed" sitl --spawn 1,2,3,4
+# Finding 8 of issue 21: at its duration the sitl said the vehicle's state was no longer finite.
+out=$("$BIN" sitl --listen udpin://127.0.0.1:0 --partner none --duration 0.5 --speed 10 2>&1)
+if grep -qF "simulation ended: its duration flown" <<<"$out" && ! grep -q "finite" <<<"$out"; then
+  ok "sitl: its end at --duration said as such"; else bad "sitl at its duration: $out"; fi
 # Two programs on one port: the second is refused (no SO_REUSEADDR sharing the datagrams).
 port=$(python3 -c 'import socket; s=socket.socket(socket.AF_INET, socket.SOCK_DGRAM); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
 "$BIN" sitl --listen "udpin://127.0.0.1:$port" --partner none --duration 3 --speed 1 >/dev/null 2>&1 &

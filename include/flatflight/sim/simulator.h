@@ -111,6 +111,8 @@ class FlightSession {
   bool mixer_saturated() const { return mixer_saturated_; }
   /// The flight is over (its duration flown, or diverged): no more step().
   bool done() const { return done_; }
+  /// Why it is done early: the divergence (empty while it has not diverged).
+  const std::string& divergence() const { return result_.message; }
   /// Logs this step with the controller's output (its reference, error and flags) and flies
   /// out.command until the next control step. new_command = false: the command is the one the
   /// vehicle already holds, received earlier (its setpoint keeps propagating from then on).
