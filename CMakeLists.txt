@@ -60,6 +60,7 @@ add_library(flatflight_core
   src/core/full_flatness_map.cpp
   src/core/command.cpp
   src/core/tilt_prioritized_attitude.cpp
+  src/core/disturbance_observer.cpp
   src/core/latency_compensation.cpp
   src/core/control_model.cpp
   src/core/lqr.cpp
@@ -159,7 +160,7 @@ find_package(fmt REQUIRED)
 # Data compiled into flatflight_io: the vehicle presets and the flight suites, read with the
 # configuration's own reader (io/vehicle_presets.h, io/benchmark_suite.h).
 set(FLATFLIGHT_VEHICLE_FILES hexa_paper racer_5in crazyflie hummingbird)
-set(FLATFLIGHT_SUITE_FILES aggressive)
+set(FLATFLIGHT_SUITE_FILES aggressive unknown)
 function(flatflight_embed out dir)
   set(entries "")
   foreach(name ${ARGN})

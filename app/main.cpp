@@ -88,7 +88,8 @@ int main(int argc, char** argv) {
   std::optional<std::string> compare_suite;
   compare->add_option("--suite", compare_suite,
                       "fly a benchmark suite instead (aggressive: racer_5in at 10-11 m/s, 2 g, "
-                      "every command mode and the baselines)");
+                      "every command mode and the baselines; unknown: the same on a vehicle "
+                      "the controller does not know, with and without estimation)");
 
   OffboardOptions offboard_opt;
   auto* offboard = app.add_subcommand(

@@ -250,6 +250,43 @@ MUTATIONS = [
     ("src/sitl/simulated_autopilot.cpp",
      "    streams_.push_back({d.id, 1.0 / d.rate_hz, 1.0 / d.rate_hz, 0.0});",
      "    streams_.push_back({d.id, 1.0 / d.rate_hz, 0.0, 0.0});")]),
+  ("disturbance: the estimate added to the flat output's acceleration, not taken out", [
+    ("src/core/tracking_controller.cpp", "y.a_ned_mps2 -= observer_.predicted(ahead);",
+     "y.a_ned_mps2 += observer_.predicted(ahead);")]),
+  ("disturbance: its rate left out of the jerk", [
+    ("src/core/tracking_controller.cpp", "y.j_ned_mps3 -= d.rate_ned_mps3 + ahead * d.rate2_ned_mps4;",
+     "(void)d;")]),
+  ("disturbance: the told drag not taken as known (counted twice)", [
+    ("src/core/tracking_controller.cpp", "!memory_.integrating(), -told);",
+     "!memory_.integrating(), Vec3::Zero());")]),
+  ("disturbance observer: the thrust axis at the step's end only", [
+    ("src/core/disturbance_observer.cpp", "* 0.5 * (axis_then + axis_now)", "* axis_now")]),
+  ("disturbance observer: the thrust lag ignored", [
+    ("src/core/disturbance_observer.cpp",
+     "const double thrust_mean_N = thrust_cmd_N + (thrust_N_ - thrust_cmd_N) * mean_fraction;",
+     "const double thrust_mean_N = thrust_cmd_N;")]),
+  ("disturbance observer: learns while saturated", [
+    ("src/core/disturbance_observer.cpp", "  if (frozen) {", "  if (false) {")]),
+  ("disturbance observer: a ramp model (the quadratic term dropped from the prediction)", [
+    ("src/core/disturbance_observer.cpp", "F_ << 1.0, dt, h2, h3, 0.0, 1.0, dt, h2, 0.0, 0.0, 1.0, dt,",
+     "F_ << 1.0, dt, h2, h3, 0.0, 1.0, dt, 0.0, 0.0, 0.0, 1.0, 0.0,")]),
+  ("disturbance observer: the bound not applied", [
+    ("src/core/disturbance_observer.cpp",
+     "est_.accel_ned_mps2 = norm_limited(X.row(1).transpose(), p_.max_accel_mps2);",
+     "est_.accel_ned_mps2 = X.row(1).transpose();")]),
+  ("disturbance: the bandwidth not derived from the attitude loop", [
+    ("src/io/config_controller.cpp", "kDisturbanceBandwidthOfAttitudeLoop * v.attitude.bandwidth_radps",
+     "v.attitude.bandwidth_radps")]),
+  ("rotor aerodynamics: the rotor drag not growing with the rotor speed", [
+    ("include/flatflight/sim/plant_kernel.h", "c.rotor_drag_w[0] * u[4]", "c.rotor_drag_w[0] * 5000.0")]),
+  ("rotor aerodynamics: translational lift pushing along +z (down)", [
+    ("include/flatflight/sim/plant_kernel.h", "-\n               c.lift * (vbx * vbx + vby * vby);",
+     "+\n               c.lift * (vbx * vbx + vby * vby);")]),
+  ("rotor aerodynamics: parasitic drag on the NED velocity", [
+    ("src/sim/environment.cpp", "- u.norm() * p.parasitic_b_Ns2pm2.cwiseProduct(u);",
+     "- R_ib.transpose() * (u.norm() * p.parasitic_b_Ns2pm2.cwiseProduct(v - wind));")]),
+  ("scenario unknown: the rotor aerodynamics not switched on", [
+    ("src/sim/scenario.cpp", "    s.aero = AeroModel::kRotor;\n", "")]),
 ]
 TESTS = ["core_tests", "core_allocation_tests", "planning_tests", "sim_tests", "io_tests",
          "flight_tests", "bridge_tests", "offboard_tests", "campaign_tests"]

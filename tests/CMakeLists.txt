@@ -17,6 +17,7 @@ flatflight_test(core_tests
   core/tilt_prioritized_attitude_test.cpp
   core/command_limits_test.cpp
   core/latency_compensation_test.cpp
+  core/disturbance_observer_test.cpp
   core/lqr_test.cpp
   core/feasibility_test.cpp
   core/validation_test.cpp
@@ -38,6 +39,7 @@ flatflight_test(sim_tests
   sim/environment_test.cpp
   sim/closed_loop_test.cpp
   sim/lockstep_flights_test.cpp
+  sim/disturbance_flight_test.cpp
   sim/vehicle_presets_test.cpp)
 flatflight_test(io_tests io/config_test.cpp io/config_golden_test.cpp io/config_keys_test.cpp
   io/flight_report_test.cpp

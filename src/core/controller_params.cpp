@@ -8,6 +8,7 @@
 namespace flatflight {
 
 std::string ControllerParams::validate() const {
+  if (auto m = disturbance.validate(); !m.empty()) return "disturbance." + m;
   return first_error(
       {check_nonnegative("q_position", q_position), check_nonnegative("q_velocity", q_velocity),
        check_nonnegative("q_heading", q_heading),

@@ -45,7 +45,7 @@ const LqrResult& TrackingLqrCache::design(const ControllerParams& p) {
 
 TrackingController::TrackingController(const VehicleParams& vehicle, const ControllerParams& params,
                                        const Trajectory& trajectory, TrackingLqrCache* lqr)
-    : vehicle_(vehicle), params_(params), trajectory_(trajectory) {
+    : vehicle_(vehicle), params_(params), trajectory_(trajectory), observer_(params.disturbance) {
   vehicle_.check();
   params_.check();
   design_ = lqr ? lqr->design(params_) : design_tracking_lqr(params_);
@@ -58,6 +58,7 @@ TrackingController::TrackingController(const VehicleParams& vehicle, const Contr
 void TrackingController::reset() {
   integral_.setZero();
   thrust_scale_ = 1.0;
+  observer_.reset();
   memory_.reset(Command{vehicle_.mass_kg * vehicle_.gravity_mps2, 0.0, 0.0, 0.0});
 }
 
@@ -109,6 +110,38 @@ FlatOutput TrackingController::with_drag(double t_s, FlatOutput y) const {
   return y;
 }
 
+FlatOutput TrackingController::against_disturbance(FlatOutput y, double ahead_s) const {
+  if (!params_.disturbance.enabled) return y;
+  // The thrust flies a = a_r - d, and its jerk and snap those of d's quadratic.
+  const double ahead = params_.disturbance.lead_s + ahead_s;
+  const DisturbanceEstimate& d = observer_.estimate();
+  y.a_ned_mps2 -= observer_.predicted(ahead);
+  y.j_ned_mps3 -= d.rate_ned_mps3 + ahead * d.rate2_ned_mps4;
+  y.s_ned_mps4 -= d.rate2_ned_mps4;
+  return y;
+}
+
+void TrackingController::observe(double dt_s, const ControlState& x, const EulerAngles* attitude) {
+  if (!params_.disturbance.enabled) return;
+  const Command& last = memory_.last_command();
+  // The thrust axis: measured when the attitude is given, else the one last commanded (at the
+  // measured heading in the paper's interface, whose command carries no heading).
+  Mat3 R;
+  if (attitude != nullptr)
+    R = rotation_ib(*attitude);
+  else if (params_.output == CommandMode::kAttitudeYawRate)
+    R = rotation_ib({last.roll_rad, last.pitch_rad, x(6)});
+  else
+    R = last.q_ib.toRotationMatrix();
+  // The drag the feed-forward was told of, at the measured state, is known: the observer
+  // estimates what is left beyond it.
+  const Vec3 v = x.segment<3>(3);
+  const Vec3 told = R * params_.drag_compensation_b_per_s.cwiseProduct(R.transpose() * v) +
+                    params_.drag_compensation_quadratic_per_m * v.norm() * v;
+  observer_.update(dt_s, last.thrust_N, R, v, vehicle_.mass_kg, vehicle_.gravity_mps2,
+                   !memory_.integrating(), -told);
+}
+
 Command TrackingController::full_command(double t_s, const Vec3& u_p, const FlatOutput& y_ff,
                                          const EulerAngles* attitude, std::uint32_t& flags) const {
   const ThrustAttitude att = thrust_attitude_from_acceleration(u_p, y_ff.psi_rad, vehicle_.mass_kg);
@@ -126,8 +159,9 @@ Command TrackingController::full_command(double t_s, const Vec3& u_p, const Flat
   const double t_motor = t_s + params_.thrust_lead_s;
   const FullFeedForward ff_motor =
       params_.thrust_lead_s > 0.0
-          ? full_feed_forward(with_drag(t_motor, trajectory_.sample(t_motor)), m, g,
-                              vehicle_.inertia_b_kgm2)
+          ? full_feed_forward(against_disturbance(with_drag(t_motor, trajectory_.sample(t_motor)),
+                                                  params_.thrust_lead_s),
+                              m, g, vehicle_.inertia_b_kgm2)
           : ff;
   const bool use_ff =
       params_.feed_forward && ff.status == MapStatus::kOk && ff_motor.status == MapStatus::kOk;
@@ -171,6 +205,7 @@ ControlOutput TrackingController::run(double t_s, const ControlState& x,
   const double g = vehicle_.gravity_mps2;
   StepMemory::track(y, x, out);  // x_r of eq. (13) and x~ = x - x_r
   const double dt = memory_.advance(t_s, out.flags);
+  observe(dt, x, attitude);
   // Conditional integration: the position integrators stop while the previous thrust
   // acceleration was clamped, the heading integrator while the yaw rate was.
   Vec4 De = Vec4::Zero();
@@ -186,7 +221,7 @@ ControlOutput TrackingController::run(double t_s, const ControlState& x,
     if (params_.output == CommandMode::kAttitudeYawRate &&
         params_.thrust_lead_s != params_.tilt_lead_s)
       y_ff.a_ned_mps2.z() = trajectory_.sample(t_s + params_.thrust_lead_s).a_ned_mps2.z();
-    y_ff = with_drag(t_s + params_.tilt_lead_s, y_ff);
+    y_ff = against_disturbance(with_drag(t_s + params_.tilt_lead_s, y_ff), params_.tilt_lead_s);
     out.u_ref = reference_input(y_ff, g);
     const Vec3 u_r = out.u_ref.head<3>();
     if (thrust_attitude_status(u_r, y_ff.psi_rad) == MapStatus::kOk) {
@@ -197,6 +232,8 @@ ControlOutput TrackingController::run(double t_s, const ControlState& x,
     }
   } else {
     out.u_ref << 0.0, 0.0, -g, 0.0;
+    if (params_.disturbance.enabled)
+      out.u_ref.head<3>() -= observer_.predicted(params_.disturbance.lead_s);
   }
 
   // Eq. (36): u~ = -K1 x~ - K2 integral(D x~); u = u_r + u~.

@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -46,6 +47,15 @@ void parse_simulation(Section s, Config& c) {
   visit_fields(r, c.simulation);
   s.finish();
   resolve_flight_length(c);
+  DisturbanceParams& d = c.controller.lqr.disturbance;
+  if (c.controller.disturbance_bandwidth_auto)
+    d.bandwidth_radps = std::min(d.bandwidth_radps, 0.5 * c.simulation.control_rate_hz);
+  if (d.enabled && d.bandwidth_radps > 0.5 * c.simulation.control_rate_hz)
+    fail("controller.disturbance.bandwidth_radps", std::to_string(d.bandwidth_radps),
+         "must be at most half of simulation.control_rate_hz (" +
+             std::to_string(c.simulation.control_rate_hz) +
+             " Hz) in rad/s: the observer steps "
+             "once per control period");
 }
 
 void parse_link(Section s, offboard::OffboardParams& p) {
@@ -270,7 +280,8 @@ std::vector<ConfigKey> config_keys() {
   FieldLister top(keys, "");
   top.field("scenario", c.scenario.name,
             "the world flown in, setting environment: paper (the indoor lab), fast (the racer "
-            "outdoors) or ideal");
+            "outdoors), unknown (fast's air on a vehicle the controller does not know: rotor "
+            "aerodynamics, 10% heavier) or ideal");
   top.section("vehicle", "", [&](auto& s) { visit_fields(s, c.vehicle); });
   list_trajectory_keys(keys);
   top.section("controller", "", [&](auto& s) { visit_fields(s, c.controller, latency_auto); });

@@ -57,6 +57,16 @@ bool parse_controller(Section s, ControllerConfig& c, const sim::VehicleModel& v
     fail(s.key("latency_compensation_s"), std::to_string(c.latency_compensation_s),
          "must be in [0, 1] s (0: none)");
   c.select(c.type);
+  if (c.disturbance_bandwidth_auto)
+    c.lqr.disturbance.bandwidth_radps =
+        kDisturbanceBandwidthOfAttitudeLoop * v.attitude.bandwidth_radps;
+  if (c.disturbance_lag_auto) c.lqr.disturbance.thrust_lag_s = v.airframe.motor_tau_s;
+  if (c.lqr.disturbance.enabled &&
+      controller_kind(c.type).make != controller_kind(ControllerType::kFlatness).make)
+    fail(s.key("disturbance.enabled"), "true",
+         "only the LQR controllers (flatness, lqr_no_ff, small_angle) estimate the disturbance; "
+         "controller.type = " +
+             std::string(controller_kind(c.type).name) + " does not");
   check(c.lqr.validate(), "controller.");
   check(c.pid.validate(), "controller.pid.");
   return latency_auto;

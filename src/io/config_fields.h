@@ -147,6 +147,21 @@ void visit_fields(V& v, PidParams& p) {
   v.field("integrator_limit", p.integrator_limit, "integral clamp per axis [m s]");
 }
 
+/// The disturbance section; `*_auto`: absent or `auto` (derived from the vehicle).
+template <class V>
+void visit_fields(V& v, DisturbanceParams& d, bool& bandwidth_auto, bool& lag_auto) {
+  v.field("enabled", d.enabled,
+          "estimate the external acceleration online and fly against it (the LQR controllers)");
+  v.field("bandwidth_radps", AutoNumber{d.bandwidth_radps, bandwidth_auto, false},
+          "the observer's quadruple pole: higher follows faster, passes more noise [rad/s]; auto: "
+          "0.8 of vehicle.attitude.bandwidth_radps, at most half the control rate");
+  v.field("max_accel_mps2", d.max_accel_mps2, "bound on the estimate's magnitude [m/s^2]");
+  v.field("thrust_lag_s", AutoNumber{d.thrust_lag_s, lag_auto, false},
+          "time constant of the thrust's response to its command [s]; auto: "
+          "vehicle.motor_tau_s");
+  v.field("lead_s", d.lead_s, "how far ahead the feed-forward extrapolates the estimate [s]");
+}
+
 /// The controller section; `latency_auto`: absent or `auto` (the scenario's latency).
 template <class V>
 void visit_fields(V& v, ControllerConfig& c, bool& latency_auto) {
@@ -187,11 +202,15 @@ void visit_fields(V& v, ControllerConfig& c, bool& latency_auto) {
   v.field("thrust_lead_s", p.thrust_lead_s,
           "lead of the vertical feed-forward (attitude modes: thrust and torque) [s]");
   v.section("pid", "gains of pid, pid_ff and se3", [&](auto& s) { visit_fields(s, c.pid); });
+  v.section("disturbance", "online external-acceleration estimation (the LQR controllers)",
+            [&](auto& s) {
+              visit_fields(s, p.disturbance, c.disturbance_bandwidth_auto, c.disturbance_lag_auto);
+            });
 }
 
 template <class V>
 void visit_fields(V& v, sim::DragParams& d) {
-  v.field("enabled", d.enabled, "rotor and airframe drag on");
+  v.field("enabled", d.enabled, "aerodynamic drag on (environment.aero picks the model)");
   v.field("rotor_drag_b_Nspm", d.rotor_drag_b_Nspm, "linear rotor drag, body axes [N/(m/s)]");
   v.field("body_cda_m2", d.body_cda_m2, "airframe drag coefficient times area [m^2]");
   v.field("air_density_kgpm3", d.air_density_kgpm3, "air density [kg/m^3]");
@@ -224,10 +243,27 @@ void visit_fields(V& v, sim::ModelMismatchParams& m) {
           "(paper: the rotors 5% weaker)");
 }
 
+template <class V>
+void visit_fields(V& v, sim::RotorAeroParams& r) {
+  v.field("rotor_drag_inplane", r.rotor_drag_inplane,
+          "rotor drag in the rotor plane per rotor speed, per rotor [N/(m/s) per rad/s]");
+  v.field("rotor_drag_axial", r.rotor_drag_axial,
+          "rotor drag along the rotor axis per rotor speed, per rotor [N/(m/s) per rad/s]");
+  v.field("translational_lift_Ns2pm2", r.translational_lift_Ns2pm2,
+          "thrust gained per squared in-plane airspeed [N/(m/s)^2]");
+  v.field("parasitic_b_Ns2pm2", r.parasitic_b_Ns2pm2,
+          "airframe drag 1/2 rho C_D A per body axis [N/(m/s)^2]");
+}
+
 /// The environment section: overrides on top of the scenario preset.
 template <class V>
 void visit_fields(V& v, sim::ScenarioParams& s) {
+  v.field("aero", s.aero,
+          "the aerodynamics flown with drag.enabled: linear (drag section) or rotor (rotor_aero "
+          "section; environment.h)");
   v.section("drag", "drag on the vehicle", [&](auto& x) { visit_fields(x, s.drag); });
+  v.section("rotor_aero", "the rotor aerodynamics' coefficients (aero = rotor)",
+            [&](auto& x) { visit_fields(x, s.rotor_aero); });
   v.section("wind", "the air's motion", [&](auto& x) { visit_fields(x, s.wind); });
   v.section("motion_capture", "what the controller measures",
             [&](auto& x) { visit_fields(x, s.motion_capture); });

@@ -26,7 +26,8 @@ PlantState unpack(const PlantVector& x, int n) {
   return s;
 }
 
-Plant::Plant(const RigidBodyParams& body, const AirframeParams& a, const DragParams& drag)
+Plant::Plant(const RigidBodyParams& body, const AirframeParams& a, const DragParams& drag,
+             AeroModel aero, const RotorAeroParams& rotor)
     : n_(static_cast<int>(a.rotors.size())), tau_(a.motor_tau_s) {
   FF_DEMAND(n_ >= 1 && n_ <= kMaxRotors);
   c_.inv_mass = 1.0 / body.mass_kg;
@@ -34,9 +35,15 @@ Plant::Plant(const RigidBodyParams& body, const AirframeParams& a, const DragPar
   c_.inv_Jy = 1.0 / body.Jy_kgm2;
   const GammaTerms G = gamma_terms(body);
   for (int i = 0; i < 9; ++i) c_.g[i] = G.g[i];
-  if (drag.enabled) {
+  if (drag.enabled && aero == AeroModel::kLinear) {
     for (int i = 0; i < 3; ++i) c_.rotor_drag[i] = drag.rotor_drag_b_Nspm(i);
     c_.half_rho_cda = 0.5 * drag.air_density_kgpm3 * drag.body_cda_m2;
+  }
+  if (drag.enabled && aero == AeroModel::kRotor) {
+    c_.rotor_drag_w[0] = c_.rotor_drag_w[1] = rotor.rotor_drag_inplane;
+    c_.rotor_drag_w[2] = rotor.rotor_drag_axial;
+    c_.lift = rotor.translational_lift_Ns2pm2;
+    for (int i = 0; i < 3; ++i) c_.parasitic[i] = rotor.parasitic_b_Ns2pm2(i);
   }
   for (int i = 0; i < n_; ++i) {
     const auto& r = a.rotors[static_cast<size_t>(i)];
@@ -61,7 +68,7 @@ RotorSlots Plant::slots(const RotorVector& per_rotor) const {
 
 PlantVector Plant::derivative(const PlantVector& x, const RotorSlots& cmd, const Vec3& wind) const {
   const RotorSlots w = x.segment<kMaxRotors>(13);
-  double u[4];
+  double u[5];
   kernel::wrench<kMaxRotors>(c_, w.data(), u);
   PlantVector xd;
   kernel::body_derivative(c_, x.data(), u, wind.data(), xd.data());

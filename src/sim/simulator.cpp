@@ -124,7 +124,8 @@ FlightSession::FlightSession(const Simulator& simulator, const Trajectory& traje
       steps_(std::lround(sim_.duration_s * sim_.physics_rate_hz)),
       control_div_(std::lround(sim_.physics_rate_hz / sim_.control_rate_hz)),
       attitude_div_(std::lround(sim_.physics_rate_hz / vehicle_.attitude.rate_hz)),
-      plant_(vehicle_.body, vehicle_.airframe, scenario_.drag),
+      plant_(vehicle_.body, vehicle_.airframe, scenario_.drag, scenario_.aero,
+             scenario_.rotor_aero),
       // The firmware's belief of kf.
       mixer_(vehicle_.airframe,
              vehicle_.airframe.kf_N_per_radps2 * (1.0 + scenario_.mismatch.kf_fraction)),

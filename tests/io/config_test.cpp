@@ -141,7 +141,7 @@ TEST(Config, BadInputNamesTheKeyTheValueAndTheRule) {
       {{}, "vehicel:\n  mass_kg: 1\n", "unknown key 'vehicel'"},
       {{"trajectory.heading=sideways"}, "", "constant, rotating, rate"},
       {{"controller.type=mpc"}, "", "flatness, lqr_no_ff, pid, pid_ff, se3, small_angle"},
-      {{"scenario=outdoor"}, "", "'paper', 'fast' or 'ideal'"},
+      {{"scenario=outdoor"}, "", "'paper', 'fast', 'unknown' or 'ideal'"},
       // Command modes and the attitude loop that must accept them.
       {{"controller.output=torque"}, "", "controller.output = 'torque' is not allowed: use one of"},
       {{"controller.output=rates"},

@@ -46,6 +46,54 @@ TEST(Drag, RotorDragActsAlongTheBodyAxesOfATiltedYawedVehicle) {
   EXPECT_NEAR(Fb.x(), 0.0, 1e-15);
 }
 
+TEST(RotorAero, DragGrowsWithTheRotorSpeedAndActsInTheBodyFrame) {
+  // Level, heading north, flying north at 10 m/s in still air: the air arrives along body x.
+  RotorAeroParams p;
+  p.translational_lift_Ns2pm2 = 0.0;
+  p.parasitic_b_Ns2pm2.setZero();
+  const Mat3 level = Mat3::Identity();
+  const Vec3 v(10.0, 0.0, 0.0);
+  const Vec3 slow = rotor_aero_force_ned(p, v, Vec3::Zero(), level, 4000.0);
+  const Vec3 fast = rotor_aero_force_ned(p, v, Vec3::Zero(), level, 8000.0);
+  EXPECT_NEAR(slow.x(), -4000.0 * p.rotor_drag_inplane * 10.0, 1e-12);  // against the motion
+  EXPECT_NEAR(fast.x(), 2.0 * slow.x(), 1e-12);                         // twice the speed, twice
+  EXPECT_NEAR(slow.y(), 0.0, 1e-15);
+  EXPECT_NEAR(slow.z(), 0.0, 1e-15);
+  // Climbing (v up = -down) meets the axial coefficient, pushing down.
+  const Vec3 climb = rotor_aero_force_ned(p, Vec3(0, 0, -2.0), Vec3::Zero(), level, 4000.0);
+  EXPECT_NEAR(climb.z(), 4000.0 * p.rotor_drag_axial * 2.0, 1e-12);
+  // Rolled 90 deg right (body y points down, body z west): flying east the air is axial.
+  const Mat3 rolled = rotation_ib({kPi / 2.0, 0.0, 0.0});
+  const Vec3 east = rotor_aero_force_ned(p, Vec3(0, 3.0, 0), Vec3::Zero(), rolled, 4000.0);
+  EXPECT_NEAR(east.y(), -4000.0 * p.rotor_drag_axial * 3.0, 1e-12);
+  // Moving with the wind: nothing.
+  EXPECT_LE(rotor_aero_force_ned(p, v, v, level, 4000.0).norm(), 1e-15);
+}
+
+TEST(RotorAero, TranslationalLiftPushesAlongTheThrustAndParasiticDragPerAxis) {
+  RotorAeroParams p;
+  p.rotor_drag_inplane = p.rotor_drag_axial = 0.0;
+  p.parasitic_b_Ns2pm2.setZero();
+  // Pitched 30 deg nose down, flying north at 8 m/s: the in-plane airspeed is 8 cos 30, and the
+  // lift is along the body -z axis, which leans north and points up.
+  const double th = -30.0 * kDegToRad;
+  const Mat3 R = rotation_ib({0.0, th, 0.0});
+  const Vec3 f = rotor_aero_force_ned(p, Vec3(8.0, 0, 0), Vec3::Zero(), R, 4000.0);
+  const double lift = p.translational_lift_Ns2pm2 * std::pow(8.0 * std::cos(th), 2);
+  EXPECT_TRUE(testing::AllNear(f, -lift * R.col(2), 1e-12)) << f.transpose();
+  EXPECT_LT(f.z(), 0.0);  // up
+  EXPECT_GT(f.x(), 0.0);  // forward: along the tilted thrust
+  // Parasitic: edge-on area along body z twice that along x; quadratic in the airspeed.
+  RotorAeroParams q;
+  q.rotor_drag_inplane = q.rotor_drag_axial = q.translational_lift_Ns2pm2 = 0.0;
+  q.parasitic_b_Ns2pm2 = Vec3(0.006, 0.006, 0.012);
+  const Mat3 I = Mat3::Identity();
+  EXPECT_NEAR(rotor_aero_force_ned(q, Vec3(5, 0, 0), Vec3::Zero(), I, 0.0).x(), -0.006 * 25, 1e-12);
+  EXPECT_NEAR(rotor_aero_force_ned(q, Vec3(0, 0, 5), Vec3::Zero(), I, 0.0).z(), -0.012 * 25, 1e-12);
+  EXPECT_NEAR(rotor_aero_force_ned(q, Vec3(10, 0, 0), Vec3::Zero(), I, 0.0).x(), -0.006 * 100,
+              1e-12);
+}
+
 TEST(Wind, GustsHaveTheConfiguredStatisticsAndAreSeeded) {
   WindParams p;
   p.enabled = true;

@@ -125,15 +125,21 @@ TEST(Plant, RungeKuttaWithTheMotorsMatchesAFineStepReference) {
   EXPECT_GT((fine.head<3>() - s.body.p_ned_m).norm(), 0.1);
 }
 
-TEST(Plant, ItsFusedDerivativeIsTheRigidBodyWithRotorsAndDrag) {
-  // Plant::derivative writes rigid_body_derivative and drag_force_ned out in scalars; here
-  // both are evaluated on random states (tilted, turning, in wind, with drag) and must agree.
+class PlantDerivative : public ::testing::TestWithParam<AeroModel> {};
+
+TEST_P(PlantDerivative, ItsFusedDerivativeIsTheRigidBodyWithRotorsAndDrag) {
+  // Plant::derivative writes rigid_body_derivative and drag_force_ned (or rotor_aero_force_ned)
+  // out in scalars; here both are evaluated on random states (tilted, turning, in wind, with
+  // drag) and must agree.
   VehicleModel v = default_hexacopter();
   v.body.Jxz_kgm2 = 0.002;
   DragParams drag;
   drag.enabled = true;
   drag.rotor_drag_b_Nspm = Vec3(0.3, 0.2, 0.1);
-  const Plant plant(v.body, v.airframe, drag);
+  RotorAeroParams rotor;
+  rotor.parasitic_b_Ns2pm2 = Vec3(0.01, 0.02, 0.03);
+  const AeroModel aero = GetParam();
+  const Plant plant(v.body, v.airframe, drag, aero, rotor);
   const GammaTerms G = gamma_terms(v.body);
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -150,7 +156,11 @@ TEST(Plant, ItsFusedDerivativeIsTheRigidBodyWithRotorsAndDrag) {
     const Mat3 R = s.body.q_ib.toRotationMatrix();
     const Eigen::Vector4d w = rotor_wrench(v.airframe, s.rotor_speed_radps);
     const RigidBodyDerivative d = rigid_body_derivative(
-        v.body, G, s.body, R, w(0), drag_force_ned(drag, s.body.v_ned_mps, wind, R), w.tail<3>());
+        v.body, G, s.body, R, w(0),
+        aero == AeroModel::kLinear
+            ? drag_force_ned(drag, s.body.v_ned_mps, wind, R)
+            : rotor_aero_force_ned(rotor, s.body.v_ned_mps, wind, R, s.rotor_speed_radps.sum()),
+        w.tail<3>());
     EXPECT_TRUE(AllNear(xd.segment<3>(0), d.p_dot, 1e-13));
     EXPECT_TRUE(AllNear(xd.segment<3>(3), d.v_dot, 1e-12)) << xd.segment<3>(3).transpose();
     EXPECT_TRUE(AllNear(xd.segment<4>(6), d.q_dot, 1e-13));
@@ -159,6 +169,9 @@ TEST(Plant, ItsFusedDerivativeIsTheRigidBodyWithRotorsAndDrag) {
     EXPECT_LE(xd.segment<6>(13).cwiseAbs().maxCoeff(), 1e-9);
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(BothAerodynamics, PlantDerivative,
+                         ::testing::Values(AeroModel::kLinear, AeroModel::kRotor));
 
 }  // namespace
 }  // namespace flatflight::sim

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "flatflight/core/command.h"
+#include "flatflight/core/disturbance_observer.h"
 #include "flatflight/core/types.h"
 
 namespace flatflight {
@@ -51,6 +52,12 @@ struct ControllerParams {
   /// s = e_v + e_p (1/s). It absorbs a mass or thrust-constant error in every direction; the
   /// NED integrators cannot, at speed, where the missing thrust turns with the vehicle.
   double thrust_adaptation_gain = 0.0;
+  /// Online external-acceleration estimation, beyond the paper (off by default;
+  /// disturbance_observer.h): the acceleration the thrust does not explain is estimated from
+  /// the measured velocity and attitude and taken out of the flat output's acceleration (its
+  /// rate out of the jerk), so that the thrust direction, body rates and torque of the full
+  /// flatness map fly against it.
+  DisturbanceParams disturbance;
   /// Which inverse map turns u into (T, phi, theta, r).
   enum class InverseMap {
     kExact,             ///< eqs. (18)-(23), any heading and tilt (the paper's method)

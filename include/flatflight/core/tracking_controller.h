@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "flatflight/core/controller_params.h"
+#include "flatflight/core/disturbance_observer.h"
 #include "flatflight/core/lqr.h"
 #include "flatflight/core/position_controller.h"
 #include "flatflight/core/trajectory.h"
@@ -63,6 +64,8 @@ class TrackingController final : public PositionController {
   const Vec4& integrator() const { return integral_; }
   /// The thrust-scale estimate theta (1 without adaptation).
   double thrust_scale() const { return thrust_scale_; }
+  /// The external-acceleration estimate (zero with controller.disturbance off).
+  const DisturbanceEstimate& disturbance() const { return observer_.estimate(); }
 
  private:
   ControlOutput run(double t_s, const ControlState& x, const EulerAngles* attitude);
@@ -76,6 +79,13 @@ class TrackingController final : public PositionController {
   /// differences, to its jerk and snap: the flat output the thrust has to fly. y itself when
   /// no drag compensation is configured.
   FlatOutput with_drag(double t_s, FlatOutput y) const;
+  /// y, the reference ahead_s ahead of now, with the estimated disturbance there (taken
+  /// disturbance.lead_s further) out of its acceleration and jerk; y itself with the
+  /// estimation off.
+  FlatOutput against_disturbance(FlatOutput y, double ahead_s) const;
+  /// Feeds the observer the step: the last command's thrust along the measured (or last
+  /// commanded) body axis, and the measured velocity.
+  void observe(double dt_s, const ControlState& x, const EulerAngles* attitude);
   VehicleParams vehicle_;
   ControllerParams params_;
   const Trajectory& trajectory_;
@@ -83,6 +93,7 @@ class TrackingController final : public PositionController {
   Eigen::Matrix<double, 4, 7> K1_;  ///< gain on x~
   Eigen::Matrix<double, 4, 4> K2_;  ///< gain on the integral of D x~
   Vec4 integral_ = Vec4::Zero();
+  DisturbanceObserver observer_;
   double thrust_scale_ = 1.0;  ///< theta, the estimated believed-to-true thrust ratio
   static constexpr double kThrustAdaptationLambda_per_s = 1.0;
   Vec4 integral_limit_;

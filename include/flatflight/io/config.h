@@ -65,6 +65,11 @@ struct ControllerConfig {
   /// 0: none. Applies to every controller type. In a configuration, absent or "auto" takes the
   /// scenario's declared motion-capture latency (0 when motion capture is off).
   double latency_compensation_s = 0.0;
+  /// lqr.disturbance's bandwidth and thrust lag were left to the vehicle (absent or "auto"):
+  /// 0.8 of its attitude-loop bandwidth (at most half the control rate, in rad/s) and its motor
+  /// time constant.
+  bool disturbance_bandwidth_auto = true;
+  bool disturbance_lag_auto = true;
   /// Sets type and the switches that follow from it (feed-forward, inverse map).
   void select(ControllerType t);
 };

@@ -28,7 +28,10 @@ PlantState unpack(const PlantVector& x, int rotor_count);
 
 class Plant {
  public:
-  Plant(const RigidBodyParams& body, const AirframeParams& airframe, const DragParams& drag);
+  /// drag.enabled switches the aerodynamics on, `aero` picks the model (environment.h) and
+  /// `rotor` holds the rotor model's coefficients.
+  Plant(const RigidBodyParams& body, const AirframeParams& airframe, const DragParams& drag,
+        AeroModel aero = AeroModel::kLinear, const RotorAeroParams& rotor = {});
 
   /// x' for commanded rotor speeds [rad/s] (already inside the motor limits, zero in empty
   /// slots) and wind [m/s, NED].

@@ -118,8 +118,11 @@ template <class T>
 struct PlantCoefficients {
   T inv_mass, gravity, inv_Jy;
   T g[9];              ///< GammaTerms (rigid_body.h)
-  T rotor_drag[3];     ///< D of the rotor drag; 0 with drag off
-  T half_rho_cda;      ///< 1/2 rho CdA of the body drag; 0 with drag off
+  T rotor_drag[3];     ///< D of the linear model's rotor drag; 0 with it off
+  T half_rho_cda;      ///< 1/2 rho CdA of the linear model's body drag; 0 with it off
+  T rotor_drag_w[3];   ///< the rotor model's (k_d, k_d, k_z) per rotor speed; 0 with it off
+  T lift;              ///< the rotor model's translational lift k_h; 0 with it off
+  T parasitic[3];      ///< the rotor model's 1/2 rho C_D A per body axis; 0 with it off
   T W[4][kMaxRotors];  ///< wrench (thrust, l, m, n) per squared rotor speed; 0 in empty slots
   T active[kMaxRotors];
   T w_min, w_max;
@@ -134,6 +137,9 @@ void for_each_coefficient(A& a, B& b, F f) {
   for (int i = 0; i < 9; ++i) f(a.g[i], b.g[i]);
   for (int i = 0; i < 3; ++i) f(a.rotor_drag[i], b.rotor_drag[i]);
   f(a.half_rho_cda, b.half_rho_cda);
+  for (int i = 0; i < 3; ++i)
+    f(a.rotor_drag_w[i], b.rotor_drag_w[i]), f(a.parasitic[i], b.parasitic[i]);
+  f(a.lift, b.lift);
   for (int s = 0; s < kMaxRotors; ++s) {
     for (int r = 0; r < 4; ++r) f(a.W[r][s], b.W[r][s]);
     f(a.active[s], b.active[s]);
@@ -143,7 +149,8 @@ void for_each_coefficient(A& a, B& b, F f) {
   f(a.mean_sq, b.mean_sq);
 }
 
-/// The rotors' wrench for speeds w: u_r = sum_s W[r][s] w_s^2 over the first N slots.
+/// The rotors' wrench for speeds w: u_r = sum_s W[r][s] w_s^2 over the first N slots, and in
+/// u[4] the sum of the speeds (the rotor model's drag grows with it).
 template <int N, class T>
 void wrench(const PlantCoefficients<T>& c, const T* w, T* u) {
   T w2[N];
@@ -153,10 +160,13 @@ void wrench(const PlantCoefficients<T>& c, const T* w, T* u) {
     for (int s = 1; s < N; ++s) sum += c.W[r][s] * w2[s];
     u[r] = sum;
   }
+  T speeds = w[0];
+  for (int s = 1; s < N; ++s) speeds += w[s];
+  u[4] = speeds;
 }
 
-/// The rigid body's derivative xd (13) at x (13) under the wrench u (thrust, l, m, n) in the
-/// wind (NED, 3).
+/// The rigid body's derivative xd (13) at x (13) under the wrench u (thrust, l, m, n, and the
+/// sum of the rotor speeds) in the wind (NED, 3).
 template <class T>
 void body_derivative(const PlantCoefficients<T>& c, const T* x, const T* u, const T* wind, T* xd) {
   const T &qw = x[6], &qx = x[7], &qy = x[8], &qz = x[9];
@@ -167,13 +177,20 @@ void body_derivative(const PlantCoefficients<T>& c, const T* x, const T* u, cons
   const T R00 = 1.0 - (tyy + tzz), R01 = txy - twz, R02 = txz + twy;
   const T R10 = txy + twz, R11 = 1.0 - (txx + tzz), R12 = tyz - twx;
   const T R20 = txz - twy, R21 = tyz + twx, R22 = 1.0 - (txx + tyy);
-  // Drag on the air-relative velocity: rotor drag -R D R^T v_rel, body drag
-  // -1/2 rho CdA |v_rel| v_rel (environment.h).
+  // Drag on the air-relative velocity (environment.h), in the body frame: the linear model's
+  // rotor drag -D v_rel_b, the rotor model's -(sum w) K v_rel_b, its parasitic drag
+  // -c |v_rel| v_rel_b and its translational lift along -z; then the linear model's body drag
+  // -1/2 rho CdA |v_rel| v_rel in NED. The model not flown has zero coefficients.
   const T ux = x[3] - wind[0], uy = x[4] - wind[1], uz = x[5] - wind[2];
-  const T bx = -c.rotor_drag[0] * (R00 * ux + R10 * uy + R20 * uz);
-  const T by = -c.rotor_drag[1] * (R01 * ux + R11 * uy + R21 * uz);
-  const T bz = -c.rotor_drag[2] * (R02 * ux + R12 * uy + R22 * uz);
-  const T k = -c.half_rho_cda * sqrt_of(T(ux * ux + uy * uy + uz * uz));
+  const T vbx = R00 * ux + R10 * uy + R20 * uz;
+  const T vby = R01 * ux + R11 * uy + R21 * uz;
+  const T vbz = R02 * ux + R12 * uy + R22 * uz;
+  const T speed = sqrt_of(T(ux * ux + uy * uy + uz * uz));
+  const T bx = -(c.rotor_drag[0] + c.rotor_drag_w[0] * u[4] + c.parasitic[0] * speed) * vbx;
+  const T by = -(c.rotor_drag[1] + c.rotor_drag_w[1] * u[4] + c.parasitic[1] * speed) * vby;
+  const T bz = -(c.rotor_drag[2] + c.rotor_drag_w[2] * u[4] + c.parasitic[2] * speed) * vbz -
+               c.lift * (vbx * vbx + vby * vby);
+  const T k = -c.half_rho_cda * speed;
   const T fx = (R00 * bx + R01 * by + R02 * bz) + k * ux;
   const T fy = (R10 * bx + R11 * by + R12 * bz) + k * uy;
   const T fz = (R20 * bx + R21 * by + R22 * bz) + k * uz;
@@ -215,7 +232,7 @@ void step(const PlantCoefficients<T>& c, T* x, const T* speed_cmd, const T* wind
     const T mid = (6.0 * mean_w2 - w0 * w0 - w_full[s] * w_full[s]) * 0.25;
     w_half[s] = sqrt_of(max_of(mid, 0.0));
   }
-  T u0[4], uh[4], u1[4];
+  T u0[5], uh[5], u1[5];
   wrench<N>(c, x + 13, u0);
   wrench<N>(c, w_half, uh);
   wrench<N>(c, w_full, u1);

@@ -18,7 +18,9 @@ struct ModelMismatchParams {
 
 struct ScenarioParams {
   std::string name = "ideal";
-  DragParams drag;
+  DragParams drag;  ///< drag.enabled switches either aerodynamics on
+  AeroModel aero = AeroModel::kLinear;
+  RotorAeroParams rotor_aero;  ///< aero = rotor: its coefficients
   WindParams wind;
   MotionCaptureParams motion_capture;
   ModelMismatchParams mismatch;
@@ -32,6 +34,11 @@ struct ScenarioParams {
 ///   motion capture 0.5 mm / 1 cm/s / 0.3 deg noise and 20 ms latency;
 ///   mass 5% heavier than the controller believes, thrust constant 5% lower than the mixer
 ///   believes (battery sag and prop wear).
+/// "fast": a 5-inch racer outdoors (the aggressive suite's): paper's but the linear drag 0.15 /
+///   0.15 / 0.05 N/(m/s) and CdA 0.01 m^2, wind 1 m/s mean with 0.3 m/s gusts.
+/// "unknown": fast's air and sensors on a vehicle the controller does not know: the rotor
+///   aerodynamics (RotorAeroParams' defaults) in place of the linear drag, and the vehicle 10%
+///   heavier than believed (the thrust constant 5% below, as in paper).
 /// Throws ConfigError for any other name.
 ScenarioParams scenario_preset(const std::string& name);
 

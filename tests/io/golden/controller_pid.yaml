@@ -64,12 +64,24 @@ controller:
     kd: [7.5, 7.5, 7.5]
     k_heading: 3
     integrator_limit: [0.192, 0.192, 0.192]
+  disturbance:
+    enabled: false
+    bandwidth_radps: 12
+    max_accel_mps2: 15
+    thrust_lag_s: 0.029999999999999999
+    lead_s: 0
 environment:
+  aero: linear
   drag:
     enabled: true
     rotor_drag_b_Nspm: [0.29999999999999999, 0.29999999999999999, 0.10000000000000001]
     body_cda_m2: 0.050000000000000003
     air_density_kgpm3: 1.2250000000000001
+  rotor_aero:
+    rotor_drag_inplane: 3.0000000000000001e-05
+    rotor_drag_axial: 4.0000000000000003e-05
+    translational_lift_Ns2pm2: 0.002
+    parasitic_b_Ns2pm2: [0.0060000000000000001, 0.0060000000000000001, 0.012]
   wind:
     enabled: true
     mean_ned_mps: [0.10000000000000001, 0, 0]

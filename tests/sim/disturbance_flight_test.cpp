@@ -1,0 +1,130 @@
+// Flights with the online disturbance estimation (controller.disturbance): the racer on the
+// aggressive suite's paths in scenario unknown (rotor aerodynamics it was not told, 10% heavier
+// than believed), and the estimation's effect where the vehicle is known.
+
+#include <gtest/gtest.h>
+
+#include "flatflight/core/tracking_controller.h"
+#include "flatflight/flight/flight_config.h"
+#include "flatflight/flight/flight_setup.h"
+#include "flatflight/io/config.h"
+
+namespace flatflight::sim {
+namespace {
+
+// The aggressive suite's vehicle (config/suites/aggressive.yaml) and its two paths.
+const std::vector<std::string> kRacer = {
+    "vehicle.preset=racer_5in", "vehicle.attitude.type=quaternion",
+    "controller.thrust_lead_s=0.025", "controller.rates_tilt_gain_per_s=15",
+    "controller.output=attitude_rates"};
+const std::vector<std::string> kEight = {"trajectory.type=figure_eight", "trajectory.alpha_m=5",
+                                         "trajectory.beta_m=5", "trajectory.gamma_m=0",
+                                         "trajectory.lap_s=6.2832"};
+const std::vector<std::string> kCircle = {"trajectory.type=circle", "trajectory.radius_m=5",
+                                          "trajectory.period_s=3.1416"};
+// The issue's bounds for the told-nothing scenario, and 1.3 x what this code measured.
+constexpr double kIssueRms_m = 0.05, kIssueMax_m = 0.10, kRegression = 1.3;
+
+FlightSummary fly(std::vector<std::string> a, const std::vector<std::string>& b,
+                  const std::vector<std::string>& c = {}) {
+  a.insert(a.end(), b.begin(), b.end());
+  a.insert(a.end(), c.begin(), c.end());
+  return flight::fly(flight::parse_config("", a)).summary;
+}
+
+struct Case {
+  const char* name;
+  const std::vector<std::string>* path;
+  double rms_m, max_m;  // measured with estimation
+  double untold_rms_m;  // measured without
+};
+
+TEST(DisturbanceFlight, TheToldNothingRacerFliesTheAggressiveSuiteWithinFiveCentimetres) {
+  // Measured: figure eight 0.0214 rms / 0.0477 max (0.671 m rms without estimation), circle
+  // 0.0155 / 0.0309 (0.790 m without): the estimation removes 97-98% of the error.
+  for (const Case& k : {Case{"eight", &kEight, 0.0214, 0.0477, 0.671},
+                        Case{"circle", &kCircle, 0.0155, 0.0309, 0.790}}) {
+    SCOPED_TRACE(k.name);
+    const FlightSummary with =
+        fly(kRacer, *k.path, {"scenario=unknown", "controller.disturbance.enabled=true"});
+    EXPECT_LE(with.rms_error_m.norm3d, std::min(kIssueRms_m, kRegression * k.rms_m));
+    EXPECT_LE(with.max_abs_error_m.norm3d, std::min(kIssueMax_m, kRegression * k.max_m));
+    const FlightSummary without = fly(kRacer, *k.path, {"scenario=unknown"});
+    EXPECT_GE(without.rms_error_m.norm3d, 0.8 * k.untold_rms_m);
+  }
+}
+
+TEST(DisturbanceFlight, TheLinearDragItWasToldIsNotCountedTwice) {
+  // Scenario fast (the linear drag), told the drag as the suite tells it: estimation on top
+  // estimates only what is left. Measured: told 0.0168 m rms, told + estimated 0.0103 (counted
+  // twice, before the observer took the told drag as known, 0.29).
+  const std::vector<std::string> told = {
+      "scenario=fast", "controller.drag_compensation_b_per_s=[0.1875, 0.1875, 0.0625]",
+      "controller.drag_compensation_quadratic_per_m=0.00765625",
+      "controller.thrust_adaptation_gain=10"};
+  const double alone = fly(kRacer, kEight, told).rms_error_m.norm3d;
+  std::vector<std::string> both = told;
+  both.push_back("controller.disturbance.enabled=true");
+  const double with = fly(kRacer, kEight, both).rms_error_m.norm3d;
+  EXPECT_LE(alone, kRegression * 0.0168);
+  EXPECT_LE(with, kRegression * 0.0103);
+  EXPECT_LE(with, alone);
+}
+
+TEST(DisturbanceFlight, WhereNothingIsUnknownItCostsAtMostATenth) {
+  // Scenario ideal, the fast-flight stack: 0.0017 m rms without, 0.0018 with (the estimate's
+  // own noise and lag); the issue allows 1.1 x.
+  const double off = fly(kRacer, kEight, {"scenario=ideal"}).rms_error_m.norm3d;
+  const double on = fly(kRacer, kEight, {"scenario=ideal", "controller.disturbance.enabled=true"})
+                        .rms_error_m.norm3d;
+  EXPECT_LE(on, 1.1 * off);
+}
+
+TEST(DisturbanceFlight, ThePapersExperimentHalvesItsError) {
+  // The paper's configuration (hexacopter, attitude_yaw_rate, scenario paper): 0.0173 m rms,
+  // 0.0086 with the estimation (derived: 12 rad/s, 0.03 s lag).
+  const io::Config off = flight::parse_config("", {});
+  EXPECT_FALSE(off.controller.lqr.disturbance.enabled);  // off in the paper's configuration
+  const io::Config on = flight::parse_config("", {"controller.disturbance.enabled=true"});
+  EXPECT_DOUBLE_EQ(on.controller.lqr.disturbance.bandwidth_radps, 0.8 * 15.0);
+  EXPECT_DOUBLE_EQ(on.controller.lqr.disturbance.thrust_lag_s, 0.03);
+  EXPECT_LE(flight::fly(on).summary.rms_error_m.norm3d, kRegression * 0.0086);
+  EXPECT_GE(flight::fly(off).summary.rms_error_m.norm3d, 0.0173 * 0.95);
+}
+
+TEST(DisturbanceFlight, TheEstimateOfAHoverInWindPointsDownwind) {
+  // Hovering in a 4 m/s wind from the south-west (blowing north-east) with linear drag: the air
+  // pushes the vehicle north-east with R D R^T w / m; the estimate finds it, and the vehicle
+  // leans into it (its thrust tilts south-west).
+  const io::Config c = flight::parse_config(
+      "", {"scenario=ideal", "trajectory.type=hover", "environment.drag.enabled=true",
+           "environment.drag.body_cda_m2=0", "environment.wind.enabled=true",
+           "environment.wind.mean_ned_mps=[2.8284271, 2.8284271, 0]",
+           "controller.disturbance.enabled=true", "simulation.duration_s=6"});
+  flight::StartedFlight f = flight::start_flight(c);
+  auto* tracking = dynamic_cast<TrackingController*>(f.controller.get());
+  ASSERT_NE(tracking, nullptr);
+  ControlOutput last;
+  while (!f.session->done()) {
+    last = tracking->step_with_attitude(
+        f.session->t_s(), f.session->measurement().x,
+        euler_from_rotation(f.session->true_q_ib().toRotationMatrix()));
+    f.session->step(last);
+  }
+  const Vec3 d = tracking->disturbance().accel_ned_mps2;
+  // Level, the push is 0.3 * 4 / sqrt 2 / 1.5 north and east; leaning 0.08 rad into the wind,
+  // the smaller axial drag (0.1) gives it a part up of about (0.3 - 0.1) 4 0.08 / 1.5.
+  const Vec3 wind(2.8284271, 2.8284271, 0);
+  const Vec3 expected = drag_force_ned(c.scenario.drag, f.session->true_v_ned_mps(), wind,
+                                       f.session->true_q_ib().toRotationMatrix()) /
+                        c.vehicle.body.mass_kg;
+  EXPECT_NEAR(expected.x(), 0.3 * 2.8284271 / 1.5, 0.01);
+  EXPECT_LT(expected.z(), -0.03);
+  EXPECT_LE((d - expected).norm(), 0.02 * expected.norm())
+      << d.transpose() << " against " << expected.transpose();
+  EXPECT_GT(last.command.pitch_rad, 0.0);  // nose up: thrust tilts south
+  EXPECT_LT(last.command.roll_rad, 0.0);   // left wing down: thrust tilts west
+}
+
+}  // namespace
+}  // namespace flatflight::sim
