@@ -50,8 +50,9 @@ BENCHMARK(BM_TrackingControllerStep);
 
 // The step with the full feed-forward of the fast-flight stack (attitude quaternion, body rates
 // and torque, thrust and torque taken ahead) on the aggressive figure eight, and the rates mode
-// that also closes the attitude: target <= 1 us.
-void full_feed_forward_step(benchmark::State& state, CommandMode mode) {
+// that also closes the attitude: target <= 1 us. With the disturbance estimation on (issue
+// 22: at most 1.2x the step without it).
+void full_feed_forward_step(benchmark::State& state, CommandMode mode, bool estimating = false) {
   FigureEightParams p;
   p.alpha_m = 5.0;
   p.beta_m = 5.0;
@@ -62,6 +63,8 @@ void full_feed_forward_step(benchmark::State& state, CommandMode mode) {
   ControllerParams cp;
   cp.output = mode;
   cp.thrust_lead_s = 0.025;
+  cp.disturbance.enabled = estimating;
+  cp.disturbance.bandwidth_radps = 20.0;
   VehicleParams v;
   v.max_tilt_rad = 70.0 * kDegToRad;
   v.max_thrust_N = 80.0;
@@ -85,6 +88,10 @@ void BM_TrackingControllerStepRates(benchmark::State& state) {
   full_feed_forward_step(state, CommandMode::kRates);
 }
 BENCHMARK(BM_TrackingControllerStepRates);
+void BM_TrackingControllerStepAttitudeRatesEstimating(benchmark::State& state) {
+  full_feed_forward_step(state, CommandMode::kAttitudeRates, true);
+}
+BENCHMARK(BM_TrackingControllerStepAttitudeRatesEstimating);
 
 void BM_RiccatiSolve11States(benchmark::State& state) {
   const ControllerParams p;

@@ -54,6 +54,7 @@ flatflight_test(offboard_tests offboard/offboard_client_test.cpp sitl/simulated_
 flatflight_test(flight_tests flight/belief_test.cpp)
 flatflight_test(campaign_tests campaign/campaign_test.cpp)
 target_link_libraries(campaign_tests PRIVATE flatflight_campaign)
+target_compile_definitions(campaign_tests PRIVATE FLATFLIGHT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(offboard_tests PRIVATE flatflight_offboard flatflight_sitl)
 # Cross-check against an independent MAVLink implementation (npm node-mavlink, installed by
 # scripts/install-deps.sh into tests/bridge/peer/node_modules).

@@ -200,3 +200,35 @@ TEST(CampaignReport, PercentilesAreNearestRank) {
 
 }  // namespace
 }  // namespace flatflight::campaign
+
+namespace flatflight::campaign {
+namespace {
+
+TEST(ShippedCampaigns, TheUnknownVehiclePairDiffersOnlyInTheEstimationAndItHelps) {
+  // config/unknown_vehicle.yaml and its _untold twin: the same world and draws, the estimation
+  // on and off. On their first 40 draws the estimating flights have the smaller median error
+  // (measured over the 1000: 0.169 against 0.500 m rms).
+  const std::string dir = std::string(FLATFLIGHT_SOURCE_DIR) + "/config/";
+  CampaignSpec est = load_campaign(dir + "unknown_vehicle.yaml");
+  CampaignSpec untold = load_campaign(dir + "unknown_vehicle_untold.yaml");
+  EXPECT_EQ(est.flights, 1000u);
+  EXPECT_EQ(est.parameters_yaml, untold.parameters_yaml);
+  EXPECT_NE(est.base_yaml.find("enabled: true"), std::string::npos);
+  const io::Config a = flight_config(est, 0, 0).config, b = flight_config(untold, 0, 0).config;
+  EXPECT_TRUE(a.controller.lqr.disturbance.enabled);
+  EXPECT_FALSE(b.controller.lqr.disturbance.enabled);
+  EXPECT_EQ(a.scenario.aero, sim::AeroModel::kRotor);
+  EXPECT_EQ(a.scenario.motion_capture.latency_s, b.scenario.motion_capture.latency_s);
+  est.flights = untold.flights = 40;
+  const auto median = [](const CampaignSpec& s) {
+    std::vector<double> rms;
+    for (const auto& r : run_jobs(s, 0, s.flights, RunOptions{}))
+      rms.push_back(r.summary.rms_error_m.norm3d);
+    std::nth_element(rms.begin(), rms.begin() + 20, rms.end());
+    return rms[20];
+  };
+  EXPECT_LE(median(est), 0.5 * median(untold));
+}
+
+}  // namespace
+}  // namespace flatflight::campaign

@@ -207,6 +207,27 @@ TEST(TrackingController, BodyRateCommandsAreClampedFlaggedAndFreezeTheIntegrator
   EXPECT_EQ(c.integrator()(0), before(0));
 }
 
+TEST(TrackingController, WithTheDisturbanceEstimateAStepDoesNotAllocate) {
+  // (What the estimate finds is tested where a plant answers the commands:
+  // disturbance_observer_test.cpp and tests/sim/disturbance_flight_test.cpp.)
+  const FigureEight traj = rotating_eight();
+  ControllerParams p;
+  p.output = CommandMode::kAttitudeRates;
+  p.disturbance.enabled = true;
+  const VehicleParams v;
+  TrackingController c(v, p, traj);
+  const long before = g_allocations.load();
+  for (int k = 0; k <= 300; ++k) {
+    const double t = 0.01 * k;
+    const FlatOutput y = traj.sample(t);
+    const FullFeedForward ff = full_feed_forward(y, v.mass_kg, v.gravity_mps2, v.inertia_b_kgm2);
+    const ControlOutput out = c.step_with_attitude(t, reference_state(y),
+                                                   euler_from_rotation(ff.q_ib.toRotationMatrix()));
+    ASSERT_TRUE(std::isfinite(out.command.thrust_N));
+  }
+  EXPECT_EQ(g_allocations.load() - before, 0);
+}
+
 TEST(TrackingController, AttitudeRatesModeSendsTheFullFeedForwardOnTheReference) {
   const FigureEight traj = rotating_eight();
   ControllerParams p;

@@ -1,0 +1,19 @@
+# config/unknown_vehicle.yaml without the disturbance estimation, on the same draws (README,
+# "A vehicle it does not know"):
+#   flatflight campaign config/unknown_vehicle_untold.yaml --out out/unknown_vehicle_untold
+set: [vehicle.preset=racer_5in, vehicle.attitude.type=quaternion,
+      controller.thrust_lead_s=0.025, controller.rates_tilt_gain_per_s=15,
+      controller.output=attitude_rates, trajectory.type=figure_eight, trajectory.alpha_m=5,
+      trajectory.beta_m=5, trajectory.gamma_m=0, trajectory.lap_s=6.2832, scenario=unknown,
+      controller.latency_compensation_s=0.02]
+flights: 1000
+seed: 1
+controllers: [flatness]
+parameters:
+  environment.motion_capture.latency_s: {dist: uniform, low: 0, high: 0.05}  # 0-50 ms
+  environment.mismatch.mass_fraction: {dist: uniform, low: -0.2, high: 0.2}  # mass +-20%
+  environment.rotor_aero.rotor_drag_inplane: {dist: uniform, low: 0, high: 2, scale_base: true}
+  environment.rotor_aero.rotor_drag_axial: {dist: uniform, low: 0, high: 2, scale_base: true}
+  environment.rotor_aero.translational_lift_Ns2pm2: {dist: uniform, low: 0, high: 2, scale_base: true}
+  environment.rotor_aero.parasitic_b_Ns2pm2: {dist: uniform, low: [0, 0, 0], high: [2, 2, 2],
+                                             scale_base: true}
