@@ -185,6 +185,7 @@ add_library(flatflight_io
   src/io/config_controller.cpp
   src/io/flight_length.cpp
   src/io/input_file.cpp
+  src/io/csv_columns.cpp
   src/io/output_file.cpp
   src/io/flight_report.cpp
   src/io/path_file.cpp
@@ -205,6 +206,14 @@ set_target_properties(flatflight_flight PROPERTIES EXPORT_NAME flight OUTPUT_NAM
 target_link_libraries(flatflight_flight PUBLIC flatflight_io)
 flatflight_warnings(flatflight_flight)
 
+# --- flatflight::identification: coefficients fitted from a flight log (on core) -------------
+add_library(flatflight_identification src/identification/aerodynamics_fit.cpp)
+add_library(flatflight::identification ALIAS flatflight_identification)
+set_target_properties(flatflight_identification PROPERTIES EXPORT_NAME identification
+                                                           OUTPUT_NAME flatflight_identification)
+target_link_libraries(flatflight_identification PUBLIC flatflight_core PRIVATE fmt::fmt)
+flatflight_warnings(flatflight_identification)
+
 # --- flatflight::campaign: randomised flights in parallel (spec, counter RNG, runner, report) --
 add_library(flatflight_campaign src/campaign/counter_rng.cpp src/campaign/campaign_spec.cpp
   src/campaign/batch_runner.cpp src/campaign/campaign_report.cpp)
@@ -221,8 +230,10 @@ flatflight_warnings(flatflight_campaign)
 if(FLATFLIGHT_BUILD_APP)
   find_package(CLI11 CONFIG REQUIRED)
   add_executable(flatflight app/main.cpp app/commands.cpp app/link_commands.cpp
-                            app/campaign_command.cpp app/subprocess.cpp)
+                            app/campaign_command.cpp app/identify_command.cpp
+                            app/subprocess.cpp)
   target_link_libraries(flatflight PRIVATE flatflight_flight flatflight_sitl flatflight_campaign
+                                           flatflight_identification
                                            CLI11::CLI11 fmt::fmt)
   set(FLATFLIGHT_PYTHON "/usr/bin/python3" CACHE FILEPATH "Python interpreter with numpy")
   target_compile_definitions(flatflight PRIVATE
@@ -258,7 +269,8 @@ endif()
 # --- install and package config so that find_package(flatflight) works -------------------------
 include(CMakePackageConfigHelpers)
 install(TARGETS flatflight_core flatflight_planning flatflight_sim flatflight_bridge
-  flatflight_offboard flatflight_sitl flatflight_io flatflight_flight flatflight_campaign EXPORT flatflightTargets
+  flatflight_offboard flatflight_sitl flatflight_io flatflight_flight flatflight_campaign
+  flatflight_identification EXPORT flatflightTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/flatflight DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

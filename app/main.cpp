@@ -7,6 +7,7 @@
 #include "campaign_command.h"
 #include "commands.h"
 #include "flatflight/core/errors.h"
+#include "identify_command.h"
 #include "link_commands.h"
 
 int main(int argc, char** argv) {
@@ -153,6 +154,16 @@ int main(int argc, char** argv) {
   campaign->add_option("--dask", campaign_opt.dask,
                        "fly on the Dask cluster of this scheduler, e.g. tcp://127.0.0.1:8786");
 
+  flatflight::app::IdentifyOptions identify_opt;
+  auto* identify = app.add_subcommand(
+      "identify", "fit the drag, thrust scale and lags from a flight log and print the keys");
+  identify->add_option("log", identify_opt.log, "the log (CSV with log.csv's column names)")
+      ->required();
+  identify->add_option("--config", identify_opt.config,
+                       "the run's config.yaml (the mass the controller believed)");
+  identify->add_option("--mass-kg", identify_opt.mass_kg,
+                       "or the mass the controller believed [kg]");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -177,6 +188,7 @@ int main(int argc, char** argv) {
     if (*offboard) return run_offboard(common, offboard_opt);
     if (*sitl) return run_sitl(common, sitl_opt);
     if (*campaign) return run_campaign(campaign_opt);
+    if (*identify) return flatflight::app::run_identify(identify_opt);
   } catch (const flatflight::Error& e) {
     std::cerr << "flatflight: error: " << e.what() << "\n";
     return 1;

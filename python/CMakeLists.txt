@@ -7,7 +7,8 @@ find_package(pybind11 CONFIG REQUIRED)
 
 set(FLATFLIGHT_PY_DIR ${CMAKE_BINARY_DIR}/python/flatflight)
 pybind11_add_module(_flatflight bindings.cpp)
-target_link_libraries(_flatflight PRIVATE flatflight_flight flatflight_campaign)
+target_link_libraries(_flatflight PRIVATE flatflight_flight flatflight_campaign
+                                          flatflight_identification)
 target_compile_definitions(_flatflight PRIVATE FLATFLIGHT_VERSION="${PROJECT_VERSION}")
 set_target_properties(_flatflight PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${FLATFLIGHT_PY_DIR})
 # The package's Python files beside the module, copied whenever one of them changes.

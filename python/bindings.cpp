@@ -21,6 +21,7 @@
 #include "flatflight/core/trajectories.h"
 #include "flatflight/flight/flight_config.h"
 #include "flatflight/flight/flight_setup.h"
+#include "flatflight/identification/aerodynamics_fit.h"
 #include "flatflight/io/config.h"
 #include "flatflight/io/flight_report.h"
 #include "flatflight/planning/min_snap_trajectory.h"
@@ -816,6 +817,52 @@ PYBIND11_MODULE(_flatflight, m) {
 
   // Campaigns (campaign/): a spec resolved into one text, run slice by slice (a Dask task's
   // work) with the GIL released, and the report of the gathered table.
+  m.def(
+      "_fit_aerodynamics",
+      [](py::array_t<double, py::array::c_style | py::array::forcecast> t,
+         py::array_t<double, py::array::c_style | py::array::forcecast> v,
+         py::array_t<double, py::array::c_style | py::array::forcecast> att,
+         py::array_t<double, py::array::c_style | py::array::forcecast> thrust,
+         py::array_t<double, py::array::c_style | py::array::forcecast> angle_cmd, double mass_kg) {
+        const py::ssize_t n = t.ndim() == 1 ? t.shape(0) : -1;
+        const auto shaped = [n](const py::array& a, py::ssize_t cols) {
+          return cols == 0 ? a.ndim() == 1 && a.shape(0) == n
+                           : a.ndim() == 2 && a.shape(0) == n && a.shape(1) == cols;
+        };
+        if (n < 0 || !shaped(v, 3) || !shaped(att, 3) || !shaped(thrust, 0) ||
+            !(angle_cmd.size() == 0 || shaped(angle_cmd, 2)))
+          throw ConfigError(
+              "fit_aerodynamics: t_s (N), v_ned_mps (N, 3), attitude_rad (N, 3), thrust_cmd_N "
+              "(N) and angle_cmd_rad (N, 2) or empty are needed");
+        identification::LogSamples s;
+        const double *T = t.data(), *V = v.data(), *A = att.data(), *F = thrust.data();
+        for (py::ssize_t i = 0; i < n; ++i) {
+          s.t_s.push_back(T[i]);
+          s.v_ned_mps.emplace_back(V[3 * i], V[3 * i + 1], V[3 * i + 2]);
+          s.attitude.push_back({A[3 * i], A[3 * i + 1], A[3 * i + 2]});
+          s.thrust_cmd_N.push_back(F[i]);
+          if (angle_cmd.size() != 0) {
+            s.roll_cmd_rad.push_back(angle_cmd.data()[2 * i]);
+            s.pitch_cmd_rad.push_back(angle_cmd.data()[2 * i + 1]);
+          }
+        }
+        identification::FitOptions o;
+        o.mass_kg = mass_kg;
+        const identification::AerodynamicsFit f = identification::fit_aerodynamics(s, o);
+        const double period = n >= 2 ? (T[n - 1] - T[0]) / static_cast<double>(n - 1) : 0.01;
+        py::dict d;
+        d["thrust_scale"] = f.thrust_scale;
+        d["rotor_drag_b_per_s"] = f.rotor_drag_b_per_s;
+        d["quadratic_per_m"] = f.quadratic_per_m;
+        d["thrust_lag_s"] = f.thrust_lag_s;
+        d["attitude_lag_s"] = f.attitude_lag_s;
+        d["residual_rms_mps2"] = f.residual_rms_mps2;
+        d["unexplained_rms_mps2"] = f.unexplained_rms_mps2;
+        d["keys"] = identification::fitted_keys(f, o, period);
+        return d;
+      },
+      py::arg("t_s"), py::arg("v_ned_mps"), py::arg("attitude_rad"), py::arg("thrust_cmd_N"),
+      py::arg("angle_cmd_rad"), py::arg("mass_kg"));
   m.def(
       "_campaign_resolve",
       [](const std::string& path) {

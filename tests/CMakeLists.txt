@@ -83,3 +83,5 @@ endif()
 
 add_test(NAME install_and_find_package
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
+flatflight_test(identification_tests identification/aerodynamics_fit_test.cpp)
+target_link_libraries(identification_tests PRIVATE flatflight_identification)

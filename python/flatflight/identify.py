@@ -1,4 +1,6 @@
-"""Identify the lag of a vehicle's attitude loop from a flight log, for ``controller.tilt_lead_s``.
+"""Identify a vehicle from a flight log: the lag of its attitude loop, for
+``controller.tilt_lead_s``, and (``aerodynamics_from_log``) its drag, thrust scale and thrust
+lag, the fit of ``flatflight identify`` (identification/aerodynamics_fit.h).
 
 The paper's interface sends roll and pitch angles; the vehicle reaches them late. The lead that
 makes up for it is the delay L that best explains the flown angles by the commanded ones,
@@ -8,7 +10,8 @@ a step of the roll command, a log from a real vehicle with the same column names
 ``flatflight fly``'s ``log.csv`` (``t_s``, ``roll_cmd_rad``, ``roll_rad``, ``pitch_cmd_rad``,
 ``pitch_rad``).
 
-Usage: ``python3 -m flatflight.identify out/fly/log.csv`` prints L and the ``--set`` that uses it.
+Usage: ``python3 -m flatflight.identify out/fly/log.csv [MASS_KG]`` prints L and the ``--set``
+that uses it; given the mass the controller believed, also the aerodynamics and their keys.
 """
 
 import sys
@@ -53,16 +56,40 @@ def attitude_lag_from_log(log, max_lag_s=0.5):
     return attitude_lag_s(t, cmd, att, max_lag_s=max_lag_s)
 
 
+def aerodynamics_from_log(log, mass_kg):
+    """The drag, thrust scale and lags of a log (the dict ``flatflight.fly`` returns or the path
+    of a ``log.csv``) flown by a controller that believed the mass ``mass_kg``: a dict with
+    ``thrust_scale``, ``rotor_drag_b_per_s`` (3), ``quadratic_per_m``, ``thrust_lag_s``,
+    ``attitude_lag_s``, the residuals and ``keys`` (the ``--set`` arguments). Raises
+    flatflight.Error for a log that does not excite what is fitted."""
+    from . import _flatflight
+
+    if isinstance(log, dict):
+        t, v, att = log["t_s"], log["x"][:, 3:6], log["attitude_rad"]
+        thrust, angles = log["command"][:, 0], log["command"][:, 1:3]
+    else:
+        rows = np.genfromtxt(log, delimiter=",", names=True)
+        t = rows["t_s"]
+        v = np.column_stack([rows["vn_mps"], rows["ve_mps"], rows["vd_mps"]])
+        att = np.column_stack([rows["roll_rad"], rows["pitch_rad"], rows["psi_rad"]])
+        thrust = rows["thrust_cmd_N"]
+        angles = np.column_stack([rows["roll_cmd_rad"], rows["pitch_cmd_rad"]])
+    return _flatflight._fit_aerodynamics(t, v, att, thrust, angles, float(mass_kg))
+
+
 def main(argv):
-    if len(argv) != 2:
-        print("usage: python3 -m flatflight.identify LOG.csv", file=sys.stderr)
+    if len(argv) not in (2, 3):
+        print("usage: python3 -m flatflight.identify LOG.csv [MASS_KG]", file=sys.stderr)
         return 2
     try:
         lag = attitude_lag_from_log(argv[1])
+        fit = aerodynamics_from_log(argv[1], float(argv[2])) if len(argv) == 3 else None
     except (OSError, ValueError) as e:
         print(f"flatflight.identify: error: {e}", file=sys.stderr)
         return 1
     print(f"attitude lag {lag:.3f} s: --set controller.tilt_lead_s={lag:.3f}")
+    if fit is not None:
+        print("the aerodynamics: " + " ".join("--set " + k for k in fit["keys"]))
     return 0
 
 

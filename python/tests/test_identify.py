@@ -30,3 +30,25 @@ def test_a_log_without_attitude_motion_is_refused():
     t = np.arange(0.0, 5.0, 0.01)
     with pytest.raises(ValueError, match="barely moves"):
         attitude_lag_s(t, np.zeros_like(t), np.zeros_like(t))
+
+
+def test_the_aerodynamics_of_a_flown_log_are_recovered_and_bad_logs_refused():
+    # The racer in the linear drag (0.15 / 0.12 / 0.05 N/(m/s) on 0.8 kg, CdA 0.01 m^2), 10%
+    # heavier than believed, 20 ms motors, 30 s of a figure eight with height changes: the fit
+    # the CLI prints (tests/identification holds it within 3%).
+    overrides = [
+        "vehicle.preset=racer_5in", "vehicle.attitude.type=quaternion", "scenario=ideal",
+        "controller.output=attitude_rates", "controller.thrust_lead_s=0.025",
+        "trajectory.type=figure_eight", "trajectory.alpha_m=4", "trajectory.beta_m=4",
+        "trajectory.gamma_m=1.5", "trajectory.lap_s=8", "simulation.duration_s=30",
+        "environment.drag.enabled=true", "environment.drag.rotor_drag_b_Nspm=[0.15, 0.12, 0.05]",
+        "environment.drag.body_cda_m2=0.01", "environment.mismatch.mass_fraction=-0.0909091"]
+    log, _ = flatflight.fly(None, overrides)
+    fit = flatflight.identify.aerodynamics_from_log(log, 0.8 / 1.1)
+    assert fit["rotor_drag_b_per_s"] == pytest.approx([0.15 / 0.8, 0.12 / 0.8, 0.05 / 0.8], rel=0.03)
+    assert fit["thrust_scale"] == pytest.approx(1 / 1.1, rel=0.01)
+    assert fit["thrust_lag_s"] == pytest.approx(0.02, abs=0.0021)
+    assert "vehicle.mass_kg=0.8" in fit["keys"]
+    hover, _ = flatflight.fly(None, ["trajectory.type=hover", "simulation.duration_s=5"])
+    with pytest.raises(flatflight.Error, match="does not excite"):
+        flatflight.identify.aerodynamics_from_log(hover, 1.5)

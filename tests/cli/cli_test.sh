@@ -290,5 +290,26 @@ expect_error "campaign: low > high" "low = '2' is not allowed: must be <= high (
   campaign "$TMP/bad.yaml" --out "$TMP/cb"
 [ ! -e "$TMP/cb" ] && ok "campaign: nothing written for a bad spec" || bad "campaign wrote $TMP/cb"
 
+# identify: the log of a flight with a known drag and mass error gives its keys back; a log
+# without its columns, or no believed mass, is refused by name.
+"$BIN" fly --out "$TMP/idf" --set vehicle.preset=racer_5in --set vehicle.attitude.type=quaternion \
+  --set scenario=ideal --set controller.output=attitude_rates --set trajectory.alpha_m=4 \
+  --set trajectory.beta_m=4 --set trajectory.gamma_m=1.5 --set trajectory.lap_s=8 \
+  --set simulation.duration_s=30 --set environment.drag.enabled=true \
+  --set "environment.drag.rotor_drag_b_Nspm=[0.15, 0.12, 0.05]" \
+  --set environment.mismatch.mass_fraction=-0.0909091 >/dev/null
+out=$("$BIN" identify "$TMP/idf/log.csv" --config "$TMP/idf/config.yaml")
+grep -q -- "--set vehicle.mass_kg=0.8$" <<<"$out" \
+  && grep -q -- "--set controller.disturbance.thrust_lag_s=0.02$" <<<"$out" \
+  && grep -q -- "--set controller.drag_compensation_b_per_s=\[0.18" <<<"$out" \
+  && ok "identify: mass, lag and drag of a flown log" || bad "identify: $out"
+expect_error "identify: a log without its columns" "no column 't_s'" \
+  identify "$TMP/idf/config.yaml" --mass-kg 1
+expect_error "identify: no believed mass" "--config (the run's config.yaml) or --mass-kg" \
+  identify "$TMP/idf/log.csv"
+"$BIN" fly --out "$TMP/idf2" --set trajectory.type=hover --set simulation.duration_s=5 >/dev/null
+expect_error "identify: a hover excites no drag" "does not excite" \
+  identify "$TMP/idf2/log.csv" --mass-kg 1.5
+
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]
