@@ -287,9 +287,27 @@ MUTATIONS = [
      "- R_ib.transpose() * (u.norm() * p.parasitic_b_Ns2pm2.cwiseProduct(v - wind));")]),
   ("scenario unknown: the rotor aerodynamics not switched on", [
     ("src/sim/scenario.cpp", "    s.aero = AeroModel::kRotor;\n", "")]),
+  ("identify: the body-frame target taken in NED", [
+    ("src/identification/aerodynamics_fit.cpp",
+     "y[i] = R[i].transpose() * (a[i] - o.gravity_mps2 * Vec3::UnitZ());",
+     "y[i] = a[i] - o.gravity_mps2 * Vec3::UnitZ();")]),
+  ("identify: the quadratic drag's regressor linear in the speed", [
+    ("src/identification/aerodynamics_fit.cpp", "qb[i] = log.v_ned_mps[i].norm() * vb[i];",
+     "qb[i] = vb[i];")]),
+  ("identify: the lagged thrust driven by the row's own command", [
+    ("src/identification/aerodynamics_fit.cpp",
+     "thrust[i] = log.thrust_cmd_N[i - 1] + (thrust[i - 1] - log.thrust_cmd_N[i - 1]) * decay;",
+     "thrust[i] = log.thrust_cmd_N[i] + (thrust[i - 1] - log.thrust_cmd_N[i]) * decay;")]),
+  ("identify: a coefficient fitted without excitation", [
+    ("src/identification/aerodynamics_fit.cpp", "require(std::sqrt(e2) / per_row >= 0.5,",
+     "require(true,")]),
+  ("identify: the mass key as believed times the thrust scale", [
+    ("src/identification/aerodynamics_fit.cpp", "o.mass_kg / f.thrust_scale),",
+     "o.mass_kg * f.thrust_scale),")]),
 ]
 TESTS = ["core_tests", "core_allocation_tests", "planning_tests", "sim_tests", "io_tests",
-         "flight_tests", "bridge_tests", "offboard_tests", "campaign_tests"]
+         "flight_tests", "bridge_tests", "offboard_tests", "campaign_tests",
+         "identification_tests"]
 # The unmutated sources must pass, or every mutation would look caught.
 broken = [t for t in TESTS if subprocess.run([f"{build}/tests/{t}", "--gtest_brief=1"],
                                              capture_output=True).returncode != 0]

@@ -33,6 +33,19 @@ scenarios:
                  "controller.drag_compensation_b_per_s=[0.1875, 0.1875, 0.0625]",
                  controller.drag_compensation_quadratic_per_m=0.00765625,
                  controller.thrust_adaptation_gain=10]
+  # What `flatflight identify` fits from 30 s of the racer in scenario unknown (a figure eight
+  # 4 m x 4 m x 1.5 m of lap 8 s; README): the linear drag, with thrust adaptation for the mass.
+  - name: unknown, told what identify fitted
+    set: [scenario=unknown, controller.latency_compensation_s=0.02]
+    set_for:
+      flatness: ["controller.drag_compensation_b_per_s=[0.264, 0.2908, 0.4549]",
+                 controller.thrust_adaptation_gain=10]
+  - name: unknown, estimating and told what identify fitted
+    set: [scenario=unknown, controller.latency_compensation_s=0.02]
+    set_for:
+      flatness: [controller.disturbance.enabled=true,
+                 "controller.drag_compensation_b_per_s=[0.264, 0.2908, 0.4549]",
+                 controller.thrust_adaptation_gain=10]
   - name: fast, estimating, told nothing
     set: [scenario=fast, controller.latency_compensation_s=0.02]
     set_for:
