@@ -304,6 +304,18 @@ MUTATIONS = [
   ("identify: the mass key as believed times the thrust scale", [
     ("src/identification/aerodynamics_fit.cpp", "o.mass_kg / f.thrust_scale),",
      "o.mass_kg * f.thrust_scale),")]),
+  ("derived weights: the position weight scaled as the bandwidth squared", [
+    ("src/core/controller_params.cpp", "if (which[0]) q_position *= l4;",
+     "if (which[0]) q_position *= l2;")]),
+  ("derived weights: the integral weight scaled as the position weight", [
+    ("src/core/controller_params.cpp", "if (which[3]) q_position_integral *= l4 * l2;",
+     "if (which[3]) q_position_integral *= l4;")]),
+  ("derived weights: a weight given explicitly scaled too", [
+    ("src/io/config_controller.cpp", "for (int i = 0; i < 5; ++i) absent[i] = !s.has(weights[i]);",
+     "for (int i = 0; i < 5; ++i) absent[i] = true;")]),
+  ("derived thrust lead: the whole command period added", [
+    ("src/io/config.cpp", "c.vehicle.airframe.motor_tau_s + 0.5 / c.simulation.control_rate_hz;",
+     "c.vehicle.airframe.motor_tau_s + 1.0 / c.simulation.control_rate_hz;")]),
 ]
 TESTS = ["core_tests", "core_allocation_tests", "planning_tests", "sim_tests", "io_tests",
          "flight_tests", "bridge_tests", "offboard_tests", "campaign_tests",

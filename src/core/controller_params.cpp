@@ -30,6 +30,15 @@ std::string ControllerParams::validate() const {
                    "must be in [0.001, 100] 1/s")});
 }
 
+void ControllerParams::scale_weights_to_bandwidth(double w, const bool which[5]) {
+  const double l = w / kDefaultWeightsBandwidth_radps, l2 = l * l, l4 = l2 * l2;
+  if (which[0]) q_position *= l4;
+  if (which[1]) q_velocity *= l2;
+  if (which[2]) q_heading *= l2;
+  if (which[3]) q_position_integral *= l4 * l2;
+  if (which[4]) q_heading_integral *= l4;
+}
+
 void ControllerParams::check() const {
   if (auto m = validate(); !m.empty()) throw ConfigError("controller: " + m);
 }

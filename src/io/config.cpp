@@ -47,6 +47,9 @@ void parse_simulation(Section s, Config& c) {
   visit_fields(r, c.simulation);
   s.finish();
   resolve_flight_length(c);
+  if (c.controller.thrust_lead_auto)
+    c.controller.lqr.thrust_lead_s =
+        c.vehicle.airframe.motor_tau_s + 0.5 / c.simulation.control_rate_hz;
   DisturbanceParams& d = c.controller.lqr.disturbance;
   if (c.controller.disturbance_bandwidth_auto)
     d.bandwidth_radps = std::min(d.bandwidth_radps, 0.5 * c.simulation.control_rate_hz);

@@ -38,9 +38,22 @@ bool parse_controller(Section s, ControllerConfig& c, const sim::VehicleModel& v
     c.pid = PidParams::tuned(w, PidParams::kDefaultIntegratorAuthority_mps2);
   }
   bool latency_auto = true;
+  const char* weights[] = {"q_position", "q_velocity", "q_heading", "q_position_integral",
+                           "q_heading_integral"};
+  bool absent[5];
+  for (int i = 0; i < 5; ++i) absent[i] = !s.has(weights[i]);
   FieldReader r(s);
   visit_fields(r, c, latency_auto);
   s.finish();
+  if (c.weights_bandwidth_auto)
+    c.weights_bandwidth_radps = ControllerParams::kDefaultWeightsBandwidth_radps *
+                                v.attitude.bandwidth_radps /
+                                ControllerParams::kPaperAttitudeBandwidth_radps;
+  if (!(c.weights_bandwidth_radps >= 0.0 && c.weights_bandwidth_radps <= 50.0))
+    fail(s.key("weights_bandwidth_radps"), std::to_string(c.weights_bandwidth_radps),
+         "must be in [0, 50] rad/s (0: the q_* weights as listed), or auto");
+  if (c.weights_bandwidth_radps > 0.0)
+    c.lqr.scale_weights_to_bandwidth(c.weights_bandwidth_radps, absent);
   const std::string output = to_string(c.lqr.output);
   if (c.lqr.output != CommandMode::kAttitudeYawRate && !controller_kind(c.type).attitude_modes) {
     std::string flying;

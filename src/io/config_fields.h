@@ -176,6 +176,11 @@ void visit_fields(V& v, ControllerConfig& c, bool& latency_auto) {
           "rates mode: tilt error to body rate [1/s]");
   v.field("rates_yaw_gain_per_s", p.rates_yaw_gain_per_s,
           "rates mode: heading error to yaw rate [1/s]");
+  v.field("weights_bandwidth_radps",
+          AutoNumber{c.weights_bandwidth_radps, c.weights_bandwidth_auto, false},
+          "the LQR weights' closed-loop bandwidth [rad/s]: the q_* keys not given are the "
+          "defaults' (2 rad/s) scaled to it; 0: the defaults as listed; auto: 2/15 of "
+          "vehicle.attitude.bandwidth_radps (the defaults' ratio on the paper's hexacopter)");
   v.field("q_position", p.q_position, "LQR weight on the position error [1/m^2]");
   v.field("q_velocity", p.q_velocity, "LQR weight on the velocity error [s^2/m^2]");
   v.field("q_heading", p.q_heading, "LQR weight on the heading error [1/rad^2]");
@@ -199,8 +204,9 @@ void visit_fields(V& v, ControllerConfig& c, bool& latency_auto) {
           "latency the controller predicts over, in [0, 1] [s]; auto: the scenario's "
           "motion-capture latency (0 without motion capture)");
   v.field("tilt_lead_s", p.tilt_lead_s, "lead of the tilt feed-forward [s]");
-  v.field("thrust_lead_s", p.thrust_lead_s,
-          "lead of the vertical feed-forward (attitude modes: thrust and torque) [s]");
+  v.field("thrust_lead_s", AutoNumber{p.thrust_lead_s, c.thrust_lead_auto, false},
+          "lead of the vertical feed-forward (attitude modes: thrust and torque) [s]; auto: "
+          "vehicle.motor_tau_s plus half the control period");
   v.section("pid", "gains of pid, pid_ff and se3", [&](auto& s) { visit_fields(s, c.pid); });
   v.section("disturbance", "online external-acceleration estimation (the LQR controllers)",
             [&](auto& s) {

@@ -4,6 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "flatflight/core/tracking_controller.h"
 #include "flatflight/flight/flight_config.h"
 #include "flatflight/flight/flight_setup.h"
@@ -124,6 +127,60 @@ TEST(DisturbanceFlight, TheEstimateOfAHoverInWindPointsDownwind) {
       << d.transpose() << " against " << expected.transpose();
   EXPECT_GT(last.command.pitch_rad, 0.0);  // nose up: thrust tilts south
   EXPECT_LT(last.command.roll_rad, 0.0);   // left wing down: thrust tilts west
+}
+
+}  // namespace
+}  // namespace flatflight::sim
+
+namespace flatflight::sim {
+namespace {
+
+std::vector<double> pole_magnitudes(const ControllerParams& p) {
+  const LqrResult d = design_tracking_lqr(p);
+  std::vector<double> m;
+  for (Eigen::Index i = 0; i < d.closed_loop_eigenvalues.size(); ++i)
+    m.push_back(std::abs(d.closed_loop_eigenvalues(i)));
+  std::sort(m.begin(), m.end());
+  return m;
+}
+
+TEST(DerivedWeights, AutoIsTheDefaultsOnThePapersVehicleAndScalesEveryPoleElsewhere) {
+  const io::Config hexa = flight::parse_config("", {"controller.weights_bandwidth_radps=auto"});
+  const ControllerParams defaults;
+  EXPECT_EQ(hexa.controller.lqr.q_position, defaults.q_position);  // 15 rad/s: 2 rad/s, bit for bit
+  EXPECT_EQ(hexa.controller.lqr.q_position_integral, defaults.q_position_integral);
+  // The racer's 25 rad/s loop: 3.33 rad/s, every closed-loop pole 5/3 times the defaults'.
+  const io::Config racer = flight::parse_config(
+      "", {"vehicle.preset=racer_5in", "controller.weights_bandwidth_radps=auto"});
+  EXPECT_NEAR(racer.controller.weights_bandwidth_radps, 2.0 * 25.0 / 15.0, 1e-12);
+  const std::vector<double> a = pole_magnitudes(defaults),
+                            b = pole_magnitudes(racer.controller.lqr);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) EXPECT_NEAR(b[i] / a[i], 5.0 / 3.0, 1e-6) << i;
+  // A weight given explicitly is kept; the others scale.
+  const io::Config given = flight::parse_config(
+      "", {"vehicle.preset=racer_5in", "controller.weights_bandwidth_radps=auto",
+           "controller.q_position=[16, 16, 25]"});
+  EXPECT_EQ(given.controller.lqr.q_position, defaults.q_position);
+  EXPECT_NEAR(given.controller.lqr.q_velocity.x(), 2.0 * 25.0 / 9.0, 1e-12);
+  // The thrust lead derived the same way: the racer's 20 ms motors and half its 10 ms period.
+  const io::Config lead =
+      flight::parse_config("", {"vehicle.preset=racer_5in", "controller.thrust_lead_s=auto"});
+  EXPECT_NEAR(lead.controller.lqr.thrust_lead_s, 0.025, 1e-15);
+  // Its dump flies the same weights again (every key explicit: nothing scaled twice).
+  const io::Config again = flight::parse_config(io::dump_config(racer), {});
+  EXPECT_EQ(again.controller.lqr.q_position, racer.controller.lqr.q_position);
+}
+
+TEST(DerivedWeights, OnTheRacerTheyHalveTheErrorOfATellNothingFlight) {
+  // Scenario fast, told nothing, the aggressive eight: 0.424 m rms with the hexacopter's
+  // weights, 0.176 with the racer's derived ones (and in scenario ideal 0.0017 -> 0.0010).
+  const double hexa = fly(kRacer, kEight, {"scenario=fast"}).rms_error_m.norm3d;
+  const double own =
+      fly(kRacer, kEight, {"scenario=fast", "controller.weights_bandwidth_radps=auto"})
+          .rms_error_m.norm3d;
+  EXPECT_GE(hexa, 0.9 * 0.424);
+  EXPECT_LE(own, kRegression * 0.176);
 }
 
 }  // namespace

@@ -78,6 +78,18 @@ struct ControllerParams {
   /// Empty when valid, otherwise a message naming the field, its value and the rule.
   std::string validate() const;
   void check() const;
+
+  /// The defaults' bandwidth: the horizontal position poles' natural frequency q_p^(1/4) with
+  /// r = 1 (16^(1/4) = 2 rad/s), 2/15 of the paper hexacopter's 15 rad/s attitude loop.
+  static constexpr double kDefaultWeightsBandwidth_radps = 2.0;
+  static constexpr double kPaperAttitudeBandwidth_radps = 15.0;
+  /// The weights scaled to a closed-loop bandwidth w, lambda = w / 2 rad/s: time scaled by
+  /// 1 / lambda, with r fixed, the LQR gains scale as k_p lambda^2, k_v lambda, k_i lambda^3
+  /// and every closed-loop pole by lambda when q_position scales by lambda^4, q_velocity by
+  /// lambda^2, q_position_integral by lambda^6 (the heading, first order: q_heading lambda^2,
+  /// q_heading_integral lambda^4). Only the weights `which` marks (q_position, q_velocity,
+  /// q_heading, q_position_integral, q_heading_integral) change.
+  void scale_weights_to_bandwidth(double w_radps, const bool which[5]);
 };
 
 }  // namespace flatflight

@@ -69,6 +69,12 @@ struct ControllerConfig {
   /// 0.8 of its attitude-loop bandwidth (at most half the control rate, in rad/s) and its motor
   /// time constant.
   bool disturbance_bandwidth_auto = true;
+  /// The LQR weights' bandwidth (ControllerParams::scaled_to_bandwidth): 0 leaves the q_* keys
+  /// as listed; auto (weights_bandwidth_auto) derives it from the attitude loop.
+  double weights_bandwidth_radps = 0.0;
+  bool weights_bandwidth_auto = false;
+  /// lqr.thrust_lead_s given as auto: the motor time constant plus half the control period.
+  bool thrust_lead_auto = false;
   bool disturbance_lag_auto = true;
   /// Sets type and the switches that follow from it (feed-forward, inverse map).
   void select(ControllerType t);

@@ -41,6 +41,7 @@ controller:
   output: attitude_yaw_rate
   rates_tilt_gain_per_s: 15
   rates_yaw_gain_per_s: 3
+  weights_bandwidth_radps: 0
   q_position: [16, 16, 25]
   q_velocity: [2, 2, 2]
   q_heading: 9
