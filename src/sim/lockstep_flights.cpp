@@ -13,10 +13,10 @@ using Lanes = kernel::Lanes<LockstepFlights::kLanes>;
 // twice: for any x86-64 (SSE2: a four-lane operation is two instructions) and for AVX (one).
 // AVX alone adds no fused multiply-add, and this target compiles with -ffp-contract=off: both
 // give each lane the scalar step's numbers.
-template <int N>
+template <int N, bool kRotor>
 __attribute__((flatten)) void step_lanes(const kernel::PlantCoefficients<Lanes>& c, Lanes* x,
                                          const Lanes* cmd, const Lanes* wind) {
-  kernel::step<N>(c, x, cmd, wind);
+  kernel::step<N, kRotor>(c, x, cmd, wind);
 }
 #if defined(__x86_64__) && defined(__GNUC__)
 #define FLATFLIGHT_TARGET_AVX __attribute__((target("avx")))
@@ -25,10 +25,10 @@ bool cpu_has_avx() { return __builtin_cpu_supports("avx"); }
 #define FLATFLIGHT_TARGET_AVX
 bool cpu_has_avx() { return false; }  // the portable build only
 #endif
-template <int N>
+template <int N, bool kRotor>
 __attribute__((flatten)) FLATFLIGHT_TARGET_AVX void step_lanes_avx(
     const kernel::PlantCoefficients<Lanes>& c, Lanes* x, const Lanes* cmd, const Lanes* wind) {
-  step_lanes<N>(c, x, cmd, wind);  // inlined whole, compiled for AVX
+  step_lanes<N, kRotor>(c, x, cmd, wind);  // inlined whole, compiled for AVX
 }
 #undef FLATFLIGHT_TARGET_AVX
 
@@ -51,9 +51,11 @@ void LockstepFlights::run() {
     source[static_cast<std::size_t>(i)] = i % size();
     load_lane(i, flights_[static_cast<std::size_t>(source[static_cast<std::size_t>(i)])]);
   }
-  int rotors = 0;  // the most of any flight: every lane steps that many slots
+  int rotors = 0;           // the most of any flight: every lane steps that many slots
+  bool rotor_aero = false;  // any flight's: the others' zero coefficients add exact zeros
   for (const Flight& f : flights_) {
     rotors = std::max(rotors, f.session->plant_.rotor_count());
+    rotor_aero = rotor_aero || f.session->plant_.rotor_aero();
     f.session->plant_outside_ = true;
     f.controller->reset();
   }
@@ -86,10 +88,14 @@ void LockstepFlights::run() {
       for (int j = 0; j < 3; ++j) wind[j](i) = s.wind_now_(j);
     }
     kernel::with_slot_count(rotors, [&](auto slots) {
-      if (avx)
-        step_lanes_avx<slots()>(c_, x, cmd, wind);
+      if (avx && rotor_aero)
+        step_lanes_avx<slots(), true>(c_, x, cmd, wind);
+      else if (avx)
+        step_lanes_avx<slots(), false>(c_, x, cmd, wind);
+      else if (rotor_aero)
+        step_lanes<slots(), true>(c_, x, cmd, wind);
       else
-        step_lanes<slots()>(c_, x, cmd, wind);
+        step_lanes<slots(), false>(c_, x, cmd, wind);
     });
     // Every state stored before any is read: a flight's state read right after its lanes
     // were stored waits for the stores (a store-forwarding stall; measured 2% of a flight).

@@ -39,7 +39,8 @@ Plant::Plant(const RigidBodyParams& body, const AirframeParams& a, const DragPar
     for (int i = 0; i < 3; ++i) c_.rotor_drag[i] = drag.rotor_drag_b_Nspm(i);
     c_.half_rho_cda = 0.5 * drag.air_density_kgpm3 * drag.body_cda_m2;
   }
-  if (drag.enabled && aero == AeroModel::kRotor) {
+  rotor_aero_ = drag.enabled && aero == AeroModel::kRotor;
+  if (rotor_aero_) {
     c_.rotor_drag_w[0] = c_.rotor_drag_w[1] = rotor.rotor_drag_inplane;
     c_.rotor_drag_w[2] = rotor.rotor_drag_axial;
     c_.lift = rotor.translational_lift_Ns2pm2;
@@ -99,8 +100,12 @@ const kernel::PlantCoefficients<double>& Plant::coefficients(double h) const {
 
 void Plant::step(PlantVector& x, const RotorSlots& speed_cmd, const Vec3& wind, double h) const {
   const kernel::PlantCoefficients<double>& c = coefficients(h);
-  kernel::with_slot_count(
-      n_, [&](auto slots) { kernel::step<slots()>(c, x.data(), speed_cmd.data(), wind.data()); });
+  kernel::with_slot_count(n_, [&](auto slots) {
+    if (rotor_aero_)
+      kernel::step<slots(), true>(c, x.data(), speed_cmd.data(), wind.data());
+    else
+      kernel::step<slots(), false>(c, x.data(), speed_cmd.data(), wind.data());
+  });
 }
 
 }  // namespace flatflight::sim

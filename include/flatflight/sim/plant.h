@@ -44,6 +44,8 @@ class Plant {
   /// Pads a per-rotor vector into the fixed slots.
   RotorSlots slots(const RotorVector& per_rotor) const;
   int rotor_count() const { return n_; }
+  /// Whether it flies the rotor aerodynamics (the step computes its terms only then).
+  bool rotor_aero() const { return rotor_aero_; }
 
  private:
   friend class LockstepFlights;
@@ -52,6 +54,7 @@ class Plant {
 
   int n_;
   double tau_;
+  bool rotor_aero_ = false;
   /// Zero where not set: the empty rotor slots and, with drag off, the drag terms.
   mutable kernel::PlantCoefficients<double> c_{};
 };

@@ -167,7 +167,10 @@ void wrench(const PlantCoefficients<T>& c, const T* w, T* u) {
 
 /// The rigid body's derivative xd (13) at x (13) under the wrench u (thrust, l, m, n, and the
 /// sum of the rotor speeds) in the wind (NED, 3).
-template <class T>
+/// kRotor = false leaves the rotor model's terms out (its coefficients are zero then, and the
+/// numbers are the same bit for bit: the terms add exact zeros); a flight with the linear model
+/// skips their work.
+template <bool kRotor = true, class T>
 void body_derivative(const PlantCoefficients<T>& c, const T* x, const T* u, const T* wind, T* xd) {
   const T &qw = x[6], &qx = x[7], &qy = x[8], &qz = x[9];
   // R_ib of the stage quaternion (unit to O(h^5); renormalised after each step).
@@ -186,10 +189,17 @@ void body_derivative(const PlantCoefficients<T>& c, const T* x, const T* u, cons
   const T vby = R01 * ux + R11 * uy + R21 * uz;
   const T vbz = R02 * ux + R12 * uy + R22 * uz;
   const T speed = sqrt_of(T(ux * ux + uy * uy + uz * uz));
-  const T bx = -(c.rotor_drag[0] + c.rotor_drag_w[0] * u[4] + c.parasitic[0] * speed) * vbx;
-  const T by = -(c.rotor_drag[1] + c.rotor_drag_w[1] * u[4] + c.parasitic[1] * speed) * vby;
-  const T bz = -(c.rotor_drag[2] + c.rotor_drag_w[2] * u[4] + c.parasitic[2] * speed) * vbz -
-               c.lift * (vbx * vbx + vby * vby);
+  T bx, by, bz;
+  if constexpr (kRotor) {
+    bx = -(c.rotor_drag[0] + c.rotor_drag_w[0] * u[4] + c.parasitic[0] * speed) * vbx;
+    by = -(c.rotor_drag[1] + c.rotor_drag_w[1] * u[4] + c.parasitic[1] * speed) * vby;
+    bz = -(c.rotor_drag[2] + c.rotor_drag_w[2] * u[4] + c.parasitic[2] * speed) * vbz -
+         c.lift * (vbx * vbx + vby * vby);
+  } else {
+    bx = -c.rotor_drag[0] * vbx;
+    by = -c.rotor_drag[1] * vby;
+    bz = -c.rotor_drag[2] * vbz;
+  }
   const T k = -c.half_rho_cda * speed;
   const T fx = (R00 * bx + R01 * by + R02 * bz) + k * ux;
   const T fy = (R10 * bx + R11 * by + R12 * bz) + k * uy;
@@ -220,7 +230,7 @@ void body_derivative(const PlantCoefficients<T>& c, const T* x, const T* u, cons
 /// stay zero): a slot past the rotor count adds W = 0 times a zero speed to the wrench, so any
 /// such N gives the same numbers (a zero sum could at most change its sign), and fewer slots
 /// less work (slot_count picks N).
-template <int N, class T>
+template <int N, bool kRotor = true, class T>
 void step(const PlantCoefficients<T>& c, T* x, const T* speed_cmd, const T* wind) {
   T w_full[N], w_half[N];
   for (int s = 0; s < N; ++s) {
@@ -237,13 +247,13 @@ void step(const PlantCoefficients<T>& c, T* x, const T* speed_cmd, const T* wind
   wrench<N>(c, w_half, uh);
   wrench<N>(c, w_full, u1);
   T k1[13], k2[13], k3[13], k4[13], xs[13];
-  body_derivative(c, x, u0, wind, k1);
+  body_derivative<kRotor>(c, x, u0, wind, k1);
   for (int i = 0; i < 13; ++i) xs[i] = x[i] + c.half_h * k1[i];
-  body_derivative(c, xs, uh, wind, k2);
+  body_derivative<kRotor>(c, xs, uh, wind, k2);
   for (int i = 0; i < 13; ++i) xs[i] = x[i] + c.half_h * k2[i];
-  body_derivative(c, xs, uh, wind, k3);
+  body_derivative<kRotor>(c, xs, uh, wind, k3);
   for (int i = 0; i < 13; ++i) xs[i] = x[i] + c.h * k3[i];
-  body_derivative(c, xs, u1, wind, k4);
+  body_derivative<kRotor>(c, xs, u1, wind, k4);
   for (int i = 0; i < 13; ++i) x[i] += c.sixth_h * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
   const T scale = inverse_norm(T(x[6] * x[6] + x[7] * x[7] + x[8] * x[8] + x[9] * x[9]));
   for (int i = 6; i < 10; ++i) x[i] *= scale;
