@@ -316,6 +316,9 @@ MUTATIONS = [
   ("derived thrust lead: the whole command period added", [
     ("src/io/config.cpp", "c.vehicle.airframe.motor_tau_s + 0.5 / c.simulation.control_rate_hz;",
      "c.vehicle.airframe.motor_tau_s + 1.0 / c.simulation.control_rate_hz;")]),
+  ("lockstep: the rotor aerodynamics never stepped for the lanes", [
+    ("src/sim/lockstep_flights.cpp", "rotor_aero = rotor_aero || f.session->plant_.rotor_aero();",
+     "rotor_aero = false;")]),
 ]
 TESTS = ["core_tests", "core_allocation_tests", "planning_tests", "sim_tests", "io_tests",
          "flight_tests", "bridge_tests", "offboard_tests", "campaign_tests",

@@ -87,6 +87,23 @@ TEST(LockstepFlights, EachFlightGetsWhatItGetsFlownAlone) {
   }
 }
 
+TEST(LockstepFlights, TheRotorAerodynamicsBesideTheLinearGetsWhatEachGetsAlone) {
+  // Lanes flying the rotor model (scenario unknown) beside lanes flying the linear one
+  // (scenario paper) or none: the step computes the rotor terms for all of them then, and the
+  // linear lanes' zero coefficients add exact zeros.
+  std::vector<Flight> flights;
+  flights.emplace_back(std::vector<std::string>{"vehicle.preset=racer_5in", "scenario=unknown",
+                                                "controller.disturbance.enabled=true",
+                                                "simulation.duration_s=8"});
+  flights.emplace_back(std::vector<std::string>{"simulation.seed=2", "simulation.duration_s=8"});
+  flights.emplace_back(std::vector<std::string>{"scenario=ideal", "simulation.duration_s=8"});
+  const std::vector<FlightResult> r = fly_in_lockstep(flights);
+  for (std::size_t i = 0; i < flights.size(); ++i) {
+    SCOPED_TRACE("flight " + std::to_string(i));
+    expect_same_flight(r[i], flights[i].alone());
+  }
+}
+
 TEST(LockstepFlights, AFlightThatDivergesLeavesItsNeighbourUntouched) {
   // small_angle cannot follow the rotating heading and diverges early; the flights beside it
   // fly on to their end with the very numbers they get alone (three flights: one lane spare).
