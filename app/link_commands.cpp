@@ -185,7 +185,7 @@ int run_sitl(const CommonOptions& o, const SitlOptions& opt) {
       throw ConfigError("--partner = '" + opt.partner.substr(0, 80) +
                         "' is not allowed: use udpout://HOST:PORT (IPv4) or none");
   }
-  auto link = bridge::open_link(opt.listen);
+  auto link = bridge::open_link(opt.listen, "--listen");
   std::string where = opt.listen;
   if (auto* udp = dynamic_cast<bridge::UdpLink*>(link.get())) {
     if (partner) udp->set_default_peer(partner->host, partner->port);

@@ -141,12 +141,16 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   campaign->add_option("--out", campaign_opt.out_dir, "output directory")->capture_default_str();
   campaign->add_option("--threads", campaign_opt.threads, "threads (0: every core)")
+      ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  campaign->add_option("--replay", campaign_opt.replay,
-                       "fly flight I alone: its config.yaml, log.csv and summary.json");
+  campaign
+      ->add_option("--replay", campaign_opt.replay,
+                   "fly flight I alone: its config.yaml, log.csv and summary.json")
+      ->check(CLI::NonNegativeNumber);
   campaign->add_option("--controller", campaign_opt.controller,
                        "the replayed flight's controller (default: the campaign's first)");
-  campaign->add_option("--flights", campaign_opt.flights, "override the campaign's flights");
+  campaign->add_option("--flights", campaign_opt.flights, "override the campaign's flights")
+      ->check(CLI::NonNegativeNumber);
   campaign->add_flag("--plot", campaign_opt.plot,
                      "also write the figures: error CDF, error against each value, failure map");
   campaign->add_option("--map", campaign_opt.map_keys,

@@ -319,6 +319,16 @@ MUTATIONS = [
   ("lockstep: the rotor aerodynamics never stepped for the lanes", [
     ("src/sim/lockstep_flights.cpp", "rotor_aero = rotor_aero || f.session->plant_.rotor_aero();",
      "rotor_aero = false;")]),
+  ("sitl: a fractional COMMAND_LONG parameter taken as a whole number", [
+    ("src/sitl/simulated_autopilot.cpp", "if (!(x >= 0.0 && x <= hi) || x != std::floor(x)) return std::nullopt;",
+     "if (!(x >= 0.0 && x <= hi)) return std::nullopt;")]),
+  ("flight session: a non-finite controller output flown", [
+    ("src/sim/simulator.cpp", "c.omega_b_radps.allFinite() && c.torque_b_Nm.allFinite() && out.x_ref.allFinite())) {",
+     "c.omega_b_radps.allFinite() && c.torque_b_Nm.allFinite() && true)) {")]),
+  ("samples file: the relative path recorded as given", [
+    ("src/io/config_trajectory.cpp",
+     "t.samples_file = std::filesystem::absolute(t.samples_file).lexically_normal().string();",
+     "(void)0;")]),
 ]
 TESTS = ["core_tests", "core_allocation_tests", "planning_tests", "sim_tests", "io_tests",
          "flight_tests", "bridge_tests", "offboard_tests", "campaign_tests",

@@ -57,7 +57,17 @@ def campaign(spec_path, client=None, out_dir=None, chunk_jobs=None, threads=0):
 def connect(address, timeout_s=10.0):
     """A Dask client of the scheduler at address, or ConnectionError naming it."""
     from distributed import Client
+    from distributed.comm.addressing import parse_address, parse_host_port
 
+    # Parsed before any Client exists: a Client that fails on its address can hang the next
+    # one of the process in its destructor (seen with Debian's distributed 2022.12).
+    try:
+        scheme, location = parse_address(address)
+        if scheme in ("tcp", "tls"):
+            parse_host_port(location)
+    except (ValueError, TypeError) as e:
+        raise ConnectionError(f"--dask '{address}' is not allowed: not a scheduler address "
+                              f"such as tcp://127.0.0.1:8786 ({e})") from None
     try:
         return Client(address, timeout=timeout_s)
     except (OSError, TimeoutError) as e:

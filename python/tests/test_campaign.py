@@ -89,6 +89,16 @@ def test_an_address_without_a_scheduler_is_a_clear_error_in_bounded_time():
     assert time.time() - start < 10
 
 
+def test_text_that_is_no_address_is_refused_by_name_without_a_traceback(tmp_path, capsys):
+    with pytest.raises(ConnectionError, match=r"--dask 'not an address' is not allowed"):
+        fc.connect("not an address", timeout_s=2)
+    spec = tmp_path / "spec.yaml"
+    spec.write_text("flights: 1\n")
+    assert fc.main([str(spec), "--dask", "not an address", "--out", str(tmp_path / "o")]) == 1
+    err = capsys.readouterr().err
+    assert "is not allowed: not a scheduler address" in err and "Traceback" not in err
+
+
 def test_the_command_line_flies_on_a_scheduler_and_workers_started_as_programs(tmp_path):
     # `flatflight campaign SPEC --dask ADDRESS` against Debian's dask-scheduler and dask-worker.
     import socket

@@ -18,10 +18,10 @@ bool wait_readable(int fd, double timeout_s) {
   return ::poll(&p, 1, ms) > 0 && (p.revents & POLLIN) != 0;
 }
 
-std::unique_ptr<Link> open_link(const std::string& url) {
-  if (url.rfind("serial://", 0) == 0) return std::make_unique<SerialLink>(url);
-  if (url.rfind("udp", 0) == 0) return std::make_unique<UdpLink>(url);
-  throw ConfigError("--connect = '" + url.substr(0, 80) +
+std::unique_ptr<Link> open_link(const std::string& url, const std::string& flag) {
+  if (url.rfind("serial://", 0) == 0) return std::make_unique<SerialLink>(url, flag);
+  if (url.rfind("udp", 0) == 0) return std::make_unique<UdpLink>(url, flag);
+  throw ConfigError(flag + " = '" + url.substr(0, 80) +
                     "' is not allowed: use udpin://HOST:PORT, udpout://HOST:PORT, "
                     "udp://HOST:PORT or serial:///PATH[:BAUD]");
 }

@@ -48,10 +48,10 @@ std::optional<SerialAddress> parse_serial_address(const std::string& url) {
   return a;
 }
 
-SerialLink::SerialLink(const std::string& url) {
+SerialLink::SerialLink(const std::string& url, const std::string& flag) {
   const auto a = parse_serial_address(url);
   if (!a)
-    throw ConfigError("--connect = '" + url.substr(0, 80) +
+    throw ConfigError(flag + " = '" + url.substr(0, 80) +
                       "' is not allowed: use serial:///PATH[:BAUD] with BAUD one of 9600 ... "
                       "3000000 (serial_link.h)");
   fd_ = ::open(a->path.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);

@@ -57,10 +57,10 @@ std::optional<UdpAddress> parse_udp_address(const std::string& url) {
   return a;
 }
 
-UdpLink::UdpLink(const std::string& url) {
+UdpLink::UdpLink(const std::string& url, const std::string& flag) {
   const auto a = parse_udp_address(url);
   if (!a)
-    throw ConfigError("--connect = '" + url.substr(0, 80) +
+    throw ConfigError(flag + " = '" + url.substr(0, 80) +
                       "' is not allowed: use udpin://HOST:PORT, udpout://HOST:PORT or "
                       "udp://HOST:PORT (IPv4, port 1-65535)");
   fd_ = ::socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);

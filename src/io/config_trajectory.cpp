@@ -2,6 +2,7 @@
 // and the planner limits' keys come from their field lists (config_fields.h).
 
 #include <cmath>
+#include <filesystem>
 #include <sstream>
 
 #include "config_sections.h"
@@ -156,6 +157,9 @@ void parse_trajectory(Section s, TrajectoryConfig& t, const ConfigDefaults& d) {
     s.text("samples_file", t.samples_file);
     w = samples_path(read_samples_csv(t.samples_file), t.samples_file);
     h = w.heading;
+    // Kept absolute, so that the run's config.yaml replays from any folder (the messages above
+    // named the path as given).
+    t.samples_file = std::filesystem::absolute(t.samples_file).lexically_normal().string();
   } else if (s.has("samples_file")) {
     fail(s.key("samples_file"), scalar_text(s.raw("samples_file")),
          "only used with trajectory.type=samples");

@@ -74,7 +74,7 @@ std::string SimulationParams::validate() const {
                        "must be in [1, 1e5] Hz"),
            check_range("control_rate_hz", control_rate_hz, 1e-3, physics_rate_hz,
                        "must be in [0.001 Hz, physics_rate_hz]"),
-           check_range("duration_s", duration_s, 1e-6, kMaxDuration_s, "must be in (0, 1e5] s"),
+           check_range("duration_s", duration_s, 1e-6, kMaxDuration_s, "must be in [1e-6, 1e5] s"),
            check_positive("divergence_limit_m", divergence_limit_m)});
       !m.empty())
     return m;
@@ -252,6 +252,21 @@ void FlightSession::step(const ControlOutput& out, bool new_command) {
   row.error << row.x.head<3>() - out.x_ref.head<3>(), wrap_angle(row.x(6) - out.x_ref(6));
   row.flags = out.flags;
   row.mixer_saturated = mixer_saturated_;
+  const Command& c = out.command;
+  if (!(std::isfinite(c.thrust_N) && std::isfinite(c.roll_rad) && std::isfinite(c.pitch_rad) &&
+        std::isfinite(c.yaw_rate_radps) && c.q_ib.coeffs().allFinite() &&
+        c.omega_b_radps.allFinite() && c.torque_b_Nm.allFinite() && out.x_ref.allFinite())) {
+    // A controller of one's own (Python, another process) that sends NaN: the flight stops
+    // there as diverged, and nothing of the step enters the statistics or the vehicle.
+    if (logging_) result_.log.push_back(row);
+    std::ostringstream msg;
+    msg << "flight stopped at t = " << t << " s: the controller's output is not finite (its "
+        << (out.x_ref.allFinite() ? "command" : "reference x_ref") << " has NaN or Inf)";
+    result_.diverged = true;
+    result_.message = msg.str();
+    done_ = true;
+    return;
+  }
   stats_.add(row);
   last_t_s_ = t;
   if (logging_) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <sstream>
 
 #include "flatflight/core/errors.h"
@@ -161,15 +162,28 @@ void SimulatedAutopilot::on_frame(const bridge::MavlinkFrame& f,
   }
 }
 
+namespace {
+// A COMMAND_LONG parameter that stands for a whole number in [0, hi]: the number, or nothing for
+// NaN, infinity, a fraction or a value out of range (converting those to an integer type is
+// undefined behaviour; PX4 rounds its own way, and a test double must not guess).
+std::optional<std::uint32_t> whole(float p, double hi) {
+  const double x = p;
+  if (!(x >= 0.0 && x <= hi) || x != std::floor(x)) return std::nullopt;
+  return static_cast<std::uint32_t>(x);
+}
+}  // namespace
+
 std::uint8_t SimulatedAutopilot::on_command(const bridge::CommandLong& c) {
   using namespace bridge;
   switch (c.command) {
     case kCmdDoSetMode: {
+      const auto base = whole(c.param[0], 255), main = whole(c.param[1], 255),
+                 sub = whole(c.param[2], 255);
+      if (!base || !main || !sub) return kResultDenied;
       Heartbeat probe;
-      probe.custom_mode = (static_cast<std::uint32_t>(c.param[1]) << 16) |
-                          (static_cast<std::uint32_t>(c.param[2]) << 24);
+      probe.custom_mode = (*main << 16) | (*sub << 24);
       const FlightMode m = flight_mode(Autopilot::kPx4, probe);
-      if (m == FlightMode::kOther || !(static_cast<int>(c.param[0]) & kModeFlagCustomModeEnabled))
+      if (m == FlightMode::kOther || !(*base & kModeFlagCustomModeEnabled))
         return kResultUnsupported;
       if (m == FlightMode::kOffboard && !streaming()) {
         event("offboard refused: no setpoint stream (" +
@@ -193,7 +207,8 @@ std::uint8_t SimulatedAutopilot::on_command(const bridge::CommandLong& c) {
         set_mode(mode_, "armed");  // the hold target becomes where it is now
         event("armed");
       } else if (!arm && armed_) {
-        if (!session_->on_ground() && static_cast<int>(c.param[1]) != kPx4ForceDisarm) {
+        if (!session_->on_ground() &&
+            whole(c.param[1], 1e6) != std::optional<std::uint32_t>(kPx4ForceDisarm)) {
           event("disarm refused: in the air");
           return kResultDenied;
         }
@@ -204,10 +219,11 @@ std::uint8_t SimulatedAutopilot::on_command(const bridge::CommandLong& c) {
     }
     case kCmdSetMessageInterval: {
       // param2: the interval [us]; -1 stops the stream, 0 restores its default (MAVLink).
-      const auto id = static_cast<std::uint32_t>(c.param[0]);
+      const auto id = whole(c.param[0], 16777215);  // a 24-bit message id
+      if (!id) return kResultDenied;
       const double us = c.param[1];
       auto it = std::find_if(streams_.begin(), streams_.end(),
-                             [&](const Stream& s) { return s.id == id; });
+                             [&](const Stream& s) { return s.id == *id; });
       if (it == streams_.end() || !std::isfinite(us) || (us < 0.0 && us != -1.0))
         return kResultUnsupported;
       it->interval_s = us < 0.0    ? 0.0

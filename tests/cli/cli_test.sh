@@ -78,6 +78,11 @@ expect_error "negative PID gains" "controller.pid." config --set 'controller.pid
 
 # Bad input: clear message, non-zero exit, no output file.
 expect_error "zero mass" "vehicle.mass_kg = 0" reference --set vehicle.mass_kg=0 --out "$TMP/m.csv"
+expect_error "a flight shorter than its bound names the real bound" "must be in [1e-6, 1e5] s" \
+  fly --set simulation.duration_s=1e-9 --out "$TMP/short"
+printf 'flights: 2\n' >"$TMP/two.yaml"
+expect_error "--replay -1 is refused as negative, not wrapped" "--replay: Value -1" \
+  campaign "$TMP/two.yaml" --replay -1 --out "$TMP/neg-replay"
 expect_error "negative mass" "must be > 0" fly --set vehicle.mass_kg=-1 --out "$TMP/neg"
 expect_error "NaN" "must be a finite number" reference --set trajectory.alpha_m=.nan
 expect_error "text for a number" "trajectory.lap_s = 'abc'" reference --set trajectory.lap_s=abc
@@ -244,6 +249,10 @@ expect_error "sitl: bad failsafe" "--failsafe = 'rtl' is not allowed: use hold o
 expect_error "sitl: bad duration" "--duration = 5000 is not allowed" sitl --duration 5000
 expect_error "sitl: bad speed" "--speed = 0 is not allowed" sitl --speed 0
 expect_error "sitl: an address it cannot bind" "cannot bind" sitl --listen udp://1.2.3.4:14540
+expect_error "sitl: a bad --listen is named as --listen, as given" "--listen = 'udpin://nowhere:99999' is not allowed" \
+  sitl --listen udpin://nowhere:99999
+expect_error "sitl: a listen URL of no known scheme is named as --listen" "--listen = 'tcp://1.2.3.4:5' is not allowed" \
+  sitl --listen tcp://1.2.3.4:5
 expect_error "sitl: a partner that is not a destination" "--partner = 'udpin://0.0.0.0:5' is not allowed: use udpout://HOST:PORT" \
   sitl --partner udpin://0.0.0.0:5
 expect_error "sitl: --spawn with four values" "--spawn = '1,2,3,4' is not allowed" sitl --spawn 1,2,3,4

@@ -68,13 +68,16 @@ TEST(AerodynamicsFit, RecoversDragThrustScaleAndLagWithinTenPercent) {
   const AerodynamicsFit fit = fit_aerodynamics(f.log, options(f.config));
   const double m_true = 0.8;  // believed 0.8 / 1.1
   // D / m_true per body axis [1/s], k = rho C_d A / (2 m_true), s = m_believed / m_true. The
-  // issue asks 10%; measured: d within 0.8%, s 0.01%, k 2.5%, tau exact on its 2 ms grid.
+  // issue asks 10%; measured: d_x, d_y within 0.8%, s 0.01%, k 2.5%, tau exact on its 2 ms
+  // grid. d_z, the least excited (little speed along the thrust axis), came out within 0.2% in
+  // the Release build and 8% in the sanitizer build, whose flight differs in the last bits: it
+  // is held to the issue's 10%.
   const auto within = [](double fitted, double truth, double fraction) {
     EXPECT_NEAR(fitted, truth, fraction * std::abs(truth)) << fitted << " against " << truth;
   };
   within(fit.rotor_drag_b_per_s.x(), 0.15 / m_true, 0.03);
   within(fit.rotor_drag_b_per_s.y(), 0.12 / m_true, 0.03);
-  within(fit.rotor_drag_b_per_s.z(), 0.05 / m_true, 0.03);
+  within(fit.rotor_drag_b_per_s.z(), 0.05 / m_true, 0.10);
   within(fit.quadratic_per_m, 1.225 * 0.01 / (2.0 * m_true), 0.06);
   within(fit.thrust_scale, 1.0 / 1.1, 0.01);
   EXPECT_NEAR(fit.thrust_lag_s, 0.02, 0.0021);

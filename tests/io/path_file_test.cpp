@@ -104,6 +104,16 @@ TEST(PathFile, SamplesOfAnotherPlannerAreInterpolatedThroughEverySample) {
   const std::string dumped = dump_config(c);
   EXPECT_NE(dumped.find("samples_file: " + f), std::string::npos);
   EXPECT_EQ(flight::parse_config(dumped, {}).trajectory.waypoints.waypoints_ned_m.size(), 301u);
+  // Given relative to the working folder, it is recorded absolute: the run's config.yaml
+  // replays from any folder.
+  const std::string relative = std::filesystem::relative(f).string();
+  ASSERT_NE(relative.front(), '/');
+  const std::string dumped_rel = dump_config(
+      flight::parse_config("", {"trajectory.type=samples", "trajectory.samples_file=" + relative}));
+  EXPECT_NE(
+      dumped_rel.find("samples_file: " + std::filesystem::path(f).lexically_normal().string()),
+      std::string::npos)
+      << dumped_rel.substr(dumped_rel.find("samples_file"), 80);
   EXPECT_TRUE(ThrowsWithMessage<ConfigError>(
       [&] {
         flight::parse_config("", {"trajectory.type=samples", "trajectory.samples_file=" + f,

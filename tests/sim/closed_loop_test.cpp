@@ -401,7 +401,7 @@ TEST(ClosedLoop, InfeasibleTrajectoryIsRefusedUnlessForced) {
 }
 
 // A controller that breaks its contract (it emits NaN): the simulator must stop with a
-// message that says so, not "position error -nan m".
+// message that says so, not "position error -nan m", before the NaN reaches the vehicle.
 class NanController final : public PositionController {
  public:
   ControlOutput step(double, const ControlState&) override {
@@ -418,8 +418,39 @@ TEST(ClosedLoop, ANonFiniteStateStopsTheFlightWithAClearMessage) {
   NanController nan;
   const FlightResult r = Simulator(c.vehicle, c.scenario, c.simulation).run(nan, *traj);
   ASSERT_TRUE(r.diverged);
-  EXPECT_NE(r.message.find("no longer finite (NaN or Inf)"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("the controller's output is not finite (its command has NaN or Inf)"),
+            std::string::npos)
+      << r.message;
   EXPECT_EQ(r.message.find("nan m"), std::string::npos) << r.message;
+  ASSERT_FALSE(r.log.empty());
+  EXPECT_TRUE(r.log.back().x.allFinite());  // the vehicle never flew it
+}
+
+TEST(ClosedLoop, ANonFiniteCommandOrReferenceFromAControllerStopsTheFlightAsDiverged) {
+  // A controller of one's own that sends a NaN attitude (or a NaN reference for the errors):
+  // not flown, not counted as a perfect flight, but stopped with the reason.
+  const io::Config c = flight::parse_config("", {"scenario=ideal"});
+  const Simulator simulator(c.vehicle, c.scenario, c.simulation);
+  const auto trajectory = io::make_trajectory(c.trajectory);
+  for (int which = 0; which < 2; ++which) {
+    FlightSession s(simulator, *trajectory);
+    ControlOutput out;
+    out.command.thrust_N = c.vehicle.body.mass_kg * c.vehicle.body.gravity_mps2;
+    out.x_ref = reference_state(trajectory->sample(0.0));
+    for (int i = 0; i < 10; ++i) s.step(out);
+    if (which == 0)
+      out.command.q_ib.coeffs()(0) = std::numeric_limits<double>::quiet_NaN();
+    else
+      out.x_ref(1) = std::numeric_limits<double>::quiet_NaN();
+    s.step(out);
+    EXPECT_TRUE(s.done());
+    const FlightResult r = s.finish();
+    EXPECT_TRUE(r.diverged);
+    EXPECT_NE(r.message.find(which == 0 ? "its command has NaN" : "its reference x_ref has NaN"),
+              std::string::npos)
+        << r.message;
+    EXPECT_TRUE(std::isfinite(r.summary.rms_error_m.norm3d));
+  }
 }
 
 TEST(ClosedLoop, DivergingFlightStopsWithAMessageAndKeepsItsLog) {

@@ -66,6 +66,30 @@ TEST(SimulatedAutopilot, OffboardIsRefusedUntilSetpointsHaveStreamed) {
   EXPECT_EQ(v.command(odd), kResultUnsupported);
 }
 
+TEST(SimulatedAutopilot, CommandParametersThatAreNotWholeNumbersInRangeAreDenied) {
+  // NaN, infinity, fractions, negatives and values past the field's range in the parameters
+  // that stand for integers (mode numbers, the force-disarm magic, a message id): denied, with
+  // nothing changed (converting them to an integer would be undefined behaviour).
+  Vehicle v;
+  v.fly(0.1);
+  const float bad[] = {std::nanf(""), INFINITY, -INFINITY, -1.0f, 2.5f, 1e30f, 256.0f};
+  for (float b : bad) {
+    for (int k = 0; k < 3; ++k) {
+      CommandLong m = set_mode(Autopilot::kPx4, FlightMode::kLand);
+      m.param[k] = b;
+      EXPECT_EQ(v.command(m), kResultDenied) << "param " << k + 1 << " = " << b;
+      EXPECT_EQ(v.ap.mode(), FlightMode::kHold);
+    }
+    if (b == 256.0f) continue;  // a message id that may exist
+    CommandLong interval = set_message_interval(LocalPositionNed::kId, 1.0);
+    interval.param[0] = b;
+    EXPECT_EQ(v.command(interval), kResultDenied) << b;
+  }
+  // The same commands with whole numbers still work.
+  EXPECT_EQ(v.command(set_mode(Autopilot::kPx4, FlightMode::kLand)), kResultAccepted);
+  EXPECT_EQ(v.command(set_message_interval(LocalPositionNed::kId, 1.0)), kResultAccepted);
+}
+
 TEST(SimulatedAutopilot, ThrottleLiftsOnlyAnArmedVehicleAndASetpointTimeoutFailsSafe) {
   Vehicle v;
   v.fly(0.6, 0.0);

@@ -26,6 +26,7 @@ class Link {
 
 /// Opens the link an address names. Throws ConfigError naming the address and the forms
 /// allowed for a malformed one, flatflight::Error when it cannot be opened (and why).
-std::unique_ptr<Link> open_link(const std::string& url);
+/// `flag` names the URL's option in the messages (--connect, --listen).
+std::unique_ptr<Link> open_link(const std::string& url, const std::string& flag = "--connect");
 
 }  // namespace flatflight::bridge

@@ -23,7 +23,8 @@ class SerialLink final : public Link {
  public:
   /// Throws ConfigError for a malformed address, flatflight::Error when the port cannot be
   /// opened or configured (the message says why).
-  explicit SerialLink(const std::string& url);
+  /// `flag` names the URL's option in a refusal (--connect, --listen).
+  explicit SerialLink(const std::string& url, const std::string& flag = "--connect");
   ~SerialLink() override;
   SerialLink(const SerialLink&) = delete;
   SerialLink& operator=(const SerialLink&) = delete;

@@ -33,7 +33,8 @@ class UdpLink final : public Link {
  public:
   /// Throws ConfigError naming the address for a malformed one, flatflight::Error when the
   /// socket cannot be opened or bound (the message says why).
-  explicit UdpLink(const std::string& url);
+  /// `flag` names the URL's option in a refusal (--connect, --listen).
+  explicit UdpLink(const std::string& url, const std::string& flag = "--connect");
   ~UdpLink() override;
   UdpLink(const UdpLink&) = delete;
   UdpLink& operator=(const UdpLink&) = delete;
