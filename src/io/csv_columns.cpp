@@ -1,30 +1,12 @@
 #include "flatflight/io/csv_columns.h"
 
-#include <charconv>
 #include <sstream>
 
+#include "csv_line.h"
 #include "flatflight/core/errors.h"
 #include "flatflight/io/input_file.h"
 
 namespace flatflight::io {
-namespace {
-
-std::vector<std::string> fields(const std::string& line) {
-  std::vector<std::string> out;
-  std::size_t start = 0;
-  while (start <= line.size()) {
-    std::size_t end = line.find(',', start);
-    if (end == std::string::npos) end = line.size();
-    std::size_t a = start, b = end;
-    while (a < b && (line[a] == ' ' || line[a] == '\t')) ++a;
-    while (b > a && (line[b - 1] == ' ' || line[b - 1] == '\t' || line[b - 1] == '\r')) --b;
-    out.push_back(line.substr(a, b - a));
-    start = end + 1;
-  }
-  return out;
-}
-
-}  // namespace
 
 std::map<std::string, std::vector<double>> read_csv_columns(
     const std::string& path, const std::vector<std::string>& wanted,
@@ -37,7 +19,7 @@ std::map<std::string, std::vector<double>> read_csv_columns(
     ++n;
     const auto nonblank = line.find_first_not_of(" \t\r");
     if (nonblank == std::string::npos || line[nonblank] == '#') continue;
-    header = fields(line);
+    for (std::string_view f : csv_fields(line)) header.emplace_back(f);
   }
   if (header.empty()) throw ConfigError(path + ": no header line (the column names)");
   std::map<std::string, std::size_t> index;
@@ -62,18 +44,16 @@ std::map<std::string, std::vector<double>> read_csv_columns(
     if (++rows > kMaxCsvRows)
       throw ConfigError(path + ":" + std::to_string(n) + ": more than " +
                         std::to_string(kMaxCsvRows) + " rows is not allowed");
-    const std::vector<std::string> f = fields(line);
+    const std::vector<std::string_view> f = csv_fields(line);
     if (f.size() != header.size())
       throw ConfigError(path + ":" + std::to_string(n) + ": " + std::to_string(f.size()) +
                         " columns, the header has " + std::to_string(header.size()));
     for (const auto& [name, col] : take) {
-      const std::string& s = f[col];
-      double v = 0.0;
-      const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
-      if (s.empty() || r.ec != std::errc() || r.ptr != s.data() + s.size())
-        throw ConfigError(path + ":" + std::to_string(n) + ": " + name + " = '" + s.substr(0, 40) +
-                          "' is not a number");
-      out[name].push_back(v);
+      const std::optional<double> v = csv_number(f[col]);
+      if (!v)
+        throw ConfigError(path + ":" + std::to_string(n) + ": " + name + " = '" +
+                          std::string(f[col].substr(0, 40)) + "' is not a number");
+      out[name].push_back(*v);
     }
   }
   return out;

@@ -1,10 +1,10 @@
 #include "flatflight/io/path_file.h"
 
-#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <sstream>
 
+#include "csv_line.h"
 #include "flatflight/core/errors.h"
 #include "flatflight/io/input_file.h"
 
@@ -22,18 +22,10 @@ std::string read_all(const std::string& path) {
 // Comma-separated numbers of one line; nullopt when a field is not a number.
 std::optional<std::vector<double>> numbers(const std::string& line) {
   std::vector<double> out;
-  std::size_t start = 0;
-  while (start <= line.size()) {
-    std::size_t end = line.find(',', start);
-    if (end == std::string::npos) end = line.size();
-    std::size_t a = start, b = end;
-    while (a < b && (line[a] == ' ' || line[a] == '\t')) ++a;
-    while (b > a && (line[b - 1] == ' ' || line[b - 1] == '\t' || line[b - 1] == '\r')) --b;
-    double v = 0.0;
-    const auto r = std::from_chars(line.data() + a, line.data() + b, v);
-    if (a == b || r.ec != std::errc() || r.ptr != line.data() + b) return std::nullopt;
-    out.push_back(v);
-    start = end + 1;
+  for (std::string_view f : csv_fields(line)) {
+    const std::optional<double> v = csv_number(f);
+    if (!v) return std::nullopt;
+    out.push_back(*v);
   }
   return out;
 }
