@@ -104,12 +104,38 @@ AerodynamicsFit fit_aerodynamics(const LogSamples& log, const FitOptions& o) {
   const int w = o.smooth_rows;
   const std::vector<Vec3> ys = smoothed(y, w), vbs = smoothed(vb, w), qbs = smoothed(qb, w);
 
+  // The rows' target b and the drag columns of A (1-4) do not depend on the lag; each drag
+  // coefficient must be excited: an rms speed of 0.5 m/s along its body axis (and 0.5 m^2/s^2
+  // of |v| v for k), else its column is noise and its number made up.
+  const std::size_t rows = n - 2 * skip;
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(3 * rows), 5);
+  Eigen::VectorXd b(static_cast<Eigen::Index>(3 * rows));
+  for (std::size_t r = 0; r < rows; ++r) {
+    const std::size_t i = skip + r;
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Index row = static_cast<Eigen::Index>(3 * r) + k;
+      b(row) = ys[i](k);
+      A(row, 1 + k) = -vbs[i](k);
+      A(row, 4) = -qbs[i](k);
+    }
+  }
+  const double per_row = std::sqrt(static_cast<double>(rows));
+  const char* names[] = {"d_x (speed along body x)", "d_y (speed along body y)",
+                         "d_z (speed along body z)", "k (speed)"};
+  for (int c = 0; c < 4; ++c) {
+    const double rms = A.col(1 + c).norm() / per_row;
+    require(rms >= 0.5, fmt::format("the flight does not excite {}: rms {:.3g}, at least 0.5 "
+                                    "needed; fly faster along every body axis",
+                                    names[c], rms));
+  }
   AerodynamicsFit best;
   best.residual_rms_mps2 = std::numeric_limits<double>::infinity();
-  const std::size_t rows = n - 2 * skip;
+  Eigen::VectorXd plain = Eigen::VectorXd::Zero(5);
+  plain(0) = 1.0;
+  std::vector<double> thrust(n);
   for (double tau = 0.0; tau <= o.max_lag_s + 1e-12; tau += o.lag_step_s) {
-    // The lagged thrust: the command held over each period through exp(-dt / tau).
-    std::vector<double> thrust(n);
+    // The lagged thrust: the command held over each period through exp(-dt / tau); it fills the
+    // thrust scale's column (the z rows).
     thrust[0] = log.thrust_cmd_N[0];
     for (std::size_t i = 1; i < n; ++i) {
       const double dt = log.t_s[i] - log.t_s[i - 1];
@@ -117,34 +143,8 @@ AerodynamicsFit fit_aerodynamics(const LogSamples& log, const FitOptions& o) {
       thrust[i] = log.thrust_cmd_N[i - 1] + (thrust[i - 1] - log.thrust_cmd_N[i - 1]) * decay;
     }
     const std::vector<double> ts = smoothed(thrust, w);
-    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(3 * rows), 5);
-    Eigen::VectorXd b(static_cast<Eigen::Index>(3 * rows));
-    for (std::size_t r = 0; r < rows; ++r) {
-      const std::size_t i = skip + r;
-      for (int k = 0; k < 3; ++k) {
-        const Eigen::Index row = static_cast<Eigen::Index>(3 * r) + k;
-        b(row) = ys[i](k);
-        if (k == 2) A(row, 0) = -ts[i] / o.mass_kg;
-        A(row, 1 + k) = -vbs[i](k);
-        A(row, 4) = -qbs[i](k);
-      }
-    }
-    // Each drag coefficient must be excited: an rms speed of 0.5 m/s along its body axis (and
-    // 0.5 m^2/s^2 of |v| v for k), else its column is noise and its number made up.
-    const double per_row = std::sqrt(static_cast<double>(rows));
-    const char* names[] = {"", "d_x (speed along body x)", "d_y (speed along body y)",
-                           "d_z (speed along body z)", "k (speed)"};
-    for (int c = 1; c < 5; ++c) {
-      double e2 = 0.0;
-      for (std::size_t r = 0; r < rows; ++r)
-        e2 += c < 4 ? A(static_cast<Eigen::Index>(3 * r) + c - 1, c) *
-                          A(static_cast<Eigen::Index>(3 * r) + c - 1, c)
-                    : (A.block(static_cast<Eigen::Index>(3 * r), 4, 3, 1)).squaredNorm();
-      require(std::sqrt(e2) / per_row >= 0.5,
-              fmt::format("the flight does not excite {}: rms {:.3g}, at least 0.5 needed; fly "
-                          "faster along every body axis",
-                          names[c], std::sqrt(e2) / per_row));
-    }
+    for (std::size_t r = 0; r < rows; ++r)
+      A(static_cast<Eigen::Index>(3 * r) + 2, 0) = -ts[skip + r] / o.mass_kg;
     const Eigen::VectorXd theta = A.colPivHouseholderQr().solve(b);
     const double rms = std::sqrt((A * theta - b).squaredNorm() / static_cast<double>(b.size()));
     if (rms < best.residual_rms_mps2) {
@@ -153,8 +153,6 @@ AerodynamicsFit fit_aerodynamics(const LogSamples& log, const FitOptions& o) {
       best.rotor_drag_b_per_s = theta.segment<3>(1);
       best.quadratic_per_m = theta(4);
       best.thrust_lag_s = tau;
-      Eigen::VectorXd plain(5);
-      plain << 1.0, 0.0, 0.0, 0.0, 0.0;
       best.unexplained_rms_mps2 =
           std::sqrt((A * plain - b).squaredNorm() / static_cast<double>(b.size()));
     }
