@@ -48,17 +48,23 @@ double at(const std::vector<double>& t, const std::vector<double>& x, double s) 
   return x[j - 1] + f * (x[j] - x[j - 1]);
 }
 
-/// The delay in [0, max] that best explains `flown` by `commanded` shifted (least squares).
-double delay_fit(const std::vector<double>& t, const std::vector<double>& commanded,
-                 const std::vector<double>& flown, const FitOptions& o) {
+/// The delay in [0, max] that best explains each channel's flown values by its commanded ones
+/// shifted, the squared errors of all channels summed (least squares).
+struct Channel {
+  const std::vector<double>& commanded;
+  std::vector<double> flown;
+};
+double delay_fit(const std::vector<double>& t, const std::vector<Channel>& channels,
+                 const FitOptions& o) {
   double best = 0.0, best_cost = std::numeric_limits<double>::infinity();
   for (double lag = 0.0; lag <= o.max_lag_s + 1e-12; lag += o.lag_step_s) {
     double cost = 0.0;
-    for (std::size_t i = 0; i < t.size(); ++i)
-      if (t[i] >= t.front() + o.max_lag_s) {
-        const double e = flown[i] - at(t, commanded, t[i] - lag);
-        cost += e * e;
-      }
+    for (const Channel& c : channels)
+      for (std::size_t i = 0; i < t.size(); ++i)
+        if (t[i] >= t.front() + o.max_lag_s) {
+          const double e = c.flown[i] - at(t, c.commanded, t[i] - lag);
+          cost += e * e;
+        }
     if (cost < best_cost) best_cost = cost, best = lag;
   }
   return best;
@@ -160,18 +166,13 @@ AerodynamicsFit fit_aerodynamics(const LogSamples& log, const FitOptions& o) {
   best.rows = rows;
   best.attitude_lag_s = std::numeric_limits<double>::quiet_NaN();
   if (log.roll_cmd_rad.size() == n && log.pitch_cmd_rad.size() == n) {
-    std::vector<double> roll(n), pitch(n);
-    for (std::size_t i = 0; i < n; ++i)
-      roll[i] = log.attitude[i].roll_rad, pitch[i] = log.attitude[i].pitch_rad;
-    // Roll and pitch together: the sum of both costs over one delay grid.
-    std::vector<double> t2 = log.t_s, c2, f2;
-    const double span = log.t_s.back() - log.t_s.front() + 1.0;
-    for (std::size_t i = 0; i < n; ++i) t2.push_back(log.t_s[i] + span);
-    c2 = log.roll_cmd_rad;
-    c2.insert(c2.end(), log.pitch_cmd_rad.begin(), log.pitch_cmd_rad.end());
-    f2 = roll;
-    f2.insert(f2.end(), pitch.begin(), pitch.end());
-    best.attitude_lag_s = delay_fit(t2, c2, f2, o);
+    std::vector<Channel> channels = {{log.roll_cmd_rad, std::vector<double>(n)},
+                                     {log.pitch_cmd_rad, std::vector<double>(n)}};
+    for (std::size_t i = 0; i < n; ++i) {
+      channels[0].flown[i] = log.attitude[i].roll_rad;
+      channels[1].flown[i] = log.attitude[i].pitch_rad;
+    }
+    best.attitude_lag_s = delay_fit(log.t_s, channels, o);
   }
   return best;
 }

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -93,15 +94,29 @@ TEST(AerodynamicsFit, ADifferentVehicleGivesItsOwnNumbers) {
                        "environment.mismatch.mass_fraction=0.1", "vehicle.motor_tau_s=0.04"},
                       2);
   const AerodynamicsFit fit = fit_aerodynamics(f.log, options(f.config));
-  printf("FIT s %g d %g %g %g k %g tau %g att %g res %g unexp %g\n", fit.thrust_scale,
-         fit.rotor_drag_b_per_s.x(), fit.rotor_drag_b_per_s.y(), fit.rotor_drag_b_per_s.z(),
-         fit.quadratic_per_m, fit.thrust_lag_s, fit.attitude_lag_s, fit.residual_rms_mps2,
-         fit.unexplained_rms_mps2);
   const double m_true = 0.8;  // believed 0.8 * 1.1
   EXPECT_NEAR(fit.rotor_drag_b_per_s.x(), 0.3 / m_true, 0.03 * 0.3 / m_true);
   EXPECT_NEAR(fit.rotor_drag_b_per_s.y(), 0.24 / m_true, 0.03 * 0.24 / m_true);
   EXPECT_NEAR(fit.thrust_scale, 1.1, 0.01 * 1.1);
   EXPECT_NEAR(fit.thrust_lag_s, 0.04, 0.0021);
+}
+
+TEST(AerodynamicsFit, TheAttitudeDelayIsFoundOverRollAndPitchTogether) {
+  // The flown roll and pitch replaced by their commands 64 ms late (each channel interpolated
+  // within itself): the delay fit finds 64 ms on its 2 ms grid.
+  Flown f = fly({}, 5);
+  const std::vector<double>& t = f.log.t_s;
+  const auto late = [&t](const std::vector<double>& x, double s) {
+    const auto it = std::upper_bound(t.begin(), t.end(), s);
+    const std::size_t j =
+        std::clamp<std::size_t>(static_cast<std::size_t>(it - t.begin()), 1, t.size() - 1);
+    return x[j - 1] + (s - t[j - 1]) / (t[j] - t[j - 1]) * (x[j] - x[j - 1]);
+  };
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    f.log.attitude[i].roll_rad = late(f.log.roll_cmd_rad, t[i] - 0.064);
+    f.log.attitude[i].pitch_rad = late(f.log.pitch_cmd_rad, t[i] - 0.064);
+  }
+  EXPECT_NEAR(fit_aerodynamics(f.log, options(f.config)).attitude_lag_s, 0.064, 0.0011);
 }
 
 TEST(AerodynamicsFit, BadLogsAreRefusedByName) {
