@@ -257,7 +257,7 @@ MUTATIONS = [
     ("src/core/tracking_controller.cpp", "y.j_ned_mps3 -= d.rate_ned_mps3 + ahead * d.rate2_ned_mps4;",
      "(void)d;")]),
   ("disturbance: the told drag not taken as known (counted twice)", [
-    ("src/core/tracking_controller.cpp", "!memory_.integrating(), -told);",
+    ("src/core/tracking_controller.cpp", "!memory_.integrating(), -(rotor_drag(R, v) + quadratic_drag(v)));",
      "!memory_.integrating(), Vec3::Zero());")]),
   ("disturbance observer: the thrust axis at the step's end only", [
     ("src/core/disturbance_observer.cpp", "* 0.5 * (axis_then + axis_now)", "* axis_now")]),

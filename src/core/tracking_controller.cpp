@@ -74,9 +74,17 @@ ControlOutput TrackingController::step_with_attitude(double t_s, const ControlSt
   return run(t_s, x, &attitude);
 }
 
+Vec3 TrackingController::rotor_drag(const Mat3& R, const Vec3& v) const {
+  return R * params_.drag_compensation_b_per_s.cwiseProduct(R.transpose() * v);
+}
+
+Vec3 TrackingController::quadratic_drag(const Vec3& v) const {
+  return params_.drag_compensation_quadratic_per_m * v.norm() * v;
+}
+
 Vec3 TrackingController::drag_acceleration(const FlatOutput& y) const {
   const Vec3& v = y.v_ned_mps;
-  Vec3 d = params_.drag_compensation_quadratic_per_m * v.norm() * v;
+  const Vec3 d = quadratic_drag(v);
   if (params_.drag_compensation_b_per_s.isZero()) return d;
   // The rotor drag depends on the attitude it tilts: two fixed-point steps from the drag-free
   // attitude (the second changes the result by the square of the first's tilt change).
@@ -87,7 +95,7 @@ Vec3 TrackingController::drag_acceleration(const FlatOutput& y) const {
         thrust_attitude_from_acceleration(u + rotor, y.psi_rad, vehicle_.mass_kg);
     if (att.status != MapStatus::kOk) break;
     const Mat3 R = rotation_ib({att.roll_rad, att.pitch_rad, y.psi_rad});
-    rotor = R * params_.drag_compensation_b_per_s.cwiseProduct(R.transpose() * v);
+    rotor = rotor_drag(R, v);
   }
   return d + rotor;
 }
@@ -136,10 +144,8 @@ void TrackingController::observe(double dt_s, const ControlState& x, const Euler
   // The drag the feed-forward was told of, at the measured state, is known: the observer
   // estimates what is left beyond it.
   const Vec3 v = x.segment<3>(3);
-  const Vec3 told = R * params_.drag_compensation_b_per_s.cwiseProduct(R.transpose() * v) +
-                    params_.drag_compensation_quadratic_per_m * v.norm() * v;
   observer_.update(dt_s, last.thrust_N, R, v, vehicle_.mass_kg, vehicle_.gravity_mps2,
-                   !memory_.integrating(), -told);
+                   !memory_.integrating(), -(rotor_drag(R, v) + quadratic_drag(v)));
 }
 
 Command TrackingController::full_command(double t_s, const Vec3& u_p, const FlatOutput& y_ff,

@@ -72,6 +72,9 @@ class TrackingController final : public PositionController {
   /// The attitude_rates and rates commands from the limited thrust acceleration u_p.
   Command full_command(double t_s, const Vec3& u_p_mps2, const FlatOutput& y_ff,
                        const EulerAngles* attitude, std::uint32_t& flags) const;
+  /// The told drag's two parts at attitude R and velocity v [m/s^2]: R d R^T v and k |v| v.
+  Vec3 rotor_drag(const Mat3& R, const Vec3& v) const;
+  Vec3 quadratic_drag(const Vec3& v) const;
   /// The mass-normalised drag the thrust must cancel on the reference y [m/s^2]: rotor drag
   /// R d R^T v (R the drag-free attitude, to first order) plus the quadratic k |v| v.
   Vec3 drag_acceleration(const FlatOutput& y) const;

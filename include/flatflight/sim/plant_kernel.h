@@ -150,8 +150,9 @@ void for_each_coefficient(A& a, B& b, F f) {
 }
 
 /// The rotors' wrench for speeds w: u_r = sum_s W[r][s] w_s^2 over the first N slots, and in
-/// u[4] the sum of the speeds (the rotor model's drag grows with it).
-template <int N, class T>
+/// u[4] the sum of the speeds (the rotor model's drag grows with it; not computed, left as is,
+/// with kRotor = false, whose body_derivative does not read it).
+template <int N, bool kRotor = true, class T>
 void wrench(const PlantCoefficients<T>& c, const T* w, T* u) {
   T w2[N];
   for (int s = 0; s < N; ++s) w2[s] = w[s] * w[s];
@@ -160,9 +161,11 @@ void wrench(const PlantCoefficients<T>& c, const T* w, T* u) {
     for (int s = 1; s < N; ++s) sum += c.W[r][s] * w2[s];
     u[r] = sum;
   }
-  T speeds = w[0];
-  for (int s = 1; s < N; ++s) speeds += w[s];
-  u[4] = speeds;
+  if constexpr (kRotor) {
+    T speeds = w[0];
+    for (int s = 1; s < N; ++s) speeds += w[s];
+    u[4] = speeds;
+  }
 }
 
 /// The rigid body's derivative xd (13) at x (13) under the wrench u (thrust, l, m, n, and the
@@ -243,9 +246,9 @@ void step(const PlantCoefficients<T>& c, T* x, const T* speed_cmd, const T* wind
     w_half[s] = sqrt_of(max_of(mid, 0.0));
   }
   T u0[5], uh[5], u1[5];
-  wrench<N>(c, x + 13, u0);
-  wrench<N>(c, w_half, uh);
-  wrench<N>(c, w_full, u1);
+  wrench<N, kRotor>(c, x + 13, u0);
+  wrench<N, kRotor>(c, w_half, uh);
+  wrench<N, kRotor>(c, w_full, u1);
   T k1[13], k2[13], k3[13], k4[13], xs[13];
   body_derivative<kRotor>(c, x, u0, wind, k1);
   for (int i = 0; i < 13; ++i) xs[i] = x[i] + c.half_h * k1[i];
