@@ -131,6 +131,7 @@ target_compile_options(flatflight_sim PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-ff
 # --- flatflight::bridge: MAVLink messages, autopilot dialects, UDP and serial links ------------
 add_library(flatflight_bridge src/bridge/mavlink_attitude_target.cpp src/bridge/mavlink_frame.cpp
   src/bridge/mavlink_messages.cpp src/bridge/frame_adapters.cpp src/bridge/thrust_model.cpp
+  src/bridge/rotor_thrust_history.cpp
   src/bridge/link.cpp src/bridge/message_link.cpp src/bridge/udp_link.cpp src/bridge/serial_link.cpp src/bridge/autopilot_dialect.cpp)
 add_library(flatflight::bridge ALIAS flatflight_bridge)
 set_target_properties(flatflight_bridge PROPERTIES EXPORT_NAME bridge OUTPUT_NAME flatflight_bridge)

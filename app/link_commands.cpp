@@ -74,6 +74,12 @@ int run_offboard(const CommonOptions& o, const OffboardOptions& opt) {
   // simulation's scenario (its mismatch) is not theirs.
   io::Config c = io::load_config(o.config_paths, o.overrides);
   const flight::Belief belief = flight::real_vehicle_belief(c);
+  if (c.link.autopilot == bridge::Autopilot::kPx4 &&
+      c.controller.lqr.output == CommandMode::kAttitudeRates)
+    std::cerr << "offboard: warning: PX4 flies an attitude setpoint without its roll and pitch "
+                 "rates (its attitude loop writes the rate setpoint), so attitude_rates flies "
+                 "there as an attitude alone; controller.output=rates sends rates it flies "
+                 "(docs/offboard.md)\n";
   flight::plan(c, belief);
   { io::RunDirectory probe(opt.out_dir); }  // refuses a directory it may not replace, first
   const auto trajectory = io::make_trajectory(c.trajectory);

@@ -329,6 +329,34 @@ MUTATIONS = [
     ("src/io/config_trajectory.cpp",
      "t.samples_file = std::filesystem::absolute(t.samples_file).lexically_normal().string();",
      "(void)0;")]),
+  ("sitl: PX4's attitude with body rates flown as a rate feed-forward (issue 22)", [
+    ("src/sitl/simulated_autopilot.cpp",
+     "    omega = qn.conjugate() * Vec3(0.0, 0.0, rates.z());\n    c.mode = CommandMode::kAttitudeRates;\n    raw_rates_ = rates;",
+     "    omega = rates;\n    c.mode = CommandMode::kAttitudeRates;\n    raw_rates_ = rates;")]),
+  ("sitl: odometry holds the state at publication under its sample's stamp", [
+    ("src/sitl/simulated_autopilot.cpp", "const sim::Measurement& m = sample.m;",
+     "const sim::Measurement& m = samples_.back().m;")]),
+  ("hover estimator: the thrust sent taken for the rotors' (no motor lag)", [
+    ("src/bridge/rotor_thrust_history.cpp", "  if (!(tau > 0.0)) return {k_s, k_s * h};",
+     "  return {k_s, k_s * h};")]),
+  ("hover estimator: the state's delay not applied to the thrust window", [
+    ("src/bridge/rotor_thrust_history.cpp",
+     "const double a = t_a_s - delay_s_, b = t_b_s - delay_s_;",
+     "const double a = t_a_s, b = t_b_s;")]),
+  ("link: the motors' lag not derived for the hover estimator", [
+    ("src/io/config.cpp",
+     "  if (c.link.thrust_lag_auto) c.link.thrust_lag_s = c.vehicle.airframe.motor_tau_s;\n", "")]),
+  ("rates lead: the angular acceleration subtracted", [
+    ("src/core/tracking_controller.cpp", "w += params_.rates_lead_s * alpha;",
+     "w -= params_.rates_lead_s * alpha;")]),
+  ("rates lead auto: without the motors' time constant", [
+    ("src/io/config_controller.cpp",
+     "c.lqr.rates_lead_s = v.airframe.motor_tau_s + 1.0 / gains.k_rate;",
+     "c.lqr.rates_lead_s = 1.0 / gains.k_rate;")]),
+  ("disturbance bandwidth: no margin for the delay", [
+    ("src/io/config.cpp",
+     "d.bandwidth_radps = std::min(d.bandwidth_radps, kDisturbanceDelayPhase_rad / delay_s);",
+     "(void)delay_s;")]),
 ]
 TESTS = ["core_tests", "core_allocation_tests", "planning_tests", "sim_tests", "io_tests",
          "flight_tests", "bridge_tests", "offboard_tests", "campaign_tests",

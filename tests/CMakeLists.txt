@@ -41,16 +41,19 @@ flatflight_test(sim_tests
   sim/lockstep_flights_test.cpp
   sim/disturbance_flight_test.cpp
   sim/vehicle_presets_test.cpp)
+target_compile_definitions(sim_tests PRIVATE FLATFLIGHT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 flatflight_test(io_tests io/config_test.cpp io/config_golden_test.cpp io/config_keys_test.cpp
   io/flight_report_test.cpp
   io/path_file_test.cpp io/benchmark_suite_test.cpp)
 target_compile_definitions(io_tests PRIVATE FLATFLIGHT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(io_tests PRIVATE yaml-cpp)
 flatflight_test(bridge_tests bridge/mavlink_attitude_target_test.cpp bridge/mavlink_frame_test.cpp
-  bridge/frame_adapters_test.cpp bridge/thrust_model_test.cpp bridge/udp_link_test.cpp
+  bridge/frame_adapters_test.cpp bridge/thrust_model_test.cpp bridge/rotor_thrust_history_test.cpp
+  bridge/udp_link_test.cpp
   bridge/autopilot_dialect_test.cpp bridge/serial_link_test.cpp)
 target_link_libraries(bridge_tests PRIVATE flatflight_bridge)
 flatflight_test(offboard_tests offboard/offboard_client_test.cpp sitl/simulated_autopilot_test.cpp)
+target_compile_definitions(offboard_tests PRIVATE FLATFLIGHT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 flatflight_test(flight_tests flight/belief_test.cpp)
 flatflight_test(campaign_tests campaign/campaign_test.cpp)
 target_link_libraries(campaign_tests PRIVATE flatflight_campaign)

@@ -27,7 +27,8 @@ std::string ControllerParams::validate() const {
        check_range("rates_tilt_gain_per_s", rates_tilt_gain_per_s, 1e-3, 100.0,
                    "must be in [0.001, 100] 1/s"),
        check_range("rates_yaw_gain_per_s", rates_yaw_gain_per_s, 1e-3, 100.0,
-                   "must be in [0.001, 100] 1/s")});
+                   "must be in [0.001, 100] 1/s"),
+       check_range("rates_lead_s", rates_lead_s, 0.0, 1.0, "must be in [0, 1] s")});
 }
 
 void ControllerParams::scale_weights_to_bandwidth(double w, const bool which[5]) {

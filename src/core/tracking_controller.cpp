@@ -187,6 +187,14 @@ Command TrackingController::full_command(double t_s, const Vec3& u_p, const Flat
   }
   if (params_.output == CommandMode::kRates) {
     c.torque_b_Nm.setZero();  // the CTBR interface carries no torque
+    if (use_ff && params_.rates_lead_s > 0.0) {
+      // The angular acceleration of the torque feed-forward (at the motors' lead), J^-1 (tau -
+      // w x J w), through a rate loop of gain 1 / rates_lead_s: the same torque.
+      const Mat3& J = vehicle_.inertia_b_kgm2;
+      const Vec3& w_m = ff_motor.omega_b_radps;
+      const Vec3 alpha = J.ldlt().solve(ff_motor.torque_b_Nm - w_m.cross(J * w_m));
+      w += params_.rates_lead_s * alpha;
+    }
     if (attitude != nullptr) {
       const Eigen::Quaterniond q(rotation_ib(*attitude));
       w = tilt_prioritized_rate_setpoint(q, c.q_ib, params_.rates_tilt_gain_per_s,

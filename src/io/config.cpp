@@ -51,8 +51,12 @@ void parse_simulation(Section s, Config& c) {
     c.controller.lqr.thrust_lead_s =
         c.vehicle.airframe.motor_tau_s + 0.5 / c.simulation.control_rate_hz;
   DisturbanceParams& d = c.controller.lqr.disturbance;
-  if (c.controller.disturbance_bandwidth_auto)
+  if (c.controller.disturbance_bandwidth_auto) {
+    const double delay_s = c.controller.latency_compensation_s + d.thrust_lag_s;
+    if (delay_s > 0.0)
+      d.bandwidth_radps = std::min(d.bandwidth_radps, kDisturbanceDelayPhase_rad / delay_s);
     d.bandwidth_radps = std::min(d.bandwidth_radps, 0.5 * c.simulation.control_rate_hz);
+  }
   if (d.enabled && d.bandwidth_radps > 0.5 * c.simulation.control_rate_hz)
     fail("controller.disturbance.bandwidth_radps", std::to_string(d.bandwidth_radps),
          "must be at most half of simulation.control_rate_hz (" +
@@ -152,6 +156,8 @@ Config parse_config_tree(YAML::Node root, const std::vector<std::string>& overri
         c.scenario.motion_capture.enabled ? c.scenario.motion_capture.latency_s : 0.0;
   parse_simulation(top.sub("simulation"), c);
   parse_link(top.sub("link"), c.link);
+  if (c.link.thrust_lag_auto) c.link.thrust_lag_s = c.vehicle.airframe.motor_tau_s;
+  if (c.link.state_delay_auto) c.link.state_delay_s = c.controller.latency_compensation_s;
   parse_reference(top.sub("reference"), c.reference);
   top.finish();
   return c;

@@ -4,6 +4,7 @@
 
 #include "config_sections.h"
 #include "config_visitors.h"
+#include "flatflight/sim/attitude_controller.h"
 
 namespace flatflight::io {
 
@@ -74,6 +75,10 @@ bool parse_controller(Section s, ControllerConfig& c, const sim::VehicleModel& v
     c.lqr.disturbance.bandwidth_radps =
         kDisturbanceBandwidthOfAttitudeLoop * v.attitude.bandwidth_radps;
   if (c.disturbance_lag_auto) c.lqr.disturbance.thrust_lag_s = v.airframe.motor_tau_s;
+  if (c.rates_lead_auto) {
+    const sim::AttitudeGains gains = sim::design_attitude_gains(v.attitude, v.airframe.motor_tau_s);
+    if (gains.ok) c.lqr.rates_lead_s = v.airframe.motor_tau_s + 1.0 / gains.k_rate;
+  }
   if (c.lqr.disturbance.enabled &&
       controller_kind(c.type).make != controller_kind(ControllerType::kFlatness).make)
     fail(s.key("disturbance.enabled"), "true",

@@ -154,7 +154,8 @@ void visit_fields(V& v, DisturbanceParams& d, bool& bandwidth_auto, bool& lag_au
           "estimate the external acceleration online and fly against it (the LQR controllers)");
   v.field("bandwidth_radps", AutoNumber{d.bandwidth_radps, bandwidth_auto, false},
           "the observer's quadruple pole: higher follows faster, passes more noise [rad/s]; auto: "
-          "0.8 of vehicle.attitude.bandwidth_radps, at most half the control rate");
+          "0.8 of vehicle.attitude.bandwidth_radps, at most 0.5 / (latency_compensation_s + "
+          "thrust_lag_s) and half the control rate");
   v.field("max_accel_mps2", d.max_accel_mps2, "bound on the estimate's magnitude [m/s^2]");
   v.field("thrust_lag_s", AutoNumber{d.thrust_lag_s, lag_auto, false},
           "time constant of the thrust's response to its command [s]; auto: "
@@ -176,6 +177,9 @@ void visit_fields(V& v, ControllerConfig& c, bool& latency_auto) {
           "rates mode: tilt error to body rate [1/s]");
   v.field("rates_yaw_gain_per_s", p.rates_yaw_gain_per_s,
           "rates mode: heading error to yaw rate [1/s]");
+  v.field("rates_lead_s", AutoNumber{p.rates_lead_s, c.rates_lead_auto, false},
+          "rates mode: the feed-forward rates taken this far ahead, for the torque the interface "
+          "cannot carry [s]; auto: vehicle.motor_tau_s plus 1 / the attitude loop's rate gain");
   v.field("weights_bandwidth_radps",
           AutoNumber{c.weights_bandwidth_radps, c.weights_bandwidth_auto, false},
           "the LQR weights' closed-loop bandwidth [rad/s]: the q_* keys not given are the "
@@ -317,11 +321,17 @@ void visit_fields(V& v, offboard::OffboardParams& p) {
   v.field("failsafe", HandOverMode{p.failsafe_mode},
           "mode handed over to on a failsafe: hold or land");
   v.field("hover_estimator", p.hover_estimator, "estimate the hover throttle in flight");
+  v.field("state_delay_s", AutoNumber{p.state_delay_s, p.state_delay_auto, true},
+          "how much older a state is than its stamp; the hover estimator sets it against the "
+          "thrust sent that much earlier [s]; auto: controller.latency_compensation_s");
   v.section("thrust", "thrust to throttle", [&](auto& s) {
     s.field("hover_throttle", AutoNumber{p.thrust.hover_throttle, p.hover_throttle_auto, true},
             "throttle that hovers, in (0, 1); auto: from the vehicle's description");
     s.field("curve_factor", p.thrust.curve_factor,
             "thrust curve: 0 linear in throttle, 1 quadratic");
+    s.field("lag_s", AutoNumber{p.thrust_lag_s, p.thrust_lag_auto, true},
+            "the motors' time constant, by which the hover estimator delays the thrust sent [s]; "
+            "auto: vehicle.motor_tau_s");
   });
 }
 

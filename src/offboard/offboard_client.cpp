@@ -98,6 +98,7 @@ OffboardClient::OffboardClient(const OffboardParams& params, const VehicleParams
       arm_(arm),
       thrust_(thrust_params(p_, vehicle), vehicle.mass_kg, vehicle.gravity_mps2),
       estimator_(estimator_params(params, thrust_), vehicle.gravity_mps2),
+      rotor_thrust_(params.thrust_lag_s, params.state_delay_s, 2.0 * kEstimatorWindow_s),
       decoder_(bridge::dialect(p_.autopilot).streams_odometry
                    ? StateSource::kOdometry
                    : StateSource::kLocalPositionAndAttitude) {
@@ -386,20 +387,29 @@ std::string OffboardClient::plan_mission(const VehicleState& s) {
 
 void OffboardClient::update_hover_estimate(const VehicleState& s) {
   if (!p_.hover_estimator) return;
+  const double cos_tilt = std::cos(s.attitude.roll_rad) * std::cos(s.attitude.pitch_rad);
   if (!est_ready_) {
     est_ready_ = true;
-    est_t_ = s.time_s;
+    est_t_ = est_tick_t_ = s.time_s;
     est_vd_ = s.x(5);
+    est_cos_integral_ = 0.0;
+    est_cos_tilt_ = cos_tilt;
     return;
   }
+  // The vertical part of the thrust axis, its mean over the window (trapezoids between states).
+  est_cos_integral_ += 0.5 * (cos_tilt + est_cos_tilt_) * (s.time_s - est_tick_t_);
+  est_tick_t_ = s.time_s;
+  est_cos_tilt_ = cos_tilt;
   const double dt = s.time_s - est_t_;
   if (dt < kEstimatorWindow_s) return;
   const double a_up = -(s.x(5) - est_vd_) / dt;
-  if (estimator_.update(dt, sent_fraction_z_, a_up))
+  const double rotor_fraction = rotor_thrust_.mean(est_t_, s.time_s);
+  if (rotor_fraction >= 0.0 && estimator_.update(dt, rotor_fraction * est_cos_integral_ / dt, a_up))
     thrust_.set_hover_throttle(thrust_.throttle_of_fraction(estimator_.hover_fraction()));
   stats_.hover_throttle = thrust_.hover_throttle();
   est_t_ = s.time_s;
   est_vd_ = s.x(5);
+  est_cos_integral_ = 0.0;
 }
 
 void OffboardClient::stream_setpoint(const VehicleState& s, Outbox& out) {
@@ -410,6 +420,7 @@ void OffboardClient::stream_setpoint(const VehicleState& s, Outbox& out) {
     if (!flying) hold_->move_to(s.x.head<3>(), s.x(6));  // no error to the ground's estimate
     c.reset();                                           // nothing integrates on the ground
     est_ready_ = false;
+    rotor_thrust_.clear();
   } else {
     if (flying && stats_.airborne_at_s < 0.0) stats_.airborne_at_s = s.time_s;
     if (flying) update_hover_estimate(s);
@@ -429,8 +440,7 @@ void OffboardClient::stream_setpoint(const VehicleState& s, Outbox& out) {
                                                         time_ms, target_system_, target_component_);
   if (sp.thrust_flags & bridge::kThrottleClamped) ++stats_.throttle_clamped;
   if (sp.thrust_flags & bridge::kThrottleInvalid) ++stats_.throttle_invalid;
-  sent_fraction_z_ = thrust_.fraction(sp.message.thrust) * std::cos(s.attitude.roll_rad) *
-                     std::cos(s.attitude.pitch_rad);
+  rotor_thrust_.sent(s.time_s, thrust_.fraction(sp.message.thrust));
   send(pack(sp.message), out);
   ++stats_.setpoints;
   if (!flying) return;

@@ -22,7 +22,9 @@ std::string OffboardParams::validate() const {
            check_positive("ramp_accel_mps2", ramp.max_accel_mps2),
            check_positive("ramp_yaw_rate_radps", ramp.max_yaw_rate_radps),
            check_range("hold_s", hold_s, 0.0, 3600.0, "must be in [0, 3600] s"),
-           check_positive("max_position_error_m", max_position_error_m)});
+           check_positive("max_position_error_m", max_position_error_m),
+           check_range("state_delay_s", state_delay_s, 0.0, 1.0, "must be in [0, 1] s"),
+           check_range("thrust.lag_s", thrust_lag_s, 0.0, 1.0, "must be in [0, 1] s")});
       !m.empty())
     return m;
   if (end_mode != FlightMode::kHold && end_mode != FlightMode::kLand)

@@ -278,8 +278,13 @@ void SimulatedAutopilot::on_setpoint(const bridge::SetAttitudeTarget& s) {
     omega = qn.conjugate() * Vec3(0.0, 0.0, rates.z());
     c.mode = CommandMode::kAttitudeRates;
   } else if (m == 0) {
-    omega = rates;
+    // PX4 publishes both: the attitude setpoint, its yaw rate as the move rate about world z,
+    // and the body rates as a rate setpoint, which its rate loop flies until the attitude
+    // loop's next output replaces it (mavlink_receiver.cpp, mc_att_control): here one tick.
+    omega = qn.conjugate() * Vec3(0.0, 0.0, rates.z());
     c.mode = CommandMode::kAttitudeRates;
+    raw_rates_ = rates;
+    raw_rates_tick_ = true;
   } else if (m == (kIgnoreRollRate | kIgnorePitchRate | kIgnoreYawRate)) {
     c.mode = CommandMode::kAttitudeRates;
   } else {
@@ -322,7 +327,11 @@ void SimulatedAutopilot::step(std::vector<bridge::Payload>& out) {
   } else if (mode_ == FlightMode::kOffboard) {
     o.command = setpoint_;
     fresh = new_setpoint_;
-    new_setpoint_ = false;
+    if (raw_rates_tick_ && new_setpoint_) {
+      o.command.mode = CommandMode::kRates;
+      o.command.omega_b_radps = raw_rates_;
+    }
+    raw_rates_tick_ = new_setpoint_ = false;
   } else {
     o.command = own_controller_command();
   }
@@ -367,10 +376,17 @@ void SimulatedAutopilot::drift_estimate() {
 void SimulatedAutopilot::telemetry(std::vector<bridge::Payload>& out) {
   using namespace bridge;
   drift_estimate();
-  const sim::Measurement m = estimate();
+  // The published estimate is the newest sample at least odometry_age_s old (EKF2's output
+  // predictor at its IMU sample, published after it).
+  samples_.push_back({t_, estimate(), session_->true_omega_b_radps()});
+  while (samples_.size() > 1 && samples_[1].t_s <= t_ - p_.odometry_age_s + 1e-9)
+    samples_.pop_front();
+  const Sample& sample = samples_.front();
+  const sim::Measurement& m = sample.m;
   const Eigen::Quaterniond q(rotation_ib(m.attitude));
-  const Vec3& w = session_->true_omega_b_radps();
+  const Vec3& w = sample.omega_b_radps;
   const auto usec = static_cast<std::uint64_t>(std::llround(t_ * 1e6));
+  const auto sample_usec = static_cast<std::uint64_t>(std::llround(sample.t_s * 1e6));
   const auto ms = static_cast<std::uint32_t>(usec / 1000);
   const std::array<float, 4> qf = {static_cast<float>(q.w()), static_cast<float>(q.x()),
                                    static_cast<float>(q.y()), static_cast<float>(q.z())};
@@ -391,9 +407,7 @@ void SimulatedAutopilot::telemetry(std::vector<bridge::Payload>& out) {
     if (s.next_s <= t_) s.next_s = t_ + s.interval_s;
     if (s.id == Odometry::kId) {
       Odometry o;
-      o.time_usec =
-          usec - std::min<std::uint64_t>(
-                     usec, static_cast<std::uint64_t>(std::llround(p_.odometry_age_s * 1e6)));
+      o.time_usec = sample_usec;
       o.x_m = static_cast<float>(m.x(0));
       o.y_m = static_cast<float>(m.x(1));
       o.z_m = static_cast<float>(m.x(2));

@@ -242,6 +242,14 @@ expect_error "offboard: bad link key" "link.end = 'rtl' is not allowed: use hold
   offboard --set link.end=rtl --out "$TMP/ob0"
 expect_error "offboard: nobody answers" "no heartbeat from an autopilot within link.connect_timeout_s = 0.5 s" \
   offboard --connect udpout://127.0.0.1:9 --set link.connect_timeout_s=0.5 --out "$TMP/ob0"
+err=$("$BIN" offboard --connect udpout://127.0.0.1:9 --set link.connect_timeout_s=0.2 \
+  --set vehicle.attitude.type=quaternion --set controller.output=attitude_rates --out "$TMP/ob0" 2>&1 >/dev/null)
+grep -qF "PX4 flies an attitude setpoint without its roll and pitch rates" <<<"$err" \
+  && ok "offboard: attitude_rates to PX4 warned of" || bad "offboard: no attitude_rates warning ($err)"
+err=$("$BIN" offboard --connect udpout://127.0.0.1:9 --set link.connect_timeout_s=0.2 \
+  --set vehicle.attitude.type=quaternion --set controller.output=rates --out "$TMP/ob0" 2>&1 >/dev/null)
+! grep -qF "without its roll and pitch rates" <<<"$err" \
+  && ok "offboard: rates not warned of" || bad "offboard: rates warned of ($err)"
 [ ! -e "$TMP/ob0" ] && ok "offboard: nothing written when nothing was flown" || bad "offboard wrote $TMP/ob0"
 expect_error "sitl: drop out of range" "--drop = 1.5 is not allowed: must be in [0, 1)" sitl --drop 1.5
 expect_error "sitl: bad spawn" "--spawn = '1,2' is not allowed: give N,E,D in metres" sitl --spawn 1,2

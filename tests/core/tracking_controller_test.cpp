@@ -191,6 +191,47 @@ TEST(TrackingController, RatesModeSendsTheReferencesAngularVelocityWhateverTheAt
   EXPECT_TRUE(AllNear(w_ned_cmd, w_ned_ref, 3e-3));  // the gains' 1e-3 rad/s leave the rest
 }
 
+TEST(TrackingController, RatesLeadAddsTheAngularAccelerationOfTheTorqueFeedForward) {
+  // On the reference, measured at the reference attitude: the rates interface carries no torque,
+  // so rates_lead_s = L adds L J^-1 (tau - w x J w), the angular acceleration the torque
+  // feed-forward (attitude_rates, at the same state) stands for; a rate loop of gain 1/L turns
+  // that back into the torque. Along the reference's own angular acceleration, and linear in L.
+  FigureEightParams fp;
+  fp.alpha_m = 3.0;
+  fp.beta_m = 3.0;
+  fp.lap_s = 4.0;
+  fp.heading.mode = HeadingProfile::Mode::kRotating;
+  const FigureEight traj(fp);
+  VehicleParams v;
+  v.max_tilt_rad = 1.2;
+  v.max_body_rate_radps = 50.0;
+  v.max_yaw_rate_radps = 50.0;
+  v.max_thrust_N = 100.0;
+  ControllerParams ar;
+  ar.output = CommandMode::kAttitudeRates;
+  TrackingController with_torque(v, ar, traj);
+  const double t = 2.1;
+  const FlatOutput y = traj.sample(t);
+  const FullFeedForward ff = full_feed_forward(y, v.mass_kg, v.gravity_mps2, v.inertia_b_kgm2);
+  const EulerAngles attitude = euler_from_rotation(ff.R_ib);
+  const Command reference = with_torque.step_with_attitude(t, reference_state(y), attitude).command;
+  const Mat3& J = v.inertia_b_kgm2;
+  const Vec3 alpha = J.inverse() * (reference.torque_b_Nm -
+                                    reference.omega_b_radps.cross(J * reference.omega_b_radps));
+  ASSERT_GT(alpha.norm(), 0.5);  // the eight's roll and pitch accelerate
+  Vec3 rates[3];
+  for (int i = 0; i < 3; ++i) {
+    ControllerParams p = rates_mode();
+    p.rates_lead_s = 0.02 * i;
+    TrackingController c(v, p, traj);
+    const Command cmd = c.step_with_attitude(t, reference_state(y), attitude).command;
+    EXPECT_TRUE(cmd.torque_b_Nm.isZero());
+    rates[i] = cmd.omega_b_radps;
+  }
+  EXPECT_TRUE(AllNear(rates[1] - rates[0], 0.02 * alpha, 1e-9));
+  EXPECT_TRUE(AllNear(rates[2] - rates[0], 0.04 * alpha, 1e-9));
+}
+
 TEST(TrackingController, BodyRateCommandsAreClampedFlaggedAndFreezeTheIntegrators) {
   const Hover traj(HoverParams{});
   VehicleParams v;

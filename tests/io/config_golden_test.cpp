@@ -31,6 +31,7 @@ std::vector<GoldenCase> golden_cases() {
       {"defaults", {}, {}},
       {"paper", {"config/paper.yaml"}, {}},
       {"rectangle", {"config/rectangle.yaml"}, {}},
+      {"racer_course", {"config/racer_course.yaml"}, {}},
       {"heading_constant", {}, {"trajectory.heading=constant"}},
       {"ideal", {}, {"scenario=ideal"}},
       {"fast", {}, {"scenario=fast"}},

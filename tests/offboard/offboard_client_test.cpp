@@ -6,8 +6,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <iostream>
 #include <numbers>
+#include <sstream>
 
 #include "flatflight/core/trajectories.h"
 #include "flatflight/flight/flight_config.h"
@@ -32,12 +34,13 @@ struct Rig {
   std::unique_ptr<OffboardClient> client;
   Wire to_client{1, 1}, to_autopilot{245, 191};
   std::vector<std::string> events;
+  std::vector<std::pair<double, Vec3>> truth;  // (autopilot clock, true position) per tick
   /// Frames from the client the link loses (none unless set).
   std::function<bool(const bridge::MavlinkFrame&)> lose_to_autopilot;
   // The sitl's (simulated) time doubles as the client's wall clock: lockstep.
   explicit Rig(const std::vector<std::string>& overrides, bool arm = true,
-               const sitl::SitlParams& sp = {}) {
-    config = flight::parse_config("", overrides);
+               const sitl::SitlParams& sp = {}, const std::string& yaml = "") {
+    config = flight::parse_config(yaml, overrides);
     trajectory = io::make_trajectory(config.trajectory);
     sim::SimulationParams simulation = config.simulation;
     simulation.duration_s = 300.0;  // the autopilot runs beyond the mission
@@ -53,6 +56,7 @@ struct Rig {
   bool run(double max_s, const std::function<void()>& each_tick = {}) {
     std::vector<bridge::Payload> a, b;
     while (!client->finished() && autopilot->t_s() < max_s && !autopilot->done()) {
+      truth.emplace_back(autopilot->t_s(), autopilot->session().true_p_ned_m());
       const auto deliver = [&] {
         for (const auto& f : to_autopilot.carry(b))
           if (!lose_to_autopilot || !lose_to_autopilot(f)) autopilot->on_frame(f, a);
@@ -68,6 +72,38 @@ struct Rig {
     }
     return client->finished();
   }
+  /// The true position at a time of the autopilot's clock (linear between ticks).
+  Vec3 true_p_at(double t_s) const {
+    auto it = std::lower_bound(truth.begin(), truth.end(), t_s,
+                               [](const auto& e, double t) { return e.first < t; });
+    if (it == truth.begin()) return it->second;
+    if (it == truth.end()) return truth.back().second;
+    const auto& [t1, p1] = *it;
+    const auto& [t0, p0] = *(it - 1);
+    return p0 + (p1 - p0) * ((t_s - t0) / (t1 - t0));
+  }
+  /// The true state against the client's reference over the trajectory (past settle_s), as
+  /// the e2e test and `fly` count it: each log row's reference against the truth at the time
+  /// of the state it was computed from (the row's time on the autopilot's clock).
+  struct Errors {
+    double rms_m = 0.0, max_m = 0.0;
+    std::size_t n = 0;
+  };
+  Errors trajectory_errors(double settle_s) const {
+    Errors e;
+    const Mission* m = client->mission();
+    if (!m) return e;
+    double sum = 0.0;
+    for (const LogRow& r : client->log()) {
+      if (r.t_s < m->trajectory_start_s() + settle_s || r.t_s > m->trajectory_end_s()) continue;
+      const double d = (true_p_at(r.t_s + client->vehicle_t0_s()) - r.x_ref.head<3>()).norm();
+      sum += d * d;
+      e.max_m = std::max(e.max_m, d);
+      ++e.n;
+    }
+    if (e.n > 0) e.rms_m = std::sqrt(sum / static_cast<double>(e.n));
+    return e;
+  }
   bool saw(const std::string& text) const {
     for (const auto& e : events)
       if (e.find(text) != std::string::npos) return true;
@@ -77,34 +113,20 @@ struct Rig {
 
 TEST(OffboardClient, FliesThePapersEightOnTheSimulatedAutopilotAndHandsOverToHold) {
   Rig rig({});
-  // The true state against the client's reference, as the e2e test measures it over UDP.
-  double sum = 0.0, worst = 0.0;
-  std::size_t n = 0;
-  const double settle = rig.config.simulation.metrics_start_s;
-  std::size_t rows = 0;
-  ASSERT_TRUE(rig.run(80.0, [&] {
-    const Mission* m = rig.client->mission();
-    if (!m || rig.client->log().size() == rows || rig.client->phase() != Phase::kFlying) return;
-    rows = rig.client->log().size();
-    const LogRow& r = rig.client->log().back();
-    if (r.t_s < m->trajectory_start_s() + settle || r.t_s > m->trajectory_end_s()) return;
-    // The log row's reference is for the state the sitl measured at this tick; the true state
-    // has flown one tick since.
-    const double e = (rig.autopilot->session().true_p_ned_m() - r.x_ref.head<3>()).norm();
-    sum += e * e;
-    worst = std::max(worst, e);
-    ++n;
-  }));
+  ASSERT_TRUE(rig.run(80.0));
   EXPECT_EQ(rig.client->exit_code(), 0) << rig.client->message();
   EXPECT_EQ(rig.autopilot->mode(), FlightMode::kHold);
   EXPECT_TRUE(rig.autopilot->armed());
-  const double rms = std::sqrt(sum / static_cast<double>(n));
-  std::cout << "lockstep: rms " << rms << " m, max " << worst << " m over " << n << "\n";
-  // Measured 0.0116 m rms, 0.0186 m max (true state) before the climb from the ground (now
-  // 0.0117 / 0.0216: the climb changes the start); fly's bounds are 1.3 x 0.0173 / 0.0280.
-  EXPECT_EQ(n, 2500u);  // 25 s at 100 Hz
-  EXPECT_LT(rms, 1.3 * 0.0116);
-  EXPECT_LT(worst, 1.3 * 0.0186);
+  const Rig::Errors err = rig.trajectory_errors(rig.config.simulation.metrics_start_s);
+  std::cout << "lockstep: rms " << err.rms_m << " m, max " << err.max_m << " m over " << err.n
+            << "\n";
+  // Measured 0.0126 m rms, 0.0234 m max, within fly's bounds (1.3 x 0.0173 / 0.0280). Before
+  // the truth was taken at the time of the state each reference is for, and the odometry held
+  // the state of its stamp, 0.0117 / 0.0216: the truth one tick after, and a state 4 ms newer
+  // than its stamp, hid the 4 ms the state is old.
+  EXPECT_EQ(err.n, 2500u);  // 25 s at 100 Hz
+  EXPECT_LT(err.rms_m, 1.3 * 0.0126);
+  EXPECT_LT(err.max_m, 1.3 * 0.0234);
   // The order PX4 needs: setpoints before the mode, the mode before arming.
   const auto at = [&](const std::string& s) {
     return std::find_if(rig.events.begin(), rig.events.end(),
@@ -116,6 +138,91 @@ TEST(OffboardClient, FliesThePapersEightOnTheSimulatedAutopilotAndHandsOverToHol
   const ClientStats& st = rig.client->stats();
   EXPECT_EQ(st.throttle_invalid, 0u);
   EXPECT_GT(st.timesync_replies, 30u);
+}
+
+std::string source_file(const std::string& path) {
+  std::ifstream in(std::string(FLATFLIGHT_SOURCE_DIR) + "/" + path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// Issue 22: a user's course at race speed through offboard + the simulated PX4 within 1.5 x of
+// the same configuration flown by `fly`. config/racer_course.yaml: 12 m/s, scenario fast,
+// estimating the drag, the rates interface. Measured: fly 0.0038 m rms / 0.0090 max, the link
+// 0.0044 / 0.0113 (before: 0.35 m, the observer's 20 rad/s had no margin for the link's 4 ms
+// more delay; attitude_rates, which PX4 flies without the roll and pitch rates, 0.40 m).
+TEST(OffboardClient, AUsersCourseAtRaceSpeedFliesOverTheLinkAsInOneProcess) {
+  const std::string course = source_file("config/racer_course.yaml");
+  ASSERT_FALSE(course.empty());
+  Rig rig({}, true, {}, course);
+  ASSERT_TRUE(rig.run(60.0));
+  EXPECT_EQ(rig.client->exit_code(), 0) << rig.client->message();
+  const double settle = rig.config.simulation.metrics_start_s;
+  const Rig::Errors link = rig.trajectory_errors(settle);
+  const FlightSummary fly = flight::fly(flight::parse_config(course, {})).summary;
+  std::cout << "race: link rms " << link.rms_m << " max " << link.max_m << ", fly rms "
+            << fly.rms_error_m.norm3d << " max " << fly.max_abs_error_m.norm3d << "\n";
+  EXPECT_GT(link.n, 900u);
+  EXPECT_LE(link.rms_m, 1.5 * fly.rms_error_m.norm3d);  // the issue's bound
+  EXPECT_LE(link.rms_m, 1.3 * 0.0044);
+  EXPECT_LE(link.max_m, 1.3 * 0.0113);
+  EXPECT_LE(fly.rms_error_m.norm3d, 1.3 * 0.0038);
+  EXPECT_EQ(rig.client->stats().throttle_invalid, 0u);
+}
+
+// The suite's figure eight at 11.2 m/s (scenario fast, told the drag, with thrust adaptation)
+// in the rates interface: the lead for the torque MAVLink cannot carry makes it fly as
+// attitude_rates does in one process, and the hover estimator, given the motors' lag and the
+// state's latency, keeps its estimate within 3% at race speed. Measured: the link 0.0172 m rms
+// (fly 0.0175; without the lead 0.0251 / 0.0232); the estimate 0.1956-0.2009 over the
+// trajectory, 0.1957-0.2040 without the lag and latency (0.0199 m rms).
+TEST(OffboardClient, TheRacersEightInTheRatesInterfaceWithItsLeadAndTheHoverEstimate) {
+  const std::vector<std::string> eight = {
+      "vehicle.preset=racer_5in",
+      "vehicle.attitude.type=quaternion",
+      "controller.thrust_lead_s=0.025",
+      "controller.rates_tilt_gain_per_s=15",
+      "trajectory.type=figure_eight",
+      "trajectory.alpha_m=5",
+      "trajectory.beta_m=5",
+      "trajectory.gamma_m=0",
+      "trajectory.lap_s=6.2832",
+      "scenario=fast",
+      "controller.drag_compensation_b_per_s=[0.1875, 0.1875, 0.0625]",
+      "controller.drag_compensation_quadratic_per_m=0.00765625",
+      "controller.thrust_adaptation_gain=10",
+      "controller.output=rates",
+      "controller.rates_lead_s=auto",
+      "link.max_start_distance_m=6"};
+  const auto flown = [&](const std::vector<std::string>& extra, double* spread) {
+    std::vector<std::string> o = eight;
+    o.insert(o.end(), extra.begin(), extra.end());
+    Rig rig(o);
+    double lo = 1.0, hi = 0.0;
+    rig.run(60.0, [&] {
+      const Mission* m = rig.client->mission();
+      if (!m || rig.client->log().empty()) return;
+      const double t = rig.client->log().back().t_s;
+      if (t < m->trajectory_start_s() || t > m->trajectory_end_s()) return;
+      lo = std::min(lo, rig.client->stats().hover_throttle);
+      hi = std::max(hi, rig.client->stats().hover_throttle);
+    });
+    EXPECT_EQ(rig.client->exit_code(), 0) << rig.client->message();
+    if (spread) *spread = hi - lo;
+    return rig.trajectory_errors(rig.config.simulation.metrics_start_s).rms_m;
+  };
+  double spread = 0.0, spread_unaligned = 0.0;
+  const double led = flown({}, &spread);
+  const double unled = flown({"controller.rates_lead_s=0"}, nullptr);
+  const double unaligned =
+      flown({"link.thrust.lag_s=0", "link.state_delay_s=0"}, &spread_unaligned);
+  std::cout << "eight: led " << led << ", unled " << unled << ", estimator unaligned " << unaligned
+            << "; spread " << spread << " against " << spread_unaligned << "\n";
+  EXPECT_LE(led, 1.3 * 0.0172);
+  EXPECT_LE(led, 0.8 * unled);
+  EXPECT_LE(spread, 1.3 * 0.0053);
+  EXPECT_LE(spread, 0.8 * spread_unaligned);
 }
 
 // Finding 2 of issue 21: PX4 streams ODOMETRY at 30 Hz unasked, so the first state ended the
@@ -186,9 +293,9 @@ TEST(OffboardClient, OnTheGroundNothingIntegratesAndItTakesOffAfterALongWait) {
   double worst_tilt = 0.0;  // of the setpoints the armed vehicle takes on the ground
   std::size_t on_ground_armed = 0;
   rig.lose_to_autopilot = [&](const bridge::MavlinkFrame& f) {
-    const auto sp = bridge::unpack<bridge::SetAttitudeTarget>(f);
-    if (sp && rig.autopilot->armed() && rig.autopilot->session().on_ground()) {
-      const double xy = double(sp->q[1]) * sp->q[1] + double(sp->q[2]) * sp->q[2];
+    const auto set = bridge::unpack<bridge::SetAttitudeTarget>(f);
+    if (set && rig.autopilot->armed() && rig.autopilot->session().on_ground()) {
+      const double xy = double(set->q[1]) * set->q[1] + double(set->q[2]) * set->q[2];
       worst_tilt = std::max(worst_tilt, std::acos(std::clamp(1.0 - 2.0 * xy, -1.0, 1.0)));
       ++on_ground_armed;
     }

@@ -6,11 +6,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
+#include <sstream>
 
 #include "flatflight/core/tracking_controller.h"
 #include "flatflight/flight/flight_config.h"
 #include "flatflight/flight/flight_setup.h"
 #include "flatflight/io/config.h"
+#include "flatflight/sim/attitude_controller.h"
 
 namespace flatflight::sim {
 namespace {
@@ -43,10 +46,11 @@ struct Case {
 };
 
 TEST(DisturbanceFlight, TheToldNothingRacerFliesTheAggressiveSuiteWithinFiveCentimetres) {
-  // Measured: figure eight 0.0214 rms / 0.0477 max (0.671 m rms without estimation), circle
-  // 0.0155 / 0.0309 (0.790 m without): the estimation removes 97-98% of the error.
-  for (const Case& k : {Case{"eight", &kEight, 0.0214, 0.0477, 0.671},
-                        Case{"circle", &kCircle, 0.0155, 0.0309, 0.790}}) {
+  // Measured: figure eight 0.0368 rms / 0.0810 max (0.671 m rms without estimation), circle
+  // 0.0170 / 0.0278 (0.790 m without): the estimation removes 95-98% of the error. (At 20 rad/s,
+  // before the bandwidth kept its margin for the delay, 0.0214 / 0.0477 and 0.0155 / 0.0309.)
+  for (const Case& k : {Case{"eight", &kEight, 0.0368, 0.0810, 0.671},
+                        Case{"circle", &kCircle, 0.0170, 0.0278, 0.790}}) {
     SCOPED_TRACE(k.name);
     const FlightSummary with =
         fly(kRacer, *k.path, {"scenario=unknown", "controller.disturbance.enabled=true"});
@@ -85,14 +89,43 @@ TEST(DisturbanceFlight, WhereNothingIsUnknownItCostsAtMostATenth) {
 
 TEST(DisturbanceFlight, ThePapersExperimentHalvesItsError) {
   // The paper's configuration (hexacopter, attitude_yaw_rate, scenario paper): 0.0173 m rms,
-  // 0.0086 with the estimation (derived: 12 rad/s, 0.03 s lag).
+  // 0.0086 with the estimation (derived: 10 rad/s = 0.5 / (20 ms latency + 30 ms lag), below
+  // 0.8 of the 15 rad/s attitude loop; 0.03 s lag).
   const io::Config off = flight::parse_config("", {});
   EXPECT_FALSE(off.controller.lqr.disturbance.enabled);  // off in the paper's configuration
   const io::Config on = flight::parse_config("", {"controller.disturbance.enabled=true"});
-  EXPECT_DOUBLE_EQ(on.controller.lqr.disturbance.bandwidth_radps, 0.8 * 15.0);
+  EXPECT_DOUBLE_EQ(on.controller.lqr.disturbance.bandwidth_radps, 0.5 / (0.02 + 0.03));
   EXPECT_DOUBLE_EQ(on.controller.lqr.disturbance.thrust_lag_s, 0.03);
   EXPECT_LE(flight::fly(on).summary.rms_error_m.norm3d, kRegression * 0.0086);
   EXPECT_GE(flight::fly(off).summary.rms_error_m.norm3d, 0.0173 * 0.95);
+}
+
+TEST(DisturbanceFlight, TheDerivedBandwidthLeavesMarginForALatencyLongerThanTold) {
+  // config/racer_course.yaml (12 m/s, scenario fast, estimating): the world's latency 2 ms
+  // longer than the 20 ms the controller predicts over. The derived bandwidth,
+  // 0.5 / (20 ms + 20 ms) = 12.5 rad/s, below the attitude loop's 0.8 x 25 = 20: 0.0038 m rms
+  // as told, 0.0121 at 2 ms more. At 20 rad/s the observer's loop rings there: 0.0041 as told,
+  // 0.0289 at 2 ms more (the rest of the growth is the prediction's, 2 ms x 12 m/s).
+  const std::string course = [] {
+    std::ifstream in(std::string(FLATFLIGHT_SOURCE_DIR) + "/config/racer_course.yaml");
+    std::stringstream text;
+    text << in.rdbuf();
+    return text.str();
+  }();
+  ASSERT_FALSE(course.empty());
+  const auto rms = [&](std::vector<std::string> o) {
+    o.push_back("controller.latency_compensation_s=0.02");
+    return flight::fly(flight::parse_config(course, o)).summary.rms_error_m.norm3d;
+  };
+  const io::Config derived = flight::parse_config(course, {});
+  EXPECT_DOUBLE_EQ(derived.controller.lqr.disturbance.bandwidth_radps, 12.5);
+  const double told = rms({});
+  const double longer = rms({"environment.motion_capture.latency_s=0.022"});
+  const double at_20 = rms(
+      {"environment.motion_capture.latency_s=0.022", "controller.disturbance.bandwidth_radps=20"});
+  EXPECT_LE(told, kRegression * 0.0038);
+  EXPECT_LE(longer, kRegression * 0.0121);
+  EXPECT_LE(longer, 0.6 * at_20);
 }
 
 TEST(DisturbanceFlight, TheEstimateOfAHoverInWindPointsDownwind) {
@@ -167,6 +200,20 @@ TEST(DerivedWeights, AutoIsTheDefaultsOnThePapersVehicleAndScalesEveryPoleElsewh
   const io::Config lead =
       flight::parse_config("", {"vehicle.preset=racer_5in", "controller.thrust_lead_s=auto"});
   EXPECT_NEAR(lead.controller.lqr.thrust_lead_s, 0.025, 1e-15);
+  // The rates interface's lead: the motors' 20 ms and 1 / the rate gain of the racer's attitude
+  // loop as designed (sim::design_attitude_gains); the link's hover estimator takes the motors'
+  // lag and the latency the controller is told.
+  const io::Config rates = flight::parse_config(
+      "", {"vehicle.preset=racer_5in", "vehicle.attitude.type=quaternion", "scenario=fast",
+           "controller.output=rates", "controller.rates_lead_s=auto"});
+  const sim::AttitudeGains g =
+      sim::design_attitude_gains(rates.vehicle.attitude, rates.vehicle.airframe.motor_tau_s);
+  ASSERT_TRUE(g.ok);
+  EXPECT_NEAR(rates.controller.lqr.rates_lead_s, 0.02 + 1.0 / g.k_rate, 1e-15);
+  EXPECT_GT(rates.controller.lqr.rates_lead_s, 0.03);
+  EXPECT_DOUBLE_EQ(rates.link.thrust_lag_s, 0.02);
+  EXPECT_DOUBLE_EQ(rates.link.state_delay_s, 0.02);
+  EXPECT_DOUBLE_EQ(lead.controller.lqr.rates_lead_s, 0.0);  // off unless asked
   // Its dump flies the same weights again (every key explicit: nothing scaled twice).
   const io::Config again = flight::parse_config(io::dump_config(racer), {});
   EXPECT_EQ(again.controller.lqr.q_position, racer.controller.lqr.q_position);

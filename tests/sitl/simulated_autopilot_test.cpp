@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iostream>
 #include <map>
 #include <optional>
 
@@ -17,7 +18,12 @@ namespace {
 using namespace bridge;
 
 struct Vehicle {
-  io::Config c = flight::parse_config("", {"scenario=ideal"});
+  explicit Vehicle(std::vector<std::string> overrides = {}) : c(config(std::move(overrides))) {}
+  static io::Config config(std::vector<std::string> o) {
+    o.insert(o.begin(), "scenario=ideal");
+    return flight::parse_config("", o);
+  }
+  io::Config c;
   SimulatedAutopilot ap{c.vehicle, c.scenario, c.simulation, SitlParams{}};
   std::vector<Payload> out;
   // A command as a frame from the offboard side; the autopilot's ACK result.
@@ -34,6 +40,9 @@ struct Vehicle {
     SetAttitudeTarget s;
     s.thrust = static_cast<float>(throttle);
     s.type_mask = kIgnoreRollRate | kIgnorePitchRate;
+    send(s);
+  }
+  void send(const SetAttitudeTarget& s) {
     out.clear();
     ap.on_frame(frame(pack(s)), out);
   }
@@ -44,6 +53,18 @@ struct Vehicle {
       out.clear();
       ap.step(out);
     }
+  }
+  /// Offboard, armed, and 2 m up at the hover throttle.
+  void take_off() {
+    fly(0.6, 0.0);
+    ASSERT_EQ(command(set_mode(Autopilot::kPx4, FlightMode::kOffboard)), kResultAccepted);
+    ASSERT_EQ(command(arm_disarm(true)), kResultAccepted);
+    fly(1.2, 1.3 * hover());
+    fly(0.5, hover());
+    ASSERT_FALSE(ap.session().on_ground());
+  }
+  double hover() const {
+    return c.vehicle.body.mass_kg * c.vehicle.body.gravity_mps2 / c.vehicle.airframe.max_thrust_N();
   }
   flatflight::testing::MavlinkWire wire{245, 191};
 };
@@ -138,6 +159,82 @@ TEST(SimulatedAutopilot, Px4sYawRateIsAboutWorldDownAndFlownAsBodyRates) {
   EXPECT_NEAR(r->body_roll_rate_radps, 0.0, 1e-6);
   EXPECT_NEAR(r->body_pitch_rate_radps, std::sin(roll), 1e-6);
   EXPECT_NEAR(r->body_yaw_rate_radps, std::cos(roll), 1e-6);
+}
+
+// Read in PX4's mavlink_receiver.cpp, commander's control_mode.cpp and mc_att_control: a
+// SET_ATTITUDE_TARGET with both the attitude and the body rates (type_mask 0) publishes both,
+// but the attitude makes the offboard mode an attitude mode, whose attitude loop writes the rate
+// setpoint at every estimate: the roll and pitch rates are not a feed-forward there. Only with
+// the attitude ignored (0x80) are the body rates flown. The double had flown all three as a
+// feed-forward, and the link's attitude_rates flights were 16x better on it than PX4 allows.
+TEST(SimulatedAutopilot, Px4FliesTheAttitudeNotTheBodyRatesWhenGivenBoth) {
+  for (const std::uint8_t mask : {std::uint8_t{0}, std::uint8_t{kIgnoreAttitude}}) {
+    SCOPED_TRACE(int{mask});
+    Vehicle v({"vehicle.attitude.type=quaternion"});
+    v.take_off();
+    SetAttitudeTarget s;  // level, and a roll rate of 3 rad/s
+    s.thrust = static_cast<float>(v.hover());
+    s.body_roll_rate_radps = 3.0f;
+    s.type_mask = mask;
+    const double end = v.ap.t_s() + 0.3;
+    double largest_roll = 0.0;
+    while (v.ap.t_s() < end) {
+      if (std::fmod(v.ap.t_s() + 1e-9, 0.01) < 0.002) v.send(s);  // at 100 Hz
+      v.out.clear();
+      v.ap.step(v.out);
+      const EulerAngles e = euler_from_rotation(v.ap.session().true_q_ib().toRotationMatrix());
+      largest_roll = std::max(largest_roll, std::abs(e.roll_rad));
+    }
+    std::cout << "largest roll " << largest_roll / kDegToRad << " deg\n";
+    if (mask == 0)
+      EXPECT_LT(largest_roll, 7.0 * kDegToRad);  // held level but for each setpoint's one tick
+    else
+      EXPECT_GT(largest_roll, 30.0 * kDegToRad);  // 3 rad/s for 0.3 s, after the rate loop's lag
+  }
+}
+
+// Read in PX4's EKF2 (PublishOdometry) and the ODOMETRY stream: time_usec is the IMU sample's
+// time and the state is the output predictor's at that sample, published a few ms later. The
+// double had put the state at publication under the sample's older stamp, so a client on its
+// clock flew the reference odometry_age_s late (at 12 m/s, 5 cm behind).
+TEST(SimulatedAutopilot, OdometryIsTheStateOfItsStamp) {
+  Vehicle v;
+  ASSERT_EQ(v.command(set_message_interval(Odometry::kId, 500.0)), kResultAccepted);
+  v.take_off();
+  SetAttitudeTarget s;  // tilted 20 deg: accelerating north
+  const Eigen::Quaterniond q(Eigen::AngleAxisd(-20.0 * kDegToRad, Vec3::UnitY()));
+  s.q = {static_cast<float>(q.w()), 0.0f, static_cast<float>(q.y()), 0.0f};
+  s.thrust = static_cast<float>(v.hover() / std::cos(20.0 * kDegToRad));
+  s.type_mask = kIgnoreRollRate | kIgnorePitchRate | kIgnoreYawRate;
+  std::map<std::uint64_t, Vec3> truth;  // the true position at each tick, by its time in us
+  std::vector<Odometry> odometry;
+  std::vector<std::uint64_t> published_us;
+  for (int i = 0; i < 500; ++i) {
+    v.send(s);
+    const auto now_us = static_cast<std::uint64_t>(std::llround(v.ap.t_s() * 1e6));
+    truth[now_us] = v.ap.session().true_p_ned_m();
+    v.out.clear();
+    v.ap.step(v.out);
+    for (const Payload& p : v.out)
+      if (p.message_id == Odometry::kId) {
+        odometry.push_back(*unpack<Odometry>(v.frame(p)));
+        published_us.push_back(now_us);
+      }
+  }
+  ASSERT_GT(odometry.size(), 400u);
+  double worst = 0.0;
+  for (const Odometry& o : odometry) {
+    if (o.time_usec < truth.begin()->first) continue;  // sampled before the record began
+    const auto it = truth.find(o.time_usec);
+    ASSERT_NE(it, truth.end()) << o.time_usec;  // stamped at a tick the state was taken at
+    worst = std::max(worst, (Vec3(o.x_m, o.y_m, o.z_m) - it->second).norm());
+  }
+  EXPECT_LT(worst, 1e-4);  // floats of a few metres
+  // Published odometry_age_s (4 ms, 2 ticks) after its sample, while moving (a state of the
+  // publication under that stamp would be v x 4 ms off).
+  for (std::size_t i = 0; i < odometry.size(); ++i)
+    EXPECT_EQ(published_us[i] - odometry[i].time_usec, 4000u);
+  EXPECT_GT(v.ap.session().true_v_ned_mps().x(), 2.0);
 }
 
 // Finding 7 of issue 21: PX4 streams its "onboard" mode's telemetry unasked; a double that

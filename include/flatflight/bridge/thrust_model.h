@@ -60,11 +60,15 @@ class ThrustCurve {
 };
 
 struct HoverEstimatorParams {
-  double initial_hover_fraction = 0.5;   ///< h at start
-  double initial_std = 0.1;              ///< of h
-  double process_std_per_sqrt_s = 0.01;  ///< random walk of h [1/sqrt(s)]
-  double accel_noise_std_mps2 = 0.5;     ///< of the vertical acceleration measurement
-  double innovation_gate_sigma = 3.0;    ///< larger innovations are not used
+  double initial_hover_fraction = 0.5;  ///< h at start
+  double initial_std = 0.1;             ///< of h
+  /// Random walk of h [1/sqrt(s)]: PX4's HTE_HT_NOISE. (0.01 made the racer's estimate swing
+  /// 5% in a race-speed flight in wind, tripling the link's error.)
+  double process_std_per_sqrt_s = 0.0036;
+  /// Of the vertical acceleration measured as 50 ms velocity differences: motion-capture noise
+  /// and the air's vertical gusts, which the hover throttle should not follow [m/s^2].
+  double accel_noise_std_mps2 = 1.5;
+  double innovation_gate_sigma = 3.0;  ///< larger innovations are not used
   std::string validate() const;
 };
 

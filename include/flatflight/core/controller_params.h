@@ -74,6 +74,11 @@ struct ControllerParams {
   /// below the control rate (at 100 Hz with 20 ms of latency, 10 rad/s keeps 35 deg of phase).
   double rates_tilt_gain_per_s = 8.0;
   double rates_yaw_gain_per_s = 3.0;
+  /// rates mode: the feed-forward body rates are those of the reference rates_lead_s ahead [s].
+  /// The interface carries no torque, and a rate loop with proportional gain k_r behind motors
+  /// of time constant tau follows its setpoint about 1/k_r + tau late; w(t + L) ~ w + L w' is
+  /// the angular acceleration a torque feed-forward would have given. 0: none.
+  double rates_lead_s = 0.0;
 
   /// Empty when valid, otherwise a message naming the field, its value and the rule.
   std::string validate() const;

@@ -32,6 +32,12 @@ namespace flatflight {
 /// the estimate acts through that loop, and above it the loop's lag makes the estimate ring
 /// (the racer's 25 rad/s loop flew the aggressive suite best at 20 rad/s, 40 rad/s diverged).
 constexpr double kDisturbanceBandwidthOfAttitudeLoop = 0.8;
+/// And at most this over the delay its estimate acts through, w (L + tau) <= 0.5 rad, L the
+/// latency the controller is told and tau the thrust lag: the phase that delay costs at w. The
+/// racer's 12 m/s course in scenario fast (L = tau = 20 ms) flew 4 mm rms up to
+/// w (L + tau) = 0.8 and diverged with 2 ms more latency than told, and over the MAVLink link
+/// (6 ms more) above 0.6; at 0.5 both fly 4 mm (README, "A vehicle it does not know").
+constexpr double kDisturbanceDelayPhase_rad = 0.5;
 
 struct DisturbanceParams {
   bool enabled = false;           ///< off: the paper's controller, bit for bit

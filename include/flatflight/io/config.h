@@ -75,6 +75,9 @@ struct ControllerConfig {
   bool weights_bandwidth_auto = false;
   /// lqr.thrust_lead_s given as auto: the motor time constant plus half the control period.
   bool thrust_lead_auto = false;
+  /// lqr.rates_lead_s given as auto: the motor time constant plus the inverse of the described
+  /// attitude loop's rate gain (sim::design_attitude_gains).
+  bool rates_lead_auto = false;
   bool disturbance_lag_auto = true;
   /// Sets type and the switches that follow from it (feed-forward, inverse map).
   void select(ControllerType t);

@@ -40,6 +40,7 @@
 
 #include "flatflight/bridge/autopilot_dialect.h"
 #include "flatflight/bridge/mavlink_messages.h"
+#include "flatflight/bridge/rotor_thrust_history.h"
 #include "flatflight/core/flight_log.h"
 #include "flatflight/core/position_controller.h"
 #include "flatflight/core/vehicle_params.h"
@@ -136,6 +137,7 @@ class OffboardClient {
   bool arm_;
   bridge::ThrustCurve thrust_;
   bridge::HoverThrustEstimator estimator_;
+  bridge::RotorThrustHistory rotor_thrust_;
   TelemetryDecoder decoder_;
   Phase phase_ = Phase::kConnecting;
   int exit_code_ = 0;
@@ -159,8 +161,10 @@ class OffboardClient {
   std::unique_ptr<Mission> mission_;
   std::unique_ptr<PositionController> controller_;
   std::vector<LogRow> log_;
-  // Hover estimator: velocity-difference window and the vertical thrust fraction sent.
-  double est_t_ = 0.0, est_vd_ = 0.0, sent_fraction_z_ = 0.0;
+  // Hover estimator: the velocity-difference window and the integral of the thrust axis's
+  // vertical part over it.
+  double est_t_ = 0.0, est_vd_ = 0.0, est_tick_t_ = 0.0, est_cos_tilt_ = 1.0;
+  double est_cos_integral_ = 0.0;
   bool est_ready_ = false;
   ClientStats stats_;
 };

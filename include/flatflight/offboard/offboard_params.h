@@ -46,6 +46,15 @@ struct OffboardParams {
   /// Estimate the hover throttle in flight from the vertical acceleration (thrust_model.h).
   bool hover_estimator = true;
   bridge::HoverEstimatorParams estimator;
+  /// The motors' time constant the estimator delays the sent thrust by [s]; auto (the default):
+  /// the vehicle's vehicle.motor_tau_s.
+  double thrust_lag_s = 0.0;
+  bool thrust_lag_auto = true;
+  /// How much older a state is than its time stamp (a motion-capture latency the autopilot
+  /// does not predict away): the estimator sets it against the thrust sent that much earlier
+  /// [s]; auto (the default): controller.latency_compensation_s.
+  double state_delay_s = 0.0;
+  bool state_delay_auto = true;
   /// The rule broken, as "key = value is not allowed: ...", or empty.
   std::string validate() const;
 };

@@ -11,10 +11,12 @@
 //    5 Hz (the land detector's landed state), TIMESYNC requests 10 Hz; each rate changed by
 //    MAV_CMD_SET_MESSAGE_INTERVAL (-1 stops a stream, 0 restores its default). Position,
 //    velocity and attitude as the scenario's motion capture measures them (its noise and
-//    latency), rates from the gyros (true). ODOMETRY as EKF2 publishes it: velocity in NED
-//    (child_frame_id MAV_FRAME_LOCAL_NED), stamped with the estimator's sample time in us,
-//    odometry_age_s before the publication time that stamps LOCAL_POSITION_NED (in ms): a
-//    client mixing the two sees its clock step back.
+//    latency), rates from the gyros (true). As EKF2's output, every state message holds the
+//    estimate of its sample, odometry_age_s before it is published; ODOMETRY as EKF2
+//    publishes it: velocity in NED (child_frame_id MAV_FRAME_LOCAL_NED), stamped with that
+//    sample time in us, while LOCAL_POSITION_NED and the attitude messages carry the
+//    publication time in ms: a client mixing the two sees its clock step back, and one taking
+//    the ms stamps is off by the age.
 //  - TIMESYNC requests answered with its clock.
 //  - DO_SET_MODE to offboard is refused (MAV_RESULT_TEMPORARILY_REJECTED) unless setpoints
 //    have streamed for stream_required_s without a gap of setpoint_timeout_s; hold and land
@@ -22,13 +24,16 @@
 //    setpoints streaming; DISARM only on the ground (or with PX4's force code 21196).
 //  - In offboard, SET_ATTITUDE_TARGET flies the vehicle's attitude loop (sim/): the throttle
 //    through the thrust curve (1 - f) u + f u^2 of the true largest thrust; PX4's type_mask
-//    semantics (0x03: attitude + psi' about world z, turned into body rates; 0x00: attitude
-//    and body rates; 0x07: attitude only; 0x80: body rates only, for a vehicle with a rate
-//    loop). No setpoint for setpoint_timeout_s: failsafe to failsafe_mode.
+//    semantics (0x03: attitude + psi' about world z, turned into body rates; 0x00: the same
+//    (PX4's attitude loop writes the rate setpoint, so the roll and pitch rates sent are flown
+//    only until its next output: here one tick); 0x07: attitude only; 0x80: body rates only,
+//    for a vehicle with a rate loop). No setpoint for setpoint_timeout_s: failsafe to
+//    failsafe_mode.
 //  - Hold and land fly its own position controller (PID with feed-forward, core/); land
 //    descends at land_speed_mps and disarms after 1 s on the ground.
 // The vehicle spawns disarmed on a ground plane at spawn_ned_m.
 
+#include <deque>
 #include <memory>
 #include <random>
 #include <string>
@@ -116,6 +121,13 @@ class SimulatedAutopilot {
   void drift_estimate();
   /// What its estimator believes: the measurement with the drifting bias.
   sim::Measurement estimate() const;
+  /// The estimate and the gyros at a tick, kept for odometry_age_s (telemetry()).
+  struct Sample {
+    double t_s;
+    sim::Measurement m;
+    Vec3 omega_b_radps;
+  };
+  std::deque<Sample> samples_;
 
   sim::VehicleModel vehicle_;
   SitlParams p_;
@@ -132,6 +144,9 @@ class SimulatedAutopilot {
   bool has_setpoint_ = false;
   double t_setpoint_ = -1e9, t_stream_start_ = -1e9, t_on_ground_ = -1e9;
   bool new_setpoint_ = false;
+  // A setpoint with attitude and body rates: its raw rates, flown for one tick (on_setpoint).
+  Vec3 raw_rates_ = Vec3::Zero();
+  bool raw_rates_tick_ = false;
   double own_t0_ = 0.0;
   double heartbeat_next_ = 0.0;
   std::size_t setpoints_ = 0, rejected_ = 0;

@@ -41,6 +41,7 @@ controller:
   output: attitude_yaw_rate
   rates_tilt_gain_per_s: 15
   rates_yaw_gain_per_s: 3
+  rates_lead_s: 0
   weights_bandwidth_radps: 0
   q_position: [16, 16, 25]
   q_velocity: [2, 2, 2]
@@ -120,9 +121,11 @@ link:
   end: hold
   failsafe: hold
   hover_estimator: true
+  state_delay_s: auto
   thrust:
     hover_throttle: auto
     curve_factor: 0
+    lag_s: auto
 reference:
   rate_hz: 100
   duration_s: 0
