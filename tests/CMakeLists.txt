@@ -76,7 +76,7 @@ if(FLATFLIGHT_BUILD_APP)
   add_test(NAME cli_tests COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh
                                   $<TARGET_FILE:flatflight>)
   # `flatflight sitl` and `flatflight offboard` as two processes over loopback UDP.
-  foreach(case nominal drop diverted offboard_killed telemetry_stopped)
+  foreach(case nominal drop diverted race offboard_killed telemetry_stopped)
     add_test(NAME offboard_e2e_${case}
       COMMAND ${FLATFLIGHT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/offboard/offboard_e2e_test.py
               $<TARGET_FILE:flatflight> ${case})

@@ -3,7 +3,7 @@
 and `flatflight offboard` as two processes.
 
   offboard_e2e_test.py FLATFLIGHT CASE
-  CASE: nominal | drop | diverted | offboard_killed | telemetry_stopped
+  CASE: nominal | drop | diverted | race | offboard_killed | telemetry_stopped
 
 Each case runs the sitl as PX4 SITL runs its offboard link (bound to one port, streaming to
 another from boot) and offboard listening on that other port (udpin), as against PX4;
@@ -231,6 +231,38 @@ def fly_case(binary, name, sitl_extra=(), ports="free"):
                 fail(f"setpoint loss {lost} is not about 10%")
 
 
+# The race course (config/racer_course.yaml: the racer at up to 12 m/s, scenario fast,
+# estimating the drag, the rates interface): measured fly 0.0038 m rms; over UDP 0.0046 m rms,
+# 0.0137 m max. The bound is 1.5 x fly's rms.
+RACE_FLY_RMS3D_M = 0.0038
+RACE_RMS3D_M, RACE_MAX3D_M = 0.0046, 0.0137
+
+
+def race(binary):
+    course = ("--config", os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..",
+                                       "config", "racer_course.yaml"))
+    ports = free_ports()
+    with tempfile.TemporaryDirectory() as tmp:
+        sitl_out, ob_out = os.path.join(tmp, "sitl"), os.path.join(tmp, "ob")
+        sitl = start_sitl(binary, ports, sitl_out, course)
+        time.sleep(0.3)
+        ob = start_offboard(binary, ports, ob_out, course)
+        ob_text = ob.wait(120)
+        if ob_text is None:
+            fail("offboard did not finish:\n" + ob.text() + sitl.stop())
+        print(ob_text)
+        print(sitl.stop())
+        if ob.p.returncode != 0:
+            fail(f"offboard exited {ob.p.returncode}")
+        rms3d, max3d, n, _ = true_errors(ob_out, sitl_out)
+        print(f"race: true-state error over {n} samples: rms 3-D {rms3d:.4f} m, max 3-D "
+              f"{max3d:.4f} m (fly {RACE_FLY_RMS3D_M} m rms)")
+        if not rms3d <= min(1.5 * RACE_FLY_RMS3D_M, REGRESSION * RACE_RMS3D_M):
+            fail(f"rms {rms3d} above 1.5 x fly's {RACE_FLY_RMS3D_M}")
+        if not max3d <= REGRESSION * RACE_MAX3D_M:
+            fail(f"max {max3d} above {REGRESSION} x {RACE_MAX3D_M}")
+
+
 def offboard_killed(binary):
     # The offboard process dies mid-flight (SIGKILL: no goodbye): the sitl's setpoints stop
     # and it must fail safe to hold within its timeout, and hold the vehicle in the air.
@@ -317,6 +349,8 @@ def main():
         fly_case(binary, "diverted")
     elif case == "drop":
         fly_case(binary, "drop", ("--drop", "0.1"))
+    elif case == "race":
+        race(binary)
     elif case == "offboard_killed":
         offboard_killed(binary)
     elif case == "telemetry_stopped":
