@@ -186,7 +186,7 @@ add_library(flatflight_io
   src/io/config_controller.cpp
   src/io/flight_length.cpp
   src/io/input_file.cpp
-  src/io/csv_columns.cpp
+  src/io/csv_columns.cpp src/io/px4_topics.cpp
   src/io/output_file.cpp
   src/io/flight_report.cpp
   src/io/path_file.cpp

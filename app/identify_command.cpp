@@ -10,6 +10,7 @@
 #include "flatflight/identification/aerodynamics_fit.h"
 #include "flatflight/io/config.h"
 #include "flatflight/io/csv_columns.h"
+#include "flatflight/io/px4_topics.h"
 
 namespace flatflight::app {
 
@@ -18,22 +19,33 @@ int run_identify(const IdentifyOptions& o) {
     throw Error(
         "identify: give the mass the controller believed, by --config (the run's "
         "config.yaml) or --mass-kg, one of them");
+  if (o.max_thrust_N && !(o.px4 && o.mass_kg))
+    throw Error("identify: --max-thrust-N is for --px4 with --mass-kg (with --config the "
+                "vehicle's is taken)");
+  if (o.px4 && o.mass_kg && !o.max_thrust_N)
+    throw Error("identify: --px4 with --mass-kg needs --max-thrust-N, the vehicle's largest "
+                "thrust, to turn PX4's normalised thrust into newtons");
   identification::FitOptions fit;
   double gravity = 9.80665, period_s = 0.01;
+  io::Px4ThrustCurve curve;
   if (o.config) {
     const io::Config c = io::load_config({*o.config}, {});
     const flight::Belief belief = flight::simulated_belief(c);
     fit.mass_kg = belief.vehicle.mass_kg;
     gravity = belief.vehicle.gravity_mps2;
     period_s = 1.0 / c.simulation.control_rate_hz;
+    curve = {belief.vehicle.max_thrust_N, c.link.thrust.curve_factor};
   } else {
     fit.mass_kg = *o.mass_kg;
+    curve.max_thrust_N = o.max_thrust_N.value_or(0.0);
   }
   fit.gravity_mps2 = gravity;
-  const auto cols = io::read_csv_columns(
-      o.log,
-      {"t_s", "vn_mps", "ve_mps", "vd_mps", "roll_rad", "pitch_rad", "psi_rad", "thrust_cmd_N"},
-      {"roll_cmd_rad", "pitch_cmd_rad"});
+  const auto cols =
+      o.px4 ? io::read_px4_topics(o.log, curve)
+            : io::read_csv_columns(o.log,
+                                   {"t_s", "vn_mps", "ve_mps", "vd_mps", "roll_rad", "pitch_rad",
+                                    "psi_rad", "thrust_cmd_N"},
+                                   {"roll_cmd_rad", "pitch_cmd_rad"});
   identification::LogSamples s;
   const std::size_t n = cols.at("t_s").size();
   s.t_s = cols.at("t_s");

@@ -167,6 +167,12 @@ int main(int argc, char** argv) {
                        "the run's config.yaml (the mass the controller believed)");
   identify->add_option("--mass-kg", identify_opt.mass_kg,
                        "or the mass the controller believed [kg]");
+  identify->add_flag("--px4", identify_opt.px4,
+                     "the log is the prefix of a PX4 ULog's topics exported by ulog2csv "
+                     "(PREFIX_vehicle_local_position_0.csv, ...)");
+  identify->add_option("--max-thrust-N", identify_opt.max_thrust_N,
+                       "with --px4 and --mass-kg: the vehicle's largest thrust [N]")
+      ->check(CLI::PositiveNumber);
 
   try {
     app.parse(argc, argv);

@@ -357,6 +357,10 @@ MUTATIONS = [
     ("src/io/config.cpp",
      "d.bandwidth_radps = std::min(d.bandwidth_radps, kDisturbanceDelayPhase_rad / delay_s);",
      "(void)delay_s;")]),
+  ("identify --px4: PX4's normalised thrust taken with its sign (up is -z)", [
+    ("src/io/px4_topics.cpp", "const double u = -thr.columns.at(", "const double u = thr.columns.at(")]),
+  ("identify --px4: the attitude not interpolated between its samples", [
+    ("src/io/px4_topics.cpp", "q = q.slerp(w, quaternion(att.columns, \"q\", ia + 1));", "(void)w;")]),
 ]
 TESTS = ["core_tests", "core_allocation_tests", "planning_tests", "sim_tests", "io_tests",
          "flight_tests", "bridge_tests", "offboard_tests", "campaign_tests",

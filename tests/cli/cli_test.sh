@@ -324,6 +324,43 @@ expect_error "identify: a log without its columns" "no column 't_s'" \
   identify "$TMP/idf/config.yaml" --mass-kg 1
 expect_error "identify: no believed mass" "--config (the run's config.yaml) or --mass-kg" \
   identify "$TMP/idf/log.csv"
+# The same flight as a PX4 log's topics (ulog2csv's files and names; thrust normalised by the
+# racer's largest thrust, read back with --config): the same keys.
+max_thrust=$("$BIN" config --config "$TMP/idf/config.yaml" | awk '/^  max_speed_radps:/ {w=$2}
+  /^  kf_N_per_radps2:/ {k=$2} /^  rotors:/ {n=0} /spin:/ {n++} END {printf "%.9g", n*k*w*w}')
+python3 - "$TMP/idf/log.csv" "$TMP/idf/px4" "$max_thrust" <<'PY'
+import csv, math, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+out, tmax = sys.argv[2], float(sys.argv[3])
+def quat(r, p, y):
+    cr, sr, cp, sp, cy, sy = (math.cos(r / 2), math.sin(r / 2), math.cos(p / 2), math.sin(p / 2),
+                              math.cos(y / 2), math.sin(y / 2))
+    return (cr * cp * cy + sr * sp * sy, sr * cp * cy - cr * sp * sy, cr * sp * cy + sr * cp * sy,
+            cr * cp * sy - sr * sp * cy)
+files = {t: open(f"{out}_{t}_0.csv", "w") for t in ("vehicle_local_position", "vehicle_attitude",
+                                                   "vehicle_thrust_setpoint", "vehicle_attitude_setpoint")}
+files["vehicle_local_position"].write("timestamp,vx,vy,vz\n")
+files["vehicle_attitude"].write("timestamp,q[0],q[1],q[2],q[3]\n")
+files["vehicle_thrust_setpoint"].write("timestamp,xyz[0],xyz[1],xyz[2]\n")
+files["vehicle_attitude_setpoint"].write("timestamp,q_d[0],q_d[1],q_d[2],q_d[3]\n")
+for r in rows:
+    us = round(float(r["t_s"]) * 1e6) + 1000000
+    files["vehicle_local_position"].write(f"{us},{r['vn_mps']},{r['ve_mps']},{r['vd_mps']}\n")
+    q = quat(float(r["roll_rad"]), float(r["pitch_rad"]), float(r["psi_rad"]))
+    files["vehicle_attitude"].write(f"{us}," + ",".join(repr(x) for x in q) + "\n")
+    files["vehicle_thrust_setpoint"].write(f"{us},0,0,{-float(r['thrust_cmd_N']) / tmax!r}\n")
+    q = quat(float(r["roll_cmd_rad"]), float(r["pitch_cmd_rad"]), float(r["psi_rad"]))
+    files["vehicle_attitude_setpoint"].write(f"{us}," + ",".join(repr(x) for x in q) + "\n")
+PY
+out=$("$BIN" identify "$TMP/idf/px4" --px4 --config "$TMP/idf/config.yaml")
+grep -q -- "--set vehicle.mass_kg=0.8$" <<<"$out" \
+  && grep -q -- "--set controller.disturbance.thrust_lag_s=0.02$" <<<"$out" \
+  && grep -q -- "--set controller.drag_compensation_b_per_s=\[0.18" <<<"$out" \
+  && ok "identify --px4: the same keys from ulog2csv's topics" || bad "identify --px4 ($max_thrust N): $out"
+expect_error "identify --px4: without the largest thrust" "needs --max-thrust-N" \
+  identify "$TMP/idf/px4" --px4 --mass-kg 0.727
+expect_error "identify --px4: a topic missing" "nope_vehicle_local_position_0.csv" \
+  identify "$TMP/idf/nope" --px4 --mass-kg 0.727 --max-thrust-N 40
 "$BIN" fly --out "$TMP/idf2" --set trajectory.type=hover --set simulation.duration_s=5 >/dev/null
 expect_error "identify: a hover excites no drag" "does not excite" \
   identify "$TMP/idf2/log.csv" --mass-kg 1.5

@@ -8,10 +8,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <random>
 
+#include "flatflight/core/errors.h"
+#include "flatflight/core/rotation.h"
 #include "flatflight/flight/flight_config.h"
 #include "flatflight/flight/flight_setup.h"
+#include "flatflight/io/px4_topics.h"
 
 namespace flatflight::identification {
 namespace {
@@ -147,6 +152,90 @@ TEST(AerodynamicsFit, BadLogsAreRefusedByName) {
     ADD_FAILURE();
   } catch (const IdentificationError& e) {
     EXPECT_NE(std::string(e.what()).find("does not excite"), std::string::npos) << e.what();
+  }
+}
+
+// A PX4 log's topics as ulog2csv exports them (io/px4_topics.h), written from the same flight:
+// microsecond stamps from boot, the attitude at its own times (3 ms after the local position's),
+// the thrust setpoint normalised by the largest thrust. Read back onto the local position's
+// times, the fit gives what the log.csv columns give.
+void write_px4_topics(const Flown& f, const std::string& prefix, double max_thrust_N) {
+  const auto file = [&](const std::string& topic) {
+    return std::ofstream(prefix + "_" + topic + "_0.csv");
+  };
+  std::ofstream pos = file("vehicle_local_position"), att = file("vehicle_attitude"),
+                thr = file("vehicle_thrust_setpoint"), sp = file("vehicle_attitude_setpoint");
+  pos << "timestamp,timestamp_sample,x,y,z,vx,vy,vz\n";
+  att << "timestamp,q[0],q[1],q[2],q[3]\n";
+  thr << "timestamp,xyz[0],xyz[1],xyz[2]\n";
+  sp << "timestamp,q_d[0],q_d[1],q_d[2],q_d[3]\n";
+  pos.precision(10);
+  att.precision(10);
+  thr.precision(10);
+  sp.precision(10);
+  const LogSamples& l = f.log;
+  for (std::size_t i = 0; i < l.t_s.size(); ++i) {
+    const long us = std::lround(l.t_s[i] * 1e6) + 5'000'000;  // 5 s after boot
+    const Vec3& v = l.v_ned_mps[i];
+    pos << us << "," << us << ",0,0,0," << v.x() << "," << v.y() << "," << v.z() << "\n";
+    const Eigen::Quaterniond q(rotation_ib(l.attitude[i]));
+    att << us + 3000 << "," << q.w() << "," << q.x() << "," << q.y() << "," << q.z() << "\n";
+    thr << us << ",0,0," << -l.thrust_cmd_N[i] / max_thrust_N << "\n";
+    const Eigen::Quaterniond qd(
+        rotation_ib({l.roll_cmd_rad[i], l.pitch_cmd_rad[i], l.attitude[i].yaw_rad}));
+    sp << us << "," << qd.w() << "," << qd.x() << "," << qd.y() << "," << qd.z() << "\n";
+  }
+}
+
+TEST(Px4Topics, AUlog2csvExportFitsAsTheLogDoes) {
+  const Flown f = fly({}, 1);
+  const std::string dir = ::testing::TempDir() + "/px4_topics";
+  std::filesystem::create_directories(dir);
+  const double max_thrust = 40.0;
+  write_px4_topics(f, dir + "/log_7", max_thrust);
+  const auto cols = io::read_px4_topics(dir + "/log_7", {max_thrust, 0.0});
+  LogSamples px4;
+  px4.t_s = cols.at("t_s");
+  px4.thrust_cmd_N = cols.at("thrust_cmd_N");
+  px4.roll_cmd_rad = cols.at("roll_cmd_rad");
+  px4.pitch_cmd_rad = cols.at("pitch_cmd_rad");
+  for (std::size_t i = 0; i < px4.t_s.size(); ++i) {
+    px4.v_ned_mps.emplace_back(cols.at("vn_mps")[i], cols.at("ve_mps")[i], cols.at("vd_mps")[i]);
+    px4.attitude.push_back(
+        {cols.at("roll_rad")[i], cols.at("pitch_rad")[i], cols.at("psi_rad")[i]});
+  }
+  // From the local position's first sample, which is before the attitude's first: skipped.
+  EXPECT_EQ(px4.t_s.size(), f.log.t_s.size() - 1);
+  EXPECT_NEAR(px4.t_s.front(), 0.01, 1e-9);
+  const AerodynamicsFit direct = fit_aerodynamics(f.log, options(f.config));
+  const AerodynamicsFit from_px4 = fit_aerodynamics(px4, options(f.config));
+  EXPECT_NEAR(from_px4.rotor_drag_b_per_s.x(), direct.rotor_drag_b_per_s.x(),
+              0.03 * direct.rotor_drag_b_per_s.x());
+  EXPECT_NEAR(from_px4.rotor_drag_b_per_s.y(), direct.rotor_drag_b_per_s.y(),
+              0.03 * direct.rotor_drag_b_per_s.y());
+  EXPECT_NEAR(from_px4.thrust_scale, direct.thrust_scale, 0.005 * direct.thrust_scale);
+  EXPECT_NEAR(from_px4.thrust_lag_s, direct.thrust_lag_s, 0.0021);
+  EXPECT_NEAR(from_px4.attitude_lag_s, direct.attitude_lag_s, 0.0051);
+  // A curve factor maps the same throttle to other newtons: the scale follows.
+  const auto curved = io::read_px4_topics(dir + "/log_7", {max_thrust, 0.5});
+  EXPECT_LT(curved.at("thrust_cmd_N")[100], px4.thrust_cmd_N[100]);
+  // A missing topic names its file; a time going back names the row.
+  try {
+    io::read_px4_topics(dir + "/other", {max_thrust, 0.0});
+    ADD_FAILURE();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("other_vehicle_local_position_0.csv"), std::string::npos)
+        << e.what();
+  }
+  {
+    std::ofstream back(dir + "/log_7_vehicle_thrust_setpoint_0.csv", std::ios::app);
+    back << "1000,0,0,-0.5\n";
+  }
+  try {
+    io::read_px4_topics(dir + "/log_7", {max_thrust, 0.0});
+    ADD_FAILURE();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("timestamp goes back"), std::string::npos) << e.what();
   }
 }
 
