@@ -20,11 +20,13 @@ int run_identify(const IdentifyOptions& o) {
         "identify: give the mass the controller believed, by --config (the run's "
         "config.yaml) or --mass-kg, one of them");
   if (o.max_thrust_N && !(o.px4 && o.mass_kg))
-    throw Error("identify: --max-thrust-N is for --px4 with --mass-kg (with --config the "
-                "vehicle's is taken)");
+    throw Error(
+        "identify: --max-thrust-N is for --px4 with --mass-kg (with --config the "
+        "vehicle's is taken)");
   if (o.px4 && o.mass_kg && !o.max_thrust_N)
-    throw Error("identify: --px4 with --mass-kg needs --max-thrust-N, the vehicle's largest "
-                "thrust, to turn PX4's normalised thrust into newtons");
+    throw Error(
+        "identify: --px4 with --mass-kg needs --max-thrust-N, the vehicle's largest "
+        "thrust, to turn PX4's normalised thrust into newtons");
   identification::FitOptions fit;
   double gravity = 9.80665, period_s = 0.01;
   io::Px4ThrustCurve curve;
@@ -40,12 +42,11 @@ int run_identify(const IdentifyOptions& o) {
     curve.max_thrust_N = o.max_thrust_N.value_or(0.0);
   }
   fit.gravity_mps2 = gravity;
-  const auto cols =
-      o.px4 ? io::read_px4_topics(o.log, curve)
-            : io::read_csv_columns(o.log,
-                                   {"t_s", "vn_mps", "ve_mps", "vd_mps", "roll_rad", "pitch_rad",
-                                    "psi_rad", "thrust_cmd_N"},
-                                   {"roll_cmd_rad", "pitch_cmd_rad"});
+  const auto cols = o.px4 ? io::read_px4_topics(o.log, curve)
+                          : io::read_csv_columns(o.log,
+                                                 {"t_s", "vn_mps", "ve_mps", "vd_mps", "roll_rad",
+                                                  "pitch_rad", "psi_rad", "thrust_cmd_N"},
+                                                 {"roll_cmd_rad", "pitch_cmd_rad"});
   identification::LogSamples s;
   const std::size_t n = cols.at("t_s").size();
   s.t_s = cols.at("t_s");

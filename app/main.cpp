@@ -170,8 +170,9 @@ int main(int argc, char** argv) {
   identify->add_flag("--px4", identify_opt.px4,
                      "the log is the prefix of a PX4 ULog's topics exported by ulog2csv "
                      "(PREFIX_vehicle_local_position_0.csv, ...)");
-  identify->add_option("--max-thrust-N", identify_opt.max_thrust_N,
-                       "with --px4 and --mass-kg: the vehicle's largest thrust [N]")
+  identify
+      ->add_option("--max-thrust-N", identify_opt.max_thrust_N,
+                   "with --px4 and --mass-kg: the vehicle's largest thrust [N]")
       ->check(CLI::PositiveNumber);
 
   try {
