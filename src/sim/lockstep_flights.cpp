@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "flatflight/core/assert.h"
+#include "plant_kernel.h"
 
 namespace flatflight::sim {
 namespace {
@@ -34,6 +35,12 @@ __attribute__((flatten)) FLATFLIGHT_TARGET_AVX void step_lanes_avx(
 
 }  // namespace
 
+struct LockstepFlights::Coefficients : kernel::PlantCoefficients<Lanes> {};
+
+LockstepFlights::LockstepFlights(Instructions instructions)
+    : instructions_(instructions), c_(std::make_unique<Coefficients>()) {}
+LockstepFlights::~LockstepFlights() = default;
+
 void LockstepFlights::add(FlightSession& session, PositionController& controller) {
   FF_DEMAND(size() < kLanes && !session.done() && session.k_ == 0);
   flights_.push_back({&session, &controller});
@@ -41,7 +48,7 @@ void LockstepFlights::add(FlightSession& session, PositionController& controller
 
 void LockstepFlights::load_lane(int lane, const Flight& f) {
   const kernel::PlantCoefficients<double>& c = f.session->plant_.coefficients(f.session->dt_);
-  kernel::for_each_coefficient(c_, c, [lane](T& dst, const double& src) { dst(lane) = src; });
+  kernel::for_each_coefficient(*c_, c, [lane](Lanes& dst, const double& src) { dst(lane) = src; });
 }
 
 void LockstepFlights::run() {
@@ -60,7 +67,7 @@ void LockstepFlights::run() {
     f.controller->reset();
   }
   const bool avx = instructions_ == Instructions::kBest && cpu_has_avx();
-  T x[kPlantStateSize], cmd[kMaxRotors], wind[3];
+  Lanes x[kPlantStateSize], cmd[kMaxRotors], wind[3];
   std::array<bool, kLanes> stepping{};
   for (;;) {
     // Each flight flies to its next physics step (its controller's turns on the way).
@@ -89,13 +96,13 @@ void LockstepFlights::run() {
     }
     kernel::with_slot_count(rotors, [&](auto slots) {
       if (avx && rotor_aero)
-        step_lanes_avx<slots(), true>(c_, x, cmd, wind);
+        step_lanes_avx<slots(), true>(*c_, x, cmd, wind);
       else if (avx)
-        step_lanes_avx<slots(), false>(c_, x, cmd, wind);
+        step_lanes_avx<slots(), false>(*c_, x, cmd, wind);
       else if (rotor_aero)
-        step_lanes<slots(), true>(c_, x, cmd, wind);
+        step_lanes<slots(), true>(*c_, x, cmd, wind);
       else
-        step_lanes<slots(), false>(c_, x, cmd, wind);
+        step_lanes<slots(), false>(*c_, x, cmd, wind);
     });
     // Every state stored before any is read: a flight's state read right after its lanes
     // were stored waits for the stores (a store-forwarding stall; measured 2% of a flight).

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "flatflight/core/assert.h"
+#include "plant_kernel.h"
 
 namespace flatflight::sim {
 
@@ -28,37 +29,52 @@ PlantState unpack(const PlantVector& x, int n) {
 
 Plant::Plant(const RigidBodyParams& body, const AirframeParams& a, const DragParams& drag,
              AeroModel aero, const RotorAeroParams& rotor)
-    : n_(static_cast<int>(a.rotors.size())), tau_(a.motor_tau_s) {
+    : n_(static_cast<int>(a.rotors.size())),
+      tau_(a.motor_tau_s),
+      c_(std::make_unique<kernel::PlantCoefficients<double>>()) {
   FF_DEMAND(n_ >= 1 && n_ <= kMaxRotors);
-  c_.inv_mass = 1.0 / body.mass_kg;
-  c_.gravity = body.gravity_mps2;
-  c_.inv_Jy = 1.0 / body.Jy_kgm2;
+  c_->inv_mass = 1.0 / body.mass_kg;
+  c_->gravity = body.gravity_mps2;
+  c_->inv_Jy = 1.0 / body.Jy_kgm2;
   const GammaTerms G = gamma_terms(body);
-  for (int i = 0; i < 9; ++i) c_.g[i] = G.g[i];
+  for (int i = 0; i < 9; ++i) c_->g[i] = G.g[i];
   if (drag.enabled && aero == AeroModel::kLinear) {
-    for (int i = 0; i < 3; ++i) c_.rotor_drag[i] = drag.rotor_drag_b_Nspm(i);
-    c_.half_rho_cda = 0.5 * drag.air_density_kgpm3 * drag.body_cda_m2;
+    for (int i = 0; i < 3; ++i) c_->rotor_drag[i] = drag.rotor_drag_b_Nspm(i);
+    c_->half_rho_cda = 0.5 * drag.air_density_kgpm3 * drag.body_cda_m2;
   }
   rotor_aero_ = drag.enabled && aero == AeroModel::kRotor;
   if (rotor_aero_) {
-    c_.rotor_drag_w[0] = c_.rotor_drag_w[1] = rotor.rotor_drag_inplane;
-    c_.rotor_drag_w[2] = rotor.rotor_drag_axial;
-    c_.lift = rotor.translational_lift_Ns2pm2;
-    for (int i = 0; i < 3; ++i) c_.parasitic[i] = rotor.parasitic_b_Ns2pm2(i);
+    c_->rotor_drag_w[0] = c_->rotor_drag_w[1] = rotor.rotor_drag_inplane;
+    c_->rotor_drag_w[2] = rotor.rotor_drag_axial;
+    c_->lift = rotor.translational_lift_Ns2pm2;
+    for (int i = 0; i < 3; ++i) c_->parasitic[i] = rotor.parasitic_b_Ns2pm2(i);
   }
   for (int i = 0; i < n_; ++i) {
     const auto& r = a.rotors[static_cast<size_t>(i)];
     const double kf = a.kf_N_per_radps2;
-    c_.W[0][i] = kf;
-    c_.W[1][i] = -r.position_b_m.y() * kf;
-    c_.W[2][i] = r.position_b_m.x() * kf;
-    c_.W[3][i] = -r.spin * a.km_Nm_per_radps2;
-    c_.active[i] = 1.0;
+    c_->W[0][i] = kf;
+    c_->W[1][i] = -r.position_b_m.y() * kf;
+    c_->W[2][i] = r.position_b_m.x() * kf;
+    c_->W[3][i] = -r.spin * a.km_Nm_per_radps2;
+    c_->active[i] = 1.0;
   }
-  c_.w_min = a.min_speed_radps;
-  c_.w_max = a.max_speed_radps;
-  c_.h = -1.0;  // set by the first step
+  c_->w_min = a.min_speed_radps;
+  c_->w_max = a.max_speed_radps;
+  c_->h = -1.0;  // set by the first step
 }
+
+Plant::Plant(const Plant& o)
+    : n_(o.n_),
+      tau_(o.tau_),
+      rotor_aero_(o.rotor_aero_),
+      c_(std::make_unique<kernel::PlantCoefficients<double>>(*o.c_)) {}
+Plant& Plant::operator=(const Plant& o) {
+  if (this != &o) *this = Plant(o);
+  return *this;
+}
+Plant::Plant(Plant&&) noexcept = default;
+Plant& Plant::operator=(Plant&&) noexcept = default;
+Plant::~Plant() = default;
 
 RotorSlots Plant::slots(const RotorVector& per_rotor) const {
   FF_DEMAND(per_rotor.size() == n_);
@@ -70,9 +86,9 @@ RotorSlots Plant::slots(const RotorVector& per_rotor) const {
 PlantVector Plant::derivative(const PlantVector& x, const RotorSlots& cmd, const Vec3& wind) const {
   const RotorSlots w = x.segment<kMaxRotors>(13);
   double u[5];
-  kernel::wrench<kMaxRotors>(c_, w.data(), u);
+  kernel::wrench<kMaxRotors>(*c_, w.data(), u);
   PlantVector xd;
-  kernel::body_derivative(c_, x.data(), u, wind.data(), xd.data());
+  kernel::body_derivative(*c_, x.data(), u, wind.data(), xd.data());
   xd.segment<kMaxRotors>(13) = (cmd - w) / tau_;
   return xd;
 }
@@ -87,15 +103,15 @@ const kernel::PlantCoefficients<double>& Plant::coefficients(double h) const {
   //   w_mid^2 = (6 mean(w^2) - w0^2 - w1^2) / 4.
   // (Taking w(h/2) instead is Simpson's rule on w^2: over 10 s with 5 ms motors at 1 kHz it
   // drifts 35 times further from a fine-step reference, tests/sim/rigid_body_test.cpp.)
-  if (h != c_.h) {
-    c_.h = h;
-    c_.half_h = h / 2;
-    c_.sixth_h = h / 6;
-    c_.decay = std::exp(-h / tau_);
-    c_.mean_lin = tau_ * (1.0 - c_.decay) / h;
-    c_.mean_sq = tau_ * (1.0 - c_.decay * c_.decay) / (2.0 * h);
+  if (h != c_->h) {
+    c_->h = h;
+    c_->half_h = h / 2;
+    c_->sixth_h = h / 6;
+    c_->decay = std::exp(-h / tau_);
+    c_->mean_lin = tau_ * (1.0 - c_->decay) / h;
+    c_->mean_sq = tau_ * (1.0 - c_->decay * c_->decay) / (2.0 * h);
   }
-  return c_;
+  return *c_;
 }
 
 void Plant::step(PlantVector& x, const RotorSlots& speed_cmd, const Vec3& wind, double h) const {

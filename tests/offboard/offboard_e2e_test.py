@@ -109,10 +109,10 @@ def free_ports():
         return a.getsockname()[1], b.getsockname()[1]
 
 
-def start_sitl(binary, ports, out, extra=()):
+def start_sitl(binary, ports, out, extra=(), speed=SPEED):
     where = () if ports is None else (
         "--listen", f"udpin://127.0.0.1:{ports[0]}", "--partner", f"udpout://127.0.0.1:{ports[1]}")
-    return Proc([binary, "sitl", *where, "--speed", str(SPEED), "--duration", "300", "--out", out,
+    return Proc([binary, "sitl", *where, "--speed", str(speed), "--duration", "300", "--out", out,
                  *extra])
 
 
@@ -232,10 +232,12 @@ def fly_case(binary, name, sitl_extra=(), ports="free"):
 
 
 # The race course (config/racer_course.yaml: the racer at up to 12 m/s, scenario fast,
-# estimating the drag, the rates interface): measured fly 0.0038 m rms; over UDP 0.0046 m rms,
-# 0.0137 m max. The bound is 1.5 x fly's rms.
+# estimating the drag, the rates interface): measured fly 0.0038 m rms; over UDP, the sitl in
+# real time, 0.0045-0.0047 m rms, 0.0127-0.0130 m max with both cores kept busy beside it (at
+# speed 2 beside a build 0.0082 m: the wall clock's jitter counts double). The bound is
+# 1.5 x fly's rms.
 RACE_FLY_RMS3D_M = 0.0038
-RACE_RMS3D_M, RACE_MAX3D_M = 0.0046, 0.0137
+RACE_RMS3D_M, RACE_MAX3D_M = 0.0047, 0.0130
 
 
 def race(binary):
@@ -244,7 +246,7 @@ def race(binary):
     ports = free_ports()
     with tempfile.TemporaryDirectory() as tmp:
         sitl_out, ob_out = os.path.join(tmp, "sitl"), os.path.join(tmp, "ob")
-        sitl = start_sitl(binary, ports, sitl_out, course)
+        sitl = start_sitl(binary, ports, sitl_out, course, speed=1.0)  # 1 ms at 12 m/s is 12 mm
         time.sleep(0.3)
         ob = start_offboard(binary, ports, ob_out, course)
         ob_text = ob.wait(120)

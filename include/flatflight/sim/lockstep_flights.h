@@ -1,18 +1,18 @@
 #pragma once
 // Several flights flown on one thread in lockstep: at every physics step the plants of all of
 // them advance together, flight i in lane i of one kernel::step over element-wise arrays
-// (plant_kernel.h). The lanes share the step's instructions (one AVX instruction for four
-// flights) and, since one flight's RK4 stages are a chain of dependent operations, hide each
-// other's latency (README, "Robustness campaigns"). Everything else (controllers, attitude
+// (src/sim/plant_kernel.h, internal). The lanes share the step's instructions (one AVX instruction
+// for four flights) and, since one flight's RK4 stages are a chain of dependent operations, hide
+// each other's latency (README, "Robustness campaigns"). Everything else (controllers, attitude
 // loops, mixers, sensors) stays per flight, and each flight gets the very numbers
 // Simulator::run gives it, bit for bit (tests/sim/lockstep_flights_test.cpp): a lane computes
 // exactly what the scalar step does.
 
 #include <array>
+#include <memory>
 #include <vector>
 
 #include "flatflight/core/position_controller.h"
-#include "flatflight/sim/plant_kernel.h"
 #include "flatflight/sim/simulator.h"
 
 namespace flatflight::sim {
@@ -27,8 +27,10 @@ class LockstepFlights {
   /// the SSE2 one every x86-64 runs. Both give the same numbers (tests).
   enum class Instructions { kBest, kPortable };
 
-  explicit LockstepFlights(Instructions instructions = Instructions::kBest)
-      : instructions_(instructions) {}
+  explicit LockstepFlights(Instructions instructions = Instructions::kBest);
+  ~LockstepFlights();
+  LockstepFlights(const LockstepFlights&) = delete;
+  LockstepFlights& operator=(const LockstepFlights&) = delete;
 
   /// Adds a flight: a session just made (not yet stepped) and its controller, both outliving
   /// run(). At most kLanes flights.
@@ -39,7 +41,6 @@ class LockstepFlights {
   void run();
 
  private:
-  using T = kernel::Lanes<kLanes>;
   struct Flight {
     FlightSession* session;
     PositionController* controller;
@@ -47,7 +48,8 @@ class LockstepFlights {
   void load_lane(int lane, const Flight& f);
   Instructions instructions_;
   std::vector<Flight> flights_;
-  kernel::PlantCoefficients<T> c_;
+  struct Coefficients;  // the lanes' kernel::PlantCoefficients
+  std::unique_ptr<Coefficients> c_;
 };
 
 }  // namespace flatflight::sim

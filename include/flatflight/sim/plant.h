@@ -7,13 +7,17 @@
 // (rotor slots past the airframe's count stay zero).
 
 #include <Eigen/Core>
+#include <memory>
 
 #include "flatflight/sim/airframe.h"
 #include "flatflight/sim/environment.h"
-#include "flatflight/sim/plant_kernel.h"
 #include "flatflight/sim/rigid_body.h"
 
 namespace flatflight::sim {
+namespace kernel {
+template <class T>
+struct PlantCoefficients;  // the step's coefficients (src/sim/plant_kernel.h, internal)
+}
 constexpr int kPlantStateSize = 13 + kMaxRotors;
 using PlantVector = Eigen::Matrix<double, kPlantStateSize, 1>;
 using RotorSlots = Eigen::Matrix<double, kMaxRotors, 1>;
@@ -32,6 +36,11 @@ class Plant {
   /// `rotor` holds the rotor model's coefficients.
   Plant(const RigidBodyParams& body, const AirframeParams& airframe, const DragParams& drag,
         AeroModel aero = AeroModel::kLinear, const RotorAeroParams& rotor = {});
+  Plant(const Plant& other);
+  Plant& operator=(const Plant& other);
+  Plant(Plant&&) noexcept;
+  Plant& operator=(Plant&&) noexcept;
+  ~Plant();
 
   /// x' for commanded rotor speeds [rad/s] (already inside the motor limits, zero in empty
   /// slots) and wind [m/s, NED].
@@ -56,7 +65,7 @@ class Plant {
   double tau_;
   bool rotor_aero_ = false;
   /// Zero where not set: the empty rotor slots and, with drag off, the drag terms.
-  mutable kernel::PlantCoefficients<double> c_{};
+  std::unique_ptr<kernel::PlantCoefficients<double>> c_;
 };
 
 }  // namespace flatflight::sim
