@@ -24,6 +24,7 @@
 #include "flatflight/identification/aerodynamics_fit.h"
 #include "flatflight/io/config.h"
 #include "flatflight/io/flight_report.h"
+#include "flatflight/io/px4_topics.h"
 #include "flatflight/planning/min_snap_trajectory.h"
 #include "flatflight/planning/waypoint_planner.h"
 
@@ -817,6 +818,18 @@ PYBIND11_MODULE(_flatflight, m) {
 
   // Campaigns (campaign/): a spec resolved into one text, run slice by slice (a Dask task's
   // work) with the GIL released, and the report of the gathered table.
+  m.def(
+      "_read_px4_topics",
+      [](const std::string& prefix, double max_thrust_N, double curve_factor) {
+        const auto cols = io::read_px4_topics(prefix, {max_thrust_N, curve_factor});
+        py::dict d;
+        for (const auto& [name, values] : cols)
+          d[py::str(name)] =
+              py::array_t<double>(static_cast<py::ssize_t>(values.size()), values.data());
+        return d;
+      },
+      py::arg("prefix"), py::arg("max_thrust_N"), py::arg("curve_factor") = 0.0,
+      "A PX4 log's topics exported by ulog2csv, in log.csv's column names (io/px4_topics.h).");
   m.def(
       "_fit_aerodynamics",
       [](py::array_t<double, py::array::c_style | py::array::forcecast> t,

@@ -77,6 +77,22 @@ def aerodynamics_from_log(log, mass_kg):
     return _flatflight._fit_aerodynamics(t, v, att, thrust, angles, float(mass_kg))
 
 
+def aerodynamics_from_px4(prefix, mass_kg, max_thrust_N, curve_factor=0.0):
+    """The same fit from a PX4 log's topics exported by pyulog's ``ulog2csv`` (``prefix`` as in
+    ``PREFIX_vehicle_local_position_0.csv``): the thrust setpoint in newtons by the largest
+    thrust ``max_thrust_N`` and PX4's thrust curve factor (THR_MDL_FAC), as
+    ``flatflight identify PREFIX --px4`` reads them."""
+    from . import _flatflight
+
+    c = _flatflight._read_px4_topics(str(prefix), float(max_thrust_N), float(curve_factor))
+    v = np.column_stack([c["vn_mps"], c["ve_mps"], c["vd_mps"]])
+    att = np.column_stack([c["roll_rad"], c["pitch_rad"], c["psi_rad"]])
+    angles = (np.column_stack([c["roll_cmd_rad"], c["pitch_cmd_rad"]]) if "roll_cmd_rad" in c
+              else np.zeros((0, 2)))
+    return _flatflight._fit_aerodynamics(c["t_s"], v, att, c["thrust_cmd_N"], angles,
+                                         float(mass_kg))
+
+
 def main(argv):
     if len(argv) not in (2, 3):
         print("usage: python3 -m flatflight.identify LOG.csv [MASS_KG]", file=sys.stderr)

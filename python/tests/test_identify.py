@@ -52,3 +52,50 @@ def test_the_aerodynamics_of_a_flown_log_are_recovered_and_bad_logs_refused():
     hover, _ = flatflight.fly(None, ["trajectory.type=hover", "simulation.duration_s=5"])
     with pytest.raises(flatflight.Error, match="does not excite"):
         flatflight.identify.aerodynamics_from_log(hover, 1.5)
+
+
+def write_px4_topics(log, prefix, max_thrust_N):
+    """The log as ulog2csv writes a PX4 log's topics: us from boot, the attitude stamped 3 ms
+    after the position, the thrust setpoint normalised (up is -z)."""
+    us = np.round(log["t_s"] * 1e6).astype(np.int64) + 2_000_000
+
+    def quat(r, p, y):
+        cr, sr, cp, sp = np.cos(r / 2), np.sin(r / 2), np.cos(p / 2), np.sin(p / 2)
+        cy, sy = np.cos(y / 2), np.sin(y / 2)
+        return np.column_stack([cr * cp * cy + sr * sp * sy, sr * cp * cy - cr * sp * sy,
+                                cr * sp * cy + sr * cp * sy, cr * cp * sy - sr * sp * cy])
+
+    att, cmd = log["attitude_rad"], log["command"]
+    tables = {
+        "vehicle_local_position": ("timestamp,vx,vy,vz", np.column_stack([us, log["x"][:, 3:6]])),
+        "vehicle_attitude": ("timestamp,q[0],q[1],q[2],q[3]",
+                             np.column_stack([us + 3000, quat(att[:, 0], att[:, 1], att[:, 2])])),
+        "vehicle_thrust_setpoint": ("timestamp,xyz[0],xyz[1],xyz[2]",
+                                    np.column_stack([us, 0 * us, 0 * us, -cmd[:, 0] / max_thrust_N])),
+        "vehicle_attitude_setpoint": ("timestamp,q_d[0],q_d[1],q_d[2],q_d[3]",
+                                      np.column_stack([us, quat(cmd[:, 1], cmd[:, 2], att[:, 2])])),
+    }
+    for topic, (header, rows) in tables.items():
+        np.savetxt(f"{prefix}_{topic}_0.csv", rows, delimiter=",", header=header, comments="",
+                   fmt="%.10g")
+
+
+def test_a_px4_logs_topics_fit_as_the_log_does(tmp_path):
+    overrides = [
+        "vehicle.preset=racer_5in", "vehicle.attitude.type=quaternion", "scenario=ideal",
+        "controller.output=attitude_rates", "controller.thrust_lead_s=0.025",
+        "trajectory.type=figure_eight", "trajectory.alpha_m=4", "trajectory.beta_m=4",
+        "trajectory.gamma_m=1.5", "trajectory.lap_s=8", "simulation.duration_s=30",
+        "environment.drag.enabled=true", "environment.drag.rotor_drag_b_Nspm=[0.15, 0.12, 0.05]",
+        "environment.mismatch.mass_fraction=-0.0909091"]
+    log, _ = flatflight.fly(None, overrides)
+    write_px4_topics(log, str(tmp_path / "log_3"), 40.0)
+    direct = flatflight.identify.aerodynamics_from_log(log, 0.8 / 1.1)
+    px4 = flatflight.identify.aerodynamics_from_px4(tmp_path / "log_3", 0.8 / 1.1, 40.0)
+    # Measured 3.2-3.3% apart on the in-plane drag: the attitude, interpolated between samples
+    # 10 ms apart onto the position's times, turns the velocity into the body a little late.
+    assert px4["rotor_drag_b_per_s"] == pytest.approx(direct["rotor_drag_b_per_s"], rel=0.05)
+    assert px4["thrust_scale"] == pytest.approx(direct["thrust_scale"], rel=0.005)
+    assert px4["thrust_lag_s"] == pytest.approx(direct["thrust_lag_s"], abs=0.0021)
+    with pytest.raises(flatflight.Error, match="nope_vehicle_local_position_0.csv"):
+        flatflight.identify.aerodynamics_from_px4(tmp_path / "nope", 1.0, 40.0)

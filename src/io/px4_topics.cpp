@@ -23,7 +23,11 @@ Topic read_topic(const std::string& prefix, const std::string& topic,
                  const std::vector<std::string>& fields, bool required) {
   Topic t;
   t.path = prefix + "_" + topic + "_0.csv";
-  if (!required && !std::filesystem::exists(t.path)) return t;
+  if (!std::filesystem::exists(t.path)) {
+    if (!required) return t;
+    throw ConfigError(t.path + ": no such file (ulog2csv writes PREFIX_" + topic +
+                      "_0.csv; is the prefix " + prefix + " right, and was " + topic + " logged?)");
+  }
   std::vector<std::string> wanted = {"timestamp"};
   wanted.insert(wanted.end(), fields.begin(), fields.end());
   t.columns = read_csv_columns(t.path, wanted);

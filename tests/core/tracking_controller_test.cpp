@@ -160,24 +160,33 @@ TEST(TrackingController, RatesModeTurnsTheBodyTowardsTheCommandedAttitude) {
   EXPECT_TRUE(c.step_with_attitude(0.03, x, EulerAngles{}).command.torque_b_Nm.isZero());
 }
 
-TEST(TrackingController, RatesModeSendsTheReferencesAngularVelocityWhateverTheAttitude) {
-  // With the attitude gains near zero the rate command is the feed-forward alone: the same
-  // physical angular velocity as the reference's, expressed in the body as it is measured
-  // (here turned 0.5 rad in yaw and 0.3 rad in roll away from the reference attitude).
+// A 3 m figure eight of the given lap, rotating heading; a vehicle whose limits it never meets.
+FigureEight small_rotating_eight(double lap_s) {
   FigureEightParams fp;
   fp.alpha_m = 3.0;
   fp.beta_m = 3.0;
-  fp.lap_s = 8.0;
+  fp.lap_s = lap_s;
   fp.heading.mode = HeadingProfile::Mode::kRotating;
-  const FigureEight traj(fp);
-  ControllerParams p = rates_mode();
-  p.rates_tilt_gain_per_s = 1e-3;
-  p.rates_yaw_gain_per_s = 1e-3;
+  return FigureEight(fp);
+}
+VehicleParams unclamped_vehicle() {
   VehicleParams v;
   v.max_tilt_rad = 1.2;
   v.max_body_rate_radps = 50.0;
   v.max_yaw_rate_radps = 50.0;
   v.max_thrust_N = 100.0;
+  return v;
+}
+
+TEST(TrackingController, RatesModeSendsTheReferencesAngularVelocityWhateverTheAttitude) {
+  // With the attitude gains near zero the rate command is the feed-forward alone: the same
+  // physical angular velocity as the reference's, expressed in the body as it is measured
+  // (here turned 0.5 rad in yaw and 0.3 rad in roll away from the reference attitude).
+  const FigureEight traj = small_rotating_eight(8.0);
+  ControllerParams p = rates_mode();
+  p.rates_tilt_gain_per_s = 1e-3;
+  p.rates_yaw_gain_per_s = 1e-3;
+  const VehicleParams v = unclamped_vehicle();
   TrackingController c(v, p, traj);
   const double t = 1.3;
   const FlatOutput y = traj.sample(t);
@@ -196,17 +205,8 @@ TEST(TrackingController, RatesLeadAddsTheAngularAccelerationOfTheTorqueFeedForwa
   // so rates_lead_s = L adds L J^-1 (tau - w x J w), the angular acceleration the torque
   // feed-forward (attitude_rates, at the same state) stands for; a rate loop of gain 1/L turns
   // that back into the torque. Along the reference's own angular acceleration, and linear in L.
-  FigureEightParams fp;
-  fp.alpha_m = 3.0;
-  fp.beta_m = 3.0;
-  fp.lap_s = 4.0;
-  fp.heading.mode = HeadingProfile::Mode::kRotating;
-  const FigureEight traj(fp);
-  VehicleParams v;
-  v.max_tilt_rad = 1.2;
-  v.max_body_rate_radps = 50.0;
-  v.max_yaw_rate_radps = 50.0;
-  v.max_thrust_N = 100.0;
+  const FigureEight traj = small_rotating_eight(4.0);
+  const VehicleParams v = unclamped_vehicle();
   ControllerParams ar;
   ar.output = CommandMode::kAttitudeRates;
   TrackingController with_torque(v, ar, traj);
