@@ -42,7 +42,10 @@ if(FLATFLIGHT_BUILD_TESTS)
   # pip install . into a fresh venv: a whole second build of the module (a few minutes).
   add_test(NAME pip_install_into_venv
     COMMAND bash ${CMAKE_SOURCE_DIR}/tests/install/pip_test.sh ${CMAKE_SOURCE_DIR} ${FLATFLIGHT_PYTHON})
-  set_tests_properties(pip_install_into_venv PROPERTIES TIMEOUT 1200)
+  # The two longest tests (a second build of the module; pytest) start first, beside the
+  # others: on two cores ctest's default order had left the 330 s pip build alone at the end.
+  set_tests_properties(pip_install_into_venv PROPERTIES TIMEOUT 1200 COST 1000)
+  set_tests_properties(python_tests PROPERTIES COST 500)
 endif()
 
 # cmake --install: the package where the interpreter looks for it under the install prefix
