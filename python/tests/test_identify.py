@@ -32,18 +32,20 @@ def test_a_log_without_attitude_motion_is_refused():
         attitude_lag_s(t, np.zeros_like(t), np.zeros_like(t))
 
 
+# The racer in the linear drag (0.15 / 0.12 / 0.05 N/(m/s) on 0.8 kg, CdA 0.01 m^2), 10% heavier
+# than believed, 20 ms motors, 30 s of a figure eight with height changes.
+RACER_IN_DRAG = [
+    "vehicle.preset=racer_5in", "vehicle.attitude.type=quaternion", "scenario=ideal",
+    "controller.output=attitude_rates", "controller.thrust_lead_s=0.025",
+    "trajectory.type=figure_eight", "trajectory.alpha_m=4", "trajectory.beta_m=4",
+    "trajectory.gamma_m=1.5", "trajectory.lap_s=8", "simulation.duration_s=30",
+    "environment.drag.enabled=true", "environment.drag.rotor_drag_b_Nspm=[0.15, 0.12, 0.05]",
+    "environment.drag.body_cda_m2=0.01", "environment.mismatch.mass_fraction=-0.0909091"]
+
+
 def test_the_aerodynamics_of_a_flown_log_are_recovered_and_bad_logs_refused():
-    # The racer in the linear drag (0.15 / 0.12 / 0.05 N/(m/s) on 0.8 kg, CdA 0.01 m^2), 10%
-    # heavier than believed, 20 ms motors, 30 s of a figure eight with height changes: the fit
-    # the CLI prints (tests/identification holds it within 3%).
-    overrides = [
-        "vehicle.preset=racer_5in", "vehicle.attitude.type=quaternion", "scenario=ideal",
-        "controller.output=attitude_rates", "controller.thrust_lead_s=0.025",
-        "trajectory.type=figure_eight", "trajectory.alpha_m=4", "trajectory.beta_m=4",
-        "trajectory.gamma_m=1.5", "trajectory.lap_s=8", "simulation.duration_s=30",
-        "environment.drag.enabled=true", "environment.drag.rotor_drag_b_Nspm=[0.15, 0.12, 0.05]",
-        "environment.drag.body_cda_m2=0.01", "environment.mismatch.mass_fraction=-0.0909091"]
-    log, _ = flatflight.fly(None, overrides)
+    # The fit the CLI prints (tests/identification holds it within 3%).
+    log, _ = flatflight.fly(None, RACER_IN_DRAG)
     fit = flatflight.identify.aerodynamics_from_log(log, 0.8 / 1.1)
     assert fit["rotor_drag_b_per_s"] == pytest.approx([0.15 / 0.8, 0.12 / 0.8, 0.05 / 0.8], rel=0.03)
     assert fit["thrust_scale"] == pytest.approx(1 / 1.1, rel=0.01)
@@ -81,18 +83,11 @@ def write_px4_topics(log, prefix, max_thrust_N):
 
 
 def test_a_px4_logs_topics_fit_as_the_log_does(tmp_path):
-    overrides = [
-        "vehicle.preset=racer_5in", "vehicle.attitude.type=quaternion", "scenario=ideal",
-        "controller.output=attitude_rates", "controller.thrust_lead_s=0.025",
-        "trajectory.type=figure_eight", "trajectory.alpha_m=4", "trajectory.beta_m=4",
-        "trajectory.gamma_m=1.5", "trajectory.lap_s=8", "simulation.duration_s=30",
-        "environment.drag.enabled=true", "environment.drag.rotor_drag_b_Nspm=[0.15, 0.12, 0.05]",
-        "environment.mismatch.mass_fraction=-0.0909091"]
-    log, _ = flatflight.fly(None, overrides)
+    log, _ = flatflight.fly(None, RACER_IN_DRAG)
     write_px4_topics(log, str(tmp_path / "log_3"), 40.0)
     direct = flatflight.identify.aerodynamics_from_log(log, 0.8 / 1.1)
     px4 = flatflight.identify.aerodynamics_from_px4(tmp_path / "log_3", 0.8 / 1.1, 40.0)
-    # Measured 3.2-3.3% apart on the in-plane drag: the attitude, interpolated between samples
+    # Measured 2.4-3.0% apart per axis: the attitude, interpolated between samples
     # 10 ms apart onto the position's times, turns the velocity into the body a little late.
     assert px4["rotor_drag_b_per_s"] == pytest.approx(direct["rotor_drag_b_per_s"], rel=0.05)
     assert px4["thrust_scale"] == pytest.approx(direct["thrust_scale"], rel=0.005)

@@ -22,10 +22,9 @@ ThrustCurve::ThrustCurve(const ThrustCurveParams& p, double mass_kg, double g) :
   max_thrust_N_ = weight_N_ / fraction(p.hover_throttle);
 }
 
-double ThrustCurve::fraction(double u) const {
-  const double f = params_.curve_factor;
-  return (1.0 - f) * u + f * u * u;
-}
+double thrust_fraction(double u, double f) { return (1.0 - f) * u + f * u * u; }
+
+double ThrustCurve::fraction(double u) const { return thrust_fraction(u, params_.curve_factor); }
 
 double ThrustCurve::throttle_of_fraction(double k) const {
   const double f = params_.curve_factor;

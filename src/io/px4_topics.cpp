@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <filesystem>
 
+#include "flatflight/bridge/thrust_model.h"
 #include "flatflight/core/errors.h"
 #include "flatflight/core/rotation.h"
 #include "flatflight/io/csv_columns.h"
@@ -88,7 +89,7 @@ Columns read_px4_topics(const std::string& prefix, const Px4ThrustCurve& thrust)
     out["roll_rad"].push_back(e.roll_rad);
     out["pitch_rad"].push_back(e.pitch_rad);
     out["psi_rad"].push_back(e.yaw_rad);
-    out["thrust_cmd_N"].push_back(thrust.max_thrust_N * ((1.0 - f) * u + f * u * u));
+    out["thrust_cmd_N"].push_back(thrust.max_thrust_N * bridge::thrust_fraction(u, f));
     if (with_setpoint) {
       const EulerAngles c = euler_from_rotation(
           quaternion(sp.columns, "q_d", static_cast<std::size_t>(at_or_before(sp.t(), t)))

@@ -254,7 +254,7 @@ void SimulatedAutopilot::on_setpoint(const bridge::SetAttitudeTarget& s) {
   // The throttle makes the true largest thrust's fraction k(u); the simulated mixer turns newtons
   // into rotor speeds with the firmware's belief of the rotor constant, so it is asked for the
   // believed newtons of that throttle.
-  c.thrust_N = believed_max_thrust_N_ * ((1.0 - f) * u + f * u * u);
+  c.thrust_N = believed_max_thrust_N_ * bridge::thrust_fraction(u, f);
   c.roll_rad = e.roll_rad;
   c.pitch_rad = e.pitch_rad;
   c.q_ib = qn;

@@ -6,10 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <fstream>
 #include <iostream>
 #include <numbers>
-#include <sstream>
 
 #include "flatflight/core/trajectories.h"
 #include "flatflight/flight/flight_config.h"
@@ -19,6 +17,7 @@
 #include "flatflight/offboard/telemetry.h"
 #include "flatflight/sitl/simulated_autopilot.h"
 #include "support/mavlink_wire.h"
+#include "support/source_file.h"
 
 namespace flatflight::offboard {
 namespace {
@@ -140,20 +139,13 @@ TEST(OffboardClient, FliesThePapersEightOnTheSimulatedAutopilotAndHandsOverToHol
   EXPECT_GT(st.timesync_replies, 30u);
 }
 
-std::string source_file(const std::string& path) {
-  std::ifstream in(std::string(FLATFLIGHT_SOURCE_DIR) + "/" + path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 // Issue 22: a user's course at race speed through offboard + the simulated PX4 within 1.5 x of
 // the same configuration flown by `fly`. config/racer_course.yaml: 12 m/s, scenario fast,
 // estimating the drag, the rates interface. Measured: fly 0.0038 m rms / 0.0090 max, the link
 // 0.0044 / 0.0113 (before: 0.35 m, the observer's 20 rad/s had no margin for the link's 4 ms
 // more delay; attitude_rates, which PX4 flies without the roll and pitch rates, 0.40 m).
 TEST(OffboardClient, AUsersCourseAtRaceSpeedFliesOverTheLinkAsInOneProcess) {
-  const std::string course = source_file("config/racer_course.yaml");
+  const std::string course = flatflight::testing::source_file("config/racer_course.yaml");
   ASSERT_FALSE(course.empty());
   Rig rig({}, true, {}, course);
   ASSERT_TRUE(rig.run(60.0));

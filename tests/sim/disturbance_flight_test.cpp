@@ -6,14 +6,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
-#include <sstream>
 
 #include "flatflight/core/tracking_controller.h"
 #include "flatflight/flight/flight_config.h"
 #include "flatflight/flight/flight_setup.h"
 #include "flatflight/io/config.h"
 #include "flatflight/sim/attitude_controller.h"
+#include "support/source_file.h"
 
 namespace flatflight::sim {
 namespace {
@@ -106,12 +105,7 @@ TEST(DisturbanceFlight, TheDerivedBandwidthLeavesMarginForALatencyLongerThanTold
   // 0.5 / (20 ms + 20 ms) = 12.5 rad/s, below the attitude loop's 0.8 x 25 = 20: 0.0038 m rms
   // as told, 0.0121 at 2 ms more. At 20 rad/s the observer's loop rings there: 0.0041 as told,
   // 0.0289 at 2 ms more (the rest of the growth is the prediction's, 2 ms x 12 m/s).
-  const std::string course = [] {
-    std::ifstream in(std::string(FLATFLIGHT_SOURCE_DIR) + "/config/racer_course.yaml");
-    std::stringstream text;
-    text << in.rdbuf();
-    return text.str();
-  }();
+  const std::string course = flatflight::testing::source_file("config/racer_course.yaml");
   ASSERT_FALSE(course.empty());
   const auto rms = [&](std::vector<std::string> o) {
     o.push_back("controller.latency_compensation_s=0.02");

@@ -18,6 +18,9 @@
 
 namespace flatflight::bridge {
 
+/// k(u) = (1 - f) u + f u^2: the thrust fraction of a throttle u for the curve factor f.
+double thrust_fraction(double throttle, double curve_factor);
+
 struct ThrustCurveParams {
   double hover_throttle = 0.5;  ///< u_h in (0, 1)
   double curve_factor = 0.0;    ///< f in [0, 1]: 0 linear, 1 quadratic
