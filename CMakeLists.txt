@@ -56,6 +56,7 @@ add_library(flatflight_core
   src/core/rotation.cpp
   src/core/trajectories.cpp
   src/core/vehicle_params.cpp
+  src/core/rotor_limits.cpp
   src/core/flatness_map.cpp
   src/core/full_flatness_map.cpp
   src/core/command.cpp

@@ -2,6 +2,7 @@
 
 import os
 import pathlib
+import shlex
 import shutil
 import subprocess
 import sys
@@ -19,7 +20,9 @@ class CMakeBuild(build_ext):
             "cmake", "-S", str(ROOT), "-B", str(build), "-G", "Ninja",
             "-DCMAKE_BUILD_TYPE=Release", "-DFLATFLIGHT_BUILD_PYTHON=ON",
             "-DFLATFLIGHT_BUILD_TESTS=OFF", "-DFLATFLIGHT_BUILD_APP=OFF",
-            "-DFLATFLIGHT_BUILD_BENCHMARKS=OFF", f"-DFLATFLIGHT_PYTHON={sys.executable}"])
+            "-DFLATFLIGHT_BUILD_BENCHMARKS=OFF", f"-DFLATFLIGHT_PYTHON={sys.executable}"]
+            # More CMake arguments, after these (a later -D wins): a compiler, flags.
+            + shlex.split(os.environ.get("FLATFLIGHT_CMAKE_ARGS", "")))
         subprocess.check_call(["cmake", "--build", str(build), "--target", "_flatflight",
                                "-j", str(os.cpu_count() or 2)])
         built = next((build / "python" / "flatflight").glob("_flatflight*.so"))

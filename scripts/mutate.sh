@@ -361,6 +361,18 @@ MUTATIONS = [
     ("src/io/px4_topics.cpp", "const double u = -thr.columns.at(", "const double u = thr.columns.at(")]),
   ("identify --px4: the attitude not interpolated between its samples", [
     ("src/io/px4_topics.cpp", "q = q.slerp(w, quaternion(att.columns, \"q\", ia + 1));", "(void)w;")]),
+  ("rotor feasibility: the slowest rotor not checked (a yaw the rotors cannot make passes)", [
+    ("src/core/feasibility.cpp", "if (r.slowest_radps < lo)", "if (r.slowest_radps < lo - 1e9)")]),
+  ("rotor feasibility: the torque left out of the rotors' wrench", [
+    ("src/core/feasibility.cpp", "v.rotors.thrusts_N(full.thrust_N, full.torque_b_Nm)",
+     "v.rotors.thrusts_N(full.thrust_N, Vec3::Zero())")]),
+  ("rotor feasibility: the margin taken off one end only", [
+    ("src/core/rotor_limits.cpp", "return min_speed_radps + margin * (max_speed_radps - min_speed_radps);",
+     "return min_speed_radps;")]),
+  ("rotor feasibility: the allocation of the true kf, not the believed one", [
+    ("src/sim/simulator.cpp", "v.rotors.kf_N_per_radps2 = kf;", "v.rotors.kf_N_per_radps2 = airframe.kf_N_per_radps2;")]),
+  ("roll/pitch rate limit of the vehicle not checked", [
+    ("src/core/feasibility.cpp", "x > v.max_body_rate_radps)", "x > 1e9 * v.max_body_rate_radps)")]),
 ]
 TESTS = ["core_tests", "core_allocation_tests", "planning_tests", "sim_tests", "io_tests",
          "flight_tests", "bridge_tests", "offboard_tests", "campaign_tests",

@@ -3,6 +3,10 @@ include(GoogleTest)
 
 function(flatflight_test name)
   add_executable(${name} ${ARGN})
+  # Linked without LTO (the libraries carry fat objects): an LTO link of every library into
+  # each of the ten test programs was a third of the Release build. The shipped program, the
+  # module and the benchmarks keep it, and the CLI, end-to-end and Python tests run those.
+  set_target_properties(${name} PROPERTIES INTERPROCEDURAL_OPTIMIZATION OFF)
   target_link_libraries(${name} PRIVATE flatflight_flight GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   flatflight_warnings(${name})
@@ -54,7 +58,8 @@ flatflight_test(bridge_tests bridge/mavlink_attitude_target_test.cpp bridge/mavl
 target_link_libraries(bridge_tests PRIVATE flatflight_bridge)
 flatflight_test(offboard_tests offboard/offboard_client_test.cpp sitl/simulated_autopilot_test.cpp)
 target_compile_definitions(offboard_tests PRIVATE FLATFLIGHT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-flatflight_test(flight_tests flight/belief_test.cpp)
+flatflight_test(flight_tests flight/belief_test.cpp flight/race_course_test.cpp)
+target_compile_definitions(flight_tests PRIVATE FLATFLIGHT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 flatflight_test(campaign_tests campaign/campaign_test.cpp)
 target_link_libraries(campaign_tests PRIVATE flatflight_campaign)
 target_compile_definitions(campaign_tests PRIVATE FLATFLIGHT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

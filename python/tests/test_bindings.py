@@ -170,7 +170,7 @@ def test_config_errors_carry_the_cpp_message(overrides, message):
 
 def test_infeasible_trajectory_raises_with_the_cpp_message():
     with pytest.raises(flatflight.InfeasibleTrajectoryError,
-                       match=r"beyond vehicle.max_tilt_deg = 35 deg.*trajectory.lap_s=5.077") as err:
+                       match=r"beyond 35 deg \(vehicle.max_tilt_deg\).*trajectory.lap_s=5.1,") as err:
         flatflight.fly(None, ["trajectory.lap_s=4"])
     cli = run_cli("fly", "--set", "trajectory.lap_s=4", "--out", "/tmp/ff_unused", check=False)
     assert str(err.value) in cli.stderr

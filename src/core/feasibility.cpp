@@ -10,6 +10,7 @@
 #include "flatflight/core/assert.h"
 #include "flatflight/core/errors.h"
 #include "flatflight/core/flatness_map.h"
+#include "flatflight/core/full_flatness_map.h"
 #include "flatflight/core/rotation.h"
 
 namespace flatflight {
@@ -25,6 +26,21 @@ FlatOutput slowed(FlatOutput y, double k) {
   y.psi_rate_radps /= k;
   y.psi_accel_radps2 /= k * k;
   return y;
+}
+
+// The slowest and the fastest rotor [rad/s] for the wrench of y (full flatness map, then the
+// mixer's allocation). Precondition: v.rotors.known() and y not singular.
+struct RotorSpread {
+  double slowest_radps = 0.0, fastest_radps = 0.0;
+};
+RotorSpread rotor_spread(const FlatOutput& y, const VehicleParams& v) {
+  const FullFeedForward full = full_feed_forward(y, v.mass_kg, v.gravity_mps2, v.inertia_b_kgm2);
+  const RotorVector f = v.rotors.thrusts_N(full.thrust_N, full.torque_b_Nm);
+  return {v.rotors.speed_radps(f.minCoeff()), v.rotors.speed_radps(f.maxCoeff())};
+}
+
+double roll_pitch_rate(const FeedForward& ff) {
+  return std::max(std::abs(ff.omega_b_radps.x()), std::abs(ff.omega_b_radps.y()));
 }
 
 // First limit that the feed-forward of y breaks, if any.
@@ -52,6 +68,17 @@ std::optional<FeasibilityViolation> violation_at(const FlatOutput& y, double t,
     return FeasibilityViolation{t, "max_accel_mps2", x, limits.max_accel_mps2};
   if (const double x = ff.omega_b_radps.norm(); x > limits.max_body_rate_radps)
     return FeasibilityViolation{t, "max_body_rate_radps", x, limits.max_body_rate_radps};
+  if (const double x = roll_pitch_rate(ff); x > v.max_body_rate_radps)
+    return FeasibilityViolation{t, "max_roll_pitch_rate_radps", x, v.max_body_rate_radps};
+  if (v.rotors.known()) {
+    const RotorSpread r = rotor_spread(y, v);
+    const double hi = v.rotors.highest_speed_radps(limits.rotor_margin);
+    const double lo = v.rotors.lowest_speed_radps(limits.rotor_margin);
+    if (r.fastest_radps > hi)
+      return FeasibilityViolation{t, "max_rotor_speed_radps", r.fastest_radps, hi};
+    if (r.slowest_radps < lo)
+      return FeasibilityViolation{t, "min_rotor_speed_radps", r.slowest_radps, lo};
+  }
   return std::nullopt;
 }
 
@@ -93,6 +120,9 @@ std::string PathLimits::validate(const std::string& prefix) const {
     if (!std::isnan(value) && !(value > 0.0 && value < 1e6))
       return prefix + name + " = " + fmt_number(value) +
              " is not allowed: must be in (0, 1e6), or absent for no limit";
+  if (!(rotor_margin >= 0.0 && rotor_margin < 0.5))
+    return prefix + "rotor_margin = " + fmt_number(rotor_margin) +
+           " is not allowed: must be in [0, 0.5) (a fraction of each rotor's speed range)";
   return {};
 }
 
@@ -124,7 +154,7 @@ std::optional<FeasibilityViolation> find_infeasibility(const Trajectory& traject
 
 bool QuantityPeak::within() const {
   if (std::isnan(limit)) return true;
-  return quantity == "thrust (smallest)" ? peak >= limit : peak <= limit;
+  return floor ? peak >= limit : peak <= limit;
 }
 
 bool FeasibilityReport::feasible() const {
@@ -166,8 +196,8 @@ std::string FeasibilityReport::summary() const {
     for (const auto& p : peaks) {
       if (p.within()) continue;
       s << (first ? "" : "; ") << p.quantity << " needs " << fmt_number(p.peak) << " " << p.unit
-        << " at t = " << fmt_number(p.t_s) << " s, beyond " << p.key << " = " << fmt_number(p.limit)
-        << " " << p.unit;
+        << " at t = " << fmt_number(p.t_s) << " s, " << (p.floor ? "below " : "beyond ")
+        << fmt_number(p.limit) << " " << p.unit << " (" << p.key << ")";
       first = false;
     }
   }
@@ -190,15 +220,38 @@ long sample_count(double t0, double t1, double dt) {
 template <class Sample>
 FeasibilityReport report_from(const Sample& sample, long n, const VehicleParams& v, double t0,
                               double dt, const PathLimits& limits) {
-  QuantityPeak thrust_max{"thrust (largest)", "vehicle.max_speed_radps", "N", -1e300, t0,
-                          v.max_thrust_N};
-  QuantityPeak thrust_min{"thrust (smallest)", "vehicle.min_speed_radps", "N", 1e300, t0,
-                          v.min_thrust_N};
+  QuantityPeak thrust_max{
+      "thrust (largest)", "every rotor at vehicle.max_speed_radps", "N", -1e300, t0,
+      v.max_thrust_N};
+  QuantityPeak thrust_min{"thrust (smallest)",
+                          "every rotor at vehicle.min_speed_radps",
+                          "N",
+                          1e300,
+                          t0,
+                          v.min_thrust_N,
+                          true};
   QuantityPeak tilt{"tilt", "vehicle.max_tilt_deg", "deg", -1.0, t0, v.max_tilt_rad / kDegToRad};
   QuantityPeak yaw{"yaw rate", "vehicle.max_yaw_rate_radps", "rad/s", -1.0,
                    t0,         v.max_yaw_rate_radps};
   QuantityPeak body{"body rate", "trajectory.max_body_rate_radps", "rad/s", -1.0,
                     t0,          limits.max_body_rate_radps};
+  QuantityPeak roll_pitch{"roll/pitch rate",    "vehicle.max_body_rate_radps", "rad/s", -1.0, t0,
+                          v.max_body_rate_radps};
+  const bool rotors = v.rotors.known();
+  const double rotor_nan = std::numeric_limits<double>::quiet_NaN();
+  QuantityPeak rotor_max{"rotor (fastest)",
+                         "vehicle.max_speed_radps less trajectory.rotor_margin",
+                         "rad/s",
+                         -1e300,
+                         t0,
+                         rotors ? v.rotors.highest_speed_radps(limits.rotor_margin) : rotor_nan};
+  QuantityPeak rotor_min{"rotor (slowest)",
+                         "vehicle.min_speed_radps plus trajectory.rotor_margin",
+                         "rad/s",
+                         1e300,
+                         t0,
+                         rotors ? v.rotors.lowest_speed_radps(limits.rotor_margin) : rotor_nan,
+                         true};
   QuantityPeak speed{"speed", "trajectory.max_speed_mps", "m/s", -1.0, t0, limits.max_speed_mps};
   QuantityPeak accel{"acceleration",       "trajectory.max_accel_mps2", "m/s^2", -1.0, t0,
                      limits.max_accel_mps2};
@@ -219,12 +272,20 @@ FeasibilityReport report_from(const Sample& sample, long n, const VehicleParams&
       raise(tilt, tilt_rad(ff.command.roll_rad, ff.command.pitch_rad) / kDegToRad, t);
       raise(yaw, std::abs(ff.command.yaw_rate_radps), t);
       raise(body, ff.omega_b_radps.norm(), t);
+      raise(roll_pitch, roll_pitch_rate(ff), t);
+      if (rotors) {
+        const RotorSpread spread = rotor_spread(y, v);
+        raise(rotor_max, spread.fastest_radps, t);
+        if (spread.slowest_radps < rotor_min.peak)
+          rotor_min.peak = spread.slowest_radps, rotor_min.t_s = t;
+      }
     }
     raise(speed, y.v_ned_mps.norm(), t);
     raise(accel, y.a_ned_mps2.norm(), t);
     s_star = std::min(s_star, largest_acceleration_scale(y.a_ned_mps2, v));
   }
-  r.peaks = {thrust_max, thrust_min, tilt, yaw, body, speed, accel};
+  r.peaks = {thrust_max, thrust_min, tilt, yaw, body, roll_pitch, speed, accel};
+  if (rotors) r.peaks.push_back(rotor_max), r.peaks.push_back(rotor_min);
   if (r.feasible()) return r;
 
   const double hover_N = v.mass_kg * v.gravity_mps2;
@@ -282,18 +343,27 @@ const FeasibilityReport& FeasibilityCache::report(const Trajectory& trajectory,
     key_.clear();  // last_ is no longer the report of the stored samples
     return last_ = feasibility_report(trajectory, v, t0, t1, dt, limits);
   }
-  const std::vector<double> key = {v.mass_kg,
-                                   v.gravity_mps2,
-                                   v.max_thrust_N,
-                                   v.min_thrust_N,
-                                   v.max_tilt_rad,
-                                   v.max_yaw_rate_radps,
-                                   t0,
-                                   t1,
-                                   dt,
-                                   limits.max_speed_mps,
-                                   limits.max_accel_mps2,
-                                   limits.max_body_rate_radps};
+  std::vector<double> key = {v.mass_kg,
+                             v.gravity_mps2,
+                             v.max_thrust_N,
+                             v.min_thrust_N,
+                             v.max_tilt_rad,
+                             v.max_yaw_rate_radps,
+                             t0,
+                             t1,
+                             dt,
+                             limits.max_speed_mps,
+                             limits.max_accel_mps2,
+                             limits.max_body_rate_radps,
+                             limits.rotor_margin,
+                             v.max_body_rate_radps,
+                             v.rotors.kf_N_per_radps2,
+                             v.rotors.min_speed_radps,
+                             v.rotors.max_speed_radps,
+                             static_cast<double>(v.rotors.thrust_from_wrench.rows())};
+  key.insert(key.end(), v.inertia_b_kgm2.data(), v.inertia_b_kgm2.data() + 9);
+  const auto& alloc = v.rotors.thrust_from_wrench;
+  key.insert(key.end(), alloc.data(), alloc.data() + alloc.size());
   // Bit for bit (NaN limits included: memcmp, not ==).
   static_assert(sizeof(FlatOutput) == 19 * sizeof(double), "FlatOutput is compared as 19 doubles");
   bool same = key_.size() == key.size() &&

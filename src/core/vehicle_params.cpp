@@ -21,6 +21,7 @@ std::string VehicleParams::validate() const {
   if (!inertia_b_kgm2.allFinite() || !inertia_b_kgm2.isApprox(inertia_b_kgm2.transpose()) ||
       inertia_b_kgm2.llt().info() != Eigen::Success)
     return "inertia_b_kgm2 is not allowed: it must be symmetric positive definite";
+  if (auto m = rotors.validate(); !m.empty()) return "rotors: " + m;
   if (!(max_thrust_N > min_thrust_N))
     return rule_broken("max_thrust_N", max_thrust_N, "must be > min_thrust_N");
   if (!(max_thrust_N > mass_kg * gravity_mps2))

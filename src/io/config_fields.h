@@ -133,6 +133,9 @@ void visit_fields(V& v, PathLimits& l) {
           "planner acceleration limit [m/s^2] (none)");
   v.field("max_body_rate_radps", OptionalNumber{l.max_body_rate_radps},
           "planner body-rate limit [rad/s] (none)");
+  v.field("rotor_margin", l.rotor_margin,
+          "fraction of each rotor's speed range kept free at both ends for the feedback: the "
+          "path's rotor speeds must stay inside, in [0, 0.5)");
 }
 
 template <class V>

@@ -59,6 +59,11 @@ VehicleParams VehicleModel::controller_view(const ModelMismatchParams& mismatch)
   v.max_body_rate_radps = max_body_rate_radps;
   v.inertia_b_kgm2 << body.Jx_kgm2, 0.0, -body.Jxz_kgm2, 0.0, body.Jy_kgm2, 0.0, -body.Jxz_kgm2,
       0.0, body.Jz_kgm2;
+  const double kf = airframe.kf_N_per_radps2 * (1.0 + mismatch.kf_fraction);
+  v.rotors.thrust_from_wrench = Mixer(airframe, kf).allocation_inverse();
+  v.rotors.kf_N_per_radps2 = kf;
+  v.rotors.min_speed_radps = airframe.min_speed_radps;
+  v.rotors.max_speed_radps = airframe.max_speed_radps;
   return v;
 }
 

@@ -89,13 +89,13 @@ expect_error "text for a number" "trajectory.lap_s = 'abc'" reference --set traj
 expect_error "unknown key" "unknown key 'trajectory.speed'" reference --set trajectory.speed=3
 printf 'vehicle:\n  mass_kg: 1.5\n  colour: red\n' >"$TMP/bad.yaml"
 expect_error "unknown key in a file" "unknown key 'vehicle.colour'" gains --config "$TMP/bad.yaml"
-expect_error "more thrust than the vehicle has" "beyond vehicle.max_speed_radps" reference --set trajectory.lap_s=2 \
+expect_error "more thrust than the vehicle has" "N (every rotor at vehicle.max_speed_radps)" reference --set trajectory.lap_s=2 \
   --set trajectory.alpha_m=0 --set trajectory.beta_m=0 --set trajectory.gamma_m=-1 --out "$TMP/thrust.csv"
-expect_error "infeasible tilt names the peak, its time and the fix" "tilt needs 57.36 deg at t = 0.5 s, beyond vehicle.max_tilt_deg = 35 deg" reference --set trajectory.lap_s=4 --out "$TMP/tilt.csv"
+expect_error "infeasible tilt names the peak, its time and the fix" "tilt needs 57.36 deg at t = 0.5 s, beyond 35 deg (vehicle.max_tilt_deg)" reference --set trajectory.lap_s=4 --out "$TMP/tilt.csv"
 expect_error "free fall" "free fall" reference --set trajectory.alpha_m=0 --set trajectory.beta_m=0 \
   --set trajectory.lap_s=4 --set trajectory.gamma_m=0.99362 --set reference.rate_hz=1000 \
   --set vehicle.min_speed_radps=0 --out "$TMP/ff.csv"
-expect_error "fly refuses an infeasible trajectory" "(trajectory.lap_s=5.077" fly \
+expect_error "fly refuses an infeasible trajectory" "(trajectory.lap_s=5.1," fly \
   --set trajectory.lap_s=4 --out "$TMP/fly_bad"
 for f in m.csv thrust.csv tilt.csv ff.csv; do
   [ ! -e "$TMP/$f" ] && ok "no $f after failure" || bad "$f was written"

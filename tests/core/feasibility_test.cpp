@@ -1,9 +1,12 @@
 #include "flatflight/core/feasibility.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "flatflight/core/errors.h"
+#include "flatflight/core/full_flatness_map.h"
 #include "flatflight/core/trajectories.h"
+#include "flatflight/sim/simulator.h"
 #include "support/matchers.h"
 
 namespace flatflight {
@@ -27,7 +30,8 @@ TEST(Feasibility, TooFastALapNeedsMoreThrustThanTheVehicleHas) {
   EXPECT_GT(bad->value, v.max_thrust_N);
   EXPECT_NE(bad->message().find("t = "), std::string::npos);
   EXPECT_TRUE(testing::ThrowsWithMessage<InfeasibleTrajectoryError>(
-      [&] { check_feasible(f, v, 0.0, 2.0, 0.01); }, "beyond vehicle.max_speed_radps = 42 N"));
+      [&] { check_feasible(f, v, 0.0, 2.0, 0.01); },
+      "beyond 42 N (every rotor at vehicle.max_speed_radps)"));
 }
 
 TEST(Feasibility, TiltLimit) {
@@ -106,7 +110,113 @@ TEST(FeasibilityReport, ReportsThePeakNotTheFirstViolationAndAFixThatWorks) {
   slower.lap_s = 4.0 * k * 0.99;
   EXPECT_FALSE(feasibility_report(FigureEight(slower), v, 0.0, 2 * slower.lap_s, 0.01).feasible());
   EXPECT_NE(r.summary().find("times slower"), std::string::npos);
-  EXPECT_NE(r.summary().find("vehicle.max_tilt_deg = 35 deg"), std::string::npos);
+  EXPECT_NE(r.summary().find("beyond 35 deg (vehicle.max_tilt_deg)"), std::string::npos);
+}
+
+// Hovering at (0, 0, -1) while the heading spins up at a constant yaw acceleration for
+// duration_s, then keeps its rate.
+class YawSpinUp final : public Trajectory {
+ public:
+  YawSpinUp(double accel_radps2, double duration_s) : a_(accel_radps2), T_(duration_s) {}
+  FlatOutput sample(double t) const override {
+    FlatOutput y;
+    y.t_s = t;
+    y.p_ned_m = Vec3(0.0, 0.0, -1.0);
+    const double u = std::clamp(t, 0.0, T_);
+    y.psi_rad = 0.5 * a_ * u * u + a_ * T_ * (t - u);
+    y.psi_rate_radps = a_ * u;
+    y.psi_accel_radps2 = t >= 0.0 && t <= T_ ? a_ : 0.0;
+    return y;
+  }
+  double period_s() const override { return T_; }
+
+ private:
+  double a_, T_;
+};
+
+// The rotors' signs through the believed vehicle's allocation (the default hexacopter, hexa_x):
+// a rotor spinning clockwise seen from above drags the body anticlockwise, so yawing right
+// (psi'' > 0, positive about body z, down) speeds up the anticlockwise rotors (spin -1); pitching
+// the nose down into a northward acceleration (snap north > 0 at rest: q' < 0) speeds up the
+// rear rotors (x < 0).
+TEST(RotorFeasibility, TheRotorsThatMakeTheTorqueAreTheFastest) {
+  const VehicleParams v = sim::default_hexacopter().controller_view({});
+  ASSERT_TRUE(v.rotors.known());
+  const std::vector<sim::Rotor> rotors = sim::default_hexacopter().airframe.rotors;
+  FlatOutput y;
+  y.psi_accel_radps2 = 2.0;
+  const auto thrusts = [&](const FlatOutput& y) {
+    const FullFeedForward ff = full_feed_forward(y, v.mass_kg, v.gravity_mps2, v.inertia_b_kgm2);
+    return v.rotors.thrusts_N(ff.thrust_N, ff.torque_b_Nm);
+  };
+  const RotorVector yaw = thrusts(y);
+  EXPECT_NEAR(yaw.sum(), v.mass_kg * v.gravity_mps2, 1e-9);
+  for (std::size_t i = 0; i < rotors.size(); ++i)
+    for (std::size_t k = 0; k < rotors.size(); ++k)
+      if (rotors[i].spin == -1 && rotors[k].spin == 1)
+        EXPECT_GT(yaw(static_cast<Eigen::Index>(i)), yaw(static_cast<Eigen::Index>(k)) + 0.5);
+  y.psi_accel_radps2 = 0.0;
+  y.s_ned_mps4 = Vec3(20.0, 0.0, 0.0);
+  // q' = -x_b.s / c = -20 / g, the moment J_y q' shared as x_i J_y q' / sum(x^2) (the
+  // minimum-norm allocation): the rear rotors 0.059 N up, the front ones as much down.
+  const RotorVector pitch = thrusts(y);
+  double sum_x2 = 0.0;
+  for (const auto& r : rotors) sum_x2 += r.position_b_m.x() * r.position_b_m.x();
+  const double moment = v.inertia_b_kgm2(1, 1) * -20.0 / v.gravity_mps2;
+  for (std::size_t i = 0; i < rotors.size(); ++i) {
+    const double x = rotors[i].position_b_m.x(), f = pitch(static_cast<Eigen::Index>(i));
+    EXPECT_NEAR(f, v.mass_kg * v.gravity_mps2 / 6.0 + x * moment / sum_x2, 1e-9) << i;
+    if (x < -0.1) EXPECT_GT(f, v.mass_kg * v.gravity_mps2 / 6.0 + 0.05) << i;
+  }
+}
+
+// The rotors as the controller believes them: the scenario's mass and thrust-constant mismatch
+// (the mixer's kf 10% above the plant's) give the hover speeds the firmware would command.
+TEST(RotorFeasibility, TheBelievedVehicleSetsTheRotorSpeeds) {
+  const sim::VehicleModel m = sim::default_hexacopter();
+  sim::ModelMismatchParams mismatch;
+  mismatch.mass_fraction = -0.05;
+  mismatch.kf_fraction = 0.1;
+  const VehicleParams v = m.controller_view(mismatch);
+  const double hover_N = m.body.mass_kg * 0.95 * m.body.gravity_mps2;
+  const RotorVector f = v.rotors.thrusts_N(hover_N, Vec3::Zero());
+  const double kf = m.airframe.kf_N_per_radps2 * 1.1;
+  for (Eigen::Index i = 0; i < f.size(); ++i)
+    EXPECT_NEAR(v.rotors.speed_radps(f(i)), std::sqrt(hover_N / 6.0 / kf), 1e-9);
+  EXPECT_LT(v.rotors.speed_radps(-1.0), 0.0);  // a rotor that would have to pull
+}
+
+// The hexacopter's yaw authority: 0.016 m of drag torque per newton of rotor thrust, about
+// 0.2 N m with the clockwise rotors at the margin's floor (180 rad/s), 3.6 rad/s^2 for
+// J_z = 0.058 kg m^2. A spin-up at 10 rad/s^2 (yaw rate 2.5 rad/s, inside its limit) passes
+// thrust, tilt and yaw rate and is caught at the rotors; flown sqrt(10 / 3.6) ~ 1.7 times
+// slower it fits, and not much faster than that.
+TEST(RotorFeasibility, AYawSpinUpBeyondTheYawAuthorityIsCaughtAndItsFixFits) {
+  const VehicleParams v = sim::default_hexacopter().controller_view({});
+  const YawSpinUp fast(10.0, 0.25);
+  VehicleParams blind = v;
+  blind.rotors = RotorLimits{};
+  EXPECT_TRUE(feasibility_report(fast, blind, 0.0, 0.25, 0.001).feasible());
+  const FeasibilityReport r = feasibility_report(fast, v, 0.0, 0.25, 0.001);
+  ASSERT_FALSE(r.feasible());
+  EXPECT_NE(r.summary().find("rotor (slowest) needs"), std::string::npos) << r.summary();
+  EXPECT_NE(r.summary().find("below 180 rad/s (vehicle.min_speed_radps plus "
+                             "trajectory.rotor_margin)"),
+            std::string::npos)
+      << r.summary();
+  const double k = r.time_scale;
+  EXPECT_GT(k, 1.5);
+  EXPECT_LT(k, 2.0);
+  EXPECT_TRUE(feasibility_report(YawSpinUp(10.0 / (k * k * 1.001), 0.25 * k * 1.001), v, 0.0,
+                                 0.25 * k * 1.001, 0.001)
+                  .feasible());
+  EXPECT_FALSE(feasibility_report(YawSpinUp(10.0 / (k * k * 0.99), 0.25 * k * 0.99), v, 0.0,
+                                  0.25 * k * 0.99, 0.001)
+                   .feasible());
+  // No margin: the floor is idle (100 rad/s) and the same spin-up needs less slowing.
+  PathLimits no_margin;
+  no_margin.rotor_margin = 0.0;
+  EXPECT_LT(feasibility_report(fast, v, 0.0, 0.25, 0.001, no_margin).time_scale, k);
 }
 
 TEST(FeasibilityReport, NoSlowerFlightHelpsAVehicleThatCannotHover) {

@@ -10,7 +10,10 @@ trap 'rm -rf "$TMP"' EXIT
 tar -C "$SRC" --exclude='./build*' --exclude='./out*' --exclude='*/node_modules' \
   --exclude='./.git' -cf - . | { mkdir "$TMP/src" && tar -C "$TMP/src" -xf -; }
 "$PY" -m venv --system-site-packages "$TMP/venv"
-"$TMP/venv/bin/pip" install --no-build-isolation --no-index --quiet "$TMP/src"
+# Unoptimised (FLATFLIGHT_CMAKE_ARGS, read by setup.py): this test is of the packaging, and the
+# Release build of the same module is what the Python tests import; -O3 with LTO took 350 s here.
+FLATFLIGHT_CMAKE_ARGS="-DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS=-O0" \
+  "$TMP/venv/bin/pip" install --no-build-isolation --no-index --quiet "$TMP/src"
 cd "$TMP"
 "$TMP/venv/bin/python" -c "
 import flatflight

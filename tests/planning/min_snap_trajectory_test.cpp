@@ -190,7 +190,9 @@ TEST(MinSnap, SpeedSetsTheSegmentTimesAndFeasibilityIsChecked) {
   p.speed_mps = 3.0;
   const auto bad = find_infeasibility(MinSnapTrajectory(p), VehicleParams{}, 0.0, 10.0, 0.01);
   ASSERT_TRUE(bad.has_value());
-  EXPECT_EQ(bad->limit, "max_tilt_rad");
+  // The first limit broken: the roll rate into the first corner (6 rad/s allowed).
+  EXPECT_EQ(bad->limit, "max_roll_pitch_rate_radps");
+  EXPECT_GT(bad->value, VehicleParams{}.max_body_rate_radps);
 }
 
 // The optimum by a different route: minimise the snap cost directly over every C3 piecewise

@@ -393,7 +393,7 @@ TEST(ClosedLoop, SameSeedSameNumbersOtherSeedOtherNumbers) {
 
 TEST(ClosedLoop, InfeasibleTrajectoryIsRefusedUnlessForced) {
   EXPECT_TRUE(flatflight::testing::ThrowsWithMessage<InfeasibleTrajectoryError>(
-      [] { fly({"trajectory.lap_s=4"}); }, "(trajectory.lap_s=5.077, or larger limits"));
+      [] { fly({"trajectory.lap_s=4"}); }, "(trajectory.lap_s=5.1, or larger limits"));
   // Forced: it flies, saturating (measured: it completes, 41% of the steps saturated).
   const FlightResult r = fly({"trajectory.lap_s=4", "simulation.force=true"});
   EXPECT_FALSE(r.diverged) << r.message;

@@ -1,6 +1,8 @@
 #pragma once
 // Checks, before a flight, that the feed-forward of a trajectory stays inside the vehicle's
-// limits (thrust, tilt, yaw rate) and away from the flatness map's singularities.
+// limits (thrust, tilt, yaw rate, roll and pitch rates and, when the rotors are known, every
+// rotor's speed through the full flatness map and the mixer's allocation: rotor_limits.h) and
+// away from the flatness map's singularities.
 
 #include <limits>
 #include <optional>
@@ -17,7 +19,11 @@ struct PathLimits {
   double max_speed_mps = std::numeric_limits<double>::quiet_NaN();        ///< |v| [m/s]
   double max_accel_mps2 = std::numeric_limits<double>::quiet_NaN();       ///< |a| [m/s^2]
   double max_body_rate_radps = std::numeric_limits<double>::quiet_NaN();  ///< |omega_b| [rad/s]
-  /// Empty when valid (each NaN or > 0), else a message naming the key (prefix + name).
+  /// Fraction of each rotor's speed range kept free at both ends for the feedback, in
+  /// [0, 0.5): the path's rotor speeds must stay in [w_min + m dw, w_max - m dw].
+  double rotor_margin = 0.1;
+  /// Empty when valid (each limit NaN or > 0, the margin in range), else a message naming
+  /// the key (prefix + name).
   std::string validate(const std::string& prefix = "trajectory.") const;
 };
 
@@ -25,7 +31,9 @@ struct FeasibilityViolation {
   double t_s = 0.0;      ///< first time the limit is broken [s]
   std::string limit;     ///< which limit: "max_thrust_N", "min_thrust_N", "max_tilt_rad",
                          ///< "max_yaw_rate_radps", "max_speed_mps", "max_accel_mps2",
-                         ///< "max_body_rate_radps", "free fall", "roll singularity"
+                         ///< "max_body_rate_radps", "max_roll_pitch_rate_radps",
+                         ///< "max_rotor_speed_radps", "min_rotor_speed_radps",
+                         ///< "free fall", "roll singularity"
   double value = 0.0;    ///< the value the trajectory needs there
   double allowed = 0.0;  ///< the limit
   std::string message() const;
@@ -45,6 +53,7 @@ struct QuantityPeak {
   double peak = 0.0;     ///< largest (for "smallest": least) value needed
   double t_s = 0.0;      ///< when [s]
   double limit = 0.0;    ///< NaN when the vehicle sets no limit on it
+  bool floor = false;    ///< the limit is a least value (smallest thrust, slowest rotor)
   bool within() const;
 };
 
@@ -75,8 +84,8 @@ FeasibilityReport feasibility_report(const Trajectory& trajectory, const Vehicle
 
 /// feasibility_report for checks that mostly repeat (the flights of a campaign: one trajectory,
 /// one believed vehicle): the last report is given again when every input is the same, bit for
-/// bit: the vehicle's mass, gravity and limits, the interval, the path limits and the
-/// trajectory's samples. The samples are compared instead of the trajectories (two trajectory
+/// bit: the vehicle's mass, gravity, inertia, limits and rotors, the interval, the path limits and
+/// the trajectory's samples. The samples are compared instead of the trajectories (two trajectory
 /// objects, built from the same configuration, are not otherwise known to be equal); sampling
 /// is about a quarter of a check's cost, the flatness maps the rest. Keeps the samples (about
 /// 150 bytes each) for the next check, at most kMaxSamples of them (15 MB; a check of more is

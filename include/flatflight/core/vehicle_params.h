@@ -4,6 +4,7 @@
 
 #include <string>
 
+#include "flatflight/core/rotor_limits.h"
 #include "flatflight/core/types.h"
 
 namespace flatflight {
@@ -22,6 +23,9 @@ struct VehicleParams {
   double max_body_rate_radps = 6.0;
   /// Inertia about the centre of mass, FRD axes [kg m^2]: for the feed-forward torque.
   Mat3 inertia_b_kgm2 = Vec3(0.030, 0.030, 0.058).asDiagonal();
+  /// The rotors, for a check of the path at each rotor (unknown by default: a controller does
+  /// not need them; sim::VehicleModel::controller_view fills them from the airframe).
+  RotorLimits rotors;
 
   /// Empty when valid, otherwise a message naming the field, its value and the rule.
   std::string validate() const;

@@ -42,6 +42,10 @@ class Mixer {
   const Eigen::Matrix<double, 4, Eigen::Dynamic, 0, 4, kMaxRotors>& allocation() const {
     return A_;
   }
+  /// Its pseudo-inverse A^+, N x 4: the rotor thrusts of an unsaturated request.
+  const Eigen::Matrix<double, Eigen::Dynamic, 4, 0, kMaxRotors, 4>& allocation_inverse() const {
+    return A_pinv_;
+  }
 
  private:
   int n_;

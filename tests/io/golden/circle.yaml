@@ -34,6 +34,7 @@ trajectory:
   heading: rate
   psi0_rad: 0
   heading_rate_radps: 0.29999999999999999
+  rotor_margin: 0.10000000000000001
   center_ned_m: [0, 0, -1]
   radius_m: 1
   period_s: 10

@@ -33,6 +33,7 @@ trajectory:
   type: figure_eight
   heading: rotating
   psi0_rad: 0
+  rotor_margin: 0.10000000000000001
   alpha_m: 1
   beta_m: 0.75
   gamma_m: 0.5

@@ -33,6 +33,7 @@ trajectory:
   type: hover
   heading: constant
   psi0_rad: 0
+  rotor_margin: 0.10000000000000001
   position_ned_m: [1, 2, -3]
 controller:
   type: flatness

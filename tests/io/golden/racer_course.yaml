@@ -34,6 +34,7 @@ trajectory:
   heading_min_speed_mps: 0.10000000000000001
   max_speed_mps: 12
   max_accel_mps2: 15
+  rotor_margin: 0.10000000000000001
   waypoints_ned_m:
     - [0, 0, -2]
     - [12, 0, -2]

@@ -35,6 +35,7 @@ trajectory:
   psi0_rad: 0
   max_speed_mps: 1
   max_accel_mps2: 1.5
+  rotor_margin: 0.10000000000000001
   waypoints_ned_m:
     - {position_ned_m: [0, 0, -1.5], stop: true, hold_s: 0}
     - {position_ned_m: [2, 0, -1.5], stop: true, hold_s: 0}

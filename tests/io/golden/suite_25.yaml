@@ -31,6 +31,7 @@ trajectory:
   type: circle
   heading: rotating
   psi0_rad: 0
+  rotor_margin: 0.10000000000000001
   center_ned_m: [0, 0, -1]
   radius_m: 5
   period_s: 3.1415999999999999

@@ -31,6 +31,7 @@ trajectory:
   type: figure_eight
   heading: rotating
   psi0_rad: 0
+  rotor_margin: 0.10000000000000001
   alpha_m: 5
   beta_m: 5
   gamma_m: 0

@@ -35,6 +35,7 @@ trajectory:
   psi0_rad: 0
   heading_min_speed_mps: 0.20000000000000001
   max_speed_mps: 1.5
+  rotor_margin: 0.10000000000000001
   waypoints_ned_m:
     - [0, 0, -1]
     - [1, 0, -1.5]
@@ -43,7 +44,7 @@ trajectory:
     - [0.5, 1, -1.25]
     - [0, 1, -1.5]
     - [0, 0, -1]
-  segment_s: [4.2940720508985288, 1.1931652225979059, 1.5781394400030599, 1.5781394399696784, 1.1931652226371421, 4.2940720508939743]
+  segment_s: [5.8698048366474689, 1.6310036048554979, 2.1572461775287959, 2.1572461774831648, 1.6310036049091321, 5.8698048366412428]
   speed_mps: 0.5
   corridor_m: 0.20000000000000001
   planned: segment_s chosen by time_allocation=weighted (time_weight 2.000000); 2 waypoints inserted to meet corridor_m
@@ -110,8 +111,8 @@ environment:
 simulation:
   physics_rate_hz: 1000
   control_rate_hz: 100
-  duration_s: 19.13075342700029
-  metrics_start_s: 4.7826883567500724
+  duration_s: 24.316109238065302
+  metrics_start_s: 5
   seed: 1
   divergence_limit_m: 5
   force: false

@@ -33,6 +33,7 @@ trajectory:
   type: waypoints
   heading: constant
   psi0_rad: 0
+  rotor_margin: 0.10000000000000001
   waypoints_ned_m:
     - {position_ned_m: [0, 0, -1], stop: false, hold_s: 0}
     - {position_ned_m: [2, 0, -1], stop: true, hold_s: 1}
