@@ -25,6 +25,7 @@
 #include "flatflight/offboard/offboard_client.h"
 #include "flatflight/planning/min_snap_trajectory.h"
 #include "flatflight/planning/time_allocation.h"
+#include "flatflight/sim/simulator.h"
 #include "flatflight/sitl/simulated_autopilot.h"
 
 namespace {
@@ -155,6 +156,50 @@ void BM_TimeAllocation50(benchmark::State& state) {
   state.counters["solves"] = evaluations;
 }
 BENCHMARK(BM_TimeAllocation50)->Unit(benchmark::kMillisecond);
+
+// The same 50 waypoints for the default hexacopter as the controller believes it, rotors
+// included (every rotor's speed through the full flatness map and the mixer's allocation).
+WaypointParams fifty_waypoints() {
+  WaypointParams p;
+  p.waypoints_ned_m.clear();
+  for (int i = 0; i < 50; ++i)
+    p.waypoints_ned_m.emplace_back(2.0 * std::cos(0.7 * i), 2.0 * std::sin(1.3 * i),
+                                   -1.5 - 0.3 * std::sin(0.4 * i));
+  return p;
+}
+
+void BM_TimeAllocation50AtTheRotors(benchmark::State& state) {
+  const WaypointParams p = fifty_waypoints();
+  const VehicleParams v = sim::default_hexacopter().controller_view({});
+  TimeAllocationParams params;
+  params.limits.max_speed_mps = 4.0;
+  for (auto _ : state) benchmark::DoNotOptimize(allocate_times(p, v, params).duration_s);
+}
+BENCHMARK(BM_TimeAllocation50AtTheRotors)->Unit(benchmark::kMillisecond);
+
+// The check of a planned 50-waypoint path at the rotors, bounded between its samples
+// (feasibility.h), against the solve of the same path (BM_MinSnapSolve50): the ratio.
+void BM_BoundedCheck50AtTheRotors(benchmark::State& state) {
+  WaypointParams p = fifty_waypoints();
+  const VehicleParams v = sim::default_hexacopter().controller_view({});
+  TimeAllocationParams params;
+  params.limits.max_speed_mps = 4.0;
+  p.segment_s = allocate_times(p, v, params).segment_s;
+  const MinSnapTrajectory traj(p);
+  for (auto _ : state)
+    benchmark::DoNotOptimize(
+        feasibility_report(traj, v, 0.0, traj.period_s(), 0.01, params.limits).feasible());
+}
+BENCHMARK(BM_BoundedCheck50AtTheRotors)->Unit(benchmark::kMillisecond);
+
+void BM_MinSnapSolve50(benchmark::State& state) {
+  WaypointParams p = fifty_waypoints();
+  TimeAllocationParams params;
+  params.limits.max_speed_mps = 4.0;
+  p.segment_s = allocate_times(p, sim::default_hexacopter().controller_view({}), params).segment_s;
+  for (auto _ : state) benchmark::DoNotOptimize(MinSnapTrajectory(p).period_s());
+}
+BENCHMARK(BM_MinSnapSolve50)->Unit(benchmark::kMillisecond);
 
 // Telemetry in to setpoint out, as `flatflight offboard` does it per state message: an
 // ODOMETRY frame's bytes parsed, decoded, one flatness-controller step on the mission, the

@@ -137,6 +137,8 @@ py::dict report_dict(const FeasibilityReport& r) {
     d["peak"] = q.peak;
     d["t_s"] = q.t_s;
     d["limit"] = q.limit;
+    d["floor"] = q.floor;
+    d["bound"] = q.bound;
     d["within"] = q.within();
     peaks.append(d);
   }

@@ -371,6 +371,20 @@ MUTATIONS = [
      "return min_speed_radps;")]),
   ("rotor feasibility: the allocation of the true kf, not the believed one", [
     ("src/sim/simulator.cpp", "v.rotors.kf_N_per_radps2 = kf;", "v.rotors.kf_N_per_radps2 = airframe.kf_N_per_radps2;")]),
+  ("bounds: a polynomial's range from its coefficients, not its Bernstein coefficients", [
+    ("include/flatflight/core/interval.h", "for (std::size_t i = 0; i <= k; ++i) b += ratio[n][k][i] * q[i];",
+     "b = q[k];")]),
+  ("bounds: the Taylor shift the wrong way", [
+    ("include/flatflight/core/interval.h", "q[i - 1] += u0 * q[i];", "q[i - 1] -= u0 * q[i];")]),
+  ("bounds: a derivative's range not divided by the segment time", [
+    ("src/planning/min_snap_trajectory.cpp", "for (int i = 0; i < k; ++i) Tk *= T;", "(void)T;")]),
+  ("bounds: the roll rate of the box map with the wrong sign", [
+    ("src/core/full_flatness_map.cpp", "const Interval p = dot(y_b, j) / c, q = -dot(x_b, j) / c;",
+     "const Interval p = -dot(y_b, j) / c, q = -dot(x_b, j) / c;")]),
+  ("bounds: no box refined (the check is the samples')", [
+    ("src/core/feasibility.cpp", "needed = needed || (ub[q] > best[q] + tol[q] &&", "needed = needed || (false &&")]),
+  ("bounds: the heading along the path left at psi0 in a box", [
+    ("src/planning/min_snap_trajectory.cpp", "if (along_) along_->enclose(a, b, box);", "(void)along_;")]),
   ("roll/pitch rate limit of the vehicle not checked", [
     ("src/core/feasibility.cpp", "x > v.max_body_rate_radps)", "x > 1e9 * v.max_body_rate_radps)")]),
 ]
@@ -399,8 +413,10 @@ for name, edits in MUTATIONS:
         if b.returncode != 0:
             result = "caught (does not compile)"
         else:
+            # A mutant that makes a test loop (bounds that never close) is caught by the timeout.
             failed = [t for t in TESTS if subprocess.run(
-                [f"{build}/tests/{t}", "--gtest_brief=1"], capture_output=True).returncode != 0]
+                ["timeout", "300", f"{build}/tests/{t}", "--gtest_brief=1"],
+                capture_output=True).returncode != 0]
             result = f"caught by {', '.join(failed)}" if failed else "SURVIVED"
     finally:
         for f, text in originals.items():

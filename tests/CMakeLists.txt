@@ -33,7 +33,8 @@ flatflight_test(planning_tests
   planning/time_allocation_test.cpp
   planning/waypoint_planner_test.cpp
   planning/min_snap_trajectory_test.cpp
-  planning/state_join_test.cpp)
+  planning/state_join_test.cpp
+  planning/exact_check_test.cpp)
 # Counts heap allocations by replacing operator new: kept in its own binary.
 flatflight_test(core_allocation_tests core/tracking_controller_test.cpp)
 flatflight_test(sim_tests

@@ -1,6 +1,7 @@
 #include "flatflight/core/feasibility.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -154,7 +155,10 @@ std::optional<FeasibilityViolation> find_infeasibility(const Trajectory& traject
 
 bool QuantityPeak::within() const {
   if (std::isnan(limit)) return true;
-  return floor ? peak >= limit : peak <= limit;
+  if (!(floor ? peak >= limit : peak <= limit)) return false;
+  // A bound beyond the limit by more than the bounds' resolution: a box that stayed open.
+  const double slack = 2e-4 * std::abs(limit) + 1e-12;
+  return std::isnan(bound) || (floor ? bound >= limit - slack : bound <= limit + slack);
 }
 
 bool FeasibilityReport::feasible() const {
@@ -168,13 +172,21 @@ std::string FeasibilityReport::table() const {
   std::ostringstream s;
   s << "  quantity              peak            at t [s]    limit           key\n";
   for (const auto& p : peaks) {
-    char line[256];
+    std::string mark;
+    if (!p.within())
+      mark = (p.floor ? p.peak >= p.limit : p.peak <= p.limit)
+                 ? "   <- may be exceeded between samples (bound " + fmt_number(p.bound) + " " +
+                       p.unit + ")"
+                 : "   <- exceeded";
+    char line[320];
     std::snprintf(line, sizeof line, "  %-20s  %-14s  %-10s  %-14s  %s%s\n", p.quantity.c_str(),
                   (fmt_number(p.peak) + " " + p.unit).c_str(), fmt_number(p.t_s).c_str(),
                   std::isnan(p.limit) ? "none" : (fmt_number(p.limit) + " " + p.unit).c_str(),
-                  std::isnan(p.limit) ? "" : p.key.c_str(), p.within() ? "" : "   <- exceeded");
+                  std::isnan(p.limit) ? "" : p.key.c_str(), mark.c_str());
     s << line;
   }
+  if (!peaks.empty() && !std::isnan(peaks.front().bound))
+    s << "  (every peak bounded over the whole interval, not only at the samples)\n";
   if (singular) s << "  " << singular->message() << "\n";
   if (feasible())
     s << "  feasible\n";
@@ -216,10 +228,11 @@ long sample_count(double t0, double t1, double dt) {
   return static_cast<long>(std::floor((t1 - t0) / dt + 1e-9));
 }
 
-// The report from samples i = 0..n at t0 + i dt, given by sample(i).
+// The report from samples i = 0..n at t0 + i dt, given by sample(i); without find_fix the
+// verdict and peaks only (time_scale left at 1).
 template <class Sample>
 FeasibilityReport report_from(const Sample& sample, long n, const VehicleParams& v, double t0,
-                              double dt, const PathLimits& limits) {
+                              double dt, const PathLimits& limits, bool find_fix = true) {
   QuantityPeak thrust_max{
       "thrust (largest)", "every rotor at vehicle.max_speed_radps", "N", -1e300, t0,
       v.max_thrust_N};
@@ -286,7 +299,7 @@ FeasibilityReport report_from(const Sample& sample, long n, const VehicleParams&
   }
   r.peaks = {thrust_max, thrust_min, tilt, yaw, body, roll_pitch, speed, accel};
   if (rotors) r.peaks.push_back(rotor_max), r.peaks.push_back(rotor_min);
-  if (r.feasible()) return r;
+  if (r.feasible() || !find_fix) return r;
 
   const double hover_N = v.mass_kg * v.gravity_mps2;
   if (hover_N > v.max_thrust_N || hover_N < v.min_thrust_N) {
@@ -316,7 +329,7 @@ FeasibilityReport report_from(const Sample& sample, long n, const VehicleParams&
         return r;
       }
     }
-    for (int i = 0; i < 40; ++i) {
+    while (hi - lo > 1e-7 * lo) {  // to 1e-7 of the factor: far below any limit's precision
       const double mid = 0.5 * (lo + hi);
       (fits(mid) ? hi : lo) = mid;
     }
@@ -326,13 +339,232 @@ FeasibilityReport report_from(const Sample& sample, long n, const VehicleParams&
   return r;
 }
 
+// The quantities of the report's peaks (in its order), each as a value to maximise: a floor
+// (smallest thrust, slowest rotor) negated.
+constexpr std::size_t kQuantities = 10;
+using Values = std::array<double, kQuantities>;
+
+// Their values at one sample, in the report's units; false when the map is singular there.
+bool point_values(const FlatOutput& y, const VehicleParams& v, Values& out) {
+  const FeedForward ff = feed_forward(y, v.mass_kg, v.gravity_mps2);
+  if (ff.status != MapStatus::kOk) return false;
+  out[0] = ff.command.thrust_N;
+  out[1] = -ff.command.thrust_N;
+  out[2] = tilt_rad(ff.command.roll_rad, ff.command.pitch_rad) / kDegToRad;
+  out[3] = std::abs(ff.command.yaw_rate_radps);
+  out[4] = ff.omega_b_radps.norm();
+  out[5] = roll_pitch_rate(ff);
+  out[6] = y.v_ned_mps.norm();
+  out[7] = y.a_ned_mps2.norm();
+  out[8] = out[9] = -std::numeric_limits<double>::infinity();
+  if (v.rotors.known()) {
+    const RotorSpread r = rotor_spread(y, v);
+    out[8] = r.fastest_radps;
+    out[9] = -r.slowest_radps;
+  }
+  return true;
+}
+
+// Upper bounds of the same values over a box (full_feed_forward_box); infinite where the box
+// may hold a singular point (then *regular is false).
+Values box_bounds(const FlatOutputBox& y, const VehicleParams& v, bool* regular) {
+  Values ub;
+  ub.fill(std::numeric_limits<double>::infinity());
+  ub[6] = norm(y.v_ned_mps).hi;
+  ub[7] = norm(y.a_ned_mps2).hi;
+  const FullFeedForwardBox f = full_feed_forward_box(y, v.gravity_mps2, v.inertia_b_kgm2);
+  const Interval T = Interval(v.mass_kg) * f.thrust_accel_mps2;
+  ub[0] = T.hi;
+  ub[1] = -T.lo;
+  ub[2] = std::acos(std::clamp(f.cos_tilt.lo, -1.0, 1.0)) / kDegToRad;
+  *regular = f.regular;
+  if (!f.regular) return ub;
+  ub[3] = abs(f.omega_b_radps[2]).hi;
+  ub[4] = norm(f.omega_b_radps).hi;
+  ub[5] = std::max(abs(f.omega_b_radps[0]).hi, abs(f.omega_b_radps[1]).hi);
+  ub[8] = ub[9] = -std::numeric_limits<double>::infinity();
+  if (v.rotors.known()) {
+    const auto& M = v.rotors.thrust_from_wrench;
+    const Interval w[4] = {T, f.torque_b_Nm[0], f.torque_b_Nm[1], f.torque_b_Nm[2]};
+    for (Eigen::Index i = 0; i < M.rows(); ++i) {
+      Interval fi(0.0);
+      for (int k = 0; k < 4; ++k) fi = fi + Interval(M(i, k)) * w[k];
+      ub[8] = std::max(ub[8], v.rotors.speed_radps(fi.hi));
+      ub[9] = std::max(ub[9], -v.rotors.speed_radps(fi.lo));
+    }
+  }
+  return ub;
+}
+
+// The peaks bounded over the whole interval (feasibility.h): branch and bound on boxes of time,
+// seeded at the trajectory's breakpoints. A box is dropped once no quantity's bound exceeds
+// its best sample by more than its tolerance; otherwise its midpoint is sampled and it is
+// halved. A box still open at the smallest width (1e-12 s relative, or 1e-6 of its segment for
+// a box that may hold a singular point: a path through a roll of 90 deg) or after the budget
+// (kBoxesPerReport + kBoxesPerSegment per segment: bounded time, about 10 us a box) keeps
+// its bound. The tolerance is 1e-4 of the peak for a limited quantity below its limit (the verdict
+// depends on it) and 1e-3 for one without a limit; a quantity found beyond its limit is not
+// refined further (its peak is then at least the one reported, its bound infinite).
+constexpr double kBoundTolerance = 1e-4;
+constexpr double kInformativeTolerance = 1e-3;
+constexpr double kSingularWidth = 1e-6;
+constexpr long kBoxesPerReport = 200000;
+constexpr long kBoxesPerSegment = 1000;
+void bound_peaks(const Trajectory& trajectory, const VehicleParams& v, double t0, double t1,
+                 FeasibilityReport& r) {
+  if (!trajectory.enclose(t0, t0)) return;
+  const std::size_t n = r.peaks.size();
+  Values best, bound, tol;
+  best.fill(-std::numeric_limits<double>::infinity());
+  std::array<double, kQuantities> when{};
+  for (std::size_t q = 0; q < n; ++q) {
+    const QuantityPeak& p = r.peaks[q];
+    best[q] = p.floor ? -p.peak : p.peak;
+    when[q] = p.t_s;
+    const double scale = std::max(std::abs(p.peak), std::isnan(p.limit) ? 0.0 : std::abs(p.limit));
+    tol[q] = (std::isnan(p.limit) ? kInformativeTolerance : kBoundTolerance) * scale + 1e-12;
+  }
+  const auto beyond = [&](std::size_t q) {
+    const QuantityPeak& p = r.peaks[q];
+    return !std::isnan(p.limit) && best[q] > (p.floor ? -p.limit : p.limit);
+  };
+  for (std::size_t q = 0; q < n; ++q)
+    if (beyond(q)) tol[q] = std::numeric_limits<double>::infinity();
+  bound = best;
+  std::vector<double> cuts = {t0};
+  for (double b : trajectory.breakpoints_s())
+    if (b > t0 && b < t1) cuts.push_back(b);
+  cuts.push_back(t1);
+  struct Box {
+    double a, b, segment;  // [a, b] in a segment (between breakpoints) of that length
+  };
+  std::vector<Box> open;
+  for (std::size_t i = cuts.size() - 1; i > 0; --i)
+    open.push_back({cuts[i - 1], cuts[i], cuts[i] - cuts[i - 1]});
+  long boxes = 0;
+  const long max_boxes = kBoxesPerReport + kBoxesPerSegment * static_cast<long>(open.size());
+  Values at;
+  while (!open.empty()) {
+    const auto [a, b, segment] = open.back();
+    open.pop_back();
+    bool regular = true;
+    const Values ub = box_bounds(*trajectory.enclose(a, b), v, &regular);
+    // A box that may hold a singular point leaves the rates and rotors unbounded: there only
+    // the limited ones (the verdict) split it.
+    constexpr bool kFromRates[kQuantities] = {false, false, false, true, true,
+                                              true,  false, false, true, true};
+    bool needed = false;
+    for (std::size_t q = 0; q < n; ++q)
+      needed = needed || (ub[q] > best[q] + tol[q] &&
+                          (regular || !kFromRates[q] || !std::isnan(r.peaks[q].limit)));
+    if (!needed) {
+      for (std::size_t q = 0; q < n; ++q) bound[q] = std::max(bound[q], ub[q]);
+      continue;
+    }
+    const double m = 0.5 * (a + b);
+    const FlatOutput y = trajectory.sample(m);
+    if (point_values(y, v, at)) {
+      for (std::size_t q = 0; q < n; ++q)
+        if (at[q] > best[q]) {
+          best[q] = at[q], when[q] = m;
+          if (beyond(q)) tol[q] = std::numeric_limits<double>::infinity();
+        }
+    } else if (!r.singular) {
+      r.singular = violation_at(y, m, v);
+    }
+    if (++boxes > max_boxes || !(m > a && m < b) || b - a < 1e-12 * std::max(1.0, std::abs(m)) ||
+        (!regular && b - a < kSingularWidth * segment)) {
+      for (std::size_t q = 0; q < n; ++q) bound[q] = std::max(bound[q], ub[q]);
+      continue;
+    }
+    open.push_back({m, b, segment});
+    open.push_back({a, m, segment});
+  }
+  for (std::size_t q = 0; q < n; ++q) {
+    QuantityPeak& p = r.peaks[q];
+    p.peak = p.floor ? -best[q] : best[q];
+    p.t_s = when[q];
+    const double bq = std::max(bound[q], best[q]) + tol[q];
+    p.bound = p.floor ? -bq : bq;
+  }
+}
+
+// A trajectory flown k times slower (feasibility.h), with its bounds.
+class Slowed final : public Trajectory {
+ public:
+  Slowed(const Trajectory& inner, double k) : inner_(inner), k_(k) {}
+  FlatOutput sample(double t) const override {
+    FlatOutput y = slowed(inner_.sample(t / k_), k_);
+    y.t_s = t;
+    return y;
+  }
+  double period_s() const override { return inner_.period_s() * k_; }
+  std::optional<FlatOutputBox> enclose(double t0, double t1) const override {
+    auto b = inner_.enclose(t0 / k_, t1 / k_);
+    if (!b) return b;
+    const auto scale = [](IVec3& x, double f) { x = Interval(f) * x; };
+    scale(b->v_ned_mps, 1.0 / k_);
+    scale(b->a_ned_mps2, 1.0 / (k_ * k_));
+    scale(b->j_ned_mps3, 1.0 / (k_ * k_ * k_));
+    scale(b->s_ned_mps4, 1.0 / (k_ * k_ * k_ * k_));
+    b->psi_rate_radps = Interval(1.0 / k_) * b->psi_rate_radps;
+    b->psi_accel_radps2 = Interval(1.0 / (k_ * k_)) * b->psi_accel_radps2;
+    return b;
+  }
+  std::vector<double> breakpoints_s() const override {
+    std::vector<double> b = inner_.breakpoints_s();
+    for (double& t : b) t *= k_;
+    return b;
+  }
+
+ private:
+  const Trajectory& inner_;
+  double k_;
+};
+
+FeasibilityReport sampled_report(const Trajectory& trajectory, const VehicleParams& v, double t0,
+                                 double t1, double dt, const PathLimits& limits,
+                                 bool find_fix = true) {
+  // Sampled where needed rather than stored: memory stays O(1) for a 1e9-sample report.
+  const auto sample = [&](long i) { return trajectory.sample(t0 + static_cast<double>(i) * dt); };
+  return report_from(sample, sample_count(t0, t1, dt), v, t0, dt, limits, find_fix);
+}
+
+// The bounded peaks of the sampled report r; when they break a limit the samples did not, the
+// fix too: the samples' time scale (at least 1), grown by 1e-4, 2e-4, 4e-4, ... of itself until
+// the bounded report of the slowed path fits (a peak between samples is a little higher than
+// the samples: one or two steps), so the fix is at most twice its last step too slow.
+void bound_report(const Trajectory& trajectory, const VehicleParams& v, double t0, double t1,
+                  double dt, const PathLimits& limits, FeasibilityReport& r) {
+  const bool sampled_feasible = r.feasible();
+  bound_peaks(trajectory, v, t0, t1, r);
+  if (r.feasible() || !std::isfinite(r.time_scale)) return;
+  const auto fits = [&](double k) {
+    const Slowed s(trajectory, k);
+    FeasibilityReport x = sampled_report(s, v, t0 * k, t1 * k, dt * k, limits, false);
+    bound_peaks(s, v, t0 * k, t1 * k, x);
+    return x.feasible();
+  };
+  const double k0 = sampled_feasible ? 1.0 : r.time_scale;
+  if (!sampled_feasible && fits(k0)) return;
+  // A peak the samples missed altogether (a segment shorter than the sampling step) may need
+  // any factor: the growth doubles each step, up to 2^60.
+  for (double step = 1e-4; step < 1.2e18; step *= 2.0) {
+    if (fits(k0 * (1.0 + step))) {
+      r.time_scale = k0 * (1.0 + step);
+      return;
+    }
+  }
+  r.time_scale = std::numeric_limits<double>::infinity();
+}
+
 }  // namespace
 
 FeasibilityReport feasibility_report(const Trajectory& trajectory, const VehicleParams& v,
                                      double t0, double t1, double dt, const PathLimits& limits) {
-  // Sampled where needed rather than stored: memory stays O(1) for a 1e9-sample report.
-  const auto sample = [&](long i) { return trajectory.sample(t0 + static_cast<double>(i) * dt); };
-  return report_from(sample, sample_count(t0, t1, dt), v, t0, dt, limits);
+  FeasibilityReport r = sampled_report(trajectory, v, t0, t1, dt, limits);
+  bound_report(trajectory, v, t0, t1, dt, limits, r);
+  return r;
 }
 
 const FeasibilityReport& FeasibilityCache::report(const Trajectory& trajectory,
@@ -384,6 +616,7 @@ const FeasibilityReport& FeasibilityCache::report(const Trajectory& trajectory,
   key_ = key;
   last_ = report_from([&](long i) { return samples_[static_cast<std::size_t>(i)]; }, n, v, t0, dt,
                       limits);
+  bound_report(trajectory, v, t0, t1, dt, limits, last_);
   return last_;
 }
 

@@ -67,4 +67,54 @@ FullFeedForward full_feed_forward(const FlatOutput& y, double mass_kg, double gr
   return out;
 }
 
+FullFeedForwardBox full_feed_forward_box(const FlatOutputBox& y, double g, const Mat3& J) {
+  FullFeedForwardBox out;
+  const IVec3& a = y.a_ned_mps2;
+  const IVec3 t = {a[0], a[1], a[2] - Interval(g)};
+  const Interval c = norm(t);
+  out.thrust_accel_mps2 = c;
+  out.cos_tilt = (Interval(g) - a[2]) / c;
+  if (!(c.lo >= kFreeFallAccel_mps2) || !c.bounded()) return out;
+  const IVec3 z_b = Interval(-1.0) * t / c;
+  const IVec3 y_c = {-y.sin_psi, y.cos_psi, Interval(0.0)};
+  const IVec3 x_c = {y.cos_psi, y.sin_psi, Interval(0.0)};
+  const IVec3 n = cross(y_c, z_b);
+  const Interval n_norm = norm(n);
+  if (!(n_norm.lo >= kMinCosRoll)) return out;
+  const IVec3 x_b = n / n_norm;
+  const IVec3 y_b = cross(z_b, x_b);
+
+  const IVec3& j = y.j_ned_mps3;
+  const IVec3& s = y.s_ned_mps4;
+  const Interval c_dot = -dot(z_b, j);
+  const Interval p = dot(y_b, j) / c, q = -dot(x_b, j) / c;
+  const Interval A = dot(y_b, y_c), B = dot(z_b, y_c), C = dot(x_b, x_c);
+  if (A.contains(0.0)) return out;
+  const Interval& psi_dot = y.psi_rate_radps;
+  const Interval& psi_ddot = y.psi_accel_radps2;
+  const Interval r = (q * B + psi_dot * C) / A;
+  const Interval two(2.0);
+  const Interval p_dot = (dot(y_b, s) - two * c_dot * p) / c + q * r;
+  const Interval q_dot = -(dot(x_b, s) + two * c_dot * q) / c - p * r;
+  const Interval ybxc = dot(y_b, x_c), zbxc = dot(z_b, x_c);
+  const Interval A_dot = p * B - psi_dot * ybxc;
+  const Interval B_dot = -p * A - psi_dot * zbxc;
+  const Interval C_dot = r * ybxc - q * zbxc;
+  const Interval r_dot = (q_dot * B + q * B_dot + psi_ddot * C + psi_dot * C_dot - r * A_dot) / A;
+
+  out.omega_b_radps = {p, q, r};
+  out.omega_dot_b_radps2 = {p_dot, q_dot, r_dot};
+  const auto times_J = [&](const IVec3& w) {
+    IVec3 out_w;
+    for (int i = 0; i < 3; ++i)
+      out_w[static_cast<std::size_t>(i)] =
+          Interval(J(i, 0)) * w[0] + Interval(J(i, 1)) * w[1] + Interval(J(i, 2)) * w[2];
+    return out_w;
+  };
+  out.torque_b_Nm =
+      times_J(out.omega_dot_b_radps2) + cross(out.omega_b_radps, times_J(out.omega_b_radps));
+  out.regular = true;
+  return out;
+}
+
 }  // namespace flatflight

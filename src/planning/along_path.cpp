@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <optional>
 
 #include "flatflight/core/assert.h"
 
@@ -166,6 +167,65 @@ void AlongPathHeading::apply(FlatOutput& y) const {
       (c[1] + tau * (2 * c[2] + tau * (3 * c[3] + tau * (4 * c[4] + tau * 5 * c[5])))) / h;
   y.psi_accel_radps2 =
       (2 * c[2] + tau * (6 * c[3] + tau * (12 * c[4] + tau * 20 * c[5]))) / (h * h);
+}
+
+namespace {
+struct HeadingBox {
+  Interval cos_psi, sin_psi, rate, accel;
+};
+HeadingBox hull(const HeadingBox& a, const HeadingBox& b) {
+  return {flatflight::hull(a.cos_psi, b.cos_psi), flatflight::hull(a.sin_psi, b.sin_psi),
+          flatflight::hull(a.rate, b.rate), flatflight::hull(a.accel, b.accel)};
+}
+HeadingBox at_rest(double psi) {
+  return {Interval(std::cos(psi)), Interval(std::sin(psi)), Interval(0.0), Interval(0.0)};
+}
+}  // namespace
+
+void AlongPathHeading::enclose(double t0, double t1, FlatOutputBox& box) const {
+  std::optional<HeadingBox> out;
+  const auto add = [&](const HeadingBox& h) { out = out ? hull(*out, h) : h; };
+  const bool still = pieces_.size() == 1 && pieces_[0].blend;
+  if (t1 >= end_s_ && !still) add(at_rest(end_psi_rad_));
+  const double hi = still ? t1 : std::min(t1, end_s_);
+  for (std::size_t i = 0; i < pieces_.size(); ++i) {
+    const Piece& p = pieces_[i];
+    const double p_end = i + 1 < pieces_.size() ? pieces_[i + 1].t0_s : end_s_;
+    const double a = i == 0 ? t0 : std::max(t0, p.t0_s), b = std::min(hi, p_end);
+    if (a > b) continue;  // a box touching a piece's end takes both pieces (a hull: safe)
+    if (!p.blend) {
+      // The velocity heading of the header over the box: cos and sin as v_n / |v_h| and
+      // v_e / |v_h|, the rate c / q and the acceleration (c' q - c q') / q^2.
+      const Interval vn = box.v_ned_mps[0], ve = box.v_ned_mps[1];
+      const Interval an = box.a_ned_mps2[0], ae = box.a_ned_mps2[1];
+      const Interval jn = box.j_ned_mps3[0], je = box.j_ned_mps3[1];
+      const Interval q = sq(vn) + sq(ve);
+      if (!(q.lo > 1e-18)) {
+        add({Interval(-1.0, 1.0), Interval(-1.0, 1.0), Interval::entire(), Interval::entire()});
+        continue;
+      }
+      const Interval speed = sqrt(q);
+      const Interval c = vn * ae - ve * an, dc = vn * je - ve * jn;
+      const Interval dq = Interval(2.0) * (vn * an + ve * ae);
+      add({vn / speed, ve / speed, c / q, (dc * q - c * dq) / sq(q)});
+      continue;
+    }
+    // A blend: the quintic and its two derivatives over the part of tau in the box.
+    const double h = p.duration_s;
+    const double u0 = std::clamp((a - p.t0_s) / h, 0.0, 1.0);
+    const double u1 = std::clamp((b - p.t0_s) / h, 0.0, 1.0);
+    const std::array<double, 6> c0 = {p.c[0], p.c[1], p.c[2], p.c[3], p.c[4], p.c[5]};
+    const std::array<double, 6> c1 = {p.c[1], 2 * p.c[2], 3 * p.c[3], 4 * p.c[4], 5 * p.c[5], 0};
+    const std::array<double, 6> c2 = {2 * p.c[2], 6 * p.c[3], 12 * p.c[4], 20 * p.c[5], 0, 0};
+    const Interval psi = polynomial_range(c0, 6, u0, u1);
+    add({cos(psi), sin(psi), polynomial_range(c1, 5, u0, u1) / Interval(h),
+         polynomial_range(c2, 4, u0, u1) / Interval(h * h)});
+  }
+  if (!out) out = at_rest(end_psi_rad_);
+  box.cos_psi = out->cos_psi;
+  box.sin_psi = out->sin_psi;
+  box.psi_rate_radps = out->rate;
+  box.psi_accel_radps2 = out->accel;
 }
 
 }  // namespace flatflight

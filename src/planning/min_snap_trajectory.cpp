@@ -262,4 +262,95 @@ FlatOutput MinSnapTrajectory::sample(double t) const {
   return y;
 }
 
+namespace {
+
+FlatOutputBox hull(const FlatOutputBox& a, const FlatOutputBox& b) {
+  FlatOutputBox h;
+  h.v_ned_mps = flatflight::hull(a.v_ned_mps, b.v_ned_mps);
+  h.a_ned_mps2 = flatflight::hull(a.a_ned_mps2, b.a_ned_mps2);
+  h.j_ned_mps3 = flatflight::hull(a.j_ned_mps3, b.j_ned_mps3);
+  h.s_ned_mps4 = flatflight::hull(a.s_ned_mps4, b.s_ned_mps4);
+  h.cos_psi = flatflight::hull(a.cos_psi, b.cos_psi);
+  h.sin_psi = flatflight::hull(a.sin_psi, b.sin_psi);
+  h.psi_rate_radps = flatflight::hull(a.psi_rate_radps, b.psi_rate_radps);
+  h.psi_accel_radps2 = flatflight::hull(a.psi_accel_radps2, b.psi_accel_radps2);
+  return h;
+}
+
+// The range over tau in [u0, u1] of d^k/dtau^k of column `col` of a septic, divided by T^k.
+Interval derivative_range(const SegmentCoeffs& c, int col, int k, double u0, double u1, double T) {
+  std::array<double, 8> d{};
+  for (int m = 0; m + k <= 7; ++m) {
+    double f = 1.0;  // (m + k)! / m!
+    for (int i = 1; i <= k; ++i) f *= m + i;
+    d[static_cast<std::size_t>(m)] = c(m + k, col) * f;
+  }
+  double Tk = 1.0;
+  for (int i = 0; i < k; ++i) Tk *= T;
+  const Interval r = polynomial_range(d, static_cast<std::size_t>(8 - k), u0, u1);
+  return {r.lo / Tk, r.hi / Tk};
+}
+
+}  // namespace
+
+std::optional<FlatOutputBox> MinSnapTrajectory::enclose(double t0, double t1) const {
+  FF_DEMAND(t0 <= t1);
+  std::optional<FlatOutputBox> out;
+  const auto add = [&](const FlatOutputBox& b) { out = out ? hull(*out, b) : b; };
+  const double end = knots_.back();
+  const HeadingProfile& heading = params_.heading;
+  // Heading bounds from the heading's own profile (along the path: from the box's velocity).
+  const auto set_heading = [&](FlatOutputBox& b, std::size_t seg, double a, double u0, double u1) {
+    Interval psi(heading.psi0_rad);
+    if (heading.mode == HeadingProfile::Mode::kRate) {
+      psi = Interval(heading.psi0_rad + heading.rate_radps * a,
+                     heading.psi0_rad + heading.rate_radps * (a + (u1 - u0) * segment_s_[seg]));
+      if (psi.lo > psi.hi) std::swap(psi.lo, psi.hi);
+      b.psi_rate_radps = Interval(heading.rate_radps);
+    }
+    if (!heading_coeffs_.empty()) {
+      const SegmentCoeffs& h = heading_coeffs_[seg];
+      psi = derivative_range(h, 0, 0, u0, u1, 1.0);
+      b.psi_rate_radps = derivative_range(h, 0, 1, u0, u1, segment_s_[seg]);
+      b.psi_accel_radps2 = derivative_range(h, 0, 2, u0, u1, segment_s_[seg]);
+    }
+    b.cos_psi = cos(psi);
+    b.sin_psi = sin(psi);
+  };
+  // At rest before 0 and after the end: the samples there, whose derivatives are zero.
+  for (const double t : {t0, t1})
+    if (t <= 0.0 || t >= end) {
+      const FlatOutput y = sample(t <= 0.0 ? 0.0 : end);
+      FlatOutputBox b;
+      b.cos_psi = Interval(std::cos(y.psi_rad));
+      b.sin_psi = Interval(std::sin(y.psi_rad));
+      b.psi_rate_radps = Interval(y.psi_rate_radps);
+      add(b);
+    }
+  const double lo = std::max(t0, 0.0), hi = std::min(t1, end);
+  if (lo <= hi) {
+    auto first = std::upper_bound(knots_.begin(), knots_.end(), lo);
+    std::size_t seg =
+        first == knots_.begin() ? 0 : static_cast<std::size_t>(first - knots_.begin()) - 1;
+    for (; seg < segment_s_.size() && knots_[seg] <= hi; ++seg) {
+      const double T = segment_s_[seg];
+      const double a = std::max(lo, knots_[seg]), b = std::min(hi, knots_[seg + 1]);
+      if (a > b) continue;
+      const double u0 = std::clamp((a - knots_[seg]) / T, 0.0, 1.0);
+      const double u1 = std::clamp((b - knots_[seg]) / T, 0.0, 1.0);
+      const SegmentCoeffs& c = solution_.coeffs[seg];
+      FlatOutputBox box;
+      IVec3* d[4] = {&box.v_ned_mps, &box.a_ned_mps2, &box.j_ned_mps3, &box.s_ned_mps4};
+      for (int k = 1; k <= 4; ++k)
+        for (int col = 0; col < 3; ++col)
+          (*d[k - 1])[static_cast<std::size_t>(col)] = derivative_range(c, col, k, u0, u1, T);
+      set_heading(box, seg, a, u0, u1);
+      if (along_) along_->enclose(a, b, box);
+      add(box);
+    }
+  }
+  FF_DEMAND(out.has_value());
+  return out;
+}
+
 }  // namespace flatflight

@@ -54,6 +54,9 @@ struct QuantityPeak {
   double t_s = 0.0;      ///< when [s]
   double limit = 0.0;    ///< NaN when the vehicle sets no limit on it
   bool floor = false;    ///< the limit is a least value (smallest thrust, slowest rotor)
+  /// What no instant of the interval exceeds (for a floor: goes below), proven from the
+  /// trajectory's bounds (Trajectory::enclose); NaN for a trajectory that has none (sampled).
+  double bound = std::numeric_limits<double>::quiet_NaN();
   bool within() const;
 };
 
@@ -61,10 +64,18 @@ struct QuantityPeak {
 /// accelerations / k^2) scales the needed thrust and tilt exactly as computed from each
 /// sample's acceleration (u = a / k^2 - g e3), and speed and acceleration as 1/k and 1/k^2,
 /// so the smallest k >= 1 from which on every slower flight fits is found exactly for these;
-/// the yaw and body rates (which depend on k through the attitude too) are then found by
-/// bisection on the time-scaled feed-forward,
-/// and the result is checked on the time-scaled samples. It is exact at the sampled instants;
-/// between them a peak may sit slightly higher (a 0.1% margin covered every case tested).
+/// the yaw and body rates and the rotors (which depend on k through the attitude too) are then
+/// found by bisection on the time-scaled feed-forward, and the result is checked on the
+/// time-scaled samples.
+///
+/// A trajectory with bounds (Trajectory::enclose: planned paths) is then checked between the
+/// samples too, not sampled: each quantity is bounded over boxes of time by the full flatness
+/// map in interval arithmetic (full_feed_forward_box), seeded at its breakpoints (one box per
+/// segment, however short) and halved wherever a bound exceeds the best sample by more than
+/// 1e-4 of the peak; the peak reported is the best sample found, attained, and QuantityPeak::
+/// bound what no instant exceeds. When the bounds break a limit the samples did not, the fix
+/// is found again by bisection on bounded reports of the slowed path. A trajectory without
+/// bounds (the closed-form ones) is exact at the sampled instants only.
 struct FeasibilityReport {
   std::vector<QuantityPeak> peaks;
   std::optional<FeasibilityViolation> singular;  ///< free fall or roll singularity, if any

@@ -27,6 +27,7 @@
 
 #include "flatflight/core/flat_output.h"
 #include "flatflight/core/flatness_map.h"
+#include "flatflight/core/trajectory.h"
 
 namespace flatflight {
 
@@ -56,5 +57,21 @@ ReferenceAttitude reference_attitude(const FlatOutput& y, double gravity_mps2);
 /// mass, FRD axes). Does not allocate.
 FullFeedForward full_feed_forward(const FlatOutput& y, double mass_kg, double gravity_mps2,
                                   const Mat3& J_b_kgm2);
+
+/// The same map over a box of flat outputs (trajectory.h), in interval arithmetic: bounds of
+/// every quantity a check limits, holding the map's value at every point of the box. The same
+/// equations as above, each vector product and quotient over intervals; the bounds overestimate
+/// by about the box's width times the map's slope, so they tighten as the box shrinks.
+struct FullFeedForwardBox {
+  /// False when the box may hold a singular point (c below kFreeFallAccel_mps2, or |y_c x z_b|
+  /// below kMinCosRoll, or A holding 0): then only c and the tilt are bounded and a caller
+  /// subdivides.
+  bool regular = false;
+  Interval thrust_accel_mps2;  ///< c = |a - g e3| [m/s^2]
+  Interval cos_tilt;           ///< (g - a_z) / c, the cosine of the tilt
+  IVec3 omega_b_radps, omega_dot_b_radps2, torque_b_Nm;
+};
+FullFeedForwardBox full_feed_forward_box(const FlatOutputBox& y, double gravity_mps2,
+                                         const Mat3& J_b_kgm2);
 
 }  // namespace flatflight

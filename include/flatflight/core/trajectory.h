@@ -1,9 +1,22 @@
 #pragma once
-// Interface of a flat-output trajectory: anything that can be sampled at a time t.
+// Interface of a flat-output trajectory: anything that can be sampled at a time t, and, for the
+// checks that must not miss a peak between samples, bounded over an interval of time.
+
+#include <optional>
+#include <vector>
 
 #include "flatflight/core/flat_output.h"
+#include "flatflight/core/interval.h"
 
 namespace flatflight {
+
+/// Bounds of the flat output's derivatives over an interval of time: every sample in the
+/// interval lies inside. The heading enters the maps only through its cosine and sine (a
+/// heading along the velocity has them as v_n / |v_h|, v_e / |v_h| without an angle).
+struct FlatOutputBox {
+  IVec3 v_ned_mps, a_ned_mps2, j_ned_mps3, s_ned_mps4;
+  Interval cos_psi, sin_psi, psi_rate_radps, psi_accel_radps2;
+};
 
 class Trajectory {
  public:
@@ -12,6 +25,13 @@ class Trajectory {
   virtual FlatOutput sample(double t_s) const = 0;
   /// Natural period of the trajectory [s] (one lap); 0 for a trajectory with none (hover).
   virtual double period_s() const = 0;
+  /// Bounds over [t0_s, t1_s] (t0_s <= t1_s) that tighten as the interval shrinks, or none
+  /// (then the checks sample). Default: none.
+  virtual std::optional<FlatOutputBox> enclose(double /*t0_s*/, double /*t1_s*/) const {
+    return std::nullopt;
+  }
+  /// Times where the trajectory changes piece [s], sorted: enclosures are tightest within one.
+  virtual std::vector<double> breakpoints_s() const { return {}; }
 };
 
 }  // namespace flatflight

@@ -17,6 +17,7 @@
 
 #include <vector>
 
+#include "flatflight/core/interval.h"
 #include "flatflight/core/trajectory.h"
 
 namespace flatflight {
@@ -31,6 +32,9 @@ class AlongPathHeading {
   /// Sets y's heading, heading rate and heading acceleration from its velocity, acceleration
   /// and jerk at y.t_s.
   void apply(FlatOutput& y) const;
+  /// Sets box's heading bounds (cosine, sine, rate, acceleration) over [t0_s, t1_s] from its
+  /// velocity, acceleration and jerk bounds (trajectory.h), across the pieces it spans.
+  void enclose(double t0_s, double t1_s, FlatOutputBox& box) const;
 
  private:
   struct Piece {

@@ -55,6 +55,11 @@ class MinSnapTrajectory final : public Trajectory {
   FlatOutput sample(double t_s) const override;
   /// Total duration [s].
   double period_s() const override { return knots_.back(); }
+  /// Bounds from each segment's polynomials (their Bernstein coefficients over the part of the
+  /// segment in [t0_s, t1_s]) and the heading's, across every segment the interval spans.
+  std::optional<FlatOutputBox> enclose(double t0_s, double t1_s) const override;
+  /// The knot times.
+  std::vector<double> breakpoints_s() const override { return knots_; }
   /// Times at which the waypoints are reached [s] (first is 0).
   const std::vector<double>& knot_times_s() const { return knots_; }
   /// Integral of the squared snap over the whole trajectory [m^2/s^7] (sum of the axes).

@@ -7,12 +7,13 @@
 // With every fixed derivative zero the optimal path is homogeneous in time (T -> k T gives
 // p(t / k)), so the distribution does not depend on rho; rho only matters for kWeighted.
 // Step 2, the scale: kFastest scales every free time by the one factor at which the first limit
-// (the vehicle's thrust, tilt and yaw rate, and the PathLimits) is reached, computed exactly by
-// feasibility_report from a much faster copy, times 1.001 (a peak between samples); kWeighted keeps
-// step 1's times if they are feasible and slows them to the first limit otherwise. Then the result
-// is rebuilt and checked on a dense sampling; if a rebuilt path (a fixed velocity or a hold makes
-// it inhomogeneous) still breaks a limit, it is slowed by 1% steps until it fits. So the result is
-// feasible at every sample, or allocate_times throws.
+// (the vehicle's thrust, tilt, rates and rotors, and the PathLimits) is reached, computed by
+// feasibility_report from a much faster copy, times 1.001 (room for a peak between samples);
+// kWeighted keeps step 1's times if they are feasible and slows them to the first limit
+// otherwise. Then the result is rebuilt and checked, bounded between its samples
+// (feasibility.h); if a rebuilt path (a fixed velocity or a hold makes it inhomogeneous) still
+// breaks a limit, it is slowed by the report's factor, then by 1% steps, until it fits. So the
+// result is feasible at every instant (to the bounds' 1e-4), or allocate_times throws.
 //
 // "Fastest" is the fastest among uniformly scaled snap-optimal distributions, not the time-
 // optimal path (which rides a limit at every instant): for a single rest-to-rest segment under

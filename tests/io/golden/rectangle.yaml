@@ -42,7 +42,7 @@ trajectory:
     - {position_ned_m: [2, 1, -1.5], stop: true, hold_s: 0}
     - {position_ned_m: [0, 1, -1.5], stop: true, hold_s: 0}
     - {position_ned_m: [0, 0, -1.5], stop: true, hold_s: 0}
-  segment_s: [4.3793682297579259, 3.6825950501674845, 4.3793682297579259, 3.6825950501674845]
+  segment_s: [4.3798061665809014, 3.6829633096725014, 4.3798061665809014, 3.6829633096725014]
   speed_mps: 0.5
   planned: segment_s chosen by time_allocation=fastest
 controller:
@@ -108,7 +108,7 @@ environment:
 simulation:
   physics_rate_hz: 1000
   control_rate_hz: 100
-  duration_s: 21.123926559850823
+  duration_s: 21.125538952506805
   metrics_start_s: 5
   seed: 1
   divergence_limit_m: 5

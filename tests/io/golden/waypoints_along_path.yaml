@@ -44,7 +44,7 @@ trajectory:
     - [0.5, 1, -1.25]
     - [0, 1, -1.5]
     - [0, 0, -1]
-  segment_s: [5.8698048366474689, 1.6310036048554979, 2.1572461775287959, 2.1572461774831648, 1.6310036049091321, 5.8698048366412428]
+  segment_s: [5.872153107552176, 1.6316561032634249, 2.1581092042518235, 2.1581092042061742, 1.6316561033170807, 5.8721531075459481]
   speed_mps: 0.5
   corridor_m: 0.20000000000000001
   planned: segment_s chosen by time_allocation=weighted (time_weight 2.000000); 2 waypoints inserted to meet corridor_m
@@ -111,7 +111,7 @@ environment:
 simulation:
   physics_rate_hz: 1000
   control_rate_hz: 100
-  duration_s: 24.316109238065302
+  duration_s: 24.323836830136628
   metrics_start_s: 5
   seed: 1
   divergence_limit_m: 5

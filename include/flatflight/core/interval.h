@@ -1,0 +1,145 @@
+#pragma once
+// Interval arithmetic for bounds that cannot miss a peak: every operation returns an interval
+// that holds the result for every choice of its arguments within theirs (Moore 1966). Rounding
+// is to nearest, not outward: a bound may sit an ulp inside the exact one, well below the
+// relative 1e-4 to which the checks that use it resolve a peak (feasibility.h).
+//
+// An interval with a singular operation (a division by an interval holding 0) is the whole
+// line, [-inf, inf]: a caller subdivides until it is not.
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+namespace flatflight {
+
+struct Interval {
+  double lo = 0.0, hi = 0.0;
+  constexpr Interval() = default;
+  constexpr Interval(double x) : lo(x), hi(x) {}  // NOLINT: a point is an interval
+  constexpr Interval(double l, double h) : lo(l), hi(h) {}
+  double mid() const { return 0.5 * (lo + hi); }
+  double width() const { return hi - lo; }
+  bool contains(double x) const { return lo <= x && x <= hi; }
+  bool bounded() const { return std::isfinite(lo) && std::isfinite(hi); }
+  static Interval entire() {
+    const double inf = std::numeric_limits<double>::infinity();
+    return {-inf, inf};
+  }
+};
+
+inline Interval hull(Interval a, Interval b) {
+  return {std::min(a.lo, b.lo), std::max(a.hi, b.hi)};
+}
+inline Interval operator+(Interval a, Interval b) { return {a.lo + b.lo, a.hi + b.hi}; }
+inline Interval operator-(Interval a, Interval b) { return {a.lo - b.hi, a.hi - b.lo}; }
+inline Interval operator-(Interval a) { return {-a.hi, -a.lo}; }
+inline Interval operator*(Interval a, Interval b) {
+  const double p[4] = {a.lo * b.lo, a.lo * b.hi, a.hi * b.lo, a.hi * b.hi};
+  // 0 * inf (a point 0 times the whole line) is 0, not NaN.
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (double x : p) {
+    if (std::isnan(x)) x = 0.0;
+    lo = std::min(lo, x), hi = std::max(hi, x);
+  }
+  return {lo, hi};
+}
+inline Interval operator/(Interval a, Interval b) {
+  if (b.lo <= 0.0 && b.hi >= 0.0) return Interval::entire();
+  return a * Interval(1.0 / b.hi, 1.0 / b.lo);
+}
+/// x^2, tighter than x * x (which forgets that both factors are the same x).
+inline Interval sq(Interval a) {
+  const double l = a.lo * a.lo, h = a.hi * a.hi;
+  if (a.lo <= 0.0 && a.hi >= 0.0) return {0.0, std::max(l, h)};
+  return {std::min(l, h), std::max(l, h)};
+}
+/// sqrt over the interval's non-negative part (precondition: hi >= 0).
+inline Interval sqrt(Interval a) { return {std::sqrt(std::max(0.0, a.lo)), std::sqrt(a.hi)}; }
+inline Interval abs(Interval a) {
+  if (a.lo >= 0.0) return a;
+  if (a.hi <= 0.0) return -a;
+  return {0.0, std::max(-a.lo, a.hi)};
+}
+
+/// sin over the interval: the ends, and +-1 where a crest or trough lies inside.
+inline Interval sin(Interval a) {
+  if (!(a.width() < 2.0 * M_PI)) return {-1.0, 1.0};
+  double lo = std::min(std::sin(a.lo), std::sin(a.hi)),
+         hi = std::max(std::sin(a.lo), std::sin(a.hi));
+  // Crests at pi/2 + 2 pi k, troughs at -pi/2 + 2 pi k.
+  if (std::ceil((a.lo - M_PI / 2) / (2 * M_PI)) <= std::floor((a.hi - M_PI / 2) / (2 * M_PI)))
+    hi = 1.0;
+  if (std::ceil((a.lo + M_PI / 2) / (2 * M_PI)) <= std::floor((a.hi + M_PI / 2) / (2 * M_PI)))
+    lo = -1.0;
+  return {lo, hi};
+}
+inline Interval cos(Interval a) { return sin(a + Interval(M_PI / 2)); }
+
+/// A vector of intervals: a box in R^3.
+using IVec3 = std::array<Interval, 3>;
+inline IVec3 operator+(const IVec3& a, const IVec3& b) {
+  return {a[0] + b[0], a[1] + b[1], a[2] + b[2]};
+}
+inline IVec3 operator-(const IVec3& a, const IVec3& b) {
+  return {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
+}
+inline IVec3 operator*(Interval s, const IVec3& a) { return {s * a[0], s * a[1], s * a[2]}; }
+inline IVec3 operator/(const IVec3& a, Interval s) { return {a[0] / s, a[1] / s, a[2] / s}; }
+inline Interval dot(const IVec3& a, const IVec3& b) {
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+inline IVec3 cross(const IVec3& a, const IVec3& b) {
+  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+inline Interval squared_norm(const IVec3& a) { return sq(a[0]) + sq(a[1]) + sq(a[2]); }
+inline Interval norm(const IVec3& a) { return sqrt(squared_norm(a)); }
+inline IVec3 hull(const IVec3& a, const IVec3& b) {
+  return {hull(a[0], b[0]), hull(a[1], b[1]), hull(a[2], b[2])};
+}
+
+/// The range of the polynomial sum_i c[i] u^i (degree n = size - 1) over u in [u0, u1]: the
+/// least and greatest of its Bernstein coefficients on that interval, which hold the curve
+/// (convex hull property) and converge to its range quadratically as the interval shrinks.
+/// Precondition: n <= 15.
+template <std::size_t N>
+Interval polynomial_range(const std::array<double, N>& c, std::size_t n_coeffs, double u0,
+                          double u1) {
+  static_assert(N <= 16);
+  const std::size_t n1 = std::min(n_coeffs, N);
+  if (n1 == 0) return {0.0, 0.0};
+  // q(x) = p(u0 + h x): the Taylor shift to u0 (repeated synthetic division), then scaling.
+  std::array<double, N> q{};
+  for (std::size_t i = 0; i < n1; ++i) q[i] = c[i];
+  for (std::size_t k = 0; k + 1 < n1; ++k)
+    for (std::size_t i = n1 - 1; i > k; --i) q[i - 1] += u0 * q[i];
+  const double h = u1 - u0;
+  double hp = 1.0;
+  for (std::size_t i = 0; i < n1; ++i, hp *= h) q[i] *= hp;
+  // Bernstein coefficients b_k = sum_{i <= k} C(k, i) / C(n, i) q_i (a table per degree).
+  using Table = std::array<std::array<std::array<double, N>, N>, N>;  // [n][k][i]
+  static const Table ratio = [] {
+    Table t{};
+    for (std::size_t n = 0; n < N; ++n)
+      for (std::size_t k = 0; k <= n; ++k) {
+        double ck_i = 1.0, cn_i = 1.0;  // C(k, i), C(n, i)
+        for (std::size_t i = 0; i <= k; ++i) {
+          t[n][k][i] = ck_i / cn_i;
+          ck_i = ck_i * static_cast<double>(k - i) / static_cast<double>(i + 1);
+          cn_i = cn_i * static_cast<double>(n - i) / static_cast<double>(i + 1);
+        }
+      }
+    return t;
+  }();
+  const std::size_t n = n1 - 1;
+  double lo = q[0], hi = q[0];
+  for (std::size_t k = 1; k <= n; ++k) {
+    double b = 0.0;
+    for (std::size_t i = 0; i <= k; ++i) b += ratio[n][k][i] * q[i];
+    lo = std::min(lo, b), hi = std::max(hi, b);
+  }
+  return {lo, hi};
+}
+
+}  // namespace flatflight

@@ -1,0 +1,224 @@
+// The check between samples: a planned path's peaks bounded over every instant (interval
+// arithmetic on its polynomials' Bernstein bounds, feasibility.h), against dense sampling, and
+// the segment shorter than any sampling step that a 100 Hz check passed.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "flatflight/core/feasibility.h"
+#include "flatflight/core/full_flatness_map.h"
+#include "flatflight/io/config.h"
+#include "flatflight/planning/min_snap_trajectory.h"
+#include "flatflight/sim/simulator.h"
+
+namespace flatflight {
+namespace {
+
+// The same trajectory without its bounds: what a sampled check sees.
+class SamplesOnly final : public Trajectory {
+ public:
+  explicit SamplesOnly(const Trajectory& t) : t_(t) {}
+  FlatOutput sample(double t) const override { return t_.sample(t); }
+  double period_s() const override { return t_.period_s(); }
+
+ private:
+  const Trajectory& t_;
+};
+
+TEST(Interval, ThePolynomialRangeHoldsEverySampleAndItsEndsExactly) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> coeff(-3.0, 3.0), at(0.0, 1.0);
+  for (int trial = 0; trial < 200; ++trial) {
+    std::array<double, 8> c{};
+    for (double& x : c) x = coeff(rng);
+    double u0 = at(rng), u1 = at(rng);
+    if (u0 > u1) std::swap(u0, u1);
+    const auto p = [&](double u) {
+      double v = 0.0;
+      for (int i = 7; i >= 0; --i) v = v * u + c[static_cast<std::size_t>(i)];
+      return v;
+    };
+    const Interval r = polynomial_range(c, 8, u0, u1);
+    double lo = 1e300, hi = -1e300;
+    for (int i = 0; i <= 2000; ++i) {
+      const double v = p(u0 + (u1 - u0) * i / 2000.0);
+      lo = std::min(lo, v), hi = std::max(hi, v);
+    }
+    ASSERT_LE(r.lo, lo + 1e-12) << trial;
+    ASSERT_GE(r.hi, hi - 1e-12) << trial;
+    // The first and last Bernstein coefficients are the values at the ends.
+    EXPECT_LE(r.lo, std::min(p(u0), p(u1)) + 1e-12);
+    // Quadratic convergence: on a short interval the range is nearly the samples'.
+    const Interval narrow = polynomial_range(c, 8, u0, u0 + 1e-3);
+    EXPECT_NEAR(narrow.hi - narrow.lo, std::abs(p(u0 + 1e-3) - p(u0)), 1e-5);
+  }
+  EXPECT_FALSE((Interval(1.0) / Interval(-1.0, 2.0)).bounded());
+  const Interval s = sin(Interval(1.0, 2.0));  // the crest pi/2 inside
+  EXPECT_DOUBLE_EQ(s.hi, 1.0);
+  EXPECT_DOUBLE_EQ(s.lo, std::sin(1.0));
+  const Interval c = cos(Interval(3.0, 3.5));  // the trough pi inside
+  EXPECT_DOUBLE_EQ(c.lo, -1.0);
+}
+
+TEST(FullFeedForwardBox, APointBoxIsTheMapAndABoxHoldsTheMapOfItsPoints) {
+  const Mat3 J = Vec3(0.03, 0.032, 0.058).asDiagonal();
+  FlatOutput y;
+  y.a_ned_mps2 = Vec3(3.0, -2.0, -1.0);
+  y.j_ned_mps3 = Vec3(5.0, 4.0, -3.0);
+  y.s_ned_mps4 = Vec3(-20.0, 10.0, 7.0);
+  y.psi_rad = 0.7;
+  y.psi_rate_radps = 1.3;
+  y.psi_accel_radps2 = -2.0;
+  const auto box_of = [](const FlatOutput& y, double r) {
+    FlatOutputBox b;
+    for (int i = 0; i < 3; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      b.a_ned_mps2[k] = Interval(y.a_ned_mps2(i) - r, y.a_ned_mps2(i) + r);
+      b.j_ned_mps3[k] = Interval(y.j_ned_mps3(i) - r, y.j_ned_mps3(i) + r);
+      b.s_ned_mps4[k] = Interval(y.s_ned_mps4(i) - r, y.s_ned_mps4(i) + r);
+    }
+    b.cos_psi = cos(Interval(y.psi_rad - r, y.psi_rad + r));
+    b.sin_psi = sin(Interval(y.psi_rad - r, y.psi_rad + r));
+    b.psi_rate_radps = Interval(y.psi_rate_radps - r, y.psi_rate_radps + r);
+    b.psi_accel_radps2 = Interval(y.psi_accel_radps2 - r, y.psi_accel_radps2 + r);
+    return b;
+  };
+  const FullFeedForward exact = full_feed_forward(y, 1.0, 9.81, J);
+  const FullFeedForwardBox point = full_feed_forward_box(box_of(y, 0.0), 9.81, J);
+  ASSERT_TRUE(point.regular);
+  EXPECT_NEAR(point.thrust_accel_mps2.lo, exact.thrust_N, 1e-12);
+  for (int i = 0; i < 3; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    EXPECT_NEAR(point.omega_b_radps[k].lo, exact.omega_b_radps(i), 1e-12);
+    EXPECT_NEAR(point.omega_b_radps[k].hi, exact.omega_b_radps(i), 1e-12);
+    EXPECT_NEAR(point.omega_dot_b_radps2[k].mid(), exact.omega_dot_b_radps2(i), 1e-11);
+    EXPECT_NEAR(point.torque_b_Nm[k].mid(), exact.torque_b_Nm(i), 1e-12);
+  }
+  // Every point of a box maps inside the box's bounds.
+  const FullFeedForwardBox box = full_feed_forward_box(box_of(y, 0.05), 9.81, J);
+  ASSERT_TRUE(box.regular);
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> d(-0.05, 0.05);
+  for (int trial = 0; trial < 2000; ++trial) {
+    FlatOutput z = y;
+    z.a_ned_mps2 += Vec3(d(rng), d(rng), d(rng));
+    z.j_ned_mps3 += Vec3(d(rng), d(rng), d(rng));
+    z.s_ned_mps4 += Vec3(d(rng), d(rng), d(rng));
+    z.psi_rad += d(rng);
+    z.psi_rate_radps += d(rng);
+    z.psi_accel_radps2 += d(rng);
+    const FullFeedForward f = full_feed_forward(z, 1.0, 9.81, J);
+    ASSERT_TRUE(box.thrust_accel_mps2.contains(f.thrust_N));
+    for (int i = 0; i < 3; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      ASSERT_TRUE(box.omega_b_radps[k].contains(f.omega_b_radps(i))) << trial;
+      ASSERT_TRUE(box.omega_dot_b_radps2[k].contains(f.omega_dot_b_radps2(i))) << trial;
+      ASSERT_TRUE(box.torque_b_Nm[k].contains(f.torque_b_Nm(i))) << trial;
+    }
+  }
+}
+
+// A random course: 3 to 5 waypoints in a 12 m x 12 m x 3 m hall, flown at 0.5 to 4 m/s, some
+// stops, every heading mode a path can have.
+WaypointParams random_course(std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> xy(0.0, 12.0), z(-3.0, -0.5), speed(0.5, 4.0), u(0.0, 1.0),
+      psi(-3.0, 3.0);
+  WaypointParams p;
+  const int n = 3 + static_cast<int>(u(rng) * 3.0);
+  p.waypoints_ned_m.clear();
+  for (int i = 0; i < n; ++i) p.waypoints_ned_m.emplace_back(xy(rng), xy(rng), z(rng));
+  p.speed_mps = speed(rng);
+  const double mode = u(rng);
+  using M = HeadingProfile::Mode;
+  p.heading.mode = mode < 0.25   ? M::kConstant
+                   : mode < 0.5  ? M::kRate
+                   : mode < 0.75 ? M::kWaypoints
+                                 : M::kAlongPath;
+  p.heading.psi0_rad = psi(rng);
+  p.heading.rate_radps = 0.5 * psi(rng);
+  p.constraints.assign(static_cast<std::size_t>(n), WaypointConstraint{});
+  for (auto& c : p.constraints) {
+    c.stop = u(rng) < 0.3;
+    if (p.heading.mode == M::kWaypoints) c.psi_rad = psi(rng);
+  }
+  return p;
+}
+
+// 100 random courses, for the hexacopter and the racer in turn: every peak of the bounded check
+// is attained (at least what a 1 kHz sampling finds, to its resolution), no 1 kHz sample
+// exceeds its bound, and the two agree on every verdict but where a peak sits within 3e-4 of a
+// limit.
+TEST(ExactCheck, OnAHundredRandomCoursesItAgreesWithA1kHzSampling) {
+  std::mt19937_64 rng(2026);
+  const VehicleParams hexa = sim::default_hexacopter().controller_view({});
+  const VehicleParams racer =
+      io::parse_config("", {"vehicle.preset=racer_5in"}).vehicle.controller_view({});
+  int infeasible = 0, checked = 0;
+  for (int trial = 0; trial < 100; ++trial) {
+    const WaypointParams p = random_course(rng);
+    const MinSnapTrajectory traj(p);
+    for (const VehicleParams* v : {trial % 2 ? &hexa : &racer}) {
+      const double end = traj.period_s();
+      const FeasibilityReport exact = feasibility_report(traj, *v, 0.0, end, 0.01);
+      const FeasibilityReport dense = feasibility_report(SamplesOnly(traj), *v, 0.0, end, 0.001);
+      ASSERT_EQ(exact.peaks.size(), dense.peaks.size());
+      bool near_a_limit = false;
+      for (std::size_t q = 0; q < exact.peaks.size(); ++q) {
+        const QuantityPeak &e = exact.peaks[q], &d = dense.peaks[q];
+        const double sign = e.floor ? -1.0 : 1.0;
+        const double res = 2e-3 * std::max(std::abs(e.peak), std::abs(d.peak)) + 1e-9;
+        ASSERT_GE(sign * (e.bound - d.peak), -1e-9) << trial << " " << e.quantity;
+        // Beyond its limit a peak is not refined (at least the one reported): both say so.
+        if (!e.within() && !(e.floor ? e.peak >= e.limit : e.peak <= e.limit)) {
+          EXPECT_FALSE(d.within()) << trial << " " << e.quantity;
+          continue;
+        }
+        // Unbounded (a quantity without a limit next to a roll of 90 deg): at least the peak.
+        if (std::isinf(e.bound)) continue;
+        ASSERT_GE(sign * (e.peak - d.peak), -res) << trial << " " << e.quantity;
+        if (!std::isnan(e.limit) && std::abs(d.peak - e.limit) < 3e-4 * std::abs(e.limit))
+          near_a_limit = true;
+      }
+      if (!near_a_limit) {
+        EXPECT_EQ(exact.feasible(), dense.feasible()) << trial << "\n" << exact.table();
+        ++checked;
+      }
+      infeasible += exact.feasible() ? 0 : 1;
+    }
+  }
+  // Both verdicts occur (the courses are not all easy), nearly every case is compared.
+  EXPECT_GT(infeasible, 10);
+  EXPECT_LT(infeasible, 90);
+  EXPECT_GT(checked, 95);
+}
+
+// A 1 m jump in 1e-9 s: a 100 Hz sampling sees only the rest at t = 0 and passed it (peak
+// acceleration 0); the bounds start from one box per segment, however short.
+TEST(ExactCheck, ASegmentShorterThanTheSamplingIsCaughtAndItsFixFits) {
+  WaypointParams p;
+  p.waypoints_ned_m = {Vec3(0, 0, -1), Vec3(1, 0, -1)};
+  p.segment_s = {1e-9};
+  const MinSnapTrajectory jump(p);
+  const VehicleParams v = sim::default_hexacopter().controller_view({});
+  const FeasibilityReport sampled = feasibility_report(SamplesOnly(jump), v, 0.0, 5.0, 0.01);
+  EXPECT_TRUE(sampled.feasible());
+  const FeasibilityReport r = feasibility_report(jump, v, 0.0, 5.0, 0.01);
+  ASSERT_FALSE(r.feasible());
+  // The peak acceleration of a rest-to-rest septic over d in T: 7.51 d / T^2 (time_allocation.h).
+  const QuantityPeak& accel = r.peaks[7];
+  ASSERT_EQ(accel.quantity, "acceleration");
+  EXPECT_NEAR(accel.peak, 7.51 / 1e-18, 0.01 * 7.51 / 1e-18);
+  EXPECT_GE(accel.bound, accel.peak);
+  ASSERT_TRUE(std::isfinite(r.time_scale));
+  p.segment_s = {1e-9 * r.time_scale};
+  const MinSnapTrajectory fixed(p);
+  EXPECT_TRUE(feasibility_report(fixed, v, 0.0, 5.0, 0.01).feasible());
+  // Within twice the fix's last step of the least factor: a little faster does not fit.
+  p.segment_s = {1e-9 * r.time_scale * 0.5};
+  EXPECT_FALSE(feasibility_report(MinSnapTrajectory(p), v, 0.0, 5.0, 0.01).feasible());
+}
+
+}  // namespace
+}  // namespace flatflight
