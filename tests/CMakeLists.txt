@@ -7,6 +7,10 @@ function(flatflight_test name)
   # each of the ten test programs was a third of the Release build. The shipped program, the
   # module and the benchmarks keep it, and the CLI, end-to-end and Python tests run those.
   set_target_properties(${name} PROPERTIES INTERPROCEDURAL_OPTIMIZATION OFF)
+  # The test files themselves at -O1 in Release (after the build type's -O3: the last wins):
+  # the code under test is the libraries', built as shipped; the tests' own Eigen and gtest
+  # templates compile faster.
+  target_compile_options(${name} PRIVATE $<$<CONFIG:Release>:-O1>)
   target_link_libraries(${name} PRIVATE flatflight_flight GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   flatflight_warnings(${name})
