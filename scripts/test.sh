@@ -22,7 +22,8 @@ CC=clang CXX=clang++ cmake -S . -B "$BUILD-asan" -G Ninja -DCMAKE_BUILD_TYPE=Non
 cmake --build "$BUILD-asan" -j "$(nproc)"
 # halt_on_error: the first report fails the test. The install test is the Release build's, and
 # so is the comparison of the bounded check with a 1 kHz sampling on 100 random courses (6 min
-# under the sanitizers, 5 s in Release; the bounds' code runs under them in the other tests).
+# under the sanitizers, 17 s in Release beside the other tests; the bounds' code runs under them
+# in the other tests).
 ASAN_OPTIONS=halt_on_error=1:detect_leaks=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
   ctest --test-dir "$BUILD-asan" -j "$(nproc)" --output-on-failure \
   -E 'install_and_find_package|ExactCheck.OnAHundredRandomCourses'

@@ -1,5 +1,7 @@
-"""Long calls honour Ctrl-C: a flight of 9999 simulated seconds (several seconds of computing)
-stops with KeyboardInterrupt soon after SIGINT."""
+"""Long calls honour Ctrl-C: a flight of 2000 simulated seconds at 10 kHz physics (several
+seconds of computing) stops with KeyboardInterrupt soon after SIGINT. The pre-flight check
+before it (0.09 s here) does not poll: a 9999 s flight's check, 0.44 s, could still be
+running when the signal came."""
 
 import os
 import signal
@@ -11,7 +13,8 @@ CODE = """
 import sys, flatflight
 print("start", flush=True)
 try:
-    flatflight.fly(None, ["simulation.duration_s=9999", "scenario=ideal"])
+    flatflight.fly(None, ["simulation.duration_s=2000", "simulation.physics_rate_hz=10000",
+                          "scenario=ideal"])
     print("finished", flush=True)
 except KeyboardInterrupt:
     print("interrupted", flush=True)
