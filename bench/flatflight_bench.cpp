@@ -136,15 +136,21 @@ BENCHMARK(BM_MinSnapSolve)
     ->Unit(benchmark::kMillisecond)
     ->Complexity(benchmark::oN);
 
-// Time allocation (fastest, 4 m/s speed limit and the default vehicle's thrust, tilt and yaw-rate
-// limits) for a 50-waypoint path: step 1 (NLopt L-BFGS on the exact gradient), step 2 (scale)
-// and the dense feasibility check of the result.
-void BM_TimeAllocation50(benchmark::State& state) {
+// A 50-waypoint path over a 4 m x 4 m area, 1.2 to 1.8 m up.
+WaypointParams fifty_waypoints() {
   WaypointParams p;
   p.waypoints_ned_m.clear();
   for (int i = 0; i < 50; ++i)
     p.waypoints_ned_m.emplace_back(2.0 * std::cos(0.7 * i), 2.0 * std::sin(1.3 * i),
                                    -1.5 - 0.3 * std::sin(0.4 * i));
+  return p;
+}
+
+// Time allocation (fastest, 4 m/s speed limit and the default vehicle's thrust, tilt and yaw-rate
+// limits) for that path: step 1 (NLopt L-BFGS on the exact gradient), step 2 (scale) and the
+// bounded feasibility check of the result.
+void BM_TimeAllocation50(benchmark::State& state) {
+  const WaypointParams p = fifty_waypoints();
   TimeAllocationParams params;
   params.limits.max_speed_mps = 4.0;
   int evaluations = 0;
@@ -159,15 +165,6 @@ BENCHMARK(BM_TimeAllocation50)->Unit(benchmark::kMillisecond);
 
 // The same 50 waypoints for the default hexacopter as the controller believes it, rotors
 // included (every rotor's speed through the full flatness map and the mixer's allocation).
-WaypointParams fifty_waypoints() {
-  WaypointParams p;
-  p.waypoints_ned_m.clear();
-  for (int i = 0; i < 50; ++i)
-    p.waypoints_ned_m.emplace_back(2.0 * std::cos(0.7 * i), 2.0 * std::sin(1.3 * i),
-                                   -1.5 - 0.3 * std::sin(0.4 * i));
-  return p;
-}
-
 void BM_TimeAllocation50AtTheRotors(benchmark::State& state) {
   const WaypointParams p = fifty_waypoints();
   const VehicleParams v = sim::default_hexacopter().controller_view({});

@@ -43,9 +43,9 @@ MUTATIONS = [
   ("along_path: heading acceleration with the quotient rule's sign flipped", [
     ("src/planning/along_path.cpp", "h.accel = (dc * q - c * dq)", "h.accel = (dc * q + c * dq)")]),
   ("full flatness map: p' with the wrong sign of q r", [
-    ("src/core/full_flatness_map.cpp", "/ c + q * r;", "/ c - q * r;")]),
+    ("src/core/full_flatness_map.cpp", "2.0 * c_dot * p) / c + q * r;", "2.0 * c_dot * p) / c - q * r;")]),
   ("full flatness map: r' without its A' term", [
-    ("src/core/full_flatness_map.cpp", " - r * A_dot) / A;", ") / A;")]),
+    ("src/core/full_flatness_map.cpp", "psi_dot * C_dot - r * A_dot) / A;\n\n  out.omega_b_radps = Vec3", "psi_dot * C_dot) / A;\n\n  out.omega_b_radps = Vec3")]),
   ("full flatness map: the torque without the gyroscopic term", [
     ("src/core/full_flatness_map.cpp", " + out.omega_b_radps.cross(J * out.omega_b_radps);", ";")]),
   ("latency compensation predicting backwards", [

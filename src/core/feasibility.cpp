@@ -228,6 +228,33 @@ long sample_count(double t0, double t1, double dt) {
   return static_cast<long>(std::floor((t1 - t0) / dt + 1e-9));
 }
 
+// The quantities of the report's peaks (in its order), each as a value to maximise: a floor
+// (smallest thrust, slowest rotor) negated.
+constexpr std::size_t kQuantities = 10;
+using Values = std::array<double, kQuantities>;
+
+// Their values at one sample, in the report's units; false when the map is singular there
+// (then only the thrust, speed and acceleration are set, the rest -inf: no value).
+bool point_values(const FlatOutput& y, const VehicleParams& v, Values& out) {
+  const FeedForward ff = feed_forward(y, v.mass_kg, v.gravity_mps2);
+  out.fill(-std::numeric_limits<double>::infinity());
+  out[0] = ff.command.thrust_N;
+  out[1] = -ff.command.thrust_N;
+  out[6] = y.v_ned_mps.norm();
+  out[7] = y.a_ned_mps2.norm();
+  if (ff.status != MapStatus::kOk) return false;
+  out[2] = tilt_rad(ff.command.roll_rad, ff.command.pitch_rad) / kDegToRad;
+  out[3] = std::abs(ff.command.yaw_rate_radps);
+  out[4] = ff.omega_b_radps.norm();
+  out[5] = roll_pitch_rate(ff);
+  if (v.rotors.known()) {
+    const RotorSpread r = rotor_spread(y, v);
+    out[8] = r.fastest_radps;
+    out[9] = -r.slowest_radps;
+  }
+  return true;
+}
+
 // The report from samples i = 0..n at t0 + i dt, given by sample(i); without find_fix the
 // verdict and peaks only (time_scale left at 1).
 template <class Sample>
@@ -270,31 +297,19 @@ FeasibilityReport report_from(const Sample& sample, long n, const VehicleParams&
                      limits.max_accel_mps2};
   FeasibilityReport r;
   double s_star = std::numeric_limits<double>::infinity();
-  auto raise = [](QuantityPeak& q, double value, double t) {
-    if (value > q.peak) q.peak = value, q.t_s = t;
-  };
+  // In the order of Values (point_values), the rotors' last.
+  QuantityPeak* const peaks[kQuantities] = {&thrust_max, &thrust_min, &tilt,  &yaw,
+                                            &body,       &roll_pitch, &speed, &accel,
+                                            &rotor_max,  &rotor_min};
+  Values at;
   for (long i = 0; i <= n; ++i) {
     const double t = t0 + static_cast<double>(i) * dt;
     const FlatOutput y = sample(i);
-    const FeedForward ff = feed_forward(y, v.mass_kg, v.gravity_mps2);
-    if (ff.status != MapStatus::kOk && !r.singular) r.singular = violation_at(y, t, v);
-    raise(thrust_max, ff.command.thrust_N, t);
-    if (ff.command.thrust_N < thrust_min.peak)
-      thrust_min.peak = ff.command.thrust_N, thrust_min.t_s = t;
-    if (ff.status == MapStatus::kOk) {
-      raise(tilt, tilt_rad(ff.command.roll_rad, ff.command.pitch_rad) / kDegToRad, t);
-      raise(yaw, std::abs(ff.command.yaw_rate_radps), t);
-      raise(body, ff.omega_b_radps.norm(), t);
-      raise(roll_pitch, roll_pitch_rate(ff), t);
-      if (rotors) {
-        const RotorSpread spread = rotor_spread(y, v);
-        raise(rotor_max, spread.fastest_radps, t);
-        if (spread.slowest_radps < rotor_min.peak)
-          rotor_min.peak = spread.slowest_radps, rotor_min.t_s = t;
-      }
+    if (!point_values(y, v, at) && !r.singular) r.singular = violation_at(y, t, v);
+    for (std::size_t q = 0; q < kQuantities; ++q) {
+      QuantityPeak& p = *peaks[q];
+      if (at[q] > (p.floor ? -p.peak : p.peak)) p.peak = p.floor ? -at[q] : at[q], p.t_s = t;
     }
-    raise(speed, y.v_ned_mps.norm(), t);
-    raise(accel, y.a_ned_mps2.norm(), t);
     s_star = std::min(s_star, largest_acceleration_scale(y.a_ned_mps2, v));
   }
   r.peaks = {thrust_max, thrust_min, tilt, yaw, body, roll_pitch, speed, accel};
@@ -337,32 +352,6 @@ FeasibilityReport report_from(const Sample& sample, long n, const VehicleParams&
   }
   r.time_scale = k * (1.0 + 1e-9);  // a hair above the boundary: the boundary itself is tight
   return r;
-}
-
-// The quantities of the report's peaks (in its order), each as a value to maximise: a floor
-// (smallest thrust, slowest rotor) negated.
-constexpr std::size_t kQuantities = 10;
-using Values = std::array<double, kQuantities>;
-
-// Their values at one sample, in the report's units; false when the map is singular there.
-bool point_values(const FlatOutput& y, const VehicleParams& v, Values& out) {
-  const FeedForward ff = feed_forward(y, v.mass_kg, v.gravity_mps2);
-  if (ff.status != MapStatus::kOk) return false;
-  out[0] = ff.command.thrust_N;
-  out[1] = -ff.command.thrust_N;
-  out[2] = tilt_rad(ff.command.roll_rad, ff.command.pitch_rad) / kDegToRad;
-  out[3] = std::abs(ff.command.yaw_rate_radps);
-  out[4] = ff.omega_b_radps.norm();
-  out[5] = roll_pitch_rate(ff);
-  out[6] = y.v_ned_mps.norm();
-  out[7] = y.a_ned_mps2.norm();
-  out[8] = out[9] = -std::numeric_limits<double>::infinity();
-  if (v.rotors.known()) {
-    const RotorSpread r = rotor_spread(y, v);
-    out[8] = r.fastest_radps;
-    out[9] = -r.slowest_radps;
-  }
-  return true;
 }
 
 // Upper bounds of the same values over a box (full_feed_forward_box); infinite where the box
