@@ -98,7 +98,9 @@ int run_reference(const CommonOptions& o, const std::optional<std::string>& out_
         "reference.rate_hz = {} over {} s is not allowed: at most 1e7 rows (lower the rate or "
         "set reference.duration_s)",
         c.reference.rate_hz, duration));
-  const VehicleParams v = c.vehicle.controller_view({});
+  // The vehicle as the controller believes it: the feed-forward it flies, and the vehicle
+  // `check` and `plan` judge the path by.
+  const VehicleParams v = c.vehicle.controller_view(c.scenario.mismatch);
   try {
     check_feasible(*trajectory, v, 0.0, duration, 1.0 / c.reference.rate_hz);
   } catch (const InfeasibleTrajectoryError& e) {
@@ -117,7 +119,8 @@ int run_reference(const CommonOptions& o, const std::optional<std::string>& out_
     const fs::path tmp_png = dir / (".flatflight-reference-" + std::to_string(::getpid()) + ".png");
     io::write_file_atomically(tmp_csv.string(), csv);
     const std::string title =
-        fmt::format("the {} (heading {})", trajectory_name(c.trajectory), heading_name(c));
+        fmt::format("the {} (heading {}), vehicle as the controller believes it (scenario {})",
+                    trajectory_name(c.trajectory), heading_name(c), c.scenario.name);
     try {
       plot({"reference", tmp_csv.string(), tmp_png.string(), title});
     } catch (...) {
@@ -173,8 +176,9 @@ int run_plan(const CommonOptions& o, const std::optional<std::string>& out_dir) 
   const auto& w = c.trajectory.waypoints;
   std::cout << fmt::format(
       "plan: {} waypoints, {} segments (holds included), {:.4g} s, snap "
-      "cost {:.6g} m^2/s^7\n",
-      w.waypoints_ned_m.size(), traj.segment_s().size(), traj.period_s(), traj.snap_cost());
+      "cost {:.6g} m^2/s^7; vehicle as the controller believes it (scenario {})\n",
+      w.waypoints_ned_m.size(), traj.segment_s().size(), traj.period_s(), traj.snap_cost(),
+      c.scenario.name);
   if (!c.trajectory.plan_note.empty()) std::cout << "  " << c.trajectory.plan_note << "\n";
   std::cout << "  segment_s: [";
   for (std::size_t i = 0; i < w.segment_s.size(); ++i)

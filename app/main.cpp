@@ -37,7 +37,10 @@ int main(int argc, char** argv) {
 
   std::optional<std::string> reference_out;
   auto* reference = app.add_subcommand(
-      "reference", "write the feed-forward profile (the data of the paper's Fig. 4) as CSV");
+      "reference",
+      "write the feed-forward profile (the data of the paper's Fig. 4) as CSV: the thrust and "
+      "attitude the controller computes from the vehicle as it believes it (the scenario's "
+      "mismatch applied), as `check` and `plan` do");
   add_common(reference);
   reference->add_option("--out", reference_out, "write to FILE instead of standard output");
   std::optional<std::string> reference_plot;

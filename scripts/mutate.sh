@@ -59,9 +59,8 @@ MUTATIONS = [
   ("integrator sign in the tracking controller", [
     ("src/core/tracking_controller.cpp", "- K2_ * integral_", "+ K2_ * integral_")]),
   ("RK4 middle stage at w(h/2) (Simpson's rule on w^2)", [
-    ("src/sim/plant.cpp",
-     "((6.0 * mean_w2 - w0.cwiseAbs2() - w_full.cwiseAbs2()) * 0.25).cwiseMax(0.0).cwiseSqrt()",
-     "cmd + d * std::exp(-0.5 * h / tau_)")]),
+    ("src/sim/plant_kernel.h",
+     "w_half[s] = sqrt_of(max_of(mid, 0.0));", "w_half[s] = cmd + d * sqrt_of(c.decay);")]),
   ("heading integrator winds up through yaw-rate saturation", [
     ("src/core/tracking_controller.cpp", "if (memory_.integrating_heading()) De(3)", "De(3)")]),
   ("small-angle clamps set no flags", [
@@ -73,15 +72,15 @@ MUTATIONS = [
   ("se3 thrust not projected on the measured body axis", [
     ("src/core/se3_controller.cpp", "if (attitude) accel =", "if ((false)) accel =")]),
   ("roll of the inverse map with the wrong sign", [
-    ("src/core/flatness_map.cpp", "std::atan2(-w.y(), cos_roll)", "std::atan2(w.y(), cos_roll)")]),
+    ("src/core/flatness_map.cpp", "std::atan2(-d.w.y(), d.cos_roll)", "std::atan2(d.w.y(), d.cos_roll)")]),
   ("pre-flight feasibility check skipped", [
     ("src/sim/simulator.cpp", "if (!sim_.force)\n    check_feasible", "if ((false))\n    check_feasible")]),
   ("unknown configuration keys accepted", [
-    ("src/io/config.cpp", "if (!known_.count(k)) {", "if ((false)) {")]),
+    ("src/io/yaml_reader.cpp", "if (!known_.count(k)) {", "if ((false)) {")]),
   ("inertia triangle inequality not checked", [
     ("src/sim/rigid_body.cpp", "if (J[i] > (sum - J[i]) * (1.0 + 1e-9)) {", "if ((false)) {")]),
   ("explicit null taken as the default", [
-    ("src/io/config.cpp", "    if (node_[k].IsNull())\n", "    if (node_[k].IsNull() && false)\n")]),
+    ("src/io/yaml_reader.cpp", "  if (node_[k].IsNull())\n", "  if (node_[k].IsNull() && false)\n")]),
   ("tilt-prioritised law: yaw always turned the positive way (unwinding)", [
     ("src/core/tilt_prioritized_attitude.cpp", "(w >= 0.0 ? 1.0 : -1.0)", "1.0")]),
   ("tilt-prioritised law: the tilt's cross term with the wrong sign", [
@@ -115,8 +114,8 @@ MUTATIONS = [
   ("sitl: offboard mode accepted without a setpoint stream", [
     ("src/sitl/simulated_autopilot.cpp", "m == FlightMode::kOffboard && !streaming()", "false")]),
   ("sitl: PX4's world-z yaw rate taken as the body yaw rate", [
-    ("src/sitl/simulated_autopilot.cpp", "omega = qn.conjugate() * Vec3(0.0, 0.0, rates.z());",
-     "omega = Vec3(0.0, 0.0, rates.z());")]),
+    ("src/sitl/simulated_autopilot.cpp", "R^T e_z psi'.\n    omega = qn.conjugate() * Vec3(0.0, 0.0, rates.z());",
+     "R^T e_z psi'.\n    omega = Vec3(0.0, 0.0, rates.z());")]),
   ("sitl: no failsafe when the setpoints stop", [
     ("src/sitl/simulated_autopilot.cpp",
      "mode_ == FlightMode::kOffboard && armed_ && t_ - t_setpoint_ > p_.setpoint_timeout_s",
@@ -136,14 +135,13 @@ MUTATIONS = [
   ("state join: the jerk at the end not matched", [
     ("src/planning/state_join.cpp", "to.j_ned_mps3(ax) * T * T * T", "0.0")]),
   ("plant: the fused rotor drag taken in NED instead of the body frame", [
-    ("include/flatflight/sim/plant_kernel.h", "-c.rotor_drag[0] * (R00 * ux + R10 * uy + R20 * uz)",
-     "-c.rotor_drag[0] * ux")]),
+    ("src/sim/plant_kernel.h", "    bx = -c.rotor_drag[0] * vbx;", "    bx = -c.rotor_drag[0] * ux;")]),
   ("plant: the body drag pushing along the air-relative velocity", [
-    ("include/flatflight/sim/plant_kernel.h", "const T k = -c.half_rho_cda", "const T k = c.half_rho_cda")]),
+    ("src/sim/plant_kernel.h", "const T k = -c.half_rho_cda", "const T k = c.half_rho_cda")]),
   ("lockstep: every flight given lane 0's plant step", [
     ("src/sim/lockstep_flights.cpp", "s.x_(j) = x[j](i);", "s.x_(j) = x[j](0);")]),
   ("plant lanes: the element-wise max taking the smaller", [
-    ("include/flatflight/sim/plant_kernel.h", "return {a.v < b.v ? b.v : a.v};",
+    ("src/sim/plant_kernel.h", "return {a.v < b.v ? b.v : a.v};",
      "return {a.v < b.v ? a.v : b.v};")]),
   ("config template: the parsed base shared, not cloned, so overrides pile up", [
     ("src/io/config.cpp", "parse_with_overrides(YAML::Clone(tree_->root),",
@@ -166,9 +164,9 @@ MUTATIONS = [
   ("inverse map: the status-only test without the roll singularity", [
     ("src/core/flatness_map.cpp", "if (d.cos_roll < kMinCosRoll) d.status", "if (false) d.status")]),
   ("plant kernel: the third and fourth lanes' square roots swapped", [
-    ("include/flatflight/sim/plant_kernel.h", "lo[0], lo[1], hi[0], hi[1]", "lo[0], lo[1], hi[1], hi[0]")]),
+    ("src/sim/plant_kernel.h", "lo[0], lo[1], hi[0], hi[1]", "lo[0], lo[1], hi[1], hi[0]")]),
   ("plant kernel: a hexacopter stepped on four rotor slots", [
-    ("include/flatflight/sim/plant_kernel.h", "n <= 4 ? 4 : n <= 6 ? 6 : kMaxRotors",
+    ("src/sim/plant_kernel.h", "n <= 4 ? 4 : n <= 6 ? 6 : kMaxRotors",
      "n <= 6 ? 4 : kMaxRotors")]),
   ("attitude loop: the cascade given the quaternion loop's angles (yaw only)", [
     ("src/sim/attitude_controller.cpp", "if (type_ == AttitudeControllerParams::Type::kQuaternion) return",
@@ -227,7 +225,7 @@ MUTATIONS = [
      "    if (false) {\n      ++stats_.false_starts;")]),
   ("offboard: connecting ends before the asked rate is observed", [
     ("src/offboard/offboard_client.cpp",
-     "    if (!rate_ok && now - t_first_state_ < kRateWait_s) return;", "")]),
+     "    if (!rate_confirmed() && now - t_first_state_ < kRateWait_s) return;", "")]),
   ("sitl: odometry's velocity 0.5 m/s off the estimate", [
     ("src/sitl/simulated_autopilot.cpp", "      o.vx_mps = static_cast<float>(m.x(3));",
      "      o.vx_mps = static_cast<float>(m.x(3) + 0.5);")]),
@@ -238,8 +236,8 @@ MUTATIONS = [
     ("src/offboard/mission.cpp", "  if (last.v_ned_mps.norm() > limits.max_speed_mps) {",
      "  if (false) {")]),
   ("offboard: the hover estimator fed on the ground", [
-    ("src/offboard/offboard_client.cpp", "    est_ready_ = false;\n  } else {",
-     "    if (flying) update_hover_estimate(s);\n  } else {")]),
+    ("src/offboard/offboard_client.cpp", "    est_ready_ = false;\n    rotor_thrust_.clear();",
+     "    if (flying) update_hover_estimate(s);\n    rotor_thrust_.clear();")]),
   ("offboard: the hold point not following the estimate on the ground", [
     ("src/offboard/offboard_client.cpp",
      "    if (!flying) hold_->move_to(s.x.head<3>(), s.x(6));", "")]),
@@ -278,10 +276,10 @@ MUTATIONS = [
     ("src/io/config_controller.cpp", "kDisturbanceBandwidthOfAttitudeLoop * v.attitude.bandwidth_radps",
      "v.attitude.bandwidth_radps")]),
   ("rotor aerodynamics: the rotor drag not growing with the rotor speed", [
-    ("include/flatflight/sim/plant_kernel.h", "c.rotor_drag_w[0] * u[4]", "c.rotor_drag_w[0] * 5000.0")]),
+    ("src/sim/plant_kernel.h", "c.rotor_drag_w[0] * u[4]", "c.rotor_drag_w[0] * 5000.0")]),
   ("rotor aerodynamics: translational lift pushing along +z (down)", [
-    ("include/flatflight/sim/plant_kernel.h", "-\n               c.lift * (vbx * vbx + vby * vby);",
-     "+\n               c.lift * (vbx * vbx + vby * vby);")]),
+    ("src/sim/plant_kernel.h", "-\n         c.lift * (vbx * vbx + vby * vby);",
+     "+\n         c.lift * (vbx * vbx + vby * vby);")]),
   ("rotor aerodynamics: parasitic drag on the NED velocity", [
     ("src/sim/environment.cpp", "- u.norm() * p.parasitic_b_Ns2pm2.cwiseProduct(u);",
      "- R_ib.transpose() * (u.norm() * p.parasitic_b_Ns2pm2.cwiseProduct(v - wind));")]),
@@ -298,9 +296,16 @@ MUTATIONS = [
     ("src/identification/aerodynamics_fit.cpp",
      "thrust[i] = log.thrust_cmd_N[i - 1] + (thrust[i - 1] - log.thrust_cmd_N[i - 1]) * decay;",
      "thrust[i] = log.thrust_cmd_N[i] + (thrust[i - 1] - log.thrust_cmd_N[i]) * decay;")]),
+  ("vehicle.max_thrust_N: kf from the top speed, not its square", [
+    ("src/io/config_vehicle.cpp", "const double kf = thrust_N / (w * w);", "const double kf = thrust_N / w;")]),
+  ("vehicle.max_thrust_N read before the section's top speed", [
+    ("src/io/config_vehicle.cpp", "    const double w = v.airframe.max_speed_radps;",
+     "    const double w = 900.0;")]),
+  ("a speed path's fix given in the corridor's segment_s", [
+    ("src/io/config_trajectory.cpp", "if (c.waypoints.segment_s.empty() || c.times_from_speed) {",
+     "if (c.waypoints.segment_s.empty()) {")]),
   ("identify: a coefficient fitted without excitation", [
-    ("src/identification/aerodynamics_fit.cpp", "require(std::sqrt(e2) / per_row >= 0.5,",
-     "require(true,")]),
+    ("src/identification/aerodynamics_fit.cpp", "require(rms >= 0.5,", "require(true,")]),
   ("identify: the mass key as believed times the thrust scale", [
     ("src/identification/aerodynamics_fit.cpp", "o.mass_kg / f.thrust_scale),",
      "o.mass_kg * f.thrust_scale),")]),

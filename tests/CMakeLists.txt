@@ -1,12 +1,19 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# Linked without LTO (the libraries carry fat objects): an LTO link of every library into
+# each of the test programs was half of the Release build's CPU time. INTERPROCEDURAL_OPTIMIZATION
+# OFF alone is not enough: gcc's linker plugin still claims the fat objects' LTO sections (a
+# 34 s link of campaign_tests, 0.3 s with -fno-lto). The shipped program, the module and the
+# benchmarks keep LTO, and the CLI, end-to-end and Python tests run those.
+function(flatflight_link_without_lto name)
+  set_target_properties(${name} PROPERTIES INTERPROCEDURAL_OPTIMIZATION OFF)
+  target_link_options(${name} PRIVATE $<$<CXX_COMPILER_ID:GNU>:-fno-lto>)
+endfunction()
+
 function(flatflight_test name)
   add_executable(${name} ${ARGN})
-  # Linked without LTO (the libraries carry fat objects): an LTO link of every library into
-  # each of the ten test programs was a third of the Release build. The shipped program, the
-  # module and the benchmarks keep it, and the CLI, end-to-end and Python tests run those.
-  set_target_properties(${name} PROPERTIES INTERPROCEDURAL_OPTIMIZATION OFF)
+  flatflight_link_without_lto(${name})
   # The test files themselves at -O1 in Release (after the build type's -O3: the last wins):
   # the code under test is the libraries', built as shipped; the tests' own Eigen and gtest
   # templates compile faster.
@@ -73,6 +80,7 @@ target_link_libraries(offboard_tests PRIVATE flatflight_offboard flatflight_sitl
 # scripts/install-deps.sh into tests/bridge/peer/node_modules).
 add_executable(mavlink_peer_tool bridge/mavlink_peer_tool.cpp)
 target_link_libraries(mavlink_peer_tool PRIVATE flatflight_bridge)
+flatflight_link_without_lto(mavlink_peer_tool)
 flatflight_warnings(mavlink_peer_tool)
 find_program(FLATFLIGHT_NODE node)
 if(FLATFLIGHT_NODE)

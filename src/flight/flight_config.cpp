@@ -17,6 +17,7 @@ void plan(io::Config& c, const Belief& belief) {
   p.allocation = t.allocation;
   p.corridor_m = t.corridor_m;
   const WaypointPlan plan = plan_waypoints(p, belief.vehicle);
+  if (!t.allocation && t.waypoints.segment_s.empty()) t.times_from_speed = true;
   std::ostringstream note;
   if (t.allocation)
     note << "segment_s chosen by time_allocation=" << to_string(t.allocation->objective)

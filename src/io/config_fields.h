@@ -60,6 +60,9 @@ void visit_fields(V& v, sim::RigidBodyParams& b) {
 template <class V>
 void visit_fields(V& v, sim::AirframeParams& a) {
   v.field("kf_N_per_radps2", a.kf_N_per_radps2, "rotor thrust per squared speed [N/(rad/s)^2]");
+  v.input("max_thrust_N", "number",
+          "one rotor's thrust at max_speed_radps, from a datasheet [N] (sets kf_N_per_radps2 to "
+          "max_thrust_N / max_speed_radps^2; not with kf_N_per_radps2)");
   v.field("km_Nm_per_radps2", a.km_Nm_per_radps2,
           "rotor drag torque per squared speed [N m/(rad/s)^2]");
   v.field("motor_tau_s", a.motor_tau_s, "first-order motor time constant [s]");

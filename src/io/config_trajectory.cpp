@@ -257,7 +257,7 @@ std::string slower_trajectory(const TrajectoryConfig& c, double k) {
       break;
     case TrajectoryConfig::Type::kWaypoints:
       if (!c.samples_file.empty()) return {};  // the file's times are the user's to change
-      if (c.waypoints.segment_s.empty()) {
+      if (c.waypoints.segment_s.empty() || c.times_from_speed) {
         s << "trajectory.speed_mps=" << round4(c.waypoints.speed_mps / k, false);
       } else {
         s << "trajectory.segment_s=[";

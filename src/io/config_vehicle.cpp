@@ -1,5 +1,7 @@
 // The vehicle section: its field list (config_fields.h) and the rules between its keys.
 
+#include <fmt/format.h>
+
 #include "config_sections.h"
 #include "config_visitors.h"
 #include "embedded_files.h"
@@ -42,6 +44,7 @@ namespace {
 
 // A vehicle section's rules over v: `airframe` and `arm_length_m` lay out the rotors (the
 // airframe defaulting to `airframe`, the arm to the longest of v's), then the field list, then
+// `max_thrust_N` (a datasheet's thrust at the top speed) gives kf at the final top speed, then
 // the point-mass inertia (sim/vehicle_presets.h) when the mass or the rotors changed without
 // the inertia.
 void apply_vehicle_section(Section& s, sim::VehicleModel& v, std::string& airframe) {
@@ -62,6 +65,23 @@ void apply_vehicle_section(Section& s, sim::VehicleModel& v, std::string& airfra
     fail(s.key("max_tilt_deg"), std::to_string(tilt_deg), "must be in (0, 90)");
   FieldReader r(s);
   visit_fields(r, v);
+  if (s.has("max_thrust_N")) {
+    if (s.has("kf_N_per_radps2"))
+      fail(s.key("max_thrust_N"), scalar_text(s.raw("max_thrust_N")),
+           "give it or " + s.key("kf_N_per_radps2") + ", not both");
+    double thrust_N = 0.0;
+    s.number("max_thrust_N", thrust_N);
+    if (!(thrust_N > 0.0))
+      fail(s.key("max_thrust_N"), scalar_text(s.raw("max_thrust_N")), "must be > 0 N");
+    const double w = v.airframe.max_speed_radps;
+    const double kf = thrust_N / (w * w);
+    if (w > 0.0 && !(kf >= 1e-12 && kf <= 1.0))  // (w <= 0: validate() names max_speed_radps)
+      fail(s.key("max_thrust_N"), scalar_text(s.raw("max_thrust_N")),
+           fmt::format("gives kf_N_per_radps2 = {:.4g} at max_speed_radps = {:.4g}: it must be "
+                       "in [1e-12, 1]",
+                       kf, w));
+    if (w > 0.0) v.airframe.kf_N_per_radps2 = kf;
+  }
   s.finish();
   if (reshaped && !inertia_given && v.body.mass_kg > 0.0 && v.airframe.validate().empty())
     sim::set_point_mass_inertia(v.body, v.airframe.rotors);

@@ -92,6 +92,13 @@ expect_error "unknown key in a file" "unknown key 'vehicle.colour'" gains --conf
 expect_error "more thrust than the vehicle has" "N (every rotor at vehicle.max_speed_radps)" reference --set trajectory.lap_s=2 \
   --set trajectory.alpha_m=0 --set trajectory.beta_m=0 --set trajectory.gamma_m=-1 --out "$TMP/thrust.csv"
 expect_error "infeasible tilt names the peak, its time and the fix" "tilt needs 57.36 deg at t = 0.5 s, beyond 35 deg (vehicle.max_tilt_deg)" reference --set trajectory.lap_s=4 --out "$TMP/tilt.csv"
+# reference, check and plan judge the vehicle as the controller believes it: a controller told
+# 20% more mass than the plant's feeds forward 1.2 m g at the start (1.2 * 1.5 * 9.80665 N).
+thrust0=$("$BIN" reference --set trajectory.type=hover --set environment.mismatch.mass_fraction=0.2 | sed -n 2p | cut -d, -f9)
+"$BIN" plan --set trajectory.type=waypoints | head -1 | grep -q "vehicle as the controller believes it (scenario paper)" \
+  && python3 -c "import sys; sys.exit(abs(float('$thrust0') - 1.2 * 1.5 * 9.80665) > 1e-9)" \
+  && ok "reference: the believed vehicle's thrust ($thrust0 N), as plan says it judges by" \
+  || bad "reference thrust $thrust0 is not the believed vehicle's"
 expect_error "free fall" "free fall" reference --set trajectory.alpha_m=0 --set trajectory.beta_m=0 \
   --set trajectory.lap_s=4 --set trajectory.gamma_m=0.99362 --set reference.rate_hz=1000 \
   --set vehicle.min_speed_radps=0 --out "$TMP/ff.csv"

@@ -344,5 +344,50 @@ TEST(Config, APlannedConfigDumpsToTextThatReplaysItExactly) {
   EXPECT_EQ(dump_config(flight::parse_config(once, {})), once);
 }
 
+TEST(Config, ADatasheetsMaxThrustGivesKfAtTheTopSpeedGivenBesideIt) {
+  // 9 N per rotor at 2500 rad/s (a 5-inch motor's datasheet): kf = 9 / 2500^2, whichever order
+  // the keys come in, so that every rotor at the top speed lifts 9 N.
+  for (const auto& keys :
+       {std::vector<std::string>{"vehicle.max_thrust_N=9", "vehicle.max_speed_radps=2500"},
+        std::vector<std::string>{"vehicle.max_speed_radps=2500", "vehicle.max_thrust_N=9"}}) {
+    const Config c = flight::parse_config("", keys);
+    EXPECT_DOUBLE_EQ(c.vehicle.airframe.kf_N_per_radps2, 9.0 / (2500.0 * 2500.0));
+    EXPECT_DOUBLE_EQ(c.vehicle.airframe.max_thrust_N(), 6 * 9.0);  // the hexacopter's six
+  }
+  // The preset's top speed when none is given; the dump records kf, which replays it.
+  const Config hexa = flight::parse_config("", {"vehicle.max_thrust_N=5"});
+  EXPECT_DOUBLE_EQ(hexa.vehicle.airframe.kf_N_per_radps2, 5.0 / (900.0 * 900.0));
+  EXPECT_EQ(flight::parse_config(dump_config(hexa), {}).vehicle.airframe.kf_N_per_radps2,
+            hexa.vehicle.airframe.kf_N_per_radps2);
+  EXPECT_TRUE(ThrowsWithMessage<ConfigError>(
+      [] {
+        flight::parse_config("", {"vehicle.max_thrust_N=9", "vehicle.kf_N_per_radps2=1e-6"});
+      },
+      "vehicle.max_thrust_N = '9' is not allowed: give it or vehicle.kf_N_per_radps2, not both"));
+  EXPECT_TRUE(
+      ThrowsWithMessage<ConfigError>([] { flight::parse_config("", {"vehicle.max_thrust_N=0"}); },
+                                     "vehicle.max_thrust_N = '0' is not allowed: must be > 0 N"));
+  EXPECT_TRUE(ThrowsWithMessage<ConfigError>(
+      [] { flight::parse_config("", {"vehicle.max_thrust_N=1e9"}); },
+      "gives kf_N_per_radps2 = 1235 at max_speed_radps = 900: it must be in [1e-12, 1]"));
+}
+
+TEST(Config, ASpeedPathsFixIsASpeedEvenWhenTheCorridorWroteItsTimes) {
+  // The user set speed_mps; the corridor's inserted points put the times into segment_s. The
+  // fix names speed_mps (uniformly slower times keep the same inserted points), and it fits.
+  const std::vector<std::string> keys = {
+      "trajectory.type=waypoints",
+      "trajectory.waypoints_ned_m=[[0, 0, -1], [5, 0, -1], [5, 5, -1], [0, 5, -1]]",
+      "trajectory.speed_mps=30", "trajectory.corridor_m=0.3", "simulation.force=true"};
+  const Config c = flight::parse_config("", keys);
+  ASSERT_GT(c.trajectory.waypoints.waypoints_ned_m.size(), 4u);  // points were inserted
+  EXPECT_EQ(slower_trajectory(c.trajectory, 12.0), "trajectory.speed_mps=2.5");
+  // A segment_s the user gave is scaled as given.
+  std::vector<std::string> timed = keys;
+  timed[2] = "trajectory.segment_s=[1, 2, 3]";
+  const Config t = flight::parse_config("", timed);
+  EXPECT_EQ(slower_trajectory(t.trajectory, 2.0).rfind("trajectory.segment_s=[", 0), 0u);
+}
+
 }  // namespace
 }  // namespace flatflight::io

@@ -46,6 +46,9 @@ struct TrajectoryConfig {
   /// What the planner did (trajectory.planned, written by the planner into the configs it
   /// records, so that a replayed config says where its times came from).
   std::string plan_note;
+  /// Waypoints: the times come from waypoints.speed_mps although the planner (corridor_m) wrote
+  /// them into waypoints.segment_s; a fix then scales speed_mps, the key the user set.
+  bool times_from_speed = false;
   const HeadingProfile& heading() const;
 };
 
