@@ -48,6 +48,9 @@ def test_min_snap_waypoints_match_the_cli_reference():
     assert max(abs(row[1 + k] - y["p_ned_m"][k]) for k in range(3)) <= SAME
     with pytest.raises(flatflight.ConfigError, match="one per segment"):
         flatflight.MinSnapTrajectory(pts, segment_s=[1.0])
+    # Waypoints far beyond a course are refused, not asserted (this killed the interpreter).
+    with pytest.raises(flatflight.ConfigError, match=r"within \+-1e5 m"):
+        flatflight.MinSnapTrajectory([[0, 0, -1], [1e300, 0, -1], [-1e300, 0, -1]])
 
 
 def test_eq29_matches_the_formula():
@@ -64,9 +67,11 @@ def test_reference_profile_equals_the_cli_csv():
     header = out[0].split(",")
     rows = np.array([[float(v) for v in line.split(",")] for line in out[1:]])
     f = flatflight.FigureEight()
+    # The vehicle as the controller believes it: scenario paper's plant is 5% heavier.
+    believed_mass_kg = 1.5 * (1.0 - 0.05 / 1.05)
     for i in (0, 123, 777, 1500):
         y = f.sample(float(rows[i, 0]))
-        ff = flatflight.feed_forward(y, 1.5)
+        ff = flatflight.feed_forward(y, believed_mass_kg)
         got = dict(zip(header, rows[i]))
         # The CSV prints 17 significant digits: the same doubles.
         for key in ("thrust_N", "roll_rad", "pitch_rad", "yaw_rate_radps"):

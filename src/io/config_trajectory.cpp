@@ -217,7 +217,7 @@ void parse_trajectory(Section s, TrajectoryConfig& t, const ConfigDefaults& d) {
       check(t.hover.validate(), "trajectory.");
       break;
     case TrajectoryConfig::Type::kWaypoints:
-      check(w.validate(), "trajectory.");
+      check(w.validate(t.allocation.has_value()), "trajectory.");
       break;
   }
 }

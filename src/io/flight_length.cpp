@@ -29,6 +29,11 @@ double default_duration_s(const Trajectory& trajectory) {
 void resolve_flight_length(Config& c) {
   const FlightLengthGiven& g = c.length_given;
   sim::SimulationParams& p = c.simulation;
+  // Times a time allocation has yet to choose give no length: flight::plan resolves it again
+  // once it has planned them.
+  if (c.trajectory.type == TrajectoryConfig::Type::kWaypoints && c.trajectory.allocation &&
+      c.trajectory.waypoints.segment_s.empty())
+    return;
   const auto trajectory = make_trajectory(c.trajectory);
   const double period = trajectory->period_s();
   p.duration_s = default_duration_s(*trajectory);

@@ -12,6 +12,13 @@
 
 namespace flatflight {
 namespace {
+// A number for a message, to 4 significant digits.
+std::string g4(double x) {
+  std::ostringstream s;
+  s.precision(4);
+  s << x;
+  return s.str();
+}
 
 // The shorter turn from a to b, added to a (b - a wrapped to [-pi, pi)).
 double shorter_turn(double a, double b) {
@@ -27,7 +34,7 @@ double power(double x, int k) {
 
 }  // namespace
 
-std::string WaypointParams::validate() const {
+std::string WaypointParams::validate(bool times_allocated) const {
   if (!constraints.empty()) {
     if (constraints.size() != waypoints_ned_m.size())
       return "waypoint constraints: " + std::to_string(constraints.size()) +
@@ -56,19 +63,38 @@ std::string WaypointParams::validate() const {
   if (waypoints_ned_m.size() > kMaxWaypoints)
     return "waypoints_ned_m: " + std::to_string(waypoints_ned_m.size()) +
            " waypoints is not allowed: at most " + std::to_string(kMaxWaypoints);
-  for (size_t i = 0; i < waypoints_ned_m.size(); ++i)
-    if (!waypoints_ned_m[i].allFinite())
-      return "waypoints_ned_m[" + std::to_string(i) + "] must be finite";
-  if (!segment_s.empty()) {
+  for (size_t i = 0; i < waypoints_ned_m.size(); ++i) {
+    const Vec3& p = waypoints_ned_m[i];
+    if (!p.allFinite()) return "waypoints_ned_m[" + std::to_string(i) + "] must be finite";
+    if (p.cwiseAbs().maxCoeff() > kMaxCoordinate_m)
+      return "waypoints_ned_m[" + std::to_string(i) + "] = [" + g4(p.x()) + ", " + g4(p.y()) +
+             ", " + g4(p.z()) +
+             "] m is not allowed: every coordinate must be within +-1e5 m of the origin";
+  }
+  const std::string segment_rule = "must be in [1e-9, 1e5] s";
+  if (times_allocated) {
+    // the allocation's times are checked when its path is built
+  } else if (!segment_s.empty()) {
     if (segment_s.size() + 1 != waypoints_ned_m.size())
       return "segment_s: " + std::to_string(segment_s.size()) +
              " durations is not allowed: need one per segment (" +
              std::to_string(waypoints_ned_m.size() - 1) + ")";
     for (size_t i = 0; i < segment_s.size(); ++i)
-      if (auto m = check_positive("segment_s[" + std::to_string(i) + "]", segment_s[i]); !m.empty())
+      if (auto m = check_range("segment_s[" + std::to_string(i) + "]", segment_s[i], kMinSegment_s,
+                               kMaxSegment_s, segment_rule);
+          !m.empty())
         return m;
   } else if (auto m = check_positive("speed_mps", speed_mps); !m.empty()) {
     return m;
+  } else {
+    for (size_t i = 0; i + 1 < waypoints_ned_m.size(); ++i) {
+      const double d = (waypoints_ned_m[i + 1] - waypoints_ned_m[i]).norm();
+      const double t = d / speed_mps;
+      if (d > 0.0 && !(t >= kMinSegment_s && t <= kMaxSegment_s))
+        return "speed_mps = " + g4(speed_mps) + " is not allowed: the " + g4(d) +
+               " m from waypoint " + std::to_string(i) + " to " + std::to_string(i + 1) +
+               " would take " + g4(t) + " s, and each segment " + segment_rule;
+    }
   }
   // A repeated point is no way to wait (the path passes it at speed and bows): hold_s is.
   for (size_t i = 0; i + 1 < waypoints_ned_m.size(); ++i)

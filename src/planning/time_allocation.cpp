@@ -61,11 +61,13 @@ TimeAllocation allocate_times(const WaypointParams& path, const VehicleParams& v
   if (auto m = params.validate(); !m.empty()) throw ConfigError(m);
   WaypointParams p = path;
   p.segment_s.clear();
-  if (auto m = p.validate(); !m.empty()) throw ConfigError("waypoints: " + m);
+  if (auto m = p.validate(true); !m.empty()) throw ConfigError("waypoints: " + m);
   const auto& w = p.waypoints_ned_m;
   const std::size_t m = w.size() - 1;
   std::vector<double> T0(m);
-  for (std::size_t i = 0; i < m; ++i) T0[i] = std::max((w[i + 1] - w[i]).norm() / 1.0, 0.1);
+  // A first guess at 1 m/s, inside the segments' time range (WaypointParams::kMaxSegment_s).
+  for (std::size_t i = 0; i < m; ++i)
+    T0[i] = std::clamp((w[i + 1] - w[i]).norm() / 1.0, 0.1, 0.1 * WaypointParams::kMaxSegment_s);
 
   // Step 1 on the position alone (the heading does not enter the snap cost).
   WaypointParams shape = p;

@@ -52,7 +52,8 @@ WaypointPlan plan_waypoints(const WaypointPlanParams& params, const VehicleParam
   if (!std::isnan(corridor) && !(corridor > 0.0 && corridor < 1e6))
     throw ConfigError("trajectory.corridor_m = " + std::to_string(corridor) +
                       " is not allowed: must be in (0, 1e6) m, or absent for no corridor");
-  if (auto m = params.path.validate(); !m.empty()) throw ConfigError("waypoints: " + m);
+  if (auto m = params.path.validate(params.allocation.has_value()); !m.empty())
+    throw ConfigError("waypoints: " + m);
   WaypointPlan plan;
   plan.path = params.path;
   const std::size_t n = plan.path.waypoints_ned_m.size();

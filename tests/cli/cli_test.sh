@@ -99,6 +99,9 @@ thrust0=$("$BIN" reference --set trajectory.type=hover --set environment.mismatc
   && python3 -c "import sys; sys.exit(abs(float('$thrust0') - 1.2 * 1.5 * 9.80665) > 1e-9)" \
   && ok "reference: the believed vehicle's thrust ($thrust0 N), as plan says it judges by" \
   || bad "reference thrust $thrust0 is not the believed vehicle's"
+printf 'pn_m,pe_m,pd_m\n0,0,-1\n1e308,0,-1\n0,1,-1\n' >"$TMP/far.csv"
+expect_error "a waypoint at 1e308 m is refused, not asserted" "waypoints_ned_m[1] = [1e+308, 0, -1] m is not allowed" \
+  fly --set trajectory.type=waypoints --set trajectory.waypoints_file="$TMP/far.csv" --out "$TMP/far"
 expect_error "free fall" "free fall" reference --set trajectory.alpha_m=0 --set trajectory.beta_m=0 \
   --set trajectory.lap_s=4 --set trajectory.gamma_m=0.99362 --set reference.rate_hz=1000 \
   --set vehicle.min_speed_radps=0 --out "$TMP/ff.csv"

@@ -417,6 +417,37 @@ TEST(MinSnap, BadWaypointsAreRejected) {
   EXPECT_TRUE(testing::ThrowsWithMessage<ConfigError>([&] { MinSnapTrajectory{p}; }, "rotating"));
 }
 
+TEST(MinSnap, CoordinatesAndTimesBeyondAFlightsAreRefusedNotAsserted) {
+  // 1e300 m overflowed the solve's time powers into an internal assertion (a SIGABRT from
+  // `plan`, the Python interpreter killed); 1e10 m planned for minutes.
+  using testing::ThrowsWithMessage;
+  WaypointParams p;
+  p.waypoints_ned_m = {Vec3(0, 0, -1), Vec3(1e300, 0, -1), Vec3(-1e300, 0, -1)};
+  EXPECT_TRUE(ThrowsWithMessage<ConfigError>(
+      [&] { MinSnapTrajectory{p}; },
+      "waypoints_ned_m[1] = [1e+300, 0, -1] m is not allowed: every coordinate must be within "
+      "+-1e5 m of the origin"));
+  // Either sign, any axis; the limit itself is allowed.
+  p.waypoints_ned_m = {Vec3(0, 0, -1), Vec3(0, 0, -1.00001e5)};
+  EXPECT_TRUE(ThrowsWithMessage<ConfigError>([&] { MinSnapTrajectory{p}; }, "waypoints_ned_m[1]"));
+  p.waypoints_ned_m = {Vec3(0, 0, -1), Vec3(0, -1e5, -1)};
+  p.speed_mps = 10.0;
+  EXPECT_NO_THROW(MinSnapTrajectory{p});
+  // speed_mps giving a segment beyond 1e5 s (or below 1e-9 s) names the speed and the segment.
+  p.speed_mps = 0.5;
+  EXPECT_TRUE(ThrowsWithMessage<ConfigError>(
+      [&] { MinSnapTrajectory{p}; },
+      "speed_mps = 0.5 is not allowed: the 1e+05 m from waypoint 0 to 1 would take 2e+05 s"));
+  p.speed_mps = 1e300;
+  EXPECT_TRUE(ThrowsWithMessage<ConfigError>([&] { MinSnapTrajectory{p}; }, "would take 1e-295 s"));
+  p.segment_s = {1e-10};
+  EXPECT_TRUE(ThrowsWithMessage<ConfigError>(
+      [&] { MinSnapTrajectory{p}; },
+      "segment_s[0] = 1e-10 is not allowed: must be in [1e-9, 1e5] s"));
+  p.segment_s = {1e-9};  // the shortest allowed: a path the check refuses, not the solver
+  EXPECT_NO_THROW(MinSnapTrajectory{p});
+}
+
 }  // namespace
 }  // namespace flatflight
 

@@ -116,7 +116,8 @@ struct Config {
 /// metrics_start_s (given, or min(5 s, a quarter of the flight)) for the configured trajectory,
 /// and validates the simulation section. A defaulted duration longer than a flight may be is
 /// left for the simulator to refuse (a 100,000-waypoint path may still be planned and checked).
-/// ConfigError naming the key otherwise.
+/// ConfigError naming the key otherwise. Nothing for waypoints whose time allocation has not
+/// run yet (flight::plan calls this again after it).
 void resolve_flight_length(Config& c);
 
 /// What differs between the commands when the user says nothing.

@@ -34,6 +34,11 @@ struct WaypointConstraint {
 
 struct WaypointParams {
   static constexpr std::size_t kMaxWaypoints = 100001;
+  /// A local NED frame's reach [m]: every coordinate within +-1e5 m (beyond, the solve's powers
+  /// of the segment times overflow or lose every digit of a course's metres).
+  static constexpr double kMaxCoordinate_m = 1e5;
+  /// Each segment's time, given or distance / speed_mps, within [1e-9, 1e5] s (a flight's most).
+  static constexpr double kMinSegment_s = 1e-9, kMaxSegment_s = 1e5;
   /// At least 2 points, NED [m]. Default: a 1 m box flown at 1 to 1.5 m altitude.
   std::vector<Vec3> waypoints_ned_m = {Vec3(0, 0, -1), Vec3(1, 0, -1.5), Vec3(1, 1, -1),
                                        Vec3(0, 1, -1.5), Vec3(0, 0, -1)};
@@ -44,7 +49,9 @@ struct WaypointParams {
   HeadingProfile heading;
   /// Empty (every interior waypoint passes through) or one per waypoint.
   std::vector<WaypointConstraint> constraints;
-  std::string validate() const;
+  /// The broken rule, or empty. times_allocated: the segment times are a time allocation's to
+  /// choose (speed_mps and segment_s are not read).
+  std::string validate(bool times_allocated = false) const;
 };
 
 class MinSnapTrajectory final : public Trajectory {
