@@ -304,6 +304,12 @@ MUTATIONS = [
   ("a speed path's fix given in the corridor's segment_s", [
     ("src/io/config_trajectory.cpp", "if (c.waypoints.segment_s.empty() || c.times_from_speed) {",
      "if (c.waypoints.segment_s.empty()) {")]),
+  ("waypoints: a coordinate beyond +-1e5 m accepted (1e300 reaches the solver's assertion)", [
+    ("src/planning/min_snap_trajectory.cpp", "if (p.cwiseAbs().maxCoeff() > kMaxCoordinate_m)",
+     "if ((false))")]),
+  ("waypoints: speed_mps's segment times not bounded", [
+    ("src/planning/min_snap_trajectory.cpp", "if (d > 0.0 && !(t >= kMinSegment_s && t <= kMaxSegment_s))",
+     "if ((false))")]),
   ("identify: a coefficient fitted without excitation", [
     ("src/identification/aerodynamics_fit.cpp", "require(rms >= 0.5,", "require(true,")]),
   ("identify: the mass key as believed times the thrust scale", [

@@ -8,8 +8,11 @@ scenario, environment, simulation), a path to a YAML file, or None for the defau
 paper's experiment); ``overrides`` are ``"section.key=value"`` strings as for ``--set``.
 """
 
+import functools
 import json
 import os
+import re
+from collections.abc import Mapping
 
 import numpy as np
 
@@ -34,17 +37,60 @@ from ._flatflight import (  # noqa: F401
 )
 from . import _flatflight
 
+# pybind11's words for an argument it cannot convert: a TypeError from its dispatcher, or a
+# RuntimeError from a cast inside a binding (a dict's value of the wrong type).
+_ARGUMENT_ERRORS = ("incompatible function arguments", "incompatible constructor arguments",
+                    "Unable to cast Python instance")
+
+
+def _user_errors(fn, name=None):
+    """fn, with pybind11's raw errors for arguments of the wrong type raised as ConfigError
+    naming the function, what it takes and what it was given."""
+    name = name or fn.__name__
+
+    @functools.wraps(fn)
+    def f(*args, **kwargs):
+        try:
+            return fn(*args, **kwargs)
+        except (TypeError, RuntimeError) as e:
+            text = str(e)
+            if not any(m in text for m in _ARGUMENT_ERRORS):
+                raise
+            text = re.sub(r"^\S+: incompatible \w+ arguments\. The following argument types "
+                          r"are supported:\s*1\. ", "arguments of the wrong type: it takes ",
+                          " ".join(text.split()))
+            raise ConfigError(f"{name}: {text.replace(' Invoked with:', '; given:')}") from None
+    return f
+
+
+for _name in ("check", "lqr", "plan_waypoints", "thrust_acceleration", "wrap_angle",
+              "yaw_rate_command"):
+    globals()[_name] = _user_errors(getattr(_flatflight, _name))
+
+
+# The constructors too, in place (a planned path's trajectory, made in C++, is the same class).
+for _cls in (Circle, FigureEight, Hover, MinSnapTrajectory):
+    _cls.__init__ = _user_errors(_cls.__init__, _cls.__name__)
+
+
+def _flat_output(y, name):
+    if not isinstance(y, Mapping):
+        raise ConfigError(f"{name}: y must be a dict of the flat output (p_ned_m, v_ned_mps, ..., "
+                          f"psi_rad, ...), not {type(y).__name__}")
+
 
 def _rows(y):
     """The flat output y split into one dict per sample when it holds (N, 3) arrays (as
     ``Trajectory.sample`` of an array of times returns), else None."""
-    p = np.asarray(y["p_ned_m"])
-    if p.ndim != 2:
+    # Samples: a vector as (N, 3), or a heading as (N,); a missing key is zero.
+    first = next((k for k, v in y.items()
+                  if np.ndim(v) == 2 or (k.startswith("psi") and np.ndim(v) == 1)), None)
+    if first is None:
         return None
-    n = p.shape[0]
+    n = np.shape(y[first])[0]
     for k, v in y.items():
         if np.ndim(v) >= 1 and np.shape(v)[0] != n:
-            raise ConfigError(f"{k}: {np.shape(v)[0]} samples, but p_ned_m has {n}")
+            raise ConfigError(f"{k}: {np.shape(v)[0]} samples, but {first} has {n}")
     return [{k: (np.asarray(v)[i] if np.ndim(v) >= 1 else v) for k, v in y.items()}
             for i in range(n)]
 
@@ -57,7 +103,10 @@ def _stack(results):
 
 
 def _vectorised(one):
+    one = _user_errors(one)
+
     def f(y, *args, **kwargs):
+        _flat_output(y, one.__name__)
         rows = _rows(y)
         if rows is None:
             return one(y, *args, **kwargs)
@@ -103,6 +152,9 @@ def _yaml_text(config):
             return json.dumps(config, allow_nan=False)  # JSON is YAML
         except (TypeError, ValueError) as e:
             raise ConfigError(f"config: {e} (values must be numbers, text, lists or dicts)") from None
+        except RecursionError:
+            raise ConfigError("config: nested too deep (a configuration's sections are a few "
+                              "levels deep)") from None
     if isinstance(config, (str, os.PathLike)):
         try:
             with open(config, encoding="utf-8") as f:
@@ -134,6 +186,13 @@ def design_gains(config=None, overrides=()):
     return _flatflight._design_gains(_yaml_text(config), _overrides(overrides))
 
 
+def _time(t_s):
+    try:
+        return float(t_s)
+    except (TypeError, ValueError):
+        raise ConfigError(f"t_s must be a number [s], not {t_s!r:.40}") from None
+
+
 class TrackingController:
     """The configured position controller (flatness by default) with its trajectory.
 
@@ -150,10 +209,11 @@ class TrackingController:
         self._c = _flatflight._Controller(_yaml_text(config), _overrides(overrides), trajectory)
 
     def step(self, t_s, x):
-        return self._c.step(float(t_s), x)
+        return _user_errors(self._c.step, "TrackingController.step")(_time(t_s), x)
 
     def step_with_attitude(self, t_s, x, attitude_rad):
-        return self._c.step_with_attitude(float(t_s), x, attitude_rad)
+        return _user_errors(self._c.step_with_attitude, "TrackingController.step_with_attitude")(
+            _time(t_s), x, attitude_rad)
 
     def reset(self):
         self._c.reset()
@@ -182,7 +242,10 @@ class Simulator:
         return self._s.reset()
 
     def step(self, command):
-        return self._s.step(dict(command))
+        if not isinstance(command, Mapping):
+            raise ConfigError("Simulator.step: the command must be a dict (thrust_N, roll_rad, "
+                              f"pitch_rad, yaw_rate_radps, ...), not {type(command).__name__}")
+        return _user_errors(self._s.step, "Simulator.step")(dict(command))
 
     def result(self):
         log, summary = self._s.result()

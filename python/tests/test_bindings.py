@@ -288,3 +288,45 @@ def test_config_keys_are_the_field_lists_and_each_sets_its_value():
         for part in k["path"].split("."):
             node = node[part]
         assert node == value, k["path"]
+
+
+def test_arguments_of_the_wrong_type_are_flatflight_errors_naming_the_call():
+    # pybind11's raw TypeError / RuntimeError were what a wrong type gave (#25).
+    cases = [
+        (lambda: flatflight.plan_waypoints("abc"), "plan_waypoints: arguments of the wrong type"),
+        (lambda: flatflight.plan_waypoints([[0, 0, -1], [1, 0]]), "plan_waypoints: arguments"),
+        (lambda: flatflight.plan_waypoints([[0, 0, -1], [1, 0, -1]], segment_s="x"),
+         "segment_s: List\\[float\\]"),
+        (lambda: flatflight.MinSnapTrajectory([[0, 0, -1], [1, 0]]), "MinSnapTrajectory: arguments"),
+        (lambda: flatflight.thrust_acceleration("a", 0, 0, 0, 1.5), "thrust_acceleration: "),
+        (lambda: flatflight.check("abc"), "check: arguments of the wrong type"),
+        (lambda: flatflight.feed_forward(None, 1.5), "feed_forward: y must be a dict"),
+        (lambda: flatflight.TrackingController().step(0.0, None), "TrackingController.step: "),
+        (lambda: flatflight.TrackingController().step("noon", [0] * 7), "t_s must be a number"),
+    ]
+    for call, message in cases:
+        with pytest.raises(flatflight.ConfigError, match=message):
+            call()
+    sim = flatflight.Simulator({"scenario": "ideal"})
+    sim.reset()
+    with pytest.raises(flatflight.ConfigError, match="the command must be a dict .* not NoneType"):
+        sim.step(None)
+    with pytest.raises(flatflight.ConfigError, match="Simulator.step: Unable to cast .*'str'"):
+        sim.step({"thrust_N": "a", "roll_rad": 0, "pitch_rad": 0, "yaw_rate_radps": 0})
+    # A planned path's trajectory, made in C++, is still the class users check for.
+    plan = flatflight.plan_waypoints([[0, 0, -1], [1, 0, -1]])
+    assert isinstance(plan["trajectory"], flatflight.MinSnapTrajectory)
+
+
+def test_a_partial_flat_output_is_zero_elsewhere_and_a_deep_dict_is_refused():
+    # The vectorising wrapper read p_ned_m first: a dict without it raised KeyError.
+    ff = flatflight.feed_forward({"a_ned_mps2": [0.0, 0.0, 0.0]}, 1.5)
+    assert ff["thrust_N"] == pytest.approx(1.5 * 9.80665)
+    many = flatflight.feed_forward({"a_ned_mps2": np.zeros((4, 3)), "psi_rad": np.zeros(4)}, 1.5)
+    assert many["thrust_N"].shape == (4,)
+    deep = cur = {}
+    for _ in range(3000):
+        cur["a"] = {}
+        cur = cur["a"]
+    with pytest.raises(flatflight.ConfigError, match="nested too deep"):
+        flatflight.fly(deep)
