@@ -52,11 +52,16 @@ struct Flight {
 Flight fly_once(const io::Config& c) {
   Flight f;
   f.result = flight::fly(c);
+  const double end = c.simulation.metrics_end_s;
   f.title = fmt::format(
-      "flight: scenario {}, controller {}, heading {}, {:.1f} s (errors from {:.1f} s = "
-      "simulation.metrics_start_s)",
+      "flight: scenario {}, controller {}, heading {}, {:.1f} s (errors from {:.4g} s = "
+      "simulation.metrics_start_s{})",
       c.scenario.name, io::to_string(c.controller.type), heading_name(c), c.simulation.duration_s,
-      c.simulation.metrics_start_s);
+      c.simulation.metrics_start_s,
+      std::isnan(end) ? std::string(" to the end")
+                      : fmt::format(" to {:.4g} s = simulation.metrics_end_s, the path's end; the "
+                                    "hover after it apart",
+                                    end));
   return f;
 }
 

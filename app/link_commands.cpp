@@ -115,7 +115,8 @@ int run_offboard(const CommonOptions& o, const OffboardOptions& opt) {
   if (!client.mission()) return code;  // nothing flown, nothing written
   io::RunDirectory dir(opt.out_dir);
   const offboard::Mission& m = *client.mission();
-  FlightSummary s = client.trajectory_summary(c.simulation.metrics_start_s);
+  FlightSummary s =
+      client.trajectory_summary(c.simulation.metrics_start_s, c.simulation.metrics_end_s);
   s.flown_s = client.log().empty() ? 0.0 : client.log().back().t_s;
   s.wall_time_s = wall_s() - wall_start;
   s.realtime_factor = s.flown_s / std::max(s.wall_time_s, 1e-9);

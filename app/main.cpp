@@ -71,8 +71,12 @@ int main(int argc, char** argv) {
 
   std::string fly_out = "out/fly";
   bool fly_plot = false;
-  auto* fly =
-      app.add_subcommand("fly", "fly one simulated flight (default: the paper's experiment)");
+  auto* fly = app.add_subcommand(
+      "fly",
+      "fly one simulated flight (default: the paper's experiment). Its errors are counted "
+      "from simulation.metrics_start_s to simulation.metrics_end_s: a planned path whole, "
+      "from 0 to its end, the 5 s hover after it reported apart; any other trajectory from a "
+      "settling start, min(5 s, a quarter of the flight), to the end");
   add_common(fly);
   fly->add_option("--out", fly_out, "output directory")->capture_default_str();
   fly->add_flag("--plot", fly_plot, "also write PNG figures into the output directory");

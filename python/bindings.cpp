@@ -303,11 +303,12 @@ HeldTrajectory hold_trajectory(const py::object& trajectory, const io::Config& c
   return h;
 }
 
-// A given trajectory's flight lasts duration_s (default: io::default_duration_s), the
-// settling start shortened if the flight is shorter.
+// A given trajectory's flight lasts duration_s (default: io::default_duration_s); its metrics'
+// window is the configuration's rule for it (a planned path's whole, the hover after it apart).
 void set_duration(io::Config& c, const Trajectory& t, const py::object& duration_s) {
   const double d = duration_s.is_none() ? io::default_duration_s(t) : duration_s.cast<double>();
   c.simulation.duration_s = d;
+  io::resolve_metrics_window(c, t);
   if (!(c.simulation.metrics_start_s < d)) c.simulation.metrics_start_s = std::min(5.0, 0.25 * d);
 }
 

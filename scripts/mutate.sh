@@ -310,6 +310,11 @@ MUTATIONS = [
   ("waypoints: speed_mps's segment times not bounded", [
     ("src/planning/min_snap_trajectory.cpp", "if (d > 0.0 && !(t >= kMinSegment_s && t <= kMaxSegment_s))",
      "if ((false))")]),
+  ("metrics: the hover after a planned path counted with it", [
+    ("src/core/flight_log.cpp", "if (r.t_s > t1_ + 1e-9) {", "if ((false)) {")]),
+  ("metrics: a planned path counted from the settling start, not from 0", [
+    ("src/io/flight_length.cpp", "                      : path            ? 0.0\n",
+     "                      : path            ? std::min(5.0, 0.25 * p.duration_s)\n")]),
   ("identify: a coefficient fitted without excitation", [
     ("src/identification/aerodynamics_fit.cpp", "require(rms >= 0.5,", "require(true,")]),
   ("identify: the mass key as believed times the thrust scale", [

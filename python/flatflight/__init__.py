@@ -265,7 +265,8 @@ def fly(config=None, overrides=(), trajectory=None, duration_s=None, controller=
     (a planned ``plan_waypoints(...)["trajectory"]`` included) or a Python object with
     ``sample(t_s)`` returning a dict of p_ned_m, v_ned_mps, a_ned_mps2, j_ned_mps3, s_ned_mps4
     [m, s], psi_rad, psi_rate_radps, psi_accel_radps2 (missing keys are zero) and optionally
-    ``period_s``. ``duration_s`` defaults to a planned path once plus 5 s, two periods of a
+    ``period_s``. ``duration_s`` defaults to a planned path once plus 5 s (its errors counted over
+    the path, the hover after it apart: the summary's after_metrics_end), two periods of a
     periodic one, else 30 s.
 
     ``controller``: fly this Python controller instead of the configured one, a callable

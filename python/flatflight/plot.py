@@ -16,6 +16,18 @@ import yaml
 PAPER_BOUND_M = {"constant": 0.10, "rotating": 0.15, "rate": 0.15}
 
 
+def error_bound(summary, config):
+    """The bound the error figures draw [m] and what it is: simulation.error_bound_m, else the
+    corridor of a planned path, else the paper's for the heading."""
+    given = config.get("simulation", {}).get("error_bound_m")
+    if given is not None:
+        return float(given), "error bound (simulation.error_bound_m)"
+    corridor = config.get("trajectory", {}).get("corridor_m")
+    if corridor is not None:
+        return float(corridor), "corridor (trajectory.corridor_m)"
+    return PAPER_BOUND_M.get(summary["heading"], 0.15), "paper bound"
+
+
 def read_log(path):
     """log.csv as a dict of 1-D numpy arrays keyed by column name."""
     data = np.genfromtxt(path, delimiter=",", names=True)
@@ -183,16 +195,19 @@ def plot_top_view(log, summary, config, path):
 
 
 def plot_errors(log, summary, config, path):
-    """Figs. 6 and 9: position errors per axis over time, with the paper's bound."""
+    """Figs. 6 and 9: position errors per axis over time, with the bound of error_bound()."""
     fig, ax = plt.subplots(figsize=(8, 4.5))
     t = log["t_s"]
     for col, name in (("err_n_m", "north"), ("err_e_m", "east"), ("err_d_m", "down")):
         ax.plot(t, log[col], label=name)
-    bound = PAPER_BOUND_M.get(summary["heading"], 0.15)
-    ax.axhline(bound, color="gray", ls=":", label=f"paper bound +-{bound:.2f} m")
+    bound, source = error_bound(summary, config)
+    ax.axhline(bound, color="gray", ls=":", label=f"{source} +-{bound:.3g} m")
     ax.axhline(-bound, color="gray", ls=":")
     ax.axvline(float(config["simulation"]["metrics_start_s"]), color="gray", ls="--", lw=0.8,
                label="statistics start")
+    end = config["simulation"].get("metrics_end_s")
+    if end is not None:
+        ax.axvline(float(end), color="gray", ls="-.", lw=0.8, label="path's end (hover after)")
     _shade_saturation(ax, log)
     ax.set_xlabel("time [s]")
     ax.set_ylabel("position error (actual - desired) [m]")

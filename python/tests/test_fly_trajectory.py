@@ -47,7 +47,14 @@ def test_a_planned_trajectory_flies_as_planned():
                                      max_accel_mps2=1.5)
     log, summary = flatflight.fly(None, trajectory=plan["trajectory"])
     assert log["t_s"][-1] == pytest.approx(plan["duration_s"] + 5.0, abs=0.02)
-    assert summary["max_abs_error_m"]["3d"] < 0.05
+    # Counted whole, as a configured path is: 0.107 m measured in scenario paper, nearly all of
+    # it the start's sag while the integrator learns the 5% heavier plant; the hover after the
+    # path apart.
+    assert summary["metrics_start_s"] == 0.0
+    assert summary["metrics_end_s"] == pytest.approx(plan["duration_s"])
+    assert summary["max_abs_error_m"]["3d"] < 0.12
+    assert summary["after_metrics_end"]["samples"] == 500
+    assert summary["after_metrics_end"]["max_abs_error_m"]["3d"] < 0.02
     # The same path through the configuration gives the same flight.
     log2, summary2 = flatflight.fly(None, [
         "trajectory.type=waypoints",
@@ -56,6 +63,7 @@ def test_a_planned_trajectory_flies_as_planned():
         "trajectory.time_allocation=fastest", "trajectory.max_speed_mps=1.0",
         "trajectory.max_accel_mps2=1.5"])
     assert np.array_equal(log["x"], log2["x"])
+    assert summary2["rms_error_m"] == summary["rms_error_m"]
 
 
 def test_a_bad_trajectory_object_is_refused_clearly():

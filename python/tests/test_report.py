@@ -96,3 +96,26 @@ def test_the_animation_is_an_mp4_with_a_frame_per_twentieth_of_a_second(tmp_path
     summary = json.loads((bad / "summary.json").read_text())
     frames, _, _, _ = frames_and_size(bad / "flight.mp4")
     assert frames == pytest.approx(20 * summary["flown_s"], abs=2)
+
+
+def test_the_error_figures_bound_is_the_configs():
+    # simulation.error_bound_m first, then a planned path's corridor, then the paper's bound
+    # for the heading (the paper's +-0.15 m was drawn on every user's course).
+    from flatflight.plot import error_bound
+    summary = {"heading": "constant"}
+    assert error_bound(summary, {"simulation": {}, "trajectory": {}}) == (0.10, "paper bound")
+    assert error_bound({"heading": "rotating"}, {})[0] == 0.15
+    corridor = {"simulation": {}, "trajectory": {"corridor_m": 0.3}}
+    assert error_bound(summary, corridor) == (0.3, "corridor (trajectory.corridor_m)")
+    given = {"simulation": {"error_bound_m": 0.02}, "trajectory": {"corridor_m": 0.3}}
+    assert error_bound(summary, given)[0] == 0.02
+    # What a flight records: the config.yaml of a planned course with a corridor.
+    import flatflight
+    import yaml
+    text = flatflight.config_yaml(None, ["trajectory.type=waypoints", "trajectory.corridor_m=0.2",
+                                         "simulation.error_bound_m=0.05"])
+    config = yaml.safe_load(text)
+    assert config["trajectory"]["corridor_m"] == 0.2
+    assert error_bound(summary, config)[0] == 0.05
+    del config["simulation"]["error_bound_m"]
+    assert error_bound(summary, config)[0] == 0.2

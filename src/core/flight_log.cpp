@@ -8,10 +8,13 @@
 
 namespace flatflight {
 
-SummaryAccumulator::SummaryAccumulator(double metrics_start_s) : t0_(metrics_start_s) {
+SummaryAccumulator::SummaryAccumulator(double metrics_start_s, double metrics_end_s)
+    : t0_(metrics_start_s),
+      t1_(std::isnan(metrics_end_s) ? std::numeric_limits<double>::infinity() : metrics_end_s) {
   s_.thrust_min_N = std::numeric_limits<double>::infinity();
   s_.thrust_max_N = -std::numeric_limits<double>::infinity();
   s_.metrics_start_s = metrics_start_s;
+  s_.metrics_end_s = metrics_end_s;
 }
 
 void SummaryAccumulator::add(const LogRow& r) {
@@ -23,8 +26,22 @@ void SummaryAccumulator::add(const LogRow& r) {
   w.down = std::max(w.down, std::abs(whole.z()));
   w.norm3d = std::max(w.norm3d, whole.norm());
   if (r.t_s < t0_ - 1e-9) return;
-  ++s.samples;
   const Vec3 e = r.error.head<3>();
+  if (r.t_s > t1_ + 1e-9) {
+    AfterMetricsStats& a = s.after_end;
+    ++a.samples;
+    an_ += e.x() * e.x();
+    ae_ += e.y() * e.y();
+    ad_ += e.z() * e.z();
+    a3_ += e.squaredNorm();
+    a.max_abs_error_m.north = std::max(a.max_abs_error_m.north, std::abs(e.x()));
+    a.max_abs_error_m.east = std::max(a.max_abs_error_m.east, std::abs(e.y()));
+    a.max_abs_error_m.down = std::max(a.max_abs_error_m.down, std::abs(e.z()));
+    a.max_abs_error_m.norm3d = std::max(a.max_abs_error_m.norm3d, e.norm());
+    a.max_abs_heading_error_rad = std::max(a.max_abs_heading_error_rad, std::abs(r.error(3)));
+    return;
+  }
+  ++s.samples;
   sn_ += e.x() * e.x();
   se_ += e.y() * e.y();
   sd_ += e.z() * e.z();
@@ -54,11 +71,16 @@ FlightSummary SummaryAccumulator::result() const {
     s.rms_heading_error_rad = std::sqrt(sh_ / n);
     s.saturated_fraction = static_cast<double>(saturated_) / n;
   }
+  if (s.after_end.samples > 0) {
+    const double n = static_cast<double>(s.after_end.samples);
+    s.after_end.rms_error_m = {std::sqrt(an_ / n), std::sqrt(ae_ / n), std::sqrt(ad_ / n),
+                               std::sqrt(a3_ / n)};
+  }
   return s;
 }
 
-FlightSummary summarize(const std::vector<LogRow>& log, double t0) {
-  SummaryAccumulator a(t0);
+FlightSummary summarize(const std::vector<LogRow>& log, double t0, double t1) {
+  SummaryAccumulator a(t0, t1);
   for (const LogRow& r : log) a.add(r);
   return a.result();
 }

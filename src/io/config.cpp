@@ -41,6 +41,7 @@ void parse_simulation(Section s, Config& c) {
   if (g.laps) g.laps_text = scalar_text(s.raw("laps"));
   given("duration_s", g.duration_s);
   given("metrics_start_s", g.metrics_start_s);
+  given("metrics_end_s", g.metrics_end_s);
   if (g.laps && g.duration_s)
     fail(s.key("duration_s"), std::to_string(*g.duration_s), "give laps or duration_s, not both");
   FieldReader r(s);

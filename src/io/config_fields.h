@@ -295,7 +295,14 @@ void visit_fields(V& v, sim::SimulationParams& p) {
   v.field("duration_s", p.duration_s,
           "flight length [s] (default: two laps; a planned path and 5 s; a hover 30 s)");
   v.field("metrics_start_s", p.metrics_start_s,
-          "errors are counted from this time on [s] (default: min(5 s, a quarter of the flight))");
+          "errors are counted from this time on [s] (default: 0 for a planned path, else min(5 "
+          "s, a quarter of the flight))");
+  v.field("metrics_end_s", OptionalNumber{p.metrics_end_s},
+          "... up to this time [s], the rest reported apart (default: a planned path's end, the "
+          "hover after it apart; else the flight's end)");
+  v.field("error_bound_m", OptionalNumber{p.error_bound_m},
+          "the error bound the figures draw [m] (default: trajectory.corridor_m when set, else "
+          "the paper's, 0.10 m with a constant heading and 0.15 m otherwise)");
   v.field("seed", p.seed, "seed of the wind and the sensor noise");
   v.field("divergence_limit_m", p.divergence_limit_m,
           "the flight stops when the position error passes this [m]");

@@ -1,6 +1,8 @@
 // The flight's length from the configured trajectory: its construction, its default duration,
 // and what simulation.laps, duration_s and metrics_start_s make of it.
 
+#include <limits>
+
 #include "flatflight/io/config.h"
 #include "yaml_reader.h"
 
@@ -26,6 +28,23 @@ double default_duration_s(const Trajectory& trajectory) {
   return period > 0.0 ? 2.0 * period : 30.0;
 }
 
+void resolve_metrics_window(Config& c, const Trajectory& trajectory) {
+  const FlightLengthGiven& g = c.length_given;
+  sim::SimulationParams& p = c.simulation;
+  // A planned path is counted whole, from its start on the reference at rest to its end; the
+  // hover after it is reported apart. A periodic trajectory from a settling start, shorter if
+  // the flight is short, to the end.
+  const bool path = dynamic_cast<const MinSnapTrajectory*>(&trajectory) != nullptr;
+  const double period = trajectory.period_s();
+  p.metrics_start_s = g.metrics_start_s ? *g.metrics_start_s
+                      : path            ? 0.0
+                                        : std::min(5.0, 0.25 * p.duration_s);
+  p.metrics_end_s = g.metrics_end_s ? *g.metrics_end_s
+                    : path && period < p.duration_s && period > p.metrics_start_s
+                        ? period
+                        : std::numeric_limits<double>::quiet_NaN();
+}
+
 void resolve_flight_length(Config& c) {
   const FlightLengthGiven& g = c.length_given;
   sim::SimulationParams& p = c.simulation;
@@ -47,8 +66,7 @@ void resolve_flight_length(Config& c) {
            "laps of " + std::to_string(period) + " s must last at most 1e5 s");
   }
   if (g.duration_s) p.duration_s = *g.duration_s;
-  // A settling start, shorter if the flight is short.
-  p.metrics_start_s = g.metrics_start_s ? *g.metrics_start_s : std::min(5.0, 0.25 * p.duration_s);
+  resolve_metrics_window(c, *trajectory);
   // A path longer than a flight may be (a 100,000-waypoint plan) is still a valid trajectory
   // to plan and check: its defaulted duration is refused when it is flown (the simulator
   // validates again), not here.

@@ -110,6 +110,13 @@ nlohmann::json summary_json(const FlightSummary& s, const std::string& scenario,
   j["max_abs_error_m"] = axes(s.max_abs_error_m);
   j["max_abs_error_whole_flight_m"] = axes(s.max_abs_error_whole_flight_m);
   j["metrics_start_s"] = s.metrics_start_s;
+  j["metrics_end_s"] =
+      std::isnan(s.metrics_end_s) ? nlohmann::json() : nlohmann::json(s.metrics_end_s);
+  if (s.after_end.samples > 0)
+    j["after_metrics_end"] = {{"rms_error_m", axes(s.after_end.rms_error_m)},
+                              {"max_abs_error_m", axes(s.after_end.max_abs_error_m)},
+                              {"max_abs_heading_error_rad", s.after_end.max_abs_heading_error_rad},
+                              {"samples", s.after_end.samples}};
   j["rms_heading_error_rad"] = s.rms_heading_error_rad;
   j["max_abs_heading_error_rad"] = s.max_abs_heading_error_rad;
   j["max_speed_mps"] = s.max_speed_mps;
@@ -139,6 +146,12 @@ std::string summary_table(const FlightSummary& s, const std::string& title) {
                      w.north, w.east, w.down, w.norm3d);
   out += fmt::format("  {:<26}{:>10.4f} rms, {:.4f} max\n", "heading error [rad]",
                      s.rms_heading_error_rad, s.max_abs_heading_error_rad);
+  if (s.after_end.samples > 0) {
+    const AfterMetricsStats& a = s.after_end;
+    out += fmt::format("  {:<26}{:>10.4f} rms, {:.4f} max (3d), heading {:.4f} max\n",
+                       fmt::format("after {:.4g} s [m]", s.metrics_end_s), a.rms_error_m.norm3d,
+                       a.max_abs_error_m.norm3d, a.max_abs_heading_error_rad);
+  }
   out += fmt::format("  {:<26}{:>10.3f}\n", "max speed [m/s]", s.max_speed_mps);
   out += fmt::format("  {:<26}{:>10.2f}\n", "max tilt [deg]", s.max_tilt_rad / kDegToRad);
   out += fmt::format("  {:<26}{:>10.2f} .. {:.2f}\n", "thrust command [N]", s.thrust_min_N,

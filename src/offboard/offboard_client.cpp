@@ -465,13 +465,15 @@ void OffboardClient::stream_setpoint(const VehicleState& s, Outbox& out) {
   }
 }
 
-FlightSummary OffboardClient::trajectory_summary(double metrics_start_s) const {
+FlightSummary OffboardClient::trajectory_summary(double metrics_start_s,
+                                                 double metrics_end_s) const {
   if (!mission_) return summarize({}, 0.0);
   std::vector<LogRow> rows;
   for (const LogRow& r : log_)
     if (r.t_s >= mission_->trajectory_start_s() - 1e-9 && r.t_s <= mission_->trajectory_end_s())
       rows.push_back(r);
-  FlightSummary s = summarize(rows, mission_->trajectory_start_s() + metrics_start_s);
+  FlightSummary s = summarize(rows, mission_->trajectory_start_s() + metrics_start_s,
+                              mission_->trajectory_start_s() + metrics_end_s);
   // The ramp and the stop count in the whole-flight maxima.
   s.max_abs_error_whole_flight_m = summarize(log_, 0.0).max_abs_error_whole_flight_m;
   return s;

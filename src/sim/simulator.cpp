@@ -85,6 +85,10 @@ std::string SimulationParams::validate() const {
     return m;
   if (!(std::isfinite(metrics_start_s) && metrics_start_s >= 0.0 && metrics_start_s < duration_s))
     return rule_broken("metrics_start_s", metrics_start_s, "must be in [0, duration_s)");
+  if (!std::isnan(error_bound_m) && !(error_bound_m > 0.0 && error_bound_m <= 1e3))
+    return rule_broken("error_bound_m", error_bound_m, "must be in (0, 1000] m");
+  if (!std::isnan(metrics_end_s) && !(metrics_end_s > metrics_start_s && metrics_end_s <= 1e5))
+    return rule_broken("metrics_end_s", metrics_end_s, "must be in (metrics_start_s, 1e5] s");
   const double ratio = physics_rate_hz / control_rate_hz;
   if (std::abs(ratio - std::round(ratio)) > 1e-9 || ratio < 1.0)
     return rule_broken("control_rate_hz", control_rate_hz,
@@ -138,7 +142,7 @@ FlightSession::FlightSession(const Simulator& simulator, const Trajectory& traje
                 vehicle_.body.Jy_kgm2, vehicle_.body.Jz_kgm2),
       wind_(scenario_.wind, sim_.seed),
       mocap_(scenario_.motion_capture, dt_, sim_.seed ^ 0x9E3779B97F4A7C15ull),
-      stats_(sim_.metrics_start_s) {
+      stats_(sim_.metrics_start_s, sim_.metrics_end_s) {
   const VehicleParams believed = vehicle_.controller_view(scenario_.mismatch);
   if (!sim_.force)
     check_feasible(feasibility, trajectory, believed, 0.0, sim_.duration_s,

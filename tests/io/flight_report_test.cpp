@@ -147,5 +147,50 @@ TEST(SummaryJson, HasTheDocumentedKeys) {
   EXPECT_TRUE(j["thrust_N"].contains("min") && j["thrust_N"].contains("max"));
 }
 
+TEST(MetricsWindow, APlannedPathIsCountedWholeAndTheHoverAfterItApart) {
+  // A 6.4 s path is 6.4 s of metrics (from 0, not a quarter of 11.4 s); the 5 s hover after it,
+  // which would have diluted the rms, is reported apart.
+  const std::vector<std::string> path = {
+      "trajectory.type=waypoints",
+      "trajectory.waypoints_ned_m=[[0, 0, -1], [2, 0, -1], [2, 1.2, -1]]",
+      "trajectory.segment_s=[3.4, 3]", "scenario=paper"};
+  const Config c = flight::parse_config("", path);
+  EXPECT_EQ(c.simulation.metrics_start_s, 0.0);
+  EXPECT_DOUBLE_EQ(c.simulation.metrics_end_s, 6.4);
+  EXPECT_DOUBLE_EQ(c.simulation.duration_s, 11.4);
+  const auto f = flight::fly(c);
+  ASSERT_FALSE(f.diverged) << f.message;
+  const FlightSummary& s = f.summary;
+  EXPECT_EQ(s.samples, 641u);            // t = 0, 0.01, ..., 6.4 s
+  EXPECT_EQ(s.after_end.samples, 500u);  // 6.41 .. 11.4 s
+  // On the path the vehicle moves and errs more than in the hover after it.
+  EXPECT_GT(s.rms_error_m.norm3d, s.after_end.rms_error_m.norm3d);
+  EXPECT_GT(s.after_end.rms_error_m.norm3d, 0.0);
+  const auto j = summary_json(s, "paper", "flatness", "constant", false, "");
+  EXPECT_DOUBLE_EQ(j["metrics_end_s"].get<double>(), 6.4);
+  EXPECT_EQ(j["after_metrics_end"]["samples"], 500u);
+  EXPECT_NE(summary_table(s, "t").find("after 6.4 s [m]"), std::string::npos);
+  // A given window wins; a periodic trajectory keeps the settling start and runs to the end.
+  std::vector<std::string> given = path;
+  given.push_back("simulation.metrics_start_s=1");
+  given.push_back("simulation.metrics_end_s=4");
+  const Config g = flight::parse_config("", given);
+  EXPECT_EQ(g.simulation.metrics_start_s, 1.0);
+  EXPECT_EQ(g.simulation.metrics_end_s, 4.0);
+  const Config eight = flight::parse_config("", {});
+  EXPECT_EQ(eight.simulation.metrics_start_s, 5.0);
+  EXPECT_TRUE(std::isnan(eight.simulation.metrics_end_s));
+  EXPECT_TRUE(
+      summary_json(flight::fly(flight::parse_config("", {"simulation.duration_s=6"})).summary,
+                   "paper", "flatness", "rotating", false, "")["metrics_end_s"]
+          .is_null());
+  given.push_back("simulation.metrics_end_s=1");
+  EXPECT_TRUE(flatflight::testing::ThrowsWithMessage<ConfigError>(
+      [&] { flight::parse_config("", given); },
+      "simulation.metrics_end_s = 1 is not allowed: must be in (metrics_start_s, 1e5] s"));
+  // The recorded config replays the window.
+  EXPECT_EQ(flight::parse_config(dump_config(c), {}).simulation.metrics_end_s, 6.4);
+}
+
 }  // namespace
 }  // namespace flatflight::io

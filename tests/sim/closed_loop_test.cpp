@@ -162,10 +162,15 @@ TEST(ClosedLoop, MinimumSnapWaypointPathIsFlown) {
                                         "trajectory.heading_rate_radps=0.3"};
   std::vector<std::string> ideal = box;
   ideal.push_back("scenario=ideal");
+  // The path counted whole (the default for a planned path): 0.00094 m measured; from the
+  // earlier default's settling start, a quarter of the 12.5 s flight, 0.0004 m.
   const FlightResult r = fly_fast_stack(ideal);
   ASSERT_FALSE(r.diverged) << r.message;
+  EXPECT_EQ(r.summary.metrics_start_s, 0.0);
   EXPECT_LE(max_axis(r.summary.max_abs_error_m), kIdealBound_m);
-  EXPECT_LE(max_axis(r.summary.max_abs_error_m), kRegression * 0.0004);
+  EXPECT_LE(max_axis(r.summary.max_abs_error_m), kRegression * 0.00094);
+  ideal.push_back("simulation.metrics_start_s=3.125");
+  EXPECT_LE(max_axis(fly_fast_stack(ideal).summary.max_abs_error_m), kRegression * 0.0004);
   const FlightResult p = fly(box);
   ASSERT_FALSE(p.diverged) << p.message;
   EXPECT_LE(max_axis(p.summary.max_abs_error_m), kPaperRotatingHeadingBound_m);
@@ -179,20 +184,23 @@ TEST(ClosedLoop, MinimumSnapWaypointPathIsFlown) {
 
 TEST(ClosedLoop, TheRectangleWithStopsIsFlownWithinFiveCentimetres) {
   // 2 m x 1 m at 1.5 m altitude, a stop at every corner, 0.5 m/s (issue bound 0.05 m; measured
-  // 0.0305 m in scenario paper with the fast-flight stack told the rotor drag, from the 4.5 s
+  // 0.0305 m in scenario paper with the fast-flight stack told the rotor drag, from the 4.25 s
   // settling start on; the paper's interface without a lead lags behind the stops'
-  // accelerations, 0.109 m).
+  // accelerations, 0.109 m). Counted from t = 0, the default for a path, 0.105 m: the start's
+  // sag while the integrator learns the 5% heavier plant.
   const std::string rect =
       "trajectory.waypoints_ned_m=[{position_ned_m: [0, 0, -1.5], stop: true}, "
       "{position_ned_m: [2, 0, -1.5], stop: true}, {position_ned_m: [2, 1, -1.5], stop: true}, "
       "{position_ned_m: [0, 1, -1.5], stop: true}, {position_ned_m: [0, 0, -1.5], stop: true}]";
   const FlightResult p =
       fly_fast_stack({"trajectory.type=waypoints", rect,
-                      "controller.drag_compensation_b_per_s=[0.2, 0.2, 0.0666667]"});
+                      "controller.drag_compensation_b_per_s=[0.2, 0.2, 0.0666667]",
+                      "simulation.metrics_start_s=4.25"});
   ASSERT_FALSE(p.diverged) << p.message;
   EXPECT_LE(p.summary.max_abs_error_m.norm3d, 0.05);
   EXPECT_LE(p.summary.max_abs_error_m.norm3d, kRegression * 0.0305);
   EXPECT_LE(p.summary.saturated_fraction, 0.0);
+  EXPECT_LE(p.summary.max_abs_error_whole_flight_m.norm3d, kRegression * 0.105);
 }
 
 TEST(ClosedLoop, ThePlannedRectangleOfConfigRectangleYamlIsFlownWithinFiveCentimetres) {
@@ -203,9 +211,9 @@ TEST(ClosedLoop, ThePlannedRectangleOfConfigRectangleYamlIsFlownWithinFiveCentim
       "trajectory.waypoints_ned_m=[{position_ned_m: [0, 0, -1.5], stop: true}, "
       "{position_ned_m: [2, 0, -1.5], stop: true}, {position_ned_m: [2, 1, -1.5], stop: true}, "
       "{position_ned_m: [0, 1, -1.5], stop: true}, {position_ned_m: [0, 0, -1.5], stop: true}]";
-  const FlightResult p =
-      fly({"trajectory.type=waypoints", rect, "trajectory.time_allocation=fastest",
-           "trajectory.max_speed_mps=1.0", "trajectory.max_accel_mps2=1.5"});
+  const FlightResult p = fly({"trajectory.type=waypoints", rect,
+                              "trajectory.time_allocation=fastest", "trajectory.max_speed_mps=1.0",
+                              "trajectory.max_accel_mps2=1.5", "simulation.metrics_start_s=5"});
   ASSERT_FALSE(p.diverged) << p.message;
   EXPECT_LE(p.summary.max_abs_error_m.norm3d, 0.05);
   EXPECT_LE(p.summary.max_abs_error_m.norm3d, kRegression * 0.0369);

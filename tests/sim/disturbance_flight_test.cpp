@@ -102,9 +102,11 @@ TEST(DisturbanceFlight, ThePapersExperimentHalvesItsError) {
 TEST(DisturbanceFlight, TheDerivedBandwidthLeavesMarginForALatencyLongerThanTold) {
   // config/racer_course.yaml (12 m/s, scenario fast, estimating): the world's latency 2 ms
   // longer than the 20 ms the controller predicts over. The derived bandwidth,
-  // 0.5 / (20 ms + 20 ms) = 12.5 rad/s, below the attitude loop's 0.8 x 25 = 20: 0.0038 m rms
-  // as told, 0.0121 at 2 ms more. At 20 rad/s the observer's loop rings there: 0.0041 as told,
-  // 0.0289 at 2 ms more (the rest of the growth is the prediction's, 2 ms x 12 m/s).
+  // 0.5 / (20 ms + 20 ms) = 12.5 rad/s, below the attitude loop's 0.8 x 25 = 20: 0.0047 m rms
+  // over the course as told, 0.0160 at 2 ms more. At 20 rad/s the observer's loop rings there:
+  // 0.0047 as told, 0.0236 at 2 ms more (the rest of the growth is the prediction's, 2 ms x
+  // 12 m/s). Measured over the path whole (from a quarter of the flight to its end, hover
+  // included, it was 0.0038, 0.0121 and 0.0289).
   const std::string course = flatflight::testing::source_file("config/racer_course.yaml");
   ASSERT_FALSE(course.empty());
   const auto rms = [&](std::vector<std::string> o) {
@@ -117,9 +119,9 @@ TEST(DisturbanceFlight, TheDerivedBandwidthLeavesMarginForALatencyLongerThanTold
   const double longer = rms({"environment.motion_capture.latency_s=0.022"});
   const double at_20 = rms(
       {"environment.motion_capture.latency_s=0.022", "controller.disturbance.bandwidth_radps=20"});
-  EXPECT_LE(told, kRegression * 0.0038);
-  EXPECT_LE(longer, kRegression * 0.0121);
-  EXPECT_LE(longer, 0.6 * at_20);
+  EXPECT_LE(told, kRegression * 0.0047);
+  EXPECT_LE(longer, kRegression * 0.0160);
+  EXPECT_LE(longer, 0.75 * at_20);  // 0.68 measured
 }
 
 TEST(DisturbanceFlight, TheEstimateOfAHoverInWindPointsDownwind) {

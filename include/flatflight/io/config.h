@@ -98,6 +98,7 @@ struct FlightLengthGiven {
   std::string laps_text;                  ///< simulation.laps as written (for messages)
   std::optional<double> duration_s;       ///< simulation.duration_s
   std::optional<double> metrics_start_s;  ///< simulation.metrics_start_s
+  std::optional<double> metrics_end_s;    ///< simulation.metrics_end_s
 };
 
 struct Config {
@@ -112,13 +113,17 @@ struct Config {
   FlightLengthGiven length_given;
 };
 
-/// Sets simulation.duration_s (given, laps x the period, or default_duration_s) and
-/// metrics_start_s (given, or min(5 s, a quarter of the flight)) for the configured trajectory,
+/// Sets simulation.duration_s (given, laps x the period, or default_duration_s) and the
+/// metrics' window for the configured trajectory: a planned path's from 0 to its end (the
+/// hover after it reported apart), else from min(5 s, a quarter of the flight) to the end; a
+/// given metrics_start_s or metrics_end_s wins,
 /// and validates the simulation section. A defaulted duration longer than a flight may be is
 /// left for the simulator to refuse (a 100,000-waypoint path may still be planned and checked).
 /// ConfigError naming the key otherwise. Nothing for waypoints whose time allocation has not
 /// run yet (flight::plan calls this again after it).
 void resolve_flight_length(Config& c);
+/// The metrics' window alone, for `trajectory` flown for simulation.duration_s (the rule above).
+void resolve_metrics_window(Config& c, const Trajectory& trajectory);
 
 /// What differs between the commands when the user says nothing.
 struct ConfigDefaults {

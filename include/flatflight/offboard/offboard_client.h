@@ -34,6 +34,7 @@
 // take off with.
 
 #include <functional>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -109,9 +110,12 @@ class OffboardClient {
   const Mission* mission() const { return mission_.get(); }
   /// The autopilot's clock at the mission's t = 0 [s] (its telemetry's time base).
   double vehicle_t0_s() const { return vehicle_t0_; }
-  /// Statistics of the trajectory part of the log (from its start + metrics_start_s to its end;
-  /// the whole-flight maxima over the ramp and the stop too).
-  FlightSummary trajectory_summary(double metrics_start_s) const;
+  /// Statistics of the trajectory part of the log (from its start + metrics_start_s to its start
+  /// + metrics_end_s, NaN: its end, the rest apart; the whole-flight maxima over the ramp and the
+  /// stop too).
+  FlightSummary trajectory_summary(
+      double metrics_start_s,
+      double metrics_end_s = std::numeric_limits<double>::quiet_NaN()) const;
   const ClientStats& stats() const { return stats_; }
 
  private:

@@ -54,6 +54,12 @@ struct SimulationParams {
   double control_rate_hz = 100.0;   ///< position-controller rate [Hz]
   double duration_s = 30.0;         ///< flight length [s]
   double metrics_start_s = 5.0;     ///< errors are counted from this time on [s]
+  /// ... up to this time [s], the rest reported apart (the hover after a planned path); NaN: to
+  /// the end of the flight.
+  double metrics_end_s = std::numeric_limits<double>::quiet_NaN();
+  /// The error bound the figures draw [m]; NaN: trajectory.corridor_m when set, else the
+  /// paper's (0.10 m with a constant heading, 0.15 m otherwise).
+  double error_bound_m = std::numeric_limits<double>::quiet_NaN();
   std::uint64_t seed = 1;           ///< seed for wind and sensor noise
   double divergence_limit_m = 5.0;  ///< stop when the position error exceeds this [m]
   bool force = false;               ///< fly even when the pre-flight feasibility check fails

@@ -110,7 +110,8 @@ simulation:
   physics_rate_hz: 1000
   control_rate_hz: 100
   duration_s: 14.602102020738602
-  metrics_start_s: 3.6505255051846506
+  metrics_start_s: 0
+  metrics_end_s: 9.6021020207386023
   seed: 1
   divergence_limit_m: 5
   force: false

@@ -109,7 +109,8 @@ simulation:
   physics_rate_hz: 1000
   control_rate_hz: 100
   duration_s: 21.125538952506805
-  metrics_start_s: 5
+  metrics_start_s: 0
+  metrics_end_s: 16.125538952506805
   seed: 1
   divergence_limit_m: 5
   force: false

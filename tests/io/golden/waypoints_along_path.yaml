@@ -112,7 +112,8 @@ simulation:
   physics_rate_hz: 1000
   control_rate_hz: 100
   duration_s: 24.323836830136628
-  metrics_start_s: 5
+  metrics_start_s: 0
+  metrics_end_s: 19.323836830136628
   seed: 1
   divergence_limit_m: 5
   force: false

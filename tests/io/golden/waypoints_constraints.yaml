@@ -104,7 +104,8 @@ simulation:
   physics_rate_hz: 1000
   control_rate_hz: 100
   duration_s: 14.071830771246979
-  metrics_start_s: 3.5179576928117449
+  metrics_start_s: 0
+  metrics_end_s: 9.0718307712469795
   seed: 1
   divergence_limit_m: 5
   force: false
