@@ -88,13 +88,17 @@ struct Rig {
     double rms_m = 0.0, max_m = 0.0;
     std::size_t n = 0;
   };
-  Errors trajectory_errors(double settle_s) const {
+  // Over the metrics' window (simulation.metrics_start_s, metrics_end_s) of the trajectory.
+  Errors trajectory_errors(double settle_s,
+                           double end_s = std::numeric_limits<double>::quiet_NaN()) const {
     Errors e;
     const Mission* m = client->mission();
     if (!m) return e;
+    const double end =
+        std::isnan(end_s) ? m->trajectory_end_s() : m->trajectory_start_s() + end_s + 1e-9;
     double sum = 0.0;
     for (const LogRow& r : client->log()) {
-      if (r.t_s < m->trajectory_start_s() + settle_s || r.t_s > m->trajectory_end_s()) continue;
+      if (r.t_s < m->trajectory_start_s() + settle_s || r.t_s > end) continue;
       const double d = (true_p_at(r.t_s + client->vehicle_t0_s()) - r.x_ref.head<3>()).norm();
       sum += d * d;
       e.max_m = std::max(e.max_m, d);
@@ -141,9 +145,11 @@ TEST(OffboardClient, FliesThePapersEightOnTheSimulatedAutopilotAndHandsOverToHol
 
 // Issue 22: a user's course at race speed through offboard + the simulated PX4 within 1.5 x of
 // the same configuration flown by `fly`. config/racer_course.yaml: 12 m/s, scenario fast,
-// estimating the drag, the rates interface. Measured: fly 0.0038 m rms / 0.0090 max, the link
-// 0.0044 / 0.0113 (before: 0.35 m, the observer's 20 rad/s had no margin for the link's 4 ms
-// more delay; attitude_rates, which PX4 flies without the roll and pitch rates, 0.40 m).
+// estimating the drag, the rates interface. Measured over the path whole (the metrics' window):
+// fly 0.0047 m rms / 0.0126 max, the link 0.0047 / 0.0113 (from a quarter of the flight to its
+// end, hover included, 0.0038 / 0.0090 and 0.0044 / 0.0113; before: 0.35 m, the observer's
+// 20 rad/s had no margin for the link's 4 ms more delay; attitude_rates, which PX4 flies without
+// the roll and pitch rates, 0.40 m).
 TEST(OffboardClient, AUsersCourseAtRaceSpeedFliesOverTheLinkAsInOneProcess) {
   const std::string course = flatflight::testing::source_file("config/racer_course.yaml");
   ASSERT_FALSE(course.empty());
@@ -151,15 +157,15 @@ TEST(OffboardClient, AUsersCourseAtRaceSpeedFliesOverTheLinkAsInOneProcess) {
   ASSERT_TRUE(rig.run(60.0));
   EXPECT_EQ(rig.client->exit_code(), 0) << rig.client->message();
   const double settle = rig.config.simulation.metrics_start_s;
-  const Rig::Errors link = rig.trajectory_errors(settle);
+  const Rig::Errors link = rig.trajectory_errors(settle, rig.config.simulation.metrics_end_s);
   const FlightSummary fly = flight::fly(flight::parse_config(course, {})).summary;
   std::cout << "race: link rms " << link.rms_m << " max " << link.max_m << ", fly rms "
             << fly.rms_error_m.norm3d << " max " << fly.max_abs_error_m.norm3d << "\n";
   EXPECT_GT(link.n, 900u);
   EXPECT_LE(link.rms_m, 1.5 * fly.rms_error_m.norm3d);  // the issue's bound
-  EXPECT_LE(link.rms_m, 1.3 * 0.0044);
+  EXPECT_LE(link.rms_m, 1.3 * 0.0047);
   EXPECT_LE(link.max_m, 1.3 * 0.0113);
-  EXPECT_LE(fly.rms_error_m.norm3d, 1.3 * 0.0038);
+  EXPECT_LE(fly.rms_error_m.norm3d, 1.3 * 0.0047);
   EXPECT_EQ(rig.client->stats().throttle_invalid, 0u);
 }
 

@@ -155,6 +155,8 @@ def true_errors(log_dir, truth_dir):
     ob = summary["offboard"]
     t0, end = ob["vehicle_t0_s"], ob["trajectory_end_s"]
     settle = summary["metrics_start_s"]
+    if summary.get("metrics_end_s") is not None:  # a planned path: its hover after it apart
+        end = min(end, summary["metrics_end_s"] + 1e-9)
     truth = read_csv(os.path.join(truth_dir, "truth.csv"))
     tt = [float(r["t_s"]) for r in truth]
     errors = []
@@ -232,12 +234,14 @@ def fly_case(binary, name, sitl_extra=(), ports="free"):
 
 
 # The race course (config/racer_course.yaml: the racer at up to 12 m/s, scenario fast,
-# estimating the drag, the rates interface): measured fly 0.0038 m rms; over UDP, the sitl in
-# real time, 0.0045-0.0047 m rms, 0.0127-0.0130 m max with both cores kept busy beside it (at
+# estimating the drag, the rates interface), over the path whole (the metrics' window, the hover
+# after it apart): measured fly 0.0047 m rms; over UDP, the sitl in real time, 0.0042-0.0051 m
+# rms, 0.0090-0.0129 m max beside a mutation run (from a quarter of the flight to its end, hover
+# included: fly 0.0038, the link 0.0045-0.0047 and 0.0127-0.0130 with both cores kept busy; at
 # speed 2 beside a build 0.0082 m: the wall clock's jitter counts double). The issue's bound is
 # 1.5 x fly's rms.
-RACE_FLY_RMS3D_M = 0.0038
-RACE_RMS3D_M, RACE_MAX3D_M = 0.0047, 0.0130
+RACE_FLY_RMS3D_M = 0.0047
+RACE_RMS3D_M, RACE_MAX3D_M = 0.0051, 0.0130
 
 
 def race(binary):
