@@ -52,12 +52,14 @@ int replay(const campaign::CampaignSpec& spec, const CampaignOptions& o) {
                        to_string(f.config.trajectory.heading().mode), r.diverged, r.message)
               .dump(2) +
           "\n");
+  if (o.plot) plot({"fly", out.staging()});  // the flight's figures, as `fly --plot` draws them
   out.commit();
   std::cout << fmt::format("campaign {}: flight {} ({}), {} attempt(s): {}\n", spec.name, flight,
                            spec.controllers[controller], f.attempts,
                            fmt::join(f.draw.overrides, " "));
   std::cout << io::summary_table(r.summary, "replayed flight");
-  std::cout << "wrote " << o.out_dir << "/config.yaml, log.csv, summary.json\n";
+  std::cout << "wrote " << o.out_dir << "/config.yaml, log.csv, summary.json"
+            << (o.plot ? " and figures" : "") << "\n";
   return r.diverged ? kExitDiverged : 0;
 }
 

@@ -159,7 +159,8 @@ int main(int argc, char** argv) {
   campaign->add_option("--flights", campaign_opt.flights, "override the campaign's flights")
       ->check(CLI::NonNegativeNumber);
   campaign->add_flag("--plot", campaign_opt.plot,
-                     "also write the figures: error CDF, error against each value, failure map");
+                     "also write the figures: error CDF, error against each value, failure map "
+                     "(with --replay: the flight's, as fly --plot)");
   campaign->add_option("--map", campaign_opt.map_keys,
                        "the failure map's two drawn values, KEY_X,KEY_Y (default: the first two)");
   campaign->add_option("--dask", campaign_opt.dask,

@@ -24,6 +24,7 @@
 #include "flatflight/identification/aerodynamics_fit.h"
 #include "flatflight/io/config.h"
 #include "flatflight/io/flight_report.h"
+#include "flatflight/io/output_file.h"
 #include "flatflight/io/px4_topics.h"
 #include "flatflight/planning/min_snap_trajectory.h"
 #include "flatflight/planning/waypoint_planner.h"
@@ -921,4 +922,19 @@ PYBIND11_MODULE(_flatflight, m) {
                               campaign::summary_table(s, records, spec_path));
       },
       py::arg("resolved"), py::arg("csv"), py::arg("spec_path"), py::arg("name"));
+  // The results into out_dir through the one transactional writer `flatflight campaign` uses
+  // (io::RunDirectory: a new, empty or earlier-run directory only, replaced whole, never a
+  // half-written or mixed result, permissions from the umask).
+  m.def(
+      "_campaign_write",
+      [](const std::string& resolved, const std::string& csv, const std::string& summary,
+         const std::string& out_dir) {
+        const campaign::CampaignSpec s = campaign::parse_campaign(resolved, ".", "campaign");
+        io::RunDirectory out(out_dir);
+        out.write("flights.csv", csv);
+        out.write("summary.json", summary + "\n");
+        out.write("base.yaml", s.base_yaml);
+        out.commit();
+      },
+      py::arg("resolved"), py::arg("csv"), py::arg("summary"), py::arg("out_dir"));
 }

@@ -237,7 +237,7 @@ MUTATIONS = [
      "  if (false) {")]),
   ("offboard: the hover estimator fed on the ground", [
     ("src/offboard/offboard_client.cpp", "    est_ready_ = false;\n    rotor_thrust_.clear();",
-     "    if (flying) update_hover_estimate(s);\n    rotor_thrust_.clear();")]),
+     "    if (flying) update_hover_estimate(s);")]),
   ("offboard: the hold point not following the estimate on the ground", [
     ("src/offboard/offboard_client.cpp",
      "    if (!flying) hold_->move_to(s.x.head<3>(), s.x(6));", "")]),
@@ -315,6 +315,16 @@ MUTATIONS = [
   ("metrics: a planned path counted from the settling start, not from 0", [
     ("src/io/flight_length.cpp", "                      : path            ? 0.0\n",
      "                      : path            ? std::min(5.0, 0.25 * p.duration_s)\n")]),
+  ("campaign: invalid flights left out of the failure rate", [
+    ("src/campaign/campaign_report.cpp", "diverged + infeasible + invalid + exceeded",
+     "diverged + infeasible + exceeded")]),
+  ("campaign: failure.max_error_m never applied", [
+    ("src/campaign/batch_runner.cpp", "} else if (r.summary.max_abs_error_m.norm3d > spec.failure.max_error_m) {",
+     "} else if ((false)) {")]),
+  ("campaign: a course's corridor not the default failure bound", [
+    ("src/campaign/campaign_spec.cpp",
+     "if (!std::isnan(base.trajectory.corridor_m)) s.failure.max_error_m = base.trajectory.corridor_m;",
+     "")]),
   ("identify: a coefficient fitted without excitation", [
     ("src/identification/aerodynamics_fit.cpp", "require(rms >= 0.5,", "require(true,")]),
   ("identify: the mass key as believed times the thrust scale", [

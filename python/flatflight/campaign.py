@@ -30,7 +30,8 @@ def run_chunk(resolved, first, last, threads=1):
 def campaign(spec_path, client=None, out_dir=None, chunk_jobs=None, threads=0):
     """Flies the campaign; returns a dict with csv (flights.csv text), summary (a dict, as
     summary.json) and table (the text `flatflight campaign` prints). With out_dir, writes
-    flights.csv, summary.json and base.yaml there."""
+    flights.csv, summary.json and base.yaml there as `flatflight campaign --out` does: a new,
+    empty or earlier-run directory only, replaced whole (flatflight.Error otherwise)."""
     resolved, jobs, name = _flatflight._campaign_resolve(os.fspath(spec_path))
     header = _flatflight._campaign_header(resolved)
     if client is None:
@@ -45,12 +46,7 @@ def campaign(spec_path, client=None, out_dir=None, chunk_jobs=None, threads=0):
     summary, table = _flatflight._campaign_report(resolved, csv, os.fspath(spec_path), name)
     result = {"csv": csv, "summary": json.loads(summary), "table": table, "jobs": jobs}
     if out_dir:
-        os.makedirs(out_dir, exist_ok=True)
-        for name, text in (("flights.csv", csv), ("summary.json", summary + "\n")):
-            tmp = os.path.join(out_dir, name + ".tmp")
-            with open(tmp, "w", encoding="utf-8") as f:
-                f.write(text)
-            os.replace(tmp, os.path.join(out_dir, name))
+        _flatflight._campaign_write(resolved, csv, summary, os.fspath(out_dir))
     return result
 
 

@@ -11,6 +11,7 @@ import time
 
 import pytest
 
+import flatflight
 import flatflight.campaign as fc
 
 distributed = pytest.importorskip("distributed", reason="Debian python3-distributed")
@@ -149,3 +150,31 @@ def test_campaign_plot_writes_the_three_figures(tmp_path):
                           "--out", str(tmp_path / "bad")], capture_output=True, text=True)
     assert bad.returncode != 0 and "failure map needs two drawn values" in bad.stderr
     assert not (tmp_path / "bad").exists()
+
+
+def test_out_dir_is_the_transactional_writers(tmp_path):
+    # A symlink planted at the old temporary name was followed and its target overwritten; a
+    # folder with foreign files was written into, an old base.yaml left beside new results.
+    s = spec(tmp_path, 2, 2)
+    out = tmp_path / "out"
+    out.mkdir()
+    victim = tmp_path / "victim.txt"
+    victim.write_text("keep")
+    (out / "flights.csv.tmp").symlink_to(victim)
+    with pytest.raises(flatflight.Error, match="which flatflight did not write"):
+        fc.campaign(s, out_dir=out)
+    assert victim.read_text() == "keep"
+    fresh = tmp_path / "fresh"
+    r = fc.campaign(s, out_dir=fresh)
+    assert sorted(p.name for p in fresh.iterdir()) == [
+        ".flatflight-run", "base.yaml", "flights.csv", "summary.json"]
+    assert (fresh / "flights.csv").read_text() == r["csv"]
+    assert oct(fresh.stat().st_mode & 0o777) == oct(0o777 & ~_umask())
+    fc.campaign(s, out_dir=fresh)  # an earlier run: replaced whole
+    assert (fresh / "flights.csv").read_text() == r["csv"]
+
+
+def _umask():
+    mask = os.umask(0o22)
+    os.umask(mask)
+    return mask

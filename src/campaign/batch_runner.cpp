@@ -1,5 +1,7 @@
 #include "flatflight/campaign/batch_runner.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -25,6 +27,8 @@ const char* to_string(FlightRecord::Status s) {
       return "diverged";
     case FlightRecord::Status::kInfeasible:
       return "infeasible";
+    case FlightRecord::Status::kExceeded:
+      return "exceeded";
     case FlightRecord::Status::kInvalid:
       break;
   }
@@ -93,7 +97,7 @@ PreparedJob prepare_job(const CampaignSpec& spec, const flight::ConfigTemplate& 
   return p;
 }
 
-FlightRecord finish_job(PreparedJob& p) {
+FlightRecord finish_job(const CampaignSpec& spec, PreparedJob& p) {
   FlightRecord r = std::move(p.record);
   if (!p.flight.session) return r;
   sim::FlightResult res = p.flight.session->finish();
@@ -103,6 +107,10 @@ FlightRecord finish_job(PreparedJob& p) {
     r.status = FlightRecord::Status::kDiverged;
     r.diverged_at_s = res.summary.flown_s;
     r.message = res.message;
+  } else if (r.summary.max_abs_error_m.norm3d > spec.failure.max_error_m) {
+    r.status = FlightRecord::Status::kExceeded;
+    r.message = fmt::format("max 3-D error {:.4g} m beyond failure.max_error_m = {:.4g} m",
+                            r.summary.max_abs_error_m.norm3d, spec.failure.max_error_m);
   }
   return r;
 }
@@ -120,7 +128,7 @@ void fly_group(const CampaignSpec& spec, const flight::ConfigTemplate& base, std
     if (f.session) lockstep.add(*f.session, *f.controller);
   }
   lockstep.run();
-  for (std::size_t j = 0; j < count; ++j) out[j] = finish_job(jobs[j]);
+  for (std::size_t j = 0; j < count; ++j) out[j] = finish_job(spec, jobs[j]);
 }
 
 }  // namespace

@@ -127,7 +127,8 @@ std::vector<FlightRecord> records_from_csv(const CampaignSpec& spec, const std::
     r.controller = f[1];
     bool known = false;
     for (auto st : {FlightRecord::Status::kOk, FlightRecord::Status::kDiverged,
-                    FlightRecord::Status::kInfeasible, FlightRecord::Status::kInvalid})
+                    FlightRecord::Status::kInfeasible, FlightRecord::Status::kInvalid,
+                    FlightRecord::Status::kExceeded})
       if (f[2] == to_string(st)) {
         r.status = st;
         known = true;
@@ -166,7 +167,7 @@ nlohmann::json summary_json(const CampaignSpec& spec, const std::vector<FlightRe
   j["seed"] = spec.seed;
   for (const std::string& c : spec.controllers) {
     nlohmann::json k;
-    std::size_t n = 0, diverged = 0, infeasible = 0, invalid = 0;
+    std::size_t n = 0, diverged = 0, infeasible = 0, invalid = 0, exceeded = 0;
     std::vector<std::vector<double>> values(std::size(kMetrics));
     for (const FlightRecord& r : records) {
       if (r.controller != c) continue;
@@ -174,6 +175,7 @@ nlohmann::json summary_json(const CampaignSpec& spec, const std::vector<FlightRe
       diverged += r.status == FlightRecord::Status::kDiverged;
       infeasible += r.status == FlightRecord::Status::kInfeasible;
       invalid += r.status == FlightRecord::Status::kInvalid;
+      exceeded += r.status == FlightRecord::Status::kExceeded;
       if (r.failed()) continue;
       for (std::size_t m = 0; m < std::size(kMetrics); ++m)
         values[m].push_back(kMetrics[m].get(r.summary));
@@ -182,8 +184,12 @@ nlohmann::json summary_json(const CampaignSpec& spec, const std::vector<FlightRe
     k["diverged"] = diverged;
     k["infeasible"] = infeasible;
     k["invalid"] = invalid;
+    k["exceeded"] = exceeded;
+    // Every flight that did not fly to its end within the rule is a failure: a configuration
+    // the draws could not make valid too (500 invalid of 500 was "failures 0.0%").
     k["failure_rate"] =
-        n ? static_cast<double>(diverged + infeasible) / static_cast<double>(n) : 0.0;
+        n ? static_cast<double>(diverged + infeasible + invalid + exceeded) / static_cast<double>(n)
+          : 0.0;
     for (std::size_t m = 0; m < std::size(kMetrics); ++m) {
       nlohmann::json q;
       for (double p : {50.0, 90.0, 99.0, 100.0}) {
@@ -203,8 +209,12 @@ std::string summary_table(const CampaignSpec& spec, const std::vector<FlightReco
   const nlohmann::json j = summary_json(spec, records);
   std::string t = fmt::format(
       "campaign {}: {} flights x {} controller(s), seed {}; errors over the flights that did not "
-      "fail\n",
-      spec.name, spec.flights, spec.controllers.size(), spec.seed);
+      "fail; failures: diverged, infeasible, invalid (no draw allowed){}\n",
+      spec.name, spec.flights, spec.controllers.size(), spec.seed,
+      std::isnan(spec.failure.max_error_m)
+          ? std::string()
+          : fmt::format(", max 3-D error beyond {:.4g} m (failure.max_error_m)",
+                        spec.failure.max_error_m));
   t += fmt::format("  {:<12}{:>10}{:>10}{:>10}{:>10}{:>10}{:>12}{:>10}\n", "controller", "rms p50",
                    "rms p90", "rms p99", "rms max", "max p99", "failures", "invalid");
   const auto num = [](const nlohmann::json& v) {

@@ -177,14 +177,15 @@ CampaignSpec parse_campaign(const std::string& text, const std::string& base_dir
     throw ConfigError("campaign " + name + ": not valid YAML: " + e.what());
   }
   if (!root.IsMap()) throw ConfigError("campaign " + name + ": the top level must be a map");
-  static const char* const kKeys[] = {"base", "base_config", "set",        "flights",
-                                      "seed", "controllers", "parameters", "max_attempts"};
+  static const char* const kKeys[] = {"base",       "base_config",  "set",
+                                      "flights",    "seed",         "controllers",
+                                      "parameters", "max_attempts", "failure"};
   for (const auto& kv : root) {
     const std::string k = kv.first.Scalar();
     if (std::find(std::begin(kKeys), std::end(kKeys), k) == std::end(kKeys))
       fail(k, text_of(kv.second),
            "unknown key (use base, base_config, set, flights, seed, controllers, parameters, "
-           "max_attempts)");
+           "max_attempts, failure)");
   }
   CampaignSpec s;
   s.name = name;
@@ -234,6 +235,21 @@ CampaignSpec parse_campaign(const std::string& text, const std::string& base_dir
     if (!(a >= 1 && a <= 100 && a == std::floor(a)))
       fail("max_attempts", text_of(root["max_attempts"]), "must be a whole number in [1, 100]");
     s.max_attempts = static_cast<int>(a);
+  }
+  // A planned path's corridor is the default bound: a flight outside it failed the course.
+  if (!std::isnan(base.trajectory.corridor_m)) s.failure.max_error_m = base.trajectory.corridor_m;
+  if (root["failure"]) {
+    const YAML::Node f = root["failure"];
+    if (!f.IsMap()) fail("failure", text_of(f), "must be a map: {max_error_m: M}");
+    for (const auto& kv : f)
+      if (kv.first.Scalar() != "max_error_m")
+        fail("failure." + kv.first.Scalar(), text_of(kv.second), "unknown key (use max_error_m)");
+    if (f["max_error_m"]) {
+      const double m = number(f["max_error_m"], "failure.max_error_m");
+      if (!(m > 0.0 && m <= 1e3))
+        fail("failure.max_error_m", text_of(f["max_error_m"]), "must be in (0, 1000] m");
+      s.failure.max_error_m = m;
+    }
   }
   if (root["controllers"]) {
     const YAML::Node c = root["controllers"];
@@ -292,6 +308,9 @@ std::string resolved_yaml(const CampaignSpec& s) {
   e << YAML::Key << "flights" << YAML::Value << s.flights;
   e << YAML::Key << "seed" << YAML::Value << s.seed;
   e << YAML::Key << "max_attempts" << YAML::Value << s.max_attempts;
+  if (!std::isnan(s.failure.max_error_m))
+    e << YAML::Key << "failure" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key
+      << "max_error_m" << YAML::Value << s.failure.max_error_m << YAML::EndMap;
   e << YAML::Key << "controllers" << YAML::Value << YAML::Flow << s.controllers;
   if (!s.parameters_yaml.empty())
     e << YAML::Key << "parameters" << YAML::Value << YAML::Load(s.parameters_yaml);

@@ -3,11 +3,13 @@
 #include <dirent.h>
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <sys/syscall.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -106,8 +108,8 @@ void disarm_cleanup() {
   g_cleanup_path[0] = 0;
 }
 
-// Files that `flatflight fly` and `compare` write: a directory holding only these is an
-// earlier run even without the marker.
+// Files that `flatflight fly`, `compare`, `plan` and `campaign` write: a directory holding only
+// these is an earlier run even without the marker.
 bool written_by_flatflight(const std::string& name) {
   auto ends = [&](const char* suffix) {
     const std::size_t n = std::strlen(suffix);
@@ -116,7 +118,34 @@ bool written_by_flatflight(const std::string& name) {
   return name == kRunMarker || name == "log.csv" || name == "summary.json" ||
          name == "config.yaml" || name == "compare.csv" || name == "compare.json" ||
          name == "pieces.csv" || name == "profile.csv" || name == "suite.csv" ||
-         name == "suite.json" || (name.rfind("log_", 0) == 0 && ends(".csv")) || ends(".png");
+         name == "suite.json" || name == "flights.csv" || name == "base.yaml" ||
+         (name.rfind("log_", 0) == 0 && ends(".csv")) || ends(".png") || ends(".html") ||
+         ends(".mp4");
+}
+
+// Staging directories of this target left by runs that were killed: a live run holds a lock on
+// its own (flock, released by the kernel when the process dies), so one that can be locked is
+// stale and is removed, if older than a few seconds (not one made this instant, not locked yet).
+void remove_stale_staging(const fs::path& target) {
+  const std::string prefix = "." + target.filename().string() + ".staging-";
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(parent_of(target), ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind(prefix, 0) != 0 || !e.is_directory(ec) || e.is_symlink(ec)) continue;
+    const auto age = fs::file_time_type::clock::now() - fs::last_write_time(e.path(), ec);
+    if (ec || age < std::chrono::seconds(5)) continue;
+    const int fd = ::open(e.path().c_str(), O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
+    if (fd < 0) continue;
+    if (::flock(fd, LOCK_EX | LOCK_NB) == 0) fs::remove_all(e.path(), ec);
+    ::close(fd);
+  }
+}
+
+// The permissions a new directory gets from the umask (mkdtemp's are 0700).
+mode_t directory_mode() {
+  const mode_t mask = ::umask(022);
+  ::umask(mask);
+  return 0777 & ~mask;
 }
 
 }  // namespace
@@ -159,6 +188,7 @@ RunDirectory::RunDirectory(std::string dir) : dir_(std::move(dir)) {
                     "run directory is replaced whole)");
   }
   fs::create_directories(parent_of(target), ec);
+  remove_stale_staging(target);
   std::string tmp =
       (parent_of(target) / ("." + target.filename().string() + ".staging-XXXXXX")).string();
   if (::mkdtemp(tmp.data()) == nullptr)
@@ -169,6 +199,8 @@ RunDirectory::RunDirectory(std::string dir) : dir_(std::move(dir)) {
     ::rmdir(staging_.c_str());
     throw Error("cannot open the staging directory '" + staging_ + "': " + errno_text());
   }
+  ::flock(staging_fd_, LOCK_EX);  // alive: not stale (remove_stale_staging)
+  ::fchmod(staging_fd_, directory_mode());
   arm_cleanup(staging_, true);
 }
 

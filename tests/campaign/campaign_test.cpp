@@ -187,6 +187,57 @@ TEST(CampaignSpec, TheResolvedTextIsTheSameCampaignWithoutItsFiles) {
   EXPECT_THROW(records_from_csv(s, "header\n1,2,3\n"), ConfigError);
 }
 
+TEST(CampaignReport, InvalidAndBeyondTheRuleAreFailuresAndReadBack) {
+  // pid_ff with the attitude_rates output (flatness only) is refused on every draw: 4 of 4
+  // invalid was "failures 0.0%". Beside it flatness, whose largest error in this campaign is a
+  // few centimetres: beyond a 1 mm rule every flight fails, within a 1 m one none does.
+  const std::string base =
+      "set: [simulation.duration_s=3, simulation.metrics_start_s=0.5, "
+      "controller.output=attitude_rates, vehicle.attitude.type=quaternion]\nflights: 4\n"
+      "controllers: [flatness, pid_ff]\nmax_attempts: 2\n";
+  using flatflight::testing::ThrowsWithMessage;
+  const auto rate = [](const CampaignSpec& s, const std::vector<FlightRecord>& r,
+                       const char* controller) {
+    return summary_json(s, r)["controllers"][controller]["failure_rate"].get<double>();
+  };
+  const CampaignSpec tight = spec(base + "failure: {max_error_m: 0.001}\n");
+  EXPECT_EQ(tight.failure.max_error_m, 0.001);
+  const auto t = run_jobs(tight, 0, 8, {});
+  for (const FlightRecord& r : t) {
+    if (r.controller == "pid_ff") {
+      EXPECT_EQ(r.status, FlightRecord::Status::kInvalid);
+    } else {
+      EXPECT_EQ(r.status, FlightRecord::Status::kExceeded);
+      EXPECT_GT(r.summary.max_abs_error_m.norm3d, 0.001);
+      EXPECT_NE(r.message.find("beyond failure.max_error_m = 0.001 m"), std::string::npos);
+    }
+  }
+  EXPECT_EQ(rate(tight, t, "pid_ff"), 1.0);
+  EXPECT_EQ(rate(tight, t, "flatness"), 1.0);
+  EXPECT_EQ(summary_json(tight, t)["controllers"]["flatness"]["exceeded"], 4u);
+  EXPECT_NE(summary_table(tight, t, "t.yaml", 0).find("100.0%"), std::string::npos);
+  // flights.csv says "exceeded", reads back, and the rule survives the resolved text.
+  const std::string csv = flights_csv(tight, t);
+  EXPECT_NE(csv.find(",flatness,exceeded,"), std::string::npos);
+  EXPECT_EQ(summary_json(tight, records_from_csv(tight, csv)), summary_json(tight, t));
+  EXPECT_EQ(parse_campaign(resolved_yaml(tight), ".", "r").failure.max_error_m, 0.001);
+  const CampaignSpec loose = spec(base + "failure: {max_error_m: 1}\n");
+  const auto l = run_jobs(loose, 0, 8, {});
+  EXPECT_EQ(rate(loose, l, "flatness"), 0.0);
+  EXPECT_EQ(rate(loose, l, "pid_ff"), 1.0);
+  EXPECT_TRUE(ThrowsWithMessage<ConfigError>(
+      [&] { spec(base + "failure: {max_error_m: -1}\n"); },
+      "failure.max_error_m = '-1' is not allowed: must be in (0, 1000] m"));
+  EXPECT_TRUE(ThrowsWithMessage<ConfigError>([&] { spec(base + "failure: {diverge: 1}\n"); },
+                                             "failure.diverge"));
+  // A course's corridor is the default rule; a given one wins.
+  const std::string course =
+      "set: [trajectory.type=waypoints, trajectory.corridor_m=0.2]\nflights: 2\n";
+  EXPECT_EQ(spec(course).failure.max_error_m, 0.2);
+  EXPECT_EQ(spec(course + "failure: {max_error_m: 0.5}\n").failure.max_error_m, 0.5);
+  EXPECT_TRUE(std::isnan(spec("flights: 2\n").failure.max_error_m));
+}
+
 TEST(CampaignReport, PercentilesAreNearestRank) {
   std::vector<double> v(100);
   std::iota(v.begin(), v.end(), 1.0);  // 1..100

@@ -310,6 +310,17 @@ YAML
        sys.exit(0 if repr(s['rms_error_m']['3d']) == repr(float('$row')) else 1)" \
   && grep -q "type: pid" "$TMP/r4/config.yaml" \
   && ok "campaign --replay 4 repeats row 4 exactly" || bad "campaign replay (row $row)"
+# Run again into its own --out: replaced whole (it was refused: "holds 'flights.csv'"), the
+# directory's mode from the umask (mkdtemp's 0700 before), a killed run's staging folder removed.
+mkdir "$TMP/.c1.staging-killed" && touch -d '1 min ago' "$TMP/.c1.staging-killed"
+(umask 022 && "$BIN" campaign "$TMP/camp.yaml" --threads 2 --out "$TMP/c1" >/dev/null 2>&1) \
+  && cmp -s "$TMP/c1/flights.csv" "$TMP/c2/flights.csv" \
+  && [ "$(stat -c %a "$TMP/c1")" = 755 ] && [ ! -e "$TMP/.c1.staging-killed" ] \
+  && ok "campaign: run again into its own --out, 0755, a stale staging folder removed" \
+  || bad "campaign rerun into its --out ($(stat -c %a "$TMP/c1"))"
+"$BIN" campaign "$TMP/camp.yaml" --replay 4 --controller pid --out "$TMP/r4p" --plot >/dev/null 2>&1 \
+  && [ -s "$TMP/r4p/fig6_errors.png" ] && [ -s "$TMP/r4p/top_view.png" ] \
+  && ok "campaign --replay --plot draws the flight's figures" || bad "campaign --replay --plot"
 expect_error "campaign: replay out of range" "--replay = 6 is not allowed: the campaign has flights 0 to 5" \
   campaign "$TMP/camp.yaml" --replay 6 --out "$TMP/r6"
 printf 'parameters:\n  vehicle.mass_kg: {dist: uniform, low: 2, high: 1}\n' >"$TMP/bad.yaml"

@@ -18,7 +18,9 @@ namespace flatflight::campaign {
 struct FlightRecord {
   std::size_t flight = 0;
   std::string controller;
-  enum class Status { kOk, kDiverged, kInfeasible, kInvalid };
+  /// kExceeded: flown to the end, its largest 3-D error beyond the campaign's
+  /// failure.max_error_m. Every status but kOk is a failure.
+  enum class Status { kOk, kDiverged, kInfeasible, kInvalid, kExceeded };
   Status status = Status::kOk;
   int attempts = 1;             ///< draws made (a refused configuration is drawn again)
   Draw draw;                    ///< the values flown

@@ -8,6 +8,9 @@
 //   flights: 1000               # flights per controller, at most 1e6
 //   seed: 1
 //   controllers: [flatness, pid_ff]   # optional: each flight flown by each, on the same draws
+//   failure: {max_error_m: 0.3}  # optional: a flight flown to its end whose largest 3-D error
+//                                # passes this is a failure too (status exceeded); default
+//                                # the base's trajectory.corridor_m when it has one
 //   parameters:                 # any configuration key, its value drawn per flight:
 //     vehicle.mass_kg: {dist: uniform, low: 0.7, high: 1.3, scale_base: true}
 //     environment.wind.mean_ned_mps: {dist: uniform, low: [-5, -5, 0], high: [5, 5, 0]}
@@ -33,6 +36,7 @@
 // controller compensates (its latency_compensation_s stays the base's unless drawn too).
 
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -55,6 +59,11 @@ struct Parameter {
   std::vector<double> base;  ///< scale_base: the base's value of the key (per axis)
 };
 
+/// What else makes a flight a failure: a diverged, infeasible or invalid one always is.
+struct FailureRule {
+  double max_error_m = std::numeric_limits<double>::quiet_NaN();  ///< NaN: no bound
+};
+
 struct CampaignSpec {
   std::string name;       ///< the spec file's name
   std::string base_yaml;  ///< the base configuration, every value explicit
@@ -63,6 +72,7 @@ struct CampaignSpec {
   std::vector<std::string> controllers;  ///< controller.type per pass; one entry at least
   std::vector<Parameter> parameters;
   int max_attempts = 10;
+  FailureRule failure;
   std::string parameters_yaml;  ///< the parameters section as given (for resolved_yaml)
 };
 
