@@ -59,6 +59,7 @@ add_library(flatflight_core
   src/core/rotor_limits.cpp
   src/core/flatness_map.cpp
   src/core/full_flatness_map.cpp
+  src/core/cancellation.cpp
   src/core/command.cpp
   src/core/tilt_prioritized_attitude.cpp
   src/core/disturbance_observer.cpp

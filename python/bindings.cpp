@@ -6,12 +6,14 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
+#include <signal.h>
 
 #include <memory>
 
 #include "flatflight/campaign/batch_runner.h"
 #include "flatflight/campaign/campaign_report.h"
 #include "flatflight/campaign/campaign_spec.h"
+#include "flatflight/core/cancellation.h"
 #include "flatflight/core/errors.h"
 #include "flatflight/core/feasibility.h"
 #include "flatflight/core/flatness_map.h"
@@ -33,6 +35,41 @@ namespace py = pybind11;
 using namespace flatflight;
 
 namespace {
+
+// Ctrl-C in a long call that released the GIL: Python's own SIGINT handler only sets a flag its
+// interpreter loop reads, so for the length of the call (in the main thread, where Python takes
+// signals) a handler of ours requests the C++ loops' cancellation (core/cancellation.h); the
+// Cancelled they throw becomes KeyboardInterrupt. Made with the GIL held.
+class Interruptible {
+ public:
+  Interruptible() {
+    const py::module_ threading = py::module_::import("threading");
+    if (!threading.attr("current_thread")().is(threading.attr("main_thread")())) return;
+    clear_cancel();
+    struct sigaction sa = {};
+    sa.sa_handler = [](int) { request_cancel(); };
+    sigemptyset(&sa.sa_mask);
+    installed_ = ::sigaction(SIGINT, &sa, &previous_) == 0;
+  }
+  ~Interruptible() {
+    if (!installed_) return;
+    ::sigaction(SIGINT, &previous_, nullptr);
+    clear_cancel();
+  }
+  Interruptible(const Interruptible&) = delete;
+  Interruptible& operator=(const Interruptible&) = delete;
+
+ private:
+  struct sigaction previous_ = {};
+  bool installed_ = false;
+};
+
+// The poll of a flight's steps: a cancellation, or a signal Python has taken itself.
+void poll_interrupt() {
+  throw_if_cancelled();
+  py::gil_scoped_acquire acquire;
+  if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+}
 
 HeadingProfile heading_from(const std::string& mode, double psi0, double rate,
                             double min_speed = 0.1) {
@@ -469,6 +506,8 @@ PYBIND11_MODULE(_flatflight, m) {
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
+    } catch (const Cancelled&) {
+      PyErr_SetNone(PyExc_KeyboardInterrupt);
     } catch (const ConfigError& e) {
       config_error(e.what());
     } catch (const InfeasibleTrajectoryError& e) {
@@ -590,6 +629,7 @@ PYBIND11_MODULE(_flatflight, m) {
         const VehicleParams v = vehicle_from(vehicle);
         WaypointPlan plan;
         {
+          Interruptible interruptible;
           py::gil_scoped_release release;
           plan = plan_waypoints(params, v);
         }
@@ -632,9 +672,15 @@ PYBIND11_MODULE(_flatflight, m) {
         const double t1 = t1_s.is_none() ? trajectory.period_s() : t1_s.cast<double>();
         if (!(dt_s > 0.0) || !(t1 >= t0_s) || (t1 - t0_s) / dt_s > 1e8)
           throw ConfigError("check: need dt_s > 0, t1_s >= t0_s and at most 1e8 samples");
-        return report_dict(
-            feasibility_report(trajectory, vehicle_from(vehicle), t0_s, t1, dt_s,
-                               limits_from(max_speed_mps, max_accel_mps2, max_body_rate_radps)));
+        const VehicleParams v = vehicle_from(vehicle);
+        const PathLimits limits = limits_from(max_speed_mps, max_accel_mps2, max_body_rate_radps);
+        FeasibilityReport r;
+        {
+          Interruptible interruptible;
+          py::gil_scoped_release release;
+          r = feasibility_report(trajectory, v, t0_s, t1, dt_s, limits);
+        }
+        return report_dict(r);
       },
       py::arg("trajectory"), py::arg("t0_s") = 0.0, py::arg("t1_s") = py::none(),
       py::arg("dt_s") = 0.01, py::arg("vehicle") = py::none(), py::arg("max_speed_mps") = NAN,
@@ -779,12 +825,9 @@ PYBIND11_MODULE(_flatflight, m) {
         const io::Config c = flight::parse_config(yaml, overrides);
         sim::FlightResult r;
         {
+          Interruptible interruptible;  // the pre-flight check too
           py::gil_scoped_release release;
-          // Ctrl-C: the interpreter's signal check, with the GIL taken back for it.
-          r = flight::fly(c, [] {
-            py::gil_scoped_acquire acquire;
-            if (PyErr_CheckSignals() != 0) throw py::error_already_set();
-          });
+          r = flight::fly(c, poll_interrupt);
         }
         const std::string heading = to_string(c.trajectory.heading().mode);
         const std::string summary =
@@ -806,11 +849,9 @@ PYBIND11_MODULE(_flatflight, m) {
         set_duration(c, *traj, duration_s);
         sim::FlightResult r;
         {
+          Interruptible interruptible;
           py::gil_scoped_release release;
-          r = flight::fly(c, *traj, [] {
-            py::gil_scoped_acquire acquire;
-            if (PyErr_CheckSignals() != 0) throw py::error_already_set();
-          });
+          r = flight::fly(c, *traj, poll_interrupt);
         }
         const std::string summary =
             io::summary_json(r.summary, c.scenario.name, io::to_string(c.controller.type), "given",
@@ -904,6 +945,7 @@ PYBIND11_MODULE(_flatflight, m) {
                             std::to_string(jobs));
         std::string rows;
         {
+          Interruptible interruptible;
           py::gil_scoped_release release;
           campaign::RunOptions o;
           o.threads = threads;

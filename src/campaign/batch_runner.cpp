@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "flatflight/core/assert.h"
+#include "flatflight/core/cancellation.h"
 #include "flatflight/core/errors.h"
 #include "flatflight/flight/flight_config.h"
 #include "flatflight/flight/flight_setup.h"
@@ -165,6 +166,7 @@ std::vector<FlightRecord> run_jobs(const CampaignSpec& spec, std::size_t first, 
     for (std::size_t i; (i = next.fetch_add(group)) < n;) {
       const std::size_t count = std::min(group, n - i);
       try {
+        throw_if_cancelled();  // between groups of flights: Ctrl-C within one group's time
         if (!base) base.emplace(spec.base_yaml, io::ConfigDefaults{}, spec.name);
         fly_group(spec, *base, first + i, count, &out[i], caches);
       } catch (...) {

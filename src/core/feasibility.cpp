@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "flatflight/core/assert.h"
+#include "flatflight/core/cancellation.h"
 #include "flatflight/core/errors.h"
 #include "flatflight/core/flatness_map.h"
 #include "flatflight/core/full_flatness_map.h"
@@ -303,6 +304,7 @@ FeasibilityReport report_from(const Sample& sample, long n, const VehicleParams&
                                             &rotor_max,  &rotor_min};
   Values at;
   for (long i = 0; i <= n; ++i) {
+    if ((i & 4095) == 0) throw_if_cancelled();
     const double t = t0 + static_cast<double>(i) * dt;
     const FlatOutput y = sample(i);
     if (!point_values(y, v, at) && !r.singular) r.singular = violation_at(y, t, v);
@@ -434,6 +436,7 @@ void bound_peaks(const Trajectory& trajectory, const VehicleParams& v, double t0
   const long max_boxes = kBoxesPerReport + kBoxesPerSegment * static_cast<long>(open.size());
   Values at;
   while (!open.empty()) {
+    if ((boxes & 1023) == 0) throw_if_cancelled();  // a long path's bounds take seconds
     const auto [a, b, segment] = open.back();
     open.pop_back();
     bool regular = true;

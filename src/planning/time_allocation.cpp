@@ -4,6 +4,7 @@
 #include <cmath>
 #include <nlopt.hpp>
 
+#include "flatflight/core/cancellation.h"
 #include "flatflight/core/errors.h"
 #include "flatflight/core/validation.h"
 
@@ -92,7 +93,14 @@ TimeAllocation allocate_times(const WaypointParams& path, const VehicleParams& v
     if (kw[s] != kw[s + 1]) free_index[s] = static_cast<long>(kw[s]);
   std::vector<double> best_x(m);
   double best_J = HUGE_VAL;
+  // NLopt turns an exception from the objective into its own: a cancellation is kept here and
+  // rethrown after it stopped.
+  std::exception_ptr cancelled;
   auto objective = [&](const std::vector<double>& x, std::vector<double>& grad) {
+    if (cancel_requested()) {
+      cancelled = std::make_exception_ptr(Cancelled());
+      throw nlopt::forced_stop();
+    }
     std::vector<double> T(m);
     for (std::size_t i = 0; i < m; ++i) T[i] = std::exp(x[i]);
     try {
@@ -136,6 +144,7 @@ TimeAllocation allocate_times(const WaypointParams& path, const VehicleParams& v
   } catch (const std::runtime_error&) {
     // NLopt gave up (roundoff, or a start already optimal): the best point seen is kept
   }
+  if (cancelled) std::rethrow_exception(cancelled);
   std::vector<double> T(m);
   for (std::size_t i = 0; i < m; ++i) T[i] = std::exp(best_x[i]);
 

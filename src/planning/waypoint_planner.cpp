@@ -5,6 +5,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "flatflight/core/cancellation.h"
 #include "flatflight/core/errors.h"
 
 namespace flatflight {
@@ -67,6 +68,7 @@ WaypointPlan plan_waypoints(const WaypointPlanParams& params, const VehicleParam
       plan.path.segment_s.push_back((w[i + 1] - w[i]).norm() / plan.path.speed_mps);
   }
   for (;; ++plan.rounds) {
+    throw_if_cancelled();
     if (params.allocation) {
       plan.allocation = allocate_times(plan.path, vehicle, *params.allocation);
       plan.path.segment_s = plan.allocation->segment_s;
