@@ -325,6 +325,10 @@ MUTATIONS = [
     ("src/campaign/campaign_spec.cpp",
      "if (!std::isnan(base.trajectory.corridor_m)) s.failure.max_error_m = base.trajectory.corridor_m;",
      "")]),
+  ("cancellation: a campaign's flights not polling it", [
+    ("src/campaign/batch_runner.cpp", "        throw_if_cancelled();  // between groups", "        // between groups")]),
+  ("cancellation: the sampled check not polling it", [
+    ("src/core/feasibility.cpp", "    if ((i & 4095) == 0) throw_if_cancelled();\n", "")]),
   ("identify: a coefficient fitted without excitation", [
     ("src/identification/aerodynamics_fit.cpp", "require(rms >= 0.5,", "require(true,")]),
   ("identify: the mass key as believed times the thrust scale", [

@@ -8,6 +8,7 @@
 #include "flatflight/campaign/campaign_report.h"
 #include "flatflight/campaign/campaign_spec.h"
 #include "flatflight/campaign/counter_rng.h"
+#include "flatflight/core/cancellation.h"
 #include "flatflight/flight/flight_config.h"
 #include "flatflight/flight/flight_setup.h"
 #include "support/matchers.h"
@@ -236,6 +237,18 @@ TEST(CampaignReport, InvalidAndBeyondTheRuleAreFailuresAndReadBack) {
   EXPECT_EQ(spec(course).failure.max_error_m, 0.2);
   EXPECT_EQ(spec(course + "failure: {max_error_m: 0.5}\n").failure.max_error_m, 0.5);
   EXPECT_TRUE(std::isnan(spec("flights: 2\n").failure.max_error_m));
+}
+
+TEST(BatchRunner, ACancellationStopsTheFlightsOnEveryThread) {
+  const CampaignSpec s = spec();
+  for (unsigned threads : {1u, 2u}) {
+    RunOptions o;
+    o.threads = threads;
+    request_cancel();
+    EXPECT_THROW(run_jobs(s, 0, 24, o), Cancelled) << threads;
+    clear_cancel();
+  }
+  EXPECT_EQ(run_jobs(s, 0, 2, {}).size(), 2u);
 }
 
 TEST(CampaignReport, PercentilesAreNearestRank) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "flatflight/core/cancellation.h"
 #include "flatflight/core/errors.h"
 #include "flatflight/core/full_flatness_map.h"
 #include "flatflight/core/trajectories.h"
@@ -15,6 +16,18 @@ namespace {
 TEST(Feasibility, PaperFigureEightIsFeasible) {
   const FigureEight f{FigureEightParams{}};
   EXPECT_FALSE(find_infeasibility(f, VehicleParams{}, 0.0, 30.0, 0.01).has_value());
+}
+
+TEST(Feasibility, ARequestedCancellationStopsTheCheckAndIsClearedAfter) {
+  // What Ctrl-C does in Python: the flag, set from a signal handler, stops the check.
+  const FigureEight f{FigureEightParams{}};
+  request_cancel();
+  EXPECT_THROW(
+      feasibility_report(f, sim::default_hexacopter().controller_view({}), 0.0, 30.0, 0.01),
+      Cancelled);
+  clear_cancel();
+  EXPECT_TRUE(feasibility_report(f, sim::default_hexacopter().controller_view({}), 0.0, 30.0, 0.01)
+                  .feasible());
 }
 
 TEST(Feasibility, TooFastALapNeedsMoreThrustThanTheVehicleHas) {
