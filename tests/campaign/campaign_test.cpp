@@ -240,7 +240,10 @@ TEST(CampaignReport, InvalidAndBeyondTheRuleAreFailuresAndReadBack) {
 }
 
 TEST(BatchRunner, ACancellationStopsTheFlightsOnEveryThread) {
-  const CampaignSpec s = spec();
+  // simulation.force: no pre-flight check, whose own poll would stop the first flight anyway.
+  const CampaignSpec s = spec(
+      "set: [simulation.duration_s=2, simulation.metrics_start_s=0.5, simulation.force=true]\n"
+      "flights: 12\ncontrollers: [flatness, pid]\n");
   for (unsigned threads : {1u, 2u}) {
     RunOptions o;
     o.threads = threads;
