@@ -254,9 +254,11 @@ int run_compare(const CommonOptions& o, const std::string& out_dir, bool with_pl
   std::string table = fmt::format(
       "compare: scenario {}, heading {}, {:.1f} s (errors from {:.1f} s)\n", base.scenario.name,
       heading_name(base), base.simulation.duration_s, base.simulation.metrics_start_s);
-  table += fmt::format("  {:<12}{:>10}{:>10}{:>10}{:>10}{:>10}{:>12}{:>10}{:>9}\n", "controller",
-                       "rms N [m]", "rms E [m]", "rms D [m]", "rms 3d", "max 3d", "rms psi",
-                       "ratio", "status");
+  table += fmt::format("  {:<12}{:>10}{:>10}{:>10}{:>10}{:>10}{:>12}{:>10}{:>9}  {}\n",
+                       "controller", "rms N [m]", "rms E [m]", "rms D [m]", "rms 3d", "max 3d",
+                       "rms psi", "ratio", "status", "interface flown");
+  const char* asked = to_string(base.controller.lqr.output);
+  std::vector<std::string> other_interface;
   io::RunDirectory out(out_dir);
   double flatness_rms = 0.0;
   for (const auto type : io::controller_types()) {
@@ -267,20 +269,46 @@ int run_compare(const CommonOptions& o, const std::string& out_dir, bool with_pl
     if (type == io::ControllerType::kFlatness) flatness_rms = s.rms_error_m.norm3d;
     const std::string name = io::to_string(type);
     out.write("log_" + name + ".csv", io::flight_log_csv(f.result.log));
+    // The interface is what the flight's commands were (a baseline's law gives no body rates).
+    const char* flown = f.result.log.empty() ? "-" : to_string(f.result.log.front().command.mode);
+    if (std::string(flown) != asked) other_interface.push_back(name);
     rows.push_back(io::summary_json(s, c.scenario.name, name, heading_name(c), f.result.diverged,
                                     f.result.message));
+    rows.back()["interface"] = flown;
     csv += fmt::format("{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{}\n", name,
                        s.rms_error_m.north, s.rms_error_m.east, s.rms_error_m.down,
                        s.rms_error_m.norm3d, s.max_abs_error_m.norm3d, s.rms_heading_error_rad,
                        s.saturated_fraction, f.result.diverged ? 1 : 0);
     table += fmt::format(
-        "  {:<12}{:>10.4f}{:>10.4f}{:>10.4f}{:>10.4f}{:>10.4f}{:>12.4f}{:>10.2f}{:>9}\n", name,
+        "  {:<12}{:>10.4f}{:>10.4f}{:>10.4f}{:>10.4f}{:>10.4f}{:>12.4f}{:>10.2f}{:>9}  {}\n", name,
         s.rms_error_m.north, s.rms_error_m.east, s.rms_error_m.down, s.rms_error_m.norm3d,
         s.max_abs_error_m.norm3d, s.rms_heading_error_rad,
-        s.rms_error_m.norm3d / std::max(flatness_rms, 1e-12),
-        f.result.diverged ? "diverged" : "ok");
+        s.rms_error_m.norm3d / std::max(flatness_rms, 1e-12), f.result.diverged ? "diverged" : "ok",
+        flown);
   }
   table += "  (ratio: rms 3d error over the flatness controller's)\n";
+  // What each flew with: the user's interface where the law can give it, and the gains.
+  if (!other_interface.empty())
+    table += fmt::format(
+        "  controller.output is {}; {} flew attitude and yaw rate instead: their laws give no body "
+        "rates or torque\n",
+        asked, fmt::join(other_interface, ", "));
+  const PidParams& g = base.controller.pid;
+  const bool default_pid = g.kp == PidParams{}.kp && g.ki == PidParams{}.ki &&
+                           g.kd == PidParams{}.kd && g.k_heading == PidParams{}.k_heading;
+  table += fmt::format(
+      "  gains: flatness, lqr_no_ff, small_angle: the LQR of controller.q_* ({}); pid, pid_ff, "
+      "se3: kp {}, ki {}, kd {}, k_heading {} ({})\n",
+      base.controller.weights_bandwidth_radps > 0.0
+          ? fmt::format("scaled to {:.3g} rad/s by controller.weights_bandwidth_radps",
+                        base.controller.weights_bandwidth_radps)
+          : std::string("as listed"),
+      fmt::format("[{:.4g}, {:.4g}, {:.4g}]", g.kp.x(), g.kp.y(), g.kp.z()),
+      fmt::format("[{:.4g}, {:.4g}, {:.4g}]", g.ki.x(), g.ki.y(), g.ki.z()),
+      fmt::format("[{:.4g}, {:.4g}, {:.4g}]", g.kd.x(), g.kd.y(), g.kd.z()), g.k_heading,
+      default_pid ? "the default tuning, 2.5 rad/s, made for the paper's hexacopter: "
+                    "controller.pid.bandwidth_radps retunes them for another vehicle"
+                  : "as configured");
   out.write("compare.csv", csv);
   out.write("compare.json", rows.dump(2) + "\n");
   if (with_plot) plot({"compare", out.staging()});

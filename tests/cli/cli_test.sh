@@ -289,6 +289,15 @@ expect_error "offboard: a port a sitl has" "cannot bind: Address already in use"
   offboard --connect "udpin://127.0.0.1:$port" --set link.connect_timeout_s=0.5 --out "$TMP/ob0"
 kill "$first" 2>/dev/null; wait "$first" 2>/dev/null
 
+# compare says what each controller flew: the interface (the baselines cannot give body rates)
+# and the gains (the PID's default tuning is the hexacopter's).
+out=$("$BIN" compare --config "$SRC/config/race_room.yaml" --set simulation.duration_s=3 --out "$TMP/cmp" 2>&1)
+grep -q "^  flatness .* rates$" <<<"$out" && grep -q "^  pid .* attitude_yaw_rate$" <<<"$out" \
+  && grep -q "controller.output is rates; pid, pid_ff, se3, small_angle flew attitude and yaw rate instead" <<<"$out" \
+  && grep -q "kp \[18.75, 18.75, 18.75\].*the default tuning" <<<"$out" \
+  && grep -q '"interface": "attitude_yaw_rate"' "$TMP/cmp/compare.json" \
+  && ok "compare: each controller's interface and gains" || bad "compare interface: $out"
+
 # campaign: the same spec gives the same bytes, on 1 and 2 threads; --replay I repeats row I.
 cat >"$TMP/camp.yaml" <<'YAML'
 set: [simulation.duration_s=4, simulation.metrics_start_s=1]
