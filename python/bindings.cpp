@@ -130,31 +130,25 @@ py::array_t<double> points_to(const std::vector<Vec3>& points) {
 
 // The vehicle's limits: defaults, with any of mass_kg, gravity_mps2, max_thrust_N,
 // min_thrust_N, max_tilt_deg, max_yaw_rate_radps from a dict.
+// The vehicle a path is planned and checked for, in the configuration's own schema: None (the
+// default configuration's vehicle, the paper's hexacopter), the config's vehicle section as a
+// dict ({"preset": "racer_5in", "mass_kg": 0.65, ...}, flown as given), or a whole
+// configuration (a dict with a "vehicle" section, a YAML path or a list of them: the vehicle as
+// its controller believes it, the scenario's mismatch applied, as `flatflight plan` judges).
+// The rotors come with it, so the check is at the rotors as on the command line.
 VehicleParams vehicle_from(const py::object& vehicle) {
-  VehicleParams v;
-  if (vehicle.is_none()) return v;
-  for (const auto& kv : py::reinterpret_borrow<py::dict>(vehicle)) {
-    const std::string k = py::str(kv.first);
-    const double x = kv.second.cast<double>();
-    if (k == "mass_kg")
-      v.mass_kg = x;
-    else if (k == "gravity_mps2")
-      v.gravity_mps2 = x;
-    else if (k == "max_thrust_N")
-      v.max_thrust_N = x;
-    else if (k == "min_thrust_N")
-      v.min_thrust_N = x;
-    else if (k == "max_tilt_deg")
-      v.max_tilt_rad = x * kDegToRad;
-    else if (k == "max_yaw_rate_radps")
-      v.max_yaw_rate_radps = x;
-    else
-      throw ConfigError("vehicle: unknown key '" + k +
-                        "'; allowed keys: mass_kg, gravity_mps2, max_thrust_N, min_thrust_N, "
-                        "max_tilt_deg, max_yaw_rate_radps");
+  const py::module_ ff = py::module_::import("flatflight");
+  const py::module_ json = py::module_::import("json");
+  if (vehicle.is_none()) return flight::parse_config("", {}).vehicle.controller_view({});
+  if (py::isinstance<py::dict>(vehicle) && !vehicle.contains("vehicle")) {
+    py::dict wrapped;
+    wrapped["vehicle"] = vehicle;
+    const std::string text = ff.attr("_yaml_text")(wrapped).cast<std::string>();
+    return flight::parse_config(text, {}, {}, "vehicle").vehicle.controller_view({});
   }
-  v.check();
-  return v;
+  const std::string text = ff.attr("_yaml_text")(vehicle).cast<std::string>();
+  const io::Config c = flight::parse_config(text, {}, {}, "vehicle");
+  return c.vehicle.controller_view(c.scenario.mismatch);
 }
 
 PathLimits limits_from(double speed, double accel, double body_rate) {
@@ -658,11 +652,17 @@ PYBIND11_MODULE(_flatflight, m) {
       py::arg("max_body_rate_radps") = NAN, py::arg("corridor_m") = NAN,
       py::arg("vehicle") = py::none(),
       "Plans a minimum-snap path: time_allocation None (segment_s or speed_mps), 'fastest' or "
-      "'weighted' (time_weight [m^2/s^8]) under the vehicle's limits (dict: mass_kg, "
-      "max_thrust_N, min_thrust_N, max_tilt_deg, max_yaw_rate_radps) and max_speed_mps, "
-      "max_accel_mps2, max_body_rate_radps; corridor_m [m] around the straight polygon. "
+      "'weighted' (time_weight [m^2/s^8]) under the vehicle's limits and max_speed_mps, "
+      "max_accel_mps2, max_body_rate_radps; corridor_m [m] around the straight polygon. vehicle: "
+      "None (the default configuration's, the paper's hexacopter), the configuration's vehicle "
+      "section as a dict (e.g. {'preset': 'racer_5in', 'mass_kg': 0.65}), or a whole "
+      "configuration (a dict with a vehicle section, a YAML path or a list of them: the vehicle "
+      "as its controller believes it); its rotors are checked too. "
       "Returns a dict: trajectory, waypoints_ned_m (N, 3), segment_s, inserted (bool, N), "
       "duration_s, snap_cost, max_corridor_distance_m, report (as check()).");
+
+  m.def("_merged_config_text", &io::merged_config_text, py::arg("paths"),
+        "The YAML files merged in order as --config merges them (later keys win).");
 
   m.def(
       "check",
@@ -686,8 +686,9 @@ PYBIND11_MODULE(_flatflight, m) {
       py::arg("dt_s") = 0.01, py::arg("vehicle") = py::none(), py::arg("max_speed_mps") = NAN,
       py::arg("max_accel_mps2") = NAN, py::arg("max_body_rate_radps") = NAN,
       "The peak of every limited quantity of the trajectory's feed-forward on [t0_s, t1_s] "
-      "(default: one period) every dt_s: a dict of peaks (quantity, key, unit, peak, t_s, limit, "
-      "within), feasible, time_scale (the exact slow-down that makes it feasible), table.");
+      "(default: one period) every dt_s, bounded between the samples, for the vehicle as "
+      "plan_waypoints takes it: a dict of peaks (quantity, key, unit, peak, t_s, limit, within), "
+      "feasible, time_scale (the exact slow-down that makes it feasible), table.");
 
   m.def(
       "reference_state",

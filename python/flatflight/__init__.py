@@ -4,8 +4,9 @@ Frames and units follow docs/notation.md: NED inertial frame, FRD body frame, ZY
 SI units in every name (``_m``, ``_mps``, ``_rad``, ``_radps``, ``_N``, ``_s``).
 
 A configuration is a dict with the sections of the YAML file (vehicle, trajectory, controller,
-scenario, environment, simulation), a path to a YAML file, or None for the defaults (the
-paper's experiment); ``overrides`` are ``"section.key=value"`` strings as for ``--set``.
+scenario, environment, simulation), a path to a YAML file, a list of paths merged in order (as
+repeated ``--config`` merge them: later keys win), or None for the defaults (the paper's
+experiment); ``overrides`` are ``"section.key=value"`` strings as for ``--set``.
 """
 
 import functools
@@ -124,8 +125,12 @@ reference_input = _vectorised(_flatflight.reference_input)
 
 
 def thrust_attitude_from_acceleration(u_p_mps2, psi_rad, mass_kg):
-    """Inverse map f_p^-1 (eqs. 18-22): thrust [N], roll, pitch [rad], status. u_p_mps2 a
-    3-vector or an (N, 3) array with psi_rad a number or (N,) array: then arrays of N."""
+    """Inverse map f_p^-1 (eqs. 18-22): the thrust and attitude that give the thrust
+    acceleration u_p_mps2 [m/s^2, NED] at heading psi_rad [rad] for a vehicle of mass_kg [kg].
+
+    Returns a dict: thrust_N, roll_rad, pitch_rad and status ("ok", or the singularity met:
+    free fall, roll at +-90 deg). u_p_mps2 a 3-vector, or an (N, 3) array with psi_rad a number
+    or an (N,) array: then each value is an array of N."""
     u = np.asarray(u_p_mps2, dtype=float)
     if u.ndim == 1:
         return _flatflight.thrust_attitude_from_acceleration(u, float(psi_rad), mass_kg)
@@ -144,9 +149,14 @@ __all__ = [
 
 
 def _yaml_text(config):
-    """YAML text of a config given as None, a dict, or a path to a YAML file."""
+    """YAML text of a config given as None, a dict, a path to a YAML file, or a list of paths
+    merged in order as the command line's repeated --config merges them."""
     if config is None:
         return ""
+    if isinstance(config, (list, tuple)):
+        if not all(isinstance(p, (str, os.PathLike)) for p in config):
+            raise ConfigError("config: a list must hold YAML file paths only, merged in order")
+        return _flatflight._merged_config_text([os.fspath(p) for p in config])
     if isinstance(config, dict):
         try:
             return json.dumps(config, allow_nan=False)  # JSON is YAML
@@ -156,14 +166,11 @@ def _yaml_text(config):
             raise ConfigError("config: nested too deep (a configuration's sections are a few "
                               "levels deep)") from None
     if isinstance(config, (str, os.PathLike)):
-        try:
-            with open(config, encoding="utf-8") as f:
-                return f.read(1 << 20 | 1)  # the C++ side refuses more than 1 MiB
-        except UnicodeDecodeError as e:
-            raise ConfigError(f"--config {config}: not UTF-8 text ({e.reason})") from None
-        except OSError as e:
-            raise ConfigError(f"--config {config}: cannot read the file ({e.strerror})") from None
-    raise ConfigError(f"config must be None, a dict or a YAML file path, not {type(config).__name__}")
+        # Read as --config reads it: a FIFO, a device or a directory refused by its type (open()
+        # here would block on a FIFO), more than 1 MiB refused before it is loaded.
+        return _flatflight._merged_config_text([os.fspath(config)])
+    raise ConfigError("config must be None, a dict, a YAML file path or a list of them, not "
+                      f"{type(config).__name__}")
 
 
 def _overrides(overrides):

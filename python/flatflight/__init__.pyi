@@ -86,7 +86,7 @@ def check(
     t0_s: float = 0.0,
     t1_s: Optional[float] = None,
     dt_s: float = 0.01,
-    vehicle: Optional[Mapping[str, Any]] = None,
+    vehicle: ConfigLike = None,
     max_speed_mps: float = ...,
     max_accel_mps2: float = ...,
     max_body_rate_radps: float = ...,
@@ -107,7 +107,7 @@ def plan_waypoints(
     max_accel_mps2: float = ...,
     max_body_rate_radps: float = ...,
     corridor_m: float = ...,
-    vehicle: Optional[Mapping[str, Any]] = None,
+    vehicle: ConfigLike = None,
 ) -> dict[str, Any]: ...
 def thrust_acceleration(
     thrust_N: float, roll_rad: float, pitch_rad: float, psi_rad: float, mass_kg: float

@@ -330,3 +330,28 @@ def test_a_partial_flat_output_is_zero_elsewhere_and_a_deep_dict_is_refused():
         cur = cur["a"]
     with pytest.raises(flatflight.ConfigError, match="nested too deep"):
         flatflight.fly(deep)
+
+
+def test_a_list_of_config_files_merges_as_repeated_config_does(tmp_path):
+    a = tmp_path / "a.yaml"
+    b = tmp_path / "b.yaml"
+    a.write_text("scenario: ideal\ntrajectory:\n  lap_s: 12\n  alpha_m: 1\n")
+    b.write_text("trajectory:\n  lap_s: 14\nsimulation:\n  duration_s: 4\n")
+    log, summary = flatflight.fly([a, str(b)])
+    out = tmp_path / "cli"
+    run_cli("fly", "--config", str(a), "--config", str(b), "--out", str(out))
+    cli = json.load(open(out / "summary.json"))
+    assert summary["rms_error_m"] == cli["rms_error_m"]
+    assert len(log["t_s"]) == 401  # b's 4 s at 100 Hz
+    c = yaml.safe_load(flatflight.config_yaml([a, b]))
+    assert (c["trajectory"]["lap_s"], c["trajectory"]["alpha_m"]) == (14, 1)
+    sim = flatflight.Simulator([a, b])
+    assert sim.reset()["t_s"] == 0.0
+    assert flatflight.TrackingController([a, b]).step(0.0, [0] * 7)["thrust_N"] > 0
+    with pytest.raises(flatflight.ConfigError, match="list must hold YAML file paths"):
+        flatflight.fly([a, 3])
+    # A FIFO is refused by its type, not read (Python's open() blocked on it forever).
+    fifo = tmp_path / "c.fifo"
+    os.mkfifo(fifo)
+    with pytest.raises(flatflight.ConfigError, match="is a FIFO, not a regular file"):
+        flatflight.fly(fifo)

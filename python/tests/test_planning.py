@@ -85,3 +85,32 @@ def test_headings_per_waypoint_and_along_the_path():
     assert end["psi_rad"] == pytest.approx(2 * math.pi - 3.0)  # the shorter turn through south
     along = flatflight.MinSnapTrajectory(np.array([[0, 0, -1], [0, 2, -1]]), heading="along_path")
     assert along.sample(along.period_s() / 2)["psi_rad"] == pytest.approx(math.pi / 2)  # east
+
+
+def test_the_vehicle_is_given_in_the_configurations_schema():
+    # vehicle= took another schema than the config's (whose keys raised "Unable to cast");
+    # now the config's vehicle section, or a whole config, with its rotors checked.
+    w = [[0, 0, -1], [3, 0, -1], [3, 3, -1]]
+
+    def fastest(vehicle):
+        return flatflight.plan_waypoints(w, time_allocation="fastest", vehicle=vehicle)
+
+    hexa = fastest(None)
+    rotor = {q["quantity"]: q for q in hexa["report"]["peaks"]}["rotor (fastest)"]
+    assert rotor["limit"] == pytest.approx(900 - 0.1 * 800)  # the hexacopter's, less the margin
+    # The racer's mass decides which rotor limit binds: light, the rotors near idle (570 rad/s
+    # with the margin); heavy, near the top (2730): 2.29 s at 0.3 kg, 2.12 s at 1 kg, 3.20 s at
+    # 2.5 kg measured.
+    def peak(plan, quantity):
+        return {q["quantity"]: q for q in plan["report"]["peaks"]}[quantity]
+
+    light = fastest({"preset": "racer_5in", "mass_kg": 0.3})
+    mid = fastest({"preset": "racer_5in", "mass_kg": 1.0})
+    heavy = fastest({"preset": "racer_5in", "mass_kg": 2.5})
+    assert peak(light, "rotor (slowest)")["peak"] == pytest.approx(570, rel=0.01)
+    assert peak(heavy, "rotor (fastest)")["peak"] == pytest.approx(2730, rel=0.01)
+    assert heavy["duration_s"] > mid["duration_s"] and light["duration_s"] > mid["duration_s"]
+    whole = fastest({"vehicle": {"preset": "racer_5in", "mass_kg": 0.3}, "scenario": "ideal"})
+    assert whole["duration_s"] == pytest.approx(light["duration_s"], rel=1e-12)
+    with pytest.raises(flatflight.ConfigError, match="unknown key 'vehicle.min_thrust_N'"):
+        fastest({"min_thrust_N": 1.0})

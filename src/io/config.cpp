@@ -221,13 +221,9 @@ void merge_into(YAML::Node dst, const YAML::Node& src, const std::string& source
 
 }  // namespace
 
-Config load_config(const std::vector<std::string>& paths, const std::vector<std::string>& overrides,
-                   const ConfigDefaults& defaults) {
-  if (paths.empty()) return parse_config("", overrides, defaults, "config");
-  if (paths.size() == 1)
-    return parse_config(read_config_file(paths[0]), overrides, defaults, paths[0]);
+std::string merged_config_text(const std::vector<std::string>& paths) {
+  if (paths.size() == 1) return read_config_file(paths[0]);
   YAML::Node merged(YAML::NodeType::Map);
-  std::string sources;
   for (const auto& path : paths) {
     const std::string text = read_config_file(path);
     YAML::Node node;
@@ -239,11 +235,19 @@ Config load_config(const std::vector<std::string>& paths, const std::vector<std:
     if (node.IsNull()) continue;
     if (!node.IsMap()) throw ConfigError(path + ": the top level must be a map of sections");
     merge_into(merged, node, path);
-    sources += (sources.empty() ? "" : " + ") + path;
   }
+  if (merged.size() == 0) return "";
   YAML::Emitter e;
   e << merged;
-  return parse_config(e.c_str(), overrides, defaults, sources);
+  return e.c_str();
+}
+
+Config load_config(const std::vector<std::string>& paths, const std::vector<std::string>& overrides,
+                   const ConfigDefaults& defaults) {
+  if (paths.empty()) return parse_config("", overrides, defaults, "config");
+  std::string sources;
+  for (const auto& path : paths) sources += (sources.empty() ? "" : " + ") + path;
+  return parse_config(merged_config_text(paths), overrides, defaults, sources);
 }
 
 Vec3 parse_vec3_value(const std::string& text, const std::string& what) {

@@ -166,6 +166,8 @@ class ConfigTemplate {
 /// one), then parse_config with the overrides last. No file: the defaults.
 Config load_config(const std::vector<std::string>& paths, const std::vector<std::string>& overrides,
                    const ConfigDefaults& defaults = {});
+/// The merged text of load_config's files, before parsing (one file: its text as read).
+std::string merged_config_text(const std::vector<std::string>& paths);
 
 /// Builds the configured trajectory (a waypoint path's minimum-snap solve; no planning: that is
 /// flight::plan's).
