@@ -237,7 +237,7 @@ MUTATIONS = [
      "  if (false) {")]),
   ("offboard: the hover estimator fed on the ground", [
     ("src/offboard/offboard_client.cpp", "    est_ready_ = false;\n    rotor_thrust_.clear();",
-     "    if (flying) update_hover_estimate(s);")]),
+     "    update_hover_estimate(s);")]),
   ("offboard: the hold point not following the estimate on the ground", [
     ("src/offboard/offboard_client.cpp",
      "    if (!flying) hold_->move_to(s.x.head<3>(), s.x(6));", "")]),
