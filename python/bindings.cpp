@@ -255,6 +255,46 @@ FlatOutput flat_output_from(const py::dict& d) {
   return y;
 }
 
+// N flat outputs from a dict of arrays, as Trajectory.sample(array of times) returns them:
+// vectors (N, 3), scalars (N,); a missing key is zero.
+using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
+std::vector<FlatOutput> flat_outputs_from(const py::dict& d, std::size_t n) {
+  std::vector<FlatOutput> y(n);
+  auto vec = [&](const char* k, Vec3 FlatOutput::*field) {
+    if (!d.contains(k)) return;
+    const Array a = Array::ensure(d[k]);
+    if (!a || a.ndim() != 2 || a.shape(0) != static_cast<py::ssize_t>(n) || a.shape(1) != 3)
+      throw ConfigError(std::string(k) + ": need an array of " + std::to_string(n) +
+                        " x 3 numbers, as every other key has " + std::to_string(n) + " samples");
+    const double* p = a.data();
+    for (std::size_t i = 0; i < n; ++i) y[i].*field = Vec3(p[3 * i], p[3 * i + 1], p[3 * i + 2]);
+  };
+  auto num = [&](const char* k, double FlatOutput::*field) {
+    if (!d.contains(k)) return;
+    const Array a = Array::ensure(d[k]);
+    if (!a || a.ndim() != 1 || a.shape(0) != static_cast<py::ssize_t>(n))
+      throw ConfigError(std::string(k) + ": need an array of " + std::to_string(n) +
+                        " numbers, as every other key has " + std::to_string(n) + " samples");
+    for (std::size_t i = 0; i < n; ++i) y[i].*field = a.data()[i];
+  };
+  num("t_s", &FlatOutput::t_s);
+  vec("p_ned_m", &FlatOutput::p_ned_m);
+  vec("v_ned_mps", &FlatOutput::v_ned_mps);
+  vec("a_ned_mps2", &FlatOutput::a_ned_mps2);
+  vec("j_ned_mps3", &FlatOutput::j_ned_mps3);
+  vec("s_ned_mps4", &FlatOutput::s_ned_mps4);
+  num("psi_rad", &FlatOutput::psi_rad);
+  num("psi_rate_radps", &FlatOutput::psi_rate_radps);
+  num("psi_accel_radps2", &FlatOutput::psi_accel_radps2);
+  return y;
+}
+
+// Columns of N rows: a scalar per row (N,) or a vector per row (N, k).
+py::array_t<double> column(std::size_t n, std::size_t k = 1) {
+  return k == 1 ? py::array_t<double>(static_cast<py::ssize_t>(n))
+                : py::array_t<double>({static_cast<py::ssize_t>(n), static_cast<py::ssize_t>(k)});
+}
+
 // A Python object with sample(t_s) -> dict (as flat_output_from reads) and optionally a
 // period_s attribute, as a Trajectory. Each call takes the GIL (the flight releases it).
 class PythonTrajectory final : public Trajectory {
@@ -735,6 +775,82 @@ PYBIND11_MODULE(_flatflight, m) {
       "Full feed-forward of a flat output: (T [N], phi, theta [rad], r [rad/s]), tilt rates "
       "and body rates [rad/s].");
   m.def("wrap_angle", &wrap_angle, py::arg("angle_rad"), "Wraps to (-pi, pi].");
+
+  // The same maps over N samples in one call (the package's wrappers pick them for arrays): a
+  // Python loop over rows took 218 ms for 10^4 samples.
+  m.def(
+      "_feed_forward_many",
+      [](const py::dict& d, std::size_t n, double mass, double g) {
+        const std::vector<FlatOutput> y = flat_outputs_from(d, n);
+        auto T = column(n), phi = column(n), theta = column(n), r = column(n), p = column(n),
+             q = column(n), w = column(n, 3);
+        py::list status;
+        for (std::size_t i = 0; i < n; ++i) {
+          const FeedForward ff = feed_forward(y[i], mass, g);
+          T.mutable_at(i) = ff.command.thrust_N;
+          phi.mutable_at(i) = ff.command.roll_rad;
+          theta.mutable_at(i) = ff.command.pitch_rad;
+          r.mutable_at(i) = ff.command.yaw_rate_radps;
+          p.mutable_at(i) = ff.tilt_rates.roll_rate_radps;
+          q.mutable_at(i) = ff.tilt_rates.pitch_rate_radps;
+          for (int k = 0; k < 3; ++k) w.mutable_at(i, k) = ff.omega_b_radps(k);
+          status.append(ff.status == MapStatus::kOk ? "ok" : to_string(ff.status));
+        }
+        py::dict out;
+        out["thrust_N"] = T, out["roll_rad"] = phi, out["pitch_rad"] = theta;
+        out["yaw_rate_radps"] = r, out["roll_rate_radps"] = p, out["pitch_rate_radps"] = q;
+        out["omega_b_radps"] = w;
+        out["status"] = py::array(status);
+        return out;
+      },
+      py::arg("y"), py::arg("n"), py::arg("mass_kg"), py::arg("gravity_mps2") = 9.80665);
+  m.def(
+      "_reference_state_many",
+      [](const py::dict& d, std::size_t n) {
+        const std::vector<FlatOutput> y = flat_outputs_from(d, n);
+        auto x = column(n, 7);
+        for (std::size_t i = 0; i < n; ++i) {
+          const ControlState s = reference_state(y[i]);
+          for (int k = 0; k < 7; ++k) x.mutable_at(i, k) = s(k);
+        }
+        return x;
+      },
+      py::arg("y"), py::arg("n"));
+  m.def(
+      "_reference_input_many",
+      [](const py::dict& d, std::size_t n, double g) {
+        const std::vector<FlatOutput> y = flat_outputs_from(d, n);
+        auto u = column(n, 4);
+        for (std::size_t i = 0; i < n; ++i) {
+          const ControlInput s = reference_input(y[i], g);
+          for (int k = 0; k < 4; ++k) u.mutable_at(i, k) = s(k);
+        }
+        return u;
+      },
+      py::arg("y"), py::arg("n"), py::arg("gravity_mps2") = 9.80665);
+  m.def(
+      "_thrust_attitude_many",
+      [](const Array& u_p, const Array& psi, double mass) {
+        if (u_p.ndim() != 2 || u_p.shape(1) != 3 || psi.ndim() != 1 ||
+            psi.shape(0) != u_p.shape(0))
+          throw ConfigError("u_p_mps2: need an (N, 3) array and psi_rad N headings");
+        const auto n = static_cast<std::size_t>(u_p.shape(0));
+        auto T = column(n), phi = column(n), theta = column(n);
+        py::list status;
+        for (std::size_t i = 0; i < n; ++i) {
+          const Vec3 u(u_p.at(i, 0), u_p.at(i, 1), u_p.at(i, 2));
+          const ThrustAttitude a = thrust_attitude_from_acceleration(u, psi.at(i), mass);
+          T.mutable_at(i) = a.thrust_N;
+          phi.mutable_at(i) = a.roll_rad;
+          theta.mutable_at(i) = a.pitch_rad;
+          status.append(a.status == MapStatus::kOk ? "ok" : to_string(a.status));
+        }
+        py::dict out;
+        out["thrust_N"] = T, out["roll_rad"] = phi, out["pitch_rad"] = theta;
+        out["status"] = py::array(status);
+        return out;
+      },
+      py::arg("u_p_mps2"), py::arg("psi_rad"), py::arg("mass_kg"));
 
   m.def(
       "lqr",

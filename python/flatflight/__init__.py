@@ -80,9 +80,9 @@ def _flat_output(y, name):
                           f"psi_rad, ...), not {type(y).__name__}")
 
 
-def _rows(y):
-    """The flat output y split into one dict per sample when it holds (N, 3) arrays (as
-    ``Trajectory.sample`` of an array of times returns), else None."""
+def _samples(y):
+    """How many samples the flat output y holds when it holds arrays of them (as
+    ``Trajectory.sample`` of an array of times returns), else None (one sample)."""
     # Samples: a vector as (N, 3), or a heading as (N,); a missing key is zero.
     first = next((k for k, v in y.items()
                   if np.ndim(v) == 2 or (k.startswith("psi") and np.ndim(v) == 1)), None)
@@ -92,26 +92,18 @@ def _rows(y):
     for k, v in y.items():
         if np.ndim(v) >= 1 and np.shape(v)[0] != n:
             raise ConfigError(f"{k}: {np.shape(v)[0]} samples, but {first} has {n}")
-    return [{k: (np.asarray(v)[i] if np.ndim(v) >= 1 else v) for k, v in y.items()}
-            for i in range(n)]
+    return n
 
 
-def _stack(results):
-    """A list of result dicts (or arrays) as one dict of numpy arrays (or one array)."""
-    if isinstance(results[0], dict):
-        return {k: np.array([r[k] for r in results]) for k in results[0]}
-    return np.array(results)
-
-
-def _vectorised(one):
-    one = _user_errors(one)
+def _vectorised(one, many):
+    one, many = _user_errors(one), _user_errors(many, one.__name__)
 
     def f(y, *args, **kwargs):
         _flat_output(y, one.__name__)
-        rows = _rows(y)
-        if rows is None:
+        n = _samples(y)
+        if n is None:
             return one(y, *args, **kwargs)
-        return _stack([one(r, *args, **kwargs) for r in rows])
+        return many(y, n, *args, **kwargs)  # the N samples in C++, in one call
     f.__doc__ = (one.__doc__ or "") + (
         "\n\nAlso takes the arrays of Trajectory.sample(array of times): (N, 3) vectors and (N,)"
         " scalars; then every result is an array with N rows.")
@@ -119,9 +111,9 @@ def _vectorised(one):
     return f
 
 
-feed_forward = _vectorised(_flatflight.feed_forward)
-reference_state = _vectorised(_flatflight.reference_state)
-reference_input = _vectorised(_flatflight.reference_input)
+feed_forward = _vectorised(_flatflight.feed_forward, _flatflight._feed_forward_many)
+reference_state = _vectorised(_flatflight.reference_state, _flatflight._reference_state_many)
+reference_input = _vectorised(_flatflight.reference_input, _flatflight._reference_input_many)
 
 
 def thrust_attitude_from_acceleration(u_p_mps2, psi_rad, mass_kg):
@@ -133,10 +125,11 @@ def thrust_attitude_from_acceleration(u_p_mps2, psi_rad, mass_kg):
     or an (N,) array: then each value is an array of N."""
     u = np.asarray(u_p_mps2, dtype=float)
     if u.ndim == 1:
-        return _flatflight.thrust_attitude_from_acceleration(u, float(psi_rad), mass_kg)
-    psi = np.broadcast_to(np.asarray(psi_rad, dtype=float), (u.shape[0],))
-    return _stack([_flatflight.thrust_attitude_from_acceleration(u[i], float(psi[i]), mass_kg)
-                   for i in range(u.shape[0])])
+        return _user_errors(_flatflight.thrust_attitude_from_acceleration)(u, float(psi_rad),
+                                                                          mass_kg)
+    psi = np.ascontiguousarray(np.broadcast_to(np.asarray(psi_rad, dtype=float), (u.shape[0],)))
+    return _user_errors(_flatflight._thrust_attitude_many, "thrust_attitude_from_acceleration")(
+        u, psi, mass_kg)
 
 __all__ = [
     "Circle", "ConfigError", "Error", "FigureEight", "Hover", "InfeasibleTrajectoryError",

@@ -251,10 +251,16 @@ def test_the_maps_take_the_arrays_a_trajectory_samples():
     xr = flatflight.reference_state(many)
     assert ff["thrust_N"].shape == (31,) and ff["omega_b_radps"].shape == (31, 3)
     assert xr.shape == (31, 7)
-    for i in (0, 7, 30):
-        one = flatflight.feed_forward(f.sample(float(t[i])), 1.5)
-        assert ff["thrust_N"][i] == one["thrust_N"] and ff["roll_rad"][i] == one["roll_rad"]
-        assert np.array_equal(xr[i], flatflight.reference_state(f.sample(float(t[i]))))
+    # The arrays are computed in C++ in one call: every key of every row is the one-sample map's.
+    ur = flatflight.reference_input(many)
+    for i in range(31):
+        y = f.sample(float(t[i]))
+        one = flatflight.feed_forward(y, 1.5)
+        assert sorted(one) == sorted(ff)
+        for k, v in one.items():
+            assert np.array_equal(np.asarray(ff[k][i]), np.asarray(v)), (k, i)
+        assert np.array_equal(xr[i], flatflight.reference_state(y))
+        assert np.array_equal(ur[i], flatflight.reference_input(y))
     u = flatflight.reference_input(many)[:, :3]
     ta = flatflight.thrust_attitude_from_acceleration(u, many["psi_rad"], 1.5)
     np.testing.assert_allclose(ta["roll_rad"], ff["roll_rad"], atol=1e-12)
