@@ -248,7 +248,8 @@ if(FLATFLIGHT_BUILD_APP)
   install(TARGETS flatflight RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
   # The plotting script and the figures module it loads by path, beside the program's data.
   install(PROGRAMS python/flatflight_plot.py DESTINATION ${CMAKE_INSTALL_DATADIR}/flatflight)
-  install(FILES python/flatflight/plot.py python/flatflight/report.py python/flatflight/animate.py
+  install(FILES python/flatflight/plot.py python/flatflight/plan_figures.py
+                python/flatflight/report.py python/flatflight/animate.py
           DESTINATION ${CMAKE_INSTALL_DATADIR}/flatflight/flatflight)
 endif()
 

@@ -165,12 +165,45 @@ int run_check(const CommonOptions& o) {
   return 1;
 }
 
-int run_plan(const CommonOptions& o, const std::optional<std::string>& out_dir) {
+namespace {
+// plan.json: what the plan's figures mark beside its samples: the waypoints (gates) and the
+// points the corridor inserted, the corridor, and every checked quantity's peak and limit.
+nlohmann::json plan_json(const io::Config& c, const io::Config& given, const FeasibilityReport& r) {
+  nlohmann::json j;
+  const auto& planned = c.trajectory.waypoints.waypoints_ned_m;
+  const auto& asked = given.trajectory.waypoints.waypoints_ned_m;
+  j["waypoints_ned_m"] = nlohmann::json::array();
+  j["inserted"] = nlohmann::json::array();
+  for (const Vec3& p : planned) {
+    j["waypoints_ned_m"].push_back({p.x(), p.y(), p.z()});
+    j["inserted"].push_back(std::find(asked.begin(), asked.end(), p) == asked.end());
+  }
+  j["corridor_m"] = std::isnan(c.trajectory.corridor_m) ? nlohmann::json()
+                                                          : nlohmann::json(c.trajectory.corridor_m);
+  j["vehicle"] = fmt::format("as the controller believes it (scenario {})", c.scenario.name);
+  j["peaks"] = nlohmann::json::array();
+  for (const QuantityPeak& q : r.peaks) {
+    nlohmann::json k;
+    k["quantity"] = q.quantity;
+    k["unit"] = q.unit;
+    k["key"] = q.key;
+    k["peak"] = q.peak;
+    k["t_s"] = q.t_s;
+    k["floor"] = q.floor;
+    k["limit"] = std::isnan(q.limit) ? nlohmann::json() : nlohmann::json(q.limit);
+    j["peaks"].push_back(k);
+  }
+  return j;
+}
+}  // namespace
+
+int run_plan(const CommonOptions& o, const std::optional<std::string>& out_dir, bool with_plot) {
   const io::Config c = load(o, HeadingProfile::Mode::kConstant);
   if (c.trajectory.type != io::TrajectoryConfig::Type::kWaypoints)
     throw ConfigError(
         "plan: trajectory.type is not allowed here: plan needs "
         "trajectory.type=waypoints");
+  if (with_plot && !out_dir) throw ConfigError("plan --plot: give --out DIR for the figures");
   std::optional<io::RunDirectory> out;
   if (out_dir) out.emplace(*out_dir);  // refuses a directory it may not replace, first
   const MinSnapTrajectory traj(c.trajectory.waypoints);
@@ -193,8 +226,16 @@ int run_plan(const CommonOptions& o, const std::optional<std::string>& out_dir) 
   if (out) {
     out->write("pieces.csv", io::pieces_csv(traj));
     out->write("profile.csv", io::profile_csv(traj, c.reference.rate_hz));
+    out->write("plan.csv", io::plan_samples_csv(traj, v, std::max(c.reference.rate_hz, 100.0)));
+    io::ConfigDefaults d;
+    d.heading = HeadingProfile::Mode::kConstant;
+    const io::Config given = io::load_config(o.config_paths, o.overrides, d);  // unplanned
+    out->write("plan.json", plan_json(c, given, r).dump(2) + "\n");
+    out->write("config.yaml", io::dump_config(c));
+    if (with_plot) plot({"plan", out->staging()});
     out->commit();
-    std::cout << "wrote " << out->target() << "/pieces.csv, profile.csv\n";
+    std::cout << "wrote " << out->target() << "/pieces.csv, profile.csv, plan.csv, plan.json, "
+              << "config.yaml" << (with_plot ? " and figures" : "") << "\n";
   }
   return r.feasible() ? 0 : 1;
 }

@@ -24,7 +24,7 @@ int run_check(const CommonOptions& o);
 int run_config(const CommonOptions& o, bool reference = false);
 /// Plans the waypoint path and prints it; with out_dir also writes pieces.csv (each segment's
 /// polynomial coefficients) and profile.csv (the path and every derivative at rate_hz).
-int run_plan(const CommonOptions& o, const std::optional<std::string>& out_dir);
+int run_plan(const CommonOptions& o, const std::optional<std::string>& out_dir, bool with_plot);
 /// What `fly` writes beyond log.csv, summary.json and config.yaml.
 struct FlyOutputs {
   bool plot = false;     ///< the PNG figures

@@ -61,7 +61,13 @@ int main(int argc, char** argv) {
   auto* plan = app.add_subcommand(
       "plan", "plan a waypoint path (times, corridor) and print it; --out writes its pieces");
   add_common(plan);
-  plan->add_option("--out", plan_out, "write pieces.csv and profile.csv into this directory");
+  plan->add_option("--out", plan_out,
+                   "write pieces.csv, profile.csv, plan.csv (what the check limits, per sample), "
+                   "plan.json and config.yaml into this directory");
+  bool plan_plot = false;
+  plan->add_flag("--plot", plan_plot,
+                 "also write the figures into --out: top view and 3-D with the gates, inserted "
+                 "points, the corridor and the speed in colour; the profile with its limits");
 
   bool config_reference = false;
   auto* config = app.add_subcommand("config", "print the effective configuration as YAML");
@@ -193,7 +199,7 @@ int main(int argc, char** argv) {
     if (*reference) return run_reference(common, reference_out, reference_plot);
     if (*gains) return run_gains(common, gains_json);
     if (*check) return run_check(common);
-    if (*plan) return run_plan(common, plan_out);
+    if (*plan) return run_plan(common, plan_out, plan_plot);
     if (*config) return run_config(common, config_reference);
     if (*fly) {
       fly_extra.plot = fly_plot;

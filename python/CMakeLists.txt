@@ -12,26 +12,16 @@ target_link_libraries(_flatflight PRIVATE flatflight_flight flatflight_campaign
 target_compile_definitions(_flatflight PRIVATE FLATFLIGHT_VERSION="${PROJECT_VERSION}")
 set_target_properties(_flatflight PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${FLATFLIGHT_PY_DIR})
 # The package's Python files beside the module, copied whenever one of them changes.
-set(FLATFLIGHT_PY_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/flatflight/__init__.py
-                          ${CMAKE_CURRENT_SOURCE_DIR}/flatflight/identify.py
-                          ${CMAKE_CURRENT_SOURCE_DIR}/flatflight/plot.py
-                          ${CMAKE_CURRENT_SOURCE_DIR}/flatflight/report.py
-                          ${CMAKE_CURRENT_SOURCE_DIR}/flatflight/animate.py
-                          ${CMAKE_CURRENT_SOURCE_DIR}/flatflight/campaign.py
-                          ${CMAKE_CURRENT_SOURCE_DIR}/flatflight/__init__.pyi
-                          ${CMAKE_CURRENT_SOURCE_DIR}/flatflight/py.typed)
-add_custom_command(OUTPUT ${FLATFLIGHT_PY_DIR}/__init__.py ${FLATFLIGHT_PY_DIR}/identify.py
-                          ${FLATFLIGHT_PY_DIR}/plot.py ${FLATFLIGHT_PY_DIR}/report.py
-                          ${FLATFLIGHT_PY_DIR}/animate.py ${FLATFLIGHT_PY_DIR}/campaign.py
-                          ${FLATFLIGHT_PY_DIR}/__init__.pyi ${FLATFLIGHT_PY_DIR}/py.typed
+set(FLATFLIGHT_PY_FILES __init__.py identify.py plot.py plan_figures.py report.py animate.py
+                        campaign.py __init__.pyi py.typed)
+list(TRANSFORM FLATFLIGHT_PY_FILES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/flatflight/
+     OUTPUT_VARIABLE FLATFLIGHT_PY_SOURCES)
+list(TRANSFORM FLATFLIGHT_PY_FILES PREPEND ${FLATFLIGHT_PY_DIR}/ OUTPUT_VARIABLE FLATFLIGHT_PY_COPIES)
+add_custom_command(OUTPUT ${FLATFLIGHT_PY_COPIES}
   COMMAND ${CMAKE_COMMAND} -E make_directory ${FLATFLIGHT_PY_DIR}
   COMMAND ${CMAKE_COMMAND} -E copy_if_different ${FLATFLIGHT_PY_SOURCES} ${FLATFLIGHT_PY_DIR}/
   DEPENDS ${FLATFLIGHT_PY_SOURCES})
-add_custom_target(flatflight_python_files ALL
-  DEPENDS ${FLATFLIGHT_PY_DIR}/__init__.py ${FLATFLIGHT_PY_DIR}/identify.py
-          ${FLATFLIGHT_PY_DIR}/plot.py ${FLATFLIGHT_PY_DIR}/report.py ${FLATFLIGHT_PY_DIR}/animate.py
-          ${FLATFLIGHT_PY_DIR}/campaign.py ${FLATFLIGHT_PY_DIR}/__init__.pyi
-          ${FLATFLIGHT_PY_DIR}/py.typed)
+add_custom_target(flatflight_python_files ALL DEPENDS ${FLATFLIGHT_PY_COPIES})
 
 if(FLATFLIGHT_BUILD_TESTS)
   add_test(NAME python_tests

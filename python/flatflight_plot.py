@@ -2,11 +2,12 @@
 """Writes the PNG figures of a flatflight run directory.
 
 Usage: flatflight_plot.py fly RUN_DIR | flatflight_plot.py compare COMPARE_DIR
+       flatflight_plot.py plan PLAN_DIR
        flatflight_plot.py report RUN_DIR | flatflight_plot.py animate RUN_DIR
        flatflight_plot.py campaign OUT_DIR [KEY_X,KEY_Y]
        flatflight_plot.py reference CSV PNG TITLE
-(called by `flatflight fly --plot / --report / --animate`, `compare --plot` and
-`reference --plot`).
+(called by `flatflight fly --plot / --report / --animate`, `compare --plot`, `plan --plot`
+and `reference --plot`).
 """
 
 import importlib.util
@@ -28,7 +29,8 @@ def _module(name):
 
 
 def main(argv):
-    if not ((len(argv) == 3 and argv[1] in ("fly", "compare", "report", "animate", "campaign"))
+    if not ((len(argv) == 3
+             and argv[1] in ("fly", "compare", "report", "animate", "campaign", "plan"))
             or (len(argv) == 4 and argv[1] == "campaign")
             or (len(argv) == 5 and argv[1] == "reference")):
         print(__doc__.strip(), file=sys.stderr)
@@ -40,6 +42,8 @@ def main(argv):
             paths = _module("plot").plot_run(argv[2])
         elif argv[1] == "compare":
             paths = _module("plot").plot_compare(argv[2])
+        elif argv[1] == "plan":
+            paths = _module("plan_figures").plot_plan(argv[2])
         elif argv[1] == "campaign":
             keys = argv[3].split(",") if len(argv) == 4 else None
             paths = _module("plot").plot_campaign(argv[2], keys)

@@ -2,11 +2,13 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
 #include "flatflight/core/errors.h"
 #include "flatflight/core/flatness_map.h"
+#include "flatflight/core/full_flatness_map.h"
 #include "flatflight/core/rotation.h"
 
 namespace flatflight::io {
@@ -64,6 +66,34 @@ std::string profile_csv(const Trajectory& trajectory, double rate_hz) {
       out += fmt::format(",{:.17g},{:.17g},{:.17g}", v->x(), v->y(), v->z());
     out +=
         fmt::format(",{:.17g},{:.17g},{:.17g}\n", y.psi_rad, y.psi_rate_radps, y.psi_accel_radps2);
+  }
+  return out;
+}
+
+std::string plan_samples_csv(const Trajectory& trajectory, const VehicleParams& v,
+                             double rate_hz) {
+  std::string out = "t_s,pn_m,pe_m,pd_m,speed_mps,tilt_deg,thrust_N,p_radps,q_radps,r_radps";
+  const Eigen::Index rotors = v.rotors.thrust_from_wrench.rows();
+  for (Eigen::Index i = 0; i < rotors; ++i) out += fmt::format(",rotor{}_radps", i + 1);
+  out += '\n';
+  const long n = std::lround(trajectory.period_s() * rate_hz);
+  for (long i = 0; i <= n; ++i) {
+    const double t = static_cast<double>(i) / rate_hz;
+    const FlatOutput y = trajectory.sample(t);
+    const FullFeedForward f =
+        full_feed_forward(y, v.mass_kg, v.gravity_mps2, v.inertia_b_kgm2);
+    if (f.status != MapStatus::kOk) continue;
+    const Vec3 z = f.R_ib.col(2);  // body down in NED: the tilt is its angle from down
+    out += fmt::format("{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}", t,
+                       y.p_ned_m.x(), y.p_ned_m.y(), y.p_ned_m.z(), y.v_ned_mps.norm(),
+                       std::acos(std::clamp(z.z(), -1.0, 1.0)) / kDegToRad, f.thrust_N,
+                       f.omega_b_radps.x(), f.omega_b_radps.y(), f.omega_b_radps.z());
+    if (rotors > 0) {
+      const RotorVector thrusts = v.rotors.thrusts_N(f.thrust_N, f.torque_b_Nm);
+      for (Eigen::Index k = 0; k < rotors; ++k)
+        out += fmt::format(",{:.9g}", v.rotors.speed_radps(thrusts(k)));
+    }
+    out += '\n';
   }
   return out;
 }

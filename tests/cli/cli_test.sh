@@ -289,6 +289,18 @@ expect_error "offboard: a port a sitl has" "cannot bind: Address already in use"
   offboard --connect "udpin://127.0.0.1:$port" --set link.connect_timeout_s=0.5 --out "$TMP/ob0"
 kill "$first" 2>/dev/null; wait "$first" 2>/dev/null
 
+# plan --plot: the course's figures before it is flown; plan.json marks the inserted points.
+"$BIN" plan --config "$SRC/config/race_room.yaml" --out "$TMP/planfig" --plot >/dev/null 2>&1 \
+  && [ -s "$TMP/planfig/plan_top_view.png" ] && [ -s "$TMP/planfig/plan_path_3d.png" ] \
+  && [ -s "$TMP/planfig/plan_profile.png" ] \
+  && /usr/bin/python3 -c "import json,sys; j=json.load(open('$TMP/planfig/plan.json')); \
+       sys.exit(0 if (sum(j['inserted']), len(j['inserted']), j['corridor_m']) == (6, 14, 0.3) else 1)" \
+  && head -1 "$TMP/planfig/plan.csv" | grep -q ",rotor4_radps$" \
+  && ok "plan --plot: three figures; 6 of 14 points inserted for the 0.3 m corridor; rotor speeds" \
+  || bad "plan --plot"
+expect_error "plan --plot needs --out" "plan --plot: give --out DIR for the figures" plan \
+  --config "$SRC/config/race_room.yaml" --plot
+
 # compare says what each controller flew: the interface (the baselines cannot give body rates)
 # and the gains (the PID's default tuning is the hexacopter's).
 out=$("$BIN" compare --config "$SRC/config/race_room.yaml" --set simulation.duration_s=3 --out "$TMP/cmp" 2>&1)

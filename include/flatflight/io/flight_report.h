@@ -30,6 +30,13 @@ std::string pieces_csv(const MinSnapTrajectory& trajectory);
 /// its acceleration.
 std::string profile_csv(const Trajectory& trajectory, double rate_hz);
 
+/// plan.csv of a planned path for the vehicle, every 1/rate_hz: what its feasibility check
+/// limits, per sample: position, speed, tilt [deg], thrust [N], body rates p, q, r [rad/s]
+/// (the full flatness map) and every rotor's speed [rad/s] through the allocation
+/// (vehicle.rotors; none when unknown). Singular samples are skipped.
+std::string plan_samples_csv(const Trajectory& trajectory, const VehicleParams& vehicle,
+                             double rate_hz);
+
 /// log.csv: time, reference, true state, attitude, rates, commands, rotor speeds, errors.
 std::string flight_log_csv(const std::vector<LogRow>& log);
 
