@@ -70,8 +70,7 @@ std::string profile_csv(const Trajectory& trajectory, double rate_hz) {
   return out;
 }
 
-std::string plan_samples_csv(const Trajectory& trajectory, const VehicleParams& v,
-                             double rate_hz) {
+std::string plan_samples_csv(const Trajectory& trajectory, const VehicleParams& v, double rate_hz) {
   std::string out = "t_s,pn_m,pe_m,pd_m,speed_mps,tilt_deg,thrust_N,p_radps,q_radps,r_radps";
   const Eigen::Index rotors = v.rotors.thrust_from_wrench.rows();
   for (Eigen::Index i = 0; i < rotors; ++i) out += fmt::format(",rotor{}_radps", i + 1);
@@ -80,8 +79,7 @@ std::string plan_samples_csv(const Trajectory& trajectory, const VehicleParams& 
   for (long i = 0; i <= n; ++i) {
     const double t = static_cast<double>(i) / rate_hz;
     const FlatOutput y = trajectory.sample(t);
-    const FullFeedForward f =
-        full_feed_forward(y, v.mass_kg, v.gravity_mps2, v.inertia_b_kgm2);
+    const FullFeedForward f = full_feed_forward(y, v.mass_kg, v.gravity_mps2, v.inertia_b_kgm2);
     if (f.status != MapStatus::kOk) continue;
     const Vec3 z = f.R_ib.col(2);  // body down in NED: the tilt is its angle from down
     out += fmt::format("{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}", t,
