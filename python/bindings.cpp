@@ -831,8 +831,7 @@ PYBIND11_MODULE(_flatflight, m) {
   m.def(
       "_thrust_attitude_many",
       [](const Array& u_p, const Array& psi, double mass) {
-        if (u_p.ndim() != 2 || u_p.shape(1) != 3 || psi.ndim() != 1 ||
-            psi.shape(0) != u_p.shape(0))
+        if (u_p.ndim() != 2 || u_p.shape(1) != 3 || psi.ndim() != 1 || psi.shape(0) != u_p.shape(0))
           throw ConfigError("u_p_mps2: need an (N, 3) array and psi_rad N headings");
         const auto n = static_cast<std::size_t>(u_p.shape(0));
         auto T = column(n), phi = column(n), theta = column(n);
