@@ -179,7 +179,7 @@ nlohmann::json plan_json(const io::Config& c, const io::Config& given, const Fea
     j["inserted"].push_back(std::find(asked.begin(), asked.end(), p) == asked.end());
   }
   j["corridor_m"] = std::isnan(c.trajectory.corridor_m) ? nlohmann::json()
-                                                          : nlohmann::json(c.trajectory.corridor_m);
+                                                        : nlohmann::json(c.trajectory.corridor_m);
   j["vehicle"] = fmt::format("as the controller believes it (scenario {})", c.scenario.name);
   j["peaks"] = nlohmann::json::array();
   for (const QuantityPeak& q : r.peaks) {
