@@ -11,14 +11,19 @@ function(flatflight_link_without_lto name)
   target_link_options(${name} PRIVATE $<$<CXX_COMPILER_ID:GNU>:-fno-lto>)
 endfunction()
 
+# flatflight_test(NAME SOURCES... [LIBS LIBRARIES...]): LIBS before flatflight_flight, so that
+# no static library is listed twice: the archives' index (gcc-ar, with the LTO plugin) names
+# the fat objects' LTO symbols too, and a non-LTO link meeting an archive a second time loads
+# its members again ("multiple definition").
 function(flatflight_test name)
-  add_executable(${name} ${ARGN})
+  cmake_parse_arguments(PARSE_ARGV 1 T "" "" "LIBS")
+  add_executable(${name} ${T_UNPARSED_ARGUMENTS})
   flatflight_link_without_lto(${name})
   # The test files themselves at -O1 in Release (after the build type's -O3: the last wins):
   # the code under test is the libraries', built as shipped; the tests' own Eigen and gtest
   # templates compile faster.
   target_compile_options(${name} PRIVATE $<$<CONFIG:Release>:-O1>)
-  target_link_libraries(${name} PRIVATE flatflight_flight GTest::gtest GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE ${T_LIBS} flatflight_flight GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   flatflight_warnings(${name})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
@@ -66,16 +71,14 @@ target_link_libraries(io_tests PRIVATE yaml-cpp)
 flatflight_test(bridge_tests bridge/mavlink_attitude_target_test.cpp bridge/mavlink_frame_test.cpp
   bridge/frame_adapters_test.cpp bridge/thrust_model_test.cpp bridge/rotor_thrust_history_test.cpp
   bridge/udp_link_test.cpp
-  bridge/autopilot_dialect_test.cpp bridge/serial_link_test.cpp)
-target_link_libraries(bridge_tests PRIVATE flatflight_bridge)
-flatflight_test(offboard_tests offboard/offboard_client_test.cpp sitl/simulated_autopilot_test.cpp)
+  bridge/autopilot_dialect_test.cpp bridge/serial_link_test.cpp)  # flatflight_flight has bridge
+flatflight_test(offboard_tests offboard/offboard_client_test.cpp sitl/simulated_autopilot_test.cpp
+  LIBS flatflight_sitl)  # flatflight_flight has offboard
 target_compile_definitions(offboard_tests PRIVATE FLATFLIGHT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 flatflight_test(flight_tests flight/belief_test.cpp flight/race_course_test.cpp)
 target_compile_definitions(flight_tests PRIVATE FLATFLIGHT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-flatflight_test(campaign_tests campaign/campaign_test.cpp)
-target_link_libraries(campaign_tests PRIVATE flatflight_campaign)
+flatflight_test(campaign_tests campaign/campaign_test.cpp LIBS flatflight_campaign)
 target_compile_definitions(campaign_tests PRIVATE FLATFLIGHT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-target_link_libraries(offboard_tests PRIVATE flatflight_offboard flatflight_sitl)
 # Cross-check against an independent MAVLink implementation (npm node-mavlink, installed by
 # scripts/install-deps.sh into tests/bridge/peer/node_modules).
 add_executable(mavlink_peer_tool bridge/mavlink_peer_tool.cpp)
@@ -104,5 +107,5 @@ endif()
 
 add_test(NAME install_and_find_package
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
-flatflight_test(identification_tests identification/aerodynamics_fit_test.cpp)
-target_link_libraries(identification_tests PRIVATE flatflight_identification)
+flatflight_test(identification_tests identification/aerodynamics_fit_test.cpp
+  LIBS flatflight_identification)
