@@ -317,7 +317,8 @@ def test_arguments_of_the_wrong_type_are_flatflight_errors_naming_the_call():
     sim.reset()
     with pytest.raises(flatflight.ConfigError, match="the command must be a dict .* not NoneType"):
         sim.step(None)
-    with pytest.raises(flatflight.ConfigError, match="Simulator.step: Unable to cast .*'str'"):
+    # (pybind11 names the types only in a debug build: the Release message stops at "type")
+    with pytest.raises(flatflight.ConfigError, match="Simulator.step: Unable to cast Python inst"):
         sim.step({"thrust_N": "a", "roll_rad": 0, "pitch_rad": 0, "yaw_rate_radps": 0})
     # A planned path's trajectory, made in C++, is still the class users check for.
     plan = flatflight.plan_waypoints([[0, 0, -1], [1, 0, -1]])
