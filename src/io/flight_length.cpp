@@ -48,12 +48,19 @@ void resolve_metrics_window(Config& c, const Trajectory& trajectory) {
 void resolve_flight_length(Config& c) {
   const FlightLengthGiven& g = c.length_given;
   sim::SimulationParams& p = c.simulation;
-  // Times a time allocation has yet to choose give no length: flight::plan resolves it again
-  // once it has planned them.
-  if (c.trajectory.type == TrajectoryConfig::Type::kWaypoints && c.trajectory.allocation &&
-      c.trajectory.waypoints.segment_s.empty())
-    return;
-  const auto trajectory = make_trajectory(c.trajectory);
+  // Times a time allocation has yet to choose: the length is the speed_mps path's until
+  // flight::plan resolves it again once planned, and none when that placeholder path is not
+  // allowed (a course too long for speed_mps within a segment's 1e5 s: the allocation's own
+  // times may be).
+  std::unique_ptr<Trajectory> trajectory;
+  try {
+    trajectory = make_trajectory(c.trajectory);
+  } catch (const ConfigError&) {
+    if (c.trajectory.type == TrajectoryConfig::Type::kWaypoints && c.trajectory.allocation &&
+        c.trajectory.waypoints.segment_s.empty())
+      return;
+    throw;
+  }
   const double period = trajectory->period_s();
   p.duration_s = default_duration_s(*trajectory);
   if (g.laps) {
