@@ -138,7 +138,6 @@ py::array_t<double> points_to(const std::vector<Vec3>& points) {
 // The rotors come with it, so the check is at the rotors as on the command line.
 VehicleParams vehicle_from(const py::object& vehicle) {
   const py::module_ ff = py::module_::import("flatflight");
-  const py::module_ json = py::module_::import("json");
   if (vehicle.is_none()) return flight::parse_config("", {}).vehicle.controller_view({});
   if (py::isinstance<py::dict>(vehicle) && !vehicle.contains("vehicle")) {
     py::dict wrapped;

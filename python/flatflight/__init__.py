@@ -207,13 +207,16 @@ class TrackingController:
 
     def __init__(self, config=None, overrides=(), trajectory=None):
         self._c = _flatflight._Controller(_yaml_text(config), _overrides(overrides), trajectory)
+        # Wrapped once, not at every step of a user's loop.
+        self._step = _user_errors(self._c.step, "TrackingController.step")
+        self._step_with_attitude = _user_errors(self._c.step_with_attitude,
+                                                "TrackingController.step_with_attitude")
 
     def step(self, t_s, x):
-        return _user_errors(self._c.step, "TrackingController.step")(_time(t_s), x)
+        return self._step(_time(t_s), x)
 
     def step_with_attitude(self, t_s, x, attitude_rad):
-        return _user_errors(self._c.step_with_attitude, "TrackingController.step_with_attitude")(
-            _time(t_s), x, attitude_rad)
+        return self._step_with_attitude(_time(t_s), x, attitude_rad)
 
     def reset(self):
         self._c.reset()
@@ -237,6 +240,7 @@ class Simulator:
     def __init__(self, config=None, overrides=(), trajectory=None, duration_s=None):
         self._s = _flatflight._Simulator(_yaml_text(config), _overrides(overrides), trajectory,
                                          duration_s)
+        self._step = _user_errors(self._s.step, "Simulator.step")
 
     def reset(self):
         return self._s.reset()
@@ -245,7 +249,7 @@ class Simulator:
         if not isinstance(command, Mapping):
             raise ConfigError("Simulator.step: the command must be a dict (thrust_N, roll_rad, "
                               f"pitch_rad, yaw_rate_radps, ...), not {type(command).__name__}")
-        return _user_errors(self._s.step, "Simulator.step")(dict(command))
+        return self._step(dict(command))
 
     def result(self):
         log, summary = self._s.result()
