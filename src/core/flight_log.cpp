@@ -7,6 +7,22 @@
 #include "flatflight/core/position_controller.h"
 
 namespace flatflight {
+namespace {
+// The largest |error| per axis and in 3-D.
+void add_max(const Vec3& e, AxisStats& max) {
+  max.north = std::max(max.north, std::abs(e.x()));
+  max.east = std::max(max.east, std::abs(e.y()));
+  max.down = std::max(max.down, std::abs(e.z()));
+  max.norm3d = std::max(max.norm3d, e.norm());
+}
+// The squared error per axis and in 3-D, summed.
+void add_squares(const Vec3& e, double& n, double& east, double& d, double& norm3d) {
+  n += e.x() * e.x();
+  east += e.y() * e.y();
+  d += e.z() * e.z();
+  norm3d += e.squaredNorm();
+}
+}  // namespace
 
 SummaryAccumulator::SummaryAccumulator(double metrics_start_s, double metrics_end_s)
     : t0_(metrics_start_s),
@@ -19,38 +35,21 @@ SummaryAccumulator::SummaryAccumulator(double metrics_start_s, double metrics_en
 
 void SummaryAccumulator::add(const LogRow& r) {
   FlightSummary& s = s_;
-  const Vec3 whole = r.error.head<3>();
-  auto& w = s.max_abs_error_whole_flight_m;
-  w.north = std::max(w.north, std::abs(whole.x()));
-  w.east = std::max(w.east, std::abs(whole.y()));
-  w.down = std::max(w.down, std::abs(whole.z()));
-  w.norm3d = std::max(w.norm3d, whole.norm());
-  if (r.t_s < t0_ - 1e-9) return;
   const Vec3 e = r.error.head<3>();
+  add_max(e, s.max_abs_error_whole_flight_m);
+  if (r.t_s < t0_ - 1e-9) return;
   if (r.t_s > t1_ + 1e-9) {
     AfterMetricsStats& a = s.after_end;
     ++a.samples;
-    an_ += e.x() * e.x();
-    ae_ += e.y() * e.y();
-    ad_ += e.z() * e.z();
-    a3_ += e.squaredNorm();
-    a.max_abs_error_m.north = std::max(a.max_abs_error_m.north, std::abs(e.x()));
-    a.max_abs_error_m.east = std::max(a.max_abs_error_m.east, std::abs(e.y()));
-    a.max_abs_error_m.down = std::max(a.max_abs_error_m.down, std::abs(e.z()));
-    a.max_abs_error_m.norm3d = std::max(a.max_abs_error_m.norm3d, e.norm());
+    add_squares(e, an_, ae_, ad_, a3_);
+    add_max(e, a.max_abs_error_m);
     a.max_abs_heading_error_rad = std::max(a.max_abs_heading_error_rad, std::abs(r.error(3)));
     return;
   }
   ++s.samples;
-  sn_ += e.x() * e.x();
-  se_ += e.y() * e.y();
-  sd_ += e.z() * e.z();
-  s3_ += e.squaredNorm();
+  add_squares(e, sn_, se_, sd_, s3_);
   sh_ += r.error(3) * r.error(3);
-  s.max_abs_error_m.north = std::max(s.max_abs_error_m.north, std::abs(e.x()));
-  s.max_abs_error_m.east = std::max(s.max_abs_error_m.east, std::abs(e.y()));
-  s.max_abs_error_m.down = std::max(s.max_abs_error_m.down, std::abs(e.z()));
-  s.max_abs_error_m.norm3d = std::max(s.max_abs_error_m.norm3d, e.norm());
+  add_max(e, s.max_abs_error_m);
   s.max_abs_heading_error_rad = std::max(s.max_abs_heading_error_rad, std::abs(r.error(3)));
   s.max_speed_mps = std::max(s.max_speed_mps, r.x.segment<3>(3).norm());
   const double tilt = tilt_rad(r.attitude.roll_rad, r.attitude.pitch_rad);
