@@ -15,6 +15,9 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+# plotly.js for the report page (fly --report): npm's minified 2-D and 3-D bundle.
+set(FLATFLIGHT_PLOTLY_BUNDLE
+    ${CMAKE_CURRENT_SOURCE_DIR}/python/plotlyjs/node_modules/plotly.js-gl3d-dist-min/plotly-gl3d.min.js)
 
 # Link-time optimisation lets the plant's small per-step functions inline across files.
 include(CheckIPOSupported)
@@ -246,11 +249,16 @@ if(FLATFLIGHT_BUILD_APP)
     FLATFLIGHT_VERSION="${PROJECT_VERSION}")
   flatflight_warnings(flatflight)
   install(TARGETS flatflight RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-  # The plotting script and the figures module it loads by path, beside the program's data.
+  # The plotting script and the figures modules it loads as a package, beside the program's data.
   install(PROGRAMS python/flatflight_plot.py DESTINATION ${CMAKE_INSTALL_DATADIR}/flatflight)
-  install(FILES python/flatflight/plot.py python/flatflight/plan_figures.py
+  install(FILES python/flatflight/plot.py python/flatflight/plan_figures.py python/flatflight/course.py
                 python/flatflight/report.py python/flatflight/animate.py
           DESTINATION ${CMAKE_INSTALL_DATADIR}/flatflight/flatflight)
+  # The report page's plotly.js (npm, put in python/plotlyjs by scripts/install-deps.sh), beside
+  # report.py; without it the page embeds python3-plotly's larger whole plotly.js.
+  if(EXISTS ${FLATFLIGHT_PLOTLY_BUNDLE})
+    install(FILES ${FLATFLIGHT_PLOTLY_BUNDLE} DESTINATION ${CMAKE_INSTALL_DATADIR}/flatflight/flatflight)
+  endif()
 endif()
 
 if(FLATFLIGHT_BUILD_TESTS)

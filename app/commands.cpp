@@ -166,20 +166,35 @@ int run_check(const CommonOptions& o) {
 }
 
 namespace {
-// plan.json: what the plan's figures mark beside its samples: the waypoints (gates) and the
-// points the corridor inserted, the corridor, and every checked quantity's peak and limit.
-nlohmann::json plan_json(const io::Config& c, const io::Config& given, const FeasibilityReport& r) {
+// The marks a course's figures draw beside its samples (course.json of a flight, the first keys
+// of plan.json): the waypoints flown, which of them the corridor inserted (the others are the
+// gates the user gave), and the corridor.
+nlohmann::json course_json(const io::Config& planned, const io::Config& given) {
   nlohmann::json j;
-  const auto& planned = c.trajectory.waypoints.waypoints_ned_m;
+  const auto& flown = planned.trajectory.waypoints.waypoints_ned_m;
   const auto& asked = given.trajectory.waypoints.waypoints_ned_m;
   j["waypoints_ned_m"] = nlohmann::json::array();
   j["inserted"] = nlohmann::json::array();
-  for (const Vec3& p : planned) {
+  for (const Vec3& p : flown) {
     j["waypoints_ned_m"].push_back({p.x(), p.y(), p.z()});
     j["inserted"].push_back(std::find(asked.begin(), asked.end(), p) == asked.end());
   }
-  j["corridor_m"] = std::isnan(c.trajectory.corridor_m) ? nlohmann::json()
-                                                        : nlohmann::json(c.trajectory.corridor_m);
+  j["corridor_m"] = std::isnan(planned.trajectory.corridor_m)
+                        ? nlohmann::json()
+                        : nlohmann::json(planned.trajectory.corridor_m);
+  return j;
+}
+
+// The configuration as given, before flight::load_config plans it (no inserted points).
+io::Config load_unplanned(const CommonOptions& o, HeadingProfile::Mode heading) {
+  io::ConfigDefaults d;
+  d.heading = heading;
+  return io::load_config(o.config_paths, o.overrides, d);
+}
+
+// plan.json: the course's marks, the vehicle judged and every checked quantity's peak and limit.
+nlohmann::json plan_json(const io::Config& c, const io::Config& given, const FeasibilityReport& r) {
+  nlohmann::json j = course_json(c, given);
   j["vehicle"] = fmt::format("as the controller believes it (scenario {})", c.scenario.name);
   j["peaks"] = nlohmann::json::array();
   for (const QuantityPeak& q : r.peaks) {
@@ -227,9 +242,7 @@ int run_plan(const CommonOptions& o, const std::optional<std::string>& out_dir, 
     out->write("pieces.csv", io::pieces_csv(traj));
     out->write("profile.csv", io::profile_csv(traj, c.reference.rate_hz));
     out->write("plan.csv", io::plan_samples_csv(traj, v, std::max(c.reference.rate_hz, 100.0)));
-    io::ConfigDefaults d;
-    d.heading = HeadingProfile::Mode::kConstant;
-    const io::Config given = io::load_config(o.config_paths, o.overrides, d);  // unplanned
+    const io::Config given = load_unplanned(o, HeadingProfile::Mode::kConstant);
     out->write("plan.json", plan_json(c, given, r).dump(2) + "\n");
     out->write("config.yaml", io::dump_config(c));
     if (with_plot) plot({"plan", out->staging()});
@@ -270,6 +283,10 @@ int run_fly(const CommonOptions& o, const std::string& out_dir, const FlyOutputs
                        heading_name(c), f.result.diverged, f.result.message);
   out.write("summary.json", j.dump(2) + "\n");
   out.write("config.yaml", io::dump_config(c));
+  const bool course = c.trajectory.type == io::TrajectoryConfig::Type::kWaypoints;
+  if (course)
+    out.write("course.json",
+              course_json(c, load_unplanned(o, HeadingProfile::Mode::kRotating)).dump(2) + "\n");
   // A diverged flight's too (up to the divergence).
   if (with_plot) plot({"fly", out.staging()});
   if (extra.report) plot({"report", out.staging()});
@@ -277,8 +294,9 @@ int run_fly(const CommonOptions& o, const std::string& out_dir, const FlyOutputs
   out.commit();
   std::cout << io::summary_table(f.result.summary, f.title);
   std::cout << "wrote " << out_dir << "/log.csv, summary.json, config.yaml"
-            << (with_plot ? ", figures" : "") << (extra.report ? ", report.html" : "")
-            << (extra.animate ? ", flight.mp4" : "") << "\n";
+            << (course ? ", course.json" : "") << (with_plot ? ", figures" : "")
+            << (extra.report ? ", report.html" : "") << (extra.animate ? ", flight.mp4" : "")
+            << "\n";
   if (f.result.diverged) {
     std::cerr << "flatflight fly: " << f.result.message << " (log written up to that time)\n";
     return kExitDiverged;
@@ -334,22 +352,7 @@ int run_compare(const CommonOptions& o, const std::string& out_dir, bool with_pl
         "  controller.output is {}; {} flew attitude and yaw rate instead: their laws give no body "
         "rates or torque\n",
         asked, fmt::join(other_interface, ", "));
-  const PidParams& g = base.controller.pid;
-  const bool default_pid = g.kp == PidParams{}.kp && g.ki == PidParams{}.ki &&
-                           g.kd == PidParams{}.kd && g.k_heading == PidParams{}.k_heading;
-  table += fmt::format(
-      "  gains: flatness, lqr_no_ff, small_angle: the LQR of controller.q_* ({}); pid, pid_ff, "
-      "se3: kp {}, ki {}, kd {}, k_heading {} ({})\n",
-      base.controller.weights_bandwidth_radps > 0.0
-          ? fmt::format("scaled to {:.3g} rad/s by controller.weights_bandwidth_radps",
-                        base.controller.weights_bandwidth_radps)
-          : std::string("as listed"),
-      fmt::format("[{:.4g}, {:.4g}, {:.4g}]", g.kp.x(), g.kp.y(), g.kp.z()),
-      fmt::format("[{:.4g}, {:.4g}, {:.4g}]", g.ki.x(), g.ki.y(), g.ki.z()),
-      fmt::format("[{:.4g}, {:.4g}, {:.4g}]", g.kd.x(), g.kd.y(), g.kd.z()), g.k_heading,
-      default_pid ? "the default tuning, 2.5 rad/s, made for the paper's hexacopter: "
-                    "controller.pid.bandwidth_radps retunes them for another vehicle"
-                  : "as configured");
+  table += io::controller_gains_text(base.controller, io::controller_types());
   out.write("compare.csv", csv);
   out.write("compare.json", rows.dump(2) + "\n");
   if (with_plot) plot({"compare", out.staging()});

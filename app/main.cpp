@@ -88,9 +88,11 @@ int main(int argc, char** argv) {
   fly->add_flag("--plot", fly_plot, "also write PNG figures into the output directory");
   FlyOutputs fly_extra;
   fly->add_flag("--report", fly_extra.report,
-                "also write report.html: the path, errors and commands, interactive (Plotly)");
+                "also write report.html: the summary, the course from above and in 3-D, the "
+                "errors, heading error, commands and rotor speeds, interactive (Plotly)");
   fly->add_flag("--animate", fly_extra.animate,
-                "also write flight.mp4: the flight in 3-D with the body axes (ffmpeg)");
+                "also write flight.mp4: the flight in 3-D over the ground, with the gates and the "
+                "vehicle's airframe and labelled body axes (ffmpeg)");
 
   std::string compare_out = "out/compare";
   bool compare_plot = false;

@@ -12,11 +12,16 @@ target_link_libraries(_flatflight PRIVATE flatflight_flight flatflight_campaign
 target_compile_definitions(_flatflight PRIVATE FLATFLIGHT_VERSION="${PROJECT_VERSION}")
 set_target_properties(_flatflight PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${FLATFLIGHT_PY_DIR})
 # The package's Python files beside the module, copied whenever one of them changes.
-set(FLATFLIGHT_PY_FILES __init__.py identify.py plot.py plan_figures.py report.py animate.py
+set(FLATFLIGHT_PY_FILES __init__.py identify.py plot.py plan_figures.py report.py animate.py course.py
                         campaign.py __init__.pyi py.typed)
 list(TRANSFORM FLATFLIGHT_PY_FILES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/flatflight/
      OUTPUT_VARIABLE FLATFLIGHT_PY_SOURCES)
 list(TRANSFORM FLATFLIGHT_PY_FILES PREPEND ${FLATFLIGHT_PY_DIR}/ OUTPUT_VARIABLE FLATFLIGHT_PY_COPIES)
+# The report page's plotly.js beside report.py, when scripts/install-deps.sh fetched it.
+if(EXISTS ${FLATFLIGHT_PLOTLY_BUNDLE})
+  list(APPEND FLATFLIGHT_PY_SOURCES ${FLATFLIGHT_PLOTLY_BUNDLE})
+  list(APPEND FLATFLIGHT_PY_COPIES ${FLATFLIGHT_PY_DIR}/plotly-gl3d.min.js)
+endif()
 add_custom_command(OUTPUT ${FLATFLIGHT_PY_COPIES}
   COMMAND ${CMAKE_COMMAND} -E make_directory ${FLATFLIGHT_PY_DIR}
   COMMAND ${CMAKE_COMMAND} -E copy_if_different ${FLATFLIGHT_PY_SOURCES} ${FLATFLIGHT_PY_DIR}/

@@ -10,9 +10,10 @@ Usage: flatflight_plot.py fly RUN_DIR | flatflight_plot.py compare COMPARE_DIR
 and `reference --plot`).
 """
 
-import importlib.util
+import importlib
 import os
 import sys
+import types
 
 
 def _module(name):
@@ -20,12 +21,14 @@ def _module(name):
     import matplotlib
 
     matplotlib.use("Agg")
-    # Loaded by path so that the figures need no compiled module.
-    path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "flatflight", name + ".py")
-    spec = importlib.util.spec_from_file_location("flatflight_figures_" + name, path)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    # Loaded from the files beside this script as a package of their own, so that the figures
+    # need no compiled module (the flatflight package's __init__ imports it) and still import
+    # one another (`from . import course`).
+    if "flatflight_figures" not in sys.modules:
+        package = types.ModuleType("flatflight_figures")
+        package.__path__ = [os.path.join(os.path.dirname(os.path.abspath(__file__)), "flatflight")]
+        sys.modules["flatflight_figures"] = package
+    return importlib.import_module("flatflight_figures." + name)
 
 
 def main(argv):

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Installs every package flatflight needs to build, test and plot, from Debian 12's archive, and
-# the one npm package the tests use (node-mavlink, an independent MAVLink implementation to
-# cross-check against, pinned by tests/bridge/peer/package-lock.json). Run as root (or with
-# sudo). Idempotent.
+# two npm packages: node-mavlink (an independent MAVLink implementation the tests cross-check
+# against, pinned by tests/bridge/peer/package-lock.json) and plotly.js-gl3d-dist-min (the
+# report page's plotting library, pinned by python/plotlyjs/package-lock.json). Run as root
+# (or with sudo). Idempotent.
 set -euo pipefail
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
@@ -41,3 +42,6 @@ if ! command -v node >/dev/null || ! command -v npm >/dev/null; then
   $SUDO apt-get install -y -qq --no-install-recommends nodejs npm
 fi
 npm ci --prefix "$(dirname "$0")/../tests/bridge/peer" --no-audit --no-fund --silent
+# plotly.js's 2-D and 3-D bundle (plotly.js-gl3d-dist-min), minified: the report's page embeds
+# it (1.6 MB) instead of the python3-plotly's whole unminified plotly.js (8.7 MB).
+npm ci --prefix "$(dirname "$0")/../python/plotlyjs" --no-audit --no-fund --silent

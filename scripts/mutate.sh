@@ -16,6 +16,8 @@ import os, subprocess, sys, pathlib
 build = sys.argv[1]
 # (name, [(file, original text, mutated text), ...]); each original must occur exactly once.
 MUTATIONS = [
+  ("campaign: a pass whose law cannot fly the base's output refused instead of flown as compare flies it", [
+    ("src/campaign/batch_runner.cpp", "      o.push_back(std::move(f));", "      (void)f;")]),
   ("yaw reaction torque sign flipped in plant, mixer and rotor wrench", [
     ("src/sim/plant.cpp", "-r.spin * a.km_Nm_per_radps2", "r.spin * a.km_Nm_per_radps2"),
     ("src/sim/mixer.cpp", "-r.spin * km_over_kf", "r.spin * km_over_kf"),

@@ -13,7 +13,8 @@ import os
 import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.collections import LineCollection
-from matplotlib.patches import Circle, Polygon
+
+from . import course as _course
 
 
 def read_plan(plan_dir):
@@ -31,38 +32,16 @@ def _peak(info, quantity):
     return next((p for p in info["peaks"] if p["quantity"] == quantity), None)
 
 
-def _corridor(ax, points_en, width_m):
-    """The corridor: every point within width_m of the straight polygon through the points."""
-    for a, b in zip(points_en[:-1], points_en[1:]):
-        d = b - a
-        n = np.array([-d[1], d[0]]) / max(np.hypot(*d), 1e-12) * width_m
-        ax.add_patch(Polygon([a + n, b + n, b - n, a - n], closed=True, color="tab:green",
-                             alpha=0.12, lw=0))
-    for p in points_en:
-        ax.add_patch(Circle(p, width_m, color="tab:green", alpha=0.12, lw=0))
-
-
 def plot_plan_top_view(samples, info, path):
     fig, ax = plt.subplots(figsize=(8, 6))
-    wp = np.array(info["waypoints_ned_m"], dtype=float)
-    inserted = np.array(info["inserted"], dtype=bool)
-    en = wp[:, [1, 0]]  # east right, north up
-    if info.get("corridor_m") is not None:
-        _corridor(ax, en, float(info["corridor_m"]))
-        ax.plot([], [], color="tab:green", alpha=0.3, lw=6,
-                label=f"corridor +-{info['corridor_m']:g} m")
-    ax.plot(en[:, 0], en[:, 1], color="0.6", lw=0.8, ls=":", label="straight polygon")
+    course = _course.from_dict(info)
+    _course.draw_top(ax, course)
     pts = np.column_stack([samples["pe_m"], samples["pn_m"]])
     segs = np.stack([pts[:-1], pts[1:]], axis=1)
     lines = LineCollection(segs, cmap="viridis", lw=2.5)
     lines.set_array(samples["speed_mps"][:-1])
     ax.add_collection(lines)
     fig.colorbar(lines, ax=ax, label="planned speed [m/s]")
-    gates = ~inserted
-    ax.plot(en[gates, 0], en[gates, 1], "ks", ms=8, mfc="none", mew=1.5, label="gates (waypoints)")
-    if inserted.any():
-        ax.plot(en[inserted, 0], en[inserted, 1], "o", color="tab:red", ms=4,
-                label="inserted for the corridor")
     ax.plot(*pts[0], "o", color="tab:green", ms=8, label="start")
     ax.set_aspect("equal", adjustable="datalim")
     ax.autoscale_view()
@@ -83,13 +62,7 @@ def plot_plan_3d(samples, info, path):
     n, e, up = samples["pn_m"], samples["pe_m"], -samples["pd_m"]
     s = ax.scatter(n, e, up, c=samples["speed_mps"], cmap="viridis", s=3)
     fig.colorbar(s, ax=ax, shrink=0.7, label="planned speed [m/s]")
-    wp = np.array(info["waypoints_ned_m"], dtype=float)
-    inserted = np.array(info["inserted"], dtype=bool)
-    ax.scatter(wp[~inserted, 0], wp[~inserted, 1], -wp[~inserted, 2], color="k", marker="s",
-               s=40, label="gates (waypoints)")
-    if inserted.any():
-        ax.scatter(wp[inserted, 0], wp[inserted, 1], -wp[inserted, 2], color="tab:red", s=12,
-                   label="inserted for the corridor")
+    _course.draw_3d(ax, _course.from_dict(info))
     ax.set_box_aspect((max(np.ptp(n), 1e-3), max(np.ptp(e), 1e-3), max(np.ptp(up), 0.2)))
     ax.set_xlabel("north [m]")
     ax.set_ylabel("east [m]")

@@ -12,21 +12,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 import yaml
 
-# The paper's hardware bounds (Fig. 6: constant heading; Fig. 9: rotating heading) [m].
-PAPER_BOUND_M = {"constant": 0.10, "rotating": 0.15, "rate": 0.15}
-
-
-def error_bound(summary, config):
-    """The bound the error figures draw [m] and what it is: simulation.error_bound_m, else the
-    corridor of a planned path, else the paper's for the heading."""
-    given = config.get("simulation", {}).get("error_bound_m")
-    if given is not None:
-        return float(given), "error bound (simulation.error_bound_m)"
-    corridor = config.get("trajectory", {}).get("corridor_m")
-    if corridor is not None:
-        return float(corridor), "corridor (trajectory.corridor_m)"
-    return PAPER_BOUND_M.get(summary["heading"], 0.15), "paper bound"
-
+from . import course as _course
+from .course import error_bound
 
 def read_log(path):
     """log.csv as a dict of 1-D numpy arrays keyed by column name."""
@@ -138,19 +125,9 @@ def plot_reference(csv_path, path, title="the configured trajectory"):
     return _save(fig, path)
 
 
-def _waypoints(config):
-    traj = config.get("trajectory", {})
-    if traj.get("type") != "waypoints":
-        return None
-    pts = []
-    for w in traj.get("waypoints_ned_m", []):
-        pts.append(w["position_ned_m"] if isinstance(w, dict) else w)
-    return np.array(pts, dtype=float) if pts else None
-
-
-def plot_path_3d(log, summary, config, path):
+def plot_path_3d(log, summary, config, path, course=None):
     """Figs. 5 and 7: desired and actual path in 3-D (altitude up), equal aspect, with start
-    and end markers and the heading as arrows."""
+    and end markers, the heading as arrows and a course's gates and inserted points."""
     fig = plt.figure(figsize=(7, 6))
     ax = fig.add_subplot(projection="3d")
     n, e, up = log["pn_m"], log["pe_m"], -log["pd_m"]
@@ -163,9 +140,8 @@ def plot_path_3d(log, summary, config, path):
     psi = log["psi_rad"][::step]
     ax.quiver(n[::step], e[::step], up[::step], np.cos(psi), np.sin(psi), 0 * psi,
               length=0.08 * span, color="tab:orange", lw=0.8, label="heading")
-    wp = _waypoints(config)
-    if wp is not None:
-        ax.scatter(wp[:, 0], wp[:, 1], -wp[:, 2], color="k", marker="x", s=30, label="waypoints")
+    if course is not None:
+        _course.draw_3d(ax, course, "neu")
     ax.set_box_aspect((max(np.ptp(n), 1e-3), max(np.ptp(e), 1e-3), max(np.ptp(up), 1e-3)))
     ax.set_xlabel("north [m]")
     ax.set_ylabel("east [m]")
@@ -175,16 +151,16 @@ def plot_path_3d(log, summary, config, path):
     return _save(fig, path)
 
 
-def plot_top_view(log, summary, config, path):
-    """The path seen from above (north up, east right), equal aspect, start, end, waypoints."""
+def plot_top_view(log, summary, config, path, course=None):
+    """The path seen from above (north up, east right), equal aspect, start, end, and a course's
+    corridor, gates and inserted points."""
     fig, ax = plt.subplots(figsize=(7, 6))
+    if course is not None:
+        _course.draw_top(ax, course)
     ax.plot(log["pe_ref_m"], log["pn_ref_m"], "k--", label="desired")
     ax.plot(log["pe_m"], log["pn_m"], "tab:blue", lw=1.2, label="actual")
     ax.plot(log["pe_m"][0], log["pn_m"][0], "o", color="tab:green", label="start")
     ax.plot(log["pe_m"][-1], log["pn_m"][-1], "s", color="tab:red", label="end")
-    wp = _waypoints(config)
-    if wp is not None:
-        ax.plot(wp[:, 1], wp[:, 0], "kx", ms=8, label="waypoints")
     ax.set_aspect("equal", adjustable="datalim")
     ax.set_xlabel("east [m]")
     ax.set_ylabel("north [m]")
@@ -201,8 +177,13 @@ def plot_errors(log, summary, config, path):
     for col, name in (("err_n_m", "north"), ("err_e_m", "east"), ("err_d_m", "down")):
         ax.plot(t, log[col], label=name)
     bound, source = error_bound(summary, config)
-    ax.axhline(bound, color="gray", ls=":", label=f"{source} +-{bound:.3g} m")
-    ax.axhline(-bound, color="gray", ls=":")
+    err = np.abs(np.concatenate([log["err_n_m"], log["err_e_m"], log["err_d_m"]]))
+    largest = float(np.nanmax(err)) if np.isfinite(err).any() else 0.0
+    if _course.bound_in_scale(bound, largest):
+        ax.axhline(bound, color="gray", ls=":", label=f"{source} +-{bound:.3g} m")
+        ax.axhline(-bound, color="gray", ls=":")
+    else:
+        ax.plot([], [], " ", label=f"{source} +-{bound:.3g} m: beyond this scale")
     ax.axvline(float(config["simulation"]["metrics_start_s"]), color="gray", ls="--", lw=0.8,
                label="statistics start")
     end = config["simulation"].get("metrics_end_s")
@@ -288,11 +269,12 @@ def plot_run(run_dir):
     too (up to the divergence); returns their paths."""
     summary, config = _run_info(run_dir)
     log = read_log(os.path.join(run_dir, "log.csv"))
+    course = _course.load(run_dir, config)
     out = lambda name: os.path.join(run_dir, name)  # noqa: E731
     return [
         plot_commands(log, summary, config, out("fig4_commands.png")),
-        plot_path_3d(log, summary, config, out("fig5_path_3d.png")),
-        plot_top_view(log, summary, config, out("top_view.png")),
+        plot_path_3d(log, summary, config, out("fig5_path_3d.png"), course),
+        plot_top_view(log, summary, config, out("top_view.png"), course),
         plot_errors(log, summary, config, out("fig6_errors.png")),
         plot_heading(log, summary, out("fig8_heading.png")),
         plot_attitude(log, summary, out("attitude.png")),

@@ -228,6 +228,10 @@ std::string summary_table(const CampaignSpec& spec, const std::vector<FlightReco
                     num(k["rms_3d_m"]["max"]), num(k["max_3d_m"]["p99"]),
                     100.0 * k["failure_rate"].get<double>(), k["invalid"].get<std::size_t>());
   }
+  std::vector<ControllerType> types;
+  for (const std::string& c : spec.controllers) types.push_back(*io::parse_controller_type(c));
+  t += io::controller_interfaces_text(spec.base_controller, types) +
+       io::controller_gains_text(spec.base_controller, types);
   // The worst: the failures first, then the largest rms error (of a failure: up to its end).
   std::vector<const FlightRecord*> order;
   for (const FlightRecord& r : records)

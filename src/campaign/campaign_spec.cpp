@@ -218,6 +218,7 @@ CampaignSpec parse_campaign(const std::string& text, const std::string& base_dir
     base = flight::load_config(files, overrides);
   }
   s.base_yaml = io::dump_config(base);
+  s.base_controller = base.controller;
   if (root["flights"]) {
     const double f = number(root["flights"], "flights");
     if (!(f >= 1 && f <= static_cast<double>(kMaxCampaignFlights) && f == std::floor(f)))

@@ -2,6 +2,9 @@
 // rules between its keys (an output the type or the attitude loop cannot fly, the PID tuning
 // rule before explicit gains).
 
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
 #include "config_sections.h"
 #include "config_visitors.h"
 #include "flatflight/sim/attitude_controller.h"
@@ -25,6 +28,79 @@ std::optional<ControllerType> parse_controller_type(const std::string& s) {
 void ControllerConfig::select(ControllerType t) {
   type = t;
   controller_kind(t).configure(lqr, pid);
+}
+
+namespace {
+// The disturbance estimate lives in the LQR controllers (flatness' factory builds them all).
+bool estimates_disturbance(ControllerType t) {
+  return controller_kind(t).make == controller_kind(ControllerType::kFlatness).make;
+}
+}  // namespace
+
+std::vector<std::string> fallback_overrides(const ControllerConfig& c, ControllerType t) {
+  std::vector<std::string> o;
+  if (c.lqr.output != CommandMode::kAttitudeYawRate && !controller_kind(t).attitude_modes)
+    o.push_back("controller.output=attitude_yaw_rate");
+  if (c.lqr.disturbance.enabled && !estimates_disturbance(t))
+    o.push_back("controller.disturbance.enabled=false");
+  return o;
+}
+
+std::string controller_interfaces_text(const ControllerConfig& c,
+                                       const std::vector<ControllerType>& types) {
+  std::vector<std::string> as_asked, attitude, no_estimate;
+  for (ControllerType t : types) {
+    const std::string name = controller_kind(t).name;
+    const bool falls_back =
+        c.lqr.output != CommandMode::kAttitudeYawRate && !controller_kind(t).attitude_modes;
+    (falls_back ? attitude : as_asked).push_back(name);
+    if (c.lqr.disturbance.enabled && !estimates_disturbance(t)) no_estimate.push_back(name);
+  }
+  std::string out = fmt::format("  interface: controller.output = {}", to_string(c.lqr.output));
+  if (!as_asked.empty()) out += fmt::format(", flown by {}", fmt::join(as_asked, ", "));
+  const auto fly = [](const std::vector<std::string>& v) {
+    return v.size() == 1 ? "flies" : "fly";
+  };
+  if (!attitude.empty())
+    out += fmt::format(
+        "; {} {} attitude and yaw rate instead: their laws give no body rates or torque",
+        fmt::join(attitude, ", "), fly(attitude));
+  if (!no_estimate.empty())
+    out +=
+        fmt::format("; {} {} without the disturbance estimate (only the LQR controllers have one)",
+                    fmt::join(no_estimate, ", "), fly(no_estimate));
+  return out + "\n";
+}
+
+std::string controller_gains_text(const ControllerConfig& c,
+                                  const std::vector<ControllerType>& types) {
+  std::vector<std::string> lqr, pid;
+  for (ControllerType t : types)
+    (estimates_disturbance(t) ? lqr : pid).push_back(controller_kind(t).name);
+  std::vector<std::string> gains;
+  if (!lqr.empty())
+    gains.push_back(fmt::format(
+        "{}: the LQR of controller.q_* ({})", fmt::join(lqr, ", "),
+        c.weights_bandwidth_radps > 0.0
+            ? fmt::format("scaled to {:.3g} rad/s by controller.weights_bandwidth_radps",
+                          c.weights_bandwidth_radps)
+            : std::string("as listed")));
+  if (!pid.empty()) {
+    const PidParams& g = c.pid;
+    const PidParams d;
+    const bool default_pid =
+        g.kp == d.kp && g.ki == d.ki && g.kd == d.kd && g.k_heading == d.k_heading;
+    const auto vec = [](const Vec3& v) {
+      return fmt::format("[{:.4g}, {:.4g}, {:.4g}]", v.x(), v.y(), v.z());
+    };
+    gains.push_back(
+        fmt::format("{}: kp {}, ki {}, kd {}, k_heading {} ({})", fmt::join(pid, ", "), vec(g.kp),
+                    vec(g.ki), vec(g.kd), g.k_heading,
+                    default_pid ? "the default tuning, 2.5 rad/s, made for the paper's hexacopter: "
+                                  "controller.pid.bandwidth_radps retunes them for another vehicle"
+                                : "as configured"));
+  }
+  return fmt::format("  gains: {}\n", fmt::join(gains, "; "));
 }
 
 bool parse_controller(Section s, ControllerConfig& c, const sim::VehicleModel& v) {
@@ -79,8 +155,7 @@ bool parse_controller(Section s, ControllerConfig& c, const sim::VehicleModel& v
     const sim::AttitudeGains gains = sim::design_attitude_gains(v.attitude, v.airframe.motor_tau_s);
     if (gains.ok) c.lqr.rates_lead_s = v.airframe.motor_tau_s + 1.0 / gains.k_rate;
   }
-  if (c.lqr.disturbance.enabled &&
-      controller_kind(c.type).make != controller_kind(ControllerType::kFlatness).make)
+  if (c.lqr.disturbance.enabled && !estimates_disturbance(c.type))
     fail(s.key("disturbance.enabled"), "true",
          "only the LQR controllers (flatness, lqr_no_ff, small_angle) estimate the disturbance; "
          "controller.type = " +

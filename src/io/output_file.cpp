@@ -118,8 +118,8 @@ bool written_by_flatflight(const std::string& name) {
   return name == kRunMarker || name == "log.csv" || name == "summary.json" ||
          name == "config.yaml" || name == "compare.csv" || name == "compare.json" ||
          name == "pieces.csv" || name == "profile.csv" || name == "plan.csv" ||
-         name == "plan.json" || name == "suite.csv" || name == "suite.json" ||
-         name == "flights.csv" || name == "base.yaml" ||
+         name == "plan.json" || name == "course.json" || name == "suite.csv" ||
+         name == "suite.json" || name == "flights.csv" || name == "base.yaml" ||
          (name.rfind("log_", 0) == 0 && ends(".csv")) || ends(".png") || ends(".html") ||
          ends(".mp4");
 }

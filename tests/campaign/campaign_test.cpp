@@ -189,9 +189,10 @@ TEST(CampaignSpec, TheResolvedTextIsTheSameCampaignWithoutItsFiles) {
 }
 
 TEST(CampaignReport, InvalidAndBeyondTheRuleAreFailuresAndReadBack) {
-  // pid_ff with the attitude_rates output (flatness only) is refused on every draw: 4 of 4
-  // invalid was "failures 0.0%". Beside it flatness, whose largest error in this campaign is a
-  // few centimetres: beyond a 1 mm rule every flight fails, within a 1 m one none does.
+  // Flatness and pid_ff on the attitude_rates output: pid_ff's law gives no body rates, so it
+  // flies attitude and yaw rate, as `compare` flies it (it was refused on every draw, and 4 of 4
+  // invalid was "failures 0.0%"), and the table says so. The largest errors are a few
+  // centimetres: beyond a 1 mm rule every flight fails, within a 1 m one none does.
   const std::string base =
       "set: [simulation.duration_s=3, simulation.metrics_start_s=0.5, "
       "controller.output=attitude_rates, vehicle.attitude.type=quaternion]\nflights: 4\n"
@@ -205,18 +206,27 @@ TEST(CampaignReport, InvalidAndBeyondTheRuleAreFailuresAndReadBack) {
   EXPECT_EQ(tight.failure.max_error_m, 0.001);
   const auto t = run_jobs(tight, 0, 8, {});
   for (const FlightRecord& r : t) {
-    if (r.controller == "pid_ff") {
-      EXPECT_EQ(r.status, FlightRecord::Status::kInvalid);
-    } else {
-      EXPECT_EQ(r.status, FlightRecord::Status::kExceeded);
-      EXPECT_GT(r.summary.max_abs_error_m.norm3d, 0.001);
-      EXPECT_NE(r.message.find("beyond failure.max_error_m = 0.001 m"), std::string::npos);
-    }
+    EXPECT_EQ(r.status, FlightRecord::Status::kExceeded) << r.controller << ": " << r.message;
+    EXPECT_GT(r.summary.max_abs_error_m.norm3d, 0.001);
+    EXPECT_NE(r.message.find("beyond failure.max_error_m = 0.001 m"), std::string::npos);
   }
+  const FlightConfig pid_flight = flight_config(tight, 0, 1);
+  ASSERT_TRUE(pid_flight.valid) << pid_flight.message;
+  EXPECT_EQ(pid_flight.config.controller.lqr.output, CommandMode::kAttitudeYawRate);
+  EXPECT_EQ(flight_config(tight, 0, 0).config.controller.lqr.output, CommandMode::kAttitudeRates);
   EXPECT_EQ(rate(tight, t, "pid_ff"), 1.0);
   EXPECT_EQ(rate(tight, t, "flatness"), 1.0);
   EXPECT_EQ(summary_json(tight, t)["controllers"]["flatness"]["exceeded"], 4u);
-  EXPECT_NE(summary_table(tight, t, "t.yaml", 0).find("100.0%"), std::string::npos);
+  const std::string table = summary_table(tight, t, "t.yaml", 0);
+  EXPECT_NE(table.find("100.0%"), std::string::npos);
+  EXPECT_NE(table.find("interface: controller.output = attitude_rates, flown by flatness; pid_ff "
+                       "flies attitude and yaw rate instead"),
+            std::string::npos)
+      << table;
+  EXPECT_NE(table.find("gains: flatness: the LQR of controller.q_* (as listed); pid_ff: kp "
+                       "[18.75, 18.75, 18.75]"),
+            std::string::npos)
+      << table;
   // flights.csv says "exceeded", reads back, and the rule survives the resolved text.
   const std::string csv = flights_csv(tight, t);
   EXPECT_NE(csv.find(",flatness,exceeded,"), std::string::npos);
@@ -225,7 +235,15 @@ TEST(CampaignReport, InvalidAndBeyondTheRuleAreFailuresAndReadBack) {
   const CampaignSpec loose = spec(base + "failure: {max_error_m: 1}\n");
   const auto l = run_jobs(loose, 0, 8, {});
   EXPECT_EQ(rate(loose, l, "flatness"), 0.0);
-  EXPECT_EQ(rate(loose, l, "pid_ff"), 1.0);
+  EXPECT_EQ(rate(loose, l, "pid_ff"), 0.0);
+  // A draw the configuration refuses every time: every flight invalid, and invalid is failed.
+  const CampaignSpec refused = spec(
+      "set: [simulation.duration_s=3]\nflights: 3\nmax_attempts: 2\nparameters:\n"
+      "  vehicle.mass_kg: {dist: uniform, low: -2, high: -1}\n");
+  const auto v = run_jobs(refused, 0, 3, {});
+  for (const FlightRecord& r : v) EXPECT_EQ(r.status, FlightRecord::Status::kInvalid);
+  EXPECT_EQ(rate(refused, v, "flatness"), 1.0);
+  EXPECT_NE(summary_table(refused, v, "t.yaml", 0).find("100.0%"), std::string::npos);
   EXPECT_TRUE(ThrowsWithMessage<ConfigError>(
       [&] { spec(base + "failure: {max_error_m: -1}\n"); },
       "failure.max_error_m = '-1' is not allowed: must be in (0, 1000] m"));

@@ -70,6 +70,10 @@ struct CampaignSpec {
   std::size_t flights = 100;
   std::uint64_t seed = 1;
   std::vector<std::string> controllers;  ///< controller.type per pass; one entry at least
+  /// The base's controller section: what each pass flies with. A pass whose law cannot fly it
+  /// (body rates, the disturbance estimate) flies it through io::fallback_overrides, as
+  /// `compare` does, and the summary table says so.
+  io::ControllerConfig base_controller;
   std::vector<Parameter> parameters;
   int max_attempts = 10;
   FailureRule failure;

@@ -86,6 +86,22 @@ struct ControllerConfig {
   void select(ControllerType t);
 };
 
+/// The overrides with which controller type `t` flies a configuration made for another (a
+/// campaign's pass, as `compare` flies it): controller.output=attitude_yaw_rate when its law
+/// gives no body rates and the configuration asks them, controller.disturbance.enabled=false
+/// when it has no disturbance estimate and the configuration enables one; empty when it flies
+/// the configuration as it is.
+std::vector<std::string> fallback_overrides(const ControllerConfig& configured, ControllerType t);
+/// For a table's foot, lines indented by two spaces: the command interface each controller of
+/// `types` sends (controller.output, or attitude and yaw rate where its law gives no body
+/// rates), and whether it flies without the configured disturbance estimate.
+std::string controller_interfaces_text(const ControllerConfig& configured,
+                                       const std::vector<ControllerType>& types);
+/// Their gains: the LQR's weights; the PID family's kp, ki, kd, k_heading and whether that is
+/// the default tuning (made for the paper's hexacopter).
+std::string controller_gains_text(const ControllerConfig& configured,
+                                  const std::vector<ControllerType>& types);
+
 struct ReferenceConfig {
   double rate_hz = 100.0;   ///< sampling rate of `flatflight reference` [Hz]
   double duration_s = 0.0;  ///< 0: one period of the trajectory (hover: 10 s)
