@@ -16,6 +16,8 @@ import os, subprocess, sys, pathlib
 build = sys.argv[1]
 # (name, [(file, original text, mutated text), ...]); each original must occur exactly once.
 MUTATIONS = [
+  ("minimum-snap: the kept scratch not cleared between solves", [
+    ("src/planning/min_snap_solver.cpp", "  D.assign(m + 1, Mat3::Zero());", "  D.resize(m + 1);")]),
   ("campaign: a pass whose law cannot fly the base's output refused instead of flown as compare flies it", [
     ("src/campaign/batch_runner.cpp", "      o.push_back(std::move(f));", "      (void)f;")]),
   ("yaw reaction torque sign flipped in plant, mixer and rotor wrench", [

@@ -74,8 +74,24 @@ double septic_derivative(const SegmentCoeffs& c, int column, int k, double tau) 
   return v;
 }
 
+namespace {
+// The solve's scratch vectors, kept between solves on a thread: allocated anew, a 1,000-segment
+// solve's half megabyte came from the kernel each time (the heap grown and trimmed back, about
+// 200 page faults per solve, as much time as the arithmetic). Paths longer than kKeptSegments
+// get scratch of their own, so that a thread does not hold a long path's memory for good.
+struct Workspace {
+  std::vector<double> tau;
+  std::vector<Mat3> D, U, D0, D_inv, W;
+  std::vector<Block> r, r0, residual;
+};
+constexpr std::size_t kKeptSegments = 20000;
+}  // namespace
+
 MinSnapSolution solve_min_snap(const std::vector<MinSnapKnot>& knots,
                                const std::vector<double>& T) {
+  thread_local Workspace kept;
+  Workspace own;
+  Workspace& ws = T.size() <= kKeptSegments ? kept : own;
   const std::size_t m = T.size();
   FF_DEMAND(m >= 1 && knots.size() == m + 1);
   const Eigen::Index d = knots.front().value.cols();
@@ -83,7 +99,8 @@ MinSnapSolution solve_min_snap(const std::vector<MinSnapKnot>& knots,
   FF_DEMAND(knots.front().fixed == (std::array<bool, 3>{true, true, true}));
   FF_DEMAND(knots.back().fixed == (std::array<bool, 3>{true, true, true}));
   // tau_n: the shorter neighbouring segment of knot n.
-  std::vector<double> tau(m + 1);
+  std::vector<double>& tau = ws.tau;
+  tau.resize(m + 1);
   for (std::size_t n = 0; n <= m; ++n) {
     FF_DEMAND(knots[n].value.cols() == d);
     tau[n] = std::min(n > 0 ? T[n - 1] : T[0], n < m ? T[n] : T[m - 1]);
@@ -96,8 +113,11 @@ MinSnapSolution solve_min_snap(const std::vector<MinSnapKnot>& knots,
     const auto p = half_powers(Ti / tau_n);  // (tau / T)^(3.5 - k) = (T / tau)^(k - 3.5)
     return Eigen::Vector3d(p[1], p[2], p[3]);
   };
-  std::vector<Mat3> D(m + 1, Mat3::Zero()), U(m, Mat3::Zero());
-  std::vector<Block> r(m + 1, Block::Zero(3, d));
+  std::vector<Mat3>&D = ws.D, &U = ws.U;
+  D.assign(m + 1, Mat3::Zero());
+  U.assign(m, Mat3::Zero());
+  std::vector<Block>& r = ws.r;
+  r.assign(m + 1, Block::Zero(3, d));
   const auto& M = kSeptic.M;
   for (std::size_t i = 0; i < m; ++i) {
     const Eigen::Vector3d fa = factors(tau[i], T[i]), fb = factors(tau[i + 1], T[i]);
@@ -138,10 +158,13 @@ MinSnapSolution solve_min_snap(const std::vector<MinSnapKnot>& knots,
   // back substitution, then one step of iterative refinement on the residual of the original
   // system.
   MinSnapSolution out;
-  const std::vector<Mat3> D0 = D;
-  const std::vector<Block> r0 = r;
-  std::vector<Mat3> D_inv(m + 1);  // D'_n^-1, from its Cholesky factor (which proves D'_n > 0)
-  std::vector<Mat3> W(m);          // D'_n^-1 U_n
+  ws.D0 = D;
+  ws.r0 = r;
+  const std::vector<Mat3>& D0 = ws.D0;
+  std::vector<Mat3>& D_inv = ws.D_inv;  // D'_n^-1, from its Cholesky factor (proves D'_n > 0)
+  std::vector<Mat3>& W = ws.W;          // D'_n^-1 U_n
+  D_inv.resize(m + 1);
+  W.resize(m);
   for (std::size_t n = 0; n <= m; ++n) {
     if (n > 0) D[n] -= U[n - 1].transpose() * W[n - 1];
     const Eigen::LLT<Mat3> L(D[n]);
@@ -157,7 +180,8 @@ MinSnapSolution solve_min_snap(const std::vector<MinSnapKnot>& knots,
     for (std::size_t n = m; n-- > 0;) x[n] -= W[n] * x[n + 1];
   };
   substitute(r);
-  std::vector<Block> residual = r0;
+  std::vector<Block>& residual = ws.residual;
+  residual = ws.r0;
   for (std::size_t n = 0; n <= m; ++n) {
     residual[n] -= D0[n] * r[n];
     if (n < m) residual[n] -= U[n] * r[n + 1];

@@ -135,8 +135,22 @@ MinSnapTrajectory::MinSnapTrajectory(const WaypointParams& params) : params_(par
   // Knots: the waypoints, a stop waypoint with hold_s twice (a hover segment between). Each
   // knot carries the heading too (column 3), solved separately: its own fixed derivatives are
   // the rests only (a waypoint's velocity fixes the position's derivatives, not the heading's).
-  std::vector<MinSnapKnot> heading_knots;
-  std::vector<bool> rests;
+  // The knots are scratch kept on the thread (a 1,000-segment path's 160 kB, with the solver's
+  // own, had the heap grown and trimmed back by the kernel on every solve); the vectors kept
+  // are sized once instead of grown by doubling.
+  std::size_t holds = 0;
+  for (const WaypointConstraint& c : params_.constraints) holds += c.hold_s > 0.0 ? 1 : 0;
+  const std::size_t n_knots = w.size() + holds;
+  thread_local std::vector<MinSnapKnot> kept;
+  std::vector<MinSnapKnot> own;  // a very long path's, not kept
+  std::vector<MinSnapKnot>& knots_in = n_knots <= 20000 ? kept : own;
+  knots_in.clear();
+  std::vector<MinSnapKnot> heading_knots;  // per_waypoint only
+  if (per_waypoint) heading_knots.reserve(n_knots);
+  knots_in.reserve(n_knots);
+  knot_waypoint_.reserve(n_knots);
+  segment_s_.reserve(n_knots);
+  knots_.reserve(n_knots);
   auto add_knot = [&](std::size_t i, const std::optional<Vec3>& v, bool rest, double psi) {
     MinSnapKnot k;
     k.value = KnotValues::Zero(4, 3);
@@ -146,12 +160,14 @@ MinSnapTrajectory::MinSnapTrajectory(const WaypointParams& params) : params_(par
       k.fixed[0] = true;
       k.value.row(1) = v->transpose();
     }
-    knots_in_.push_back(k);
-    MinSnapKnot h;
-    h.value = KnotValues::Zero(4, 1);
-    h.value(0, 0) = psi;
-    if (rest) h.fixed = {true, true, true};
-    heading_knots.push_back(h);
+    knots_in.push_back(k);
+    if (per_waypoint) {
+      MinSnapKnot h;
+      h.value = KnotValues::Zero(4, 1);
+      h.value(0, 0) = psi;
+      if (rest) h.fixed = {true, true, true};
+      heading_knots.push_back(h);
+    }
     knot_waypoint_.push_back(i);
   };
   double psi = 0.0;
@@ -171,10 +187,10 @@ MinSnapTrajectory::MinSnapTrajectory(const WaypointParams& params) : params_(par
   }
   knots_.assign(1, 0.0);
   for (double Ti : segment_s_) knots_.push_back(knots_.back() + Ti);
-  solution_ = solve_min_snap(knots_in_, segment_s_);
+  solution_ = solve_min_snap(knots_in, segment_s_);
   if (!solution_.ok)
     throw ConfigError("waypoints: the minimum-snap system is singular for these segment times");
-  verify();
+  verify(knots_in);
   if (per_waypoint) {
     const MinSnapSolution h = solve_min_snap(heading_knots, segment_s_);
     if (!h.ok) throw ConfigError("waypoints: the heading's minimum-snap system is singular");
@@ -184,7 +200,7 @@ MinSnapTrajectory::MinSnapTrajectory(const WaypointParams& params) : params_(par
     along_.emplace(*this, knots_, params_.heading.min_speed_mps, params_.heading.psi0_rad);
 }
 
-void MinSnapTrajectory::verify() const {
+void MinSnapTrajectory::verify(const std::vector<MinSnapKnot>& knots_in) const {
   // The solve is checked, never trusted: every knot is reached, each fixed derivative has its
   // value, every free derivative is continuous up to order 6 except the optimality condition of
   // order 7 - k dropped for a fixed derivative k (its boundary term in the variation need not
@@ -193,7 +209,7 @@ void MinSnapTrajectory::verify() const {
   const auto& T = segment_s_;
   const auto& C = solution_.coeffs;
   double size = 1.0;
-  for (const auto& k : knots_in_) size = std::max(size, k.value.row(0).cwiseAbs().maxCoeff());
+  for (const auto& k : knots_in) size = std::max(size, k.value.row(0).cwiseAbs().maxCoeff());
   for (const auto& c : C) size = std::max(size, c.cwiseAbs().maxCoeff());
   // T^k d^k p / dt^k is a sum of at most 8 coefficients times up to 7! / (7 - k)!: its
   // tolerance grows with that factor (the solve leaves derivative 6 about 1e-13 of its size off).
@@ -217,19 +233,19 @@ void MinSnapTrajectory::verify() const {
          "closer";
     throw ConfigError(s.str());
   };
-  for (std::size_t n = 0; n < knots_in_.size(); ++n) {
+  for (std::size_t n = 0; n < knots_in.size(); ++n) {
     if (n > 0) before = septic_end_values(C[n - 1], true);
     if (n < T.size()) after = septic_end_values(C[n], false);
-    const Vec3 w = knots_in_[n].value.row(0).transpose();
+    const Vec3 w = knots_in[n].value.row(0).transpose();
     if (n > 0)
       if (const double e = (end_of_before(0) - w).norm(); !(e <= tol(0))) fail(n, "position", e);
     if (n < T.size())
       if (const double e = (start_of_after(0) - w).norm(); !(e <= tol(0))) fail(n, "position", e);
-    const auto& fixed = knots_in_[n].fixed;
+    const auto& fixed = knots_in[n].fixed;
     for (int k = 1; k <= 6; ++k) {
       const bool is_fixed = k <= 3 && fixed[static_cast<std::size_t>(k - 1)];
       if (is_fixed) {
-        const Vec3 v = knots_in_[n].value.row(k).transpose();
+        const Vec3 v = knots_in[n].value.row(k).transpose();
         double e = 0.0;
         if (n > 0) e = std::max(e, (end_of_before(k) - v * power(T[n - 1], k)).norm());
         if (n < T.size()) e = std::max(e, (start_of_after(k) - v * power(T[n], k)).norm());

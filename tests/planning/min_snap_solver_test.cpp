@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <random>
+#include <thread>
 
 namespace flatflight {
 namespace {
@@ -77,6 +78,26 @@ TEST(MinSnapSolver, ColumnsAreIndependentProblems) {
       for (int j = 0; j < 8; ++j)
         EXPECT_NEAR(s.coeffs[i](j, 0), all.coeffs[i](j, c),
                     1e-9 * (1 + std::abs(s.coeffs[i](j, 0))));
+  }
+}
+
+TEST(MinSnapSolver, ASolveIsTheSameAfterOthersOfOtherSizesOnItsThreadAndOnAnother) {
+  // The scratch is kept between solves on a thread: a solve must not see what an earlier one
+  // (longer, shorter, with other fixed derivatives or columns) left in it.
+  std::mt19937_64 rng(11);
+  const auto knots = random_knots(rng, 40, 3);
+  const std::vector<double> T(39, 0.8);
+  const MinSnapSolution first = solve_min_snap(knots, T);
+  auto other = random_knots(rng, 120, 1);
+  other[60].fixed = {true, true, true};
+  ASSERT_TRUE(solve_min_snap(other, std::vector<double>(119, 0.3)).ok);
+  ASSERT_TRUE(solve_min_snap(random_knots(rng, 3, 2), {1.0, 2.0}).ok);
+  MinSnapSolution on_another;
+  std::thread([&] { on_another = solve_min_snap(knots, T); }).join();
+  for (const MinSnapSolution& again : {solve_min_snap(knots, T), on_another}) {
+    ASSERT_TRUE(again.ok);
+    EXPECT_EQ(again.cost, first.cost);
+    for (std::size_t i = 0; i < T.size(); ++i) EXPECT_EQ(again.coeffs[i], first.coeffs[i]) << i;
   }
 }
 

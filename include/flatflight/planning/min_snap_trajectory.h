@@ -82,9 +82,10 @@ class MinSnapTrajectory final : public Trajectory {
   const WaypointParams& params() const { return params_; }
 
  private:
-  void verify() const;
+  /// Checks the solution against the knots it was solved for (their positions and fixed
+  /// derivatives); throws ConfigError when it misses them.
+  void verify(const std::vector<MinSnapKnot>& knots) const;
   WaypointParams params_;
-  std::vector<MinSnapKnot> knots_in_;  ///< positions and fixed derivatives of every knot
   std::vector<std::size_t> knot_waypoint_;
   std::vector<double> segment_s_, knots_;
   MinSnapSolution solution_;
