@@ -1,18 +1,36 @@
 #!/usr/bin/env bash
 # Runs the libFuzzer targets longer than the test suite does. Usage:
-#   bash scripts/fuzz.sh [SECONDS_PER_TARGET (600)] [BUILD_DIR (build-fuzz)]
-# Crashes are written to BUILD_DIR/tests/fuzz/crash-*; new inputs to BUILD_DIR/tests/fuzz/*_corpus.
+#   bash scripts/fuzz.sh [SECONDS_PER_TARGET (600)] [BUILD_DIR (build-fuzz)] [TARGET...]
+#   FUZZ_RUNS=10000000 bash scripts/fuzz.sh   (a number of inputs per target instead of a time)
+# Targets: config, mavlink, path, campaign, sitl (default all). Crashes are written to
+# BUILD_DIR/tests/fuzz/<target>-crash-*; new inputs to BUILD_DIR/tests/fuzz/<target>_corpus.
+# Each target's last line says how many inputs it ran ("Done N runs in S second(s)").
 set -euo pipefail
 cd "$(dirname "$0")/.."
 SECONDS_PER_TARGET="${1:-600}"
 BUILD="${2:-build-fuzz}"
+shift $(( $# < 2 ? $# : 2 ))
+TARGETS=("$@")
+[ ${#TARGETS[@]} -gt 0 ] || TARGETS=(config mavlink path campaign sitl)
 CC=clang CXX=clang++ cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DFLATFLIGHT_BUILD_FUZZERS=ON -DFLATFLIGHT_BUILD_PYTHON=OFF -DFLATFLIGHT_BUILD_BENCHMARKS=OFF \
   -DFLATFLIGHT_BUILD_TESTS=OFF -DFLATFLIGHT_FUZZ_SECONDS="$SECONDS_PER_TARGET" >/dev/null
-cmake --build "$BUILD" -j "$(nproc)" --target config_fuzzer mavlink_fuzzer
+cmake --build "$BUILD" -j "$(nproc)" --target "${TARGETS[@]/%/_fuzzer}"
 F="$BUILD/tests/fuzz"
-"$F/config_fuzzer" -max_total_time="$SECONDS_PER_TARGET" -rss_limit_mb=2048 -max_len=4096 \
-  -timeout=10 -artifact_prefix="$F/" "$F/config_corpus" tests/fuzz/corpus
-mkdir -p "$F/mavlink_corpus"
-"$F/mavlink_fuzzer" -max_total_time="$SECONDS_PER_TARGET" -rss_limit_mb=2048 -max_len=2048 \
-  -timeout=10 -artifact_prefix="$F/mavlink-" "$F/mavlink_corpus"
+if [ -n "${FUZZ_RUNS:-}" ]; then LIMIT=(-runs="$FUZZ_RUNS"); else LIMIT=(-max_total_time="$SECONDS_PER_TARGET"); fi
+for t in "${TARGETS[@]}"; do
+  seeds=()
+  case "$t" in
+    config) seeds=(tests/fuzz/corpus); max_len=4096 ;;
+    mavlink) max_len=2048 ;;
+    *) [ -d "tests/fuzz/corpus_$t" ] && seeds=("tests/fuzz/corpus_$t"); max_len=4096 ;;
+  esac
+  mkdir -p "$F/${t}_corpus"
+  echo "== ${t}_fuzzer"
+  rc=0
+  "$F/${t}_fuzzer" "${LIMIT[@]}" -rss_limit_mb=2048 -max_len="$max_len" -timeout=10 \
+    -print_final_stats=1 -artifact_prefix="$F/$t-" "$F/${t}_corpus" "${seeds[@]}" \
+    >"$F/$t.log" 2>&1 || rc=$?
+  grep -E "^Done|stat::number_of_executed_units|ERROR|SUMMARY|Test unit written" "$F/$t.log" || true
+  [ "$rc" -eq 0 ] || { echo "${t}_fuzzer failed (exit $rc): $F/$t.log" >&2; exit 1; }
+done

@@ -63,6 +63,20 @@ void parse_waypoint_list(const YAML::Node& list, const std::string& list_key, Wa
 
 }  // namespace
 
+void parse_waypoints_yaml(const std::string& text, const std::string& path, WaypointParams& w) {
+  if (text.size() > kMaxWaypointYamlBytes)
+    throw ConfigError(path + ": " + std::to_string(text.size()) +
+                      " bytes is not allowed: at most " + std::to_string(kMaxWaypointYamlBytes));
+  YAML::Node doc;
+  try {
+    doc = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(path + ": not valid YAML: " + e.what());
+  }
+  if (doc.IsMap() && doc["waypoints_ned_m"]) doc = doc["waypoints_ned_m"];
+  parse_waypoint_list(doc, path, w);
+}
+
 void parse_trajectory(Section s, TrajectoryConfig& t, const ConfigDefaults& d) {
   std::string type = "figure_eight";
   s.text("type", type);
@@ -122,15 +136,8 @@ void parse_trajectory(Section s, TrajectoryConfig& t, const ConfigDefaults& d) {
     const bool yaml = file.size() > 5 && (file.ends_with(".yaml") || file.ends_with(".yml"));
     if (yaml) {
       // Bounded before parsing: 4 MiB holds 100,001 waypoints as [n, e, d] rows.
-      const std::string text = read_input_file(file, s.key("waypoints_file"), 4u << 20);
-      YAML::Node doc;
-      try {
-        doc = YAML::Load(text);
-      } catch (const YAML::Exception& e) {
-        throw ConfigError(file + ": not valid YAML: " + e.what());
-      }
-      if (doc.IsMap() && doc["waypoints_ned_m"]) doc = doc["waypoints_ned_m"];
-      parse_waypoint_list(doc, file, w);
+      parse_waypoints_yaml(read_input_file(file, s.key("waypoints_file"), kMaxWaypointYamlBytes),
+                           file, w);
     } else {
       const auto rows = read_waypoints_csv(file);
       w.waypoints_ned_m.clear();

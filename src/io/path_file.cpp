@@ -15,10 +15,6 @@ namespace {
   throw ConfigError(path + ":" + std::to_string(line) + ": " + what);
 }
 
-std::string read_all(const std::string& path) {
-  return read_input_file(path, "path file", kMaxPathFileBytes);
-}
-
 // Comma-separated numbers of one line; nullopt when a field is not a number.
 std::optional<std::vector<double>> numbers(const std::string& line) {
   std::vector<double> out;
@@ -30,10 +26,14 @@ std::optional<std::vector<double>> numbers(const std::string& line) {
   return out;
 }
 
-// Rows of `lo` to `hi` numbers each (all rows the same width).
-std::vector<std::vector<double>> read_rows(const std::string& path, std::size_t lo, std::size_t hi,
-                                           const char* columns, std::vector<int>& line_of) {
-  std::istringstream in(read_all(path));
+// Rows of `lo` to `hi` numbers each (all rows the same width) of a file's text; `path` names it.
+std::vector<std::vector<double>> read_rows(const std::string& text, const std::string& path,
+                                           std::size_t lo, std::size_t hi, const char* columns,
+                                           std::vector<int>& line_of) {
+  if (text.size() > kMaxPathFileBytes)
+    throw ConfigError(path + ": " + std::to_string(text.size()) +
+                      " bytes is not allowed: at most " + std::to_string(kMaxPathFileBytes));
+  std::istringstream in(text);
   std::vector<std::vector<double>> rows;
   std::string line;
   int n = 0;
@@ -74,8 +74,16 @@ std::vector<std::vector<double>> read_rows(const std::string& path, std::size_t 
 }  // namespace
 
 std::vector<PathRow> read_waypoints_csv(const std::string& path) {
+  return parse_waypoints_csv(read_input_file(path, "path file", kMaxPathFileBytes), path);
+}
+
+std::vector<PathRow> read_samples_csv(const std::string& path) {
+  return parse_samples_csv(read_input_file(path, "path file", kMaxPathFileBytes), path);
+}
+
+std::vector<PathRow> parse_waypoints_csv(const std::string& text, const std::string& path) {
   std::vector<int> lines;
-  const auto rows = read_rows(path, 3, 4, "pn_m, pe_m, pd_m [, psi_rad]", lines);
+  const auto rows = read_rows(text, path, 3, 4, "pn_m, pe_m, pd_m [, psi_rad]", lines);
   std::vector<PathRow> out;
   for (std::size_t i = 0; i < rows.size(); ++i) {
     PathRow r;
@@ -87,9 +95,9 @@ std::vector<PathRow> read_waypoints_csv(const std::string& path) {
   return out;
 }
 
-std::vector<PathRow> read_samples_csv(const std::string& path) {
+std::vector<PathRow> parse_samples_csv(const std::string& text, const std::string& path) {
   std::vector<int> lines;
-  const auto rows = read_rows(path, 5, 5, "t_s, pn_m, pe_m, pd_m, psi_rad", lines);
+  const auto rows = read_rows(text, path, 5, 5, "t_s, pn_m, pe_m, pd_m, psi_rad", lines);
   std::vector<PathRow> out;
   for (std::size_t i = 0; i < rows.size(); ++i) {
     PathRow r;

@@ -14,6 +14,8 @@ namespace flatflight::io {
 
 /// Largest path file read [bytes]: 100,001 rows of 17-digit numbers fit.
 constexpr std::size_t kMaxPathFileBytes = 64u << 20;
+/// Largest YAML waypoint file read [bytes]: 4 MiB holds 100,001 waypoints as [n, e, d] rows.
+constexpr std::size_t kMaxWaypointYamlBytes = 4u << 20;
 
 struct PathRow {
   double t_s = 0.0;  ///< samples only
@@ -26,6 +28,12 @@ struct PathRow {
 std::vector<PathRow> read_waypoints_csv(const std::string& path);
 /// Rows of t_s, pn_m, pe_m, pd_m, psi_rad with t strictly increasing.
 std::vector<PathRow> read_samples_csv(const std::string& path);
+/// The same from a file's text (at most kMaxPathFileBytes); `path` names it in errors.
+std::vector<PathRow> parse_waypoints_csv(const std::string& text, const std::string& path);
+std::vector<PathRow> parse_samples_csv(const std::string& text, const std::string& path);
+/// A YAML waypoint file's text (a list of waypoints, or a map whose waypoints_ned_m is one, as
+/// trajectory.waypoints_ned_m takes them) into w's waypoints and constraints; `path` names it.
+void parse_waypoints_yaml(const std::string& text, const std::string& path, WaypointParams& w);
 
 /// The path through the samples: one waypoint per sample, segment times from the sample times
 /// (the first sample at t = 0), the heading per sample (heading mode kWaypoints); consecutive
