@@ -16,6 +16,27 @@ import os, subprocess, sys, pathlib
 build = sys.argv[1]
 # (name, [(file, original text, mutated text), ...]); each original must occur exactly once.
 MUTATIONS = [
+  ("campaign: every axis of a vector's uniform draw from the same number", [
+    ("src/campaign/campaign_spec.cpp", "x = lo + (hi - lo) * rng.uniform(base_counter);",
+     "x = lo + (hi - lo) * rng.uniform(0);")]),
+  ("campaign: a truncated normal redrawn with the same number", [
+    ("src/campaign/campaign_spec.cpp", "rng.normal(base_counter / 2 + k)", "rng.normal(base_counter / 2)")]),
+  ("campaign: a normal redrawn only below its low bound (clamped above)", [
+    ("src/campaign/campaign_spec.cpp",
+     "((!std::isnan(lo) && x < lo) || (!std::isnan(hi) && x > hi))", "(!std::isnan(lo) && x < lo)")]),
+  ("campaign: log-uniform drawn uniform in the value", [
+    ("src/campaign/campaign_spec.cpp",
+     "std::exp(std::log(lo) + (std::log(hi) - std::log(lo)) * rng.uniform(base_counter))",
+     "lo + (hi - lo) * rng.uniform(base_counter)")]),
+  ("campaign: the last choice never drawn", [
+    ("src/campaign/campaign_spec.cpp", "const std::size_t k = std::min(i, n - 1);",
+     "const std::size_t k = i % std::max<std::size_t>(n - 1, 1);")]),
+  ("campaign: the percentile's nearest rank rounded down", [
+    ("src/campaign/campaign_report.cpp", "std::ceil(p / 100.0 * static_cast<double>(v.size()))",
+     "std::floor(p / 100.0 * static_cast<double>(v.size()))")]),
+  ("campaign: flights.csv's rms north and east written in each other's columns", [
+    ("src/campaign/campaign_report.cpp", "s.rms_error_m.north,\n                       s.rms_error_m.east,",
+     "s.rms_error_m.east,\n                       s.rms_error_m.north,")]),
   ("minimum-snap: the kept scratch not cleared between solves", [
     ("src/planning/min_snap_solver.cpp", "  D.assign(m + 1, Mat3::Zero());", "  D.resize(m + 1);")]),
   ("campaign: a pass whose law cannot fly the base's output refused instead of flown as compare flies it", [

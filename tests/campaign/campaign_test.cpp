@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <numeric>
 #include <set>
@@ -72,6 +74,115 @@ TEST(CampaignSpec, DrawsAreWithinTheirDistributionsAndScaleTheBase) {
     EXPECT_LE(d.values[4], 0.06);
     EXPECT_GE(d.values[5], -0.1);
     EXPECT_LE(d.values[5], 0.1);
+  }
+}
+
+// Quantile q of the sorted sample.
+double quantile(std::vector<double> v, double q) {
+  std::sort(v.begin(), v.end());
+  return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1))];
+}
+
+TEST(CampaignSpec, EachDistributionHasItsShapeItsAxesAreIndependentAndTruncationLeavesNoMass) {
+  const CampaignSpec s = spec(R"(
+flights: 4000
+parameters:
+  vehicle.mass_kg: {dist: uniform, low: 1, high: 2}
+  environment.wind.mean_ned_mps: {dist: uniform, low: [-3, -3, 0], high: [3, 3, 0]}
+  vehicle.motor_tau_s: {dist: log_uniform, low: 0.01, high: 0.1}
+  environment.mismatch.kf_fraction: {dist: normal, mean: 0, std: 0.05, low: -0.05, high: 0.05}
+  trajectory.heading: {dist: choice, values: [constant, rotating, rate]}
+)");
+  const std::size_t n = 4000;
+  std::vector<double> mass, wind_n, wind_e, tau, kf;
+  std::array<int, 3> chosen{};
+  for (std::size_t f = 0; f < n; ++f) {
+    const Draw d = draw(s, f, 0);
+    ASSERT_EQ(d.values.size(), 7u);
+    mass.push_back(d.values[0]);
+    wind_n.push_back(d.values[1]);
+    wind_e.push_back(d.values[2]);
+    tau.push_back(d.values[4]);
+    kf.push_back(d.values[5]);
+    ++chosen.at(static_cast<std::size_t>(d.values[6]));
+  }
+  // Uniform: its deciles where they belong (standard error of a decile here about 0.005).
+  for (double q : {0.1, 0.5, 0.9}) EXPECT_NEAR(quantile(mass, q), 1.0 + q, 0.025) << q;
+  // The axes of a vector are drawn on their own: north and east uncorrelated (|r| within 4
+  // standard errors, 1/sqrt(n) = 0.016), each spread over its whole range.
+  double sn = 0, se = 0, snn = 0, see = 0, sne = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    sn += wind_n[i];
+    se += wind_e[i];
+    snn += wind_n[i] * wind_n[i];
+    see += wind_e[i] * wind_e[i];
+    sne += wind_n[i] * wind_e[i];
+  }
+  const double N = static_cast<double>(n);
+  const double r = (sne / N - sn * se / (N * N)) /
+                   std::sqrt((snn / N - sn * sn / (N * N)) * (see / N - se * se / (N * N)));
+  EXPECT_LT(std::abs(r), 0.064) << r;
+  EXPECT_NEAR(quantile(wind_e, 0.25), -1.5, 0.1);
+  // Log-uniform: uniform in the logarithm, so its median is the geometric mean (0.0316 s; a
+  // uniform draw in the value would put it at 0.055 s) and its quartiles 0.0178 and 0.0562.
+  EXPECT_NEAR(quantile(tau, 0.5), std::sqrt(0.01 * 0.1), 0.002);
+  EXPECT_NEAR(quantile(tau, 0.25), 0.01 * std::pow(10.0, 0.25), 0.0015);
+  EXPECT_NEAR(quantile(tau, 0.75), 0.01 * std::pow(10.0, 0.75), 0.004);
+  // Normal truncated at +-1 std: redrawn until inside, so no mass piles up at either bound (a
+  // clamp would put 16% at each), symmetric about its mean, and its spread the truncated
+  // normal's (std 0.54 of the untruncated: 0.027).
+  const auto at = [&](double b) { return std::count(kf.begin(), kf.end(), b); };
+  EXPECT_EQ(at(-0.05), 0);
+  EXPECT_EQ(at(0.05), 0);
+  EXPECT_NEAR(quantile(kf, 0.5), 0.0, 0.003);
+  double kf_sq = 0;
+  for (double x : kf) kf_sq += x * x;
+  EXPECT_NEAR(std::sqrt(kf_sq / N), 0.05 * 0.5384, 0.0015);
+  // A choice: each value equally likely (n/3 = 1333, standard error 30).
+  for (int c : chosen) EXPECT_NEAR(c, N / 3, 120) << c;
+}
+
+TEST(CampaignReport, FlightsCsvReadByAnIndependentReaderByHeaderNameHoldsTheRecords) {
+  const CampaignSpec s = spec(
+      "set: [simulation.duration_s=3, simulation.metrics_start_s=0.5]\nflights: 3\n"
+      "parameters:\n  environment.wind.mean_ned_mps: {dist: uniform, low: [-3, -2, 0], "
+      "high: [3, 2, 0]}\n");
+  const auto records = run_jobs(s, 0, 3, {});
+  const std::string csv = flights_csv(s, records);
+  // Lines split at commas (no field here is quoted), columns found by their header's names.
+  std::vector<std::vector<std::string>> rows;
+  std::size_t start = 0;
+  while (start < csv.size()) {
+    const std::size_t end = csv.find('\n', start);
+    std::vector<std::string> fields(1);
+    for (std::size_t i = start; i < end; ++i) {
+      if (csv[i] == ',')
+        fields.emplace_back();
+      else
+        fields.back().push_back(csv[i]);
+    }
+    rows.push_back(fields);
+    start = end + 1;
+  }
+  ASSERT_EQ(rows.size(), 4u);
+  const auto column = [&](const std::string& name) {
+    const auto it = std::find(rows[0].begin(), rows[0].end(), name);
+    EXPECT_NE(it, rows[0].end()) << name;
+    return static_cast<std::size_t>(it - rows[0].begin());
+  };
+  for (std::size_t i = 0; i < 3; ++i) {
+    const FlightRecord& r = records[i];
+    const auto& row = rows[i + 1];
+    const auto value = [&](const std::string& name) { return std::stod(row[column(name)]); };
+    EXPECT_EQ(row[column("status")], "ok");
+    EXPECT_EQ(value("rms_n_m"), r.summary.rms_error_m.north);
+    EXPECT_EQ(value("rms_e_m"), r.summary.rms_error_m.east);
+    EXPECT_EQ(value("rms_d_m"), r.summary.rms_error_m.down);
+    EXPECT_EQ(value("max_3d_m"), r.summary.max_abs_error_m.norm3d);
+    EXPECT_EQ(value("rms_heading_rad"), r.summary.rms_heading_error_rad);
+    EXPECT_EQ(value("environment.wind.mean_ned_mps[0]"), r.draw.values[0]);
+    EXPECT_EQ(value("environment.wind.mean_ned_mps[1]"), r.draw.values[1]);
+    EXPECT_NE(r.summary.rms_error_m.north, r.summary.rms_error_m.east);
   }
 }
 
@@ -279,6 +390,12 @@ TEST(CampaignReport, PercentilesAreNearestRank) {
   EXPECT_EQ(percentile(v, 90), 90.0);
   EXPECT_EQ(percentile(v, 99), 99.0);
   EXPECT_EQ(percentile(v, 100), 100.0);
+  // Between ranks the nearest rank is the next one up: of 1..10, p55 is 6 and p99 is 10.
+  std::vector<double> ten(10);
+  std::iota(ten.begin(), ten.end(), 1.0);
+  EXPECT_EQ(percentile(ten, 55), 6.0);
+  EXPECT_EQ(percentile(ten, 99), 10.0);
+  EXPECT_EQ(percentile(ten, 1), 1.0);
   EXPECT_EQ(percentile({3.0}, 50), 3.0);
   EXPECT_TRUE(std::isnan(percentile({}, 50)));
 }
