@@ -16,6 +16,16 @@ import os, subprocess, sys, pathlib
 build = sys.argv[1]
 # (name, [(file, original text, mutated text), ...]); each original must occur exactly once.
 MUTATIONS = [
+  ("config: maps below the second level replaced whole instead of merged", [
+    ("src/io/config.cpp", "      merge_into(dst[key], kv.second, source);",
+     "      for (const auto& k2 : kv.second) dst[key][k2.first.Scalar()] = YAML::Clone(k2.second);")]),
+  ("config: the inertia not recomputed when only the arm changes", [
+    ("src/io/config_vehicle.cpp",
+     'const bool reshaped =\n      s.has("mass_kg") || s.has("airframe") || s.has("arm_length_m") || s.has("rotors");',
+     'const bool reshaped = s.has("mass_kg") || s.has("airframe") || s.has("rotors");')]),
+  ("config: an arm alone lays out a quad instead of the preset's airframe", [
+    ("src/io/config_vehicle.cpp", "    v.airframe.rotors = sim::rotor_layout(airframe, arm);",
+     '    v.airframe.rotors = sim::rotor_layout(s.has("airframe") ? airframe : "quad_x", arm);')]),
   ("campaign: every axis of a vector's uniform draw from the same number", [
     ("src/campaign/campaign_spec.cpp", "x = lo + (hi - lo) * rng.uniform(base_counter);",
      "x = lo + (hi - lo) * rng.uniform(0);")]),

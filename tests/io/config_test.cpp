@@ -299,6 +299,43 @@ TEST(Config, UnreadableFile) {
 namespace flatflight::io {
 namespace {
 
+// The point-mass inertia of sim/vehicle_presets.h, written out: rotors weighing 0.4 m in all,
+// at radius a in the plane (whatever their number), and a central body of 0.6 m with 0.4 m (a /
+// 2)^2 about each axis.
+Vec3 point_mass_inertia(double m, double a) {
+  const double body = 0.4 * 0.6 * m * 0.25 * a * a;
+  const double rotors = 0.4 * m * a * a;  // sum of m_r r^2 about z; half of it about x and y
+  return Vec3(0.5 * rotors + body, 0.5 * rotors + body, rotors + body);
+}
+
+TEST(Config, AnArmOrAnAirframeReshapesThePresetItsRotorsAndItsInertia) {
+  const Config hexa = flight::parse_config("", {});
+  const double arm = hexa.vehicle.airframe.rotors.front().position_b_m.head<2>().norm();
+  const double m = hexa.vehicle.body.mass_kg;
+  // The arm alone: the preset's airframe (six rotors) at the new radius, the inertia of that
+  // shape (4 times the rotors' and the body's at twice the arm).
+  const Config longer =
+      flight::parse_config("", {"vehicle.arm_length_m=" + std::to_string(2.0 * arm)});
+  ASSERT_EQ(longer.vehicle.airframe.rotors.size(), 6u);
+  for (const auto& r : longer.vehicle.airframe.rotors)
+    EXPECT_NEAR(r.position_b_m.head<2>().norm(), 2.0 * arm, 1e-12);
+  const Vec3 J2 = point_mass_inertia(m, 2.0 * arm);
+  EXPECT_NEAR(longer.vehicle.body.Jx_kgm2, J2.x(), 1e-12);
+  EXPECT_NEAR(longer.vehicle.body.Jz_kgm2, J2.z(), 1e-12);
+  // The airframe alone: four rotors at the preset's arm, and their inertia.
+  const Config quad = flight::parse_config("", {"vehicle.airframe=quad_x"});
+  ASSERT_EQ(quad.vehicle.airframe.rotors.size(), 4u);
+  EXPECT_NEAR(quad.vehicle.airframe.rotors[2].position_b_m.head<2>().norm(), arm, 1e-12);
+  EXPECT_NEAR(quad.vehicle.body.Jz_kgm2, point_mass_inertia(m, arm).z(), 1e-12);
+  // A mass alone on a reshaped preset scales it; an inertia given is kept as given.
+  const Config heavy = flight::parse_config(
+      "", {"vehicle.airframe=quad_x", "vehicle.mass_kg=" + std::to_string(1.5 * m)});
+  EXPECT_NEAR(heavy.vehicle.body.Jz_kgm2, 1.5 * quad.vehicle.body.Jz_kgm2, 1e-9);
+  const Config given = flight::parse_config("", {"vehicle.arm_length_m=0.5", "vehicle.Jx_kgm2=0.02",
+                                                 "vehicle.Jy_kgm2=0.02", "vehicle.Jz_kgm2=0.03"});
+  EXPECT_EQ(given.vehicle.body.Jz_kgm2, 0.03);
+}
+
 TEST(Config, SeveralFilesMergeInOrderLaterKeysWinAndSetComesLast) {
   const auto dir = std::filesystem::temp_directory_path();
   const std::string vehicle =
@@ -306,15 +343,20 @@ TEST(Config, SeveralFilesMergeInOrderLaterKeysWinAndSetComesLast) {
   const std::string mission =
       (dir / ("ff_mission_" + std::to_string(::getpid()) + ".yaml")).string();
   std::ofstream(vehicle) << "vehicle:\n  preset: hummingbird\n  max_tilt_deg: 40\n"
-                            "trajectory:\n  lap_s: 20\n";
+                            "trajectory:\n  lap_s: 20\n"
+                            "controller:\n  disturbance: {enabled: true, bandwidth_radps: 5}\n";
   std::ofstream(mission) << "trajectory:\n  type: circle\n  radius_m: 1.5\n"
-                            "vehicle:\n  max_tilt_deg: 45\n";
+                            "vehicle:\n  max_tilt_deg: 45\n"
+                            "controller:\n  disturbance: {bandwidth_radps: 8}\n";
   const Config c = flight::load_config({vehicle, mission}, {"trajectory.radius_m=2"});
   EXPECT_EQ(c.vehicle.preset, "hummingbird");                     // from the first only
   EXPECT_NEAR(c.vehicle.max_tilt_rad, 45.0 * kDegToRad, 1e-12);   // the later file wins
   EXPECT_EQ(c.trajectory.type, TrajectoryConfig::Type::kCircle);  // maps merge key by key
   EXPECT_EQ(c.trajectory.figure_eight.lap_s, 20.0);               // ... keeping earlier keys
   EXPECT_EQ(c.trajectory.circle.radius_m, 2.0);                   // --set comes last
+  // Maps merge at every depth: the third level keeps the first file's enabled.
+  EXPECT_TRUE(c.controller.lqr.disturbance.enabled);
+  EXPECT_EQ(c.controller.lqr.disturbance.bandwidth_radps, 8.0);
   // The other order: the first file's tilt wins now.
   EXPECT_NEAR(flight::load_config({mission, vehicle}, {}).vehicle.max_tilt_rad, 40.0 * kDegToRad,
               1e-12);
