@@ -16,6 +16,14 @@ import os, subprocess, sys, pathlib
 build = sys.argv[1]
 # (name, [(file, original text, mutated text), ...]); each original must occur exactly once.
 MUTATIONS = [
+  ("yaw-rate limit: a negative rate clamped to the positive limit", [
+    ("src/core/command_limits.cpp", "  return std::copysign(v.max_yaw_rate_radps, r);",
+     "  return v.max_yaw_rate_radps;")]),
+  ("quaternion loop: the yaw error through the tilt gain", [
+    ("src/core/tilt_prioritized_attitude.cpp", "2.0 * k_yaw * (w >= 0.0 ? 1.0 : -1.0) * z / n",
+     "2.0 * k_tilt * (w >= 0.0 ? 1.0 : -1.0) * z / n")]),
+  ("airmode: the collective not shifted down near full thrust", [
+    ("src/sim/mixer.cpp", "      f -= down * per_newton;", "      f -= 0.0 * down * per_newton;")]),
   ("config: maps below the second level replaced whole instead of merged", [
     ("src/io/config.cpp", "      merge_into(dst[key], kv.second, source);",
      "      for (const auto& k2 : kv.second) dst[key][k2.first.Scalar()] = YAML::Clone(k2.second);")]),

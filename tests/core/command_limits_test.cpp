@@ -33,5 +33,21 @@ TEST(CommandLimits, TooMuchTiltIsBroughtToTheLimitKeepingTheUpwardPart) {
   EXPECT_NEAR(l.u_p_mps2.y() / l.u_p_mps2.x(), 5.0 / 20.0, 1e-12);
 }
 
+TEST(CommandLimits, AYawRateBeyondTheLimitIsClampedOnItsOwnSide) {
+  // Turning either way: a rate beyond the limit keeps its sign (a clamp to +limit would turn a
+  // saturated left turn into a right one), and one within it is untouched and unflagged.
+  const VehicleParams v;
+  for (double sign : {1.0, -1.0}) {
+    std::uint32_t flags = 0;
+    EXPECT_EQ(limit_yaw_rate(sign * 3.0 * v.max_yaw_rate_radps, v, flags),
+              sign * v.max_yaw_rate_radps);
+    EXPECT_TRUE(flags & kYawRateSaturated);
+    flags = 0;
+    EXPECT_EQ(limit_yaw_rate(sign * 0.5 * v.max_yaw_rate_radps, v, flags),
+              sign * 0.5 * v.max_yaw_rate_radps);
+    EXPECT_EQ(flags, 0u);
+  }
+}
+
 }  // namespace
 }  // namespace flatflight

@@ -85,6 +85,24 @@ TEST(Mixer, AirmodeKeepsTheRollMomentNearIdleWhereThrustFirstLosesIt) {
                       Eigen::Vector4d(0.5 * a.max_thrust_N(), M.x(), 0.0, 0.0), 1e-9));
 }
 
+TEST(Mixer, AirmodeKeepsTheRollMomentNearFullThrustByGivingUpThrust) {
+  // At full thrust every rotor is at its maximum: a roll moment needs some rotors faster, so
+  // airmode lowers the collective (the moment kept whole, the thrust below what was asked) and
+  // no rotor is asked beyond its maximum.
+  AirframeParams a = airframe("quad_x");
+  a.mixer = AirframeParams::MixerPriority::kAirmode;
+  const Vec3 M(-0.4, 0.2, 0.0);
+  const MixerOutput out = Mixer(a, a.kf_N_per_radps2).mix(a.max_thrust_N(), M);
+  EXPECT_TRUE(out.saturated);
+  EXPECT_EQ(out.rp_scale, 1.0);
+  const Eigen::Vector4d w = rotor_wrench(a, out.speed_cmd_radps);
+  EXPECT_NEAR(w(1), M.x(), 1e-9);
+  EXPECT_NEAR(w(2), M.y(), 1e-9);
+  EXPECT_LT(w(0), a.max_thrust_N() - 0.1);
+  EXPECT_LE(out.speed_cmd_radps.maxCoeff(), a.max_speed_radps + 1e-9);
+  EXPECT_NEAR(out.speed_cmd_radps.maxCoeff(), a.max_speed_radps, 1e-9);  // no more given up
+}
+
 TEST(Airframe, PresetsAreBalanced) {
   for (const char* preset : {"quad_plus", "quad_x", "hexa_plus", "hexa_x", "octo_plus", "octo_x"}) {
     const AirframeParams a = airframe(preset);
