@@ -16,6 +16,14 @@ import os, subprocess, sys, pathlib
 build = sys.argv[1]
 # (name, [(file, original text, mutated text), ...]); each original must occur exactly once.
 MUTATIONS = [
+  ("PX4's heading rate: the body yaw rate sent unconverted at bank", [
+    ("src/bridge/autopilot_dialect.cpp", "  return c_tilt > 0.1 ? r / c_tilt : r;", "  return r;")]),
+  ("PX4's heading rate: r divided by the roll's cosine only", [
+    ("src/bridge/autopilot_dialect.cpp", "  const double c_tilt = std::cos(roll) * std::cos(pitch);",
+     "  const double c_tilt = std::cos(roll) + 0.0 * pitch;")]),
+  ("frame adapters: body rates through the body matrix instead of its transpose", [
+    ("include/flatflight/bridge/frame_adapters.h", "    return R_body_frd.transpose() * omega_body_radps;",
+     "    return R_body_frd * omega_body_radps;")]),
   ("yaw-rate limit: a negative rate clamped to the positive limit", [
     ("src/core/command_limits.cpp", "  return std::copysign(v.max_yaw_rate_radps, r);",
      "  return v.max_yaw_rate_radps;")]),

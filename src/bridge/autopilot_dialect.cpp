@@ -48,6 +48,11 @@ const char* to_string(Autopilot a) { return enum_name(a); }
 
 std::optional<Autopilot> parse_autopilot(const std::string& s) { return parse_enum<Autopilot>(s); }
 
+double heading_rate_from_yaw_rate(double r, double roll, double pitch) {
+  const double c_tilt = std::cos(roll) * std::cos(pitch);
+  return c_tilt > 0.1 ? r / c_tilt : r;
+}
+
 Setpoint attitude_setpoint(Autopilot a, const Command& c, double psi, double psi_rate,
                            const ThrustCurve& thrust, std::uint32_t time_boot_ms,
                            std::uint8_t target_system, std::uint8_t target_component) {

@@ -432,9 +432,9 @@ void OffboardClient::stream_setpoint(const VehicleState& s, Outbox& out) {
   // to this controller, as in the paper. ArduPilot flies the quaternion's heading: the
   // reference's.
   const bool own_heading_loop = bridge::dialect(p_.autopilot).yaw_rate_with_attitude;
-  const double c_tilt = std::cos(cmd.roll_rad) * std::cos(cmd.pitch_rad);
   const double psi = own_heading_loop ? s.x(6) : o.x_ref(6);
-  const double psi_rate = c_tilt > 0.1 ? cmd.yaw_rate_radps / c_tilt : cmd.yaw_rate_radps;
+  const double psi_rate =
+      bridge::heading_rate_from_yaw_rate(cmd.yaw_rate_radps, cmd.roll_rad, cmd.pitch_rad);
   const auto time_ms = static_cast<std::uint32_t>(std::max(0.0, s.time_s) * 1e3);
   const bridge::Setpoint sp = bridge::attitude_setpoint(p_.autopilot, cmd, psi, psi_rate, thrust_,
                                                         time_ms, target_system_, target_component_);

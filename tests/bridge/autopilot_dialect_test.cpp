@@ -36,6 +36,21 @@ TEST(AutopilotDialect, Px4GetsTheHeadingRateAndArduPilotAFullMask) {
   EXPECT_NEAR(e.yaw_rad, 0.5, 1e-6);
 }
 
+TEST(AutopilotDialect, TheHeadingRateOfABankedTurnIsTheWorldRateItsBodyRatesCome) {
+  // A body at roll phi and pitch theta turning about world z at psi' has body rates R^T (0, 0,
+  // psi'); from its r alone the heading rate PX4 wants is that psi', at any bank and either way.
+  for (double psi_dot : {0.8, -1.3})
+    for (double roll : {0.0, 0.5, -0.7})
+      for (double pitch : {0.0, 0.3, -0.4}) {
+        const Mat3 R = rotation_ib({roll, pitch, 0.2});
+        const Vec3 w_b = R.transpose() * Vec3(0.0, 0.0, psi_dot);
+        EXPECT_NEAR(heading_rate_from_yaw_rate(w_b.z(), roll, pitch), psi_dot, 1e-12)
+            << roll << " " << pitch;
+      }
+  // Tilted beyond 84 deg the division is not made.
+  EXPECT_EQ(heading_rate_from_yaw_rate(0.5, 1.5, 0.0), 0.5);
+}
+
 TEST(AutopilotDialect, TheAttitudeModesSendTheirRates) {
   Command c;
   c.thrust_N = 20.0;

@@ -58,6 +58,34 @@ TEST(FrameAdapters, ViconZUpAndOptiTrackYUpLabs) {
   }
 }
 
+TEST(FrameAdapters, BodyRatesAreTheRatesOfTheAttitudeTheyGive) {
+  // For every lab convention: a tracked body at some attitude turning at some rate in its own
+  // axes; the FRD rate the adapter gives must be the rate at which its NED-FRD attitude turns
+  // (from two attitudes 1 ms apart), and a turn about the body's own up axis is a yaw to the
+  // left (negative r, FRD's z points down).
+  const std::vector<std::pair<const char*, FrameAdapter>> labs = {
+      {"ros", ros_enu_flu()},
+      {"vicon z-up", make_frame_adapter(*parse_axis("+x"), *parse_axis("+z"), *parse_axis("+x"),
+                                        *parse_axis("+z"))},
+      {"optitrack y-up", make_frame_adapter(*parse_axis("+x"), *parse_axis("+y"), *parse_axis("+x"),
+                                            *parse_axis("+y"))},
+      {"y-up, forward -z", make_frame_adapter(*parse_axis("-z"), *parse_axis("+y"),
+                                              *parse_axis("-z"), *parse_axis("+y"))}};
+  const Quaterniond q_wb(AngleAxisd(0.7, Vec3(0.3, -0.5, 0.8).normalized()));
+  const Vec3 w_b(0.4, -1.1, 0.6);
+  const double dt = 1e-3;
+  for (const auto& [name, a] : labs) {
+    const Quaterniond q0 = a.q_ned_frd(q_wb);
+    const Quaterniond q1 =
+        a.q_ned_frd(q_wb * Quaterniond(AngleAxisd(w_b.norm() * dt, w_b.normalized())));
+    const Eigen::AngleAxisd d(q0.conjugate() * q1);
+    EXPECT_TRUE(AllNear(a.omega_frd_radps(w_b), d.axis() * d.angle() / dt, 1e-9)) << name;
+    // The body's own up axis in its axes is R_body_frd's -z column: a turn about it.
+    const Vec3 up_b = -a.R_body_frd.col(2);
+    EXPECT_TRUE(AllNear(a.omega_frd_radps(up_b), Vec3(0, 0, -1), 1e-12)) << name;
+  }
+}
+
 TEST(FrameAdapters, BadAxesAreErrors) {
   EXPECT_FALSE(parse_axis("+w"));
   EXPECT_FALSE(parse_axis("xx"));

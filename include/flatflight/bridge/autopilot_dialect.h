@@ -43,6 +43,12 @@ struct Setpoint {
   std::uint32_t thrust_flags = kThrottleOk;  ///< ThrustFlags of the thrust conversion
 };
 
+/// The heading rate psi' [rad/s] of a body turning about world z at body yaw rate r at roll and
+/// pitch: in such a turn the world rate (0, 0, psi') is (-psi' sin theta, psi' sin phi cos
+/// theta, psi' cos phi cos theta) in the body, so psi' = r / (cos phi cos theta); r itself when
+/// the vehicle is tilted beyond about 84 deg (cos phi cos theta <= 0.1).
+double heading_rate_from_yaw_rate(double r_radps, double roll_rad, double pitch_rad);
+
 /// The setpoint for a command. psi_rad: the heading of the attitude in attitude_yaw_rate mode
 /// (the command carries roll and pitch only); psi_rate_radps: the heading rate psi' PX4 wants
 /// for its yaw feed-forward in that mode. A non-finite thrust sends the hover throttle and
