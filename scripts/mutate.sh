@@ -16,6 +16,14 @@ import os, subprocess, sys, pathlib
 build = sys.argv[1]
 # (name, [(file, original text, mutated text), ...]); each original must occur exactly once.
 MUTATIONS = [
+  ("corridor insertion: an inserted heading the average of the numbers (across +-pi the long way)", [
+    ("src/planning/waypoint_planner.cpp",
+     "if (a && b) c.psi_rad = *a + 0.5 * std::remainder(*b - *a, 2.0 * std::numbers::pi);",
+     "if (a && b) c.psi_rad = 0.5 * (*a + *b);")]),
+  ("state join: the shorter turn rounded down (a negative turn goes the long way)", [
+    ("src/planning/state_join.cpp",
+     "psi_offset_ = -two_pi * std::round((to.psi_rad - from.psi_rad) / two_pi);",
+     "psi_offset_ = -two_pi * std::floor((to.psi_rad - from.psi_rad) / two_pi);")]),
   ("PX4's heading rate: the body yaw rate sent unconverted at bank", [
     ("src/bridge/autopilot_dialect.cpp", "  return c_tilt > 0.1 ? r / c_tilt : r;", "  return r;")]),
   ("PX4's heading rate: r divided by the roll's cosine only", [

@@ -2,8 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <numbers>
+#include <vector>
 
 #include "flatflight/core/trajectories.h"
 
@@ -60,6 +62,23 @@ TEST(StateJoin, TurnsTheShorterWayAndHoldsOutside) {
   EXPECT_LT((after.p_ned_m - Vec3(1, 0, 0)).norm(), 1e-12);
   EXPECT_EQ(after.v_ned_mps.norm(), 0.0);
   EXPECT_LT(before.p_ned_m.norm(), 1e-12);
+}
+
+TEST(StateJoin, ANegativeTurnTurnsNegativeAndStaysBetweenItsEnds) {
+  // From 0.5 rad to 0.2 rad and from 3.0 to -3.1 (= 3.18, just past pi the other way round):
+  // the first turns right by 0.3, the second left by 0.18; never beyond either end.
+  for (const auto& [a, b, turn] :
+       std::vector<std::array<double, 3>>{{0.5, 0.2, -0.3},
+                                          {3.0, -3.1, 2.0 * std::numbers::pi - 6.1},
+                                          {-3.0, 3.1, -(2.0 * std::numbers::pi - 6.1)}}) {
+    const StateJoin join(rest_at(Vec3::Zero(), a), rest_at(Vec3(1, 0, 0), b), 2.0);
+    EXPECT_NEAR(join.sample(2.0).psi_rad - a, turn, 1e-12) << a << " " << b;
+    for (double t = 0.0; t <= 2.0; t += 0.01) {
+      const double psi = join.sample(t).psi_rad;
+      EXPECT_LE(std::min(a, a + turn) - 1e-12, psi) << t;
+      EXPECT_LE(psi, std::max(a, a + turn) + 1e-12) << t;
+    }
+  }
 }
 
 TEST(StateJoin, JoinTimeIsTheShortestWithinTheLimits) {

@@ -61,6 +61,31 @@ TEST(WaypointPlanner, TheCorridorIsMetAtEverySample) {
   }
 }
 
+TEST(WaypointPlanner, AnInsertedPointsHeadingIsHalfTheShorterTurnAcrossPi) {
+  // Per-waypoint headings 3.0 and -3.0 rad (both about south): the short turn between them is
+  // 0.28 rad through +-pi, so a point inserted halfway heads south (+-pi), not north (the
+  // average of the numbers, 0).
+  WaypointPlanParams p;
+  p.path.waypoints_ned_m = {Vec3(0, 0, -1), Vec3(0.5, 4, -1), Vec3(1, 0, -1)};
+  p.path.speed_mps = 1.0;
+  p.path.heading.mode = HeadingProfile::Mode::kWaypoints;
+  p.path.constraints.resize(3);
+  p.path.constraints[0].psi_rad = 3.0;
+  p.path.constraints[1].psi_rad = -3.0;
+  p.path.constraints[2].psi_rad = -2.9;
+  p.corridor_m = 0.02;
+  const WaypointPlan plan = plan_waypoints(p, VehicleParams{});
+  ASSERT_GT(plan.path.waypoints_ned_m.size(), 3u);
+  int inserted = 0;
+  for (std::size_t i = 0; i < plan.inserted.size(); ++i) {
+    if (!plan.inserted[i]) continue;
+    ++inserted;
+    const double psi = *plan.path.constraints[i].psi_rad;
+    EXPECT_LT(std::cos(psi), -0.98) << i << ": " << psi;  // within 11 deg of south
+  }
+  EXPECT_GT(inserted, 0);
+}
+
 TEST(WaypointPlanner, TheCorridorWithTimeAllocationIsMetAndFeasible) {
   WaypointPlanParams p = zigzag();
   p.corridor_m = 0.05;
