@@ -16,6 +16,9 @@ import os, subprocess, sys, pathlib
 build = sys.argv[1]
 # (name, [(file, original text, mutated text), ...]); each original must occur exactly once.
 MUTATIONS = [
+  ("MAVLink 2: an all-zero payload truncated to length 0", [
+    ("src/bridge/mavlink_frame.cpp", "  while (len > 1 && payload[len - 1] == 0) --len;",
+     "  while (len > 0 && payload[len - 1] == 0) --len;")]),
   ("corridor insertion: an inserted heading the average of the numbers (across +-pi the long way)", [
     ("src/planning/waypoint_planner.cpp",
      "if (a && b) c.psi_rad = *a + 0.5 * std::remainder(*b - *a, 2.0 * std::numbers::pi);",

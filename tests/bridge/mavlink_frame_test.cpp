@@ -183,6 +183,22 @@ TEST(MavlinkFrame, SignedFramesMavlink1AndEmptyPayloadsAreValid) {
   EXPECT_EQ(unpack<Timesync>(frames[0])->ts1_ns, 0);
 }
 
+TEST(MavlinkFrame, AnAllZeroPayloadIsWrittenWithItsFirstByte) {
+  // MAVLink 2 drops a payload's trailing zeros but never its first byte: an all-zero TIMESYNC
+  // goes out with length 1 (13 bytes on the wire), one with a last nonzero byte whole.
+  FrameWriter w(1, 1);
+  std::uint8_t buf[kMaxFrameBytes];
+  const std::size_t n = write(w, pack(Timesync{}), buf);
+  EXPECT_EQ(buf[0], 0xFD);
+  EXPECT_EQ(buf[1], 1);
+  EXPECT_EQ(buf[10], 0);
+  EXPECT_EQ(n, 13u);
+  Timesync last;
+  last.target_component = 9;  // the last field of its extensions
+  write(w, pack(last), buf);
+  EXPECT_EQ(buf[1], message_spec(Timesync::kId)->max_length);
+}
+
 TEST(MavlinkFrame, ACorruptedByteLosesOnlyItsFrameAndUnknownMessagesAreSkipped) {
   FrameWriter w(1, 1);
   Heartbeat hb;
