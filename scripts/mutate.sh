@@ -16,6 +16,12 @@ import os, subprocess, sys, pathlib
 build = sys.argv[1]
 # (name, [(file, original text, mutated text), ...]); each original must occur exactly once.
 MUTATIONS = [
+  ("offboard: the start distance measured in the horizontal plane only", [
+    ("src/offboard/offboard_client.cpp", "  const double distance = (first - start.p_ned_m).norm();",
+     "  const double distance = (first - start.p_ned_m).head<2>().norm();")]),
+  ("offboard: the pilot's arm wait cut to the commands' timeout", [
+    ("src/offboard/offboard_client.cpp", "(arm_ ? p_.command_timeout_s : p_.arm_wait_s)",
+     "(arm_ ? p_.command_timeout_s : std::min(p_.arm_wait_s, p_.command_timeout_s))")]),
   ("MAVLink 2: an all-zero payload truncated to length 0", [
     ("src/bridge/mavlink_frame.cpp", "  while (len > 1 && payload[len - 1] == 0) --len;",
      "  while (len > 0 && payload[len - 1] == 0) --len;")]),

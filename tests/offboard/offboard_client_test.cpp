@@ -353,6 +353,19 @@ TEST(OffboardClient, RefusesAStartFartherThanAllowedBeforeAskingForAnyMode) {
   EXPECT_EQ(rig.client->mission(), nullptr);
 }
 
+TEST(OffboardClient, RefusesAStartFarBelowOrAboveTheTrajectoryToo) {
+  // 5 m below the start on the same vertical (the ground there): the distance is 3-D.
+  const Vec3 start = Rig({}).trajectory->sample(0.0).p_ned_m;
+  sitl::SitlParams sp;
+  sp.spawn_ned_m = start + Vec3(0.0, 0.0, 5.0);
+  Rig rig({}, true, sp);
+  ASSERT_TRUE(rig.run(20.0));
+  EXPECT_EQ(rig.client->exit_code(), 1);
+  EXPECT_NE(rig.client->message().find("5.00 m from the trajectory's start"), std::string::npos)
+      << rig.client->message();
+  EXPECT_FALSE(rig.autopilot->armed());
+}
+
 TEST(OffboardClient, APositionErrorBeyondTheLimitIsAFailsafeToHold) {
   // A 20% heavier vehicle than believed, without the hover estimator, sags beyond 3 cm.
   Rig rig({"link.max_position_error_m=0.03", "link.hover_estimator=false",
@@ -372,6 +385,11 @@ TEST(OffboardClient, WithoutArmItWaitsForThePilotAndGivesUp) {
   ASSERT_TRUE(rig.run(30.0));
   EXPECT_EQ(rig.client->exit_code(), 1);
   EXPECT_NE(rig.client->message().find("link.arm_wait_s = 2.0"), std::string::npos);
+  const double gave_up_s = rig.autopilot->t_s();
+  // Its own wait, not the commands' timeout (5 s): a pilot given 12 s is waited for 12 s.
+  Rig patient({"link.arm_wait_s=12"}, false);
+  ASSERT_TRUE(patient.run(60.0));
+  EXPECT_NEAR(patient.autopilot->t_s() - gave_up_s, 10.0, 0.5);
   EXPECT_FALSE(rig.autopilot->armed());
   EXPECT_TRUE(rig.saw("mode offboard"));
 }
