@@ -16,6 +16,9 @@ import os, subprocess, sys, pathlib
 build = sys.argv[1]
 # (name, [(file, original text, mutated text), ...]); each original must occur exactly once.
 MUTATIONS = [
+  ("hover estimator: started at the hover throttle, not its thrust fraction on the curve", [
+    ("src/offboard/offboard_client.cpp", "  e.initial_hover_fraction = c.fraction(c.hover_throttle());",
+     "  e.initial_hover_fraction = c.hover_throttle();")]),
   ("offboard: the start distance measured in the horizontal plane only", [
     ("src/offboard/offboard_client.cpp", "  const double distance = (first - start.p_ned_m).norm();",
      "  const double distance = (first - start.p_ned_m).head<2>().norm();")]),

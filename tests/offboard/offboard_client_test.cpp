@@ -353,6 +353,26 @@ TEST(OffboardClient, RefusesAStartFartherThanAllowedBeforeAskingForAnyMode) {
   EXPECT_EQ(rig.client->mission(), nullptr);
 }
 
+TEST(OffboardClient, WithAThrustCurveTheHoverEstimateStartsAtTheHoverThrottle) {
+  // On a curved thrust (factor 0.6, the autopilot's and the link's) the hover throttle and its
+  // thrust fraction differ (0.466 of throttle gives 0.34 of full thrust): the estimator starts
+  // at the fraction, so the throttle it gives back moves on from the configured one as it learns
+  // (the vehicle is heavier than believed), without the jump of a start at the wrong value.
+  sitl::SitlParams sp;
+  sp.thrust_curve_factor = 0.6;  // PX4's THR_MDL_FAC, told to the link
+  Rig rig({"link.thrust.curve_factor=0.6"}, true, sp);
+  double last = rig.client->stats().hover_throttle, largest_step = 0.0;
+  ASSERT_TRUE(rig.run(80.0, [&] {
+    const double h = rig.client->stats().hover_throttle;
+    largest_step = std::max(largest_step, std::abs(h - last));
+    last = h;
+  }));
+  EXPECT_EQ(rig.client->exit_code(), 0) << rig.client->message();
+  // Measured: 0.018 at most (its first updates, learning the heavier vehicle); started at the
+  // throttle taken for a fraction, 0.050.
+  EXPECT_LT(largest_step, 0.025);
+}
+
 TEST(OffboardClient, RefusesAStartFarBelowOrAboveTheTrajectoryToo) {
   // 5 m below the start on the same vertical (the ground there): the distance is 3-D.
   const Vec3 start = Rig({}).trajectory->sample(0.0).p_ned_m;
