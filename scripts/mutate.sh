@@ -16,6 +16,12 @@ import os, subprocess, sys, pathlib
 build = sys.argv[1]
 # (name, [(file, original text, mutated text), ...]); each original must occur exactly once.
 MUTATIONS = [
+  ("campaign: a refused draw drawn again with the same numbers", [
+    ("src/campaign/campaign_spec.cpp", "stream_of(p.key) ^ mix64(static_cast<std::uint64_t>(attempt))",
+     "stream_of(p.key) ^ mix64(static_cast<std::uint64_t>(0 * attempt))")]),
+  ("campaign: every axis of a scaled vector scaled by the first axis's base", [
+    ("src/campaign/campaign_spec.cpp", "      if (dist.scale_base) x *= p.base[a];",
+     "      if (dist.scale_base) x *= p.base[0];")]),
   ("hover estimator: started at the hover throttle, not its thrust fraction on the curve", [
     ("src/offboard/offboard_client.cpp", "  e.initial_hover_fraction = c.fraction(c.hover_throttle());",
      "  e.initial_hover_fraction = c.hover_throttle();")]),

@@ -186,6 +186,22 @@ TEST(CampaignReport, FlightsCsvReadByAnIndependentReaderByHeaderNameHoldsTheReco
   }
 }
 
+TEST(CampaignSpec, AScaledVectorScalesEachAxisByItsOwnBase) {
+  const CampaignSpec s = spec(
+      "set: ['environment.wind.mean_ned_mps=[2, -1, 0.5]']\nflights: 50\nparameters:\n"
+      "  environment.wind.mean_ned_mps: {dist: uniform, low: [0.5, 0.5, 0.5], high: [1.5, 1.5, "
+      "1.5], scale_base: true}\n");
+  const Vec3 base(2, -1, 0.5);
+  for (std::size_t f = 0; f < 50; ++f) {
+    const Draw d = draw(s, f, 0);
+    for (int a = 0; a < 3; ++a) {
+      const double factor = d.values[static_cast<std::size_t>(a)] / base(a);
+      EXPECT_GE(factor, 0.5) << f << " axis " << a;
+      EXPECT_LT(factor, 1.5) << f << " axis " << a;
+    }
+  }
+}
+
 TEST(CampaignSpec, AParametersDrawsDoNotDependOnTheOthers) {
   const CampaignSpec all = spec();
   CampaignSpec only_tau = all;
@@ -240,6 +256,9 @@ TEST(BatchRunner, ADrawTheConfigurationRefusesIsDrawnAgainThenCountedInvalid) {
   for (std::size_t f = 0; f < 30; ++f) {
     const FlightConfig c = flight_config(s, f, 0);
     if (c.attempts > 1) ++redrawn;
+    // A redraw is a new number (P(negative) = 0.42: ten refusals in a row are 2e-4 likely).
+    EXPECT_TRUE(c.valid) << f << ": " << c.message;
+    EXPECT_NE(draw(s, f, 0).values[0], draw(s, f, 1).values[0]);
     if (c.valid) {
       EXPECT_GT(c.config.vehicle.body.mass_kg, 0.0);
       EXPECT_EQ(c.draw.values[0], c.config.vehicle.body.mass_kg);
