@@ -16,6 +16,14 @@ import os, subprocess, sys, pathlib
 build = sys.argv[1]
 # (name, [(file, original text, mutated text), ...]); each original must occur exactly once.
 MUTATIONS = [
+  ("frame adapters: east taken as up x north (a reflected world)", [
+    ("src/bridge/frame_adapters.cpp", "  a.R_ned_world.row(1) = n.cross(u).transpose();",
+     "  a.R_ned_world.row(1) = u.cross(n).transpose();")]),
+  ("thrust-first mixer: the collective not clamped into the rotors' band", [
+    ("src/sim/mixer.cpp", "    f = f_T.cwiseMax(f_min_).cwiseMin(f_max_);", "    f = f_T;")]),
+  ("quaternion loop: the roll-rate setpoint's tilt term with the yaw coupling's sign flipped", [
+    ("src/core/tilt_prioritized_attitude.cpp", "2.0 * k_tilt * (w * x - y * z) / n",
+     "2.0 * k_tilt * (w * x + y * z) / n")]),
   ("campaign: a refused draw drawn again with the same numbers", [
     ("src/campaign/campaign_spec.cpp", "stream_of(p.key) ^ mix64(static_cast<std::uint64_t>(attempt))",
      "stream_of(p.key) ^ mix64(static_cast<std::uint64_t>(0 * attempt))")]),

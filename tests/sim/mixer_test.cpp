@@ -57,6 +57,13 @@ TEST(Mixer, ThrustBeyondTheRotorsIsClamped) {
   const MixerOutput out = mixer.mix(2 * a.max_thrust_N(), Vec3(0.1, 0, 0));
   EXPECT_TRUE(out.saturated);
   EXPECT_NEAR(rotor_wrench(a, out.speed_cmd_radps)(0), a.max_thrust_N(), 1e-9);
+  // Without a moment too, and below idle: the collective is clamped and the saturation said.
+  for (double thrust : {2 * a.max_thrust_N(), 0.5 * a.min_thrust_N()}) {
+    const MixerOutput pure = mixer.mix(thrust, Vec3::Zero());
+    EXPECT_TRUE(pure.saturated) << thrust;
+    EXPECT_NEAR(rotor_wrench(a, pure.speed_cmd_radps)(0),
+                std::clamp(thrust, a.min_thrust_N(), a.max_thrust_N()), 1e-9);
+  }
 }
 
 TEST(Mixer, AirmodeKeepsTheRollMomentNearIdleWhereThrustFirstLosesIt) {
