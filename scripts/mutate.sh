@@ -16,6 +16,16 @@ import os, subprocess, sys, pathlib
 build = sys.argv[1]
 # (name, [(file, original text, mutated text), ...]); each original must occur exactly once.
 MUTATIONS = [
+  ("campaign: flights.csv read back with the max 3-D error from the next column", [
+    ("src/campaign/campaign_report.cpp",
+     "    s.max_abs_error_m = {num(k + 4), num(k + 5), num(k + 6), num(k + 7)};",
+     "    s.max_abs_error_m = {num(k + 4), num(k + 5), num(k + 6), num(k + 8)};")]),
+  ("frame adapters: the body's right axis taken as forward x down (a left axis)", [
+    ("src/bridge/frame_adapters.cpp", "  a.R_body_frd.col(1) = d.cross(f);",
+     "  a.R_body_frd.col(1) = f.cross(d);")]),
+  ("mixer: the yaw moment never scaled into the rotors' band", [
+    ("src/sim/mixer.cpp", "  out.yaw_scale = largest_scale(f, f_y, f_min_, f_max_);",
+     "  out.yaw_scale = 1.0;")]),
   ("frame adapters: east taken as up x north (a reflected world)", [
     ("src/bridge/frame_adapters.cpp", "  a.R_ned_world.row(1) = n.cross(u).transpose();",
      "  a.R_ned_world.row(1) = u.cross(n).transpose();")]),

@@ -97,32 +97,34 @@ def saturated_spans(log, min_gap_s):
     return spans
 
 
-def _fmt(v, digits=4):
+def _num(v, digits=4):
+    """A summary number as text; "-" for one summary.json holds as null (not a number)."""
     return "-" if v is None else f"{v:.{digits}g}"
 
 
 def summary_rows(s, config):
     """The summary table's rows (label, value) from summary.json."""
     end = s.get("metrics_end_s")
-    window = f"{s['metrics_start_s']:.4g} s to " + ("the end" if end is None else f"{end:.4g} s")
+    window = f"{_num(s['metrics_start_s'])} s to " + ("the end" if end is None else f"{_num(end)} s")
     rms, mx = s["rms_error_m"], s["max_abs_error_m"]
     bound, source = _course.error_bound(s, config)
+    tilt = s.get("max_tilt_rad")
     rows = [("statistics over", window),
-            ("rms error 3-D [m]", f"{rms['3d']:.4g} (N {rms['north']:.3g}, E {rms['east']:.3g}, "
-                                  f"D {rms['down']:.3g})"),
-            ("max error 3-D [m]", f"{mx['3d']:.4g} against the {source} {bound:.3g}"),
+            ("rms error 3-D [m]", f"{_num(rms['3d'])} (N {_num(rms['north'], 3)}, "
+                                  f"E {_num(rms['east'], 3)}, D {_num(rms['down'], 3)})"),
+            ("max error 3-D [m]", f"{_num(mx['3d'])} against the {source} {bound:.3g}"),
             ("rms / max heading error [rad]",
-             f"{s['rms_heading_error_rad']:.4g} / {s['max_abs_heading_error_rad']:.4g}"),
-            ("saturated fraction", f"{s['saturated_fraction']:.3f}"),
+             f"{_num(s['rms_heading_error_rad'])} / {_num(s['max_abs_heading_error_rad'])}"),
+            ("saturated fraction", _num(s["saturated_fraction"], 3)),
             ("max tilt [deg], max speed [m/s]",
-             f"{np.degrees(s['max_tilt_rad']):.2f}, {s['max_speed_mps']:.3g}"),
-            ("thrust [N]", f"{s['thrust_N']['min']:.3g} .. {s['thrust_N']['max']:.3g}")]
+             f"{_num(None if tilt is None else np.degrees(tilt))}, {_num(s['max_speed_mps'], 3)}"),
+            ("thrust [N]", f"{_num(s['thrust_N']['min'], 3)} .. {_num(s['thrust_N']['max'], 3)}")]
     after = s.get("after_metrics_end")
     if after:
         rows.append(("after the path: rms / max 3-D [m]",
-                     f"{after['rms_error_m']['3d']:.4g} / {after['max_abs_error_m']['3d']:.4g}"))
-    rows.append(("flown [s]", f"{s['flown_s']:.4g}" + (" DIVERGED: " + s["message"]
-                                                       if s.get("diverged") else "")))
+                     f"{_num(after['rms_error_m']['3d'])} / {_num(after['max_abs_error_m']['3d'])}"))
+    rows.append(("flown [s]", _num(s["flown_s"]) + (" DIVERGED: " + s["message"]
+                                                    if s.get("diverged") else "")))
     return rows
 
 

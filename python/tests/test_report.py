@@ -171,6 +171,23 @@ def test_a_long_flights_report_is_decimated_keeping_its_peak(tmp_path):
     assert np.array_equal(report.kept_samples([y[:100]]), np.arange(100))
 
 
+def test_the_summary_table_shows_a_null_statistic_as_a_dash():
+    # summary.json writes a statistic that is not a number as null (a flight that diverged at
+    # once): the page says "-" rather than failing to be written.
+    from flatflight import report
+    axes = {"north": None, "east": None, "down": None, "3d": None}
+    s = {"metrics_start_s": 0.0, "metrics_end_s": None, "rms_error_m": axes,
+         "max_abs_error_m": axes, "rms_heading_error_rad": None,
+         "max_abs_heading_error_rad": None, "saturated_fraction": 1.0, "max_tilt_rad": None,
+         "max_speed_mps": 3.0, "thrust_N": {"min": 0.0, "max": 9.5}, "flown_s": 0.01,
+         "diverged": True, "message": "position error beyond 10 m", "heading": "constant"}
+    rows = dict(report.summary_rows(s, {}))
+    assert rows["rms error 3-D [m]"] == "- (N -, E -, D -)"
+    assert rows["statistics over"] == "0 s to the end"
+    assert rows["flown [s]"] == "0.01 DIVERGED: position error beyond 10 m"
+    assert rows["max tilt [deg], max speed [m/s]"] == "-, 3"
+
+
 def test_saturation_is_shaded_on_the_page(tmp_path):
     # A tilt limit below the 3.6 deg the paper's path needs: the tilt saturates, as the page shows.
     run = fly(tmp_path, "sat", "--report", "--set", "simulation.duration_s=12",
