@@ -23,11 +23,6 @@ function(flatflight_test name)
   # the code under test is the libraries', built as shipped; the tests' own Eigen and gtest
   # templates compile faster.
   target_compile_options(${name} PRIVATE $<$<CONFIG:Release>:-O1>)
-  # Under the sanitizers (-O1 throughout) the test files at -O0: their templates are most of
-  # that build's time (lqr_test.cpp 56 s at -O1, 31 s at -O0), and the code under test keeps -O1.
-  if(FLATFLIGHT_SANITIZE)
-    target_compile_options(${name} PRIVATE -O0)
-  endif()
   target_link_libraries(${name} PRIVATE ${T_LIBS} flatflight_flight GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   flatflight_warnings(${name})
