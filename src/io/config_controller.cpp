@@ -35,14 +35,20 @@ namespace {
 bool estimates_disturbance(ControllerType t) {
   return controller_kind(t).make == controller_kind(ControllerType::kFlatness).make;
 }
+// The configuration asks body rates (or torque) of a law that gives none.
+bool output_beyond_law(const ControllerConfig& c, ControllerType t) {
+  return c.lqr.output != CommandMode::kAttitudeYawRate && !controller_kind(t).attitude_modes;
+}
+// The configuration enables a disturbance estimate the controller does not have.
+bool estimate_beyond_law(const ControllerConfig& c, ControllerType t) {
+  return c.lqr.disturbance.enabled && !estimates_disturbance(t);
+}
 }  // namespace
 
 std::vector<std::string> fallback_overrides(const ControllerConfig& c, ControllerType t) {
   std::vector<std::string> o;
-  if (c.lqr.output != CommandMode::kAttitudeYawRate && !controller_kind(t).attitude_modes)
-    o.push_back("controller.output=attitude_yaw_rate");
-  if (c.lqr.disturbance.enabled && !estimates_disturbance(t))
-    o.push_back("controller.disturbance.enabled=false");
+  if (output_beyond_law(c, t)) o.push_back("controller.output=attitude_yaw_rate");
+  if (estimate_beyond_law(c, t)) o.push_back("controller.disturbance.enabled=false");
   return o;
 }
 
@@ -51,10 +57,8 @@ std::string controller_interfaces_text(const ControllerConfig& c,
   std::vector<std::string> as_asked, attitude, no_estimate;
   for (ControllerType t : types) {
     const std::string name = controller_kind(t).name;
-    const bool falls_back =
-        c.lqr.output != CommandMode::kAttitudeYawRate && !controller_kind(t).attitude_modes;
-    (falls_back ? attitude : as_asked).push_back(name);
-    if (c.lqr.disturbance.enabled && !estimates_disturbance(t)) no_estimate.push_back(name);
+    (output_beyond_law(c, t) ? attitude : as_asked).push_back(name);
+    if (estimate_beyond_law(c, t)) no_estimate.push_back(name);
   }
   std::string out = fmt::format("  interface: controller.output = {}", to_string(c.lqr.output));
   if (!as_asked.empty()) out += fmt::format(", flown by {}", fmt::join(as_asked, ", "));
@@ -132,7 +136,7 @@ bool parse_controller(Section s, ControllerConfig& c, const sim::VehicleModel& v
   if (c.weights_bandwidth_radps > 0.0)
     c.lqr.scale_weights_to_bandwidth(c.weights_bandwidth_radps, absent);
   const std::string output = to_string(c.lqr.output);
-  if (c.lqr.output != CommandMode::kAttitudeYawRate && !controller_kind(c.type).attitude_modes) {
+  if (output_beyond_law(c, c.type)) {
     std::string flying;
     for (const ControllerKind& k : controller_kinds())
       if (k.attitude_modes) flying += std::string(flying.empty() ? "" : " or ") + k.name;
@@ -155,7 +159,7 @@ bool parse_controller(Section s, ControllerConfig& c, const sim::VehicleModel& v
     const sim::AttitudeGains gains = sim::design_attitude_gains(v.attitude, v.airframe.motor_tau_s);
     if (gains.ok) c.lqr.rates_lead_s = v.airframe.motor_tau_s + 1.0 / gains.k_rate;
   }
-  if (c.lqr.disturbance.enabled && !estimates_disturbance(c.type))
+  if (estimate_beyond_law(c, c.type))
     fail(s.key("disturbance.enabled"), "true",
          "only the LQR controllers (flatness, lqr_no_ff, small_angle) estimate the disturbance; "
          "controller.type = " +
