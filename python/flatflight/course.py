@@ -1,5 +1,5 @@
 """The marks of a course in its figures: the gates (the waypoints the user gave), the points the
-corridor inserted, the corridor, and the error bound drawn. Shared by the plan's figures (plan_figures.py), a flight's
+corridor inserted, the corridor, the error bound drawn and the spans a command saturated. Shared by the plan's figures (plan_figures.py), a flight's
 (plot.py), its page (report.py) and its animation (animate.py).
 
 A course is a dict: waypoints_ned_m (N x 3), inserted (N bools), corridor_m (None or metres),
@@ -9,6 +9,35 @@ import json
 import os
 
 import numpy as np
+
+# Flags of a control step that mean a saturation (position_controller.h): thrust, tilt, yaw
+# rate, body rate, and the vehicle's mixer.
+SATURATION_FLAGS = 1 | 2 | 4 | 64 | 128
+
+
+def saturated(log):
+    """Per sample of a log.csv (dict of columns): whether any command saturated."""
+    sat = (log["flags"].astype(np.int64) & SATURATION_FLAGS) != 0
+    if "mixer_saturated" in log:
+        sat |= log["mixer_saturated"] != 0
+    return sat
+
+
+def saturated_spans(log, min_gap_s=0.0):
+    """The time spans [start, end] in which any command saturated, those closer than min_gap_s
+    merged (the page draws a shape for each)."""
+    t = log["t_s"]
+    edges = np.flatnonzero(np.diff(np.concatenate(([0], saturated(log).astype(int), [0]))))
+    dt = float(np.median(np.diff(t))) if len(t) > 1 else 0.01
+    spans = []
+    for a, b in zip(edges[::2], edges[1::2]):
+        start, end = float(t[a]), float(t[b - 1]) + dt
+        if spans and start - spans[-1][1] < min_gap_s:
+            spans[-1][1] = end
+        else:
+            spans.append([start, end])
+    return spans
+
 
 # The paper's hardware bounds (Fig. 6: constant heading; Fig. 9: rotating heading) [m].
 PAPER_BOUND_M = {"constant": 0.10, "rotating": 0.15, "rate": 0.15}

@@ -44,27 +44,10 @@ def _save(fig, path):
     return path
 
 
-# Flags of a control step that mean a saturation (position_controller.h): thrust, tilt, yaw
-# rate, body rate, and the vehicle's mixer.
-SATURATION_FLAGS = 1 | 2 | 4 | 64 | 128
-
-
-def _saturated(log):
-    sat = (log["flags"].astype(np.int64) & SATURATION_FLAGS) != 0
-    if "mixer_saturated" in log:
-        sat |= log["mixer_saturated"] != 0
-    return sat
-
-
 def _shade_saturation(ax, log, label=True):
     """Shades the time spans in which any command saturated."""
-    t, sat = log["t_s"], _saturated(log)
-    if not sat.any():
-        return
-    edges = np.flatnonzero(np.diff(np.concatenate(([0], sat.astype(int), [0]))))
-    dt = float(np.median(np.diff(t))) if len(t) > 1 else 0.01
-    for i, (a, b) in enumerate(zip(edges[::2], edges[1::2])):
-        ax.axvspan(t[a], t[min(b, len(t)) - 1] + dt, color="tab:red", alpha=0.12, lw=0,
+    for i, (a, b) in enumerate(_course.saturated_spans(log)):
+        ax.axvspan(a, b, color="tab:red", alpha=0.12, lw=0,
                    label="saturated" if (label and i == 0) else None)
 
 

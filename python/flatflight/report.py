@@ -23,8 +23,6 @@ from plotly.subplots import make_subplots
 from . import course as _course
 
 MAX_POINTS = 2400
-# Flags of a control step that mean a saturation (position_controller.h), as plot.py shades.
-SATURATION_FLAGS = 1 | 2 | 4 | 64 | 128
 BUNDLE = os.path.join("plotly.js-gl3d-dist-min", "plotly-gl3d.min.js")
 
 
@@ -76,25 +74,6 @@ def kept_samples(series, max_points=MAX_POINTS):
         for a, b in zip(edges[:-1], edges[1:]):
             keep.append([a + int(np.argmin(y[a:b])), a + int(np.argmax(y[a:b]))])
     return np.unique(np.concatenate([np.asarray(k, dtype=int) for k in keep]))
-
-
-def saturated_spans(log, min_gap_s):
-    """The time spans [start, end] in which any command saturated, spans closer than min_gap_s
-    merged (a page draws a shape for each)."""
-    sat = (log["flags"].astype(np.int64) & SATURATION_FLAGS) != 0
-    if "mixer_saturated" in log:
-        sat |= log["mixer_saturated"] != 0
-    t = log["t_s"]
-    edges = np.flatnonzero(np.diff(np.concatenate(([0], sat.astype(int), [0]))))
-    dt = float(np.median(np.diff(t))) if len(t) > 1 else 0.01
-    spans = []
-    for a, b in zip(edges[::2], edges[1::2]):
-        start, end = float(t[a]), float(t[b - 1]) + dt
-        if spans and start - spans[-1][1] < min_gap_s:
-            spans[-1][1] = end
-        else:
-            spans.append([start, end])
-    return spans
 
 
 def _num(v, digits=4):
@@ -231,7 +210,7 @@ def _figure(log, s, config, course):
         fig.add_trace(go.Scatter(x=tt, y=r(log["thrust_cmd_N"], 4), name="thrust command"),
                       row=3, col=2)
     duration = float(t[-1] - t[0]) if len(t) > 1 else 1.0
-    for a, b in saturated_spans(log, 0.005 * duration):
+    for a, b in _course.saturated_spans(log, 0.005 * duration):
         for row, col in ((2, 1), (2, 2), (3, 1), (3, 2)):
             _vrect(fig, a, b, row, col)
     for row, col in ((2, 1), (2, 2), (3, 1), (3, 2)):
