@@ -77,21 +77,21 @@ double septic_derivative(const SegmentCoeffs& c, int column, int k, double tau) 
 namespace {
 // The solve's scratch vectors, kept between solves on a thread: allocated anew, a 1,000-segment
 // solve's half megabyte came from the kernel each time (the heap grown and trimmed back, about
-// 200 page faults per solve, as much time as the arithmetic). Paths longer than kKeptSegments
-// get scratch of their own, so that a thread does not hold a long path's memory for good.
+// 200 page faults per solve, as much time as the arithmetic). Paths longer than
+// kKeptScratchSegments get scratch of their own, so that a thread does not hold a long path's
+// memory for good.
 struct Workspace {
   std::vector<double> tau;
   std::vector<Mat3> D, U, D0, D_inv, W;
   std::vector<Block> r, r0, residual;
 };
-constexpr std::size_t kKeptSegments = 20000;
 }  // namespace
 
 MinSnapSolution solve_min_snap(const std::vector<MinSnapKnot>& knots,
                                const std::vector<double>& T) {
   thread_local Workspace kept;
   Workspace own;
-  Workspace& ws = T.size() <= kKeptSegments ? kept : own;
+  Workspace& ws = T.size() <= kKeptScratchSegments ? kept : own;
   const std::size_t m = T.size();
   FF_DEMAND(m >= 1 && knots.size() == m + 1);
   const Eigen::Index d = knots.front().value.cols();

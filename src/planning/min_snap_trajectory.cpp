@@ -143,7 +143,7 @@ MinSnapTrajectory::MinSnapTrajectory(const WaypointParams& params) : params_(par
   const std::size_t n_knots = w.size() + holds;
   thread_local std::vector<MinSnapKnot> kept;
   std::vector<MinSnapKnot> own;  // a very long path's, not kept
-  std::vector<MinSnapKnot>& knots_in = n_knots <= 20000 ? kept : own;
+  std::vector<MinSnapKnot>& knots_in = n_knots <= kKeptScratchSegments + 1 ? kept : own;
   knots_in.clear();
   std::vector<MinSnapKnot> heading_knots;  // per_waypoint only
   if (per_waypoint) heading_knots.reserve(n_knots);

@@ -50,6 +50,11 @@ struct MinSnapSolution {
   bool ok = false;                    ///< false: the system was not positive definite
 };
 
+/// The longest path whose scratch (the solver's, the trajectory's knots) a thread keeps between
+/// solves [segments]; a longer one gets scratch of its own, so that a thread does not hold a
+/// long path's memory for good.
+constexpr std::size_t kKeptScratchSegments = 20000;
+
 /// Precondition: knots.size() == segment_s.size() + 1 >= 2, every T_i > 0 and finite, every
 /// knot's value has the same number of columns (1 to 4), the first and last knots fix
 /// derivatives 1-3 (otherwise the cost has no unique minimiser).
