@@ -9,6 +9,7 @@ option(FLATFLIGHT_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(FLATFLIGHT_BUILD_APP "Build the flatflight command-line program" ON)
 option(FLATFLIGHT_BUILD_PYTHON "Build the pybind11 Python module" OFF)
 option(FLATFLIGHT_SANITIZE "Build everything with AddressSanitizer and UBSan" OFF)
+option(FLATFLIGHT_UNITY_TESTS "Compile each test program's files as one (quicker from clean)" ON)
 option(FLATFLIGHT_BUILD_FUZZERS "Build the libFuzzer targets (clang; implies FLATFLIGHT_SANITIZE)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)

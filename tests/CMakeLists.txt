@@ -19,6 +19,12 @@ function(flatflight_test name)
   cmake_parse_arguments(PARSE_ARGV 1 T "" "" "LIBS")
   add_executable(${name} ${T_UNPARSED_ARGUMENTS})
   flatflight_link_without_lto(${name})
+  # Each test program's files compiled as one (a unity build): they share gtest's and Eigen's
+  # headers and most of their templates, which every file had compiled again (the sanitizer
+  # build's test files: 488 s of CPU apart, 319 s as one file per program).
+  if(FLATFLIGHT_UNITY_TESTS)
+    set_target_properties(${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
+  endif()
   # The test files themselves at -O1 in Release (after the build type's -O3: the last wins):
   # the code under test is the libraries', built as shipped; the tests' own Eigen and gtest
   # templates compile faster.

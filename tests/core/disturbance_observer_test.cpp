@@ -10,15 +10,15 @@
 namespace flatflight {
 namespace {
 
-constexpr double kG = 9.80665;
-constexpr double kMass = 0.8;
+constexpr double kGravity_mps2 = 9.80665;
+constexpr double kPointMass_kg = 0.8;
 constexpr double kDt = 0.01;
 
 // A point mass flown at 100 Hz with the thrust T along body -z of R, its thrust lagging the
 // command by tau (exactly), in an external acceleration d(t): what the observer sees.
 struct PointMass {
   Vec3 v = Vec3::Zero();
-  double thrust_N = kMass * kG;
+  double thrust_N = kPointMass_kg * kGravity_mps2;
   double tau_s = 0.0;
   void fly(double thrust_cmd_N, const Mat3& R, const Vec3& d, double dt) {
     constexpr int kSub = 100;
@@ -28,7 +28,7 @@ struct PointMass {
         thrust_N += (thrust_cmd_N - thrust_N) * (1.0 - std::exp(-h / tau_s));
       else
         thrust_N = thrust_cmd_N;
-      v += h * (-(thrust_N / kMass) * R.col(2) + kG * Vec3::UnitZ() + d);
+      v += h * (-(thrust_N / kPointMass_kg) * R.col(2) + kGravity_mps2 * Vec3::UnitZ() + d);
     }
   }
 };
@@ -49,11 +49,11 @@ TEST(DisturbanceObserver, FindsAConstantPushInItsDirection) {
   PointMass body;
   const Mat3 R = rotation_ib({20.0 * kDegToRad, 0.0, 0.5});
   const Vec3 d(0.8, 0.6, 0.3);
-  const double T = kMass * kG / R(2, 2);
-  obs.update(0.0, T, R, body.v, kMass, kG, false);
+  const double T = kPointMass_kg * kGravity_mps2 / R(2, 2);
+  obs.update(0.0, T, R, body.v, kPointMass_kg, kGravity_mps2, false);
   for (int k = 0; k < 150; ++k) {
     body.fly(T, R, d, kDt);
-    obs.update(kDt, T, R, body.v, kMass, kG, false);
+    obs.update(kDt, T, R, body.v, kPointMass_kg, kGravity_mps2, false);
   }
   EXPECT_LE((obs.estimate().accel_ned_mps2 - d).norm(), 0.01 * d.norm())
       << obs.estimate().accel_ned_mps2.transpose();
@@ -65,11 +65,11 @@ TEST(DisturbanceObserver, AMassErrorIsAnAccelerationAlongTheThrust) {
   // the estimate is the missing tenth of the thrust acceleration, pointing down.
   DisturbanceObserver obs(on());
   Vec3 v = Vec3::Zero();
-  const double believed = kMass, real = 1.1 * kMass, T = believed * kG;
-  obs.update(0.0, T, Mat3::Identity(), v, believed, kG, false);
+  const double believed = kPointMass_kg, real = 1.1 * kPointMass_kg, T = believed * kGravity_mps2;
+  obs.update(0.0, T, Mat3::Identity(), v, believed, kGravity_mps2, false);
   for (int k = 0; k < 200; ++k) {
-    v += kDt * Vec3(0, 0, kG - T / real);
-    obs.update(kDt, T, Mat3::Identity(), v, believed, kG, false);
+    v += kDt * Vec3(0, 0, kGravity_mps2 - T / real);
+    obs.update(kDt, T, Mat3::Identity(), v, believed, kGravity_mps2, false);
   }
   const double expected_down = T / believed - T / real;  // 0.89 m/s^2
   EXPECT_NEAR(obs.estimate().accel_ned_mps2.z(), expected_down, 0.01 * expected_down);
@@ -82,12 +82,12 @@ TEST(DisturbanceObserver, TracksARampWithItsRateAndPredictsAhead) {
   DisturbanceObserver obs(on());
   PointMass body;
   const Mat3 I = Mat3::Identity();
-  obs.update(0.0, kMass * kG, I, body.v, kMass, kG, false);
+  obs.update(0.0, kPointMass_kg * kGravity_mps2, I, body.v, kPointMass_kg, kGravity_mps2, false);
   double t = 0.0;
   for (int k = 0; k < 200; ++k) {
-    body.fly(kMass * kG, I, Vec3(2.0 * (t + kDt / 2), 0, 0), kDt);
+    body.fly(kPointMass_kg * kGravity_mps2, I, Vec3(2.0 * (t + kDt / 2), 0, 0), kDt);
     t += kDt;
-    obs.update(kDt, kMass * kG, I, body.v, kMass, kG, false);
+    obs.update(kDt, kPointMass_kg * kGravity_mps2, I, body.v, kPointMass_kg, kGravity_mps2, false);
   }
   EXPECT_NEAR(obs.estimate().rate_ned_mps3.x(), 2.0, 0.02);
   EXPECT_NEAR(obs.estimate().accel_ned_mps2.x(), 2.0 * t, 0.02);
@@ -105,11 +105,12 @@ TEST(DisturbanceObserver, TheThrustLagIsNotADisturbance) {
     PointMass body;
     body.tau_s = 0.03;
     const Mat3 I = Mat3::Identity();
-    obs.update(0.0, kMass * kG, I, body.v, kMass, kG, false);
+    obs.update(0.0, kPointMass_kg * kGravity_mps2, I, body.v, kPointMass_kg, kGravity_mps2, false);
     double worst = 0.0;
     for (int k = 0; k < 100; ++k) {
-      body.fly(1.5 * kMass * kG, I, Vec3::Zero(), kDt);
-      obs.update(kDt, 1.5 * kMass * kG, I, body.v, kMass, kG, false);
+      body.fly(1.5 * kPointMass_kg * kGravity_mps2, I, Vec3::Zero(), kDt);
+      obs.update(kDt, 1.5 * kPointMass_kg * kGravity_mps2, I, body.v, kPointMass_kg, kGravity_mps2,
+                 false);
       worst = std::max(worst, obs.estimate().accel_ned_mps2.norm());
     }
     return worst;
@@ -124,10 +125,10 @@ TEST(DisturbanceObserver, IsBoundedFrozenUnderSaturationAndReset) {
   DisturbanceObserver obs(p);
   PointMass body;
   const Mat3 I = Mat3::Identity();
-  obs.update(0.0, kMass * kG, I, body.v, kMass, kG, false);
+  obs.update(0.0, kPointMass_kg * kGravity_mps2, I, body.v, kPointMass_kg, kGravity_mps2, false);
   for (int k = 0; k < 300; ++k) {
-    body.fly(kMass * kG, I, Vec3(40.0, 0, 0), kDt);
-    obs.update(kDt, kMass * kG, I, body.v, kMass, kG, false);
+    body.fly(kPointMass_kg * kGravity_mps2, I, Vec3(40.0, 0, 0), kDt);
+    obs.update(kDt, kPointMass_kg * kGravity_mps2, I, body.v, kPointMass_kg, kGravity_mps2, false);
     ASSERT_LE(obs.estimate().accel_ned_mps2.norm(), 3.0 + 1e-12);
     ASSERT_LE(obs.predicted(0.5).norm(), 3.0 + 1e-12);
   }
@@ -137,21 +138,21 @@ TEST(DisturbanceObserver, IsBoundedFrozenUnderSaturationAndReset) {
   // from there without a jump (v^ followed v).
   const Vec3 push(1.0, -0.5, 0.2);
   for (int k = 0; k < 100; ++k) {
-    body.fly(kMass * kG, I, push, kDt);
-    obs.update(kDt, kMass * kG, I, body.v, kMass, kG, false);
+    body.fly(kPointMass_kg * kGravity_mps2, I, push, kDt);
+    obs.update(kDt, kPointMass_kg * kGravity_mps2, I, body.v, kPointMass_kg, kGravity_mps2, false);
   }
   const Vec3 held = obs.estimate().accel_ned_mps2;
   EXPECT_LE((held - push).norm(), 1e-3);
   for (int k = 0; k < 100; ++k) {
     body.fly(0.0, I, Vec3(-40.0, 5.0, 0), kDt);
-    obs.update(kDt, kMass * kG, I, body.v, kMass, kG, true);
+    obs.update(kDt, kPointMass_kg * kGravity_mps2, I, body.v, kPointMass_kg, kGravity_mps2, true);
   }
   EXPECT_EQ(obs.estimate().accel_ned_mps2, held);
   EXPECT_EQ(obs.estimate().rate_ned_mps3, Vec3::Zero());
   EXPECT_EQ(obs.estimate().rate2_ned_mps4, Vec3::Zero());
   for (int k = 0; k < 20; ++k) {
-    body.fly(kMass * kG, I, push, kDt);
-    obs.update(kDt, kMass * kG, I, body.v, kMass, kG, false);
+    body.fly(kPointMass_kg * kGravity_mps2, I, push, kDt);
+    obs.update(kDt, kPointMass_kg * kGravity_mps2, I, body.v, kPointMass_kg, kGravity_mps2, false);
     ASSERT_LE((obs.estimate().accel_ned_mps2 - push).norm(), 1e-3) << k;
   }
   obs.reset();
@@ -171,9 +172,11 @@ TEST(DisturbanceObserver, VelocityNoisePassesAsItsBandwidthSays) {
     const Mat3 I = Mat3::Identity();
     double sum2 = 0.0;
     int count = 0;
-    obs.update(0.0, kMass * kG, I, Vec3::Zero(), kMass, kG, false);
+    obs.update(0.0, kPointMass_kg * kGravity_mps2, I, Vec3::Zero(), kPointMass_kg, kGravity_mps2,
+               false);
     for (int k = 0; k < 6000; ++k) {
-      obs.update(kDt, kMass * kG, I, Vec3(n(rng), n(rng), n(rng)), kMass, kG, false);
+      obs.update(kDt, kPointMass_kg * kGravity_mps2, I, Vec3(n(rng), n(rng), n(rng)), kPointMass_kg,
+                 kGravity_mps2, false);
       if (k > 500) sum2 += obs.estimate().accel_ned_mps2.squaredNorm(), ++count;
     }
     return std::sqrt(sum2 / (3.0 * count));
@@ -198,12 +201,13 @@ TEST(DisturbanceObserver, FollowsARotatingDragAsItsModelOrderSays) {
     const auto d = [](double t) {
       return Vec3(3.0 * std::cos(2.0 * t), 3.0 * std::sin(2.0 * t), 0);
     };
-    obs.update(0.0, kMass * kG, I, body.v, kMass, kG, false);
+    obs.update(0.0, kPointMass_kg * kGravity_mps2, I, body.v, kPointMass_kg, kGravity_mps2, false);
     double err = 0.0;
     for (int k = 0; k < 1000; ++k) {
       const double t = k * kDt;
       for (int i = 0; i < 100; ++i) body.v += kDt / 100 * d(t + (i + 0.5) * kDt / 100);
-      obs.update(kDt, kMass * kG, I, body.v, kMass, kG, false);
+      obs.update(kDt, kPointMass_kg * kGravity_mps2, I, body.v, kPointMass_kg, kGravity_mps2,
+                 false);
       if (k > 300) err = std::max(err, (obs.estimate().accel_ned_mps2 - d(t + kDt)).norm());
     }
     return err;
@@ -216,10 +220,13 @@ TEST(DisturbanceObserver, FollowsARotatingDragAsItsModelOrderSays) {
 TEST(DisturbanceObserver, AGapInTheMeasurementsRestartsItWithoutAJump) {
   DisturbanceObserver obs(on());
   const Mat3 I = Mat3::Identity();
-  obs.update(0.0, kMass * kG, I, Vec3::Zero(), kMass, kG, false);
-  obs.update(0.5, kMass * kG, I, Vec3(3.0, 0, 0), kMass, kG, false);  // 0.5 s: w dt = 4
+  obs.update(0.0, kPointMass_kg * kGravity_mps2, I, Vec3::Zero(), kPointMass_kg, kGravity_mps2,
+             false);
+  obs.update(0.5, kPointMass_kg * kGravity_mps2, I, Vec3(3.0, 0, 0), kPointMass_kg, kGravity_mps2,
+             false);  // 0.5 s: w dt = 4
   EXPECT_EQ(obs.estimate().accel_ned_mps2, Vec3::Zero());
-  obs.update(kDt, kMass * kG, I, Vec3(3.0, 0, 0), kMass, kG, false);
+  obs.update(kDt, kPointMass_kg * kGravity_mps2, I, Vec3(3.0, 0, 0), kPointMass_kg, kGravity_mps2,
+             false);
   EXPECT_LE(obs.estimate().accel_ned_mps2.norm(), 1e-12);
 }
 

@@ -158,16 +158,18 @@ TEST(RotorFeasibility, TheRotorsThatMakeTheTorqueAreTheFastest) {
   const std::vector<sim::Rotor> rotors = sim::default_hexacopter().airframe.rotors;
   FlatOutput y;
   y.psi_accel_radps2 = 2.0;
-  const auto thrusts = [&](const FlatOutput& y) {
-    const FullFeedForward ff = full_feed_forward(y, v.mass_kg, v.gravity_mps2, v.inertia_b_kgm2);
+  const auto thrusts = [&](const FlatOutput& at) {
+    const FullFeedForward ff = full_feed_forward(at, v.mass_kg, v.gravity_mps2, v.inertia_b_kgm2);
     return v.rotors.thrusts_N(ff.thrust_N, ff.torque_b_Nm);
   };
   const RotorVector yaw = thrusts(y);
   EXPECT_NEAR(yaw.sum(), v.mass_kg * v.gravity_mps2, 1e-9);
   for (std::size_t i = 0; i < rotors.size(); ++i)
-    for (std::size_t k = 0; k < rotors.size(); ++k)
-      if (rotors[i].spin == -1 && rotors[k].spin == 1)
+    for (std::size_t k = 0; k < rotors.size(); ++k) {
+      if (rotors[i].spin == -1 && rotors[k].spin == 1) {
         EXPECT_GT(yaw(static_cast<Eigen::Index>(i)), yaw(static_cast<Eigen::Index>(k)) + 0.5);
+      }
+    }
   y.psi_accel_radps2 = 0.0;
   y.s_ned_mps4 = Vec3(20.0, 0.0, 0.0);
   // q' = -x_b.s / c = -20 / g, the moment J_y q' shared as x_i J_y q' / sum(x^2) (the
@@ -179,7 +181,9 @@ TEST(RotorFeasibility, TheRotorsThatMakeTheTorqueAreTheFastest) {
   for (std::size_t i = 0; i < rotors.size(); ++i) {
     const double x = rotors[i].position_b_m.x(), f = pitch(static_cast<Eigen::Index>(i));
     EXPECT_NEAR(f, v.mass_kg * v.gravity_mps2 / 6.0 + x * moment / sum_x2, 1e-9) << i;
-    if (x < -0.1) EXPECT_GT(f, v.mass_kg * v.gravity_mps2 / 6.0 + 0.05) << i;
+    if (x < -0.1) {
+      EXPECT_GT(f, v.mass_kg * v.gravity_mps2 / 6.0 + 0.05) << i;
+    }
   }
 }
 

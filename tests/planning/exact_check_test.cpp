@@ -71,18 +71,18 @@ TEST(FullFeedForwardBox, APointBoxIsTheMapAndABoxHoldsTheMapOfItsPoints) {
   y.psi_rad = 0.7;
   y.psi_rate_radps = 1.3;
   y.psi_accel_radps2 = -2.0;
-  const auto box_of = [](const FlatOutput& y, double r) {
+  const auto box_of = [](const FlatOutput& at, double r) {
     FlatOutputBox b;
     for (int i = 0; i < 3; ++i) {
       const auto k = static_cast<std::size_t>(i);
-      b.a_ned_mps2[k] = Interval(y.a_ned_mps2(i) - r, y.a_ned_mps2(i) + r);
-      b.j_ned_mps3[k] = Interval(y.j_ned_mps3(i) - r, y.j_ned_mps3(i) + r);
-      b.s_ned_mps4[k] = Interval(y.s_ned_mps4(i) - r, y.s_ned_mps4(i) + r);
+      b.a_ned_mps2[k] = Interval(at.a_ned_mps2(i) - r, at.a_ned_mps2(i) + r);
+      b.j_ned_mps3[k] = Interval(at.j_ned_mps3(i) - r, at.j_ned_mps3(i) + r);
+      b.s_ned_mps4[k] = Interval(at.s_ned_mps4(i) - r, at.s_ned_mps4(i) + r);
     }
-    b.cos_psi = cos(Interval(y.psi_rad - r, y.psi_rad + r));
-    b.sin_psi = sin(Interval(y.psi_rad - r, y.psi_rad + r));
-    b.psi_rate_radps = Interval(y.psi_rate_radps - r, y.psi_rate_radps + r);
-    b.psi_accel_radps2 = Interval(y.psi_accel_radps2 - r, y.psi_accel_radps2 + r);
+    b.cos_psi = cos(Interval(at.psi_rad - r, at.psi_rad + r));
+    b.sin_psi = sin(Interval(at.psi_rad - r, at.psi_rad + r));
+    b.psi_rate_radps = Interval(at.psi_rate_radps - r, at.psi_rate_radps + r);
+    b.psi_accel_radps2 = Interval(at.psi_accel_radps2 - r, at.psi_accel_radps2 + r);
     return b;
   };
   const FullFeedForward exact = full_feed_forward(y, 1.0, 9.81, J);

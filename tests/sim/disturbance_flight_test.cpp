@@ -28,7 +28,7 @@ const std::vector<std::string> kEight = {"trajectory.type=figure_eight", "trajec
 const std::vector<std::string> kCircle = {"trajectory.type=circle", "trajectory.radius_m=5",
                                           "trajectory.period_s=3.1416"};
 // The issue's bounds for the told-nothing scenario, and 1.3 x what this code measured.
-constexpr double kIssueRms_m = 0.05, kIssueMax_m = 0.10, kRegression = 1.3;
+constexpr double kIssueRms_m = 0.05, kIssueMax_m = 0.10, kFlightRegression = 1.3;
 
 FlightSummary fly(std::vector<std::string> a, const std::vector<std::string>& b,
                   const std::vector<std::string>& c = {}) {
@@ -53,8 +53,8 @@ TEST(DisturbanceFlight, TheToldNothingRacerFliesTheAggressiveSuiteWithinFiveCent
     SCOPED_TRACE(k.name);
     const FlightSummary with =
         fly(kRacer, *k.path, {"scenario=unknown", "controller.disturbance.enabled=true"});
-    EXPECT_LE(with.rms_error_m.norm3d, std::min(kIssueRms_m, kRegression * k.rms_m));
-    EXPECT_LE(with.max_abs_error_m.norm3d, std::min(kIssueMax_m, kRegression * k.max_m));
+    EXPECT_LE(with.rms_error_m.norm3d, std::min(kIssueRms_m, kFlightRegression * k.rms_m));
+    EXPECT_LE(with.max_abs_error_m.norm3d, std::min(kIssueMax_m, kFlightRegression * k.max_m));
     const FlightSummary without = fly(kRacer, *k.path, {"scenario=unknown"});
     EXPECT_GE(without.rms_error_m.norm3d, 0.8 * k.untold_rms_m);
   }
@@ -72,8 +72,8 @@ TEST(DisturbanceFlight, TheLinearDragItWasToldIsNotCountedTwice) {
   std::vector<std::string> both = told;
   both.push_back("controller.disturbance.enabled=true");
   const double with = fly(kRacer, kEight, both).rms_error_m.norm3d;
-  EXPECT_LE(alone, kRegression * 0.0168);
-  EXPECT_LE(with, kRegression * 0.0103);
+  EXPECT_LE(alone, kFlightRegression * 0.0168);
+  EXPECT_LE(with, kFlightRegression * 0.0103);
   EXPECT_LE(with, alone);
 }
 
@@ -95,7 +95,7 @@ TEST(DisturbanceFlight, ThePapersExperimentHalvesItsError) {
   const io::Config on = flight::parse_config("", {"controller.disturbance.enabled=true"});
   EXPECT_DOUBLE_EQ(on.controller.lqr.disturbance.bandwidth_radps, 0.5 / (0.02 + 0.03));
   EXPECT_DOUBLE_EQ(on.controller.lqr.disturbance.thrust_lag_s, 0.03);
-  EXPECT_LE(flight::fly(on).summary.rms_error_m.norm3d, kRegression * 0.0086);
+  EXPECT_LE(flight::fly(on).summary.rms_error_m.norm3d, kFlightRegression * 0.0086);
   EXPECT_GE(flight::fly(off).summary.rms_error_m.norm3d, 0.0173 * 0.95);
 }
 
@@ -119,8 +119,8 @@ TEST(DisturbanceFlight, TheDerivedBandwidthLeavesMarginForALatencyLongerThanTold
   const double longer = rms({"environment.motion_capture.latency_s=0.022"});
   const double at_20 = rms(
       {"environment.motion_capture.latency_s=0.022", "controller.disturbance.bandwidth_radps=20"});
-  EXPECT_LE(told, kRegression * 0.0047);
-  EXPECT_LE(longer, kRegression * 0.0160);
+  EXPECT_LE(told, kFlightRegression * 0.0047);
+  EXPECT_LE(longer, kFlightRegression * 0.0160);
   EXPECT_LE(longer, 0.75 * at_20);  // 0.68 measured
 }
 
@@ -223,7 +223,7 @@ TEST(DerivedWeights, OnTheRacerTheyHalveTheErrorOfATellNothingFlight) {
       fly(kRacer, kEight, {"scenario=fast", "controller.weights_bandwidth_radps=auto"})
           .rms_error_m.norm3d;
   EXPECT_GE(hexa, 0.9 * 0.424);
-  EXPECT_LE(own, kRegression * 0.176);
+  EXPECT_LE(own, kFlightRegression * 0.176);
 }
 
 }  // namespace
