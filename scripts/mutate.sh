@@ -16,6 +16,8 @@ import os, subprocess, sys, pathlib
 build = sys.argv[1]
 # (name, [(file, original text, mutated text), ...]); each original must occur exactly once.
 MUTATIONS = [
+  ("lqr: the PBH test of a complex mode reads a middle singular value of the real form", [
+    ("src/core/lqr.cpp", "singularValues()(2 * n - 1);", "singularValues()(n - 1);")]),
   ("campaign: flights.csv read back with the max 3-D error from the next column", [
     ("src/campaign/campaign_report.cpp",
      "    s.max_abs_error_m = {num(k + 4), num(k + 5), num(k + 6), num(k + 7)};",

@@ -58,11 +58,15 @@ void check_stabilizable(const MatrixXd& A, const MatrixXd& B) {
       M << A - lambda.real() * MatrixXd::Identity(n, n), B;
       smallest = Eigen::JacobiSVD<MatrixXd>(M).singularValues()(n - 1);
     } else {
-      Eigen::MatrixXcd M(n, n + m);
-      M.leftCols(n) = A.cast<std::complex<double>>();
-      M.leftCols(n).diagonal().array() -= lambda;
-      M.rightCols(m) = B.cast<std::complex<double>>();
-      smallest = Eigen::JacobiSVD<Eigen::MatrixXcd>(M).singularValues()(n - 1);
+      // [A - lambda I, B] = X + iY in its real form [X -Y; Y X], 2n x 2(n + m), whose singular
+      // values are those of X + iY, each twice: the smallest is the last. (A complex SVD, its
+      // own instantiation of Eigen's templates, had been a fifth of this file's compile time.)
+      MatrixXd X(n, n + m), Y = MatrixXd::Zero(n, n + m);
+      X << A - lambda.real() * MatrixXd::Identity(n, n), B;
+      Y.leftCols(n).diagonal().setConstant(-lambda.imag());
+      MatrixXd M(2 * n, 2 * (n + m));
+      M << X, -Y, Y, X;
+      smallest = Eigen::JacobiSVD<MatrixXd>(M).singularValues()(2 * n - 1);
     }
     if (smallest < kStabilizableTol * scale) {
       std::ostringstream s;

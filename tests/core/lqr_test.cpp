@@ -99,6 +99,16 @@ TEST(Lqr, RejectsBadProblemsWithTheirReason) {
                                           "symmetric"));
   EXPECT_TRUE(ThrowsWithMessage<LqrError>(
       [&] { linear_quadratic_regulator(A, B, MatrixXd::Identity(3, 3), R); }, "sizes"));
+  // An unstable oscillator (eigenvalues 0.1 +- i) that B cannot reach: the complex branch of the
+  // PBH test refuses it, and accepts it once B reaches it.
+  MatrixXd Aspin(3, 3), Bspin(3, 1);
+  Aspin << 0.1, 1, 0, -1, 0.1, 0, 0, 0, 1;
+  Bspin << 0, 0, 1;
+  const MatrixXd Q3 = MatrixXd::Identity(3, 3);
+  EXPECT_TRUE(ThrowsWithMessage<LqrError>([&] { linear_quadratic_regulator(Aspin, Bspin, Q3, R); },
+                                          "eigenvalue 0.1+1i"));
+  Bspin << 0, 1, 1;
+  expect_valid(Aspin, Bspin, Q3, R, linear_quadratic_regulator(Aspin, Bspin, Q3, R));
   // An undamped oscillator that Q does not see: no stabilizing solution exists.
   MatrixXd Aosc(2, 2);
   Aosc << 0, 1, -1, 0;
