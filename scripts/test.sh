@@ -3,14 +3,17 @@
 # test from clean build directories:
 #   1. Release build (gcc): C++ unit tests, CLI tests, Python tests, install + find_package;
 #   2. AddressSanitizer + UndefinedBehaviorSanitizer build (clang): the unit and CLI tests
-#      again, and the libFuzzer targets for FLATFLIGHT_FUZZ_SECONDS (30) seconds each.
+#      again, and the libFuzzer targets for FLATFLIGHT_FUZZ_SECONDS (30) seconds each; the
+#      benchmark program is compiled (not run).
 # Usage: bash scripts/test.sh [BUILD_DIR]   (the sanitizer build goes to BUILD_DIR-asan)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BUILD="${1:-build-test}"
 bash scripts/lint.sh  # clang-format and pyflakes, before anything is built
 rm -rf "$BUILD" "$BUILD-asan"
-cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Release -DFLATFLIGHT_BUILD_PYTHON=ON
+# The benchmarks are compiled by the sanitizer build below (without its LTO link here: 66 s).
+cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Release -DFLATFLIGHT_BUILD_PYTHON=ON \
+  -DFLATFLIGHT_BUILD_BENCHMARKS=OFF
 cmake --build "$BUILD" -j "$(nproc)"
 ctest --test-dir "$BUILD" -j "$(nproc)" --output-on-failure
 
@@ -18,7 +21,7 @@ ctest --test-dir "$BUILD" -j "$(nproc)" --output-on-failure
 # builds dominate the test command's time on a 2-core machine).
 CC=clang CXX=clang++ cmake -S . -B "$BUILD-asan" -G Ninja -DCMAKE_BUILD_TYPE=None \
   -DCMAKE_CXX_FLAGS="-O1 -gline-tables-only" -DFLATFLIGHT_BUILD_FUZZERS=ON \
-  -DFLATFLIGHT_BUILD_PYTHON=OFF -DFLATFLIGHT_BUILD_BENCHMARKS=OFF
+  -DFLATFLIGHT_BUILD_PYTHON=OFF -DFLATFLIGHT_BUILD_BENCHMARKS=ON
 cmake --build "$BUILD-asan" -j "$(nproc)"
 # halt_on_error: the first report fails the test. The install test is the Release build's, and
 # so is the comparison of the bounded check with a 1 kHz sampling on 100 random courses (6 min
