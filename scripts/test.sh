@@ -11,9 +11,12 @@ cd "$(dirname "$0")/.."
 BUILD="${1:-build-test}"
 bash scripts/lint.sh  # clang-format and pyflakes, before anything is built
 rm -rf "$BUILD" "$BUILD-asan"
-# The benchmarks are compiled by the sanitizer build below (without its LTO link here: 66 s).
+# Both builds are unity builds (CMAKE_UNITY_BUILD: a target's files compiled a few at a time as
+# one, sharing the headers and the templates each had compiled again; the test programs' files
+# all as one, FLATFLIGHT_UNITY_TESTS): from clean, on two cores, the builds are most of this
+# command's time. The benchmarks are compiled by the sanitizer build (their LTO link here: 66 s).
 cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Release -DFLATFLIGHT_BUILD_PYTHON=ON \
-  -DFLATFLIGHT_BUILD_BENCHMARKS=OFF
+  -DCMAKE_UNITY_BUILD=ON -DFLATFLIGHT_BUILD_BENCHMARKS=OFF
 cmake --build "$BUILD" -j "$(nproc)"
 ctest --test-dir "$BUILD" -j "$(nproc)" --output-on-failure
 
@@ -21,7 +24,7 @@ ctest --test-dir "$BUILD" -j "$(nproc)" --output-on-failure
 # builds dominate the test command's time on a 2-core machine).
 CC=clang CXX=clang++ cmake -S . -B "$BUILD-asan" -G Ninja -DCMAKE_BUILD_TYPE=None \
   -DCMAKE_CXX_FLAGS="-O1 -gline-tables-only" -DFLATFLIGHT_BUILD_FUZZERS=ON \
-  -DFLATFLIGHT_BUILD_PYTHON=OFF -DFLATFLIGHT_BUILD_BENCHMARKS=ON
+  -DCMAKE_UNITY_BUILD=ON -DFLATFLIGHT_BUILD_PYTHON=OFF -DFLATFLIGHT_BUILD_BENCHMARKS=ON
 cmake --build "$BUILD-asan" -j "$(nproc)"
 # halt_on_error: the first report fails the test. The install test is the Release build's, and
 # so is the comparison of the bounded check with a 1 kHz sampling on 100 random courses (6 min

@@ -11,7 +11,7 @@
 namespace flatflight::io {
 namespace {
 
-[[noreturn]] void fail(const std::string& path, int line, const std::string& what) {
+[[noreturn]] void fail_at_line(const std::string& path, int line, const std::string& what) {
   throw ConfigError(path + ":" + std::to_string(line) + ": " + what);
 }
 
@@ -48,20 +48,21 @@ std::vector<std::vector<double>> read_rows(const std::string& text, const std::s
         first = false;
         continue;
       }
-      fail(path, n, "'" + line.substr(0, 80) + "' is not " + columns + " (numbers)");
+      fail_at_line(path, n, "'" + line.substr(0, 80) + "' is not " + columns + " (numbers)");
     }
     first = false;
     if (v->size() < lo || v->size() > hi)
-      fail(path, n, std::to_string(v->size()) + " columns is not allowed: need " + columns);
+      fail_at_line(path, n, std::to_string(v->size()) + " columns is not allowed: need " + columns);
     if (!rows.empty() && v->size() != rows.front().size())
-      fail(path, n,
-           "every row must have as many columns as the first (" +
-               std::to_string(rows.front().size()) + ")");
+      fail_at_line(path, n,
+                   "every row must have as many columns as the first (" +
+                       std::to_string(rows.front().size()) + ")");
     for (double x : *v)
-      if (!std::isfinite(x)) fail(path, n, "every value must be finite");
+      if (!std::isfinite(x)) fail_at_line(path, n, "every value must be finite");
     if (rows.size() == WaypointParams::kMaxWaypoints)
-      fail(path, n,
-           "more than " + std::to_string(WaypointParams::kMaxWaypoints) + " rows is not allowed");
+      fail_at_line(
+          path, n,
+          "more than " + std::to_string(WaypointParams::kMaxWaypoints) + " rows is not allowed");
     rows.push_back(std::move(*v));
     line_of.push_back(n);
   }
@@ -106,10 +107,10 @@ std::vector<PathRow> parse_samples_csv(const std::string& text, const std::strin
     r.psi_rad = rows[i][4];
     r.line = lines[i];
     if (i > 0 && !(r.t_s > out.back().t_s))
-      fail(path, r.line,
-           "t_s = " + std::to_string(r.t_s) +
-               " is not allowed: times must increase (the row before has " +
-               std::to_string(out.back().t_s) + ")");
+      fail_at_line(path, r.line,
+                   "t_s = " + std::to_string(r.t_s) +
+                       " is not allowed: times must increase (the row before has " +
+                       std::to_string(out.back().t_s) + ")");
     out.push_back(r);
   }
   return out;

@@ -145,6 +145,32 @@ Payload pack(const Odometry& m);
 /// unpack<M>(frame): the message, or nullopt when the frame holds another message.
 template <class M>
 std::optional<M> unpack(const MavlinkFrame& frame);
+// The messages unpack is defined for (mavlink_messages.cpp), declared before any use: a use
+// of an explicit specialization not yet declared would instantiate the undefined primary.
+template <>
+std::optional<Heartbeat> unpack<Heartbeat>(const MavlinkFrame& frame);
+template <>
+std::optional<Attitude> unpack<Attitude>(const MavlinkFrame& frame);
+template <>
+std::optional<ExtendedSysState> unpack<ExtendedSysState>(const MavlinkFrame& frame);
+template <>
+std::optional<AttitudeQuaternion> unpack<AttitudeQuaternion>(const MavlinkFrame& frame);
+template <>
+std::optional<LocalPositionNed> unpack<LocalPositionNed>(const MavlinkFrame& frame);
+template <>
+std::optional<CommandLong> unpack<CommandLong>(const MavlinkFrame& frame);
+template <>
+std::optional<CommandAck> unpack<CommandAck>(const MavlinkFrame& frame);
+template <>
+std::optional<SetAttitudeTarget> unpack<SetAttitudeTarget>(const MavlinkFrame& frame);
+template <>
+std::optional<AttitudeTargetReport> unpack<AttitudeTargetReport>(const MavlinkFrame& frame);
+template <>
+std::optional<Timesync> unpack<Timesync>(const MavlinkFrame& frame);
+template <>
+std::optional<AttPosMocap> unpack<AttPosMocap>(const MavlinkFrame& frame);
+template <>
+std::optional<Odometry> unpack<Odometry>(const MavlinkFrame& frame);
 
 /// Frames a packed message with the writer (into out, at least kMaxFrameBytes).
 std::size_t write(FrameWriter& writer, const Payload& p, std::uint8_t* out);
