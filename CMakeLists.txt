@@ -37,8 +37,11 @@ if(FLATFLIGHT_BUILD_FUZZERS)
 endif()
 if(FLATFLIGHT_SANITIZE)
   # Every report is an error: UBSan does not recover, so a test that triggers it fails.
-  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all
-                      -fno-omit-frame-pointer)
+  # Without UBSan's object-size check: ASan checks every load and store against the bounds of
+  # its heap, stack or global object already, and the check cost a fifth of the build's time in
+  # Eigen's solvers.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize=object-size
+                      -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
   set(CMAKE_INTERPROCEDURAL_OPTIMIZATION OFF)
 endif()
