@@ -16,6 +16,12 @@ import os, subprocess, sys, pathlib
 build = sys.argv[1]
 # (name, [(file, original text, mutated text), ...]); each original must occur exactly once.
 MUTATIONS = [
+  ("config: the trajectory's writer spells speed_mps again beside its row", [
+    ("src/io/config_trajectory.cpp", 'w.field(kSpeed.name, t.waypoints.speed_mps, "");',
+     'w.field("speed_mps", t.waypoints.speed_mps, "");')]),
+  ("config: samples named circle's row in the trajectory's type table", [
+    ("src/io/config_trajectory.cpp", '{TrajectoryConfig::Type::kWaypoints, true, "samples"}',
+     '{TrajectoryConfig::Type::kCircle, true, "samples"}')]),
   ("lqr: the PBH test of a complex mode reads a middle singular value of the real form", [
     ("src/core/lqr.cpp", "singularValues()(2 * n - 1);", "singularValues()(n - 1);")]),
   ("campaign: flights.csv read back with the max 3-D error from the next column", [

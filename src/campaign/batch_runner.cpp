@@ -49,9 +49,9 @@ FlightConfig flight_config(const CampaignSpec& spec, const flight::ConfigTemplat
     f.attempts = attempt + 1;
     std::vector<std::string> o = f.draw.overrides;
     o.push_back("controller.type=" + spec.controllers[controller]);
-    for (std::string& f : io::fallback_overrides(
+    for (std::string& fallback : io::fallback_overrides(
              spec.base_controller, *io::parse_controller_type(spec.controllers[controller])))
-      o.push_back(std::move(f));
+      o.push_back(std::move(fallback));
     try {
       f.config = base.parse(o);
       f.valid = true;

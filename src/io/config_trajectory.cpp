@@ -7,11 +7,102 @@
 
 #include "config_sections.h"
 #include "config_visitors.h"
+#include "flatflight/core/assert.h"
 #include "flatflight/io/input_file.h"
 #include "flatflight/io/path_file.h"
 
 namespace flatflight::io {
 namespace {
+
+// The trajectory keys read and written by hand, for whether each applies depends on the type
+// and on the others: each spelled once, here, with its line of the reference; the reader, the
+// writer and the lister below name them through these rows.
+struct HandKey {
+  const char* name;
+  const char* kind;  // the reference's kind where the lister prints no default value
+  const char* doc;
+};
+constexpr HandKey kType{"type", "",
+                        "the path: the paper's figure eight (eq. 29), a circle, a hover, a "
+                        "minimum-snap path through waypoints, or samples from a file"};
+constexpr HandKey kHeading{"heading", "",
+                           "constant, rotating (the paper's omega/2; the default of a periodic "
+                           "path), rate, waypoints (each waypoint's psi_rad), along_path (faces "
+                           "the horizontal velocity)"};
+constexpr HandKey kPsi0{"psi0_rad", "", "heading at t = 0 [rad]"};
+constexpr HandKey kHeadingRate{"heading_rate_radps", "number",
+                               "heading=rate: the heading rate [rad/s]"};
+constexpr HandKey kHeadingMinSpeed{
+    "heading_min_speed_mps", "",
+    "heading=along_path: below this speed the heading turns on a quintic [m/s]"};
+constexpr HandKey kHoverPosition{"position_ned_m", "", "hover: the point, NED [m]"};
+constexpr HandKey kWaypoints{"waypoints_ned_m", "list",
+                             "waypoints: list of [n, e, d] or {position_ned_m, stop, hold_s, "
+                             "velocity_ned_mps, psi_rad} (default a 1 m box)"};
+constexpr HandKey kWaypointsFile{"waypoints_file", "file",
+                                 "waypoints: a CSV of pn_m, pe_m, pd_m[, psi_rad] or a YAML list "
+                                 "in the form of waypoints_ned_m"};
+constexpr HandKey kSamplesFile{"samples_file", "file",
+                               "samples: a CSV of t_s, pn_m, pe_m, pd_m, psi_rad"};
+constexpr HandKey kSegments{"segment_s", "list", "waypoints: each segment's time [s]"};
+constexpr HandKey kSpeed{
+    "speed_mps", "", "waypoints: segment times from this speed when segment_s is not given [m/s]"};
+constexpr HandKey kAllocation{"time_allocation", "",
+                              "waypoints: segment times chosen by the planner (fastest: the first "
+                              "limit reached; weighted: snap + time_weight x duration)"};
+constexpr HandKey kTimeWeight{"time_weight", "number",
+                              "time_allocation=weighted: weight of the duration [m^2/s^8]"};
+constexpr HandKey kCorridor{"corridor_m", "",
+                            "waypoints: largest distance from the straight polygon; points are "
+                            "inserted to meet it [m] (none)"};
+constexpr HandKey kPlanned{"planned", "text",
+                           "written by the planner: what it did (replanning replaces it)"};
+
+// The keys of a waypoint given as a map (trajectory.waypoints_ned_m's entries).
+constexpr const char* kEntryPosition = "position_ned_m";
+constexpr const char* kEntryStop = "stop";
+constexpr const char* kEntryHold = "hold_s";
+constexpr const char* kEntryVelocity = "velocity_ned_mps";
+constexpr const char* kEntryPsi = "psi_rad";
+
+// trajectory.type's names: samples is a waypoint path whose points come from a file.
+struct TypeName {
+  TrajectoryConfig::Type type;
+  bool samples;
+  const char* name;
+};
+constexpr TypeName kTypes[] = {{TrajectoryConfig::Type::kFigureEight, false, "figure_eight"},
+                               {TrajectoryConfig::Type::kCircle, false, "circle"},
+                               {TrajectoryConfig::Type::kHover, false, "hover"},
+                               {TrajectoryConfig::Type::kWaypoints, false, "waypoints"},
+                               {TrajectoryConfig::Type::kWaypoints, true, "samples"}};
+constexpr const char* kNoAllocation = "none";  // time_allocation's word for given times
+
+const char* type_name(TrajectoryConfig::Type type, bool samples) {
+  for (const TypeName& t : kTypes)
+    if (t.type == type && t.samples == samples) return t.name;
+  FF_DEMAND(false);  // every type has a row
+  return "?";
+}
+// The names joined by sep: "figure_eight, circle, ..." for messages, " / " for the reference.
+std::string type_names(const char* sep) {
+  std::string out;
+  for (const TypeName& t : kTypes) out += (out.empty() ? "" : sep) + std::string(t.name);
+  return out;
+}
+std::string allocation_names(const char* sep) {
+  std::string out = kNoAllocation;
+  for (const auto& row : enum_names(TimeAllocationParams::Objective{}))
+    out += sep + std::string(row.name);
+  return out;
+}
+// "only used with trajectory.<key>=<value>".
+std::string only_with(const HandKey& key, const std::string& value) {
+  return std::string("only used with trajectory.") + key.name + "=" + value;
+}
+std::string only_with_waypoints() {
+  return only_with(kType, type_name(TrajectoryConfig::Type::kWaypoints, false));
+}
 
 // trajectory.waypoints_ned_m (or a waypoints_file's list) into w; list_key names it in errors.
 void parse_waypoint_list(const YAML::Node& list, const std::string& list_key, WaypointParams& w) {
@@ -20,8 +111,9 @@ void parse_waypoint_list(const YAML::Node& list, const std::string& list_key, Wa
   {
     if (!list.IsSequence())
       fail(list_key, scalar_text(list),
-           "must be a list of [n, e, d] points or {position_ned_m, stop, hold_s, "
-           "velocity_ned_mps, psi_rad} maps");
+           std::string("must be a list of [n, e, d] points or {") + kEntryPosition + ", " +
+               kEntryStop + ", " + kEntryHold + ", " + kEntryVelocity + ", " + kEntryPsi +
+               "} maps");
     w.waypoints_ned_m.clear();
     w.constraints.clear();
     std::vector<WaypointConstraint> constraints;
@@ -32,18 +124,19 @@ void parse_waypoint_list(const YAML::Node& list, const std::string& list_key, Wa
       WaypointConstraint wc;
       if (list[i].IsMap()) {
         Section e(list[i], key);
-        if (!e.has("position_ned_m")) fail(key, scalar_text(list[i]), "needs position_ned_m");
-        e.vec3("position_ned_m", p);
-        e.boolean("stop", wc.stop);
-        e.number("hold_s", wc.hold_s);
-        if (e.has("velocity_ned_mps")) {
+        if (!e.has(kEntryPosition))
+          fail(key, scalar_text(list[i]), std::string("needs ") + kEntryPosition);
+        e.vec3(kEntryPosition, p);
+        e.boolean(kEntryStop, wc.stop);
+        e.number(kEntryHold, wc.hold_s);
+        if (e.has(kEntryVelocity)) {
           Vec3 v;
-          e.vec3("velocity_ned_mps", v);
+          e.vec3(kEntryVelocity, v);
           wc.velocity_ned_mps = v;
         }
-        if (e.has("psi_rad")) {
+        if (e.has(kEntryPsi)) {
           double psi = 0.0;
-          e.number("psi_rad", psi);
+          e.number(kEntryPsi, psi);
           wc.psi_rad = psi;
         }
         e.finish();
@@ -73,45 +166,42 @@ void parse_waypoints_yaml(const std::string& text, const std::string& path, Wayp
   } catch (const YAML::Exception& e) {
     throw ConfigError(path + ": not valid YAML: " + e.what());
   }
-  if (doc.IsMap() && doc["waypoints_ned_m"]) doc = doc["waypoints_ned_m"];
+  if (doc.IsMap() && doc[kWaypoints.name]) doc = doc[kWaypoints.name];
   parse_waypoint_list(doc, path, w);
 }
 
 void parse_trajectory(Section s, TrajectoryConfig& t, const ConfigDefaults& d) {
-  std::string type = "figure_eight";
-  s.text("type", type);
-  if (type == "figure_eight")
-    t.type = TrajectoryConfig::Type::kFigureEight;
-  else if (type == "circle")
-    t.type = TrajectoryConfig::Type::kCircle;
-  else if (type == "hover")
-    t.type = TrajectoryConfig::Type::kHover;
-  else if (type == "waypoints" || type == "samples")
-    t.type = TrajectoryConfig::Type::kWaypoints;
-  else
-    fail(s.key("type"), type, "use one of figure_eight, circle, hover, waypoints, samples");
-  const bool samples = type == "samples";
+  std::string type = type_name(TrajectoryConfig::Type::kFigureEight, false);
+  s.text(kType.name, type);
+  const TypeName* named = nullptr;
+  for (const TypeName& row : kTypes)
+    if (type == row.name) named = &row;
+  if (!named) fail(s.key(kType.name), type, "use one of " + type_names(", "));
+  t.type = named->type;
+  const bool samples = named->samples;
+  const bool waypoints = t.type == TrajectoryConfig::Type::kWaypoints && !samples;
 
   HeadingProfile h;
   const bool periodic =
       t.type == TrajectoryConfig::Type::kFigureEight || t.type == TrajectoryConfig::Type::kCircle;
   h.mode = periodic ? d.heading : HeadingProfile::Mode::kConstant;
   std::string mode;
-  s.text("heading", mode);
+  s.text(kHeading.name, mode);
   if (!mode.empty()) {
     const auto parsed = parse_heading_mode(mode);
-    if (!parsed) fail(s.key("heading"), mode, "use one of " + enum_choices<HeadingProfile::Mode>());
+    if (!parsed)
+      fail(s.key(kHeading.name), mode, "use one of " + enum_choices<HeadingProfile::Mode>());
     h.mode = *parsed;
   }
-  s.number("psi0_rad", h.psi0_rad);
-  s.number("heading_rate_radps", h.rate_radps);
-  s.number("heading_min_speed_mps", h.min_speed_mps);
-  if (s.has("heading_min_speed_mps") && h.mode != HeadingProfile::Mode::kAlongPath)
-    fail(s.key("heading_min_speed_mps"), std::to_string(h.min_speed_mps),
-         "only used with trajectory.heading=along_path");
-  if (s.has("heading_rate_radps") && h.mode != HeadingProfile::Mode::kRate)
-    fail(s.key("heading_rate_radps"), std::to_string(h.rate_radps),
-         "only used with trajectory.heading=rate");
+  s.number(kPsi0.name, h.psi0_rad);
+  s.number(kHeadingRate.name, h.rate_radps);
+  s.number(kHeadingMinSpeed.name, h.min_speed_mps);
+  if (s.has(kHeadingMinSpeed.name) && h.mode != HeadingProfile::Mode::kAlongPath)
+    fail(s.key(kHeadingMinSpeed.name), std::to_string(h.min_speed_mps),
+         only_with(kHeading, enum_name(HeadingProfile::Mode::kAlongPath)));
+  if (s.has(kHeadingRate.name) && h.mode != HeadingProfile::Mode::kRate)
+    fail(s.key(kHeadingRate.name), std::to_string(h.rate_radps),
+         only_with(kHeading, enum_name(HeadingProfile::Mode::kRate)));
 
   FieldReader fields(s);
   auto& f = t.figure_eight;
@@ -120,23 +210,22 @@ void parse_trajectory(Section s, TrajectoryConfig& t, const ConfigDefaults& d) {
   auto& c = t.circle;
   visit_fields(fields, c);
   c.heading = h;
-  s.vec3("position_ned_m", t.hover.p_ned_m);
+  s.vec3(kHoverPosition.name, t.hover.p_ned_m);
   t.hover.heading = h;
   auto& w = t.waypoints;
-  if (s.has("waypoints_file") && s.has("waypoints_ned_m"))
-    fail(s.key("waypoints_file"), scalar_text(s.raw("waypoints_file")),
-         "give waypoints_file or waypoints_ned_m, not both");
-  if (s.has("waypoints_ned_m"))
-    parse_waypoint_list(s.raw("waypoints_ned_m"), s.key("waypoints_ned_m"), w);
-  if (s.has("waypoints_file")) {
+  if (s.has(kWaypointsFile.name) && s.has(kWaypoints.name))
+    fail(s.key(kWaypointsFile.name), scalar_text(s.raw(kWaypointsFile.name)),
+         std::string("give ") + kWaypointsFile.name + " or " + kWaypoints.name + ", not both");
+  if (s.has(kWaypoints.name))
+    parse_waypoint_list(s.raw(kWaypoints.name), s.key(kWaypoints.name), w);
+  if (s.has(kWaypointsFile.name)) {
     std::string file;
-    s.text("waypoints_file", file);
-    if (t.type != TrajectoryConfig::Type::kWaypoints || samples)
-      fail(s.key("waypoints_file"), file, "only used with trajectory.type=waypoints");
+    s.text(kWaypointsFile.name, file);
+    if (!waypoints) fail(s.key(kWaypointsFile.name), file, only_with_waypoints());
     const bool yaml = file.size() > 5 && (file.ends_with(".yaml") || file.ends_with(".yml"));
     if (yaml) {
       // Bounded before parsing: 4 MiB holds 100,001 waypoints as [n, e, d] rows.
-      parse_waypoints_yaml(read_input_file(file, s.key("waypoints_file"), kMaxWaypointYamlBytes),
+      parse_waypoints_yaml(read_input_file(file, s.key(kWaypointsFile.name), kMaxWaypointYamlBytes),
                            file, w);
     } else {
       const auto rows = read_waypoints_csv(file);
@@ -155,63 +244,63 @@ void parse_trajectory(Section s, TrajectoryConfig& t, const ConfigDefaults& d) {
     }
   }
   if (samples) {
-    if (!s.has("samples_file"))
-      fail(s.key("type"), "samples",
-           "needs trajectory.samples_file (a CSV of t_s, pn_m, pe_m, pd_m, psi_rad)");
+    if (!s.has(kSamplesFile.name))
+      fail(s.key(kType.name), type,
+           std::string("needs trajectory.") + kSamplesFile.name +
+               " (a CSV of t_s, pn_m, pe_m, pd_m, psi_rad)");
     if (!mode.empty())
-      fail(s.key("heading"), mode,
-           "is not used with type=samples: the heading is the samples' psi_rad");
-    s.text("samples_file", t.samples_file);
+      fail(s.key(kHeading.name), mode,
+           "is not used with " + std::string(kType.name) + "=" + type +
+               ": the heading is the samples' psi_rad");
+    s.text(kSamplesFile.name, t.samples_file);
     w = samples_path(read_samples_csv(t.samples_file), t.samples_file);
     h = w.heading;
     // Kept absolute, so that the run's config.yaml replays from any folder (the messages above
     // named the path as given).
     t.samples_file = std::filesystem::absolute(t.samples_file).lexically_normal().string();
-  } else if (s.has("samples_file")) {
-    fail(s.key("samples_file"), scalar_text(s.raw("samples_file")),
-         "only used with trajectory.type=samples");
+  } else if (s.has(kSamplesFile.name)) {
+    fail(s.key(kSamplesFile.name), scalar_text(s.raw(kSamplesFile.name)),
+         only_with(kType, type_name(TrajectoryConfig::Type::kWaypoints, true)));
   }
-  if (s.has("segment_s")) {
-    const YAML::Node list = s.raw("segment_s");
+  if (s.has(kSegments.name)) {
+    const YAML::Node list = s.raw(kSegments.name);
     if (!list.IsSequence())
-      fail(s.key("segment_s"), scalar_text(list), "must be a list of numbers");
+      fail(s.key(kSegments.name), scalar_text(list), "must be a list of numbers");
     w.segment_s.clear();
     for (std::size_t i = 0; i < list.size(); ++i)
       w.segment_s.push_back(
-          parse_number(list[i], s.key("segment_s") + "[" + std::to_string(i) + "]"));
+          parse_number(list[i], s.key(kSegments.name) + "[" + std::to_string(i) + "]"));
   }
-  s.number("speed_mps", w.speed_mps);
+  s.number(kSpeed.name, w.speed_mps);
   w.heading = h;
   visit_fields(fields, t.limits);
   check(t.limits.validate(""), "trajectory.");
-  std::string allocation = "none";
-  s.text("time_allocation", allocation);
-  if (allocation != "none") {
+  std::string allocation = kNoAllocation;
+  s.text(kAllocation.name, allocation);
+  if (allocation != kNoAllocation) {
     TimeAllocationParams a;
-    if (allocation == "weighted")
-      a.objective = TimeAllocationParams::Objective::kWeighted;
-    else if (allocation != "fastest")
-      fail(s.key("time_allocation"), allocation, "use one of none, fastest, weighted");
-    if (t.type != TrajectoryConfig::Type::kWaypoints || samples)
-      fail(s.key("time_allocation"), allocation, "only used with trajectory.type=waypoints");
-    if (s.has("segment_s"))
-      fail(s.key("segment_s"), scalar_text(s.raw("segment_s")),
-           "is chosen by trajectory.time_allocation; give one or the other");
+    const auto objective = parse_enum<TimeAllocationParams::Objective>(allocation);
+    if (!objective)
+      fail(s.key(kAllocation.name), allocation, "use one of " + allocation_names(", "));
+    a.objective = *objective;
+    if (!waypoints) fail(s.key(kAllocation.name), allocation, only_with_waypoints());
+    if (s.has(kSegments.name))
+      fail(s.key(kSegments.name), scalar_text(s.raw(kSegments.name)),
+           std::string("is chosen by trajectory.") + kAllocation.name + "; give one or the other");
     a.limits = t.limits;
     t.allocation = a;
   }
-  if (s.has("time_weight")) {
+  if (s.has(kTimeWeight.name)) {
     if (!t.allocation || t.allocation->objective != TimeAllocationParams::Objective::kWeighted)
-      fail(s.key("time_weight"), scalar_text(s.raw("time_weight")),
-           "only used with trajectory.time_allocation=weighted");
-    s.number("time_weight", t.allocation->time_weight);
+      fail(s.key(kTimeWeight.name), scalar_text(s.raw(kTimeWeight.name)),
+           only_with(kAllocation, enum_name(TimeAllocationParams::Objective::kWeighted)));
+    s.number(kTimeWeight.name, t.allocation->time_weight);
   }
   if (t.allocation) check(t.allocation->validate(), "");
-  s.number("corridor_m", t.corridor_m);
-  s.text("planned", t.plan_note);  // a record of what the planner did; replanning replaces it
-  if (s.has("corridor_m") && t.type != TrajectoryConfig::Type::kWaypoints)
-    fail(s.key("corridor_m"), scalar_text(s.raw("corridor_m")),
-         "only used with trajectory.type=waypoints");
+  s.number(kCorridor.name, t.corridor_m);
+  s.text(kPlanned.name, t.plan_note);  // a record of what the planner did; replanning replaces it
+  if (s.has(kCorridor.name) && t.type != TrajectoryConfig::Type::kWaypoints)
+    fail(s.key(kCorridor.name), scalar_text(s.raw(kCorridor.name)), only_with_waypoints());
   s.finish();
   switch (t.type) {
     case TrajectoryConfig::Type::kFigureEight:
@@ -283,21 +372,17 @@ void write_trajectory(YAML::Emitter& e, const TrajectoryConfig& config) {
   TrajectoryConfig t = config;  // the field lists take the values they read or print by reference
   FieldWriter w(e);
   const bool samples = !t.samples_file.empty();
-  const char* type = t.type == TrajectoryConfig::Type::kCircle      ? "circle"
-                     : t.type == TrajectoryConfig::Type::kHover     ? "hover"
-                     : t.type == TrajectoryConfig::Type::kWaypoints ? "waypoints"
-                                                                    : "figure_eight";
-  w.field("type", std::string(samples ? "samples" : type), "");
-  if (samples) w.field("samples_file", t.samples_file, "");
+  w.field(kType.name, std::string(type_name(t.type, samples)), "");
+  if (samples) w.field(kSamplesFile.name, t.samples_file, "");
   HeadingProfile heading = t.heading();
   if (!samples) {
-    w.field("heading", heading.mode, "");
-    w.field("psi0_rad", heading.psi0_rad, "");
+    w.field(kHeading.name, heading.mode, "");
+    w.field(kPsi0.name, heading.psi0_rad, "");
   }
   if (heading.mode == HeadingProfile::Mode::kRate)
-    w.field("heading_rate_radps", heading.rate_radps, "");
+    w.field(kHeadingRate.name, heading.rate_radps, "");
   if (heading.mode == HeadingProfile::Mode::kAlongPath)
-    w.field("heading_min_speed_mps", heading.min_speed_mps, "");
+    w.field(kHeadingMinSpeed.name, heading.min_speed_mps, "");
   visit_fields(w, t.limits);
   if (t.type == TrajectoryConfig::Type::kFigureEight) {
     visit_fields(w, t.figure_eight);
@@ -306,7 +391,7 @@ void write_trajectory(YAML::Emitter& e, const TrajectoryConfig& config) {
   } else if (samples) {
     // The path is the file's: nothing else to record.
   } else if (t.type == TrajectoryConfig::Type::kWaypoints) {
-    e << YAML::Key << "waypoints_ned_m" << YAML::Value << YAML::BeginSeq;
+    e << YAML::Key << kWaypoints.name << YAML::Value << YAML::BeginSeq;
     const auto& wp = t.waypoints;
     for (std::size_t i = 0; i < wp.waypoints_ned_m.size(); ++i) {
       const Vec3& p = wp.waypoints_ned_m[i];
@@ -316,59 +401,46 @@ void write_trajectory(YAML::Emitter& e, const TrajectoryConfig& config) {
       }
       const WaypointConstraint& wc = wp.constraints[i];
       e << YAML::Flow << YAML::BeginMap;
-      w.field("position_ned_m", p, "");
-      w.field("stop", wc.stop, "");
-      w.field("hold_s", wc.hold_s, "");
-      if (wc.velocity_ned_mps) w.field("velocity_ned_mps", *wc.velocity_ned_mps, "");
-      if (wc.psi_rad) w.field("psi_rad", *wc.psi_rad, "");
+      w.field(kEntryPosition, p, "");
+      w.field(kEntryStop, wc.stop, "");
+      w.field(kEntryHold, wc.hold_s, "");
+      if (wc.velocity_ned_mps) w.field(kEntryVelocity, *wc.velocity_ned_mps, "");
+      if (wc.psi_rad) w.field(kEntryPsi, *wc.psi_rad, "");
       e << YAML::EndMap;
     }
     e << YAML::EndSeq;
     if (!t.waypoints.segment_s.empty())
-      e << YAML::Key << "segment_s" << YAML::Value << YAML::Flow << t.waypoints.segment_s;
-    w.field("speed_mps", t.waypoints.speed_mps, "");
-    w.field("corridor_m", OptionalNumber{t.corridor_m}, "");
-    if (!t.plan_note.empty()) w.field("planned", t.plan_note, "");
+      e << YAML::Key << kSegments.name << YAML::Value << YAML::Flow << t.waypoints.segment_s;
+    w.field(kSpeed.name, t.waypoints.speed_mps, "");
+    w.field(kCorridor.name, OptionalNumber{t.corridor_m}, "");
+    if (!t.plan_note.empty()) w.field(kPlanned.name, t.plan_note, "");
   } else {
-    w.field("position_ned_m", t.hover.p_ned_m, "");
+    w.field(kHoverPosition.name, t.hover.p_ned_m, "");
   }
 }
 
 void list_trajectory_keys(std::vector<ConfigKey>& out) {
   TrajectoryConfig t;
   FieldLister l(out, "trajectory.");
-  l.input("type", "figure_eight / circle / hover / waypoints / samples",
-          "the path: the paper's figure eight (eq. 29), a circle, a hover, a minimum-snap path "
-          "through waypoints, or samples from a file");
-  l.field("heading", HeadingProfile::Mode::kRotating,
-          "constant, rotating (the paper's omega/2; the default of a periodic path), rate, "
-          "waypoints (each waypoint's psi_rad), along_path (faces the horizontal velocity)");
-  l.field("psi0_rad", t.figure_eight.heading.psi0_rad, "heading at t = 0 [rad]");
-  l.input("heading_rate_radps", "number", "heading=rate: the heading rate [rad/s]");
-  l.field("heading_min_speed_mps", t.waypoints.heading.min_speed_mps,
-          "heading=along_path: below this speed the heading turns on a quintic [m/s]");
+  const auto input = [&](const HandKey& k) { l.input(k.name, k.kind, k.doc); };
+  l.input(kType.name, type_names(" / ").c_str(), kType.doc);
+  l.field(kHeading.name, HeadingProfile::Mode::kRotating, kHeading.doc);
+  l.field(kPsi0.name, t.figure_eight.heading.psi0_rad, kPsi0.doc);
+  input(kHeadingRate);
+  l.field(kHeadingMinSpeed.name, t.waypoints.heading.min_speed_mps, kHeadingMinSpeed.doc);
   visit_fields(l, t.limits);
   visit_fields(l, t.figure_eight);
   visit_fields(l, t.circle);
-  l.field("position_ned_m", t.hover.p_ned_m, "hover: the point, NED [m]");
-  l.input("waypoints_ned_m", "list",
-          "waypoints: list of [n, e, d] or {position_ned_m, stop, hold_s, velocity_ned_mps, "
-          "psi_rad} (default a 1 m box)");
-  l.input("waypoints_file", "file",
-          "waypoints: a CSV of pn_m, pe_m, pd_m[, psi_rad] or a YAML list in the form of "
-          "waypoints_ned_m");
-  l.input("samples_file", "file", "samples: a CSV of t_s, pn_m, pe_m, pd_m, psi_rad");
-  l.input("segment_s", "list", "waypoints: each segment's time [s]");
-  l.field("speed_mps", t.waypoints.speed_mps,
-          "waypoints: segment times from this speed when segment_s is not given [m/s]");
-  l.input("time_allocation", "none / fastest / weighted",
-          "waypoints: segment times chosen by the planner (fastest: the first limit reached; "
-          "weighted: snap + time_weight x duration)");
-  l.input("time_weight", "number", "time_allocation=weighted: weight of the duration [m^2/s^8]");
-  l.field("corridor_m", OptionalNumber{t.corridor_m},
-          "waypoints: largest distance from the straight polygon; points are inserted to meet "
-          "it [m] (none)");
-  l.input("planned", "text", "written by the planner: what it did (replanning replaces it)");
+  l.field(kHoverPosition.name, t.hover.p_ned_m, kHoverPosition.doc);
+  input(kWaypoints);
+  input(kWaypointsFile);
+  input(kSamplesFile);
+  input(kSegments);
+  l.field(kSpeed.name, t.waypoints.speed_mps, kSpeed.doc);
+  l.input(kAllocation.name, allocation_names(" / ").c_str(), kAllocation.doc);
+  input(kTimeWeight);
+  l.field(kCorridor.name, OptionalNumber{t.corridor_m}, kCorridor.doc);
+  input(kPlanned);
 }
 
 }  // namespace flatflight::io

@@ -87,6 +87,32 @@ TEST(ConfigKeys, TheReferenceInDocsIsTheFieldLists) {
          "`flatflight config --reference` and paste its output";
 }
 
+// The trajectory's keys depend on its type and are read by hand: each name must be written once
+// in its section's source (its row), which the reader, the writer and the lister all use; the
+// rest of its keys come from field lists (config_fields.h).
+TEST(ConfigKeys, EachTrajectoryKeyIsSpelledOnceInItsSection) {
+  std::ifstream in(std::string(FLATFLIGHT_SOURCE_DIR) + "/src/io/config_trajectory.cpp");
+  ASSERT_TRUE(in);
+  std::ostringstream text;
+  text << in.rdbuf();
+  const std::string source = text.str();
+  // A waypoint's own map (trajectory.waypoints_ned_m's entries) has a position_ned_m too.
+  const std::set<std::string> entry_keys = {"position_ned_m"};
+  int by_hand = 0;
+  for (const ConfigKey& k : config_keys()) {
+    if (k.path.rfind("trajectory.", 0) != 0) continue;
+    const std::string leaf = k.path.substr(11), quoted = "\"" + leaf + "\"";
+    std::size_t count = 0;
+    for (std::size_t at = source.find(quoted); at != std::string::npos;
+         at = source.find(quoted, at + 1))
+      ++count;
+    EXPECT_LE(count, entry_keys.count(leaf) ? 2u : 1u)
+        << k.path << " is spelled " << count << " times";
+    by_hand += count > 0;
+  }
+  EXPECT_GE(by_hand, 15);
+}
+
 // The PID gains were read and never validated (the check sat after a return).
 TEST(ConfigKeys, PidGainsAreValidated) {
   EXPECT_TRUE(ThrowsWithMessage<ConfigError>(
