@@ -143,6 +143,9 @@ int run_offboard(const CommonOptions& o, const OffboardOptions& opt) {
                    {"clock_jumps", st.clock_jumps},
                    {"rejected_states", st.rejected_states},
                    {"clock_offset_s", st.clock_offset_s},
+                   {"clock_rate", st.clock_rate},
+                   {"state_age_mean_s", st.state_age_mean_s},
+                   {"state_age_max_s", st.state_age_max_s},
                    {"airborne_at_s", st.airborne_at_s},
                    {"parser_bad_checksum", receiver.stats().bad_checksum},
                    {"parser_false_starts", receiver.stats().false_starts}};

@@ -16,6 +16,12 @@ import os, subprocess, sys, pathlib
 build = sys.argv[1]
 # (name, [(file, original text, mutated text), ...]); each original must occur exactly once.
 MUTATIONS = [
+  ("offboard: a state's stamp mapped to our clock with the vehicle's clock rate inverted", [
+    ("src/offboard/offboard_client.cpp", "(s->time_s - sync_theirs_) / stats_.clock_rate",
+     "(s->time_s - sync_theirs_) * stats_.clock_rate")]),
+  ("offboard: the TIMESYNC offset the middle of the round trip less the vehicle's clock", [
+    ("src/offboard/offboard_client.cpp", "stats_.clock_offset_s = sync_theirs_ - sync_ours_;",
+     "stats_.clock_offset_s = sync_ours_ - sync_theirs_;")]),
   ("config: the trajectory's writer spells speed_mps again beside its row", [
     ("src/io/config_trajectory.cpp", 'w.field(kSpeed.name, t.waypoints.speed_mps, "");',
      'w.field("speed_mps", t.waypoints.speed_mps, "");')]),

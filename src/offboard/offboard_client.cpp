@@ -280,9 +280,14 @@ void OffboardClient::on_frame(const bridge::MavlinkFrame& f, double now, Outbox&
       send(pack(reply), out);
     } else if (ts->ts1_ns > 0 && ts->ts1_ns <= mine) {
       stats_.last_rtt_s = static_cast<double>(mine - ts->ts1_ns) * 1e-9;
-      // The reply's clock at the middle of the round trip, less ours then.
-      stats_.clock_offset_s =
-          static_cast<double>(ts->tc1_ns) * 1e-9 - static_cast<double>(ts->ts1_ns + mine) * 0.5e-9;
+      // The reply's clock at the middle of the round trip, against ours then; the rate from the
+      // first pair to this one, once they are half a second apart.
+      sync_ours_ = static_cast<double>(ts->ts1_ns + mine) * 0.5e-9;
+      sync_theirs_ = static_cast<double>(ts->tc1_ns) * 1e-9;
+      if (stats_.timesync_replies == 0) sync0_ours_ = sync_ours_, sync0_theirs_ = sync_theirs_;
+      if (sync_ours_ - sync0_ours_ >= kClockRateSpan_s)
+        stats_.clock_rate = (sync_theirs_ - sync0_theirs_) / (sync_ours_ - sync0_ours_);
+      stats_.clock_offset_s = sync_theirs_ - sync_ours_;
       stats_.max_rtt_s = std::max(stats_.max_rtt_s, stats_.last_rtt_s);
       ++stats_.timesync_replies;
     }
@@ -297,7 +302,16 @@ void OffboardClient::on_frame(const bridge::MavlinkFrame& f, double now, Outbox&
   stats_.stale_states = decoder_.stale();
   stats_.clock_jumps = decoder_.clock_jumps();
   stats_.rejected_states = decoder_.rejected();
-  if (s) on_state(*s, now, out);
+  if (!s) return;
+  if (sync_ours_ - sync0_ours_ >= kClockRateSpan_s) {  // the clocks' mapping is known
+    const double age =
+        (now - t_start_) - (sync_ours_ + (s->time_s - sync_theirs_) / stats_.clock_rate);
+    ++stats_.aged_states;
+    stats_.state_age_mean_s +=
+        (age - stats_.state_age_mean_s) / static_cast<double>(stats_.aged_states);
+    stats_.state_age_max_s = stats_.aged_states == 1 ? age : std::max(stats_.state_age_max_s, age);
+  }
+  on_state(*s, now, out);
 }
 
 double OffboardClient::observed_rate_hz() const {

@@ -36,6 +36,9 @@ struct Rig {
   std::vector<std::pair<double, Vec3>> truth;  // (autopilot clock, true position) per tick
   /// Frames from the client the link loses (none unless set).
   std::function<bool(const bridge::MavlinkFrame&)> lose_to_autopilot;
+  /// The autopilot's seconds per second of the client's clock (a simulator faster than real
+  /// time: 2).
+  double vehicle_clock_rate = 1.0;
   // The sitl's (simulated) time doubles as the client's wall clock: lockstep.
   explicit Rig(const std::vector<std::string>& overrides, bool arm = true,
                const sitl::SitlParams& sp = {}, const std::string& yaml = "") {
@@ -60,10 +63,11 @@ struct Rig {
         for (const auto& f : to_autopilot.carry(b))
           if (!lose_to_autopilot || !lose_to_autopilot(f)) autopilot->on_frame(f, a);
       };
-      client->on_tick(autopilot->t_s(), b);
+      client->on_tick(autopilot->t_s() / vehicle_clock_rate, b);
       deliver();
       autopilot->step(a);
-      for (const auto& f : to_client.carry(a)) client->on_frame(f, autopilot->t_s(), b);
+      for (const auto& f : to_client.carry(a))
+        client->on_frame(f, autopilot->t_s() / vehicle_clock_rate, b);
       deliver();
       for (auto& e : autopilot->events()) events.push_back(e.text);
       autopilot->events().clear();
@@ -141,6 +145,41 @@ TEST(OffboardClient, FliesThePapersEightOnTheSimulatedAutopilotAndHandsOverToHol
   const ClientStats& st = rig.client->stats();
   EXPECT_EQ(st.throttle_invalid, 0u);
   EXPECT_GT(st.timesync_replies, 30u);
+}
+
+// TIMESYNC maps the vehicle's clock to ours: each state's age on arrival, which the vehicle's
+// stamps alone cannot show, follows the estimator's output delay the autopilot has (PX4's EKF2
+// publishes a sample some ms old; here odometry_age_s).
+TEST(OffboardClient, TimesyncShowsHowOldEachStateIsWhenItArrives) {
+  std::vector<double> mean, max;
+  for (const auto& [age, rate] : {std::pair{0.004, 1.0}, {0.030, 1.0}, {0.030, 2.0}}) {
+    sitl::SitlParams sp;
+    sp.odometry_age_s = age;
+    Rig rig({"simulation.duration_s=5"}, true, sp);
+    rig.vehicle_clock_rate = rate;
+    // The autopilot booted 30 s before offboard starts: the two clocks differ by that much.
+    std::vector<bridge::Payload> unheard;
+    while (rig.autopilot->t_s() < 30.0) rig.autopilot->step(unheard), unheard.clear();
+    ASSERT_TRUE(rig.run(80.0));
+    const ClientStats& st = rig.client->stats();
+    EXPECT_NEAR(st.clock_rate, rate, 1e-6);
+    if (rate == 1.0) EXPECT_NEAR(st.clock_offset_s, 30.0, 0.002);  // the autopilot's head start
+    ASSERT_GT(st.aged_states, 500u);
+    mean.push_back(st.state_age_mean_s);
+    max.push_back(st.state_age_max_s);
+    std::cout << "odometry_age_s " << age << ", clock rate " << rate << ", offset "
+              << st.clock_offset_s << " s: state age mean " << st.state_age_mean_s << " s, max "
+              << st.state_age_max_s << " s over " << st.aged_states << "\n";
+  }
+  // Measured 0.005 and 0.031 s (mean and max alike): the estimator's age and 1 ms of the
+  // lockstep's link (the offset is taken at the middle of a 10 ms round trip it carries one way
+  // in a tick); with the offset added rather than taken off, 60 s off.
+  EXPECT_NEAR(mean[1] - mean[0], 0.026, 0.001);
+  EXPECT_GT(mean[0], 0.004);
+  EXPECT_LT(mean[0], 0.0065);
+  EXPECT_LT(max[1], 0.0325);
+  // The vehicle's clock twice as fast as ours: the same age, half as long in our clock.
+  EXPECT_NEAR(mean[2], mean[1] / 2.0, 0.001);
 }
 
 // Issue 22: a user's course at race speed through offboard + the simulated PX4 within 1.5 x of

@@ -68,12 +68,19 @@ struct ClientStats {
   double telemetry_rate_hz = 0.0;  ///< the state rate observed when connecting ended
   bool interval_acked = false;     ///< the autopilot accepted SET_MESSAGE_INTERVAL
   double clock_offset_s = 0.0;     ///< the vehicle's clock minus ours, from TIMESYNC
+  double clock_rate = 1.0;         ///< the vehicle's seconds per second of ours, from TIMESYNC
   double airborne_at_s = -1.0;     ///< the vehicle's clock when it left the ground (-1: never)
   std::size_t setpoints = 0;       ///< SET_ATTITUDE_TARGET sent
   std::size_t throttle_clamped = 0, throttle_invalid = 0;
   std::size_t timesync_replies = 0;
   double last_rtt_s = 0.0;  ///< round trip of the last TIMESYNC
   double max_rtt_s = 0.0;
+  /// The age of each state when it arrived, its stamp mapped to our clock through TIMESYNC
+  /// (the offset and the rate of the two clocks: a simulator may run faster than real time):
+  /// the estimator's output delay and the link's, which the vehicle's clock alone cannot show.
+  /// Counted once two TIMESYNC replies half a second apart gave the rate.
+  std::size_t aged_states = 0;
+  double state_age_mean_s = 0.0, state_age_max_s = 0.0;
   double hover_throttle = 0.0;  ///< the thrust curve's hover throttle now
 };
 
@@ -159,6 +166,11 @@ class OffboardClient {
   double t_phase_ = 0.0;       // wall clock when the phase began
   double t_last_state_ = 0.0;  // wall clock of the last state
   double t_heartbeat_ = -1e9, t_request_ = -1e9, t_repeat_ = -1e9, t_timesync_ = -1e9;
+  // TIMESYNC's rate from pairs at least this far apart [s]; no state is aged before.
+  static constexpr double kClockRateSpan_s = 0.5;
+  // TIMESYNC's first and latest pairs (our clock since t_start_ at the middle of the round
+  // trip, the vehicle's clock then) [s]: the mapping between the clocks.
+  double sync0_ours_ = 0.0, sync0_theirs_ = 0.0, sync_ours_ = 0.0, sync_theirs_ = 0.0;
   double vehicle_t0_ = 0.0;  // the autopilot's clock when the mission began
   std::unique_ptr<HoldPoint> hold_;
   std::unique_ptr<PositionController> hold_controller_;
