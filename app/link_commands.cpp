@@ -144,6 +144,7 @@ int run_offboard(const CommonOptions& o, const OffboardOptions& opt) {
                    {"rejected_states", st.rejected_states},
                    {"clock_offset_s", st.clock_offset_s},
                    {"clock_rate", st.clock_rate},
+                   {"clock_resyncs", st.clock_resyncs},
                    {"state_age_mean_s", st.state_age_mean_s},
                    {"state_age_max_s", st.state_age_max_s},
                    {"airborne_at_s", st.airborne_at_s},

@@ -16,6 +16,9 @@ import os, subprocess, sys, pathlib
 build = sys.argv[1]
 # (name, [(file, original text, mutated text), ...]); each original must occur exactly once.
 MUTATIONS = [
+  ("offboard: any TIMESYNC rate believed, a jumped clock's too", [
+    ("src/offboard/offboard_client.cpp", "if (rate >= kMinClockRate && rate <= kMaxClockRate) {",
+     "if (std::isfinite(rate)) {")]),
   ("offboard: a state's stamp mapped to our clock with the vehicle's clock rate inverted", [
     ("src/offboard/offboard_client.cpp", "(s->time_s - sync_theirs_) / stats_.clock_rate",
      "(s->time_s - sync_theirs_) * stats_.clock_rate")]),

@@ -281,12 +281,21 @@ void OffboardClient::on_frame(const bridge::MavlinkFrame& f, double now, Outbox&
     } else if (ts->ts1_ns > 0 && ts->ts1_ns <= mine) {
       stats_.last_rtt_s = static_cast<double>(mine - ts->ts1_ns) * 1e-9;
       // The reply's clock at the middle of the round trip, against ours then; the rate from the
-      // first pair to this one, once they are half a second apart.
+      // first pair to this one, once they are half a second apart. A rate outside
+      // [kMinClockRate, kMaxClockRate] (a rebooted autopilot, a forged reply) starts the mapping
+      // again from this pair: no state is aged until it is known again.
       sync_ours_ = static_cast<double>(ts->ts1_ns + mine) * 0.5e-9;
       sync_theirs_ = static_cast<double>(ts->tc1_ns) * 1e-9;
       if (stats_.timesync_replies == 0) sync0_ours_ = sync_ours_, sync0_theirs_ = sync_theirs_;
-      if (sync_ours_ - sync0_ours_ >= kClockRateSpan_s)
-        stats_.clock_rate = (sync_theirs_ - sync0_theirs_) / (sync_ours_ - sync0_ours_);
+      if (sync_ours_ - sync0_ours_ >= kClockRateSpan_s) {
+        const double rate = (sync_theirs_ - sync0_theirs_) / (sync_ours_ - sync0_ours_);
+        if (rate >= kMinClockRate && rate <= kMaxClockRate) {
+          stats_.clock_rate = rate;
+        } else {
+          sync0_ours_ = sync_ours_, sync0_theirs_ = sync_theirs_;
+          ++stats_.clock_resyncs;
+        }
+      }
       stats_.clock_offset_s = sync_theirs_ - sync_ours_;
       stats_.max_rtt_s = std::max(stats_.max_rtt_s, stats_.last_rtt_s);
       ++stats_.timesync_replies;

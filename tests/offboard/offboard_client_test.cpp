@@ -182,6 +182,31 @@ TEST(OffboardClient, TimesyncShowsHowOldEachStateIsWhenItArrives) {
   EXPECT_NEAR(mean[2], mean[1] / 2.0, 0.001);
 }
 
+// A TIMESYNC reply from a clock that jumped (a rebooted autopilot, a forged reply) cannot bend
+// the mapping: it starts again from there, and the ages stay the sitl's.
+TEST(OffboardClient, ATimesyncReplyFromAJumpedClockStartsTheMappingAgain) {
+  Rig rig({"simulation.duration_s=5"});
+  bool forged = false;
+  ASSERT_TRUE(rig.run(80.0, [&] {
+    if (forged || rig.autopilot->t_s() < 5.0) return;
+    forged = true;
+    bridge::Timesync reply;  // an answer to our last request, from a clock 1000 s ahead
+    reply.ts1_ns = static_cast<std::int64_t>(rig.autopilot->t_s() * 1e9) - 1000000;
+    reply.tc1_ns = static_cast<std::int64_t>((rig.autopilot->t_s() + 1000.0) * 1e9);
+    Outbox in{pack(reply)}, out;
+    for (const auto& f : rig.to_client.carry(in))
+      rig.client->on_frame(f, rig.autopilot->t_s(), out);
+  }));
+  ASSERT_TRUE(forged);
+  const ClientStats& st = rig.client->stats();
+  EXPECT_GE(st.clock_resyncs, 1u);
+  EXPECT_NEAR(st.clock_rate, 1.0, 1e-6);
+  EXPECT_NEAR(st.clock_offset_s, 0.0, 0.01);  // the true replies after it map the clocks again
+  EXPECT_GT(st.state_age_max_s, 0.0);
+  EXPECT_LT(st.state_age_max_s, 0.0065);  // as without it (the test above: 5 ms)
+  EXPECT_GT(st.state_age_mean_s, 0.004);
+}
+
 // Issue 22: a user's course at race speed through offboard + the simulated PX4 within 1.5 x of
 // the same configuration flown by `fly`. config/racer_course.yaml: 12 m/s, scenario fast,
 // estimating the drag, the rates interface. Measured over the path whole (the metrics' window):

@@ -73,7 +73,8 @@ struct ClientStats {
   std::size_t setpoints = 0;       ///< SET_ATTITUDE_TARGET sent
   std::size_t throttle_clamped = 0, throttle_invalid = 0;
   std::size_t timesync_replies = 0;
-  double last_rtt_s = 0.0;  ///< round trip of the last TIMESYNC
+  std::size_t clock_resyncs = 0;  ///< TIMESYNC mappings started again (a rate not believed)
+  double last_rtt_s = 0.0;        ///< round trip of the last TIMESYNC
   double max_rtt_s = 0.0;
   /// The age of each state when it arrived, its stamp mapped to our clock through TIMESYNC
   /// (the offset and the rate of the two clocks: a simulator may run faster than real time):
@@ -166,8 +167,9 @@ class OffboardClient {
   double t_phase_ = 0.0;       // wall clock when the phase began
   double t_last_state_ = 0.0;  // wall clock of the last state
   double t_heartbeat_ = -1e9, t_request_ = -1e9, t_repeat_ = -1e9, t_timesync_ = -1e9;
-  // TIMESYNC's rate from pairs at least this far apart [s]; no state is aged before.
-  static constexpr double kClockRateSpan_s = 0.5;
+  // TIMESYNC's rate from pairs at least this far apart [s]; no state is aged before. The rates
+  // believed: a vehicle's clock (1) or a simulator's up to 100 times faster or slower.
+  static constexpr double kClockRateSpan_s = 0.5, kMinClockRate = 0.01, kMaxClockRate = 100.0;
   // TIMESYNC's first and latest pairs (our clock since t_start_ at the middle of the round
   // trip, the vehicle's clock then) [s]: the mapping between the clocks.
   double sync0_ours_ = 0.0, sync0_theirs_ = 0.0, sync_ours_ = 0.0, sync_theirs_ = 0.0;
