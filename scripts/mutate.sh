@@ -23,8 +23,11 @@ MUTATIONS = [
     ("src/offboard/offboard_client.cpp", "(s->time_s - sync_theirs_) / stats_.clock_rate",
      "(s->time_s - sync_theirs_) * stats_.clock_rate")]),
   ("offboard: the TIMESYNC offset the middle of the round trip less the vehicle's clock", [
-    ("src/offboard/offboard_client.cpp", "stats_.clock_offset_s = sync_theirs_ - sync_ours_;",
-     "stats_.clock_offset_s = sync_ours_ - sync_theirs_;")]),
+    ("src/offboard/offboard_client.cpp", "stats_.clock_offset_s = theirs - ours;",
+     "stats_.clock_offset_s = ours - theirs;")]),
+  ("offboard: a slow TIMESYNC round trip maps the clocks too", [
+    ("src/offboard/offboard_client.cpp", "if (rtt > quickest + kRttSlack_s) return;",
+     "if (rtt > quickest + 100.0) return;")]),
   ("config: the trajectory's writer spells speed_mps again beside its row", [
     ("src/io/config_trajectory.cpp", 'w.field(kSpeed.name, t.waypoints.speed_mps, "");',
      'w.field("speed_mps", t.waypoints.speed_mps, "");')]),

@@ -279,26 +279,39 @@ void OffboardClient::on_frame(const bridge::MavlinkFrame& f, double now, Outbox&
       reply.ts1_ns = ts->ts1_ns;
       send(pack(reply), out);
     } else if (ts->ts1_ns > 0 && ts->ts1_ns <= mine) {
-      stats_.last_rtt_s = static_cast<double>(mine - ts->ts1_ns) * 1e-9;
-      // The reply's clock at the middle of the round trip, against ours then; the rate from the
-      // first pair to this one, once they are half a second apart. A rate outside
-      // [kMinClockRate, kMaxClockRate] (a rebooted autopilot, a forged reply) starts the mapping
-      // again from this pair: no state is aged until it is known again.
-      sync_ours_ = static_cast<double>(ts->ts1_ns + mine) * 0.5e-9;
-      sync_theirs_ = static_cast<double>(ts->tc1_ns) * 1e-9;
-      if (stats_.timesync_replies == 0) sync0_ours_ = sync_ours_, sync0_theirs_ = sync_theirs_;
-      if (sync_ours_ - sync0_ours_ >= kClockRateSpan_s) {
-        const double rate = (sync_theirs_ - sync0_theirs_) / (sync_ours_ - sync0_ours_);
+      const double rtt = static_cast<double>(mine - ts->ts1_ns) * 1e-9;
+      stats_.last_rtt_s = rtt;
+      stats_.max_rtt_s = std::max(stats_.max_rtt_s, rtt);
+      recent_rtt_s_[stats_.timesync_replies % recent_rtt_s_.size()] = rtt;
+      ++stats_.timesync_replies;
+      const std::size_t kept = std::min(stats_.timesync_replies, recent_rtt_s_.size());
+      const double quickest =
+          *std::min_element(recent_rtt_s_.begin(), recent_rtt_s_.begin() + kept);
+      // The vehicle's clock is read at the middle of the round trip, which places it within half
+      // the trip: only a reply about as quick as the quickest of the last ones maps the clocks.
+      if (rtt > quickest + kRttSlack_s) return;
+      const double ours = static_cast<double>(ts->ts1_ns + mine) * 0.5e-9;
+      const double theirs = static_cast<double>(ts->tc1_ns) * 1e-9;
+      // The rate from the first pair to this one, once they are half a second apart. A rate
+      // outside [kMinClockRate, kMaxClockRate] (a rebooted autopilot, a forged reply), or a
+      // first pair no longer among the quick ones, starts the mapping again from this pair: no
+      // state is aged until it is known again.
+      if (!synced_ || sync0_rtt_s_ > quickest + kRttSlack_s) {
+        if (synced_) ++stats_.clock_resyncs;
+        synced_ = true;
+        sync0_ours_ = ours, sync0_theirs_ = theirs, sync0_rtt_s_ = rtt;
+      } else if (ours - sync0_ours_ >= kClockRateSpan_s) {
+        const double rate = (theirs - sync0_theirs_) / (ours - sync0_ours_);
         if (rate >= kMinClockRate && rate <= kMaxClockRate) {
           stats_.clock_rate = rate;
         } else {
-          sync0_ours_ = sync_ours_, sync0_theirs_ = sync_theirs_;
+          sync0_ours_ = ours, sync0_theirs_ = theirs, sync0_rtt_s_ = rtt;
           ++stats_.clock_resyncs;
         }
       }
-      stats_.clock_offset_s = sync_theirs_ - sync_ours_;
-      stats_.max_rtt_s = std::max(stats_.max_rtt_s, stats_.last_rtt_s);
-      ++stats_.timesync_replies;
+      sync_ours_ = ours;
+      sync_theirs_ = theirs;
+      stats_.clock_offset_s = theirs - ours;
     }
     return;
   }

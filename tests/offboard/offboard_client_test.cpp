@@ -183,21 +183,32 @@ TEST(OffboardClient, TimesyncShowsHowOldEachStateIsWhenItArrives) {
 }
 
 // A TIMESYNC reply from a clock that jumped (a rebooted autopilot, a forged reply) cannot bend
-// the mapping: it starts again from there, and the ages stay the sitl's.
+// the mapping: it starts again from there; a slow one is not used; the ages stay the sitl's.
 TEST(OffboardClient, ATimesyncReplyFromAJumpedClockStartsTheMappingAgain) {
   Rig rig({"simulation.duration_s=5"});
-  bool forged = false;
-  ASSERT_TRUE(rig.run(80.0, [&] {
-    if (forged || rig.autopilot->t_s() < 5.0) return;
-    forged = true;
-    bridge::Timesync reply;  // an answer to our last request, from a clock 1000 s ahead
-    reply.ts1_ns = static_cast<std::int64_t>(rig.autopilot->t_s() * 1e9) - 1000000;
-    reply.tc1_ns = static_cast<std::int64_t>((rig.autopilot->t_s() + 1000.0) * 1e9);
+  int forged = 0;
+  const auto inject = [&](double sent_ago_s, double vehicle_s) {
+    bridge::Timesync reply;
+    reply.ts1_ns = static_cast<std::int64_t>((rig.autopilot->t_s() - sent_ago_s) * 1e9);
+    reply.tc1_ns = static_cast<std::int64_t>(vehicle_s * 1e9);
     Outbox in{pack(reply)}, out;
     for (const auto& f : rig.to_client.carry(in))
       rig.client->on_frame(f, rig.autopilot->t_s(), out);
+    ++forged;
+  };
+  std::size_t replies = 0;
+  ASSERT_TRUE(rig.run(80.0, [&] {
+    const double t = rig.autopilot->t_s();
+    const bool replied = rig.client->stats().timesync_replies != replies;
+    replies = rig.client->stats().timesync_replies;
+    // An answer to a request of 1 ms ago, from a clock 1000 s ahead.
+    if (forged == 0 && t >= 5.0) inject(0.001, t + 1000.0);
+    // Just after a true reply (so that the states of the next second would be aged by it), a
+    // true answer that took 200 ms (the vehicle's clock read as the request left): its middle
+    // would place the clock 100 ms off.
+    if (forged == 1 && t >= 9.0 && replied) inject(0.2, t - 0.2);
   }));
-  ASSERT_TRUE(forged);
+  ASSERT_EQ(forged, 2);
   const ClientStats& st = rig.client->stats();
   EXPECT_GE(st.clock_resyncs, 1u);
   EXPECT_NEAR(st.clock_rate, 1.0, 1e-6);

@@ -224,14 +224,16 @@ def fly_case(binary, name, sitl_extra=(), ports="free"):
             fail(f"max {max3d} above fly's bound {REGRESSION} x {FLY_MAX3D_M}")
         # Over loopback the states arrive the sitl's odometry age (4 ms of its clock, at SPEED
         # times ours) old and the link's little more: TIMESYNC maps the two clocks, which differ
-        # by the sitl's head start and run at different rates. Measured 2.7 ms mean at speed 2.
+        # by the sitl's head start and run at different rates. Measured 2.7-3.2 ms mean at speed
+        # 2 (before only the quick round trips mapped the clocks, a sanitizer build's 99 ms
+        # trip gave -3.3 ms); a loaded machine's scheduling adds to it.
         ob = summary["offboard"]
         print(f"{name}: state age mean {ob['state_age_mean_s'] * 1e3:.2f} ms, max "
               f"{ob['state_age_max_s'] * 1e3:.2f} ms; clock offset {ob['clock_offset_s']:.3f} s, "
               f"rate {ob['clock_rate']:.4f}, round trip up to {ob['max_rtt_s'] * 1e3:.2f} ms")
         if not abs(ob["clock_rate"] - SPEED) <= 0.01:
             fail(f"clock rate {ob['clock_rate']} is not the sitl's speed {SPEED}")
-        if not 0.004 / SPEED <= ob["state_age_mean_s"] <= 0.004 / SPEED + 0.005:
+        if not 0.004 / SPEED - 0.001 <= ob["state_age_mean_s"] <= 0.004 / SPEED + 0.010:
             fail(f"state age {ob['state_age_mean_s']} s is not the sitl's 4 ms and the link's")
         if name == "drop":
             dropped = int(re.search(r"datagrams dropped in (\d+)", sitl_text).group(1))

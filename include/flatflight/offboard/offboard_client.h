@@ -33,6 +33,7 @@
 // there would wind the integrators up and teach the estimator a hover throttle too low to
 // take off with.
 
+#include <array>
 #include <functional>
 #include <limits>
 #include <memory>
@@ -173,6 +174,12 @@ class OffboardClient {
   // TIMESYNC's first and latest pairs (our clock since t_start_ at the middle of the round
   // trip, the vehicle's clock then) [s]: the mapping between the clocks.
   double sync0_ours_ = 0.0, sync0_theirs_ = 0.0, sync_ours_ = 0.0, sync_theirs_ = 0.0;
+  double sync0_rtt_s_ = 0.0;
+  bool synced_ = false;
+  // The round trips of the last TIMESYNC replies [s]: a reply slower than their quickest by more
+  // than kRttSlack_s places the vehicle's clock too loosely to map it.
+  std::array<double, 10> recent_rtt_s_{};
+  static constexpr double kRttSlack_s = 0.005;
   double vehicle_t0_ = 0.0;  // the autopilot's clock when the mission began
   std::unique_ptr<HoldPoint> hold_;
   std::unique_ptr<PositionController> hold_controller_;
