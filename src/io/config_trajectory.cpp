@@ -91,10 +91,7 @@ std::string type_names(const char* sep) {
   return out;
 }
 std::string allocation_names(const char* sep) {
-  std::string out = kNoAllocation;
-  for (const auto& row : enum_names(TimeAllocationParams::Objective{}))
-    out += sep + std::string(row.name);
-  return out;
+  return kNoAllocation + std::string(sep) + enum_choices<TimeAllocationParams::Objective>(sep);
 }
 // "only used with trajectory.<key>=<value>".
 std::string only_with(const HandKey& key, const std::string& value) {

@@ -137,9 +137,7 @@ class FieldLister {
   template <class E>
   requires std::is_enum_v<E>
   void field(const char* k, E x, const char* doc) {
-    std::string kind = enum_choices<E>();
-    for (std::size_t i; (i = kind.find(", ")) != std::string::npos;) kind.replace(i, 2, " / ");
-    add(k, kind, enum_name(x), doc);
+    add(k, enum_choices<E>(" / "), enum_name(x), doc);
   }
   void field(const char* k, Degrees x, const char* doc) {
     add(k, "number", number(x.radians / kDegToRad), doc);

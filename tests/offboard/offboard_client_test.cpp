@@ -163,7 +163,9 @@ TEST(OffboardClient, TimesyncShowsHowOldEachStateIsWhenItArrives) {
     ASSERT_TRUE(rig.run(80.0));
     const ClientStats& st = rig.client->stats();
     EXPECT_NEAR(st.clock_rate, rate, 1e-6);
-    if (rate == 1.0) EXPECT_NEAR(st.clock_offset_s, 30.0, 0.002);  // the autopilot's head start
+    if (rate == 1.0) {
+      EXPECT_NEAR(st.clock_offset_s, 30.0, 0.002);  // the autopilot's head start
+    }
     ASSERT_GT(st.aged_states, 500u);
     mean.push_back(st.state_age_mean_s);
     max.push_back(st.state_age_max_s);

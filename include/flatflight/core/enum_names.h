@@ -40,12 +40,12 @@ std::optional<E> parse_enum(std::string_view name) {
   return std::nullopt;
 }
 
-/// The table's names in order, separated by ", " (for "use one of ..." messages).
+/// The table's names in order, separated by sep (", " for "use one of ..." messages).
 template <class E>
-std::string enum_choices() {
+std::string enum_choices(const char* sep = ", ") {
   std::string s;
   for (const EnumName<E>& row : enum_names(E{}))
-    s += (s.empty() ? "" : ", ") + std::string(row.name);
+    s += (s.empty() ? "" : sep) + std::string(row.name);
   return s;
 }
 
