@@ -147,20 +147,28 @@ set_target_properties(flatflight_bridge PROPERTIES EXPORT_NAME bridge OUTPUT_NAM
 target_link_libraries(flatflight_bridge PUBLIC flatflight_core)
 flatflight_warnings(flatflight_bridge)
 
+# --- flatflight::mocap: motion capture (the VRPN tracker protocol, its client and server) ----
+add_library(flatflight_mocap src/mocap/vrpn_protocol.cpp src/mocap/vrpn_tracker_client.cpp
+  src/mocap/vrpn_tracker_server.cpp)
+add_library(flatflight::mocap ALIAS flatflight_mocap)
+set_target_properties(flatflight_mocap PROPERTIES EXPORT_NAME mocap OUTPUT_NAME flatflight_mocap)
+target_link_libraries(flatflight_mocap PUBLIC flatflight_core)
+flatflight_warnings(flatflight_mocap)
+
 # --- flatflight::offboard: the offboard program's logic (telemetry, mission, failsafes) -------
 add_library(flatflight_offboard src/offboard/offboard_params.cpp src/offboard/mission.cpp
   src/offboard/telemetry.cpp src/offboard/offboard_client.cpp)
 add_library(flatflight::offboard ALIAS flatflight_offboard)
 set_target_properties(flatflight_offboard PROPERTIES EXPORT_NAME offboard
                                                      OUTPUT_NAME flatflight_offboard)
-target_link_libraries(flatflight_offboard PUBLIC flatflight_bridge flatflight_planning)
+target_link_libraries(flatflight_offboard PUBLIC flatflight_bridge flatflight_mocap flatflight_planning)
 flatflight_warnings(flatflight_offboard)
 
 # --- flatflight::sitl: the simulator as a MAVLink vehicle with PX4's offboard semantics ------
 add_library(flatflight_sitl src/sitl/simulated_autopilot.cpp)
 add_library(flatflight::sitl ALIAS flatflight_sitl)
 set_target_properties(flatflight_sitl PROPERTIES EXPORT_NAME sitl OUTPUT_NAME flatflight_sitl)
-target_link_libraries(flatflight_sitl PUBLIC flatflight_bridge flatflight_sim)
+target_link_libraries(flatflight_sitl PUBLIC flatflight_bridge flatflight_mocap flatflight_sim)
 flatflight_warnings(flatflight_sitl)
 
 # --- flatflight::io: configuration and file formats -------------------------------------------
@@ -284,7 +292,7 @@ endif()
 
 # --- install and package config so that find_package(flatflight) works -------------------------
 include(CMakePackageConfigHelpers)
-install(TARGETS flatflight_core flatflight_planning flatflight_sim flatflight_bridge
+install(TARGETS flatflight_core flatflight_planning flatflight_sim flatflight_bridge flatflight_mocap
   flatflight_offboard flatflight_sitl flatflight_io flatflight_flight flatflight_campaign
   flatflight_identification EXPORT flatflightTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
