@@ -148,7 +148,7 @@ target_link_libraries(flatflight_bridge PUBLIC flatflight_core)
 flatflight_warnings(flatflight_bridge)
 
 # --- flatflight::mocap: motion capture (the VRPN tracker protocol, its client and server) ----
-add_library(flatflight_mocap src/mocap/vrpn_protocol.cpp src/mocap/vrpn_tracker_client.cpp
+add_library(flatflight_mocap src/mocap/pose_filter.cpp src/mocap/vrpn_protocol.cpp src/mocap/vrpn_tracker_client.cpp
   src/mocap/vrpn_tracker_server.cpp)
 add_library(flatflight::mocap ALIAS flatflight_mocap)
 set_target_properties(flatflight_mocap PROPERTIES EXPORT_NAME mocap OUTPUT_NAME flatflight_mocap)

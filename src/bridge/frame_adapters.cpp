@@ -55,4 +55,37 @@ FrameAdapter ros_enu_flu() {
                             *parse_axis("+z"));
 }
 
+std::span<const EnumName<WorldFrame>> enum_names(WorldFrame) {
+  static constexpr EnumName<WorldFrame> kNames[] = {{WorldFrame::kZUp, "z_up"},
+                                                    {WorldFrame::kYUp, "y_up"},
+                                                    {WorldFrame::kEnu, "enu"},
+                                                    {WorldFrame::kNed, "ned"}};
+  return kNames;
+}
+
+FrameAdapter frame_adapter(WorldFrame frame) {
+  const auto axis = [](const char* s) { return *parse_axis(s); };
+  switch (frame) {
+    case WorldFrame::kZUp:
+      return make_frame_adapter(axis("+x"), axis("+z"), axis("+x"), axis("+z"));
+    case WorldFrame::kYUp:
+      return make_frame_adapter(axis("+x"), axis("+y"), axis("+x"), axis("+y"));
+    case WorldFrame::kEnu:
+      return ros_enu_flu();
+    case WorldFrame::kNed:
+      break;
+  }
+  return FrameAdapter{};
+}
+
+Vec3 position_world_m(const FrameAdapter& a, const Vec3& p_ned_m) {
+  return a.R_ned_world.transpose() * p_ned_m;
+}
+
+Eigen::Quaterniond q_world_body(const FrameAdapter& a, const Eigen::Quaterniond& q_ned_frd) {
+  return Eigen::Quaterniond(a.R_ned_world.transpose() * q_ned_frd.toRotationMatrix() *
+                            a.R_body_frd.transpose())
+      .normalized();
+}
+
 }  // namespace flatflight::bridge

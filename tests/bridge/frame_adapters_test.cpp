@@ -98,5 +98,32 @@ TEST(FrameAdapters, BadAxesAreErrors) {
       "world north axis and up axis are not allowed to be parallel"));
 }
 
+TEST(FrameAdapters, TheMocapFramePresetsPointNorthEastAndUpWhereTheirSystemsDo) {
+  // A vehicle 1 m north, 2 m east, 3 m up, facing east (heading 90 deg), in each frame.
+  const Vec3 p_ned(1.0, 2.0, -3.0);
+  const Eigen::Quaterniond q_ned(Eigen::AngleAxisd(M_PI / 2, Vec3::UnitZ()));
+  struct Case {
+    WorldFrame frame;
+    Vec3 p_world, forward_world;  // where the body's forward axis points
+    Vec3 body_forward;            // the rigid body's forward axis in its own coordinates
+  };
+  const Case cases[] = {
+      {WorldFrame::kZUp, {1.0, -2.0, 3.0}, {0.0, -1.0, 0.0}, Vec3::UnitX()},  // east is -y
+      {WorldFrame::kYUp, {1.0, 3.0, 2.0}, {0.0, 0.0, 1.0}, Vec3::UnitX()},    // east is +z
+      {WorldFrame::kEnu, {2.0, 1.0, 3.0}, {1.0, 0.0, 0.0}, Vec3::UnitX()},
+      {WorldFrame::kNed, {1.0, 2.0, -3.0}, {0.0, 1.0, 0.0}, Vec3::UnitX()}};
+  for (const Case& c : cases) {
+    SCOPED_TRACE(enum_name(c.frame));
+    const FrameAdapter a = frame_adapter(c.frame);
+    EXPECT_TRUE(position_world_m(a, p_ned).isApprox(c.p_world, 1e-12));
+    const Eigen::Quaterniond q_w = q_world_body(a, q_ned);
+    EXPECT_TRUE((q_w * c.body_forward).isApprox(c.forward_world, 1e-12));
+    // And back into NED / FRD.
+    EXPECT_TRUE(a.position_ned_m(c.p_world).isApprox(p_ned, 1e-12));
+    EXPECT_NEAR(a.q_ned_frd(q_w).angularDistance(q_ned), 0.0, 1e-9);
+  }
+  EXPECT_EQ(parse_enum<WorldFrame>("y_up"), WorldFrame::kYUp);
+}
+
 }  // namespace
 }  // namespace flatflight::bridge

@@ -13,8 +13,10 @@
 
 #include <Eigen/Geometry>
 #include <optional>
+#include <span>
 #include <string>
 
+#include "flatflight/core/enum_names.h"
 #include "flatflight/core/types.h"
 
 namespace flatflight::bridge {
@@ -45,5 +47,18 @@ FrameAdapter make_frame_adapter(const Axis& world_north, const Axis& world_up,
 
 /// ROS REP 103: ENU world, FLU body.
 FrameAdapter ros_enu_flu();
+
+/// The world frames a motion-capture system streams in (link.mocap.frame), each with the body
+/// axes of a rigid body made with the vehicle facing north:
+///   z_up  Vicon, Qualisys, OptiTrack set to Z up: north +x, up +z; body forward +x, up +z
+///   y_up  OptiTrack Motive's default: north +x, up +y (east +z); body forward +x, up +y
+///   enu   ROS (a mocap bridge's ENU): north +y, up +z; body FLU
+///   ned   already NED / FRD
+enum class WorldFrame { kZUp, kYUp, kEnu, kNed };
+std::span<const EnumName<WorldFrame>> enum_names(WorldFrame);
+FrameAdapter frame_adapter(WorldFrame frame);
+/// The other way: a pose in NED / FRD as the frame's tracker reports it.
+Vec3 position_world_m(const FrameAdapter& a, const Vec3& p_ned_m);
+Eigen::Quaterniond q_world_body(const FrameAdapter& a, const Eigen::Quaterniond& q_ned_frd);
 
 }  // namespace flatflight::bridge
