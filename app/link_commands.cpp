@@ -22,6 +22,8 @@
 #include "flatflight/io/config.h"
 #include "flatflight/io/flight_report.h"
 #include "flatflight/io/output_file.h"
+#include "flatflight/mocap/vrpn_tracker_client.h"
+#include "flatflight/mocap/vrpn_tracker_server.h"
 #include "flatflight/offboard/offboard_client.h"
 #include "flatflight/sitl/simulated_autopilot.h"
 
@@ -90,19 +92,48 @@ int run_offboard(const CommonOptions& o, const OffboardOptions& opt) {
   auto link = bridge::open_link(opt.connect);
   bridge::MessageSender sender(*link, c.link.system_id, c.link.component_id);
   bridge::MessageReceiver receiver(*link);
+  // Motion capture: a VRPN server, or a MAVLink bridge's ODOMETRY on a link of its own.
+  const offboard::MocapParams& mc = c.link.mocap;
+  std::unique_ptr<mocap::VrpnTrackerClient> vrpn;
+  std::unique_ptr<bridge::Link> mocap_link;
+  std::unique_ptr<bridge::MessageReceiver> mocap_receiver;
+  if (mc.vrpn()) {
+    vrpn = std::make_unique<mocap::VrpnTrackerClient>(
+        mc.source, static_cast<std::int32_t>(mc.sensor), "link.mocap.source");
+  } else if (mc.enabled()) {
+    mocap_link = bridge::open_link(mc.source, "link.mocap.source");
+    mocap_receiver = std::make_unique<bridge::MessageReceiver>(*mocap_link);
+  }
+  std::vector<mocap::StampedPose> poses;
   std::vector<bridge::Payload> out;
   StopSignals signals;
   const double wall_start = wall_s();
   offboard::Phase shown = client.phase();
   std::cout << "offboard: " << opt.connect << ", " << bridge::to_string(c.link.autopilot)
-            << (opt.arm ? ", arming" : ", the pilot arms") << "\n"
+            << (opt.arm ? ", arming" : ", the pilot arms")
+            << (mc.enabled() ? ", motion capture " + mc.source : std::string()) << "\n"
             << std::flush;
+  std::string mocap_error;
   while (!client.finished()) {
     const double now = wall_s();
     if (signals.stopped()) client.interrupt(out);
     client.on_tick(now, out);
-    if (link->wait(0.002))
+    const int mocap_fd = vrpn ? vrpn->fd() : mocap_link ? mocap_link->native_handle() : -1;
+    if (bridge::wait_any({link->native_handle(), mocap_fd}, 0.002)) {
       receiver.receive([&](const bridge::MavlinkFrame& f) { client.on_frame(f, wall_s(), out); });
+      if (mocap_receiver)
+        mocap_receiver->receive(
+            [&](const bridge::MavlinkFrame& f) { client.on_mocap_frame(f, wall_s(), out); });
+    }
+    if (vrpn) {
+      poses.clear();
+      vrpn->poll(wall_s(), poses);
+      for (const mocap::StampedPose& p : poses) client.on_mocap(p, wall_s(), out);
+      if (vrpn->last_error() != mocap_error) {
+        mocap_error = vrpn->last_error();
+        std::cerr << "offboard: motion capture: " << mocap_error << "\n";
+      }
+    }
     sender.send(out);
     if (client.phase() != shown) {
       shown = client.phase();
@@ -126,6 +157,7 @@ int run_offboard(const CommonOptions& o, const OffboardOptions& opt) {
   const offboard::ClientStats& st = client.stats();
   j["offboard"] = {{"exit_code", code},
                    {"vehicle_t0_s", client.vehicle_t0_s()},
+                   {"mission_clock", mc.enabled() ? "mocap" : "autopilot"},
                    {"ramp_s", m.ramp_s()},
                    {"trajectory_start_s", m.trajectory_start_s()},
                    {"trajectory_end_s", m.trajectory_end_s()},
@@ -148,6 +180,13 @@ int run_offboard(const CommonOptions& o, const OffboardOptions& opt) {
                    {"state_age_mean_s", st.state_age_mean_s},
                    {"state_age_max_s", st.state_age_max_s},
                    {"airborne_at_s", st.airborne_at_s},
+                   {"mocap_source", mc.source},
+                   {"mocap_poses", st.mocap_poses},
+                   {"mocap_dropped", st.mocap_dropped},
+                   {"mocap_restarts", st.mocap_restarts},
+                   {"mocap_forwarded", st.mocap_forwarded},
+                   {"estimate_offset_mean_m", st.estimate_offset_mean_m},
+                   {"estimate_offset_max_m", st.estimate_offset_max_m},
                    {"parser_bad_checksum", receiver.stats().bad_checksum},
                    {"parser_false_starts", receiver.stats().false_starts}};
   dir.write("summary.json", j.dump(2) + "\n");
@@ -183,6 +222,31 @@ int run_sitl(const CommonOptions& o, const SitlOptions& opt) {
   else
     throw ConfigError("--failsafe = '" + opt.failsafe.substr(0, 40) +
                       "' is not allowed: use hold or land");
+  p.ev_ctrl = opt.ev_ctrl;
+  if (opt.estimate == "gps") {
+    // PX4 SITL's EKF2 on GPS and a barometer (issue 21: off by up to 1 m; the height settling
+    // after boot).
+    p.estimate.drift_sigma_mps = 0.05;
+    p.estimate.initial_bias_m = Vec3(0.0, 0.0, 0.3);
+    p.estimate.seed = c.simulation.seed;
+  } else if (opt.estimate != "exact") {
+    throw ConfigError("--estimate = '" + opt.estimate.substr(0, 40) +
+                      "' is not allowed: use exact or gps");
+  }
+  const auto vrpn_frame = parse_enum<bridge::WorldFrame>(opt.vrpn_frame);
+  if (!vrpn_frame)
+    throw ConfigError("--vrpn-frame = '" + opt.vrpn_frame.substr(0, 40) + "' is not allowed: use " +
+                      enum_choices<bridge::WorldFrame>());
+  if (opt.vrpn_port < -1 || opt.vrpn_port > 65535)
+    throw ConfigError(
+        fmt::format("--vrpn = {} is not allowed: use a port in [0, 65535] or -1", opt.vrpn_port));
+  if (!(opt.vrpn_rate_hz >= 1.0 && opt.vrpn_rate_hz <= 1000.0))
+    throw ConfigError(
+        fmt::format("--vrpn-rate = {} is not allowed: must be in [1, 1000] Hz", opt.vrpn_rate_hz));
+  if (opt.vrpn_tracker.empty() || opt.vrpn_tracker.size() >= mocap::kMaxNameBytes ||
+      opt.vrpn_tracker.find_first_of(" \t@") != std::string::npos)
+    throw ConfigError("--vrpn-tracker = '" + opt.vrpn_tracker.substr(0, 40) +
+                      "' is not allowed: a name of 1 to 99 characters without spaces or @");
   sim::SimulationParams simulation = c.simulation;
   simulation.duration_s = opt.duration_s;
   if (opt.out_dir) {
@@ -208,6 +272,26 @@ int run_sitl(const CommonOptions& o, const SitlOptions& opt) {
                    opt.listen, c.vehicle.preset, c.scenario.name, opt.speed, opt.drop_fraction)
             << "\n"
             << std::flush;
+  std::unique_ptr<mocap::VrpnTrackerServer> vrpn;
+  const bridge::FrameAdapter vrpn_adapter = bridge::frame_adapter(*vrpn_frame);
+  if (opt.vrpn_port >= 0) {
+    vrpn = std::make_unique<mocap::VrpnTrackerServer>(opt.vrpn_tracker, "127.0.0.1",
+                                                      static_cast<std::uint16_t>(opt.vrpn_port));
+    std::cout << fmt::format("sitl: VRPN tracker {} on port {} ({}, {} Hz): vrpn://{}@127.0.0.1:{}",
+                             opt.vrpn_tracker, vrpn->port(), opt.vrpn_frame, opt.vrpn_rate_hz,
+                             opt.vrpn_tracker, vrpn->port())
+              << "\n"
+              << std::flush;
+  }
+  // The stamps of a lab's VRPN server: its UNIX clock, here at the simulation's rate.
+  const double vrpn_epoch_s = std::floor(
+      std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count());
+  if (vrpn)
+    std::cout << fmt::format("sitl: VRPN stamps: {:.0f} s (UNIX time at boot) + the simulated time",
+                             vrpn_epoch_s)
+              << "\n"
+              << std::flush;
+  const long vrpn_every = std::max(1L, std::lround(1.0 / (opt.vrpn_rate_hz * autopilot.tick_s())));
   bridge::MessageSender sender(*link, p.system_id, p.component_id);
   std::mt19937_64 rng(c.simulation.seed ^ 0xD1B54A32D192ED03ull);
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
@@ -233,7 +317,7 @@ int run_sitl(const CommonOptions& o, const SitlOptions& opt) {
       receiver.receive([&](const bridge::MavlinkFrame& f) { autopilot.on_frame(f, out); }, drop);
       if (wall_s() >= due) break;
     }
-    if (opt.out_dir && ticks++ % truth_every == 0) {
+    if (opt.out_dir && ticks % truth_every == 0) {
       const auto& ss = autopilot.session();
       const EulerAngles e = euler_from_rotation(ss.true_q_ib().toRotationMatrix());
       const Vec3& pt = ss.true_p_ned_m();
@@ -243,6 +327,18 @@ int run_sitl(const CommonOptions& o, const SitlOptions& opt) {
           autopilot.t_s(), pt.x(), pt.y(), pt.z(), vt.x(), vt.y(), vt.z(), e.roll_rad, e.pitch_rad,
           e.yaw_rad, autopilot.armed() ? 1 : 0, bridge::to_string(autopilot.mode()));
     }
+    if (vrpn) {
+      vrpn->poll();
+      if (ticks % vrpn_every == 0) {
+        const sim::Measurement m = autopilot.mocap_measurement();
+        mocap::TrackerPose pose;
+        pose.position = bridge::position_world_m(vrpn_adapter, m.x.head<3>());
+        pose.q_world_body =
+            bridge::q_world_body(vrpn_adapter, Eigen::Quaterniond(rotation_ib(m.attitude)));
+        vrpn->publish(vrpn_epoch_s + autopilot.t_s(), pose);
+      }
+    }
+    ++ticks;
     autopilot.step(out);
     sender.send(out, drop);
     for (const sitl::SitlEvent& e : autopilot.events()) {
@@ -256,11 +352,12 @@ int run_sitl(const CommonOptions& o, const SitlOptions& opt) {
   const auto& s = autopilot.session();
   std::cout << fmt::format(
                    "sitl: stopped at t={:.3f} s; setpoints received {}, rejected {}, datagrams "
-                   "dropped in {}; vehicle at ({:.3f}, {:.3f}, {:.3f}) NED, {}, {}",
+                   "dropped in {}; vision fused {}, not fused {}; vehicle at ({:.3f}, {:.3f}, "
+                   "{:.3f}) NED, {}, {}",
                    autopilot.t_s(), autopilot.setpoints_received(), autopilot.setpoints_rejected(),
-                   receiver.dropped(), s.true_p_ned_m().x(), s.true_p_ned_m().y(),
-                   s.true_p_ned_m().z(), autopilot.armed() ? "armed" : "disarmed",
-                   bridge::to_string(autopilot.mode()))
+                   receiver.dropped(), autopilot.vision_fused(), autopilot.vision_ignored(),
+                   s.true_p_ned_m().x(), s.true_p_ned_m().y(), s.true_p_ned_m().z(),
+                   autopilot.armed() ? "armed" : "disarmed", bridge::to_string(autopilot.mode()))
             << "\n";
   if (opt.out_dir) {
     io::RunDirectory dir(*opt.out_dir);

@@ -32,6 +32,16 @@ struct SitlOptions {
   std::string failsafe = "hold";
   double thrust_curve_factor = 0.0;
   std::string spawn = "0,0,0";  ///< N,E,D [m], on the ground
+  /// PX4 EKF2_EV_CTRL: the external vision fused into the estimate (0: none, PX4's default).
+  std::uint32_t ev_ctrl = 0;
+  /// The estimate: "gps" (PX4 SITL's GPS and barometer: a bias wandering by up to about a
+  /// metre, and settling after boot) or "exact" (the motion capture's measurement).
+  std::string estimate = "exact";
+  /// Serve the simulated motion capture over VRPN on this TCP (and UDP) port (-1: not).
+  int vrpn_port = -1;
+  std::string vrpn_tracker = "flatflight";
+  std::string vrpn_frame = "z_up";
+  double vrpn_rate_hz = 100.0;
   /// Where truth.csv (the true state at 100 Hz, its clock the telemetry's) and events.txt go.
   std::optional<std::string> out_dir;
 };

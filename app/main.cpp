@@ -145,6 +145,26 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   sitl->add_option("--spawn", sitl_opt.spawn, "where it stands on the ground: N,E,D [m]")
       ->capture_default_str();
+  sitl->add_option(
+          "--ev-ctrl", sitl_opt.ev_ctrl,
+          "external vision fused into the estimate, PX4's EKF2_EV_CTRL bits (1 horizontal, "
+          "2 vertical position; 0 none, PX4's default)")
+      ->capture_default_str();
+  sitl->add_option("--estimate", sitl_opt.estimate,
+                   "the estimate: exact (the motion capture's measurement) or gps (PX4 SITL's GPS "
+                   "and barometer: a bias wandering by up to about 1 m, settling after boot)")
+      ->capture_default_str();
+  sitl->add_option("--vrpn", sitl_opt.vrpn_port,
+                   "serve the simulated motion capture over VRPN on this port (3883 is VRPN's; 0: "
+                   "a free one, printed; -1: not)")
+      ->capture_default_str();
+  sitl->add_option("--vrpn-tracker", sitl_opt.vrpn_tracker, "the VRPN tracker's name")
+      ->capture_default_str();
+  sitl->add_option("--vrpn-frame", sitl_opt.vrpn_frame,
+                   "the VRPN stream's world frame: z_up, y_up, enu or ned (link.mocap.frame)")
+      ->capture_default_str();
+  sitl->add_option("--vrpn-rate", sitl_opt.vrpn_rate_hz, "VRPN poses per simulated second [Hz]")
+      ->capture_default_str();
   sitl->add_option("--out", sitl_opt.out_dir,
                    "write truth.csv (the true state at 100 Hz) and events.txt here at the end");
 

@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <array>
 #include <cmath>
+#include <limits>
 
 #include "flatflight/core/assert.h"
 #include "flatflight/core/rotation.h"
@@ -18,6 +19,7 @@ constexpr DialectTraits kDialects[] = {
      {kPx4MainModeAuto, kPx4AutoSubModeLand},
      true,
      true,
+     true,
      true},
     {Autopilot::kArduPilot,
      "ardupilot",
@@ -26,11 +28,48 @@ constexpr DialectTraits kDialects[] = {
      {kArduCopterModeLand, 0},
      false,
      false,
+     false,
      false},
 };
 }  // namespace
 
 std::span<const DialectTraits> dialect_traits() { return kDialects; }
+
+Payload vision_estimate(Autopilot a, const VisionSample& v) {
+  if (dialect(a).vision_as_odometry) {
+    Odometry o;
+    o.time_usec = v.time_usec;
+    o.x_m = static_cast<float>(v.p_ned_m.x());
+    o.y_m = static_cast<float>(v.p_ned_m.y());
+    o.z_m = static_cast<float>(v.p_ned_m.z());
+    o.q = {static_cast<float>(v.q_ned_frd.w()), static_cast<float>(v.q_ned_frd.x()),
+           static_cast<float>(v.q_ned_frd.y()), static_cast<float>(v.q_ned_frd.z())};
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    o.vx_mps = o.vy_mps = o.vz_mps = nan;
+    o.rollspeed_radps = o.pitchspeed_radps = o.yawspeed_radps = nan;
+    o.frame_id = kFrameLocalFrd;
+    o.child_frame_id = kFrameBodyFrd;
+    o.reset_counter = v.reset_counter;
+    o.estimator_type = kEstimatorVision;
+    o.quality = 100;
+    o.position_variance_m2 = static_cast<float>(v.position_variance_m2);
+    o.attitude_variance_rad2 = static_cast<float>(v.attitude_variance_rad2);
+    return pack(o);
+  }
+  VisionPositionEstimate e;
+  e.usec = v.time_usec;
+  e.x_m = static_cast<float>(v.p_ned_m.x());
+  e.y_m = static_cast<float>(v.p_ned_m.y());
+  e.z_m = static_cast<float>(v.p_ned_m.z());
+  const EulerAngles att = euler_from_rotation(v.q_ned_frd.toRotationMatrix());
+  e.roll_rad = static_cast<float>(att.roll_rad);
+  e.pitch_rad = static_cast<float>(att.pitch_rad);
+  e.yaw_rad = static_cast<float>(att.yaw_rad);
+  e.position_variance_m2 = static_cast<float>(v.position_variance_m2);
+  e.attitude_variance_rad2 = static_cast<float>(v.attitude_variance_rad2);
+  e.reset_counter = v.reset_counter;
+  return pack(e);
+}
 
 const DialectTraits& dialect(Autopilot a) {
   const DialectTraits* d = find_row(kDialects, &DialectTraits::autopilot, a);

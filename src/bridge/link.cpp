@@ -18,6 +18,18 @@ bool wait_readable(int fd, double timeout_s) {
   return ::poll(&p, 1, ms) > 0 && (p.revents & POLLIN) != 0;
 }
 
+bool wait_any(std::initializer_list<int> fds, double timeout_s) {
+  pollfd p[4];
+  nfds_t n = 0;
+  for (int fd : fds)
+    if (fd >= 0 && n < 4) p[n++] = {fd, POLLIN, 0};
+  const int ms = static_cast<int>(std::ceil(std::max(0.0, timeout_s) * 1000.0));
+  if (::poll(p, n, ms) <= 0) return false;
+  for (nfds_t i = 0; i < n; ++i)
+    if (p[i].revents & (POLLIN | POLLHUP | POLLERR)) return true;
+  return false;
+}
+
 std::unique_ptr<Link> open_link(const std::string& url, const std::string& flag) {
   if (url.rfind("serial://", 0) == 0) return std::make_unique<SerialLink>(url, flag);
   if (url.rfind("udp", 0) == 0) return std::make_unique<UdpLink>(url, flag);

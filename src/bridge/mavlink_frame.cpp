@@ -17,6 +17,7 @@ constexpr MessageSpec kSpecs[] = {
     {77, "COMMAND_ACK", 143, 3, 10},
     {82, "SET_ATTITUDE_TARGET", 49, 39, 51},
     {83, "ATTITUDE_TARGET", 22, 37, 37},
+    {102, "VISION_POSITION_ESTIMATE", 158, 32, 117},
     {111, "TIMESYNC", 34, 16, 18},
     {138, "ATT_POS_MOCAP", 109, 36, 120},
     {245, "EXTENDED_SYS_STATE", 130, 2, 2},

@@ -1,6 +1,7 @@
 #include "flatflight/bridge/mavlink_messages.h"
 
 #include <bit>
+#include <cmath>
 #include <cstring>
 #include <limits>
 
@@ -307,7 +308,13 @@ Payload pack(const Odometry& m) {
   put(p, 48, m.rollspeed_radps);
   put(p, 52, m.pitchspeed_radps);
   put(p, 56, m.yawspeed_radps);
-  put(p, 60, std::numeric_limits<float>::quiet_NaN());   // pose covariance unknown
+  // Pose covariance: the upper triangle of 6x6, row by row; the diagonal at 0, 6, 11, 15, 18, 20.
+  if (std::isnan(m.position_variance_m2)) {
+    put(p, 60, std::numeric_limits<float>::quiet_NaN());
+  } else {
+    for (int i : {0, 6, 11}) put(p, 60 + 4 * i, m.position_variance_m2);
+    for (int i : {15, 18, 20}) put(p, 60 + 4 * i, m.attitude_variance_rad2);
+  }
   put(p, 144, std::numeric_limits<float>::quiet_NaN());  // velocity covariance unknown
   put(p, 228, m.frame_id);
   put(p, 229, m.child_frame_id);
@@ -336,6 +343,43 @@ std::optional<Odometry> unpack(const MavlinkFrame& f) {
   m.reset_counter = get<std::uint8_t>(f, 230);
   m.estimator_type = get<std::uint8_t>(f, 231);
   m.quality = get<std::int8_t>(f, 232);
+  m.position_variance_m2 = get<float>(f, 60);
+  m.attitude_variance_rad2 = get<float>(f, 60 + 4 * 15);
+  return m;
+}
+
+Payload pack(const VisionPositionEstimate& m) {
+  Payload p = start(m.kId);
+  put(p, 0, m.usec);
+  put(p, 8, m.x_m);
+  put(p, 12, m.y_m);
+  put(p, 16, m.z_m);
+  put(p, 20, m.roll_rad);
+  put(p, 24, m.pitch_rad);
+  put(p, 28, m.yaw_rad);
+  if (std::isnan(m.position_variance_m2)) {
+    put(p, 32, std::numeric_limits<float>::quiet_NaN());
+  } else {
+    for (int i : {0, 6, 11}) put(p, 32 + 4 * i, m.position_variance_m2);
+    for (int i : {15, 18, 20}) put(p, 32 + 4 * i, m.attitude_variance_rad2);
+  }
+  put(p, 116, m.reset_counter);
+  return p;
+}
+template <>
+std::optional<VisionPositionEstimate> unpack(const MavlinkFrame& f) {
+  if (f.message_id != VisionPositionEstimate::kId) return std::nullopt;
+  VisionPositionEstimate m;
+  m.usec = get<std::uint64_t>(f, 0);
+  m.x_m = get<float>(f, 8);
+  m.y_m = get<float>(f, 12);
+  m.z_m = get<float>(f, 16);
+  m.roll_rad = get<float>(f, 20);
+  m.pitch_rad = get<float>(f, 24);
+  m.yaw_rad = get<float>(f, 28);
+  m.position_variance_m2 = get<float>(f, 32);
+  m.attitude_variance_rad2 = get<float>(f, 32 + 4 * 15);
+  m.reset_counter = get<std::uint8_t>(f, 116);
   return m;
 }
 

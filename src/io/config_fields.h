@@ -346,6 +346,31 @@ void visit_fields(V& v, offboard::OffboardParams& p) {
             "the motors' time constant, by which the hover estimator delays the thrust sent [s]; "
             "auto: vehicle.motor_tau_s");
   });
+  v.section("mocap",
+            "motion capture: the controller flies on it and forwards it to the "
+            "autopilot's estimator (docs/offboard.md)",
+            [&](auto& s) {
+              s.field("source", p.mocap.source,
+                      "none, vrpn://TRACKER@HOST[:PORT] (Vicon Tracker, Motive, Qualisys; port "
+                      "3883 by default) or udpin://HOST:PORT (MAVLink ODOMETRY from a bridge)");
+              s.field("sensor", p.mocap.sensor, "the VRPN tracker's sensor");
+              s.field("frame", p.mocap.frame,
+                      "the VRPN stream's world frame: z_up (Vicon, Qualisys: north +x), y_up "
+                      "(Motive's default: north +x), enu or ned");
+              s.field("latency_s", p.mocap.latency_s,
+                      "how old a pose is when it arrives; its forwarded time stamp is that much "
+                      "earlier [s]");
+              s.field("forward", p.mocap.forward,
+                      "send the poses to the autopilot's estimator (PX4 ODOMETRY for EKF2's "
+                      "external vision, ArduPilot VISION_POSITION_ESTIMATE)");
+              s.field("forward_rate_hz", p.mocap.forward_rate_hz,
+                      "at most this many poses a second to the estimator [Hz]");
+              s.field("noise_m", p.mocap.filter.noise_m,
+                      "a pose's position noise, for the velocity filter and the variance sent [m]");
+              s.field("jerk_noise", p.mocap.filter.jerk_noise,
+                      "the velocity filter's jerk noise density [m/s^3/sqrt(Hz)]: higher follows "
+                      "turns closer, lower is smoother");
+            });
 }
 
 template <class V>

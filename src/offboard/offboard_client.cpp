@@ -1,10 +1,12 @@
 #include "flatflight/offboard/offboard_client.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
 #include "flatflight/core/errors.h"
 #include "flatflight/core/feasibility.h"
+#include "flatflight/core/rotation.h"
 #include "flatflight/core/trajectories.h"
 
 namespace flatflight::offboard {
@@ -101,7 +103,9 @@ OffboardClient::OffboardClient(const OffboardParams& params, const VehicleParams
       rotor_thrust_(params.thrust_lag_s, params.state_delay_s, 2.0 * kEstimatorWindow_s),
       decoder_(bridge::dialect(p_.autopilot).streams_odometry
                    ? StateSource::kOdometry
-                   : StateSource::kLocalPositionAndAttitude) {
+                   : StateSource::kLocalPositionAndAttitude),
+      mocap_frame_(bridge::frame_adapter(p_.mocap.frame)),
+      mocap_filter_(p_.mocap.filter) {
   stats_.hover_throttle = thrust_.hover_throttle();
 }
 
@@ -325,6 +329,14 @@ void OffboardClient::on_frame(const bridge::MavlinkFrame& f, double now, Outbox&
   stats_.clock_jumps = decoder_.clock_jumps();
   stats_.rejected_states = decoder_.rejected();
   if (!s) return;
+  vehicle_time_s_ = s->time_s;
+  if (mocap_has_last_) {
+    const double offset = (s->x.head<3>() - mocap_last_p_ned_).norm();
+    ++stats_.compared_states;
+    stats_.estimate_offset_mean_m +=
+        (offset - stats_.estimate_offset_mean_m) / static_cast<double>(stats_.compared_states);
+    stats_.estimate_offset_max_m = std::max(stats_.estimate_offset_max_m, offset);
+  }
   if (sync_ours_ - sync0_ours_ >= kClockRateSpan_s) {  // the clocks' mapping is known
     const double age =
         (now - t_start_) - (sync_ours_ + (s->time_s - sync_theirs_) / stats_.clock_rate);
@@ -333,7 +345,72 @@ void OffboardClient::on_frame(const bridge::MavlinkFrame& f, double now, Outbox&
         (age - stats_.state_age_mean_s) / static_cast<double>(stats_.aged_states);
     stats_.state_age_max_s = stats_.aged_states == 1 ? age : std::max(stats_.state_age_max_s, age);
   }
-  on_state(*s, now, out);
+  if (!p_.mocap.enabled()) on_state(*s, now, out);
+}
+
+void OffboardClient::on_mocap(const mocap::StampedPose& pose, double now, Outbox& out) {
+  on_mocap_ned(pose.time_s, mocap_frame_.position_ned_m(pose.pose.position),
+               mocap_frame_.q_ned_frd(pose.pose.q_world_body), now, out);
+}
+
+void OffboardClient::on_mocap_frame(const bridge::MavlinkFrame& f, double now, Outbox& out) {
+  const auto o = bridge::unpack<bridge::Odometry>(f);
+  if (!o) return;
+  Vec3 p(o->x_m, o->y_m, o->z_m);
+  Eigen::Quaterniond q(o->q[0], o->q[1], o->q[2], o->q[3]);
+  if (o->frame_id == 4) {  // MAV_FRAME_LOCAL_ENU, with an FLU body (ROS)
+    static const bridge::FrameAdapter enu = bridge::ros_enu_flu();
+    p = enu.position_ned_m(p);
+    q = enu.q_ned_frd(q.normalized());
+  } else if (o->frame_id != bridge::kFrameLocalNed && o->frame_id != bridge::kFrameLocalFrd) {
+    ++stats_.mocap_dropped;
+    return;
+  }
+  on_mocap_ned(static_cast<double>(o->time_usec) * 1e-6, p, q, now, out);
+}
+
+void OffboardClient::on_mocap_ned(double stamp, const Vec3& p, const Eigen::Quaterniond& q_in,
+                                  double now, Outbox& out) {
+  if (phase_ == Phase::kDone) return;
+  const double norm = q_in.norm();
+  // A pose no newer than the last, or one whose clock ran ahead of ours: dropped (telemetry.h).
+  if (!p.allFinite() || !std::isfinite(stamp) || !(norm > 0.5 && norm < 2.0) ||
+      (mocap_has_last_ && (stamp <= mocap_last_stamp_s_ ||
+                           stamp - mocap_last_stamp_s_ >
+                               (now - mocap_last_wall_s_) + TelemetryDecoder::kMaxClockLead_s))) {
+    ++stats_.mocap_dropped;
+    return;
+  }
+  const Eigen::Quaterniond q = q_in.normalized();
+  mocap_has_last_ = true;
+  mocap_last_stamp_s_ = stamp;
+  mocap_last_wall_s_ = now;
+  mocap_last_p_ned_ = p;
+  ++stats_.mocap_poses;
+  const mocap::FilteredPose& f = mocap_filter_.push(stamp, p, q);
+  stats_.mocap_restarts = mocap_filter_.restarts();
+  if (heard_ && p_.mocap.forward && now - t_forward_ >= 1.0 / p_.mocap.forward_rate_hz - 1e-6) {
+    t_forward_ = now;
+    bridge::VisionSample v;
+    const double ours = now - t_start_ - p_.mocap.latency_s;  // our TIMESYNC clock
+    v.time_usec = static_cast<std::uint64_t>(std::llround(std::max(0.0, ours) * 1e6));
+    v.p_ned_m = p;
+    v.q_ned_frd = q;
+    v.position_variance_m2 = p_.mocap.filter.noise_m * p_.mocap.filter.noise_m;
+    const double attitude_sigma_rad = 0.01;  // about what a rigid body of 4 markers gives
+    v.attitude_variance_rad2 = attitude_sigma_rad * attitude_sigma_rad;
+    v.reset_counter = static_cast<std::uint8_t>(mocap_filter_.restarts() & 0xFF);
+    send(bridge::vision_estimate(p_.autopilot, v), out);
+    ++stats_.mocap_forwarded;
+  }
+  if (!f.velocity_valid) return;
+  VehicleState s;
+  s.time_s = stamp;
+  s.q_ib = q;
+  s.attitude = euler_from_rotation(q.toRotationMatrix());
+  s.x << f.p_m, f.v_mps, s.attitude.yaw_rad;
+  s.omega_b_radps = f.omega_b_radps;
+  on_state(s, now, out);
 }
 
 double OffboardClient::observed_rate_hz() const {
@@ -343,6 +420,8 @@ double OffboardClient::observed_rate_hz() const {
 }
 
 bool OffboardClient::rate_confirmed() const {
+  // Motion capture streams at its own rate: a second of it is enough.
+  if (p_.mocap.enabled()) return observed_rate_hz() > 0.0;
   return stats_.interval_acked && observed_rate_hz() >= 0.8 * p_.telemetry_rate_hz;
 }
 
@@ -471,7 +550,9 @@ void OffboardClient::stream_setpoint(const VehicleState& s, Outbox& out) {
   const double psi = own_heading_loop ? s.x(6) : o.x_ref(6);
   const double psi_rate =
       bridge::heading_rate_from_yaw_rate(cmd.yaw_rate_radps, cmd.roll_rad, cmd.pitch_rad);
-  const auto time_ms = static_cast<std::uint32_t>(std::max(0.0, s.time_s) * 1e3);
+  // The autopilot's boot time (a motion-capture stamp is on another clock).
+  const double boot_s = p_.mocap.enabled() ? vehicle_time_s_ : s.time_s;
+  const auto time_ms = static_cast<std::uint32_t>(std::clamp(boot_s, 0.0, 4.0e6) * 1e3);
   const bridge::Setpoint sp = bridge::attitude_setpoint(p_.autopilot, cmd, psi, psi_rate, thrust_,
                                                         time_ms, target_system_, target_component_);
   if (sp.thrust_flags & bridge::kThrottleClamped) ++stats_.throttle_clamped;

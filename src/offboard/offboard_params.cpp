@@ -33,7 +33,22 @@ std::string OffboardParams::validate() const {
     return "failsafe is not allowed: use hold or land";
   if (auto m = thrust.validate(); !m.empty()) return "thrust." + m;
   if (auto m = estimator.validate(); !m.empty()) return "hover_estimator." + m;
+  if (auto m = mocap.validate(); !m.empty()) return "mocap." + m;
   return {};
+}
+
+std::string MocapParams::validate() const {
+  if (source != "none" && source.rfind("vrpn://", 0) != 0 && source.rfind("udpin://", 0) != 0)
+    return "source = '" + source.substr(0, 80) +
+           "' is not allowed: use none, vrpn://TRACKER@HOST[:PORT] or udpin://HOST:PORT";
+  if (sensor > 1000)
+    return "sensor = " + std::to_string(sensor) + " is not allowed: must be in [0, 1000]";
+  if (auto m = first_error({check_range("latency_s", latency_s, 0.0, 0.5, "must be in [0, 0.5] s"),
+                            check_range("forward_rate_hz", forward_rate_hz, 1.0, 1000.0,
+                                        "must be in [1, 1000] Hz")});
+      !m.empty())
+    return m;
+  return filter.validate();
 }
 
 }  // namespace flatflight::offboard

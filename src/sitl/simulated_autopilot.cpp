@@ -73,6 +73,10 @@ std::string SitlParams::validate() const {
                    "must be in [0.01, 1e4] s"),
        check_range("estimate.bias_correlation_s", estimate.bias_correlation_s, 0.01, 1e4,
                    "must be in [0.01, 1e4] s"),
+       check_range("ev_time_constant_s", ev_time_constant_s, 0.001, 100.0,
+                   "must be in [0.001, 100] s"),
+       ev_ctrl <= 15 ? std::string()
+                     : "ev_ctrl = " + std::to_string(ev_ctrl) + " is not allowed: bits 0-3 (<= 15)",
        failsafe_mode == FlightMode::kHold || failsafe_mode == FlightMode::kLand
            ? std::string()
            : std::string("failsafe_mode must be hold or land")});
@@ -151,8 +155,33 @@ void SimulatedAutopilot::on_frame(const bridge::MavlinkFrame& f,
     on_setpoint(*s);
     return;
   }
+  if (auto o = unpack<Odometry>(f)) {
+    // mavlink_receiver.cpp: MOCAP goes to vehicle_mocap_odometry, which EKF2 does not read.
+    if (o->estimator_type == kEstimatorMocap) {
+      ++vision_ignored_;
+      if (!told_mocap_type_)
+        event("ODOMETRY with estimator_type MOCAP: not fused (EKF2 reads VISION)");
+      told_mocap_type_ = true;
+      return;
+    }
+    const bool vision_type = o->estimator_type == 0 || o->estimator_type == kEstimatorVision ||
+                             o->estimator_type == 3;  // unknown, VISION, VIO
+    if (!vision_type || (o->frame_id != kFrameLocalNed && o->frame_id != kFrameLocalFrd)) {
+      ++vision_ignored_;
+      return;
+    }
+    on_vision(o->time_usec, Vec3(o->x_m, o->y_m, o->z_m));
+    return;
+  }
+  if (auto v = unpack<VisionPositionEstimate>(f)) {
+    on_vision(v->usec, Vec3(v->x_m, v->y_m, v->z_m));
+    return;
+  }
   if (auto ts = unpack<Timesync>(f)) {
-    if (ts->tc1_ns != 0) return;  // a reply to a request of ours: we make none
+    if (ts->tc1_ns != 0) {
+      on_timesync_reply(*ts);
+      return;
+    }
     Timesync reply;
     reply.tc1_ns = static_cast<std::int64_t>(t_ * 1e9);
     reply.ts1_ns = ts->ts1_ns;
@@ -351,6 +380,54 @@ void SimulatedAutopilot::step(std::vector<bridge::Payload>& out) {
                                          : "simulation ended: " + session_->divergence());
 }
 
+void SimulatedAutopilot::on_timesync_reply(const bridge::Timesync& ts) {
+  const double sent = static_cast<double>(ts.ts1_ns) * 1e-9;
+  const double rtt = t_ - sent;
+  if (!(rtt >= 0.0 && rtt < 0.02)) return;  // PX4 takes only quick round trips
+  const double ours = 0.5 * (sent + t_), theirs = static_cast<double>(ts.tc1_ns) * 1e-9;
+  if (sync_replies_ == 0) {
+    sync0_ours_ = ours, sync0_theirs_ = theirs;
+  } else if (ours - sync0_ours_ > 0.5) {
+    const double rate = (theirs - sync0_theirs_) / (ours - sync0_ours_);
+    if (rate > 0.01 && rate < 100.0) {
+      sync_rate_ = rate;
+    } else {  // the peer's clock restarted: map it again
+      sync_replies_ = 0;
+      sync0_ours_ = ours, sync0_theirs_ = theirs;
+      sync_rate_ = 1.0;
+    }
+  }
+  ++sync_replies_;
+}
+
+double SimulatedAutopilot::sync_stamp(double peer_s) const {
+  if (!timesync_converged()) return t_;
+  return sync0_ours_ + (peer_s - sync0_theirs_) / sync_rate_;
+}
+
+void SimulatedAutopilot::on_vision(std::uint64_t time_usec, const Vec3& p) {
+  if (p_.ev_ctrl == 0 || !p.allFinite() || measured_.empty()) {
+    ++vision_ignored_;
+    return;
+  }
+  // The estimate at the pose's time: the measurement then, with today's bias.
+  const double t_b = std::min(sync_stamp(static_cast<double>(time_usec) * 1e-6), t_);
+  auto it =
+      std::lower_bound(measured_.begin(), measured_.end(), t_b,
+                       [](const std::pair<double, Vec3>& m, double t) { return m.first < t; });
+  if (it == measured_.end()) --it;
+  const Vec3 innovation = p - (it->second + bias_m_);
+  const double dt = std::clamp(t_ - t_vision_, 0.0, 0.1);
+  t_vision_ = t_;
+  const double k = 1.0 - std::exp(-dt / p_.ev_time_constant_s);
+  Vec3 gain = Vec3::Zero();
+  if (p_.ev_ctrl & 1u) gain.head<2>().setConstant(k);
+  if (p_.ev_ctrl & 2u) gain.z() = k;
+  bias_m_ += gain.cwiseProduct(innovation);
+  drift_rate_mps_ -= gain.cwiseProduct(drift_rate_mps_);
+  ++vision_fused_;
+}
+
 sim::Measurement SimulatedAutopilot::estimate() const {
   sim::Measurement m = session_->measurement();
   m.x.head<3>() += bias_m_;
@@ -379,6 +456,8 @@ void SimulatedAutopilot::telemetry(std::vector<bridge::Payload>& out) {
   // The published estimate is the newest sample at least odometry_age_s old (EKF2's output
   // predictor at its IMU sample, published after it).
   samples_.push_back({t_, estimate(), session_->true_omega_b_radps()});
+  measured_.emplace_back(t_, session_->measurement().x.head<3>());
+  while (measured_.front().first < t_ - 1.0) measured_.pop_front();
   while (samples_.size() > 1 && samples_[1].t_s <= t_ - p_.odometry_age_s + 1e-9)
     samples_.pop_front();
   const Sample& sample = samples_.front();

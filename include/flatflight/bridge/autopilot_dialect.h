@@ -17,6 +17,7 @@
 // custom mode PX4 main mode 6 (OFFBOARD) or ArduPilot Copter mode 4 (GUIDED); arming:
 // MAV_CMD_COMPONENT_ARM_DISARM (400); telemetry rates: MAV_CMD_SET_MESSAGE_INTERVAL (511).
 
+#include <Eigen/Geometry>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -83,9 +84,27 @@ struct DialectTraits {
   /// The vehicle state to ask for: ODOMETRY (PX4) or LOCAL_POSITION_NED and
   /// ATTITUDE_QUATERNION (ArduPilot).
   bool streams_odometry;
+  /// External vision (motion capture) goes to the estimator as ODOMETRY (PX4's EKF2, with
+  /// estimator_type VISION: PX4 routes MOCAP to a topic EKF2 does not read) or as
+  /// VISION_POSITION_ESTIMATE (ArduPilot's EKF3).
+  bool vision_as_odometry;
 };
 std::span<const DialectTraits> dialect_traits();
 const DialectTraits& dialect(Autopilot a);
+
+/// A motion-capture pose for the autopilot's estimator, in NED / FRD.
+struct VisionSample {
+  std::uint64_t time_usec = 0;  ///< when it was captured, on the clock our TIMESYNC answers give
+  Vec3 p_ned_m = Vec3::Zero();
+  Eigen::Quaterniond q_ned_frd = Eigen::Quaterniond::Identity();
+  double position_variance_m2 = 0.0, attitude_variance_rad2 = 0.0;
+  std::uint8_t reset_counter = 0;
+};
+constexpr std::uint8_t kFrameLocalNed = 1, kFrameBodyFrd = 12, kFrameLocalFrd = 20;
+constexpr std::uint8_t kEstimatorVision = 1, kEstimatorMocap = 6;
+/// The dialect's message: PX4 ODOMETRY (frame_id LOCAL_FRD, child BODY_FRD, velocity and rates
+/// unknown, estimator_type VISION, quality 100); ArduPilot VISION_POSITION_ESTIMATE.
+Payload vision_estimate(Autopilot a, const VisionSample& v);
 
 /// MAV_CMD_DO_SET_MODE for a mode (kOther: precondition violated).
 CommandLong set_mode(Autopilot a, FlightMode m, std::uint8_t target_system = 1,

@@ -7,6 +7,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <initializer_list>
 #include <memory>
 #include <string>
 
@@ -22,7 +23,13 @@ class Link {
   virtual std::size_t receive(std::uint8_t* buffer, std::size_t capacity) = 0;
   /// Waits up to timeout_s for bytes; true when some are waiting.
   virtual bool wait(double timeout_s) const = 0;
+  /// The descriptor to wait on beside others (wait_any).
+  virtual int native_handle() const = 0;
 };
+
+/// Waits up to timeout_s until one of the descriptors (negative ones skipped) has bytes to read
+/// (a link and a motion-capture stream); true when one has.
+bool wait_any(std::initializer_list<int> fds, double timeout_s);
 
 /// Opens the link an address names. Throws ConfigError naming the address and the forms
 /// allowed for a malformed one, flatflight::Error when it cannot be opened (and why).

@@ -7,6 +7,7 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <optional>
 
 #include "flatflight/bridge/mavlink_frame.h"
@@ -86,6 +87,18 @@ struct AttitudeTargetReport {  // id 83, ATTITUDE_TARGET: what the autopilot is 
   std::uint8_t type_mask = 0;
 };
 
+struct VisionPositionEstimate {  // id 102: ArduPilot's external-vision input
+  static constexpr std::uint32_t kId = 102;
+  std::uint64_t usec = 0;  ///< the sample's time (the sender's clock, mapped by TIMESYNC)
+  float x_m = 0.0f, y_m = 0.0f, z_m = 0.0f;                 ///< NED
+  float roll_rad = 0.0f, pitch_rad = 0.0f, yaw_rad = 0.0f;  ///< ZYX Euler angles
+  /// Extension: the diagonal of the 6x6 pose covariance (x, y, z, roll, pitch, yaw); NaN in the
+  /// first element is "unknown" (MAVLink).
+  float position_variance_m2 = std::numeric_limits<float>::quiet_NaN();
+  float attitude_variance_rad2 = std::numeric_limits<float>::quiet_NaN();
+  std::uint8_t reset_counter = 0;
+};
+
 struct Timesync {  // id 111
   static constexpr std::uint32_t kId = 111;
   std::int64_t tc1_ns = 0;  ///< 0 in a request; the responder's time in a reply
@@ -126,7 +139,11 @@ struct Odometry {  // id 331
   std::uint8_t child_frame_id = 12;                    ///< MAV_FRAME (12 BODY_FRD)
   std::uint8_t reset_counter = 0, estimator_type = 0;  ///< extensions
   std::int8_t quality = 0;                             ///< extension, -1 failed .. 100 best
-  /// Covariances are sent as unknown (NaN in their first element, as MAVLink defines).
+  /// The diagonals of the pose covariance (x, y, z; roll, pitch, yaw), the rest 0; NaN sends
+  /// the pose covariance as unknown (NaN in its first element, as MAVLink defines). The
+  /// velocity covariance is sent as unknown.
+  float position_variance_m2 = std::numeric_limits<float>::quiet_NaN();
+  float attitude_variance_rad2 = std::numeric_limits<float>::quiet_NaN();
 };
 
 Payload pack(const Heartbeat& m);
@@ -137,6 +154,7 @@ Payload pack(const CommandLong& m);
 Payload pack(const CommandAck& m);
 Payload pack(const SetAttitudeTarget& m);
 Payload pack(const AttitudeTargetReport& m);
+Payload pack(const VisionPositionEstimate& m);
 Payload pack(const Timesync& m);
 Payload pack(const AttPosMocap& m);
 Payload pack(const ExtendedSysState& m);
@@ -165,6 +183,8 @@ template <>
 std::optional<SetAttitudeTarget> unpack<SetAttitudeTarget>(const MavlinkFrame& frame);
 template <>
 std::optional<AttitudeTargetReport> unpack<AttitudeTargetReport>(const MavlinkFrame& frame);
+template <>
+std::optional<VisionPositionEstimate> unpack<VisionPositionEstimate>(const MavlinkFrame& frame);
 template <>
 std::optional<Timesync> unpack<Timesync>(const MavlinkFrame& frame);
 template <>

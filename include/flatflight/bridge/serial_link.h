@@ -31,6 +31,7 @@ class SerialLink final : public Link {
   bool send(const std::uint8_t* data, std::size_t n) override;
   std::size_t receive(std::uint8_t* buffer, std::size_t capacity) override;
   bool wait(double timeout_s) const override;
+  int native_handle() const override { return fd_; }
 
  private:
   int fd_ = -1;

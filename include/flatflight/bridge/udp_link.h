@@ -46,6 +46,7 @@ class UdpLink final : public Link {
   std::size_t receive(std::uint8_t* buffer, std::size_t capacity) override;
   /// Waits up to timeout_s for a datagram; true when one is waiting.
   bool wait(double timeout_s) const override;
+  int native_handle() const override { return fd_; }
   std::uint16_t local_port() const { return local_port_; }
   /// A listening link's peer until a datagram arrives (PX4 SITL streams to 127.0.0.1:14540
   /// from boot, before anyone has spoken). Precondition: host is a dotted IPv4 address.

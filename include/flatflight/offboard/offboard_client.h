@@ -24,6 +24,15 @@
 // Thrust goes out through the thrust curve (bridge/thrust_model.h) with, when enabled, the
 // hover throttle estimated from the vertical acceleration (velocity differences over 50 ms).
 //
+// Motion capture (params.mocap, docs/offboard.md): with a source, its poses are the control
+// steps, on the motion-capture system's clock: each through the frame adapter into NED / FRD
+// and the velocity filter (mocap/pose_filter.h), then as a state above; the autopilot's own
+// states are read (their age, how far its estimate is from the motion capture) but not flown
+// on. Each pose also goes to the autopilot's estimator (at most forward_rate_hz), stamped on
+// the clock our TIMESYNC answers give, latency_s before it arrived, so PX4 and ArduPilot place
+// it in their own time. A pose no newer than the last, or whose clock ran ahead of ours by more
+// than TelemetryDecoder::kMaxClockLead_s, is dropped; none for telemetry_timeout_s fails safe.
+//
 // On the ground (EXTENDED_SYS_STATE's landed state, which PX4 and ArduPilot stream; without
 // it, while disarmed) the hold point follows the estimate (as PX4 resets its own setpoint
 // when landed), a mission planned there climbs straight up first, the controller's
@@ -46,6 +55,8 @@
 #include "flatflight/core/flight_log.h"
 #include "flatflight/core/position_controller.h"
 #include "flatflight/core/vehicle_params.h"
+#include "flatflight/mocap/pose_filter.h"
+#include "flatflight/mocap/vrpn_protocol.h"
 #include "flatflight/offboard/mission.h"
 #include "flatflight/offboard/offboard_params.h"
 #include "flatflight/offboard/telemetry.h"
@@ -84,6 +95,13 @@ struct ClientStats {
   std::size_t aged_states = 0;
   double state_age_mean_s = 0.0, state_age_max_s = 0.0;
   double hover_throttle = 0.0;  ///< the thrust curve's hover throttle now
+  /// Motion capture: poses taken, dropped (no newer than the last, a clock jump, non-finite or
+  /// unknown frames), filter restarts (gaps), poses sent to the estimator.
+  std::size_t mocap_poses = 0, mocap_dropped = 0, mocap_restarts = 0, mocap_forwarded = 0;
+  /// How far the autopilot's estimate is from the motion capture: each autopilot state against
+  /// the latest pose when it arrived (both on arrival; the two latencies apart) [m].
+  std::size_t compared_states = 0;
+  double estimate_offset_mean_m = 0.0, estimate_offset_max_m = 0.0;
 };
 
 class HoldPoint;
@@ -103,6 +121,11 @@ class OffboardClient {
   void on_frame(const bridge::MavlinkFrame& frame, double now_s, Outbox& out);
   /// The clock: call at least every 10 ms (heartbeat, repeats, timeouts).
   void on_tick(double now_s, Outbox& out);
+  /// A VRPN tracker's pose (in params.mocap.frame, stamped on the server's clock).
+  void on_mocap(const mocap::StampedPose& pose, double now_s, Outbox& out);
+  /// A frame from a MAVLink mocap bridge: its ODOMETRY (frame_id LOCAL_NED, LOCAL_FRD taken as
+  /// NED, or LOCAL_ENU) is a pose; other messages are ignored.
+  void on_mocap_frame(const bridge::MavlinkFrame& frame, double now_s, Outbox& out);
   /// Ctrl-C: failsafe.
   void interrupt(Outbox& out);
 
@@ -136,6 +159,9 @@ class OffboardClient {
   void failsafe(const std::string& why, Outbox& out, bool ask_mode = true);
   void finish(int code, const std::string& why);
   void update_hover_estimate(const VehicleState& s);
+  /// A pose in NED / FRD on the motion-capture clock: filtered, forwarded, flown.
+  void on_mocap_ned(double stamp_s, const Vec3& p_ned_m, const Eigen::Quaterniond& q_ned_frd,
+                    double now_s, Outbox& out);
   /// The state rate over the last second of states [Hz] (0 until a second has come).
   double observed_rate_hz() const;
   /// The asked state rate acknowledged and observed (>= 80% of it).
@@ -191,6 +217,13 @@ class OffboardClient {
   double est_t_ = 0.0, est_vd_ = 0.0, est_tick_t_ = 0.0, est_cos_tilt_ = 1.0;
   double est_cos_integral_ = 0.0;
   bool est_ready_ = false;
+  // Motion capture.
+  bridge::FrameAdapter mocap_frame_;
+  mocap::PoseFilter mocap_filter_;
+  bool mocap_has_last_ = false;
+  double mocap_last_stamp_s_ = 0.0, mocap_last_wall_s_ = 0.0, t_forward_ = -1e9;
+  Vec3 mocap_last_p_ned_ = Vec3::Zero();
+  double vehicle_time_s_ = 0.0;  // the autopilot's clock of its latest state
   ClientStats stats_;
 };
 

@@ -6,10 +6,33 @@
 #include <string>
 
 #include "flatflight/bridge/autopilot_dialect.h"
+#include "flatflight/bridge/frame_adapters.h"
 #include "flatflight/bridge/thrust_model.h"
+#include "flatflight/mocap/pose_filter.h"
 #include "flatflight/planning/state_join.h"
 
 namespace flatflight::offboard {
+
+/// The configuration's `link.mocap`: a motion-capture stream the controller flies on, forwarded
+/// to the autopilot's estimator (docs/offboard.md, "Motion capture").
+struct MocapParams {
+  /// none; vrpn://TRACKER@HOST[:PORT] (a VRPN server: Vicon Tracker, Motive, Qualisys);
+  /// udpin://HOST:PORT (MAVLink ODOMETRY from a mocap bridge, in the frame its frame_id names).
+  std::string source = "none";
+  std::uint64_t sensor = 0;  ///< the VRPN tracker's sensor
+  /// The VRPN stream's world frame and rigid-body axes (bridge/frame_adapters.h).
+  bridge::WorldFrame frame = bridge::WorldFrame::kZUp;
+  /// How old a pose is when it arrives (the system's processing and the network) [s].
+  double latency_s = 0.0;
+  /// Send each pose to the autopilot's estimator (PX4: ODOMETRY for EKF2's external vision;
+  /// ArduPilot: VISION_POSITION_ESTIMATE), at most forward_rate_hz.
+  bool forward = true;
+  double forward_rate_hz = 50.0;
+  mocap::PoseFilterParams filter;
+  bool enabled() const { return source != "none"; }
+  bool vrpn() const { return source.rfind("vrpn://", 0) == 0; }
+  std::string validate() const;
+};
 
 struct OffboardParams {
   bridge::Autopilot autopilot = bridge::Autopilot::kPx4;
@@ -55,6 +78,7 @@ struct OffboardParams {
   /// [s]; auto (the default): controller.latency_compensation_s.
   double state_delay_s = 0.0;
   bool state_delay_auto = true;
+  MocapParams mocap;
   /// The rule broken, as "key = value is not allowed: ...", or empty.
   std::string validate() const;
 };

@@ -17,7 +17,16 @@
 //    sample time in us, while LOCAL_POSITION_NED and the attitude messages carry the
 //    publication time in ms: a client mixing the two sees its clock step back, and one taking
 //    the ms stamps is off by the age.
-//  - TIMESYNC requests answered with its clock.
+//  - TIMESYNC requests answered with its clock; its own requests' replies map the peer's clock
+//    to its own (PX4's Timesync, converged after kSyncReplies quick replies: offset and rate).
+//  - External vision fused into the estimate as EKF2 does with EKF2_EV_CTRL (ev_ctrl; 0 by
+//    default, as PX4's: nothing fused): ODOMETRY with estimator_type VISION, VIO or unknown and
+//    frame LOCAL_NED or LOCAL_FRD, and VISION_POSITION_ESTIMATE; PX4 routes an ODOMETRY of
+//    estimator_type MOCAP (and ATT_POS_MOCAP) to a topic EKF2 does not read, so they are not
+//    fused. A pose is placed at its time stamp mapped through TIMESYNC (before the mapping
+//    converged: at its arrival, as PX4's sync_stamp does), set against the estimate there, and
+//    pulls the bias with ev_time_constant_s: a stamp later than the capture leaves the
+//    estimate lagging by the speed times the difference.
 //  - DO_SET_MODE to offboard is refused (MAV_RESULT_TEMPORARILY_REJECTED) unless setpoints
 //    have streamed for stream_required_s without a gap of setpoint_timeout_s; hold and land
 //    are always accepted; MAV_CMD_NAV_LAND lands. ARM is accepted in hold, or in offboard with
@@ -79,6 +88,12 @@ struct SitlParams {
   /// How much older ODOMETRY's estimator sample is than the publication time [s].
   double odometry_age_s = 0.004;
   EstimateDrift estimate;
+  /// PX4 EKF2_EV_CTRL: bit 0 fuses external vision's horizontal position, bit 1 its vertical
+  /// (bits 2 and 3, velocity and yaw, are taken and change nothing here).
+  std::uint32_t ev_ctrl = 0;
+  /// How fast fused vision pulls the estimate to itself (about EKF2's response with its default
+  /// EKF2_EVP_NOISE 0.1 m and EKF2_ACC_NOISE 0.35 m/s^2) [s].
+  double ev_time_constant_s = 0.25;
   std::string validate() const;
 };
 
@@ -107,6 +122,16 @@ class SimulatedAutopilot {
   const sim::FlightSession& session() const { return *session_; }
   bool done() const { return session_->done(); }
   std::size_t setpoints_received() const { return setpoints_; }
+  /// What its motion capture measures now (the scenario's noise and latency), true attitude
+  /// apart: what a VRPN server of the lab would stream.
+  sim::Measurement mocap_measurement() const { return session_->measurement(); }
+  /// The estimate's position error against the measurement (its bias) [m].
+  const Vec3& estimate_bias_m() const { return bias_m_; }
+  std::size_t vision_fused() const { return vision_fused_; }
+  /// Vision poses not fused: ev_ctrl 0, estimator_type MOCAP, an unknown frame, not finite.
+  std::size_t vision_ignored() const { return vision_ignored_; }
+  bool timesync_converged() const { return sync_replies_ >= kSyncReplies; }
+  static constexpr std::size_t kSyncReplies = 3;
   std::size_t setpoints_rejected() const { return rejected_; }
 
  private:
@@ -119,6 +144,11 @@ class SimulatedAutopilot {
   Command own_controller_command();
   void telemetry(std::vector<bridge::Payload>& out);
   void drift_estimate();
+  void on_timesync_reply(const bridge::Timesync& ts);
+  /// A vision pose stamped time_usec on the peer's clock.
+  void on_vision(std::uint64_t time_usec, const Vec3& p_ned_m);
+  /// The peer's time [s] on our clock (its stamp's arrival, t_, until TIMESYNC converged).
+  double sync_stamp(double peer_s) const;
   /// What its estimator believes: the measurement with the drifting bias.
   sim::Measurement estimate() const;
   /// The estimate and the gyros at a tick, kept for odometry_age_s (telemetry()).
@@ -162,6 +192,14 @@ class SimulatedAutopilot {
   Vec3 drift_rate_mps_ = Vec3::Zero();  // the Gauss-Markov part of the bias's rate
   Vec3 drift_mps_ = Vec3::Zero();       // the bias's rate (with its leak): in the velocity
   std::vector<SitlEvent> events_;
+  // TIMESYNC: the first and latest quick replies (our clock at the round trip's middle, theirs).
+  std::size_t sync_replies_ = 0;
+  double sync0_ours_ = 0.0, sync0_theirs_ = 0.0, sync_rate_ = 1.0;
+  // The measurement's positions of the last second (vision is set against the estimate there).
+  std::deque<std::pair<double, Vec3>> measured_;
+  std::size_t vision_fused_ = 0, vision_ignored_ = 0;
+  double t_vision_ = -1e9;
+  bool told_mocap_type_ = false;
 };
 
 }  // namespace flatflight::sitl

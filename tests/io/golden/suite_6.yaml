@@ -127,6 +127,15 @@ link:
     hover_throttle: auto
     curve_factor: 0
     lag_s: auto
+  mocap:
+    source: none
+    sensor: 0
+    frame: z_up
+    latency_s: 0
+    forward: true
+    forward_rate_hz: 50
+    noise_m: 0.00050000000000000001
+    jerk_noise: 4
 reference:
   rate_hz: 100
   duration_s: 0
