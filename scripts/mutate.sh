@@ -16,6 +16,63 @@ import os, subprocess, sys, pathlib
 build = sys.argv[1]
 # (name, [(file, original text, mutated text), ...]); each original must occur exactly once.
 MUTATIONS = [
+  ("vrpn: a message's padding to 8 bytes left out", [
+    ("src/mocap/vrpn_protocol.cpp", "std::size_t padded(std::size_t n) { return (n + 7) / 8 * 8; }",
+     "std::size_t padded(std::size_t n) { return n; }")]),
+  ("vrpn: the quaternion read in VRPN's order taken as (w, x, y, z)", [
+    ("src/mocap/vrpn_protocol.cpp",
+     "  pose.q_world_body = Eigen::Quaterniond(w / norm, x / norm, y / norm, z / norm);",
+     "  pose.q_world_body = Eigen::Quaterniond(x / norm, y / norm, z / norm, w / norm);")]),
+  ("vrpn: any major version's cookie accepted", [
+    ("src/mocap/vrpn_protocol.cpp", "constexpr std::size_t kMajorPrefix = 14;",
+     "constexpr std::size_t kMajorPrefix = 11;")]),
+  ("vrpn: poses of every sender taken, not the tracker's", [
+    ("src/mocap/vrpn_protocol.cpp",
+     "if (!pose || decoder_.sender_name(m->sender) != tracker_ || pose->sensor != sensor_) {",
+     "if (!pose || pose->sensor != sensor_) {")]),
+  ("vrpn server: the connect-back request ignored", [
+    ("src/mocap/vrpn_tracker_server.cpp", "    if (!(in >> host >> port) || port < 1024",
+     "    if (true || !(in >> host >> port) || port < 1024")]),
+  ("vrpn server: a client of another version kept", [
+    ("src/mocap/vrpn_tracker_server.cpp", "      if (c.decoder.failed()) drop(c);",
+     "      if (c.decoder.failed() && false) drop(c);")]),
+  ("pose filter: a constant-velocity model (the acceleration never updated)", [
+    ("src/mocap/pose_filter.cpp", "    a_(i) = x(2);", "    a_(i) = 0.0;")]),
+  ("pose filter: body rates in the world's axes", [
+    ("src/mocap/pose_filter.cpp", "  Eigen::Quaterniond dq = state_.q.conjugate() * q;",
+     "  Eigen::Quaterniond dq = q * state_.q.conjugate();")]),
+  ("pose filter: no restart after a gap", [
+    ("src/mocap/pose_filter.cpp", "if (!started_ || !(dt > 0.0) || dt > p_.max_gap_s) {",
+     "if (!started_ || !(dt > 0.0)) {")]),
+  ("frames: Motive's y_up with east -z", [
+    ("src/bridge/frame_adapters.cpp",
+     '      return make_frame_adapter(axis("+x"), axis("+y"), axis("+x"), axis("+y"));',
+     '      return make_frame_adapter(axis("-x"), axis("+y"), axis("-x"), axis("+y"));')]),
+  ("offboard: vision forwarded to PX4 as MOCAP, which EKF2 does not read", [
+    ("src/bridge/autopilot_dialect.cpp", "    o.estimator_type = kEstimatorVision;",
+     "    o.estimator_type = kEstimatorMocap;")]),
+  ("offboard: the forwarded stamp without the motion capture's latency", [
+    ("src/offboard/offboard_client.cpp", "const double ours = now - t_start_ - p_.mocap.latency_s;",
+     "const double ours = now - t_start_;")]),
+  ("offboard: the autopilot's states flown beside the motion capture", [
+    ("src/offboard/offboard_client.cpp", "  if (!p_.mocap.enabled()) on_state(*s, now, out);",
+     "  on_state(*s, now, out);")]),
+  ("offboard: a motion-capture pose from the future taken", [
+    ("src/offboard/offboard_client.cpp",
+     "(now - mocap_last_wall_s_) + TelemetryDecoder::kMaxClockLead_s))) {",
+     "(now - mocap_last_wall_s_) + 1e9))) {")]),
+  ("offboard: nothing forwarded to the estimator", [
+    ("src/offboard/offboard_client.cpp", "if (heard_ && p_.mocap.forward && now - t_forward_",
+     "if (false && heard_ && p_.mocap.forward && now - t_forward_")]),
+  ("sitl: vision fused with ev_ctrl 0", [
+    ("src/sitl/simulated_autopilot.cpp", "  if (p_.ev_ctrl == 0 || !p.allFinite() || measured_.empty()) {",
+     "  if (!p.allFinite() || measured_.empty()) {")]),
+  ("sitl: ODOMETRY of estimator_type MOCAP fused", [
+    ("src/sitl/simulated_autopilot.cpp", "    if (o->estimator_type > kEstimatorVio ||",
+     "    if (o->estimator_type > kEstimatorMocap ||")]),
+  ("sitl: a vision pose placed at its arrival whatever its stamp", [
+    ("src/sitl/simulated_autopilot.cpp", "  if (!timesync_converged()) return t_;",
+     "  if (true) return t_;")]),
   ("offboard: any TIMESYNC rate believed, a jumped clock's too", [
     ("src/offboard/offboard_client.cpp", "if (rate >= kMinClockRate && rate <= kMaxClockRate) {",
      "if (std::isfinite(rate)) {")]),
@@ -534,7 +591,7 @@ MUTATIONS = [
     ("src/core/feasibility.cpp", "x > v.max_body_rate_radps)", "x > 1e9 * v.max_body_rate_radps)")]),
 ]
 TESTS = ["core_tests", "core_allocation_tests", "planning_tests", "sim_tests", "io_tests",
-         "flight_tests", "bridge_tests", "offboard_tests", "campaign_tests",
+         "flight_tests", "bridge_tests", "mocap_tests", "offboard_tests", "campaign_tests",
          "identification_tests"]
 # The unmutated sources must pass, or every mutation would look caught.
 broken = [t for t in TESTS if subprocess.run([f"{build}/tests/{t}", "--gtest_brief=1"],

@@ -175,10 +175,7 @@ void VrpnTrackerServer::poll() {
         break;
       }
       if (n < 0) break;
-      if (!c.decoder.push(buffer, static_cast<std::size_t>(n))) {
-        drop(c);
-        break;
-      }
+      c.decoder.push(buffer, static_cast<std::size_t>(n));
       while (c.decoder.next()) {
       }  // the client's own descriptions and pings: nothing to answer for a tracker
       if (c.decoder.failed()) drop(c);

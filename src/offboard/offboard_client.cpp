@@ -181,7 +181,9 @@ void OffboardClient::on_tick(double now, Outbox& out) {
     return;
   }
   if (now - t_last_state_ > p_.telemetry_timeout_s) {
-    failsafe("telemetry lost: no vehicle state for " + fixed(now - t_last_state_, 3) +
+    failsafe(std::string(p_.mocap.enabled() ? "motion capture lost: no pose for "
+                                            : "telemetry lost: no vehicle state for ") +
+                 fixed(now - t_last_state_, 3) +
                  " s (link.telemetry_timeout_s = " + fixed(p_.telemetry_timeout_s, 3) + ")",
              out);
     return;

@@ -156,18 +156,14 @@ void SimulatedAutopilot::on_frame(const bridge::MavlinkFrame& f,
     return;
   }
   if (auto o = unpack<Odometry>(f)) {
-    // mavlink_receiver.cpp: MOCAP goes to vehicle_mocap_odometry, which EKF2 does not read.
-    if (o->estimator_type == kEstimatorMocap) {
+    // mavlink_receiver.cpp: UNKNOWN, NAIVE, VISION and VIO go to vehicle_visual_odometry, EKF2's
+    // external vision; MOCAP to vehicle_mocap_odometry, which EKF2 does not read; others nowhere.
+    if (o->estimator_type > kEstimatorVio ||
+        (o->frame_id != kFrameLocalNed && o->frame_id != kFrameLocalFrd)) {
       ++vision_ignored_;
-      if (!told_mocap_type_)
+      if (o->estimator_type == kEstimatorMocap && !told_mocap_type_)
         event("ODOMETRY with estimator_type MOCAP: not fused (EKF2 reads VISION)");
-      told_mocap_type_ = true;
-      return;
-    }
-    const bool vision_type = o->estimator_type == 0 || o->estimator_type == kEstimatorVision ||
-                             o->estimator_type == 3;  // unknown, VISION, VIO
-    if (!vision_type || (o->frame_id != kFrameLocalNed && o->frame_id != kFrameLocalFrd)) {
-      ++vision_ignored_;
+      told_mocap_type_ = told_mocap_type_ || o->estimator_type == kEstimatorMocap;
       return;
     }
     on_vision(o->time_usec, Vec3(o->x_m, o->y_m, o->z_m));

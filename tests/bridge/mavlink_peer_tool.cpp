@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "flatflight/bridge/autopilot_dialect.h"
 #include "flatflight/bridge/mavlink_frame.h"
 #include "flatflight/bridge/mavlink_messages.h"
 
@@ -84,6 +85,15 @@ void emit() {
   ack.target_system = 245;
   ack.target_component = 191;
   msgs.push_back(pack(ack));
+  VisionSample v;  // motion capture for PX4's EKF2 and for ArduPilot
+  v.time_usec = 31415926;
+  v.p_ned_m = flatflight::Vec3(1.25, -0.5, -2.0);
+  v.q_ned_frd = Eigen::Quaterniond(Eigen::AngleAxisd(0.5, flatflight::Vec3::UnitZ()));
+  v.position_variance_m2 = 4e-6;
+  v.attitude_variance_rad2 = 1e-4;
+  v.reset_counter = 3;
+  msgs.push_back(vision_estimate(Autopilot::kPx4, v));
+  msgs.push_back(vision_estimate(Autopilot::kArduPilot, v));
   std::vector<std::uint8_t> out(kMaxFrameBytes);
   for (const Payload& p : msgs) {
     const std::size_t n = write(w, p, out.data());

@@ -9,6 +9,7 @@
 #include <iostream>
 #include <numbers>
 
+#include "flatflight/core/rotation.h"
 #include "flatflight/core/trajectories.h"
 #include "flatflight/flight/flight_config.h"
 #include "flatflight/flight/flight_setup.h"
@@ -39,6 +40,11 @@ struct Rig {
   /// The autopilot's seconds per second of the client's clock (a simulator faster than real
   /// time: 2).
   double vehicle_clock_rate = 1.0;
+  /// Motion capture for the client (link.mocap.source set): every mocap_every ticks, the
+  /// sitl's measurement in mocap_frame, stamped on a lab's UNIX clock.
+  int mocap_every = 0;
+  bridge::WorldFrame mocap_frame = bridge::WorldFrame::kZUp;
+  static constexpr double kMocapEpoch_s = 1.7e9;
   // The sitl's (simulated) time doubles as the client's wall clock: lockstep.
   explicit Rig(const std::vector<std::string>& overrides, bool arm = true,
                const sitl::SitlParams& sp = {}, const std::string& yaml = "") {
@@ -65,6 +71,17 @@ struct Rig {
       };
       client->on_tick(autopilot->t_s() / vehicle_clock_rate, b);
       deliver();
+      if (mocap_every > 0 && ticks_++ % mocap_every == 0) {
+        const bridge::FrameAdapter f = bridge::frame_adapter(mocap_frame);
+        const sim::Measurement m = autopilot->mocap_measurement();
+        mocap::StampedPose pose;
+        pose.time_s = kMocapEpoch_s + autopilot->t_s();
+        pose.pose.position = bridge::position_world_m(f, m.x.head<3>());
+        pose.pose.q_world_body =
+            bridge::q_world_body(f, Eigen::Quaterniond(rotation_ib(m.attitude)));
+        client->on_mocap(pose, autopilot->t_s() / vehicle_clock_rate, b);
+        deliver();
+      }
       autopilot->step(a);
       for (const auto& f : to_client.carry(a))
         client->on_frame(f, autopilot->t_s() / vehicle_clock_rate, b);
@@ -75,6 +92,9 @@ struct Rig {
     }
     return client->finished();
   }
+  long ticks_ = 0;
+  /// The mission's clock's offset from the autopilot's (the motion capture's epoch with it).
+  double mission_clock_offset_s() const { return mocap_every > 0 ? kMocapEpoch_s : 0.0; }
   /// The true position at a time of the autopilot's clock (linear between ticks).
   Vec3 true_p_at(double t_s) const {
     auto it = std::lower_bound(truth.begin(), truth.end(), t_s,
@@ -103,7 +123,9 @@ struct Rig {
     double sum = 0.0;
     for (const LogRow& r : client->log()) {
       if (r.t_s < m->trajectory_start_s() + settle_s || r.t_s > end) continue;
-      const double d = (true_p_at(r.t_s + client->vehicle_t0_s()) - r.x_ref.head<3>()).norm();
+      const double d =
+          (true_p_at(r.t_s + client->vehicle_t0_s() - mission_clock_offset_s()) - r.x_ref.head<3>())
+              .norm();
       sum += d * d;
       e.max_m = std::max(e.max_m, d);
       ++e.n;
@@ -673,6 +695,217 @@ TEST(OffboardParams, ConfigErrorsNameTheKey) {
   EXPECT_THROW(flight::parse_config("", {"link.nonsense=1"}), ConfigError);
   EXPECT_FALSE(
       flight::parse_config("", {"link.thrust.hover_throttle=0.4"}).link.hover_throttle_auto);
+}
+
+// PX4 SITL's estimate on GPS and a barometer (issue 21: off by up to 1 m), and a lab's motion
+// capture: flown on the autopilot's estimate the vehicle is where the estimate is not; flown on
+// the motion capture (VRPN in z_up, as Vicon streams it), where it should be, and the forwarded
+// poses pull the autopilot's own estimate there when EKF2_EV_CTRL asks for them.
+sitl::SitlParams gps_estimate(std::uint32_t ev_ctrl) {
+  sitl::SitlParams sp;
+  sp.estimate.drift_sigma_mps = 0.05;
+  sp.estimate.initial_bias_m = Vec3(0.0, 0.0, 0.3);
+  sp.estimate.seed = 3;
+  sp.ev_ctrl = ev_ctrl;
+  return sp;
+}
+
+TEST(OffboardMocap, MotionCaptureFliesTheVehicleWhereTheGpsEstimateCannot) {
+  Rig on_gps({}, true, gps_estimate(0));
+  ASSERT_TRUE(on_gps.run(80.0));
+  ASSERT_EQ(on_gps.client->exit_code(), 0) << on_gps.client->message();
+  const Rig::Errors gps = on_gps.trajectory_errors(on_gps.config.simulation.metrics_start_s);
+
+  Rig on_mocap({"link.mocap.source=vrpn://quad@127.0.0.1"}, true, gps_estimate(3));
+  on_mocap.mocap_every = 5;  // 100 Hz of the 500 Hz ticks
+  ASSERT_TRUE(on_mocap.run(80.0));
+  ASSERT_EQ(on_mocap.client->exit_code(), 0) << on_mocap.client->message();
+  const Rig::Errors mc = on_mocap.trajectory_errors(on_mocap.config.simulation.metrics_start_s);
+  const ClientStats& st = on_mocap.client->stats();
+  std::cout << "true error on the GPS estimate: rms " << gps.rms_m << " m, on motion capture "
+            << mc.rms_m << " m (max " << mc.max_m << "); the autopilot's estimate "
+            << st.estimate_offset_mean_m << " m from the motion capture (max "
+            << st.estimate_offset_max_m << "), forwarded " << st.mocap_forwarded << "\n";
+  // Measured: 1.07 m rms on the GPS estimate; 0.0132 m rms, 0.0239 m max on motion capture
+  // (fly's bounds 1.3 x 0.0173 / 0.0280).
+  EXPECT_GT(gps.rms_m, 0.2);
+  EXPECT_EQ(mc.n, 2500u);
+  EXPECT_LT(mc.rms_m, 1.3 * 0.0173);
+  EXPECT_LT(mc.max_m, 1.3 * 0.0280);
+  // The poses went to EKF2 (50 Hz) and its estimate followed them: measured 4 mm mean.
+  EXPECT_GT(st.mocap_forwarded, 40u * 50u * 9u / 10u);
+  EXPECT_GT(on_mocap.autopilot->vision_fused(), 1500u);
+  EXPECT_LT(st.estimate_offset_mean_m, 0.01);
+  EXPECT_LT(on_mocap.autopilot->estimate_bias_m().norm(), 0.01);
+}
+
+TEST(OffboardMocap, WithoutEkf2EvCtrlTheForwardedPosesChangeNothingAsOnPx4) {
+  Rig rig({"link.mocap.source=vrpn://quad@127.0.0.1"}, true, gps_estimate(0));
+  rig.mocap_every = 5;
+  ASSERT_TRUE(rig.run(80.0));
+  const ClientStats& st = rig.client->stats();
+  EXPECT_GT(st.mocap_forwarded, 1800u);
+  EXPECT_EQ(rig.autopilot->vision_fused(), 0u);
+  // The vehicle flew well on motion capture, but the autopilot's own estimate (its hold and
+  // land modes, its failsafes) is still the GPS's: measured 0.56 m from the motion capture.
+  EXPECT_GT(st.estimate_offset_mean_m, 0.1);
+  EXPECT_LT(rig.trajectory_errors(rig.config.simulation.metrics_start_s).rms_m, 1.3 * 0.0173);
+}
+
+// What PX4 and ArduPilot read: PX4's EKF2 fuses an ODOMETRY of estimator_type VISION (an
+// ODOMETRY of type MOCAP goes to vehicle_mocap_odometry, which EKF2 does not read); ArduPilot
+// takes VISION_POSITION_ESTIMATE. Both stamped on the clock our TIMESYNC answers give, the
+// pose's latency before it came.
+TEST(OffboardMocap, EachPoseGoesToTheEstimatorInTheMessageItsAutopilotReads) {
+  for (const char* autopilot : {"px4", "ardupilot"}) {
+    SCOPED_TRACE(autopilot);
+    io::Config c = flight::parse_config(
+        "", {std::string("link.autopilot=") + autopilot, "link.mocap.source=vrpn://q@127.0.0.1",
+             "link.mocap.latency_s=0.004", "link.mocap.frame=y_up"});
+    const auto t = io::make_trajectory(c.trajectory);
+    OffboardClient client(
+        c.link, c.vehicle.controller_view(c.scenario.mismatch),
+        [&](const Trajectory& tr) { return flight::make_controller(c, tr); }, *t, 10.0, true);
+    Outbox out;
+    client.on_tick(100.0, out);  // our clock starts at 100 s of the wall clock
+    bridge::Heartbeat hb;
+    hb.autopilot = 12;
+    hb.type = 2;
+    Wire wire(1, 1);
+    const auto frame_of = [&](const bridge::Payload& p) { return wire.frame(p); };
+    client.on_frame(frame_of(bridge::pack(hb)), 100.5, out);
+    out.clear();
+    // Motive's Y-up: 1 m north (+x), 2 m east (+z), 3 m up (+y), heading east.
+    mocap::StampedPose pose;
+    pose.time_s = 1.7e9;
+    pose.pose.position = Vec3(1.0, 3.0, 2.0);
+    pose.pose.q_world_body = Eigen::Quaterniond(Eigen::AngleAxisd(-M_PI / 2, Vec3::UnitY()));
+    client.on_mocap(pose, 101.0, out);
+    ASSERT_EQ(out.size(), 1u);
+    const bridge::MavlinkFrame f = frame_of(out[0]);
+    if (std::string(autopilot) == "px4") {
+      const auto o = bridge::unpack<bridge::Odometry>(f);
+      ASSERT_TRUE(o);
+      EXPECT_EQ(o->frame_id, 20);        // MAV_FRAME_LOCAL_FRD
+      EXPECT_EQ(o->child_frame_id, 12);  // MAV_FRAME_BODY_FRD
+      EXPECT_EQ(o->estimator_type, 2);   // MAV_ESTIMATOR_TYPE_VISION, not MOCAP (6)
+      EXPECT_EQ(o->quality, 100);
+      EXPECT_EQ(o->time_usec, 996000u);  // 1 s on our clock, less the 4 ms latency
+      EXPECT_NEAR(o->x_m, 1.0, 1e-6);
+      EXPECT_NEAR(o->y_m, 2.0, 1e-6);
+      EXPECT_NEAR(o->z_m, -3.0, 1e-6);
+      const Eigen::Quaterniond q(o->q[0], o->q[1], o->q[2], o->q[3]);
+      EXPECT_NEAR(euler_from_rotation(q.toRotationMatrix()).yaw_rad, M_PI / 2, 1e-6);
+      EXPECT_TRUE(std::isnan(o->vx_mps));  // velocity unknown
+      EXPECT_NEAR(o->position_variance_m2, 0.0005 * 0.0005, 1e-12);
+    } else {
+      const auto v = bridge::unpack<bridge::VisionPositionEstimate>(f);
+      ASSERT_TRUE(v);
+      EXPECT_EQ(v->usec, 996000u);
+      EXPECT_NEAR(v->y_m, 2.0, 1e-6);
+      EXPECT_NEAR(v->z_m, -3.0, 1e-6);
+      EXPECT_NEAR(v->yaw_rad, M_PI / 2, 1e-6);
+    }
+    EXPECT_EQ(client.stats().mocap_forwarded, 1u);
+    // The next pose 5 ms later is not forwarded (50 Hz), but counted.
+    pose.time_s += 0.005;
+    client.on_mocap(pose, 101.005, out);
+    EXPECT_EQ(out.size(), 1u);
+    EXPECT_EQ(client.stats().mocap_poses, 2u);
+  }
+}
+
+TEST(OffboardMocap, TheSitlFusesOnlyWhatEkf2Reads) {
+  io::Config c = flight::parse_config("", {});
+  sim::SimulationParams simulation = c.simulation;
+  simulation.duration_s = 10.0;
+  sitl::SimulatedAutopilot ap(c.vehicle, c.scenario, simulation, gps_estimate(3));
+  std::vector<bridge::Payload> out;
+  for (int i = 0; i < 10; ++i) ap.step(out);
+  const Vec3 bias0 = ap.estimate_bias_m();
+  Wire wire(245, 191);
+  const auto deliver = [&](const bridge::Payload& p) { ap.on_frame(wire.frame(p), out); };
+  bridge::VisionSample v;
+  v.p_ned_m = ap.mocap_measurement().x.head<3>();
+  bridge::Odometry mocap_type;  // as a bridge sending estimator_type MOCAP would
+  mocap_type.frame_id = 20;
+  mocap_type.estimator_type = 6;
+  mocap_type.x_m = static_cast<float>(v.p_ned_m.x());
+  mocap_type.y_m = static_cast<float>(v.p_ned_m.y());
+  mocap_type.z_m = static_cast<float>(v.p_ned_m.z());
+  for (int i = 0; i < 50; ++i) {
+    deliver(bridge::pack(mocap_type));
+    ap.step(out);
+  }
+  EXPECT_EQ(ap.vision_fused(), 0u);
+  EXPECT_EQ(ap.vision_ignored(), 50u);
+  EXPECT_NEAR((ap.estimate_bias_m() - bias0).norm(), 0.0, 0.01);  // still 0.3 m down
+  for (int i = 0; i < 500; ++i) {  // 1 s of vision at 500 Hz, as PX4's ODOMETRY
+    v.p_ned_m = ap.mocap_measurement().x.head<3>();
+    deliver(bridge::vision_estimate(bridge::Autopilot::kPx4, v));
+    ap.step(out);
+  }
+  EXPECT_EQ(ap.vision_fused(), 500u);
+  EXPECT_LT(ap.estimate_bias_m().norm(), 0.3 * std::exp(-1.0 / 0.25) + 0.01);
+  // Vertical only (EKF2_EV_CTRL bit 1): the horizontal drift is left.
+  EXPECT_THROW(sitl::SimulatedAutopilot(c.vehicle, c.scenario, simulation,
+                                        [] {
+                                          sitl::SitlParams p;
+                                          p.ev_ctrl = 16;
+                                          return p;
+                                        }()),
+               ConfigError);
+}
+
+// A vision pose stamped when it arrived, not when it was captured, is placed too late by the
+// estimator: the estimate then lags the vehicle by its speed times the latency. Stamped with
+// link.mocap.latency_s (the motion capture's 20 ms in scenario paper) it does not.
+TEST(OffboardMocap, TheForwardedStampCarriesTheLatencySoTheEstimateDoesNotLag) {
+  double lag_error[2] = {0.0, 0.0};
+  for (int k = 0; k < 2; ++k) {
+    Rig rig({"link.mocap.source=vrpn://quad@127.0.0.1",
+             k == 0 ? "link.mocap.latency_s=0" : "link.mocap.latency_s=0.02"},
+            true, gps_estimate(3));
+    rig.mocap_every = 5;
+    double sum = 0.0;
+    int n = 0;
+    ASSERT_TRUE(rig.run(80.0, [&] {
+      if (rig.client->phase() != Phase::kFlying || !rig.client->mission()) return;
+      const Vec3 estimate =
+          rig.autopilot->mocap_measurement().x.head<3>() + rig.autopilot->estimate_bias_m();
+      const double e = (estimate - rig.autopilot->session().true_p_ned_m()).norm();
+      sum += e * e;
+      ++n;
+    }));
+    lag_error[k] = std::sqrt(sum / n);
+  }
+  std::cout << "the autopilot's estimate against the truth: " << lag_error[0]
+            << " m rms stamped at arrival, " << lag_error[1] << " m with the latency\n";
+  // Measured: 0.0109 m (0.9 m/s times 20 ms at most, and the noise) against 0.0042 m.
+  EXPECT_GT(lag_error[0], 2.0 * lag_error[1]);
+  EXPECT_LT(lag_error[1], 0.0055);
+}
+
+TEST(OffboardMocap, PosesOutOfOrderOrAheadOfTheClockAreDroppedAndLostMotionCaptureFailsSafe) {
+  Rig rig({"link.mocap.source=vrpn://quad@127.0.0.1"}, true);
+  rig.mocap_every = 5;
+  ASSERT_FALSE(rig.run(12.0));
+  ASSERT_EQ(rig.client->phase(), Phase::kFlying);
+  Outbox out;
+  const double now = rig.autopilot->t_s();
+  mocap::StampedPose old;
+  old.time_s = Rig::kMocapEpoch_s + now - 1.0;  // a second old: no newer than the last
+  rig.client->on_mocap(old, now, out);
+  mocap::StampedPose ahead;
+  ahead.time_s = Rig::kMocapEpoch_s + now + 5.0;  // a clock jump
+  rig.client->on_mocap(ahead, now, out);
+  EXPECT_EQ(rig.client->stats().mocap_dropped, 2u);
+  // The motion capture stops; the autopilot's ODOMETRY still comes: not a state to fly on.
+  rig.mocap_every = 0;
+  EXPECT_TRUE(rig.run(20.0));
+  EXPECT_EQ(rig.client->exit_code(), kExitFailsafe);
+  EXPECT_NE(rig.client->message().find("motion capture lost: no pose for"), std::string::npos)
+      << rig.client->message();
 }
 
 }  // namespace

@@ -101,7 +101,8 @@ struct VisionSample {
   std::uint8_t reset_counter = 0;
 };
 constexpr std::uint8_t kFrameLocalNed = 1, kFrameBodyFrd = 12, kFrameLocalFrd = 20;
-constexpr std::uint8_t kEstimatorVision = 1, kEstimatorMocap = 6;
+/// MAV_ESTIMATOR_TYPE: 0 unknown, 1 naive, 2 vision, 3 VIO, ... 6 mocap.
+constexpr std::uint8_t kEstimatorVision = 2, kEstimatorVio = 3, kEstimatorMocap = 6;
 /// The dialect's message: PX4 ODOMETRY (frame_id LOCAL_FRD, child BODY_FRD, velocity and rates
 /// unknown, estimator_type VISION, quality 100); ArduPilot VISION_POSITION_ESTIMATE.
 Payload vision_estimate(Autopilot a, const VisionSample& v);

@@ -15,6 +15,7 @@ function check(name, ok, detail = '') {
   console.log(`${ok ? 'ok  ' : 'FAIL'} - ${name}${ok ? '' : ' ' + detail}`);
   if (!ok) failures++;
 }
+const show = (m) => JSON.stringify(m, (k, v) => (typeof v === 'bigint' ? v.toString() : v));
 const near = (a, b) => Math.abs(Number(a) - Number(b)) <= 1e-6 * Math.max(1, Math.abs(Number(b)));
 
 async function parseWithNode(buffer) {
@@ -30,8 +31,8 @@ async function parseWithNode(buffer) {
 // 1. flatflight writes, node-mavlink reads.
 const emitted = execFileSync(tool, ['emit']);
 const packets = await parseWithNode(emitted);
-check('node-mavlink reads all 10 frames flatflight wrote', packets.length === 10, `got ${packets.length}`);
-const [hb, st, lp, od, ts, mo, cl, aq, at, ak] = packets.map((p) => p.data);
+check('node-mavlink reads all 12 frames flatflight wrote', packets.length === 12, `got ${packets.length}`);
+const [hb, st, lp, od, ts, mo, cl, aq, at, ak, ev, vp] = packets.map((p) => p.data);
 check('sequence numbers count from 200, sender ids',
   packets.every((p, i) => p.header.seq === 200 + i && p.header.sysid === 7 && p.header.compid === 42));
 check('HEARTBEAT fields', hb.type === 13 && hb.autopilot === 12 && hb.baseMode === 129 &&
@@ -55,6 +56,19 @@ check('ATTITUDE_TARGET fields', at.timeBootMs === 777 && near(at.q[1], -0.5) && 
   near(at.bodyPitchRate, 0.125) && near(at.thrust, 0.375) && at.typeMask === 128, JSON.stringify(at));
 check("COMMAND_ACK fields", ak.command === 176 && ak.result === 1 && ak.targetSystem === 245 &&
   ak.targetComponent === 191, JSON.stringify(ak));
+// Motion capture for PX4's EKF2: frame LOCAL_FRD (20), child BODY_FRD (12), estimator VISION (2),
+// the pose covariance's diagonal at 0, 6, 11 (position) and 15, 18, 20 (attitude).
+check('ODOMETRY for external vision', BigInt(ev.timeUsec) === 31415926n && near(ev.x, 1.25) &&
+  near(ev.z, -2) && ev.frameId === 20 && ev.childFrameId === 12 && ev.estimatorType === 2 &&
+  ev.quality === 100 && ev.resetCounter === 3 && Number.isNaN(ev.vx) &&
+  near(ev.poseCovariance[0], 4e-6) && near(ev.poseCovariance[6], 4e-6) &&
+  near(ev.poseCovariance[11], 4e-6) && near(ev.poseCovariance[15], 1e-4) &&
+  near(ev.poseCovariance[20], 1e-4) && ev.poseCovariance[1] === 0 &&
+  Number.isNaN(ev.velocityCovariance[0]) && near(ev.q[0], Math.cos(0.25)) &&
+  near(ev.q[3], Math.sin(0.25)), show(ev));
+check('VISION_POSITION_ESTIMATE for ArduPilot', BigInt(vp.usec) === 31415926n && near(vp.x, 1.25) &&
+  near(vp.y, -0.5) && near(vp.yaw, 0.5) && near(vp.roll, 0) && near(vp.covariance[0], 4e-6) &&
+  near(vp.covariance[15], 1e-4) && vp.resetCounter === 3, show(vp));
 
 // 2. node-mavlink writes (MAVLink 1 and 2, signed, extensions, garbage between), flatflight reads.
 const v2 = new MavLinkProtocolV2(9, 1);
