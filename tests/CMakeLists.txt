@@ -105,12 +105,17 @@ if(FLATFLIGHT_BUILD_APP)
   add_test(NAME cli_tests COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh
                                   $<TARGET_FILE:flatflight>)
   # `flatflight sitl` and `flatflight offboard` as two processes over loopback UDP.
-  foreach(case nominal drop diverted race offboard_killed telemetry_stopped)
+  foreach(case nominal drop diverted race offboard_killed telemetry_stopped mocap)
     add_test(NAME offboard_e2e_${case}
       COMMAND ${FLATFLIGHT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/offboard/offboard_e2e_test.py
               $<TARGET_FILE:flatflight> ${case})
     set_tests_properties(offboard_e2e_${case} PROPERTIES TIMEOUT 180 LABELS e2e)
   endforeach()
+  # The sitl's VRPN server read by a decoder written from VRPN's protocol, not flatflight's.
+  add_test(NAME vrpn_independent_decoder
+    COMMAND ${FLATFLIGHT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/mocap/vrpn_decode_test.py
+            $<TARGET_FILE:flatflight>)
+  set_tests_properties(vrpn_independent_decoder PROPERTIES TIMEOUT 60)
 endif()
 
 add_test(NAME install_and_find_package

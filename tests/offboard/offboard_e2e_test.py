@@ -3,12 +3,14 @@
 and `flatflight offboard` as two processes.
 
   offboard_e2e_test.py FLATFLIGHT CASE
-  CASE: nominal | drop | diverted | race | offboard_killed | telemetry_stopped
+  CASE: nominal | drop | diverted | race | offboard_killed | telemetry_stopped | mocap
 
 Each case runs the sitl as PX4 SITL runs its offboard link (bound to one port, streaming to
 another from boot) and offboard listening on that other port (udpin), as against PX4;
 nominal does it on PX4's own ports (14580 and 14540) with neither program told an address, as
-the README's commands do.
+the README's commands do. mocap gives the sitl PX4 SITL's drifting estimate on GPS and a
+barometer and its motion capture over VRPN (TCP over loopback), flies offboard on that, and
+forwards each pose to the sitl's estimator, which fuses it as EKF2 does with EKF2_EV_CTRL = 3.
 
 The errors are those of the true state (the sitl's truth.csv, on the telemetry's clock)
 against the offboard side's reference (its log.csv), over the trajectory part after the
@@ -150,10 +152,11 @@ def read_csv(path):
         return list(csv.DictReader(f))
 
 
-def true_errors(log_dir, truth_dir):
+def true_errors(log_dir, truth_dir, mocap_epoch_s=0.0):
+    """mocap_epoch_s: the mission's clock less the sitl's (a VRPN server's stamps)."""
     summary = json.load(open(os.path.join(log_dir, "summary.json")))
     ob = summary["offboard"]
-    t0, end = ob["vehicle_t0_s"], ob["trajectory_end_s"]
+    t0, end = ob["vehicle_t0_s"] - mocap_epoch_s, ob["trajectory_end_s"]
     settle = summary["metrics_start_s"]
     if summary.get("metrics_end_s") is not None:  # a planned path: its hover after it apart
         end = min(end, summary["metrics_end_s"] + 1e-9)
@@ -184,14 +187,22 @@ def true_errors(log_dir, truth_dir):
     return rms3d, max3d, n, summary
 
 
-def fly_case(binary, name, sitl_extra=(), ports="free"):
+def fly_case(binary, name, sitl_extra=(), ports="free", mocap=False):
     ports = free_ports() if ports == "free" else ports
     with tempfile.TemporaryDirectory() as tmp:
         sitl_out, ob_out = os.path.join(tmp, "sitl"), os.path.join(tmp, "ob")
+        ob_extra = tuple(os.environ.get("FF_OB_EXTRA", "").split())
+        epoch = 0.0
+        if mocap:
+            sitl_extra = (*sitl_extra, "--vrpn", "0", "--estimate", "gps", "--ev-ctrl", "3")
         sitl = start_sitl(binary, ports, sitl_out, sitl_extra)
+        if mocap:
+            url = re.search(r"(vrpn://\S+)", sitl.wait_for(r"VRPN tracker", 20)).group(1)
+            epoch = float(re.search(r"VRPN stamps: (\d+) s", sitl.wait_for(r"VRPN stamps", 20))
+                          .group(1))
+            ob_extra = (*ob_extra, "--set", f"link.mocap.source={url}")
         time.sleep(0.3)
-        ob = start_offboard(binary, ports, ob_out,
-                            tuple(os.environ.get("FF_OB_EXTRA", "").split()))
+        ob = start_offboard(binary, ports, ob_out, ob_extra)
         diverter = None
         if name == "diverted":
             ob.wait_for(r"offboard: streaming", 30)
@@ -213,7 +224,7 @@ def fly_case(binary, name, sitl_extra=(), ports="free"):
             fail("the sitl never flew offboard")
         if "mode hold (commanded)" not in sitl_text:
             fail("offboard did not hand over to hold at the end")
-        rms3d, max3d, n, summary = true_errors(ob_out, sitl_out)
+        rms3d, max3d, n, summary = true_errors(ob_out, sitl_out, epoch)
         print(f"{name}: true-state error over {n} samples: rms 3-D {rms3d:.4f} m, "
               f"max 3-D {max3d:.4f} m (fly's bounds {REGRESSION * FLY_RMS3D_M:.4f} / "
               f"{REGRESSION * FLY_MAX3D_M:.4f}; paper {PAPER_MAX_M}); against the reported "
@@ -235,6 +246,20 @@ def fly_case(binary, name, sitl_extra=(), ports="free"):
             fail(f"clock rate {ob['clock_rate']} is not the sitl's speed {SPEED}")
         if not 0.004 / SPEED - 0.001 <= ob["state_age_mean_s"] <= 0.004 / SPEED + 0.010:
             fail(f"state age {ob['state_age_mean_s']} s is not the sitl's 4 ms and the link's")
+        if mocap:
+            fused = int(re.search(r"vision fused (\d+)", sitl_text).group(1))
+            print(f"mocap: {ob['mocap_poses']} poses, {ob['mocap_forwarded']} forwarded, {fused} "
+                  f"fused; the sitl's estimate {ob['estimate_offset_mean_m']:.4f} m mean from the "
+                  f"motion capture (max {ob['estimate_offset_max_m']:.4f})")
+            # 45 s of poses at 100 Hz of the sitl's clock, twice ours (SPEED 2): measured 4437
+            # poses, 948 forwarded at 50 Hz of our clock, all fused; the estimate, 0.3 m off at
+            # boot and drifting, follows the motion capture (4 mm mean).
+            if ob["mission_clock"] != "mocap" or ob["mocap_poses"] < 4000:
+                fail("offboard did not fly on the motion capture")
+            if not (ob["mocap_forwarded"] >= 850 and fused >= 0.95 * ob["mocap_forwarded"]):
+                fail(f"{fused} poses fused of {ob['mocap_forwarded']} forwarded")
+            if not ob["estimate_offset_mean_m"] <= 0.01:
+                fail("the sitl's estimate did not follow the forwarded motion capture")
         if name == "drop":
             dropped = int(re.search(r"datagrams dropped in (\d+)", sitl_text).group(1))
             setpoints = summary["offboard"]["setpoints"]
@@ -374,6 +399,8 @@ def main():
         offboard_killed(binary)
     elif case == "telemetry_stopped":
         telemetry_stopped(binary)
+    elif case == "mocap":
+        fly_case(binary, "mocap", mocap=True)
     else:
         fail("unknown case " + case)
     print("PASS")
