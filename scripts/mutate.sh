@@ -16,6 +16,16 @@ import os, subprocess, sys, pathlib
 build = sys.argv[1]
 # (name, [(file, original text, mutated text), ...]); each original must occur exactly once.
 MUTATIONS = [
+  ("offboard: the landed state trusted once armed (PX4 reads a hover thrust as in air)", [
+    ("src/offboard/offboard_client.cpp", "  if (ground_start_) return true;",
+     "  if (false) return true;")]),
+  ("offboard: lifted off at arming, before the estimate has risen", [
+    ("src/offboard/offboard_client.cpp", "             s.x(2) < ground_down_m_ - kLiftOff_m) {",
+     "             true) {")]),
+  ("sitl: the land detector by ground contact alone", [
+    ("include/flatflight/sitl/simulated_autopilot.h",
+     "  static constexpr double kLowThrustFraction = 0.3;",
+     "  static constexpr double kLowThrustFraction = 1e9;")]),
   ("vrpn: a message's padding to 8 bytes left out", [
     ("src/mocap/vrpn_protocol.cpp", "std::size_t padded(std::size_t n) { return (n + 7) / 8 * 8; }",
      "std::size_t padded(std::size_t n) { return n; }")]),

@@ -47,7 +47,7 @@ Payload vision_estimate(Autopilot a, const VisionSample& v) {
     const float nan = std::numeric_limits<float>::quiet_NaN();
     o.vx_mps = o.vy_mps = o.vz_mps = nan;
     o.rollspeed_radps = o.pitchspeed_radps = o.yawspeed_radps = nan;
-    o.frame_id = kFrameLocalFrd;
+    o.frame_id = kFrameLocalNed;
     o.child_frame_id = kFrameBodyFrd;
     o.reset_counter = v.reset_counter;
     o.estimator_type = kEstimatorVision;

@@ -428,12 +428,25 @@ bool OffboardClient::rate_confirmed() const {
 }
 
 bool OffboardClient::on_ground() const {
+  // Not yet risen from where it stood disarmed (also while its arming is not yet in a heartbeat,
+  // when PX4's land detector already reads the hover thrust as in air).
+  if (ground_start_) return true;
   return landed_known_ ? landed_ == bridge::LandedState::kOnGround : !armed_;
 }
 
 void OffboardClient::on_state(const VehicleState& s, double now, Outbox& out) {
   ++stats_.states;
   t_last_state_ = now;
+  // PX4's land detector reads "in air" once an armed vehicle's thrust is near hover, on the
+  // ground too (PX4 SITL: 3 take-offs of 5 failed so): the ground the vehicle stood on while
+  // disarmed is kept until, flying the mission, the estimate has risen kLiftOff_m from there.
+  if (!armed_ && (landed_known_ ? landed_ == bridge::LandedState::kOnGround : true)) {
+    ground_start_ = true;
+    ground_down_m_ = s.x(2);
+  } else if (ground_start_ && armed_ && mission_ && phase_ == Phase::kFlying &&
+             s.x(2) < ground_down_m_ - kLiftOff_m) {
+    ground_start_ = false;
+  }
   if (phase_ == Phase::kConnecting) {
     if (!heard_) return;
     if (t_first_state_ < 0.0) t_first_state_ = now;

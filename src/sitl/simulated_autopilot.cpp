@@ -368,6 +368,7 @@ void SimulatedAutopilot::step(std::vector<bridge::Payload>& out) {
     }
   }
   o.x_ref = session_->measurement().x;  // the reference is the offboard side's, not known here
+  thrust_N_ = armed_ ? o.command.thrust_N : 0.0;
   telemetry(out);
   session_->step(o, fresh);
   t_ = session_->t_s();
@@ -510,9 +511,14 @@ void SimulatedAutopilot::telemetry(std::vector<bridge::Payload>& out) {
       out.push_back(pack(a));
     } else if (s.id == ExtendedSysState::kId) {
       ExtendedSysState e;
-      e.landed_state = session_->on_ground()        ? LandedState::kOnGround
-                       : mode_ == FlightMode::kLand ? LandedState::kLanding
-                                                    : LandedState::kInAir;
+      // PX4's land detector (MulticopterLandDetector): disarmed is landed; armed, only a low
+      // thrust on the ground is (ground contact needs it): a hover setpoint on the ground
+      // reads in air, as PX4 SITL reported while the vehicle still stood (issue 21).
+      const bool low_thrust =
+          thrust_N_ < kLowThrustFraction * vehicle_.body.mass_kg * vehicle_.body.gravity_mps2;
+      e.landed_state = !armed_ || (session_->on_ground() && low_thrust) ? LandedState::kOnGround
+                       : mode_ == FlightMode::kLand                     ? LandedState::kLanding
+                                                                        : LandedState::kInAir;
       out.push_back(pack(e));
     } else if (s.id == Timesync::kId) {
       Timesync request;  // as PX4 does, to learn the peer's clock (the reply is not used here)

@@ -786,7 +786,7 @@ TEST(OffboardMocap, EachPoseGoesToTheEstimatorInTheMessageItsAutopilotReads) {
     if (std::string(autopilot) == "px4") {
       const auto o = bridge::unpack<bridge::Odometry>(f);
       ASSERT_TRUE(o);
-      EXPECT_EQ(o->frame_id, 20);        // MAV_FRAME_LOCAL_FRD
+      EXPECT_EQ(o->frame_id, 1);         // MAV_FRAME_LOCAL_NED: a heading EKF2 can align to
       EXPECT_EQ(o->child_frame_id, 12);  // MAV_FRAME_BODY_FRD
       EXPECT_EQ(o->estimator_type, 2);   // MAV_ESTIMATOR_TYPE_VISION, not MOCAP (6)
       EXPECT_EQ(o->quality, 100);

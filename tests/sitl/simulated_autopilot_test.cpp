@@ -111,6 +111,33 @@ TEST(SimulatedAutopilot, CommandParametersThatAreNotWholeNumbersInRangeAreDenied
   EXPECT_EQ(v.command(set_message_interval(LocalPositionNed::kId, 1.0)), kResultAccepted);
 }
 
+// PX4's land detector: an armed vehicle is landed only while its thrust is low; at a hover
+// thrust on the ground it reads in air before it has moved (PX4 SITL did so, and offboard took
+// the ground for the air: issue 21, 3 take-offs of 5 failed).
+LandedState landed_state_sent(Vehicle& v, double seconds, double throttle) {
+  LandedState last = LandedState::kUndefined;
+  const double end = v.ap.t_s() + seconds;
+  while (v.ap.t_s() < end) {
+    v.setpoint(throttle);
+    v.out.clear();
+    v.ap.step(v.out);
+    for (const Payload& p : v.out)
+      if (p.message_id == ExtendedSysState::kId)
+        last = unpack<ExtendedSysState>(v.frame(p))->landed_state;
+  }
+  return last;
+}
+
+TEST(SimulatedAutopilot, ItsLandDetectorReadsAHoverThrustOnTheGroundAsInAirAsPx4s) {
+  Vehicle v;
+  EXPECT_EQ(landed_state_sent(v, 0.6, 0.0), LandedState::kOnGround);
+  ASSERT_EQ(v.command(set_mode(Autopilot::kPx4, FlightMode::kOffboard)), kResultAccepted);
+  ASSERT_EQ(v.command(arm_disarm(true)), kResultAccepted);
+  EXPECT_EQ(landed_state_sent(v, 0.5, 0.2 * v.hover()), LandedState::kOnGround);  // idle
+  EXPECT_EQ(landed_state_sent(v, 0.5, 0.95 * v.hover()), LandedState::kInAir);
+  EXPECT_TRUE(v.ap.session().on_ground());  // still standing
+}
+
 TEST(SimulatedAutopilot, ThrottleLiftsOnlyAnArmedVehicleAndASetpointTimeoutFailsSafe) {
   Vehicle v;
   v.fly(0.6, 0.0);

@@ -103,7 +103,9 @@ struct VisionSample {
 constexpr std::uint8_t kFrameLocalNed = 1, kFrameBodyFrd = 12, kFrameLocalFrd = 20;
 /// MAV_ESTIMATOR_TYPE: 0 unknown, 1 naive, 2 vision, 3 VIO, ... 6 mocap.
 constexpr std::uint8_t kEstimatorVision = 2, kEstimatorVio = 3, kEstimatorMocap = 6;
-/// The dialect's message: PX4 ODOMETRY (frame_id LOCAL_FRD, child BODY_FRD, velocity and rates
+/// The dialect's message: PX4 ODOMETRY (frame_id LOCAL_NED: the pose is in NED, which lets EKF2
+/// take its heading from it (in LOCAL_FRD PX4 SITL without a compass never aligned its heading
+/// and refused to arm); child BODY_FRD, velocity and rates
 /// unknown, estimator_type VISION, quality 100); ArduPilot VISION_POSITION_ESTIMATE.
 Payload vision_estimate(Autopilot a, const VisionSample& v);
 

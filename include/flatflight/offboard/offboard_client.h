@@ -34,13 +34,13 @@
 // than TelemetryDecoder::kMaxClockLead_s, is dropped; none for telemetry_timeout_s fails safe.
 //
 // On the ground (EXTENDED_SYS_STATE's landed state, which PX4 and ArduPilot stream; without
-// it, while disarmed) the hold point follows the estimate (as PX4 resets its own setpoint
-// when landed), a mission planned there climbs straight up first, the controller's
-// integrators are held at
-// zero and the hover estimator is not fed, as PX4 runs its own only in the air: a vehicle on
-// the ground neither moves nor accelerates whatever is commanded, and an estimate drifting
-// there would wind the integrators up and teach the estimator a hover throttle too low to
-// take off with.
+// it, while disarmed; and from arming on the ground until the estimate has risen kLiftOff_m,
+// as PX4's land detector says "in air" as soon as the thrust nears hover) the hold point follows
+// the estimate (as PX4 resets its own setpoint when landed), a mission planned there climbs
+// straight up first, the controller's integrators are held at zero and the hover estimator is not
+// fed, as PX4 runs its own only in the air: a vehicle on the ground neither moves nor accelerates
+// whatever is commanded, and an estimate drifting there would wind the integrators up and teach the
+// estimator a hover throttle too low to take off with.
 
 #include <array>
 #include <functional>
@@ -186,6 +186,10 @@ class OffboardClient {
   bool heard_ = false, armed_ = false;
   bridge::LandedState landed_ = bridge::LandedState::kUndefined;
   bool landed_known_ = false;
+  // Stood on the ground when last disarmed, not yet risen kLiftOff_m from its height then.
+  bool ground_start_ = false;
+  double ground_down_m_ = 0.0;
+  static constexpr double kLiftOff_m = 0.1;
   std::vector<double> state_times_;  // the vehicle's clock of the last second of states
   double t_first_state_ = -1.0;      // wall clock of the first state
   bridge::FlightMode mode_ = bridge::FlightMode::kOther;

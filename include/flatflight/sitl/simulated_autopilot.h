@@ -38,6 +38,9 @@
 //    only until its next output: here one tick); 0x07: attitude only; 0x80: body rates only,
 //    for a vehicle with a rate loop). No setpoint for setpoint_timeout_s: failsafe to
 //    failsafe_mode.
+//  - EXTENDED_SYS_STATE's landed state as PX4's land detector gives it: on the ground while
+//    disarmed, or armed with a thrust below 0.3 of the weight on the ground; in the air otherwise
+//    (a hover thrust on the ground reads in air).
 //  - Hold and land fly its own position controller (PID with feed-forward, core/); land
 //    descends at land_speed_mps and disarms after 1 s on the ground.
 // The vehicle spawns disarmed on a ground plane at spawn_ned_m.
@@ -192,6 +195,10 @@ class SimulatedAutopilot {
   Vec3 drift_rate_mps_ = Vec3::Zero();  // the Gauss-Markov part of the bias's rate
   Vec3 drift_mps_ = Vec3::Zero();       // the bias's rate (with its leak): in the velocity
   std::vector<SitlEvent> events_;
+  double thrust_N_ = 0.0;  // the thrust flown at the last tick (0 disarmed)
+  // PX4's land detector: below this fraction of the weight the thrust is low (its
+  // LNDMC_LOW_T_THR, 0.3 of the hover thrust).
+  static constexpr double kLowThrustFraction = 0.3;
   // TIMESYNC: the first and latest quick replies (our clock at the round trip's middle, theirs).
   std::size_t sync_replies_ = 0;
   double sync0_ours_ = 0.0, sync0_theirs_ = 0.0, sync_rate_ = 1.0;

@@ -56,10 +56,10 @@ check('ATTITUDE_TARGET fields', at.timeBootMs === 777 && near(at.q[1], -0.5) && 
   near(at.bodyPitchRate, 0.125) && near(at.thrust, 0.375) && at.typeMask === 128, JSON.stringify(at));
 check("COMMAND_ACK fields", ak.command === 176 && ak.result === 1 && ak.targetSystem === 245 &&
   ak.targetComponent === 191, JSON.stringify(ak));
-// Motion capture for PX4's EKF2: frame LOCAL_FRD (20), child BODY_FRD (12), estimator VISION (2),
+// Motion capture for PX4's EKF2: frame LOCAL_NED (1), child BODY_FRD (12), estimator VISION (2),
 // the pose covariance's diagonal at 0, 6, 11 (position) and 15, 18, 20 (attitude).
 check('ODOMETRY for external vision', BigInt(ev.timeUsec) === 31415926n && near(ev.x, 1.25) &&
-  near(ev.z, -2) && ev.frameId === 20 && ev.childFrameId === 12 && ev.estimatorType === 2 &&
+  near(ev.z, -2) && ev.frameId === 1 && ev.childFrameId === 12 && ev.estimatorType === 2 &&
   ev.quality === 100 && ev.resetCounter === 3 && Number.isNaN(ev.vx) &&
   near(ev.poseCovariance[0], 4e-6) && near(ev.poseCovariance[6], 4e-6) &&
   near(ev.poseCovariance[11], 4e-6) && near(ev.poseCovariance[15], 1e-4) &&
