@@ -89,10 +89,8 @@ int run_offboard(const CommonOptions& o, const OffboardOptions& opt) {
       c.link, belief.vehicle,
       [&](const Trajectory& t) { return flight::make_controller(c, belief, t); }, *trajectory,
       c.simulation.duration_s, opt.arm);
-  auto link = bridge::open_link(opt.connect);
-  bridge::MessageSender sender(*link, c.link.system_id, c.link.component_id);
-  bridge::MessageReceiver receiver(*link);
-  // Motion capture: a VRPN server, or a MAVLink bridge's ODOMETRY on a link of its own.
+  // Motion capture: a VRPN server, or a MAVLink bridge's ODOMETRY on a link of its own (its
+  // address checked before the autopilot's link is opened).
   const offboard::MocapParams& mc = c.link.mocap;
   std::unique_ptr<mocap::VrpnTrackerClient> vrpn;
   std::unique_ptr<bridge::Link> mocap_link;
@@ -104,6 +102,9 @@ int run_offboard(const CommonOptions& o, const OffboardOptions& opt) {
     mocap_link = bridge::open_link(mc.source, "link.mocap.source");
     mocap_receiver = std::make_unique<bridge::MessageReceiver>(*mocap_link);
   }
+  auto link = bridge::open_link(opt.connect);
+  bridge::MessageSender sender(*link, c.link.system_id, c.link.component_id);
+  bridge::MessageReceiver receiver(*link);
   std::vector<mocap::StampedPose> poses;
   std::vector<bridge::Payload> out;
   StopSignals signals;

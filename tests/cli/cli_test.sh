@@ -274,6 +274,25 @@ expect_error "sitl: a listen URL of no known scheme is named as --listen" "--lis
 expect_error "sitl: a partner that is not a destination" "--partner = 'udpin://0.0.0.0:5' is not allowed: use udpout://HOST:PORT" \
   sitl --partner udpin://0.0.0.0:5
 expect_error "sitl: --spawn with four values" "--spawn = '1,2,3,4' is not allowed" sitl --spawn 1,2,3,4
+# Motion capture: its keys and the sitl's VRPN options, named with what is allowed.
+expect_error "offboard: a mocap source of no known kind" \
+  "link.mocap.source = 'tcp://1.2.3.4' is not allowed: use none, vrpn://TRACKER@HOST[:PORT] or udpin://HOST:PORT" \
+  offboard --set link.mocap.source=tcp://1.2.3.4 --out "$TMP/ob0"
+expect_error "offboard: a VRPN host that is not an address" \
+  "link.mocap.source = 'vrpn://quad@vicon.local' is not allowed: use vrpn://TRACKER@HOST[:PORT]" \
+  offboard --set link.mocap.source=vrpn://quad@vicon.local --set link.connect_timeout_s=0.2 --out "$TMP/ob0"
+expect_error "offboard: a mocap frame of no known name" "link.mocap.frame" \
+  offboard --set link.mocap.frame=x_up --out "$TMP/ob0"
+expect_error "offboard: a negative mocap latency" "link.mocap.latency_s = -0.01 is not allowed: must be in [0, 0.5] s" \
+  offboard --set link.mocap.latency_s=-0.01 --out "$TMP/ob0"
+expect_error "sitl: a VRPN frame of no known name" "--vrpn-frame = 'x_up' is not allowed: use z_up, y_up, enu, ned" \
+  sitl --vrpn-frame x_up
+expect_error "sitl: a VRPN port out of range" "--vrpn = 70000 is not allowed" sitl --vrpn 70000
+expect_error "sitl: a VRPN tracker name with a space" "--vrpn-tracker = 'my quad' is not allowed" \
+  sitl --vrpn-tracker "my quad"
+expect_error "sitl: an estimate of no known kind" "--estimate = 'ekf3' is not allowed: use exact or gps" \
+  sitl --estimate ekf3
+expect_error "sitl: EKF2_EV_CTRL beyond its four bits" "ev_ctrl = 16 is not allowed: bits 0-3" sitl --ev-ctrl 16
 # Finding 8 of issue 21: at its duration the sitl said the vehicle's state was no longer finite.
 out=$("$BIN" sitl --listen udpin://127.0.0.1:0 --partner none --duration 0.5 --speed 10 2>&1)
 if grep -qF "simulation ended: its duration flown" <<<"$out" && ! grep -q "finite" <<<"$out"; then
