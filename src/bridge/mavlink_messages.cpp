@@ -49,6 +49,19 @@ void get_attitude_block(const MavlinkFrame& f, M& m) {
   m.body_yaw_rate_radps = get<float>(f, 28);
   m.thrust = get<float>(f, 32);
 }
+// A 6x6 pose covariance (x, y, z, roll, pitch, yaw) as MAVLink sends it, its upper triangle row by
+// row: the diagonal at 0, 6, 11, 15, 18, 20, the rest 0; a NaN position variance is "unknown", NaN
+// in the first element.
+void put_pose_covariance(Payload& p, std::size_t offset, float position_variance,
+                         float attitude_variance) {
+  if (std::isnan(position_variance)) {
+    put(p, offset, std::numeric_limits<float>::quiet_NaN());
+    return;
+  }
+  for (int i : {0, 6, 11}) put(p, offset + 4 * i, position_variance);
+  for (int i : {15, 18, 20}) put(p, offset + 4 * i, attitude_variance);
+}
+
 Payload start(std::uint32_t id) {
   Payload p;
   p.message_id = id;
@@ -308,13 +321,7 @@ Payload pack(const Odometry& m) {
   put(p, 48, m.rollspeed_radps);
   put(p, 52, m.pitchspeed_radps);
   put(p, 56, m.yawspeed_radps);
-  // Pose covariance: the upper triangle of 6x6, row by row; the diagonal at 0, 6, 11, 15, 18, 20.
-  if (std::isnan(m.position_variance_m2)) {
-    put(p, 60, std::numeric_limits<float>::quiet_NaN());
-  } else {
-    for (int i : {0, 6, 11}) put(p, 60 + 4 * i, m.position_variance_m2);
-    for (int i : {15, 18, 20}) put(p, 60 + 4 * i, m.attitude_variance_rad2);
-  }
+  put_pose_covariance(p, 60, m.position_variance_m2, m.attitude_variance_rad2);
   put(p, 144, std::numeric_limits<float>::quiet_NaN());  // velocity covariance unknown
   put(p, 228, m.frame_id);
   put(p, 229, m.child_frame_id);
@@ -357,12 +364,7 @@ Payload pack(const VisionPositionEstimate& m) {
   put(p, 20, m.roll_rad);
   put(p, 24, m.pitch_rad);
   put(p, 28, m.yaw_rad);
-  if (std::isnan(m.position_variance_m2)) {
-    put(p, 32, std::numeric_limits<float>::quiet_NaN());
-  } else {
-    for (int i : {0, 6, 11}) put(p, 32 + 4 * i, m.position_variance_m2);
-    for (int i : {15, 18, 20}) put(p, 32 + 4 * i, m.attitude_variance_rad2);
-  }
+  put_pose_covariance(p, 32, m.position_variance_m2, m.attitude_variance_rad2);
   put(p, 116, m.reset_counter);
   return p;
 }
