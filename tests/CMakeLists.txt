@@ -78,8 +78,9 @@ flatflight_test(bridge_tests bridge/mavlink_attitude_target_test.cpp bridge/mavl
   bridge/frame_adapters_test.cpp bridge/thrust_model_test.cpp bridge/rotor_thrust_history_test.cpp
   bridge/udp_link_test.cpp
   bridge/autopilot_dialect_test.cpp bridge/serial_link_test.cpp)  # flatflight_flight has bridge
-flatflight_test(mocap_tests mocap/pose_filter_test.cpp mocap/vrpn_protocol_test.cpp mocap/vrpn_tracker_test.cpp
-  LIBS flatflight_mocap)
+# flatflight_flight has mocap (through offboard): listed again, its LTO objects were linked twice.
+flatflight_test(mocap_tests mocap/pose_filter_test.cpp mocap/vrpn_protocol_test.cpp
+  mocap/vrpn_tracker_test.cpp)
 flatflight_test(offboard_tests offboard/offboard_client_test.cpp sitl/simulated_autopilot_test.cpp
   LIBS flatflight_sitl)  # flatflight_flight has offboard
 target_compile_definitions(offboard_tests PRIVATE FLATFLIGHT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
