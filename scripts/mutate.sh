@@ -16,12 +16,20 @@ import os, subprocess, sys, pathlib
 build = sys.argv[1]
 # (name, [(file, original text, mutated text), ...]); each original must occur exactly once.
 MUTATIONS = [
+  ("offboard: hover thrust armed on the ground before the mission", [
+    ("include/flatflight/offboard/offboard_client.h",
+     "  static constexpr double kGroundThrustFraction = 0.2;",
+     "  static constexpr double kGroundThrustFraction = 1.0;")]),
+  ("offboard: lifted off only when the estimate has risen, not by the thrust", [
+    ("src/offboard/offboard_client.cpp",
+     "              (above_hover_since_s_ >= 0.0 && s.time_s - above_hover_since_s_ >= kLiftOffThrust_s))) {",
+     "              false)) {")]),
   ("offboard: the landed state trusted once armed (PX4 reads a hover thrust as in air)", [
     ("src/offboard/offboard_client.cpp", "  if (ground_start_) return true;",
      "  if (false) return true;")]),
-  ("offboard: lifted off at arming, before the estimate has risen", [
-    ("src/offboard/offboard_client.cpp", "             s.x(2) < ground_down_m_ - kLiftOff_m) {",
-     "             true) {")]),
+  ("offboard: lifted off at arming, before the estimate has risen or thrust lifted it", [
+    ("src/offboard/offboard_client.cpp", "             (s.x(2) < ground_down_m_ - kLiftOff_m ||",
+     "             (true ||")]),
   ("sitl: the land detector by ground contact alone", [
     ("include/flatflight/sitl/simulated_autopilot.h",
      "  static constexpr double kLowThrustFraction = 0.3;",

@@ -439,12 +439,19 @@ void OffboardClient::on_state(const VehicleState& s, double now, Outbox& out) {
   t_last_state_ = now;
   // PX4's land detector reads "in air" once an armed vehicle's thrust is near hover, on the
   // ground too (PX4 SITL: 3 take-offs of 5 failed so): the ground the vehicle stood on while
-  // disarmed is kept until, flying the mission, the estimate has risen kLiftOff_m from there.
+  // disarmed is kept until, flying the mission, the thrust sent has stayed above the hover thrust
+  // for kLiftOffThrust_s (more than the weight, through the motors' lag, lifts it: taken at the
+  // first such setpoint, the racer's course over the link came out 0.0069 m rms in one flight of
+  // two against 0.0051 in three of three) or the estimate has risen kLiftOff_m from there (a
+  // hover throttle believed too high). An estimate settling upwards on the ground
+  // looks like a climb, velocity too, but the controller answers it with less than hover.
   if (!armed_ && (landed_known_ ? landed_ == bridge::LandedState::kOnGround : true)) {
     ground_start_ = true;
     ground_down_m_ = s.x(2);
   } else if (ground_start_ && armed_ && mission_ && phase_ == Phase::kFlying &&
-             s.x(2) < ground_down_m_ - kLiftOff_m) {
+             (s.x(2) < ground_down_m_ - kLiftOff_m ||
+              (above_hover_since_s_ >= 0.0 &&
+               s.time_s - above_hover_since_s_ >= kLiftOffThrust_s))) {
     ground_start_ = false;
   }
   if (phase_ == Phase::kConnecting) {
@@ -556,7 +563,16 @@ void OffboardClient::stream_setpoint(const VehicleState& s, Outbox& out) {
     if (flying) update_hover_estimate(s);
   }
   const ControlOutput o = c.step_with_attitude(t, s.x, s.attitude);
-  const Command& cmd = o.command;
+  Command cmd = o.command;
+  if (!flying && on_ground()) {
+    // Armed on the ground before the mission: level at an idle thrust below PX4's land
+    // detector's low-thrust mark (0.3 of hover), as PX4 idles there, so the vehicle neither hops
+    // nor reads in air while it waits.
+    cmd.thrust_N = kGroundThrustFraction * vehicle_.mass_kg * vehicle_.gravity_mps2;
+    cmd.roll_rad = cmd.pitch_rad = cmd.yaw_rate_radps = 0.0;
+    cmd.q_ib = Eigen::Quaterniond(Eigen::AngleAxisd(s.x(6), Vec3::UnitZ()));
+    cmd.omega_b_radps.setZero();
+  }
   // PX4 flies the heading of the quaternion plus psi' about world z: the measured heading and
   // the r of the command as psi' = r / (cos phi cos theta) (level turn) leave the heading loop
   // to this controller, as in the paper. ArduPilot flies the quaternion's heading: the
@@ -573,6 +589,10 @@ void OffboardClient::stream_setpoint(const VehicleState& s, Outbox& out) {
   if (sp.thrust_flags & bridge::kThrottleClamped) ++stats_.throttle_clamped;
   if (sp.thrust_flags & bridge::kThrottleInvalid) ++stats_.throttle_invalid;
   rotor_thrust_.sent(s.time_s, thrust_.fraction(sp.message.thrust));
+  if (!(flying && sp.message.thrust > thrust_.hover_throttle()))
+    above_hover_since_s_ = -1.0;
+  else if (above_hover_since_s_ < 0.0)
+    above_hover_since_s_ = s.time_s;
   send(pack(sp.message), out);
   ++stats_.setpoints;
   if (!flying) return;

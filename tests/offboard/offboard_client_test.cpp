@@ -389,8 +389,12 @@ TEST(OffboardClient, OnTheGroundNothingIntegratesAndItTakesOffAfterALongWait) {
   bool armed = false;
   double worst_tilt = 0.0;  // of the setpoints the armed vehicle takes on the ground
   std::size_t on_ground_armed = 0;
+  double idle_throttle = 0.0;  // the most sent armed on the ground before the mission
   rig.lose_to_autopilot = [&](const bridge::MavlinkFrame& f) {
     const auto set = bridge::unpack<bridge::SetAttitudeTarget>(f);
+    const Phase ph = rig.client->phase();
+    if (set && rig.autopilot->armed() && (ph == Phase::kStreaming || ph == Phase::kArming))
+      idle_throttle = std::max(idle_throttle, double(set->thrust));
     if (set && rig.autopilot->armed() && rig.autopilot->session().on_ground()) {
       const double xy = double(set->q[1]) * set->q[1] + double(set->q[2]) * set->q[2];
       worst_tilt = std::max(worst_tilt, std::acos(std::clamp(1.0 - 2.0 * xy, -1.0, 1.0)));
@@ -416,6 +420,10 @@ TEST(OffboardClient, OnTheGroundNothingIntegratesAndItTakesOffAfterALongWait) {
             << f.rms_error_m.norm3d << " m\n";
   EXPECT_LT(worst_tilt, 0.06);
   EXPECT_LT(f.rms_error_m.norm3d, 0.05);  // against the reported (drifting) state
+  // Until the mission starts it idles below PX4's land detector's low thrust (0.3 of hover): a
+  // hover thrust there lifted the vehicle off before the mission began, now and then.
+  EXPECT_GT(idle_throttle, 0.0);
+  EXPECT_LT(idle_throttle, 0.3 * rig.client->stats().hover_throttle);
 }
 
 // Finding 4 of issue 21, the hover estimator: right after boot PX4's height estimate is still

@@ -34,8 +34,9 @@
 // than TelemetryDecoder::kMaxClockLead_s, is dropped; none for telemetry_timeout_s fails safe.
 //
 // On the ground (EXTENDED_SYS_STATE's landed state, which PX4 and ArduPilot stream; without
-// it, while disarmed; and from arming on the ground until the estimate has risen kLiftOff_m,
-// as PX4's land detector says "in air" as soon as the thrust nears hover) the hold point follows
+// it, while disarmed; and from arming on the ground until, flying, more than hover thrust was
+// sent for kLiftOffThrust_s or the estimate has risen kLiftOff_m, as PX4's land detector says
+// "in air" once the thrust nears hover) the hold point follows
 // the estimate (as PX4 resets its own setpoint when landed), a mission planned there climbs
 // straight up first, the controller's integrators are held at zero and the hover estimator is not
 // fed, as PX4 runs its own only in the air: a vehicle on the ground neither moves nor accelerates
@@ -189,7 +190,9 @@ class OffboardClient {
   // Stood on the ground when last disarmed, not yet risen kLiftOff_m from its height then.
   bool ground_start_ = false;
   double ground_down_m_ = 0.0;
-  static constexpr double kLiftOff_m = 0.1;
+  double above_hover_since_s_ = -1.0;  // flying, setpoints above the hover throttle since
+  static constexpr double kLiftOff_m = 0.1, kLiftOffThrust_s = 0.05;
+  static constexpr double kGroundThrustFraction = 0.2;  // of the weight, armed on the ground
   std::vector<double> state_times_;  // the vehicle's clock of the last second of states
   double t_first_state_ = -1.0;      // wall clock of the first state
   bridge::FlightMode mode_ = bridge::FlightMode::kOther;
