@@ -22,11 +22,11 @@ MUTATIONS = [
      "  static constexpr double kGroundThrustFraction = 1.0;")]),
   ("offboard: lifted off only when the estimate has risen, not by the thrust", [
     ("src/offboard/offboard_client.cpp",
-     "              (above_hover_since_s_ >= 0.0 && s.time_s - above_hover_since_s_ >= kLiftOffThrust_s))) {",
+     "              (above_hover_since_s_ >= 0.0 &&\n               s.time_s - above_hover_since_s_ >= kLiftOffThrust_s))) {",
      "              false)) {")]),
   ("offboard: the landed state trusted once armed (PX4 reads a hover thrust as in air)", [
-    ("src/offboard/offboard_client.cpp", "  if (ground_start_) return true;",
-     "  if (false) return true;")]),
+    ("src/offboard/offboard_client.cpp", "  return ground_start_ || landed_by_autopilot();",
+     "  return landed_by_autopilot();")]),
   ("offboard: lifted off at arming, before the estimate has risen or thrust lifted it", [
     ("src/offboard/offboard_client.cpp", "             (s.x(2) < ground_down_m_ - kLiftOff_m ||",
      "             (true ||")]),
@@ -75,10 +75,10 @@ MUTATIONS = [
   ("offboard: the autopilot's states flown beside the motion capture", [
     ("src/offboard/offboard_client.cpp", "  if (!p_.mocap.enabled()) on_state(*s, now, out);",
      "  on_state(*s, now, out);")]),
-  ("offboard: a motion-capture pose from the future taken", [
+  ("offboard: motion-capture poses not held to the stamps' order", [
     ("src/offboard/offboard_client.cpp",
-     "(now - mocap_last_wall_s_) + TelemetryDecoder::kMaxClockLead_s))) {",
-     "(now - mocap_last_wall_s_) + 1e9))) {")]),
+     "      mocap_order_.take(stamp, now) != StampOrder::Verdict::kTaken) {",
+     "      false) {")]),
   ("offboard: nothing forwarded to the estimator", [
     ("src/offboard/offboard_client.cpp", "if (heard_ && p_.mocap.forward && now - t_forward_",
      "if (false && heard_ && p_.mocap.forward && now - t_forward_")]),
@@ -205,7 +205,7 @@ MUTATIONS = [
   ("minimum-snap: the kept scratch not cleared between solves", [
     ("src/planning/min_snap_solver.cpp", "  D.assign(m + 1, Mat3::Zero());", "  D.resize(m + 1);")]),
   ("campaign: a pass whose law cannot fly the base's output refused instead of flown as compare flies it", [
-    ("src/campaign/batch_runner.cpp", "      o.push_back(std::move(f));", "      (void)f;")]),
+    ("src/campaign/batch_runner.cpp", "      o.push_back(std::move(fallback));", "      (void)fallback;")]),
   ("yaw reaction torque sign flipped in plant, mixer and rotor wrench", [
     ("src/sim/plant.cpp", "-r.spin * a.km_Nm_per_radps2", "r.spin * a.km_Nm_per_radps2"),
     ("src/sim/mixer.cpp", "-r.spin * km_over_kf", "r.spin * km_over_kf"),
@@ -405,9 +405,11 @@ MUTATIONS = [
     ("src/offboard/telemetry.cpp", "  if (odometry &&\n      (f.message_id == AttitudeQuaternion::kId",
      "  if (false &&\n      (f.message_id == AttitudeQuaternion::kId")]),
   ("telemetry: a state older than the last taken", [
-    ("src/offboard/telemetry.cpp", "    if (!(s->time_s > last_time_s_)) {", "    if (false) {")]),
+    ("src/offboard/telemetry.cpp", "    if (!(stamp_s > last_stamp_s_)) return Verdict::kStale;",
+     "    if (false) return Verdict::kStale;")]),
   ("telemetry: a clock jump taken", [
-    ("src/offboard/telemetry.cpp", "+ kMaxClockLead_s) {", "+ 1e12) {")]),
+    ("src/offboard/telemetry.cpp", "now_s - last_wall_s_) + kMaxClockLead_s)",
+     "now_s - last_wall_s_) + 1e12)")]),
   ("udp: a listener answers whoever spoke last", [
     ("src/bridge/udp_link.cpp", "  if (listen_ && !peer_heard_) {", "  if (listen_) {")]),
   ("parser: false starts counted as corrupted frames", [

@@ -332,7 +332,7 @@ void OffboardClient::on_frame(const bridge::MavlinkFrame& f, double now, Outbox&
   stats_.rejected_states = decoder_.rejected();
   if (!s) return;
   vehicle_time_s_ = s->time_s;
-  if (mocap_has_last_) {
+  if (stats_.mocap_poses > 0) {
     const double offset = (s->x.head<3>() - mocap_last_p_ned_).norm();
     ++stats_.compared_states;
     stats_.estimate_offset_mean_m +=
@@ -360,8 +360,8 @@ void OffboardClient::on_mocap_frame(const bridge::MavlinkFrame& f, double now, O
   if (!o) return;
   Vec3 p(o->x_m, o->y_m, o->z_m);
   Eigen::Quaterniond q(o->q[0], o->q[1], o->q[2], o->q[3]);
-  if (o->frame_id == 4) {  // MAV_FRAME_LOCAL_ENU, with an FLU body (ROS)
-    static const bridge::FrameAdapter enu = bridge::ros_enu_flu();
+  if (o->frame_id == bridge::kFrameLocalEnu) {  // with an FLU body (ROS)
+    static const bridge::FrameAdapter enu = bridge::frame_adapter(bridge::WorldFrame::kEnu);
     p = enu.position_ned_m(p);
     q = enu.q_ned_frd(q.normalized());
   } else if (o->frame_id != bridge::kFrameLocalNed && o->frame_id != bridge::kFrameLocalFrd) {
@@ -377,16 +377,11 @@ void OffboardClient::on_mocap_ned(double stamp, const Vec3& p, const Eigen::Quat
   const double norm = q_in.norm();
   // A pose no newer than the last, or one whose clock ran ahead of ours: dropped (telemetry.h).
   if (!p.allFinite() || !std::isfinite(stamp) || !(norm > 0.5 && norm < 2.0) ||
-      (mocap_has_last_ && (stamp <= mocap_last_stamp_s_ ||
-                           stamp - mocap_last_stamp_s_ >
-                               (now - mocap_last_wall_s_) + TelemetryDecoder::kMaxClockLead_s))) {
+      mocap_order_.take(stamp, now) != StampOrder::Verdict::kTaken) {
     ++stats_.mocap_dropped;
     return;
   }
   const Eigen::Quaterniond q = q_in.normalized();
-  mocap_has_last_ = true;
-  mocap_last_stamp_s_ = stamp;
-  mocap_last_wall_s_ = now;
   mocap_last_p_ned_ = p;
   ++stats_.mocap_poses;
   const mocap::FilteredPose& f = mocap_filter_.push(stamp, p, q);
@@ -430,7 +425,10 @@ bool OffboardClient::rate_confirmed() const {
 bool OffboardClient::on_ground() const {
   // Not yet risen from where it stood disarmed (also while its arming is not yet in a heartbeat,
   // when PX4's land detector already reads the hover thrust as in air).
-  if (ground_start_) return true;
+  return ground_start_ || landed_by_autopilot();
+}
+
+bool OffboardClient::landed_by_autopilot() const {
   return landed_known_ ? landed_ == bridge::LandedState::kOnGround : !armed_;
 }
 
@@ -445,7 +443,7 @@ void OffboardClient::on_state(const VehicleState& s, double now, Outbox& out) {
   // two against 0.0051 in three of three) or the estimate has risen kLiftOff_m from there (a
   // hover throttle believed too high). An estimate settling upwards on the ground
   // looks like a climb, velocity too, but the controller answers it with less than hover.
-  if (!armed_ && (landed_known_ ? landed_ == bridge::LandedState::kOnGround : true)) {
+  if (!armed_ && landed_by_autopilot()) {
     ground_start_ = true;
     ground_down_m_ = s.x(2);
   } else if (ground_start_ && armed_ && mission_ && phase_ == Phase::kFlying &&

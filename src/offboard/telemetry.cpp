@@ -18,6 +18,18 @@ bool attitude_usable(const VehicleState& v) {
 
 }  // namespace
 
+StampOrder::Verdict StampOrder::take(double stamp_s, double now_s) {
+  if (has_last_) {
+    if (!(stamp_s > last_stamp_s_)) return Verdict::kStale;
+    if (stamp_s - last_stamp_s_ > std::max(0.0, now_s - last_wall_s_) + kMaxClockLead_s)
+      return Verdict::kJumped;
+  }
+  has_last_ = true;
+  last_stamp_s_ = stamp_s;
+  last_wall_s_ = now_s;
+  return Verdict::kTaken;
+}
+
 std::optional<VehicleState> TelemetryDecoder::push(const bridge::MavlinkFrame& f, double now_s) {
   using namespace bridge;
   std::optional<VehicleState> s;
@@ -62,19 +74,16 @@ std::optional<VehicleState> TelemetryDecoder::push(const bridge::MavlinkFrame& f
     ++rejected_;
     return std::nullopt;
   }
-  if (has_last_) {
-    if (!(s->time_s > last_time_s_)) {
+  switch (order_.take(s->time_s, now_s)) {
+    case StampOrder::Verdict::kStale:
       ++stale_;
       return std::nullopt;
-    }
-    if (s->time_s - last_time_s_ > std::max(0.0, now_s - last_wall_s_) + kMaxClockLead_s) {
+    case StampOrder::Verdict::kJumped:
       ++clock_jumps_;
       return std::nullopt;
-    }
+    case StampOrder::Verdict::kTaken:
+      break;
   }
-  has_last_ = true;
-  last_time_s_ = s->time_s;
-  last_wall_s_ = now_s;
   s->q_ib.normalize();
   s->attitude = euler_from_rotation(s->q_ib.toRotationMatrix());
   s->x(6) = s->attitude.yaw_rad;

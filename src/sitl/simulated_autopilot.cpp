@@ -161,9 +161,10 @@ void SimulatedAutopilot::on_frame(const bridge::MavlinkFrame& f,
     if (o->estimator_type > kEstimatorVio ||
         (o->frame_id != kFrameLocalNed && o->frame_id != kFrameLocalFrd)) {
       ++vision_ignored_;
-      if (o->estimator_type == kEstimatorMocap && !told_mocap_type_)
+      if (o->estimator_type == kEstimatorMocap && !told_mocap_type_) {
         event("ODOMETRY with estimator_type MOCAP: not fused (EKF2 reads VISION)");
-      told_mocap_type_ = told_mocap_type_ || o->estimator_type == kEstimatorMocap;
+        told_mocap_type_ = true;
+      }
       return;
     }
     on_vision(o->time_usec, Vec3(o->x_m, o->y_m, o->z_m));

@@ -100,7 +100,9 @@ struct VisionSample {
   double position_variance_m2 = 0.0, attitude_variance_rad2 = 0.0;
   std::uint8_t reset_counter = 0;
 };
-constexpr std::uint8_t kFrameLocalNed = 1, kFrameBodyFrd = 12, kFrameLocalFrd = 20;
+/// MAV_FRAME
+constexpr std::uint8_t kFrameLocalNed = 1, kFrameLocalEnu = 4, kFrameBodyFrd = 12,
+                       kFrameLocalFrd = 20;
 /// MAV_ESTIMATOR_TYPE: 0 unknown, 1 naive, 2 vision, 3 VIO, ... 6 mocap.
 constexpr std::uint8_t kEstimatorVision = 2, kEstimatorVio = 3, kEstimatorMocap = 6;
 /// The dialect's message: PX4 ODOMETRY (frame_id LOCAL_NED: the pose is in NED, which lets EKF2

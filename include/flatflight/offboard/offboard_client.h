@@ -168,6 +168,8 @@ class OffboardClient {
   /// The asked state rate acknowledged and observed (>= 80% of it).
   bool rate_confirmed() const;
   bool on_ground() const;
+  /// What the autopilot says: EXTENDED_SYS_STATE's landed state, or disarmed without it.
+  bool landed_by_autopilot() const;
 
   OffboardParams p_;
   VehicleParams vehicle_;
@@ -227,8 +229,8 @@ class OffboardClient {
   // Motion capture.
   bridge::FrameAdapter mocap_frame_;
   mocap::PoseFilter mocap_filter_;
-  bool mocap_has_last_ = false;
-  double mocap_last_stamp_s_ = 0.0, mocap_last_wall_s_ = 0.0, t_forward_ = -1e9;
+  StampOrder mocap_order_;
+  double t_forward_ = -1e9;
   Vec3 mocap_last_p_ned_ = Vec3::Zero();
   double vehicle_time_s_ = 0.0;  // the autopilot's clock of its latest state
   ClientStats stats_;

@@ -35,12 +35,27 @@ struct VehicleState {
 
 enum class StateSource { kOdometry, kLocalPositionAndAttitude };
 
+/// The rule every stream of stamped states keeps (the autopilot's telemetry, a motion capture's
+/// poses): a stamp is taken when it is newer than the last taken and its clock has not run ahead
+/// of the wall clock since then by more than kMaxClockLead_s (a simulator faster than real time
+/// stays well inside; a UNIX-epoch stamp or a rebooted source does not).
+class StampOrder {
+ public:
+  static constexpr double kMaxClockLead_s = 0.5;
+  enum class Verdict { kTaken, kStale, kJumped };
+  /// Checks stamp_s (finite), received at wall time now_s; remembers it when taken.
+  Verdict take(double stamp_s, double now_s);
+
+ private:
+  bool has_last_ = false;
+  double last_stamp_s_ = 0.0, last_wall_s_ = 0.0;
+};
+
 class TelemetryDecoder {
  public:
   explicit TelemetryDecoder(StateSource source = StateSource::kOdometry) : source_(source) {}
-  /// How far the vehicle's clock may run ahead of the wall clock between two states [s]
-  /// (a simulator running faster than real time stays well inside).
-  static constexpr double kMaxClockLead_s = 0.5;
+  /// How far the vehicle's clock may run ahead of the wall clock between two states [s].
+  static constexpr double kMaxClockLead_s = StampOrder::kMaxClockLead_s;
   /// Takes a frame from the autopilot, received at wall time now_s; returns the new state when
   /// the frame completes one (finite, newer than the last, its clock not jumped: NaN fields,
   /// unknown frames, old states and jumps are dropped and counted).
@@ -52,8 +67,7 @@ class TelemetryDecoder {
  private:
   StateSource source_;
   std::optional<VehicleState> attitude_;  // the latest ATTITUDE_QUATERNION
-  bool has_last_ = false;
-  double last_time_s_ = 0.0, last_wall_s_ = 0.0;
+  StampOrder order_;
   std::size_t rejected_ = 0, stale_ = 0, clock_jumps_ = 0;
 };
 
