@@ -244,10 +244,10 @@ int run_sitl(const CommonOptions& o, const SitlOptions& opt) {
   if (!(opt.vrpn_rate_hz >= 1.0 && opt.vrpn_rate_hz <= 1000.0))
     throw ConfigError(
         fmt::format("--vrpn-rate = {} is not allowed: must be in [1, 1000] Hz", opt.vrpn_rate_hz));
-  if (opt.vrpn_tracker.empty() || opt.vrpn_tracker.size() >= mocap::kMaxNameBytes ||
-      opt.vrpn_tracker.find_first_of(" \t@") != std::string::npos)
+  if (!mocap::vrpn_name_allowed(opt.vrpn_tracker))
     throw ConfigError("--vrpn-tracker = '" + opt.vrpn_tracker.substr(0, 40) +
-                      "' is not allowed: a name of 1 to 99 characters without spaces or @");
+                      "' is not allowed: a name of 1 to 99 printable ASCII characters without "
+                      "spaces or @");
   sim::SimulationParams simulation = c.simulation;
   simulation.duration_s = opt.duration_s;
   if (opt.out_dir) {

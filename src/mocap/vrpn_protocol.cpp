@@ -42,6 +42,13 @@ std::array<std::uint8_t, kCookieBytes> vrpn_cookie() {
   return c;
 }
 
+bool vrpn_name_allowed(const std::string& name) {
+  if (name.empty() || name.size() >= kMaxNameBytes) return false;
+  for (char c : name)
+    if (c <= ' ' || c > '~' || c == '@') return false;
+  return true;
+}
+
 bool vrpn_cookie_compatible(const std::uint8_t* cookie) {
   return std::memcmp(cookie, kMagic, kMajorPrefix) == 0;
 }

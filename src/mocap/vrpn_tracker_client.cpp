@@ -19,11 +19,10 @@ std::optional<VrpnAddress> parse_vrpn_address(const std::string& url) {
   if (url.compare(0, prefix.size(), prefix) != 0) return std::nullopt;
   const std::string rest = url.substr(prefix.size());
   const std::size_t at = rest.find('@');
-  if (at == std::string::npos || at == 0 || at >= kMaxNameBytes) return std::nullopt;
+  if (at == std::string::npos) return std::nullopt;
   VrpnAddress a;
   a.tracker = rest.substr(0, at);
-  for (char c : a.tracker)
-    if (c <= ' ' || c > '~') return std::nullopt;
+  if (!vrpn_name_allowed(a.tracker)) return std::nullopt;
   std::string host = rest.substr(at + 1);
   const std::size_t colon = host.rfind(':');
   if (colon != std::string::npos) {

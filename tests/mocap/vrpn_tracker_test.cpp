@@ -33,6 +33,10 @@ TEST(VrpnAddress, TakesVrpnsOwnSpellingAndRefusesOthers) {
   a = parse_vrpn_address("vrpn://quad_1@10.0.0.2:3884");
   ASSERT_TRUE(a);
   EXPECT_EQ(a->port, 3884);
+  EXPECT_TRUE(vrpn_name_allowed("Rigid_Body-1"));
+  for (const std::string& bad :
+       std::vector<std::string>{"", "my quad", "a@b", "t\x01", std::string(100, 'x')})
+    EXPECT_FALSE(vrpn_name_allowed(bad)) << bad;
   for (const char* bad : {"Tracker0@localhost", "vrpn://@localhost", "vrpn://T@", "vrpn://T@h:0",
                           "vrpn://T@1.2.3.4:70000", "vrpn://T@vicon.local"})
     EXPECT_FALSE(parse_vrpn_address(bad)) << bad;

@@ -44,6 +44,10 @@ constexpr std::int32_t kSenderDescription = -1;
 constexpr std::int32_t kTypeDescription = -2;
 inline constexpr const char* kPosQuatType = "vrpn_Tracker Pos_Quat";
 
+/// A tracker's name as a VRPN address can carry it: 1 to kMaxNameBytes - 1 printable ASCII
+/// characters, no space and no '@'.
+bool vrpn_name_allowed(const std::string& name);
+
 /// The cookie this side sends (log mode none).
 std::array<std::uint8_t, kCookieBytes> vrpn_cookie();
 /// True when a peer's cookie is of VRPN's major version 07 (minor versions interoperate).
