@@ -177,7 +177,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(fmt REQUIRED)
 # Data compiled into flatflight_io: the vehicle presets and the flight suites, read with the
 # configuration's own reader (io/vehicle_presets.h, io/benchmark_suite.h).
-set(FLATFLIGHT_VEHICLE_FILES hexa_paper racer_5in crazyflie hummingbird)
+set(FLATFLIGHT_VEHICLE_FILES hexa_paper racer_5in crazyflie hummingbird px4_sih)
 set(FLATFLIGHT_SUITE_FILES aggressive unknown)
 function(flatflight_embed out dir)
   set(entries "")

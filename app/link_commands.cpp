@@ -225,11 +225,7 @@ int run_sitl(const CommonOptions& o, const SitlOptions& opt) {
                       "' is not allowed: use hold or land");
   p.ev_ctrl = opt.ev_ctrl;
   if (opt.estimate == "gps") {
-    // PX4 SITL's EKF2 on GPS and a barometer (issue 21: off by up to 1 m; the height settling
-    // after boot).
-    p.estimate.drift_sigma_mps = 0.05;
-    p.estimate.initial_bias_m = Vec3(0.0, 0.0, 0.3);
-    p.estimate.seed = c.simulation.seed;
+    p.estimate = sitl::EstimateDrift::px4_gps(c.simulation.seed);
   } else if (opt.estimate != "exact") {
     throw ConfigError("--estimate = '" + opt.estimate.substr(0, 40) +
                       "' is not allowed: use exact or gps");

@@ -607,6 +607,11 @@ MUTATIONS = [
     ("src/core/feasibility.cpp", "needed = needed || (ub[q] > best[q] + tol[q] &&", "needed = needed || (false &&")]),
   ("bounds: the heading along the path left at psi0 in a box", [
     ("src/planning/min_snap_trajectory.cpp", "if (along_) along_->enclose(a, b, box);", "(void)along_;")]),
+  ("sitl: PX4's GPS velocity error left out of the reported velocity", [
+    ("src/sitl/simulated_autopilot.cpp", "m.x.segment<3>(3) += drift_mps_ + velocity_error_mps_;",
+     "m.x.segment<3>(3) += drift_mps_;")]),
+  ("drag feed-forward: the told drag's sign flipped", [
+    ("src/core/tracking_controller.cpp", "  y.a_ned_mps2 += d0;", "  y.a_ned_mps2 -= d0;")]),
   ("roll/pitch rate limit of the vehicle not checked", [
     ("src/core/feasibility.cpp", "x > v.max_body_rate_radps)", "x > 1e9 * v.max_body_rate_radps)")]),
 ]

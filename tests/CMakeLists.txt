@@ -84,7 +84,8 @@ flatflight_test(mocap_tests mocap/pose_filter_test.cpp mocap/vrpn_protocol_test.
 flatflight_test(offboard_tests offboard/offboard_client_test.cpp sitl/simulated_autopilot_test.cpp
   LIBS flatflight_sitl)  # flatflight_flight has offboard
 target_compile_definitions(offboard_tests PRIVATE FLATFLIGHT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-flatflight_test(flight_tests flight/belief_test.cpp flight/race_course_test.cpp)
+flatflight_test(flight_tests flight/belief_test.cpp flight/race_course_test.cpp
+  flight/px4_sih_test.cpp)
 target_compile_definitions(flight_tests PRIVATE FLATFLIGHT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 flatflight_test(campaign_tests campaign/campaign_test.cpp LIBS flatflight_campaign)
 target_compile_definitions(campaign_tests PRIVATE FLATFLIGHT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

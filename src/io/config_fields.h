@@ -87,8 +87,9 @@ void visit_fields(V& v, sim::AttitudeControllerParams& a) {
 
 template <class V>
 void visit_fields(V& v, sim::VehicleModel& m) {
-  v.field("preset", m.preset,
-          "the vehicle the other keys change: hexa_paper, racer_5in, crazyflie, hummingbird");
+  v.field(
+      "preset", m.preset,
+      "the vehicle the other keys change: hexa_paper, racer_5in, crazyflie, hummingbird, px4_sih");
   v.comment([&m] {
     const sim::VehicleDerived d = sim::derived_quantities(m);
     return fmt::format(

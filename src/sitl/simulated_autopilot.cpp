@@ -60,6 +60,10 @@ std::string SitlParams::validate() const {
   if (!spawn_ned_m.allFinite()) return "spawn_ned_m must be finite";
   if (!estimate.initial_bias_m.allFinite() || estimate.initial_bias_m.norm() > 10.0)
     return "estimate.initial_bias_m must be finite and at most 10 m";
+  std::string velocity_sigma;
+  for (int i = 0; i < 3 && velocity_sigma.empty(); ++i)
+    velocity_sigma = check_range("estimate.velocity_sigma_mps[" + std::to_string(i) + "]",
+                                 estimate.velocity_sigma_mps(i), 0.0, 1.0, "must be in [0, 1] m/s");
   return first_error(
       {check_range("setpoint_timeout_s", setpoint_timeout_s, 0.01, 60.0, "must be in [0.01, 60] s"),
        check_range("stream_required_s", stream_required_s, 0.0, 60.0, "must be in [0, 60] s"),
@@ -73,6 +77,9 @@ std::string SitlParams::validate() const {
                    "must be in [0.01, 1e4] s"),
        check_range("estimate.bias_correlation_s", estimate.bias_correlation_s, 0.01, 1e4,
                    "must be in [0.01, 1e4] s"),
+       velocity_sigma,
+       check_range("estimate.velocity_correlation_s", estimate.velocity_correlation_s, 0.01, 1e4,
+                   "must be in [0.01, 1e4] s"),
        check_range("ev_time_constant_s", ev_time_constant_s, 0.001, 100.0,
                    "must be in [0.001, 100] s"),
        ev_ctrl <= 15 ? std::string()
@@ -80,6 +87,18 @@ std::string SitlParams::validate() const {
        failsafe_mode == FlightMode::kHold || failsafe_mode == FlightMode::kLand
            ? std::string()
            : std::string("failsafe_mode must be hold or land")});
+}
+
+EstimateDrift EstimateDrift::px4_gps(std::uint64_t seed) {
+  EstimateDrift d;
+  // Issue 21's flights: off by up to 1 m, the height settling after boot; the velocity's own
+  // error measured against PX4 SIH (0.30 m/s rms, 0.08 down, over 0.2 s; 1/e after about 4 s).
+  d.drift_sigma_mps = 0.05;
+  d.initial_bias_m = Vec3(0.0, 0.0, 0.3);
+  d.velocity_sigma_mps = Vec3(0.3, 0.3, 0.08);
+  d.velocity_correlation_s = 4.0;
+  d.seed = seed;
+  return d;
 }
 
 SimulatedAutopilot::SimulatedAutopilot(const sim::VehicleModel& vehicle,
@@ -91,7 +110,8 @@ SimulatedAutopilot::SimulatedAutopilot(const sim::VehicleModel& vehicle,
       believed_max_thrust_N_(vehicle.airframe.max_thrust_N() *
                              (1.0 + scenario.mismatch.kf_fraction)),
       drift_rng_(params.estimate.seed ^ 0x9E3779B97F4A7C15ull),
-      bias_m_(params.estimate.initial_bias_m) {
+      bias_m_(params.estimate.initial_bias_m),
+      velocity_rng_(params.estimate.seed ^ 0xD1B54A32D192ED03ull) {
   if (auto m = p_.validate(); !m.empty()) throw ConfigError("sitl: " + m);
   simulation.control_rate_hz = vehicle.attitude.rate_hz;
   simulation.metrics_start_s = 0.0;  // no metrics here: the offboard side has the reference
@@ -423,27 +443,33 @@ void SimulatedAutopilot::on_vision(std::uint64_t time_usec, const Vec3& p) {
   if (p_.ev_ctrl & 2u) gain.z() = k;
   bias_m_ += gain.cwiseProduct(innovation);
   drift_rate_mps_ -= gain.cwiseProduct(drift_rate_mps_);
+  velocity_error_mps_ -= gain.cwiseProduct(velocity_error_mps_);  // EKF2's velocity follows too
   ++vision_fused_;
 }
 
 sim::Measurement SimulatedAutopilot::estimate() const {
   sim::Measurement m = session_->measurement();
   m.x.head<3>() += bias_m_;
-  m.x.segment<3>(3) += drift_mps_;
+  m.x.segment<3>(3) += drift_mps_ + velocity_error_mps_;
   return m;
 }
 
 void SimulatedAutopilot::drift_estimate() {
   const EstimateDrift& d = p_.estimate;
-  if (d.drift_sigma_mps <= 0.0 && bias_m_.isZero()) return;
-  // Exact discretisation of the Gauss-Markov rate; the bias integrates it and leaks back.
-  if (d.drift_sigma_mps > 0.0) {
-    const double phi = std::exp(-tick_s_ / d.drift_correlation_s);
-    const double kick = d.drift_sigma_mps * std::sqrt(1.0 - phi * phi);
+  // Exact discretisation of a Gauss-Markov process x' = -x / tau + w of stationary sigma.
+  const auto gauss_markov = [this](Vec3& x, const Vec3& sigma, double tau_s, std::mt19937_64& rng) {
+    const double phi = std::exp(-tick_s_ / tau_s);
     std::normal_distribution<double> n(0.0, 1.0);
-    for (int i = 0; i < 3; ++i)
-      drift_rate_mps_(i) = phi * drift_rate_mps_(i) + kick * n(drift_rng_);
-  }
+    for (int i = 0; i < 3; ++i) x(i) = phi * x(i) + sigma(i) * std::sqrt(1.0 - phi * phi) * n(rng);
+  };
+  if (!d.velocity_sigma_mps.isZero())
+    gauss_markov(velocity_error_mps_, d.velocity_sigma_mps, d.velocity_correlation_s,
+                 velocity_rng_);
+  if (d.drift_sigma_mps <= 0.0 && bias_m_.isZero()) return;
+  // The bias integrates its Gauss-Markov rate and leaks back.
+  if (d.drift_sigma_mps > 0.0)
+    gauss_markov(drift_rate_mps_, Vec3::Constant(d.drift_sigma_mps), d.drift_correlation_s,
+                 drift_rng_);
   drift_mps_ = drift_rate_mps_ - bias_m_ / d.bias_correlation_s;  // the bias's rate
   bias_m_ += tick_s_ * drift_mps_;
 }

@@ -32,6 +32,7 @@ std::vector<GoldenCase> golden_cases() {
       {"paper", {"config/paper.yaml"}, {}},
       {"rectangle", {"config/rectangle.yaml"}, {}},
       {"racer_course", {"config/racer_course.yaml"}, {}},
+      {"px4_sih", {"config/px4_sih.yaml"}, {}},
       {"heading_constant", {}, {"trajectory.heading=constant"}},
       {"ideal", {}, {"scenario=ideal"}},
       {"fast", {}, {"scenario=fast"}},
@@ -73,7 +74,7 @@ std::vector<GoldenCase> golden_cases() {
         "environment.motion_capture.latency_s=0.04", "environment.mismatch.mass_fraction=0.1",
         "simulation.seed=7", "simulation.laps=3", "reference.rate_hz=50"}},
   };
-  for (const char* preset : {"hexa_paper", "racer_5in", "crazyflie", "hummingbird"})
+  for (const char* preset : {"hexa_paper", "racer_5in", "crazyflie", "hummingbird", "px4_sih"})
     cases.push_back({std::string("preset_") + preset,
                      {},
                      {std::string("vehicle.preset=") + preset, "scenario=ideal"}});

@@ -12,6 +12,7 @@
 #include "flatflight/flight/flight_config.h"
 #include "flatflight/flight/flight_setup.h"
 #include "flatflight/io/config.h"
+#include "flatflight/io/vehicle_presets.h"
 #include "support/matchers.h"
 
 namespace flatflight::io {
@@ -90,6 +91,13 @@ TEST(ConfigKeys, TheReferenceInDocsIsTheFieldLists) {
 // The trajectory's keys depend on its type and are read by hand: each name must be written once
 // in its section's source (its row), which the reader, the writer and the lister all use; the
 // rest of its keys come from field lists (config_fields.h).
+// The preset key's description lists the presets by hand: it must name every compiled one.
+TEST(ConfigKeys, ThePresetKeyNamesEveryVehiclePreset) {
+  for (const ConfigKey& k : config_keys())
+    if (k.path == "vehicle.preset")
+      EXPECT_NE(k.doc.find(vehicle_preset_names()), std::string::npos) << k.doc;
+}
+
 TEST(ConfigKeys, EachTrajectoryKeyIsSpelledOnceInItsSection) {
   std::ifstream in(std::string(FLATFLIGHT_SOURCE_DIR) + "/src/io/config_trajectory.cpp");
   ASSERT_TRUE(in);

@@ -340,3 +340,62 @@ TEST(SimulatedAutopilot, ReportsTheLandedStateAsPx4sLandDetector) {
 
 }  // namespace
 }  // namespace flatflight::sitl
+
+namespace flatflight::sitl {
+namespace {
+
+// PX4's EKF2 on SIH's GPS reported a velocity 0.30 m/s rms away from the rate of its own
+// position (0.08 down), correlated over about 4 s: a controller differencing or trusting both
+// sees them disagree. `--estimate gps` must show the same on a vehicle standing still, and the
+// exact estimate none of it.
+std::vector<bridge::LocalPositionNed> standing(const SitlParams& sp, double seconds) {
+  const io::Config c = flight::parse_config(
+      "", {"scenario=ideal", "simulation.duration_s=" + std::to_string(seconds + 1.0)});
+  SimulatedAutopilot ap(c.vehicle, c.scenario, c.simulation, sp);
+  flatflight::testing::MavlinkWire wire{245, 191};
+  std::vector<bridge::LocalPositionNed> states;
+  std::vector<bridge::Payload> out;
+  while (ap.t_s() < seconds && !ap.done()) {
+    out.clear();
+    ap.step(out);
+    for (const bridge::Payload& p : out)
+      if (auto l = bridge::unpack<bridge::LocalPositionNed>(wire.frame(p))) states.push_back(*l);
+  }
+  return states;
+}
+
+// rms over the axes' 1 s windows of (mean reported velocity - position change per second).
+Vec3 velocity_against_position(const std::vector<bridge::LocalPositionNed>& s) {
+  Vec3 sum = Vec3::Zero();
+  int n = 0;
+  for (std::size_t i = 0, j = 0; i < s.size(); i = j) {
+    Vec3 v = Vec3::Zero();
+    for (j = i; j < s.size() && s[j].time_boot_ms < s[i].time_boot_ms + 1000; ++j)
+      v += Vec3(s[j].vx_mps, s[j].vy_mps, s[j].vz_mps);
+    if (j >= s.size()) break;
+    const double dt = (s[j].time_boot_ms - s[i].time_boot_ms) * 1e-3;
+    const Vec3 dp(s[j].x_m - s[i].x_m, s[j].y_m - s[i].y_m, s[j].z_m - s[i].z_m);
+    sum += (v / double(j - i) - dp / dt).cwiseAbs2();
+    ++n;
+  }
+  return (sum / n).cwiseSqrt();
+}
+
+TEST(SimulatedAutopilot, ItsGpsEstimatesVelocityDisagreesWithItsPositionAsPx4s) {
+  SitlParams gps;
+  gps.estimate = EstimateDrift::px4_gps(5);
+  const Vec3 e = velocity_against_position(standing(gps, 300.0));
+  const Vec3 exact = velocity_against_position(standing(SitlParams{}, 30.0));
+  std::cout << "reported velocity against the position's rate, 1 s windows: gps " << e.transpose()
+            << " m/s rms, exact " << exact.transpose() << "\n";
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_GT(e(i), 0.2);
+    EXPECT_LT(e(i), 0.4);
+  }
+  EXPECT_GT(e(2), 0.04);
+  EXPECT_LT(e(2), 0.12);
+  EXPECT_LT(exact.maxCoeff(), 1e-3);
+}
+
+}  // namespace
+}  // namespace flatflight::sitl

@@ -13,7 +13,8 @@ namespace flatflight::io {
 /// The named vehicle, read from its file with the configuration's rules (config_vehicle.cpp);
 /// ConfigError naming the allowed presets for an unknown name.
 sim::VehicleModel vehicle_preset(const std::string& name);
-/// "hexa_paper, racer_5in, crazyflie, hummingbird": the files, in the order CMake lists them.
+/// "hexa_paper, racer_5in, crazyflie, hummingbird, px4_sih": the files, in the order CMake lists
+/// them.
 std::string vehicle_preset_names();
 
 }  // namespace flatflight::io

@@ -62,17 +62,26 @@ namespace flatflight::sitl {
 /// The autopilot's estimate beside the measurement: a position bias that wanders as an EKF's
 /// on GPS and a barometer does (PX4 SITL's default: its estimate was off by up to 1 m in the
 /// flights of issue 21). Its rate is a Gauss-Markov process (drift_sigma_mps, drift_correlation_s)
-/// and the bias leaks back with bias_correlation_s; the reported velocity carries the rate, so
-/// estimate is consistent in itself. initial_bias_m: the bias at boot, leaking away with
-/// bias_correlation_s (a barometer and GPS settling after boot: PX4's take-off right after boot
-/// failed, 25 s later it did not); its leak shows in the reported velocity too. All zero: the
-/// estimate is the measurement (an estimator fusing motion capture).
+/// and the bias leaks back with bias_correlation_s; the reported velocity carries the rate.
+/// initial_bias_m: the bias at boot, leaking away with bias_correlation_s (a barometer and GPS
+/// settling after boot: PX4's take-off right after boot failed, 25 s later it did not); its
+/// leak shows in the reported velocity too. velocity_sigma_mps: a second Gauss-Markov error
+/// (velocity_correlation_s) in the reported velocity alone, which the position does not
+/// integrate: PX4's EKF2 on SIH's GPS reported a velocity 0.30 m/s rms (0.08 down; over 0.2 s)
+/// away from its own position's rate, correlated over about 4 s, where on fused vision it was
+/// 0.01. All
+/// zero: the estimate is the measurement (an estimator fusing motion capture).
 struct EstimateDrift {
   Vec3 initial_bias_m = Vec3::Zero();
   double drift_sigma_mps = 0.0;
   double drift_correlation_s = 5.0;
   double bias_correlation_s = 30.0;
+  Vec3 velocity_sigma_mps = Vec3::Zero();  ///< per NED axis
+  double velocity_correlation_s = 4.0;
   std::uint64_t seed = 1;
+
+  /// PX4 SITL's EKF2 on GPS and a barometer, as measured against PX4 SIH (`--estimate gps`).
+  static EstimateDrift px4_gps(std::uint64_t seed);
 };
 
 struct SitlParams {
@@ -194,6 +203,8 @@ class SimulatedAutopilot {
   Vec3 bias_m_ = Vec3::Zero();
   Vec3 drift_rate_mps_ = Vec3::Zero();  // the Gauss-Markov part of the bias's rate
   Vec3 drift_mps_ = Vec3::Zero();       // the bias's rate (with its leak): in the velocity
+  std::mt19937_64 velocity_rng_;
+  Vec3 velocity_error_mps_ = Vec3::Zero();  // in the reported velocity only
   std::vector<SitlEvent> events_;
   double thrust_N_ = 0.0;  // the thrust flown at the last tick (0 disarmed)
   // PX4's land detector: below this fraction of the weight the thrust is low (its

@@ -1,0 +1,141 @@
+scenario: ideal
+vehicle:
+  preset: px4_sih  # derived: thrust-to-weight 2.04, hover rotor speed 700.2 rad/s, hover throttle 0.49 of max thrust (0.7 of max speed)
+  mass_kg: 1
+  gravity_mps2: 9.8066499999999994
+  Jx_kgm2: 0.025000000000000001
+  Jy_kgm2: 0.025000000000000001
+  Jz_kgm2: 0.029999999999999999
+  Jxz_kgm2: 0
+  rotors:
+    - {position_b_m: [0.14142135623730953, 0.1414213562373095, 0], spin: 1}
+    - {position_b_m: [-0.1414213562373095, 0.14142135623730953, 0], spin: -1}
+    - {position_b_m: [-0.14142135623730953, -0.1414213562373095, 0], spin: 1}
+    - {position_b_m: [0.14142135623730948, -0.14142135623730953, 0], spin: -1}
+  kf_N_per_radps2: 5.0000000000000004e-06
+  km_Nm_per_radps2: 9.9999999999999995e-08
+  motor_tau_s: 0.050000000000000003
+  min_speed_radps: 100
+  max_speed_radps: 1000
+  mixer: thrust_first
+  max_tilt_deg: 35
+  max_yaw_rate_radps: 3.4900000000000002
+  max_body_rate_radps: 3.8399999999999999
+  attitude:
+    type: euler_cascade
+    rate_hz: 500
+    bandwidth_radps: 8
+    damping: 1
+    yaw_rate_bandwidth_radps: 6
+trajectory:
+  type: figure_eight
+  heading: rotating
+  psi0_rad: 0
+  rotor_margin: 0.10000000000000001
+  alpha_m: 1
+  beta_m: 0.75
+  gamma_m: 0.5
+  eta_m: 1
+  lap_s: 15
+controller:
+  type: flatness
+  output: attitude_yaw_rate
+  rates_tilt_gain_per_s: 8
+  rates_yaw_gain_per_s: 3
+  rates_lead_s: 0
+  weights_bandwidth_radps: 0
+  q_position: [16, 16, 25]
+  q_velocity: [2, 2, 2]
+  q_heading: 9
+  q_position_integral: [9, 9, 36]
+  q_heading_integral: 1
+  r_acceleration: [1, 1, 1]
+  r_yaw_rate: 1
+  integrator_limit_position: [0.5, 0.5, 0.5]
+  integrator_limit_heading: 0.5
+  drag_compensation_b_per_s: [1, 1, 1]
+  drag_compensation_quadratic_per_m: 0
+  thrust_adaptation_gain: 0
+  latency_compensation_s: 0.02
+  tilt_lead_s: 0.14999999999999999
+  thrust_lead_s: 0
+  pid:
+    kp: [18.75, 18.75, 18.75]
+    ki: [15.625, 15.625, 15.625]
+    kd: [7.5, 7.5, 7.5]
+    k_heading: 3
+    integrator_limit: [0.192, 0.192, 0.192]
+  disturbance:
+    enabled: false
+    bandwidth_radps: 6.4000000000000004
+    max_accel_mps2: 15
+    thrust_lag_s: 0.050000000000000003
+    lead_s: 0
+environment:
+  aero: linear
+  drag:
+    enabled: true
+    rotor_drag_b_Nspm: [1, 1, 1]
+    body_cda_m2: 0
+    air_density_kgpm3: 1.2250000000000001
+  rotor_aero:
+    rotor_drag_inplane: 3.0000000000000001e-05
+    rotor_drag_axial: 4.0000000000000003e-05
+    translational_lift_Ns2pm2: 0.002
+    parasitic_b_Ns2pm2: [0.0060000000000000001, 0.0060000000000000001, 0.012]
+  wind:
+    enabled: false
+    mean_ned_mps: [0, 0, 0]
+    gust_sigma_mps: 0
+    gust_tau_s: 2
+  motion_capture:
+    enabled: true
+    position_sigma_m: 0.00050000000000000001
+    velocity_sigma_mps: 0.01
+    attitude_sigma_rad: 0.0050000000000000001
+    latency_s: 0.02
+  mismatch:
+    mass_fraction: 0
+    kf_fraction: 0
+simulation:
+  physics_rate_hz: 1000
+  control_rate_hz: 100
+  duration_s: 30
+  metrics_start_s: 5
+  seed: 1
+  divergence_limit_m: 5
+  force: false
+link:
+  autopilot: px4
+  telemetry_rate_hz: 100
+  telemetry_timeout_s: 0.5
+  connect_timeout_s: 10
+  stream_before_mode_s: 1
+  command_timeout_s: 5
+  arm_wait_s: 60
+  max_start_distance_m: 3
+  ramp_speed_mps: 1
+  ramp_accel_mps2: 1
+  ramp_yaw_rate_radps: 1
+  hold_s: 2
+  max_position_error_m: 1
+  end: land
+  failsafe: hold
+  hover_estimator: true
+  state_delay_s: auto
+  thrust:
+    hover_throttle: auto
+    curve_factor: 0
+    lag_s: auto
+  mocap:
+    source: none
+    sensor: 0
+    frame: z_up
+    latency_s: 0
+    forward: true
+    forward_rate_hz: 50
+    noise_m: 0.00050000000000000001
+    jerk_noise: 4
+reference:
+  rate_hz: 100
+  duration_s: 0
