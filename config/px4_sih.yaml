@@ -25,3 +25,6 @@ environment:
     enabled: true
 link:
   end: land  # PX4 refuses hold without GPS (flying on motion capture alone)
+  # On GPS, EKF2 reports a velocity 0.3 m/s away from its own position's rate: fly on the
+  # positions' (0.19 -> 0.058 m rms against PX4 SIH's reported state; no effect on mocap).
+  velocity_from_position: true

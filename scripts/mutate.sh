@@ -610,6 +610,9 @@ MUTATIONS = [
   ("sitl: PX4's GPS velocity error left out of the reported velocity", [
     ("src/sitl/simulated_autopilot.cpp", "m.x.segment<3>(3) += drift_mps_ + velocity_error_mps_;",
      "m.x.segment<3>(3) += drift_mps_;")]),
+  ("offboard: link.velocity_from_position read but the reported velocity flown", [
+    ("src/offboard/offboard_client.cpp", "if (v.velocity_valid) state.x.segment<3>(3) = v.v_mps;",
+     "(void)v;")]),
   ("drag feed-forward: the told drag's sign flipped", [
     ("src/core/tracking_controller.cpp", "  y.a_ned_mps2 += d0;", "  y.a_ned_mps2 -= d0;")]),
   ("roll/pitch rate limit of the vehicle not checked", [

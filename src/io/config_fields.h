@@ -335,6 +335,10 @@ void visit_fields(V& v, offboard::OffboardParams& p) {
   v.field("failsafe", HandOverMode{p.failsafe_mode},
           "mode handed over to on a failsafe: hold or land");
   v.field("hover_estimator", p.hover_estimator, "estimate the hover throttle in flight");
+  v.field("velocity_from_position", p.velocity_from_position,
+          "fly on the velocity of the reported positions (a constant-acceleration filter), not "
+          "the reported velocity: PX4's EKF2 on GPS reports one 0.3 m/s away from its own "
+          "position's rate (docs/offboard.md)");
   v.field("state_delay_s", AutoNumber{p.state_delay_s, p.state_delay_auto, true},
           "how much older a state is than its stamp; the hover estimator sets it against the "
           "thrust sent that much earlier [s]; auto: controller.latency_compensation_s");

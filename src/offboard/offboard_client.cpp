@@ -105,7 +105,8 @@ OffboardClient::OffboardClient(const OffboardParams& params, const VehicleParams
                    ? StateSource::kOdometry
                    : StateSource::kLocalPositionAndAttitude),
       mocap_frame_(bridge::frame_adapter(p_.mocap.frame)),
-      mocap_filter_(p_.mocap.filter) {
+      mocap_filter_(p_.mocap.filter),
+      velocity_filter_(p_.velocity_filter) {
   stats_.hover_throttle = thrust_.hover_throttle();
 }
 
@@ -347,7 +348,14 @@ void OffboardClient::on_frame(const bridge::MavlinkFrame& f, double now, Outbox&
         (age - stats_.state_age_mean_s) / static_cast<double>(stats_.aged_states);
     stats_.state_age_max_s = stats_.aged_states == 1 ? age : std::max(stats_.state_age_max_s, age);
   }
-  if (!p_.mocap.enabled()) on_state(*s, now, out);
+  if (p_.mocap.enabled()) return;
+  VehicleState state = *s;
+  if (p_.velocity_from_position) {
+    const mocap::FilteredPose& v =
+        velocity_filter_.push(state.time_s, state.x.head<3>(), state.q_ib);
+    if (v.velocity_valid) state.x.segment<3>(3) = v.v_mps;
+  }
+  on_state(state, now, out);
 }
 
 void OffboardClient::on_mocap(const mocap::StampedPose& pose, double now, Outbox& out) {

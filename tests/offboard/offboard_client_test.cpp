@@ -918,3 +918,35 @@ TEST(OffboardMocap, PosesOutOfOrderOrAheadOfTheClockAreDroppedAndLostMotionCaptu
 
 }  // namespace
 }  // namespace flatflight::offboard
+
+namespace flatflight::offboard {
+namespace {
+
+// PX4's EKF2 on SIH's GPS reports a velocity 0.3 m/s away from the rate of its own position
+// (the sitl's EstimateDrift::px4_gps has that error): flown on the reported velocity, the
+// LQR's velocity gain turns it into acceleration and the reported position wanders from the
+// reference (PX4: 0.19 m rms; the sitl 0.135 over loopback); link.velocity_from_position
+// flies on the positions' own rate (PX4: 0.058 m rms, the sitl 0.0136). Measured here (lockstep):
+// 0.188 and 0.0142 m.
+TEST(OffboardClient, OnPx4sGpsEstimateTheVelocityOfThePositionsFliesCloser) {
+  const std::string px4_sih = flatflight::testing::source_file("config/px4_sih.yaml");
+  ASSERT_FALSE(px4_sih.empty());
+  sitl::SitlParams sp;
+  sp.estimate = sitl::EstimateDrift::px4_gps(3);
+  double rms[2] = {0.0, 0.0};
+  for (int from_position = 0; from_position < 2; ++from_position) {
+    Rig rig({"link.velocity_from_position=" + std::string(from_position ? "true" : "false")}, true,
+            sp, px4_sih);
+    ASSERT_TRUE(rig.run(80.0));
+    ASSERT_EQ(rig.client->exit_code(), 0) << rig.client->message();
+    rms[from_position] =
+        rig.client->trajectory_summary(rig.config.simulation.metrics_start_s).rms_error_m.norm3d;
+  }
+  std::cout << "on PX4's GPS estimate, reported-state rms: on its velocity " << rms[0]
+            << " m, on its positions' " << rms[1] << " m\n";
+  EXPECT_GT(rms[0], 0.12);
+  EXPECT_LT(rms[1], 1.3 * 0.0142);
+}
+
+}  // namespace
+}  // namespace flatflight::offboard

@@ -229,6 +229,7 @@ class OffboardClient {
   // Motion capture.
   bridge::FrameAdapter mocap_frame_;
   mocap::PoseFilter mocap_filter_;
+  mocap::PoseFilter velocity_filter_;  // link.velocity_from_position
   StampOrder mocap_order_;
   double t_forward_ = -1e9;
   Vec3 mocap_last_p_ned_ = Vec3::Zero();

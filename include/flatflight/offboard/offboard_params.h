@@ -79,6 +79,12 @@ struct OffboardParams {
   double state_delay_s = 0.0;
   bool state_delay_auto = true;
   MocapParams mocap;
+  /// Fly on the velocity of the reported positions (the constant-acceleration filter of
+  /// mocap/pose_filter.h, velocity_filter) instead of the reported velocity: PX4's EKF2 on SIH's
+  /// GPS reported a velocity 0.30 m/s rms away from the rate of its own position, which the
+  /// LQR's velocity gain turns into about 1 m/s^2 of acceleration the position does not need.
+  bool velocity_from_position = false;
+  mocap::PoseFilterParams velocity_filter{0.001, 4.0};
   /// The rule broken, as "key = value is not allowed: ...", or empty.
   std::string validate() const;
 };

@@ -124,6 +124,7 @@ link:
   end: land
   failsafe: land
   hover_estimator: false
+  velocity_from_position: false
   state_delay_s: auto
   thrust:
     hover_throttle: 0.45000000000000001

@@ -122,6 +122,7 @@ link:
   end: land
   failsafe: hold
   hover_estimator: true
+  velocity_from_position: true
   state_delay_s: auto
   thrust:
     hover_throttle: auto

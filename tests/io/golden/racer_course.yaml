@@ -132,6 +132,7 @@ link:
   end: hold
   failsafe: hold
   hover_estimator: true
+  velocity_from_position: false
   state_delay_s: auto
   thrust:
     hover_throttle: auto
