@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "flatflight/core/errors.h"
+#include "flatflight/core/feasibility.h"
 #include "flatflight/core/rotation.h"
 #include "flatflight/core/trajectories.h"
 #include "flatflight/core/validation.h"
@@ -115,11 +116,15 @@ SimulatedAutopilot::SimulatedAutopilot(const sim::VehicleModel& vehicle,
   if (auto m = p_.validate(); !m.empty()) throw ConfigError("sitl: " + m);
   simulation.control_rate_hz = vehicle.attitude.rate_hz;
   simulation.metrics_start_s = 0.0;  // no metrics here: the offboard side has the reference
-  simulator_ = std::make_unique<sim::Simulator>(vehicle, scenario, simulation);
   HoverParams h;
   h.p_ned_m = p_.spawn_ned_m;
   h.heading.psi0_rad = p_.spawn_heading_rad;
   spawn_ = std::make_unique<Hover>(h);
+  // The spawn hover is constant: one instant is its whole check. The session's own check would
+  // sample the sitl's whole run (86% of the time of a fuzzer's input, a long run's start).
+  check_feasible(*spawn_, vehicle.controller_view(scenario.mismatch), 0.0, 0.0, tick_s_);
+  simulation.force = true;
+  simulator_ = std::make_unique<sim::Simulator>(vehicle, scenario, simulation);
   session_ = std::make_unique<sim::FlightSession>(*simulator_, *spawn_);
   session_->set_ground(p_.spawn_ned_m.z());
   session_->set_logging(false);
