@@ -613,6 +613,9 @@ MUTATIONS = [
   ("offboard: link.velocity_from_position read but the reported velocity flown", [
     ("src/offboard/offboard_client.cpp", "if (v.velocity_valid) state.x.segment<3>(3) = v.v_mps;",
      "(void)v;")]),
+  ("mission: the run-up behind a climbing start along the velocity's line, down to the ground", [
+    ("src/offboard/mission.cpp", "if (sign * moving.v_ned_mps.z() > 0.0 && horizontal.norm() > 1e-3 * v)",
+     "if (false)")]),
   ("drag feed-forward: the told drag's sign flipped", [
     ("src/core/tracking_controller.cpp", "  y.a_ned_mps2 += d0;", "  y.a_ned_mps2 -= d0;")]),
   ("roll/pitch rate limit of the vehicle not checked", [

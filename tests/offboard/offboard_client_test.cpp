@@ -593,6 +593,30 @@ TEST(Mission, RampsFromRestJoinsTheTrajectoryAndStopsAtRest) {
   }
 }
 
+// Against PX4 SIH on GPS (lap 7.5 s) the run-up to the eight's climbing start came from a rest
+// point 0.95 m below the start, 5 cm above the ground the vehicle took off from; with the
+// estimate's error the vehicle was on the ground and failed safe. The run-up now puts its
+// rest point as high as a join within the limits allows (at the start's height first, then
+// nearer the velocity's line): measured 0.585 m below the start (0.949 m before).
+TEST(Mission, TheRunUpToAClimbingStartStaysNearTheStartsHeight) {
+  FigureEightParams p;
+  p.lap_s = 7.5;
+  const FigureEight eight(p);
+  const FlatOutput first = eight.sample(0.0);
+  ASSERT_LT(first.v_ned_mps.z(), -0.1);  // climbing at the start
+  FlatOutput start;
+  start.p_ned_m = Vec3(0.0, 0.0, -1.0);
+  const io::Config c = flight::parse_config("", {});
+  const Mission m(eight, 20.0, start, c.link.ramp, 0.0);
+  ASSERT_TRUE(m.has_run_up());
+  double lowest_down_m = -1e9;
+  for (double t = 0.0; t < m.ramp_s(); t += 0.01)
+    lowest_down_m = std::max(lowest_down_m, m.sample(t).p_ned_m.z());
+  std::cout << "the run-up's lowest point " << lowest_down_m - first.p_ned_m.z()
+            << " m below the start\n";
+  EXPECT_LT(lowest_down_m - first.p_ned_m.z(), 1.15 * 0.585);
+}
+
 TEST(Telemetry, OdometryVelocityInTheBodyFrameIsTurnedIntoNed) {
   // Heading east (psi = +90 deg about down): forward (body x) is east in NED.
   bridge::Odometry o;

@@ -18,8 +18,10 @@
 // faster than link.ramp_speed_mps is joined at its own speed). A start faster than the ramp's
 // speed limit gets a run-up from a point at rest k v^2 / (2 a) behind it along its velocity (a:
 // the raised acceleration limit; k the least of 1.5, 2, 3, 4.5 that admits a join), and an end
-// faster than it a run-out to a point so far ahead; otherwise the brake stops at
-// p_end + v_end brake_s / 2, where an even deceleration from v_end would.
+// faster than it a run-out to a point so far ahead. Where that line goes down (behind a climb,
+// ahead of a descent) the point is raised: at the state's height along the horizontal velocity
+// first, then 1/4, 1/2, 3/4 of the way back to the line, the first that admits a join. Otherwise
+// the brake stops at p_end + v_end brake_s / 2, where an even deceleration from v_end would.
 
 #include <memory>
 #include <vector>
