@@ -172,6 +172,7 @@ int run_offboard(const CommonOptions& o, const OffboardOptions& opt) {
                    {"hover_throttle", st.hover_throttle},
                    {"telemetry_rate_hz", st.telemetry_rate_hz},
                    {"interval_acked", st.interval_acked},
+                   {"ramp_slowdown", st.ramp_slowdown},
                    {"stale_states", st.stale_states},
                    {"clock_jumps", st.clock_jumps},
                    {"rejected_states", st.rejected_states},

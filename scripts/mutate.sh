@@ -616,6 +616,9 @@ MUTATIONS = [
   ("mission: the run-up behind a climbing start along the velocity's line, down to the ground", [
     ("src/offboard/mission.cpp", "if (sign * moving.v_ned_mps.z() > 0.0 && horizontal.norm() > 1e-3 * v)",
      "if (false)")]),
+  ("offboard: a ramp the rotors cannot fly refused, not slowed", [
+    ("include/flatflight/offboard/offboard_client.h", "kRampSlowdowns[] = {1.0, 0.7, 0.5, 0.35, 0.25};",
+     "kRampSlowdowns[] = {1.0};")]),
   ("drag feed-forward: the told drag's sign flipped", [
     ("src/core/tracking_controller.cpp", "  y.a_ned_mps2 += d0;", "  y.a_ned_mps2 -= d0;")]),
   ("roll/pitch rate limit of the vehicle not checked", [

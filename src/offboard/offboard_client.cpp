@@ -505,20 +505,38 @@ std::string OffboardClient::plan_mission(const VehicleState& s) {
     return "the vehicle is " + fixed(distance) + " m from the trajectory's start (" +
            fixed(first.x()) + ", " + fixed(first.y()) + ", " + fixed(first.z()) +
            " NED), more than link.max_start_distance_m = " + fixed(p_.max_start_distance_m) + " m";
-  auto mission =
-      std::make_unique<Mission>(trajectory_, duration_s_, start, p_.ramp, p_.hold_s, on_ground());
-  try {
-    check_feasible(*mission, vehicle_, 0.0, mission->ramp_s(), 1.0 / p_.telemetry_rate_hz);
-  } catch (const InfeasibleTrajectoryError& e) {
-    const JoinLimits& l = mission->ramp_limits();
-    return "the ramp to the trajectory's start (" + fixed(mission->ramp_s()) + " s within " +
-           fixed(l.max_speed_mps) + " m/s, " + fixed(l.max_accel_mps2) + " m/s^2, " +
-           fixed(l.max_yaw_rate_radps) +
-           " rad/s: link.ramp_speed_mps, link.ramp_accel_mps2, link.ramp_yaw_rate_radps raised "
-           "to 1.25 x the start state's" +
-           (mission->has_run_up() ? "; with a run-up, the start being faster than the ramp" : "") +
-           ") is not feasible: " + e.what();
+  // The ramp's times come from its speed, acceleration and yaw-rate limits; its torque (the
+  // snap of the join) can still ask a rotor for more than it has (PX4 SIH's quad on the
+  // rectangle from the ground: 1050 rad/s of 1000 at the join's end). Then the ramp is slowed,
+  // as a time scale s would: speed and yaw rate by s, acceleration by s^2.
+  std::unique_ptr<Mission> mission;
+  std::string refused;
+  for (const double slow : kRampSlowdowns) {
+    JoinLimits limits = p_.ramp;
+    limits.max_speed_mps *= slow;
+    limits.max_accel_mps2 *= slow * slow;
+    limits.max_yaw_rate_radps *= slow;
+    auto m =
+        std::make_unique<Mission>(trajectory_, duration_s_, start, limits, p_.hold_s, on_ground());
+    try {
+      check_feasible(*m, vehicle_, 0.0, m->ramp_s(), 1.0 / p_.telemetry_rate_hz);
+      mission = std::move(m);
+      stats_.ramp_slowdown = slow;
+      break;
+    } catch (const InfeasibleTrajectoryError& e) {
+      if (!refused.empty()) continue;
+      const JoinLimits& l = m->ramp_limits();
+      refused = "the ramp to the trajectory's start (" + fixed(m->ramp_s()) + " s within " +
+                fixed(l.max_speed_mps) + " m/s, " + fixed(l.max_accel_mps2) + " m/s^2, " +
+                fixed(l.max_yaw_rate_radps) +
+                " rad/s: link.ramp_speed_mps, link.ramp_accel_mps2, link.ramp_yaw_rate_radps "
+                "raised to 1.25 x the start state's" +
+                (m->has_run_up() ? "; with a run-up, the start being faster than the ramp" : "") +
+                "; also at " + fixed(kRampSlowdowns[std::size(kRampSlowdowns) - 1]) +
+                " of them) is not feasible: " + e.what();
+    }
   }
+  if (!mission) return refused;
   try {
     check_feasible(*mission, vehicle_, 0.0, mission->end_s(), 1.0 / p_.telemetry_rate_hz);
   } catch (const InfeasibleTrajectoryError& e) {

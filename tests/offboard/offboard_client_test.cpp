@@ -377,6 +377,33 @@ TEST(OffboardClient, JoinsATrajectoryStartingFasterThanTheRampLimitsByARunUp) {
   EXPECT_LT(s.max_abs_error_m.norm3d, 1.15 * 0.106);
 }
 
+// The ramp's join times come from its speed, acceleration and yaw-rate limits; against the
+// sitl with PX4 SIH's quad (a weak yaw: 0.1 N m per rotor) the rectangle from the ground was
+// refused ("rotor (fastest) needs 1050 rad/s at t = 4.65 s, beyond 910", the join's snap at its
+// end; here link.ramp_speed_mps 4 and ramp_accel_mps2 8 make it so: 1 kg climbing at 8 m/s^2 on
+// 20 N). The ramp is slowed until the rotors can fly it (measured: at 0.7), and flown.
+TEST(OffboardClient, ARampTheRotorsCannotFlyIsSlowedUntilTheyCan) {
+  const std::string px4_sih = flatflight::testing::source_file("config/px4_sih.yaml");
+  ASSERT_FALSE(px4_sih.empty());
+  sitl::SitlParams turned;
+  turned.spawn_heading_rad = 2.0;  // the ramp turns it to the course's heading, 0
+  // config/rectangle.yaml's course.
+  Rig rig({"trajectory.type=waypoints",
+           "trajectory.waypoints_ned_m=[{position_ned_m: [0, 0, -1.5], stop: true}, "
+           "{position_ned_m: [2, 0, -1.5], stop: true}, {position_ned_m: [2, 1, -1.5], stop: "
+           "true}, {position_ned_m: [0, 1, -1.5], stop: true}, {position_ned_m: [0, 0, -1.5], "
+           "stop: true}]",
+           "trajectory.time_allocation=fastest", "trajectory.max_speed_mps=1.0",
+           "trajectory.max_accel_mps2=1.5", "link.ramp_speed_mps=4", "link.ramp_accel_mps2=8"},
+          true, turned, px4_sih);
+  ASSERT_TRUE(rig.run(60.0));
+  EXPECT_EQ(rig.client->exit_code(), 0) << rig.client->message();
+  const double slow = rig.client->stats().ramp_slowdown;
+  std::cout << "the rectangle's ramp from the ground at " << slow << " of link.ramp_*\n";
+  EXPECT_LT(slow, 1.0);
+  EXPECT_GE(slow, 0.25);
+}
+
 // Finding 4 of issue 21, the integrators: against PX4 the hold controller integrated on the
 // ground while disarmed (35 deg of tilt commanded there). Armed, the autopilot flies those
 // setpoints until its 1 Hz heartbeat tells the client so. Here the autopilot's estimate drifts

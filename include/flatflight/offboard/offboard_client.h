@@ -80,6 +80,7 @@ struct ClientStats {
   std::size_t stale_states = 0, clock_jumps = 0, rejected_states = 0;  ///< dropped (telemetry.h)
   double telemetry_rate_hz = 0.0;  ///< the state rate observed when connecting ended
   bool interval_acked = false;     ///< the autopilot accepted SET_MESSAGE_INTERVAL
+  double ramp_slowdown = 1.0;      ///< the part of link.ramp_* the ramp flew (rotor limits)
   double clock_offset_s = 0.0;     ///< the vehicle's clock minus ours, from TIMESYNC
   double clock_rate = 1.0;         ///< the vehicle's seconds per second of ours, from TIMESYNC
   double airborne_at_s = -1.0;     ///< the vehicle's clock when it left the ground (-1: never)
@@ -194,6 +195,8 @@ class OffboardClient {
   double ground_down_m_ = 0.0;
   double above_hover_since_s_ = -1.0;  // flying, setpoints above the hover throttle since
   static constexpr double kLiftOff_m = 0.1, kLiftOffThrust_s = 0.05;
+  // The ramp's limits tried in turn when the rotors cannot fly the ramp at link.ramp_*.
+  static constexpr double kRampSlowdowns[] = {1.0, 0.7, 0.5, 0.35, 0.25};
   static constexpr double kGroundThrustFraction = 0.2;  // of the weight, armed on the ground
   std::vector<double> state_times_;  // the vehicle's clock of the last second of states
   double t_first_state_ = -1.0;      // wall clock of the first state
