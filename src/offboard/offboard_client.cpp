@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "flatflight/core/errors.h"
@@ -537,6 +538,26 @@ std::string OffboardClient::plan_mission(const VehicleState& s) {
     }
   }
   if (!mission) return refused;
+  if (on_ground()) {
+    // Risen to the start's height, the ramp must not come back near the ground it left: a
+    // run-up to a climbing start comes from below (PX4 SIH on GPS, lap 6 s: 0.23 m above the
+    // estimated ground, and on it in truth).
+    const double ground = start.p_ned_m.z(), top = first.z();
+    double lowest = -std::numeric_limits<double>::infinity();
+    bool risen = false;
+    for (double t = 0.0; t < mission->ramp_s(); t += 0.01) {
+      const double z = mission->sample(t).p_ned_m.z();
+      risen = risen || z <= top + 0.01;
+      if (risen) lowest = std::max(lowest, z);
+    }
+    if (risen && ground - lowest < kGroundClearance_m)
+      return "the ramp to the trajectory's start comes down to " + fixed(ground - lowest) +
+             " m above the ground the vehicle stands on (at least " + fixed(kGroundClearance_m) +
+             " m): a run-up to a start climbing at " +
+             fixed(-trajectory_.sample(0.0).v_ned_mps.z()) +
+             " m/s comes from below; start the trajectory higher or slower (the figure eight: "
+             "trajectory.eta_m, trajectory.lap_s)";
+  }
   try {
     check_feasible(*mission, vehicle_, 0.0, mission->end_s(), 1.0 / p_.telemetry_rate_hz);
   } catch (const InfeasibleTrajectoryError& e) {

@@ -356,7 +356,9 @@ TEST(OffboardClient, AsksForTheStateRateUntilItComesAndFliesOnOneSource) {
 // needs 717.8 N at t = 5905 s"): a figure eight with a 6 s lap starts at 1.9 m/s from where the
 // vehicle stands. It is joined by a run-up and flown.
 TEST(OffboardClient, JoinsATrajectoryStartingFasterThanTheRampLimitsByARunUp) {
-  Rig rig({"trajectory.lap_s=6", "simulation.duration_s=12"});
+  // 1.5 m up: the run-up to the eight's climbing start comes from 0.82 m below it (at the
+  // default 1 m, 0.18 m above the ground: refused, the next test).
+  Rig rig({"trajectory.lap_s=6", "simulation.duration_s=12", "trajectory.eta_m=1.5"});
   ASSERT_TRUE(rig.run(60.0));
   EXPECT_EQ(rig.client->exit_code(), 0) << rig.client->message();
   const Mission* m = rig.client->mission();
@@ -372,9 +374,10 @@ TEST(OffboardClient, JoinsATrajectoryStartingFasterThanTheRampLimitsByARunUp) {
   const FlightSummary s = rig.client->trajectory_summary(rig.config.simulation.metrics_start_s);
   std::cout << "lap 6 s by a run-up: ramp " << m->ramp_s() << " s, rms " << s.rms_error_m.norm3d
             << " m, max " << s.max_abs_error_m.norm3d << " m (reported state)\n";
-  // Measured 0.0703 m rms, 0.106 m max (the issue's table: 0.070 / 0.108 against this sitl).
-  EXPECT_LT(s.rms_error_m.norm3d, 1.15 * 0.0703);
-  EXPECT_LT(s.max_abs_error_m.norm3d, 1.15 * 0.106);
+  // Measured 0.0725 m rms, 0.111 m max at 1.5 m (0.0703 / 0.106 at 1 m before the ground
+  // check; the issue's table: 0.070 / 0.108 against this sitl).
+  EXPECT_LT(s.rms_error_m.norm3d, 1.15 * 0.0725);
+  EXPECT_LT(s.max_abs_error_m.norm3d, 1.15 * 0.111);
 }
 
 // The ramp's join times come from its speed, acceleration and yaw-rate limits; against the
@@ -402,6 +405,21 @@ TEST(OffboardClient, ARampTheRotorsCannotFlyIsSlowedUntilTheyCan) {
   std::cout << "the rectangle's ramp from the ground at " << slow << " of link.ramp_*\n";
   EXPECT_LT(slow, 1.0);
   EXPECT_GE(slow, 0.25);
+}
+
+// Against PX4 SIH on GPS the run-up of the eight at lap 6 s came to 0.23 m above the estimated
+// ground, the vehicle on it in truth, and failed safe mid-air. From the ground a ramp that comes
+// back within 0.3 m of it is refused before anything flies, naming the keys to change.
+TEST(OffboardClient, ARunUpThatComesBackNearTheGroundIsRefused) {
+  Rig rig({"trajectory.lap_s=6", "simulation.duration_s=12"});
+  ASSERT_TRUE(rig.run(30.0));
+  EXPECT_EQ(rig.client->exit_code(), 1);
+  const std::string why = rig.client->message();
+  EXPECT_NE(why.find("comes down to 0.18 m above the ground the vehicle stands on"),
+            std::string::npos)
+      << why;
+  EXPECT_NE(why.find("trajectory.eta_m"), std::string::npos) << why;
+  EXPECT_FALSE(rig.autopilot->armed());
 }
 
 // Finding 4 of issue 21, the integrators: against PX4 the hold controller integrated on the

@@ -195,6 +195,8 @@ class OffboardClient {
   double ground_down_m_ = 0.0;
   double above_hover_since_s_ = -1.0;  // flying, setpoints above the hover throttle since
   static constexpr double kLiftOff_m = 0.1, kLiftOffThrust_s = 0.05;
+  // What a ramp from the ground keeps above it once risen to the start's height [m].
+  static constexpr double kGroundClearance_m = 0.3;
   // The ramp's limits tried in turn when the rotors cannot fly the ramp at link.ramp_*.
   static constexpr double kRampSlowdowns[] = {1.0, 0.7, 0.5, 0.35, 0.25};
   static constexpr double kGroundThrustFraction = 0.2;  // of the weight, armed on the ground
