@@ -620,7 +620,7 @@ MUTATIONS = [
     ("include/flatflight/offboard/offboard_client.h", "kRampSlowdowns[] = {1.0, 0.7, 0.5, 0.35, 0.25};",
      "kRampSlowdowns[] = {1.0};")]),
   ("offboard: a ramp that comes back near the ground flown, not refused", [
-    ("src/offboard/offboard_client.cpp", "if (risen && ground - lowest < kGroundClearance_m)", "if (false)")]),
+    ("src/offboard/offboard_client.cpp", "if (risen && lowest > top + 0.01 && ground - lowest < kGroundClearance_m)", "if (false)")]),
   ("drag feed-forward: the told drag's sign flipped", [
     ("src/core/tracking_controller.cpp", "  y.a_ned_mps2 += d0;", "  y.a_ned_mps2 -= d0;")]),
   ("roll/pitch rate limit of the vehicle not checked", [

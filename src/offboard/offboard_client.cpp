@@ -550,7 +550,8 @@ std::string OffboardClient::plan_mission(const VehicleState& s) {
       risen = risen || z <= top + 0.01;
       if (risen) lowest = std::max(lowest, z);
     }
-    if (risen && ground - lowest < kGroundClearance_m)
+    // Only a ramp that dips below the start: a trajectory that starts low is the user's.
+    if (risen && lowest > top + 0.01 && ground - lowest < kGroundClearance_m)
       return "the ramp to the trajectory's start comes down to " + fixed(ground - lowest) +
              " m above the ground the vehicle stands on (at least " + fixed(kGroundClearance_m) +
              " m): a run-up to a start climbing at " +
