@@ -614,8 +614,8 @@ MUTATIONS = [
     ("src/offboard/offboard_client.cpp", "if (v.velocity_valid) state.x.segment<3>(3) = v.v_mps;",
      "(void)v;")]),
   ("mission: the run-up behind a climbing start along the velocity's line, down to the ground", [
-    ("src/offboard/mission.cpp", "if (sign * moving.v_ned_mps.z() > 0.0 && horizontal.norm() > 1e-3 * v)",
-     "if (false)")]),
+    ("src/offboard/mission.cpp", "const bool raise = sign * moving.v_ned_mps.z() > 0.0 && horizontal.norm() > 1e-3 * v;",
+     "const bool raise = false;")]),
   ("offboard: a ramp the rotors cannot fly refused, not slowed", [
     ("include/flatflight/offboard/offboard_client.h", "kRampSlowdowns[] = {1.0, 0.7, 0.5, 0.35, 0.25};",
      "kRampSlowdowns[] = {1.0};")]),

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <vector>
 
 #include "flatflight/core/assert.h"
 
@@ -43,17 +42,15 @@ RestJoin rest_along(const FlatOutput& moving, const JoinLimits& limits, double s
   // Behind a climbing start (or ahead of a sinking end) the line of the velocity goes down,
   // towards the ground the vehicle took off from (PX4 SIH, lap 7.5 s: the run-up's rest point
   // 5 cm above it, where the estimate's error put the vehicle on the ground): the rest point is
-  // first tried at the same height, along the horizontal velocity, then ever nearer the line,
-  // the highest of them that admits a join within the limits.
+  // first tried at the same height, along the horizontal velocity (f = 0), then ever nearer the
+  // line (f = 1), the highest of them that admits a join within the limits.
   const Vec3 horizontal(moving.v_ned_mps.x(), moving.v_ned_mps.y(), 0.0);
   const Vec3 vertical = moving.v_ned_mps - horizontal;
-  std::vector<Vec3> aways;
-  if (sign * moving.v_ned_mps.z() > 0.0 && horizontal.norm() > 1e-3 * v)
-    for (const double f : {0.0, 0.25, 0.5, 0.75})
-      aways.push_back((horizontal + f * vertical).normalized());
-  aways.push_back(moving.v_ned_mps / v);
+  const bool raise = sign * moving.v_ned_mps.z() > 0.0 && horizontal.norm() > 1e-3 * v;
   RestJoin r;
-  for (const Vec3& away : aways)
+  for (const double f : {0.0, 0.25, 0.5, 0.75, 1.0}) {
+    if (f < 1.0 && !raise) continue;
+    const Vec3 away = (horizontal + f * vertical).normalized();
     for (const double k : {1.5, 2.0, 3.0, 4.5}) {
       const double d = k * v * v / (2.0 * limits.max_accel_mps2);
       r.rest = at_rest(moving.p_ned_m + sign * away * d, moving.psi_rad);
@@ -61,6 +58,7 @@ RestJoin rest_along(const FlatOutput& moving, const JoinLimits& limits, double s
           sign < 0.0 ? join_time_s(r.rest, moving, limits) : join_time_s(moving, r.rest, limits);
       if (r.duration_s < kNoJoin_s) return r;
     }
+  }
   return r;
 }
 

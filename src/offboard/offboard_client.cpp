@@ -554,10 +554,9 @@ std::string OffboardClient::plan_mission(const VehicleState& s) {
     if (risen && lowest > top + 0.01 && ground - lowest < kGroundClearance_m)
       return "the ramp to the trajectory's start comes down to " + fixed(ground - lowest) +
              " m above the ground the vehicle stands on (at least " + fixed(kGroundClearance_m) +
-             " m): a run-up to a start climbing at " +
-             fixed(-trajectory_.sample(0.0).v_ned_mps.z()) +
-             " m/s comes from below; start the trajectory higher or slower (the figure eight: "
-             "trajectory.eta_m, trajectory.lap_s)";
+             " m): a start climbing at " + fixed(-trajectory_.sample(0.0).v_ned_mps.z()) +
+             " m/s is reached from below; start the trajectory higher or slower (the figure "
+             "eight: trajectory.eta_m, trajectory.lap_s)";
   }
   try {
     check_feasible(*mission, vehicle_, 0.0, mission->end_s(), 1.0 / p_.telemetry_rate_hz);

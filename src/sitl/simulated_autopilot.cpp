@@ -463,9 +463,9 @@ void SimulatedAutopilot::drift_estimate() {
   const EstimateDrift& d = p_.estimate;
   // Exact discretisation of a Gauss-Markov process x' = -x / tau + w of stationary sigma.
   const auto gauss_markov = [this](Vec3& x, const Vec3& sigma, double tau_s, std::mt19937_64& rng) {
-    const double phi = std::exp(-tick_s_ / tau_s);
+    const double phi = std::exp(-tick_s_ / tau_s), kick = std::sqrt(1.0 - phi * phi);
     std::normal_distribution<double> n(0.0, 1.0);
-    for (int i = 0; i < 3; ++i) x(i) = phi * x(i) + sigma(i) * std::sqrt(1.0 - phi * phi) * n(rng);
+    for (int i = 0; i < 3; ++i) x(i) = phi * x(i) + sigma(i) * kick * n(rng);
   };
   if (!d.velocity_sigma_mps.isZero())
     gauss_markov(velocity_error_mps_, d.velocity_sigma_mps, d.velocity_correlation_s,

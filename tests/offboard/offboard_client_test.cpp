@@ -386,19 +386,14 @@ TEST(OffboardClient, JoinsATrajectoryStartingFasterThanTheRampLimitsByARunUp) {
 // end; here link.ramp_speed_mps 4 and ramp_accel_mps2 8 make it so: 1 kg climbing at 8 m/s^2 on
 // 20 N). The ramp is slowed until the rotors can fly it (measured: at 0.7), and flown.
 TEST(OffboardClient, ARampTheRotorsCannotFlyIsSlowedUntilTheyCan) {
+  // config/px4_sih.yaml with config/rectangle.yaml's course (its only section, trajectory).
   const std::string px4_sih = flatflight::testing::source_file("config/px4_sih.yaml");
-  ASSERT_FALSE(px4_sih.empty());
+  const std::string rectangle = flatflight::testing::source_file("config/rectangle.yaml");
+  ASSERT_FALSE(px4_sih.empty() || rectangle.empty());
   sitl::SitlParams turned;
   turned.spawn_heading_rad = 2.0;  // the ramp turns it to the course's heading, 0
-  // config/rectangle.yaml's course.
-  Rig rig({"trajectory.type=waypoints",
-           "trajectory.waypoints_ned_m=[{position_ned_m: [0, 0, -1.5], stop: true}, "
-           "{position_ned_m: [2, 0, -1.5], stop: true}, {position_ned_m: [2, 1, -1.5], stop: "
-           "true}, {position_ned_m: [0, 1, -1.5], stop: true}, {position_ned_m: [0, 0, -1.5], "
-           "stop: true}]",
-           "trajectory.time_allocation=fastest", "trajectory.max_speed_mps=1.0",
-           "trajectory.max_accel_mps2=1.5", "link.ramp_speed_mps=4", "link.ramp_accel_mps2=8"},
-          true, turned, px4_sih);
+  Rig rig({"link.ramp_speed_mps=4", "link.ramp_accel_mps2=8"}, true, turned,
+          px4_sih + "\n" + rectangle);
   ASSERT_TRUE(rig.run(60.0));
   EXPECT_EQ(rig.client->exit_code(), 0) << rig.client->message();
   const double slow = rig.client->stats().ramp_slowdown;

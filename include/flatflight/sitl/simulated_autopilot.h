@@ -69,8 +69,7 @@ namespace flatflight::sitl {
 /// (velocity_correlation_s) in the reported velocity alone, which the position does not
 /// integrate: PX4's EKF2 on SIH's GPS reported a velocity 0.30 m/s rms (0.08 down; over 0.2 s)
 /// away from its own position's rate, correlated over about 4 s, where on fused vision it was
-/// 0.01. All
-/// zero: the estimate is the measurement (an estimator fusing motion capture).
+/// 0.01. All zero: the estimate is the measurement (an estimator fusing motion capture).
 struct EstimateDrift {
   Vec3 initial_bias_m = Vec3::Zero();
   double drift_sigma_mps = 0.0;
