@@ -338,9 +338,12 @@ MUTATIONS = [
      "parse_with_overrides(YAML::Node(tree_->root),")]),
   ("feasibility cache: the last report given again whatever the trajectory's samples", [
     ("src/core/feasibility.cpp",
-     "if (same && std::memcmp(&samples_[j], &y, sizeof y) == 0) continue;", "if (same) continue;")]),
+     "if (same_samples && std::memcmp(&k.samples[j], &y, sizeof y) == 0) continue;",
+     "if (same_samples) continue;")]),
   ("feasibility cache: an uncached long check leaves the stored key matching", [
-    ("src/core/feasibility.cpp", "    key_.clear();  // last_ is no longer the report of the stored samples\n", "")]),
+    ("src/core/feasibility.cpp",
+     "    k.sampling.clear();  // the kept samples and report are no longer those of the last check\n",
+     "")]),
   ("reference attitude: the singular cases' level attitude with cosine and sine swapped", [
     ("src/core/full_flatness_map.cpp", "out.R_ib = rotation_z(out.cos_psi, out.sin_psi);",
      "out.R_ib = rotation_z(out.sin_psi, out.cos_psi);")]),
@@ -625,6 +628,12 @@ MUTATIONS = [
     ("src/core/tracking_controller.cpp", "  y.a_ned_mps2 += d0;", "  y.a_ned_mps2 -= d0;")]),
   ("roll/pitch rate limit of the vehicle not checked", [
     ("src/core/feasibility.cpp", "x > v.max_body_rate_radps)", "x > 1e9 * v.max_body_rate_radps)")]),
+  ("feasibility cache: a kept sample's torque without the vehicle's inertia", [
+    ("src/core/feasibility.cpp", "euler_torque(v.inertia_b_kgm2, k.omega_b_radps, k.omega_dot_b_radps2)",
+     "euler_torque(Mat3::Identity() * 0.03, k.omega_b_radps, k.omega_dot_b_radps2)")]),
+  ("feasibility cache: kept kinematics reused for another gravity", [
+    ("src/core/feasibility.cpp", "const std::vector<double> sampling = {v.gravity_mps2, t0, t1, dt};",
+     "const std::vector<double> sampling = {t0, t1, dt};")]),
 ]
 TESTS = ["core_tests", "core_allocation_tests", "planning_tests", "sim_tests", "io_tests",
          "flight_tests", "bridge_tests", "mocap_tests", "offboard_tests", "campaign_tests",

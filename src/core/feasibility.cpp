@@ -30,15 +30,19 @@ FlatOutput slowed(FlatOutput y, double k) {
   return y;
 }
 
-// The slowest and the fastest rotor [rad/s] for the wrench of y (full flatness map, then the
-// mixer's allocation). Precondition: v.rotors.known() and y not singular.
+// The slowest and the fastest rotor [rad/s] for the wrench of thrust T [N] and torque tau
+// (the mixer's allocation). Precondition: v.rotors.known().
 struct RotorSpread {
   double slowest_radps = 0.0, fastest_radps = 0.0;
 };
+RotorSpread rotor_spread(double thrust_N, const Vec3& torque_b_Nm, const VehicleParams& v) {
+  const RotorVector f = v.rotors.thrusts_N(thrust_N, torque_b_Nm);
+  return {v.rotors.speed_radps(f.minCoeff()), v.rotors.speed_radps(f.maxCoeff())};
+}
+// The same for the wrench of y through the full flatness map (y not singular).
 RotorSpread rotor_spread(const FlatOutput& y, const VehicleParams& v) {
   const FullFeedForward full = full_feed_forward(y, v.mass_kg, v.gravity_mps2, v.inertia_b_kgm2);
-  const RotorVector f = v.rotors.thrusts_N(full.thrust_N, full.torque_b_Nm);
-  return {v.rotors.speed_radps(f.minCoeff()), v.rotors.speed_radps(f.maxCoeff())};
+  return rotor_spread(full.thrust_N, full.torque_b_Nm, v);
 }
 
 double roll_pitch_rate(const FeedForward& ff) {
@@ -234,33 +238,66 @@ long sample_count(double t0, double t1, double dt) {
 constexpr std::size_t kQuantities = 10;
 using Values = std::array<double, kQuantities>;
 
-// Their values at one sample, in the report's units; false when the map is singular there
-// (then only the thrust, speed and acceleration are set, the rest -inf: no value).
-bool point_values(const FlatOutput& y, const VehicleParams& v, Values& out) {
-  const FeedForward ff = feed_forward(y, v.mass_kg, v.gravity_mps2);
-  out.fill(-std::numeric_limits<double>::infinity());
-  out[0] = ff.command.thrust_N;
-  out[1] = -ff.command.thrust_N;
-  out[6] = y.v_ned_mps.norm();
-  out[7] = y.a_ned_mps2.norm();
-  if (ff.status != MapStatus::kOk) return false;
-  out[2] = tilt_rad(ff.command.roll_rad, ff.command.pitch_rad) / kDegToRad;
-  out[3] = std::abs(ff.command.yaw_rate_radps);
-  out[4] = ff.omega_b_radps.norm();
-  out[5] = roll_pitch_rate(ff);
+// What a sample's values are made of that depends on the gravity alone, not on the vehicle's
+// mass, inertia or rotors: both maps' thrust accelerations (the thrust is the mass times it,
+// as the maps compute it), the full map's rates and the vehicle-free values. A check of one
+// trajectory for many vehicles (a campaign's draws) keeps these and redoes only the rest.
+struct PointKinematics {
+  Values values;                   ///< [2..7] as point_values gives them; the rest unset
+  double thrust_accel_mps2 = 0.0;  ///< feed_forward's thrust for a mass of 1
+  double full_thrust_accel_mps2 = 0.0;
+  Vec3 omega_b_radps = Vec3::Zero(), omega_dot_b_radps2 = Vec3::Zero();  ///< the full map's
+  bool regular = false;  ///< feed_forward not singular
+};
+
+PointKinematics point_kinematics(const FlatOutput& y, double g) {
+  PointKinematics k;
+  const FeedForward ff = feed_forward(y, 1.0, g);
+  k.thrust_accel_mps2 = ff.command.thrust_N;
+  k.values.fill(-std::numeric_limits<double>::infinity());
+  k.values[6] = y.v_ned_mps.norm();
+  k.values[7] = y.a_ned_mps2.norm();
+  k.regular = ff.status == MapStatus::kOk;
+  if (!k.regular) return k;
+  k.values[2] = tilt_rad(ff.command.roll_rad, ff.command.pitch_rad) / kDegToRad;
+  k.values[3] = std::abs(ff.command.yaw_rate_radps);
+  k.values[4] = ff.omega_b_radps.norm();
+  k.values[5] = roll_pitch_rate(ff);
+  const FullFeedForward full = full_feed_forward(y, 1.0, g, Mat3::Zero());
+  k.full_thrust_accel_mps2 = full.thrust_N;
+  k.omega_b_radps = full.omega_b_radps;
+  k.omega_dot_b_radps2 = full.omega_dot_b_radps2;
+  return k;
+}
+
+// The values at one sample, in the report's units; false when the map is singular there
+// (then only the thrust, speed and acceleration are set, the rest -inf: no value). The same
+// numbers, bit for bit, as the maps give with the vehicle's mass and inertia.
+bool point_values(const PointKinematics& k, const VehicleParams& v, Values& out) {
+  out = k.values;
+  out[0] = v.mass_kg * k.thrust_accel_mps2;
+  out[1] = -out[0];
+  if (!k.regular) return false;
   if (v.rotors.known()) {
-    const RotorSpread r = rotor_spread(y, v);
+    const RotorSpread r =
+        rotor_spread(v.mass_kg * k.full_thrust_accel_mps2,
+                     euler_torque(v.inertia_b_kgm2, k.omega_b_radps, k.omega_dot_b_radps2), v);
     out[8] = r.fastest_radps;
     out[9] = -r.slowest_radps;
   }
   return true;
 }
+bool point_values(const FlatOutput& y, const VehicleParams& v, Values& out) {
+  return point_values(point_kinematics(y, v.gravity_mps2), v, out);
+}
 
-// The report from samples i = 0..n at t0 + i dt, given by sample(i); without find_fix the
-// verdict and peaks only (time_scale left at 1).
-template <class Sample>
-FeasibilityReport report_from(const Sample& sample, long n, const VehicleParams& v, double t0,
-                              double dt, const PathLimits& limits, bool find_fix = true) {
+// The report from samples i = 0..n at t0 + i dt, given by sample(i), and their kinematics(i, y)
+// (point_kinematics of y = sample(i), computed or kept); without find_fix the verdict and
+// peaks only (time_scale left at 1).
+template <class Sample, class Kinematics>
+FeasibilityReport report_from(const Sample& sample, const Kinematics& kinematics, long n,
+                              const VehicleParams& v, double t0, double dt,
+                              const PathLimits& limits, bool find_fix = true) {
   QuantityPeak thrust_max{
       "thrust (largest)", "every rotor at vehicle.max_speed_radps", "N", -1e300, t0,
       v.max_thrust_N};
@@ -307,7 +344,7 @@ FeasibilityReport report_from(const Sample& sample, long n, const VehicleParams&
     if ((i & 4095) == 0) throw_if_cancelled();
     const double t = t0 + static_cast<double>(i) * dt;
     const FlatOutput y = sample(i);
-    if (!point_values(y, v, at) && !r.singular) r.singular = violation_at(y, t, v);
+    if (!point_values(kinematics(i, y), v, at) && !r.singular) r.singular = violation_at(y, t, v);
     for (std::size_t q = 0; q < kQuantities; ++q) {
       QuantityPeak& p = *peaks[q];
       if (at[q] > (p.floor ? -p.peak : p.peak)) p.peak = p.floor ? -at[q] : at[q], p.t_s = t;
@@ -519,7 +556,10 @@ FeasibilityReport sampled_report(const Trajectory& trajectory, const VehiclePara
                                  bool find_fix = true) {
   // Sampled where needed rather than stored: memory stays O(1) for a 1e9-sample report.
   const auto sample = [&](long i) { return trajectory.sample(t0 + static_cast<double>(i) * dt); };
-  return report_from(sample, sample_count(t0, t1, dt), v, t0, dt, limits, find_fix);
+  const auto kinematics = [&](long, const FlatOutput& y) {
+    return point_kinematics(y, v.gravity_mps2);
+  };
+  return report_from(sample, kinematics, sample_count(t0, t1, dt), v, t0, dt, limits, find_fix);
 }
 
 // The bounded peaks of the sampled report r; when they break a limit the samples did not, the
@@ -559,23 +599,38 @@ FeasibilityReport feasibility_report(const Trajectory& trajectory, const Vehicle
   return r;
 }
 
+struct FeasibilityCache::Kept {
+  std::vector<FlatOutput> samples;
+  std::vector<PointKinematics> kinematics;  ///< of samples, at the gravity of key[0]
+  std::vector<double> sampling;             ///< gravity, t0, t1, dt
+  std::vector<double> key;                  ///< every other input of the last report
+  FeasibilityReport last;
+};
+
+FeasibilityCache::FeasibilityCache() : kept_(std::make_unique<Kept>()) {}
+FeasibilityCache::~FeasibilityCache() = default;
+FeasibilityCache::FeasibilityCache(FeasibilityCache&&) noexcept = default;
+FeasibilityCache& FeasibilityCache::operator=(FeasibilityCache&&) noexcept = default;
+
 const FeasibilityReport& FeasibilityCache::report(const Trajectory& trajectory,
                                                   const VehicleParams& v, double t0, double t1,
                                                   double dt, const PathLimits& limits) {
+  Kept& k = *kept_;
   const long n = sample_count(t0, t1, dt);
   if (n >= kMaxSamples) {
-    key_.clear();  // last_ is no longer the report of the stored samples
-    return last_ = feasibility_report(trajectory, v, t0, t1, dt, limits);
+    k.sampling.clear();  // the kept samples and report are no longer those of the last check
+    return k.last = feasibility_report(trajectory, v, t0, t1, dt, limits);
   }
+  // Bit for bit (NaN limits included: memcmp, not ==).
+  const auto equal = [](const std::vector<double>& a, const std::vector<double>& b) {
+    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+  };
+  const std::vector<double> sampling = {v.gravity_mps2, t0, t1, dt};
   std::vector<double> key = {v.mass_kg,
-                             v.gravity_mps2,
                              v.max_thrust_N,
                              v.min_thrust_N,
                              v.max_tilt_rad,
                              v.max_yaw_rate_radps,
-                             t0,
-                             t1,
-                             dt,
                              limits.max_speed_mps,
                              limits.max_accel_mps2,
                              limits.max_body_rate_radps,
@@ -588,28 +643,32 @@ const FeasibilityReport& FeasibilityCache::report(const Trajectory& trajectory,
   key.insert(key.end(), v.inertia_b_kgm2.data(), v.inertia_b_kgm2.data() + 9);
   const auto& alloc = v.rotors.thrust_from_wrench;
   key.insert(key.end(), alloc.data(), alloc.data() + alloc.size());
-  // Bit for bit (NaN limits included: memcmp, not ==).
   static_assert(sizeof(FlatOutput) == 19 * sizeof(double), "FlatOutput is compared as 19 doubles");
-  bool same = key_.size() == key.size() &&
-              std::memcmp(key_.data(), key.data(), key.size() * sizeof(double)) == 0 &&
-              samples_.size() == static_cast<std::size_t>(n + 1);
-  if (!same) samples_.clear();
+  // Samples equal to the kept ones from the first on keep their kinematics; the rest are redone.
+  bool same_samples =
+      equal(k.sampling, sampling) && k.samples.size() == static_cast<std::size_t>(n + 1);
+  if (!same_samples) k.samples.clear(), k.kinematics.clear();
   for (long i = 0; i <= n; ++i) {
     const FlatOutput y = trajectory.sample(t0 + static_cast<double>(i) * dt);
     const auto j = static_cast<std::size_t>(i);
-    if (same && std::memcmp(&samples_[j], &y, sizeof y) == 0) continue;
-    if (same) samples_.resize(j), same = false;
-    samples_.push_back(y);
+    if (same_samples && std::memcmp(&k.samples[j], &y, sizeof y) == 0) continue;
+    if (same_samples) k.samples.resize(j), k.kinematics.resize(j), same_samples = false;
+    k.samples.push_back(y);
+    k.kinematics.push_back(point_kinematics(y, v.gravity_mps2));
   }
-  if (same) {
+  k.sampling = sampling;
+  if (same_samples && equal(k.key, key)) {
     ++reused_;
-    return last_;
+    return k.last;
   }
-  key_ = key;
-  last_ = report_from([&](long i) { return samples_[static_cast<std::size_t>(i)]; }, n, v, t0, dt,
-                      limits);
-  bound_report(trajectory, v, t0, t1, dt, limits, last_);
-  return last_;
+  k.key = std::move(key);
+  k.last = report_from([&](long i) { return k.samples[static_cast<std::size_t>(i)]; },
+                       [&](long i, const FlatOutput&) -> const PointKinematics& {
+                         return k.kinematics[static_cast<std::size_t>(i)];
+                       },
+                       n, v, t0, dt, limits);
+  bound_report(trajectory, v, t0, t1, dt, limits, k.last);
+  return k.last;
 }
 
 namespace {

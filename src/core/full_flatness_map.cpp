@@ -29,6 +29,10 @@ ReferenceAttitude reference_attitude(const FlatOutput& y, double gravity_mps2) {
   return out;
 }
 
+Vec3 euler_torque(const Mat3& J, const Vec3& omega, const Vec3& omega_dot) {
+  return J * omega_dot + omega.cross(J * omega);
+}
+
 FullFeedForward full_feed_forward(const FlatOutput& y, double mass_kg, double gravity_mps2,
                                   const Mat3& J) {
   FullFeedForward out;
@@ -62,7 +66,7 @@ FullFeedForward full_feed_forward(const FlatOutput& y, double mass_kg, double gr
 
   out.omega_b_radps = Vec3(p, q, r);
   out.omega_dot_b_radps2 = Vec3(p_dot, q_dot, r_dot);
-  out.torque_b_Nm = J * out.omega_dot_b_radps2 + out.omega_b_radps.cross(J * out.omega_b_radps);
+  out.torque_b_Nm = euler_torque(J, out.omega_b_radps, out.omega_dot_b_radps2);
   out.thrust_rate_Nps = mass_kg * c_dot;
   return out;
 }

@@ -287,5 +287,52 @@ TEST(FeasibilityCache, GivesTheReportOfItsInputsAndReusesItOnlyWhenEveryInputRep
   EXPECT_NO_THROW(check_feasible(&cache, FigureEight(FigureEightParams{}), v, 0.0, 30.0, 0.01));
 }
 
+// A campaign's draws: one trajectory checked for many vehicles through one cache, which keeps
+// what depends on the gravity alone. Every peak, time and fix is the fresh report's to the bit,
+// for heavier, lighter, stiffer, weaker vehicles, feasible or not (the 5 s lap breaks limits
+// for some of them), and a repeat of the same vehicle is reused.
+TEST(FeasibilityCache, ManyVehiclesOnOneTrajectoryGetTheFreshReportsToTheBit) {
+  FigureEightParams brisk;
+  brisk.lap_s = 5.0;
+  const VehicleParams base = sim::default_hexacopter().controller_view({});
+  FeasibilityCache cache;
+  int feasible = 0, infeasible = 0;
+  for (int i = 0; i < 12; ++i) {
+    const double f = 0.6 + 0.07 * i;  // 0.6 .. 1.37
+    VehicleParams v = base;
+    v.mass_kg *= f;
+    v.inertia_b_kgm2.diagonal() *= 2.0 - f;
+    v.rotors.kf_N_per_radps2 *= 0.5 + 0.5 * f;
+    v.max_thrust_N *= 0.5 + 0.5 * f;
+    for (const FigureEightParams& p : {FigureEightParams{}, brisk}) {
+      const FigureEight eight(p);
+      const FeasibilityReport want = feasibility_report(eight, v, 0.0, 30.0, 0.01);
+      const FeasibilityReport& got = cache.report(eight, v, 0.0, 30.0, 0.01);
+      ASSERT_EQ(got.peaks.size(), want.peaks.size());
+      for (std::size_t q = 0; q < want.peaks.size(); ++q) {
+        EXPECT_EQ(got.peaks[q].peak, want.peaks[q].peak) << want.peaks[q].quantity << " " << i;
+        EXPECT_EQ(got.peaks[q].t_s, want.peaks[q].t_s) << want.peaks[q].quantity << " " << i;
+      }
+      EXPECT_EQ(got.time_scale, want.time_scale) << i;
+      (want.feasible() ? feasible : infeasible)++;
+    }
+  }
+  EXPECT_GT(feasible, 0);
+  EXPECT_GT(infeasible, 0);
+  EXPECT_EQ(cache.reused(), 0u);  // two trajectories in turn: every check recomputed
+  VehicleParams v = base;
+  v.mass_kg *= 1.1;
+  cache.report(FigureEight(FigureEightParams{}), v, 0.0, 30.0, 0.01);
+  cache.report(FigureEight(FigureEightParams{}), v, 0.0, 30.0, 0.01);
+  EXPECT_EQ(cache.reused(), 1u);
+  // Another gravity changes the attitude itself: nothing kept applies.
+  v.gravity_mps2 = 3.7;
+  const FeasibilityReport want =
+      feasibility_report(FigureEight(FigureEightParams{}), v, 0, 30, 0.01);
+  const FeasibilityReport& got = cache.report(FigureEight(FigureEightParams{}), v, 0, 30, 0.01);
+  for (std::size_t q = 0; q < want.peaks.size(); ++q)
+    EXPECT_EQ(got.peaks[q].peak, want.peaks[q].peak) << want.peaks[q].quantity;
+}
+
 }  // namespace
 }  // namespace flatflight

@@ -5,6 +5,7 @@
 // away from the flatness map's singularities.
 
 #include <limits>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -94,16 +95,24 @@ FeasibilityReport feasibility_report(const Trajectory& trajectory, const Vehicle
                                      const PathLimits& limits = {});
 
 /// feasibility_report for checks that mostly repeat (the flights of a campaign: one trajectory,
-/// one believed vehicle): the last report is given again when every input is the same, bit for
-/// bit: the vehicle's mass, gravity, inertia, limits and rotors, the interval, the path limits and
-/// the trajectory's samples. The samples are compared instead of the trajectories (two trajectory
-/// objects, built from the same configuration, are not otherwise known to be equal); sampling
-/// is about a quarter of a check's cost, the flatness maps the rest. Keeps the samples (about
-/// 150 bytes each) for the next check, at most kMaxSamples of them (15 MB; a check of more is
-/// computed as feasibility_report does, uncached). Not thread-safe: one per thread.
+/// one believed vehicle, or one trajectory for many drawn vehicles): the last report is given
+/// again when every input is the same, bit for bit: the vehicle's mass, gravity, inertia, limits
+/// and rotors, the interval, the path limits and the trajectory's samples. The samples are
+/// compared instead of the trajectories (two trajectory objects, built from the same
+/// configuration, are not otherwise known to be equal). With the same samples and gravity but
+/// another vehicle, what the maps give that depends on the gravity alone (the attitude, the
+/// rates and their derivatives: most of a check's cost) is kept from the last check and only
+/// the thrusts, torques and rotor speeds are redone, to the same bits as feasibility_report.
+/// Keeps the samples and that (about 300 bytes each) for the next check, at most kMaxSamples of
+/// them (30 MB; a check of more is computed as feasibility_report does, uncached). Not
+/// thread-safe: one per thread.
 class FeasibilityCache {
  public:
   static constexpr long kMaxSamples = 100000;  ///< a 1000 s flight checked at 100 Hz
+  FeasibilityCache();
+  ~FeasibilityCache();
+  FeasibilityCache(FeasibilityCache&&) noexcept;
+  FeasibilityCache& operator=(FeasibilityCache&&) noexcept;
   const FeasibilityReport& report(const Trajectory& trajectory, const VehicleParams& vehicle,
                                   double t0_s, double t1_s, double dt_s,
                                   const PathLimits& limits = {});
@@ -111,9 +120,8 @@ class FeasibilityCache {
   std::size_t reused() const { return reused_; }
 
  private:
-  std::vector<FlatOutput> samples_;
-  std::vector<double> key_;  ///< every input but the samples
-  FeasibilityReport last_;
+  struct Kept;
+  std::unique_ptr<Kept> kept_;
   std::size_t reused_ = 0;
 };
 

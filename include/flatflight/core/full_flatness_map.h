@@ -53,6 +53,11 @@ struct ReferenceAttitude {
 };
 ReferenceAttitude reference_attitude(const FlatOutput& y, double gravity_mps2);
 
+/// The rigid body's Euler equation: the torque tau = J omega' + omega x J omega [N m] that gives
+/// the body rates omega_b [rad/s] the angular acceleration omega_dot_b [rad/s^2] (the map's last
+/// step, also used on its rates by checks that keep them for several inertias).
+Vec3 euler_torque(const Mat3& J_b_kgm2, const Vec3& omega_b_radps, const Vec3& omega_dot_b_radps2);
+
 /// Precondition: mass_kg > 0, J_b_kgm2 symmetric (the body's inertia about its centre of
 /// mass, FRD axes). Does not allocate.
 FullFeedForward full_feed_forward(const FlatOutput& y, double mass_kg, double gravity_mps2,
