@@ -199,6 +199,7 @@ add_library(flatflight_io
   src/io/yaml_reader.cpp
   src/io/config.cpp
   src/io/config_vehicle.cpp
+  src/io/config_draws.cpp
   src/io/config_trajectory.cpp
   src/io/config_controller.cpp
   src/io/flight_length.cpp

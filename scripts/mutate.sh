@@ -634,6 +634,19 @@ MUTATIONS = [
   ("feasibility cache: kept kinematics reused for another gravity", [
     ("src/core/feasibility.cpp", "const std::vector<double> sampling = {v.gravity_mps2, t0, t1, dt};",
      "const std::vector<double> sampling = {t0, t1, dt};")]),
+  ("campaign draws onto the resolved configuration: the link's thrust lag not derived again", [
+    ("src/io/config_draws.cpp",
+     "  if (c.link.thrust_lag_auto) c.link.thrust_lag_s = c.vehicle.airframe.motor_tau_s;\n", "")]),
+  ("campaign draws onto the resolved configuration: the drawn vehicle not validated", [
+    ("src/io/config_draws.cpp", "if ((vehicle && !c.vehicle.validate().empty()) ||",
+     "if ((false && !c.vehicle.validate().empty()) ||")]),
+  ("campaign draws onto the resolved configuration: a text leaving rules taken as resolved", [
+    ("src/io/config_draws.cpp", "  if (!explicit_) return from_text();\n", "")]),
+  ("campaign draws onto the resolved configuration: the controller's derived keys ignored", [
+    ("src/io/config_draws.cpp", "bool controller_reads_vehicle(const ControllerConfig& c) {\n",
+     "bool controller_reads_vehicle(const ControllerConfig& c) {\n  if (c.type == c.type) return false;\n")]),
+  ("campaign draws onto the resolved configuration: a 3-list read as its first number", [
+    ("src/io/config_draws.cpp", "  return out.size() == 3;\n}", "  out.resize(1);\n  return true;\n}")]),
 ]
 TESTS = ["core_tests", "core_allocation_tests", "planning_tests", "sim_tests", "io_tests",
          "flight_tests", "bridge_tests", "mocap_tests", "offboard_tests", "campaign_tests",

@@ -47,13 +47,14 @@ FlightConfig flight_config(const CampaignSpec& spec, const flight::ConfigTemplat
   for (int attempt = 0; attempt < spec.max_attempts; ++attempt) {
     f.draw = draw(spec, flight, attempt);
     f.attempts = attempt + 1;
-    std::vector<std::string> o = f.draw.overrides;
-    o.push_back("controller.type=" + spec.controllers[controller]);
+    // The draws, then the pass's controller (parse_drawn: the draws go onto the base resolved
+    // once for these, not onto its text).
+    std::vector<std::string> o = {"controller.type=" + spec.controllers[controller]};
     for (std::string& fallback : io::fallback_overrides(
              spec.base_controller, *io::parse_controller_type(spec.controllers[controller])))
       o.push_back(std::move(fallback));
     try {
-      f.config = base.parse(o);
+      f.config = base.parse_drawn(f.draw.overrides, o);
       f.valid = true;
       f.message.clear();
       return f;

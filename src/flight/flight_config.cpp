@@ -59,4 +59,9 @@ io::Config ConfigTemplate::parse(const std::vector<std::string>& overrides) cons
   return planned_for_simulation(parsed_.parse(overrides));
 }
 
+io::Config ConfigTemplate::parse_drawn(const std::vector<std::string>& draws,
+                                       const std::vector<std::string>& overrides) const {
+  return planned_for_simulation(parsed_.parse_drawn(draws, overrides));
+}
+
 }  // namespace flatflight::flight

@@ -194,7 +194,8 @@ ConfigTemplate::ConfigTemplate(const std::string& text, const ConfigDefaults& de
                                const std::string& source)
     : tree_(std::make_shared<const Tree>(Tree{load_root(text, source)})),
       defaults_(defaults),
-      source_(source) {}
+      source_(source),
+      explicit_(every_rule_input_given(tree_->root)) {}
 
 Config ConfigTemplate::parse(const std::vector<std::string>& overrides) const {
   return parse_with_overrides(YAML::Clone(tree_->root), overrides, defaults_, source_);

@@ -23,4 +23,9 @@ void list_trajectory_keys(std::vector<ConfigKey>& out);
 /// "auto"); `v` decides which outputs its attitude loop accepts (config_controller.cpp).
 bool parse_controller(Section s, ControllerConfig& c, const sim::VehicleModel& v);
 
+/// Every key that a rule resolves from vehicle or environment keys is given in the text (a
+/// dump_config's is): what ConfigTemplate::parse_drawn needs to apply draws to the resolved
+/// configuration (config_draws.cpp).
+bool every_rule_input_given(const YAML::Node& root);
+
 }  // namespace flatflight::io

@@ -173,4 +173,45 @@ class FieldLister {
   std::string prefix_;
 };
 
+/// Sets the plain field (a number or 3 numbers in the list: not a tilt in degrees, an `auto`,
+/// an optional limit, a word, a switch) that `path` names below the walked section to `values`
+/// (1 or 3 of them); `found` says whether there was one of that size. What campaigns' drawn
+/// values go through (ConfigTemplate::parse_drawn), keeping every other kind to the reader.
+class FieldSetter {
+ public:
+  FieldSetter(const std::vector<std::string>& path, std::size_t depth,
+              const std::vector<double>& values, bool& found)
+      : path_(path), depth_(depth), values_(values), found_(found) {}
+
+  void field(const char* k, double& x, const char*) {
+    if (!leaf(k) || values_.size() != 1) return;
+    x = values_[0];
+    found_ = true;
+  }
+  void field(const char* k, Vec3& x, const char*) {
+    if (!leaf(k) || values_.size() != 3) return;
+    x = Vec3(values_[0], values_[1], values_[2]);
+    found_ = true;
+  }
+  template <class T>
+  void field(const char*, T&&, const char*) {}
+
+  template <class F>
+  void section(const char* k, const char*, F&& f) {
+    if (depth_ + 1 >= path_.size() || path_[depth_] != k) return;
+    FieldSetter sub(path_, depth_ + 1, values_, found_);
+    f(sub);
+  }
+  void input(const char*, const char*, const char*) {}
+  template <class F>
+  void comment(F&&) {}
+
+ private:
+  bool leaf(const char* k) const { return depth_ + 1 == path_.size() && path_[depth_] == k; }
+  const std::vector<std::string>& path_;
+  std::size_t depth_;
+  const std::vector<double>& values_;
+  bool& found_;
+};
+
 }  // namespace flatflight::io

@@ -1,9 +1,12 @@
 #include "flatflight/io/config.h"
 
+#include <fmt/format.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include "flatflight/core/errors.h"
 #include "flatflight/flight/flight_config.h"
@@ -118,6 +121,99 @@ TEST(Config, ATemplateParsedOnceGivesWhatParsingTheTextGives) {
   EXPECT_EQ(message([&] { base.parse(bad); }), expected);
   EXPECT_THROW(flight::ConfigTemplate("[1, 2]"), ConfigError);
   EXPECT_THROW(flight::ConfigTemplate("a: [1"), ConfigError);
+}
+
+// A campaign's draws onto the resolved configuration (parse_drawn) against the same draws
+// through the text: the field lists walked for every number and list of 3 of vehicle and
+// environment, each set to values inside and outside what is allowed, on resolved bases of
+// several vehicles and worlds and with several controllers' overrides: the same configuration
+// to the byte, or the same refusal. A text that leaves rules to resolve (not every value given)
+// takes the text's way, with the same results.
+TEST(Config, DrawsOntoTheResolvedConfigurationGiveWhatTheTextGives) {
+  // The dump, and what it writes as `auto`: the link's thrust lag and state delay.
+  const auto message = [](const auto& f) {
+    try {
+      const Config c = f();
+      return dump_config(c) +
+             fmt::format("lag {} delay {}", c.link.thrust_lag_s, c.link.state_delay_s);
+    } catch (const ConfigError& e) {
+      return std::string("refused: ") + e.what();
+    } catch (const std::exception& e) {
+      return std::string("threw: ") + e.what();
+    }
+  };
+  std::vector<ConfigKey> keys;
+  for (const ConfigKey& k : config_keys())
+    if ((k.path.rfind("vehicle.", 0) == 0 || k.path.rfind("environment.", 0) == 0) &&
+        (k.kind == "number" || k.kind == "3 numbers") && !k.default_value.empty())
+      keys.push_back(k);
+  ASSERT_GE(keys.size(), 34u);
+  const std::vector<std::vector<std::string>> bases = {
+      {},
+      {"scenario=fast", "vehicle.preset=racer_5in"},
+      {"vehicle.preset=px4_sih"},
+      {"vehicle.attitude.type=quaternion", "controller.output=attitude_rates"}};
+  const std::vector<std::vector<std::string>> passes = {
+      {"controller.type=flatness"}, {"controller.type=pid"}, {}};
+  std::size_t compared = 0, refused = 0;
+  for (const auto& b : bases) {
+    const Config resolved = flight::parse_config("", b);
+    const std::string text = dump_config(resolved);
+    const flight::ConfigTemplate base(text, {}, "base.yaml");
+    const std::string stiffer =
+        fmt::format("vehicle.Jx_kgm2={}", 1.02 * resolved.vehicle.body.Jx_kgm2);
+    std::size_t allowed = 0;
+    for (const ConfigKey& k : keys) {
+      const bool vec = k.kind == "3 numbers";
+      const double x = vec ? 0.0 : std::stod(k.default_value);
+      for (const double v : {1.3 * x + 0.01, 0.5 * x, 0.0, -1.0, 1e6}) {
+        const std::string value = vec ? fmt::format("[{}, {}, 0]", v, -v) : fmt::format("{}", v);
+        const std::vector<std::string> draws = {k.path + "=" + value, stiffer};
+        const auto& pass = passes[compared % passes.size()];
+        std::vector<std::string> all = draws;
+        all.insert(all.end(), pass.begin(), pass.end());
+        const std::string want = message([&] { return flight::parse_config(text, all); });
+        EXPECT_EQ(message([&] { return base.parse_drawn(draws, pass); }), want)
+            << k.path << "=" << value;
+        ++compared;
+        const bool refusal = want.rfind("refused", 0) == 0;
+        refused += refusal;
+        allowed += !refusal && k.path != "vehicle.max_tilt_deg";  // degrees: the text's way
+      }
+    }
+    // Every allowed draw of a plain number went onto the resolved configuration; the refused
+    // ones are worded by the text.
+    EXPECT_EQ(base.drawn_onto_resolved(), allowed);
+  }
+  EXPECT_GT(refused, compared / 10);
+  EXPECT_LT(refused, compared * 3 / 4);
+  // Rules left to resolve: a text without the inertia or the controller's latency, or with
+  // them but with the controller's derived keys left out (the disturbance's lag: the motors').
+  const auto without = [](const std::string& text, const std::vector<std::string>& keys) {
+    std::istringstream in(text);
+    std::string out;
+    for (std::string line; std::getline(in, line);)
+      if (std::none_of(keys.begin(), keys.end(), [&](const std::string& k) {
+            return line.find(k + ":") != std::string::npos;
+          }))
+        out += line + "\n";
+    return out;
+  };
+  const std::string full = dump_config(flight::parse_config("", {}));
+  for (const std::string& text :
+       {std::string(""), std::string("vehicle: {mass_kg: 1.6}\n"),
+        std::string("vehicle: {Jx_kgm2: 0.03, Jy_kgm2: 0.03, Jz_kgm2: 0.058, Jxz_kgm2: 0}\n"
+                    "controller: {latency_compensation_s: 0.02}\n"),
+        without(full, {"Jx_kgm2", "Jy_kgm2", "Jz_kgm2", "Jxz_kgm2"}),
+        without(full, {"latency_compensation_s"})}) {
+    const flight::ConfigTemplate base(text, {}, "base.yaml");
+    for (const std::vector<std::string>& draws : {std::vector<std::string>{"vehicle.mass_kg=2"},
+                                                  {"environment.motion_capture.latency_s=0.035"},
+                                                  {"vehicle.motor_tau_s=0.04"}})
+      EXPECT_EQ(message([&] { return base.parse_drawn(draws, {}); }),
+                message([&] { return flight::parse_config(text, draws); }));
+    EXPECT_EQ(base.drawn_onto_resolved(), 0u);
+  }
 }
 
 struct BadCase {

@@ -39,6 +39,10 @@ class ConfigTemplate {
   explicit ConfigTemplate(const std::string& yaml_text, const io::ConfigDefaults& defaults = {},
                           const std::string& source = "config");
   io::Config parse(const std::vector<std::string>& overrides) const;
+  /// io::ConfigTemplate::parse_drawn, then planned as parse() plans.
+  io::Config parse_drawn(const std::vector<std::string>& draws,
+                         const std::vector<std::string>& overrides) const;
+  std::size_t drawn_onto_resolved() const { return parsed_.drawn_onto_resolved(); }
 
  private:
   io::ConfigTemplate parsed_;

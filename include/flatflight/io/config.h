@@ -169,12 +169,33 @@ class ConfigTemplate {
   explicit ConfigTemplate(const std::string& yaml_text, const ConfigDefaults& defaults = {},
                           const std::string& source = "config");
   Config parse(const std::vector<std::string>& overrides) const;
+  /// parse(draws followed by overrides): the same Config or the same ConfigError, quicker for a
+  /// campaign's flights. A draw ("vehicle.Jx_kgm2=0.031", "environment.wind.mean_ned_mps=[1,
+  /// 2, 0]") that sets a plain number or 3 numbers of vehicle or environment goes onto the
+  /// configuration of `overrides` resolved once (kept for the next calls with the same
+  /// overrides, a few sets of them), followed by the validation of its section and the rule
+  /// that reads it (link.thrust_lag_s auto: vehicle.motor_tau_s); those commute with overrides
+  /// that set neither section. Any other draw or override, a value that is not a finite number,
+  /// or a text whose keys are left to rules (not every value explicit: the defaults' rules
+  /// read vehicle and environment keys) parses the whole text as parse() does.
+  Config parse_drawn(const std::vector<std::string>& draws,
+                     const std::vector<std::string>& overrides) const;
+  /// How many parse_drawn calls applied their draws to a resolved configuration, not to the
+  /// text (for tests and benchmarks).
+  std::size_t drawn_onto_resolved() const { return drawn_onto_resolved_; }
 
  private:
   struct Tree;
+  struct Resolved {
+    std::vector<std::string> overrides;
+    std::optional<Config> config;  ///< empty: these overrides leave a rule to read the draws
+  };
   std::shared_ptr<const Tree> tree_;
   ConfigDefaults defaults_;
   std::string source_;
+  mutable std::vector<Resolved> resolved_;  ///< parse(overrides) of the last sets of overrides
+  bool explicit_ = false;  ///< every key a rule resolves from vehicle or environment keys given
+  mutable std::size_t drawn_onto_resolved_ = 0;
 };
 
 /// Reads the files (ConfigError if one is unreadable, not YAML or over 1 MiB) and merges them
