@@ -29,7 +29,9 @@
 // negative mass) is drawn again, attempt 1, 2, ... up to max_attempts (10), then recorded as
 // invalid with the message; the attempts are in the results.
 //
-// The base is resolved once into its full configuration (every value explicit). A drawn
+// The base is resolved once into its full configuration (every value explicit); the runner
+// sets each flight's drawn numbers on it once resolved per controller pass
+// (io::ConfigTemplate::parse_drawn), with the configuration's results and refusals. A drawn
 // vehicle value changes the vehicle and what the controller is designed for (the controller
 // knows its vehicle); environment.mismatch.* is what it does not know (the true vehicle
 // heavier, its rotors weaker); a drawn environment value changes the world, not what the
