@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The habits the test command checks before it builds: every C++ file as the committed
 # .clang-format writes it, and the Python free of what pyflakes finds (unused imports and
-# variables, undefined names). Prints the offending files; exit 1 when there are any.
+# variables, undefined names), and every seeded mutation of scripts/mutate.sh still applying.
+# Prints the offending files; exit 1 when there are any.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 status=0
@@ -16,5 +17,10 @@ done
 mapfile -t py < <(find examples python scripts tests setup.py -name node_modules -prune -o \
   -name '*.py' -print | sort)
 if ! pyflakes3 "${py[@]}"; then status=1; fi
+# Every seeded mutation still applies to the sources (scripts/mutate.sh; nothing is built).
+if ! MUTATE_CHECK=1 bash scripts/mutate.sh >/dev/null; then
+  MUTATE_CHECK=1 bash scripts/mutate.sh | grep "^mutation" || true
+  status=1
+fi
 [ "$status" -eq 0 ] && echo "lint: ${#cpp[@]} C++ files formatted, ${#py[@]} Python files clean"
 exit "$status"

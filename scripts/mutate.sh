@@ -5,12 +5,17 @@
 # Usage: bash scripts/mutate.sh [BUILD_DIR]   (the sources are restored after each mutation;
 # do not edit or build the tree while it runs: run it in a clone to keep working)
 # MUTATE_ONLY=a,b runs only the mutations whose name contains a or b.
+# MUTATE_CHECK=1 builds nothing and checks only that every mutation still applies (each
+# original text occurs exactly once): scripts/lint.sh runs it, so a change that moves a mutated
+# line cannot leave its mutation behind unnoticed.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BUILD="${1:-build-mutate}"
-cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFLATFLIGHT_BUILD_PYTHON=OFF \
-  -DFLATFLIGHT_BUILD_BENCHMARKS=OFF -DFLATFLIGHT_BUILD_APP=OFF >/dev/null
-cmake --build "$BUILD" -j "$(nproc)" >/dev/null
+if [ -z "${MUTATE_CHECK:-}" ]; then
+  cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFLATFLIGHT_BUILD_PYTHON=OFF \
+    -DFLATFLIGHT_BUILD_BENCHMARKS=OFF -DFLATFLIGHT_BUILD_APP=OFF >/dev/null
+  cmake --build "$BUILD" -j "$(nproc)" >/dev/null
+fi
 python3 - "$BUILD" <<'PY'
 import os, subprocess, sys, pathlib
 build = sys.argv[1]
@@ -73,8 +78,8 @@ MUTATIONS = [
     ("src/offboard/offboard_client.cpp", "const double ours = now - t_start_ - p_.mocap.latency_s;",
      "const double ours = now - t_start_;")]),
   ("offboard: the autopilot's states flown beside the motion capture", [
-    ("src/offboard/offboard_client.cpp", "  if (!p_.mocap.enabled()) on_state(*s, now, out);",
-     "  on_state(*s, now, out);")]),
+    ("src/offboard/offboard_client.cpp", "  if (p_.mocap.enabled()) return;\n  VehicleState state = *s;",
+     "  VehicleState state = *s;")]),
   ("offboard: motion-capture poses not held to the stamps' order", [
     ("src/offboard/offboard_client.cpp",
      "      mocap_order_.take(stamp, now) != StampOrder::Verdict::kTaken) {",
@@ -237,7 +242,8 @@ MUTATIONS = [
   ("full flatness map: r' without its A' term", [
     ("src/core/full_flatness_map.cpp", "psi_dot * C_dot - r * A_dot) / A;\n\n  out.omega_b_radps = Vec3", "psi_dot * C_dot) / A;\n\n  out.omega_b_radps = Vec3")]),
   ("full flatness map: the torque without the gyroscopic term", [
-    ("src/core/full_flatness_map.cpp", " + out.omega_b_radps.cross(J * out.omega_b_radps);", ";")]),
+    ("src/core/full_flatness_map.cpp", "  return J * omega_dot + omega.cross(J * omega);",
+     "  return J * omega_dot;")]),
   ("latency compensation predicting backwards", [
     ("src/core/latency_compensation.cpp", "  return x + shift;", "  return x - shift;")]),
   ("feasibility fix: thrust and tilt scale as 1/k instead of 1/k^2", [
@@ -589,8 +595,8 @@ MUTATIONS = [
   ("rotor feasibility: the slowest rotor not checked (a yaw the rotors cannot make passes)", [
     ("src/core/feasibility.cpp", "if (r.slowest_radps < lo)", "if (r.slowest_radps < lo - 1e9)")]),
   ("rotor feasibility: the torque left out of the rotors' wrench", [
-    ("src/core/feasibility.cpp", "v.rotors.thrusts_N(full.thrust_N, full.torque_b_Nm)",
-     "v.rotors.thrusts_N(full.thrust_N, Vec3::Zero())")]),
+    ("src/core/feasibility.cpp", "v.rotors.thrusts_N(thrust_N, torque_b_Nm)",
+     "v.rotors.thrusts_N(thrust_N, Vec3::Zero())")]),
   ("rotor feasibility: the margin taken off one end only", [
     ("src/core/rotor_limits.cpp", "return min_speed_radps + margin * (max_speed_radps - min_speed_radps);",
      "return min_speed_radps;")]),
@@ -648,6 +654,13 @@ MUTATIONS = [
   ("campaign draws onto the resolved configuration: a 3-list read as its first number", [
     ("src/io/config_draws.cpp", "  return out.size() == 3;\n}", "  out.resize(1);\n  return true;\n}")]),
 ]
+if os.environ.get("MUTATE_CHECK"):
+    stale = [(name, f) for name, edits in MUTATIONS for f, old, _ in edits
+             if pathlib.Path(f).read_text().count(old) != 1]
+    for name, f in stale:
+        print(f"mutation '{name}': its original text is no longer in {f} exactly once")
+    print(f"mutate: {len(MUTATIONS)} mutations, {len(stale)} stale")
+    sys.exit(1 if stale else 0)
 TESTS = ["core_tests", "core_allocation_tests", "planning_tests", "sim_tests", "io_tests",
          "flight_tests", "bridge_tests", "mocap_tests", "offboard_tests", "campaign_tests",
          "identification_tests"]

@@ -14,7 +14,8 @@ namespace {
 // A rotor whose room is at least its d (room / d >= 1, exactly when room >= d for d > 0 and
 // room <= d for d < 0) cannot lower s below 1: its division is skipped, the same s results,
 // and an unsaturated request (the common case) divides nothing.
-double largest_scale(const RotorVector& base, const RotorVector& d, double lo, double hi) {
+template <class V>
+double largest_scale(const V& base, const V& d, double lo, double hi) {
   double s = 1.0;
   for (Eigen::Index i = 0; i < base.size(); ++i) {
     if (d(i) > 0.0) {
@@ -49,19 +50,38 @@ Mixer::Mixer(const AirframeParams& a, double kf_believed)
 Eigen::Vector4d Mixer::wrench_from_thrusts(const RotorVector& f) const { return A_ * f; }
 
 MixerOutput Mixer::mix(double thrust_N, const Vec3& M) const {
+  // The shipped airframes' rotor counts with their size known to the compiler (the attitude
+  // loop's every tick comes here; dynamic-size vectors cost several times the arithmetic),
+  // each element computed as in the dynamic case: the same numbers.
+  switch (n_) {
+    case 4:
+      return mix_rotors<4>(thrust_N, M);
+    case 6:
+      return mix_rotors<6>(thrust_N, M);
+    case 8:
+      return mix_rotors<8>(thrust_N, M);
+    default:
+      return mix_rotors<Eigen::Dynamic>(thrust_N, M);
+  }
+}
+
+template <int N>
+MixerOutput Mixer::mix_rotors(double thrust_N, const Vec3& M) const {
+  using V = Eigen::Matrix<double, N, 1, 0, N == Eigen::Dynamic ? kMaxRotors : N, 1>;
+  const auto P = A_pinv_.template topRows<N>(n_);
   MixerOutput out;
-  const RotorVector f_T = A_pinv_.col(0) * thrust_N;
-  const RotorVector f_rp = A_pinv_.col(1) * M.x() + A_pinv_.col(2) * M.y();
-  const RotorVector f_y = A_pinv_.col(3) * M.z();
-  RotorVector f;
+  const V f_T = P.col(0) * thrust_N;
+  const V f_rp = P.col(1) * M.x() + P.col(2) * M.y();
+  const V f_y = P.col(3) * M.z();
+  V f;
   if (priority_ == AirframeParams::MixerPriority::kAirmode) {
     // Roll and pitch first: scale them only if their spread exceeds the band, then shift the
     // whole set into the band (a uniform shift changes the thrust, not the moments).
-    const RotorVector want = f_T + f_rp;
+    const V want = f_T + f_rp;
     const double spread = f_rp.maxCoeff() - f_rp.minCoeff();
     out.rp_scale = spread > f_max_ - f_min_ ? (f_max_ - f_min_) / spread : 1.0;
     f = f_T + out.rp_scale * f_rp;
-    const RotorVector per_newton = A_pinv_.col(0);  // > 0 for every rotor of a valid airframe
+    const V per_newton = P.col(0);  // > 0 for every rotor of a valid airframe
     double up = 0.0, down = 0.0;
     for (Eigen::Index i = 0; i < f.size(); ++i) {
       up = std::max(up, (f_min_ - f(i)) / per_newton(i));

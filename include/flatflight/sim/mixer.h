@@ -48,6 +48,9 @@ class Mixer {
   }
 
  private:
+  template <int N>
+  MixerOutput mix_rotors(double thrust_N, const Vec3& moments_b_Nm) const;
+
   int n_;
   double kf_;
   AirframeParams::MixerPriority priority_;
