@@ -80,6 +80,7 @@ void LockstepFlights::run() {
       if (s.plant_pending_ && any < 0) any = i;
     }
     if (any < 0) return;
+    std::array<const FlightSession*, kLanes> in{};
     for (int i = 0; i < kLanes; ++i) {
       // A lane without a flight stepping computes a copy of one that is (its result unused):
       // finite, ordinary numbers, whatever its own flight ended with.
@@ -89,11 +90,21 @@ void LockstepFlights::run() {
         source[static_cast<std::size_t>(i)] = from;
         load_lane(i, flights_[static_cast<std::size_t>(from)]);
       }
-      const FlightSession& s = *flights_[static_cast<std::size_t>(from)].session;
-      for (int j = 0; j < kPlantStateSize; ++j) x[j](i) = s.x_(j);
-      for (int j = 0; j < kMaxRotors; ++j) cmd[j](i) = s.speed_cmd_(j);
-      for (int j = 0; j < 3; ++j) wind[j](i) = s.wind_now_(j);
+      in[static_cast<std::size_t>(i)] = flights_[static_cast<std::size_t>(from)].session;
     }
+    // Each vector put together in registers and stored whole: the kernel's wide loads of
+    // lanes stored one double at a time would wait on the stores (store forwarding).
+    const auto gather = [&](Lanes& dst, auto&& value) {
+      Lanes l;
+      for (int i = 0; i < kLanes; ++i) l.v[i] = value(*in[static_cast<std::size_t>(i)]);
+      dst = l;
+    };
+    for (int j = 0; j < kPlantStateSize; ++j)
+      gather(x[j], [j](const FlightSession& s) { return s.x_(j); });
+    for (int j = 0; j < kMaxRotors; ++j)
+      gather(cmd[j], [j](const FlightSession& s) { return s.speed_cmd_(j); });
+    for (int j = 0; j < 3; ++j)
+      gather(wind[j], [j](const FlightSession& s) { return s.wind_now_(j); });
     kernel::with_slot_count(rotors, [&](auto slots) {
       if (avx && rotor_aero)
         step_lanes_avx<slots(), true>(*c_, x, cmd, wind);
