@@ -653,6 +653,9 @@ MUTATIONS = [
      "bool controller_reads_vehicle(const ControllerConfig& c) {\n  if (c.type == c.type) return false;\n")]),
   ("campaign draws onto the resolved configuration: a 3-list read as its first number", [
     ("src/io/config_draws.cpp", "  return out.size() == 3;\n}", "  out.resize(1);\n  return true;\n}")]),
+  ("lockstep: every lane gathered from the first lane's flight", [
+    ("src/sim/lockstep_flights.cpp", "l.v[i] = value(*in[static_cast<std::size_t>(i)]);",
+     "l.v[i] = value(*in[0]);")]),
 ]
 if os.environ.get("MUTATE_CHECK"):
     stale = [(name, f) for name, edits in MUTATIONS for f, old, _ in edits
