@@ -174,10 +174,11 @@ class ConfigTemplate {
   /// 2, 0]") that sets a plain number or 3 numbers of vehicle or environment goes onto the
   /// configuration of `overrides` resolved once (kept for the next calls with the same
   /// overrides, a few sets of them), followed by the validation of its section and the rule
-  /// that reads it (link.thrust_lag_s auto: vehicle.motor_tau_s); those commute with overrides
-  /// that set neither section. Any other draw or override, a value that is not a finite number,
-  /// or a text whose keys are left to rules (not every value explicit: the defaults' rules
-  /// read vehicle and environment keys) parses the whole text as parse() does.
+  /// that reads it (link.thrust_lag_s auto: vehicle.motor_tau_s); those commute with the
+  /// overrides when these set controller keys only, none to `auto` (a campaign's pass). Any
+  /// other draw or override, a value that is not a finite number, a text whose keys are left
+  /// to rules (not every value explicit: the defaults' rules read vehicle and environment keys)
+  /// and every refusal parse the whole text as parse() does.
   Config parse_drawn(const std::vector<std::string>& draws,
                      const std::vector<std::string>& overrides) const;
   /// How many parse_drawn calls applied their draws to a resolved configuration, not to the
