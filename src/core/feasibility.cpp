@@ -250,7 +250,9 @@ struct PointKinematics {
   bool regular = false;  ///< feed_forward not singular
 };
 
-PointKinematics point_kinematics(const FlatOutput& y, double g) {
+// `full`: with the full map's part (the rotors' check needs it; a vehicle without known rotors
+// does not).
+PointKinematics point_kinematics(const FlatOutput& y, double g, bool full = true) {
   PointKinematics k;
   const FeedForward ff = feed_forward(y, 1.0, g);
   k.thrust_accel_mps2 = ff.command.thrust_N;
@@ -263,16 +265,18 @@ PointKinematics point_kinematics(const FlatOutput& y, double g) {
   k.values[3] = std::abs(ff.command.yaw_rate_radps);
   k.values[4] = ff.omega_b_radps.norm();
   k.values[5] = roll_pitch_rate(ff);
-  const FullFeedForward full = full_feed_forward(y, 1.0, g, Mat3::Zero());
-  k.full_thrust_accel_mps2 = full.thrust_N;
-  k.omega_b_radps = full.omega_b_radps;
-  k.omega_dot_b_radps2 = full.omega_dot_b_radps2;
+  if (!full) return k;
+  const FullFeedForward f = full_feed_forward(y, 1.0, g, Mat3::Zero());
+  k.full_thrust_accel_mps2 = f.thrust_N;
+  k.omega_b_radps = f.omega_b_radps;
+  k.omega_dot_b_radps2 = f.omega_dot_b_radps2;
   return k;
 }
 
 // The values at one sample, in the report's units; false when the map is singular there
 // (then only the thrust, speed and acceleration are set, the rest -inf: no value). The same
-// numbers, bit for bit, as the maps give with the vehicle's mass and inertia.
+// numbers, bit for bit, as the maps give with the vehicle's mass and inertia. Precondition: k has
+// the full map's part when v's rotors are known.
 bool point_values(const PointKinematics& k, const VehicleParams& v, Values& out) {
   out = k.values;
   out[0] = v.mass_kg * k.thrust_accel_mps2;
@@ -288,7 +292,7 @@ bool point_values(const PointKinematics& k, const VehicleParams& v, Values& out)
   return true;
 }
 bool point_values(const FlatOutput& y, const VehicleParams& v, Values& out) {
-  return point_values(point_kinematics(y, v.gravity_mps2), v, out);
+  return point_values(point_kinematics(y, v.gravity_mps2, v.rotors.known()), v, out);
 }
 
 // The report from samples i = 0..n at t0 + i dt, given by sample(i), and their kinematics(i, y)
@@ -557,7 +561,7 @@ FeasibilityReport sampled_report(const Trajectory& trajectory, const VehiclePara
   // Sampled where needed rather than stored: memory stays O(1) for a 1e9-sample report.
   const auto sample = [&](long i) { return trajectory.sample(t0 + static_cast<double>(i) * dt); };
   const auto kinematics = [&](long, const FlatOutput& y) {
-    return point_kinematics(y, v.gravity_mps2);
+    return point_kinematics(y, v.gravity_mps2, v.rotors.known());
   };
   return report_from(sample, kinematics, sample_count(t0, t1, dt), v, t0, dt, limits, find_fix);
 }
