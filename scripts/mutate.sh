@@ -653,6 +653,10 @@ MUTATIONS = [
      "bool controller_reads_vehicle(const ControllerConfig& c) {\n  if (c.type == c.type) return false;\n")]),
   ("campaign draws onto the resolved configuration: a 3-list read as its first number", [
     ("src/io/config_draws.cpp", "  return out.size() == 3;\n}", "  out.resize(1);\n  return true;\n}")]),
+  ("campaign draws onto the resolved configuration: a pass setting the latency taken as resolved", [
+    ("src/io/config_draws.cpp",
+     "o.rfind(\"controller.\", 0) != 0 || o.rfind(\"controller.latency_compensation_s=\", 0) == 0)",
+     "o.rfind(\"controller.\", 0) != 0)")]),
   ("lockstep: every lane gathered from the first lane's flight", [
     ("src/sim/lockstep_flights.cpp", "l.v[i] = value(*in[static_cast<std::size_t>(i)]);",
      "l.v[i] = value(*in[0]);")]),

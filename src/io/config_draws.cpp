@@ -11,6 +11,7 @@
 #include <string_view>
 
 #include "config_fields.h"
+#include "config_sections.h"
 #include "config_visitors.h"
 #include "flatflight/io/config.h"
 
@@ -80,9 +81,10 @@ Config ConfigTemplate::parse_drawn(const std::vector<std::string>& draws,
     return parse(all);
   };
   if (!explicit_) return from_text();
+  // Overrides of controller keys only; the latency's `auto` is not kept in the resolved
+  // configuration (the other keys' are: controller_reads_vehicle), so it is left out whole.
   for (const std::string& o : overrides)
-    if (o.rfind("controller.", 0) != 0 || o.ends_with("=auto") ||
-        o.rfind("controller.latency_compensation_s=", 0) == 0)
+    if (o.rfind("controller.", 0) != 0 || o.rfind("controller.latency_compensation_s=", 0) == 0)
       return from_text();
   struct Set {
     std::vector<std::string> path;  // below its section

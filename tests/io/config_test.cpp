@@ -189,11 +189,11 @@ TEST(Config, DrawsOntoTheResolvedConfigurationGiveWhatTheTextGives) {
   EXPECT_LT(refused, compared * 3 / 4);
   // Rules left to resolve: a text without the inertia or the controller's latency, or with
   // them but with the controller's derived keys left out (the disturbance's lag: the motors').
-  const auto without = [](const std::string& text, const std::vector<std::string>& keys) {
+  const auto without = [](const std::string& text, const std::vector<std::string>& drop) {
     std::istringstream in(text);
     std::string out;
     for (std::string line; std::getline(in, line);)
-      if (std::none_of(keys.begin(), keys.end(), [&](const std::string& k) {
+      if (std::none_of(drop.begin(), drop.end(), [&](const std::string& k) {
             return line.find(k + ":") != std::string::npos;
           }))
         out += line + "\n";
@@ -214,6 +214,23 @@ TEST(Config, DrawsOntoTheResolvedConfigurationGiveWhatTheTextGives) {
                 message([&] { return flight::parse_config(text, draws); }));
     EXPECT_EQ(base.drawn_onto_resolved(), 0u);
   }
+  // A pass whose overrides leave the controller's keys to rules that read the vehicle or the
+  // motion capture, on the full text: the text's way too.
+  const flight::ConfigTemplate base(full, {}, "base.yaml");
+  for (const std::vector<std::string>& pass :
+       {std::vector<std::string>{"controller.thrust_lead_s=auto"},
+        {"controller.disturbance.thrust_lag_s=auto"},
+        {"controller.latency_compensation_s= auto"}})
+    for (const std::vector<std::string>& draws :
+         {std::vector<std::string>{"vehicle.motor_tau_s=0.04"},
+          {"environment.motion_capture.latency_s=0.035"}}) {
+      std::vector<std::string> all = draws;
+      all.insert(all.end(), pass.begin(), pass.end());
+      EXPECT_EQ(message([&] { return base.parse_drawn(draws, pass); }),
+                message([&] { return flight::parse_config(full, all); }))
+          << pass[0] << " " << draws[0];
+    }
+  EXPECT_EQ(base.drawn_onto_resolved(), 0u);
 }
 
 struct BadCase {

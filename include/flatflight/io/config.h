@@ -175,7 +175,7 @@ class ConfigTemplate {
   /// configuration of `overrides` resolved once (kept for the next calls with the same
   /// overrides, a few sets of them), followed by the validation of its section and the rule
   /// that reads it (link.thrust_lag_s auto: vehicle.motor_tau_s); those commute with the
-  /// overrides when these set controller keys only, none to `auto` (a campaign's pass). Any
+  /// overrides when these set controller keys only, not the latency (a campaign's pass). Any
   /// other draw or override, a value that is not a finite number, a text whose keys are left
   /// to rules (not every value explicit: the defaults' rules read vehicle and environment keys)
   /// and every refusal parse the whole text as parse() does.
