@@ -644,8 +644,18 @@ MUTATIONS = [
     ("src/io/config_draws.cpp",
      "  if (c.link.thrust_lag_auto) c.link.thrust_lag_s = c.vehicle.airframe.motor_tau_s;\n", "")]),
   ("campaign draws onto the resolved configuration: the drawn vehicle not validated", [
-    ("src/io/config_draws.cpp", "if ((vehicle && !c.vehicle.validate().empty()) ||",
-     "if ((false && !c.vehicle.validate().empty()) ||")]),
+    ("src/io/config_draws.cpp", "if (vehicle && !(refused = c.vehicle.validate()).empty())",
+     "if (false && !(refused = c.vehicle.validate()).empty())")]),
+  ("campaign draws onto the resolved configuration: the drawn environment not validated", [
+    ("src/io/config_draws.cpp",
+     "else if (environment && !(refused = c.scenario.validate()).empty())",
+     "else if (false && !(refused = c.scenario.validate()).empty())")]),
+  ("campaign draws: an unworded refusal worded by the text all the same", [
+    ("src/io/config_draws.cpp", "if (refusal == Refusal::kWorded) return from_text();",
+     "return from_text();")]),
+  ("feasibility: the tilt's tangent of another angle for the exact time scale", [
+    ("src/core/feasibility.cpp", "const double tan_max_tilt = std::tan(v.max_tilt_rad);",
+     "const double tan_max_tilt = std::tan(0.9 * v.max_tilt_rad);")]),
   ("campaign draws onto the resolved configuration: a text leaving rules taken as resolved", [
     ("src/io/config_draws.cpp", "  if (!explicit_) return from_text();\n", "")]),
   ("campaign draws onto the resolved configuration: the controller's derived keys ignored", [

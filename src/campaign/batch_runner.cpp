@@ -53,8 +53,11 @@ FlightConfig flight_config(const CampaignSpec& spec, const flight::ConfigTemplat
     for (std::string& fallback : io::fallback_overrides(
              spec.base_controller, *io::parse_controller_type(spec.controllers[controller])))
       o.push_back(std::move(fallback));
+    // Only the last attempt's refusal is recorded: the others are not worded as the text's.
+    const auto refusal = attempt + 1 == spec.max_attempts ? io::ConfigTemplate::Refusal::kWorded
+                                                          : io::ConfigTemplate::Refusal::kUnworded;
     try {
-      f.config = base.parse_drawn(f.draw.overrides, o);
+      f.config = base.parse_drawn(f.draw.overrides, o, refusal);
       f.valid = true;
       f.message.clear();
       return f;

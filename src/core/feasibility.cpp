@@ -89,8 +89,9 @@ std::optional<FeasibilityViolation> violation_at(const FlatOutput& y, double t,
 }
 
 // Largest s = 1/k^2 such that every s' in [0, s] keeps this sample's thrust in
-// [min, max] and its tilt below the limit (u = s a - g e3). Infinity: no bound.
-double largest_acceleration_scale(const Vec3& a, const VehicleParams& v) {
+// [min, max] and its tilt below the limit (u = s a - g e3). Infinity: no bound. tan_max_tilt:
+// tan(v.max_tilt_rad), computed once for a report's samples.
+double largest_acceleration_scale(const Vec3& a, const VehicleParams& v, double tan_max_tilt) {
   const double g = v.gravity_mps2, a2 = a.squaredNorm();
   double s = std::numeric_limits<double>::infinity();
   if (a2 == 0.0) return s;
@@ -103,9 +104,8 @@ double largest_acceleration_scale(const Vec3& a, const VehicleParams& v) {
   const double disc_min = g * g * a.z() * a.z() - a2 * (g * g - d * d);
   if (a.z() > 0.0 && disc_min >= 0.0) s = std::min(s, (g * a.z() - std::sqrt(disc_min)) / a2);
   // Tilt: s |a_h| <= tan(max) (g - s a_z).
-  const double tan_max = std::tan(v.max_tilt_rad);
-  const double grow = a.head<2>().norm() + tan_max * a.z();
-  if (grow > 0.0) s = std::min(s, tan_max * g / grow);
+  const double grow = a.head<2>().norm() + tan_max_tilt * a.z();
+  if (grow > 0.0) s = std::min(s, tan_max_tilt * g / grow);
   return s;
 }
 
@@ -344,6 +344,7 @@ FeasibilityReport report_from(const Sample& sample, const Kinematics& kinematics
                                             &body,       &roll_pitch, &speed, &accel,
                                             &rotor_max,  &rotor_min};
   Values at;
+  const double tan_max_tilt = std::tan(v.max_tilt_rad);
   for (long i = 0; i <= n; ++i) {
     if ((i & 4095) == 0) throw_if_cancelled();
     const double t = t0 + static_cast<double>(i) * dt;
@@ -353,7 +354,7 @@ FeasibilityReport report_from(const Sample& sample, const Kinematics& kinematics
       QuantityPeak& p = *peaks[q];
       if (at[q] > (p.floor ? -p.peak : p.peak)) p.peak = p.floor ? -at[q] : at[q], p.t_s = t;
     }
-    s_star = std::min(s_star, largest_acceleration_scale(y.a_ned_mps2, v));
+    s_star = std::min(s_star, largest_acceleration_scale(y.a_ned_mps2, v, tan_max_tilt));
   }
   r.peaks = {thrust_max, thrust_min, tilt, yaw, body, roll_pitch, speed, accel};
   if (rotors) r.peaks.push_back(rotor_max), r.peaks.push_back(rotor_min);

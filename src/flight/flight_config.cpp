@@ -60,8 +60,9 @@ io::Config ConfigTemplate::parse(const std::vector<std::string>& overrides) cons
 }
 
 io::Config ConfigTemplate::parse_drawn(const std::vector<std::string>& draws,
-                                       const std::vector<std::string>& overrides) const {
-  return planned_for_simulation(parsed_.parse_drawn(draws, overrides));
+                                       const std::vector<std::string>& overrides,
+                                       io::ConfigTemplate::Refusal refusal) const {
+  return planned_for_simulation(parsed_.parse_drawn(draws, overrides, refusal));
 }
 
 }  // namespace flatflight::flight

@@ -74,7 +74,8 @@ bool every_rule_input_given(const YAML::Node& root) {
 }
 
 Config ConfigTemplate::parse_drawn(const std::vector<std::string>& draws,
-                                   const std::vector<std::string>& overrides) const {
+                                   const std::vector<std::string>& overrides,
+                                   Refusal refusal) const {
   const auto from_text = [&] {
     std::vector<std::string> all = draws;
     all.insert(all.end(), overrides.begin(), overrides.end());
@@ -134,9 +135,18 @@ Config ConfigTemplate::parse_drawn(const std::vector<std::string>& draws,
     if (!found) return from_text();
     (s.vehicle ? vehicle : environment) = true;
   }
-  // The sections' own validations, in the text's order; a refusal is the text's to word.
-  if ((vehicle && !c.vehicle.validate().empty()) || (environment && !c.scenario.validate().empty()))
-    return from_text();
+  // The sections' own validations, in the text's order; a refusal is the text's to word, unless
+  // no words are wanted.
+  std::string refused;
+  if (vehicle && !(refused = c.vehicle.validate()).empty())
+    refused = "vehicle." + refused;
+  else if (environment && !(refused = c.scenario.validate()).empty())
+    refused = "environment." + refused;
+  if (!refused.empty()) {
+    if (refusal == Refusal::kWorded) return from_text();
+    ++drawn_onto_resolved_;
+    throw ConfigError(refused);
+  }
   if (c.link.thrust_lag_auto) c.link.thrust_lag_s = c.vehicle.airframe.motor_tau_s;
   ++drawn_onto_resolved_;
   return c;

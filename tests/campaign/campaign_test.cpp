@@ -419,6 +419,37 @@ TEST(CampaignReport, PercentilesAreNearestRank) {
   EXPECT_TRUE(std::isnan(percentile({}, 50)));
 }
 
+TEST(ShippedCampaigns, EveryDrawOfEachShippedCampaignGoesOntoTheResolvedBase) {
+  // The throughput of campaigns with draws depends on the draws going onto the base resolved
+  // once (io::ConfigTemplate::parse_drawn) instead of onto its text: the shipped campaigns'
+  // draws all do, for each of their controllers, and give what the text gives; so do the
+  // refused ones drawn again (robustness.yaml's inertias break the triangle inequality about
+  // every other draw), unworded.
+  const std::string dir = std::string(FLATFLIGHT_SOURCE_DIR) + "/config/";
+  for (const char* name : {"robustness.yaml", "unknown_vehicle.yaml"}) {
+    const CampaignSpec s = load_campaign(dir + name);
+    const flight::ConfigTemplate base(s.base_yaml, {}, s.name);
+    const flight::ConfigTemplate text(s.base_yaml, {}, s.name);
+    std::size_t valid = 0, attempts = 0;
+    for (std::size_t c = 0; c < s.controllers.size(); ++c)
+      for (std::size_t f = 0; f < 8; ++f) {
+        const FlightConfig fc = flight_config(s, base, f, c);
+        attempts += static_cast<std::size_t>(fc.attempts);
+        if (!fc.valid) continue;
+        ++valid;
+        std::vector<std::string> all = fc.draw.overrides;
+        all.push_back("controller.type=" + s.controllers[c]);
+        for (std::string& o : io::fallback_overrides(s.base_controller,
+                                                     *io::parse_controller_type(s.controllers[c])))
+          all.push_back(std::move(o));
+        EXPECT_EQ(io::dump_config(fc.config), io::dump_config(text.parse(all))) << name << f;
+      }
+    EXPECT_EQ(valid, 8 * s.controllers.size()) << name;
+    EXPECT_EQ(base.drawn_onto_resolved(), attempts) << name;
+    if (std::string(name) == "robustness.yaml") EXPECT_GT(attempts, valid + 8) << name;
+  }
+}
+
 }  // namespace
 }  // namespace flatflight::campaign
 

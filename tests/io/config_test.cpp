@@ -155,11 +155,11 @@ TEST(Config, DrawsOntoTheResolvedConfigurationGiveWhatTheTextGives) {
       {"vehicle.attitude.type=quaternion", "controller.output=attitude_rates"}};
   const std::vector<std::vector<std::string>> passes = {
       {"controller.type=flatness"}, {"controller.type=pid"}, {}};
-  std::size_t compared = 0, refused = 0;
+  std::size_t compared = 0, refused = 0, unworded_refusals = 0;
   for (const auto& b : bases) {
     const Config resolved = flight::parse_config("", b);
     const std::string text = dump_config(resolved);
-    const flight::ConfigTemplate base(text, {}, "base.yaml");
+    const flight::ConfigTemplate base(text, {}, "base.yaml"), unworded(text, {}, "base.yaml");
     const std::string stiffer =
         fmt::format("vehicle.Jx_kgm2={}", 1.02 * resolved.vehicle.body.Jx_kgm2);
     std::size_t allowed = 0;
@@ -178,15 +178,27 @@ TEST(Config, DrawsOntoTheResolvedConfigurationGiveWhatTheTextGives) {
         ++compared;
         const bool refusal = want.rfind("refused", 0) == 0;
         refused += refusal;
+        // Unworded (a campaign's attempts before the last): the same configuration or the
+        // same refusal, or a refusal worded by the drawn section's validation.
+        const std::string quick = message(
+            [&] { return unworded.parse_drawn(draws, pass, ConfigTemplate::Refusal::kUnworded); });
+        if (quick != want) {
+          EXPECT_TRUE(refusal) << k.path << "=" << value << ": " << quick;
+          EXPECT_EQ(quick.rfind("refused: " + k.path.substr(0, k.path.find('.') + 1), 0), 0u)
+              << quick;
+        }
         allowed += !refusal && k.path != "vehicle.max_tilt_deg";  // degrees: the text's way
       }
     }
     // Every allowed draw of a plain number went onto the resolved configuration; the refused
     // ones are worded by the text.
     EXPECT_EQ(base.drawn_onto_resolved(), allowed);
+    // Unworded, the refusals by the drawn section's validation are made there too.
+    unworded_refusals += unworded.drawn_onto_resolved() - allowed;
   }
   EXPECT_GT(refused, compared / 10);
   EXPECT_LT(refused, compared * 3 / 4);
+  EXPECT_GT(unworded_refusals, refused / 4);
   // Rules left to resolve: a text without the inertia or the controller's latency, or with
   // them but with the controller's derived keys left out (the disturbance's lag: the motors').
   const auto without = [](const std::string& text, const std::vector<std::string>& drop) {

@@ -40,8 +40,9 @@ class ConfigTemplate {
                           const std::string& source = "config");
   io::Config parse(const std::vector<std::string>& overrides) const;
   /// io::ConfigTemplate::parse_drawn, then planned as parse() plans.
-  io::Config parse_drawn(const std::vector<std::string>& draws,
-                         const std::vector<std::string>& overrides) const;
+  io::Config parse_drawn(
+      const std::vector<std::string>& draws, const std::vector<std::string>& overrides,
+      io::ConfigTemplate::Refusal refusal = io::ConfigTemplate::Refusal::kWorded) const;
   std::size_t drawn_onto_resolved() const { return parsed_.drawn_onto_resolved(); }
 
  private:

@@ -178,11 +178,16 @@ class ConfigTemplate {
   /// overrides when these set controller keys only, not the latency (a campaign's pass). Any
   /// other draw or override, a value that is not a finite number, a text whose keys are left
   /// to rules (not every value explicit: the defaults' rules read vehicle and environment keys)
-  /// and every refusal parse the whole text as parse() does.
+  /// and every refusal parse the whole text as parse() does: the refusal is the text's, word for
+  /// word. With Refusal::kUnworded a refusal by a section's validation on the resolved
+  /// configuration throws that validation's message instead (a campaign draws again after a
+  /// refusal and records only the last attempt's message: the others need no wording).
+  enum class Refusal { kWorded, kUnworded };
   Config parse_drawn(const std::vector<std::string>& draws,
-                     const std::vector<std::string>& overrides) const;
+                     const std::vector<std::string>& overrides,
+                     Refusal refusal = Refusal::kWorded) const;
   /// How many parse_drawn calls applied their draws to a resolved configuration, not to the
-  /// text (for tests and benchmarks).
+  /// text, unworded refusals included (for tests and benchmarks).
   std::size_t drawn_onto_resolved() const { return drawn_onto_resolved_; }
 
  private:
