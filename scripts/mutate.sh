@@ -667,6 +667,22 @@ MUTATIONS = [
     ("src/io/config_draws.cpp",
      "o.rfind(\"controller.\", 0) != 0 || o.rfind(\"controller.latency_compensation_s=\", 0) == 0)",
      "o.rfind(\"controller.\", 0) != 0)")]),
+  ("trajectory identity: the figure eight's lap left out", [
+    ("src/core/trajectories.cpp", "params_.eta_m,\n                         params_.lap_s})",
+     "params_.eta_m})")]),
+  ("trajectory identity: the heading's rate left out", [
+    ("src/core/trajectories.cpp", "for (const double x : {h.psi0_rad, h.rate_radps, h.min_speed_mps})",
+     "for (const double x : {h.psi0_rad, h.min_speed_mps})")]),
+  ("feasibility cache: any identity taken for the kept one", [
+    ("src/core/feasibility.cpp", "same_samples && identity && identity == k.identity;",
+     "same_samples && identity && k.identity;")]),
+  ("feasibility: a trajectory without bounds slowed and checked again for its fix", [
+    ("src/core/feasibility.cpp",
+     "  if (!trajectory.enclose(t0, t0)) return;  // no bounds: the samples' report is the report\n",
+     "")]),
+  ("feasibility: each peak's time left at the start", [
+    ("src/core/feasibility.cpp", "      if (at[q] > best[q]) best[q] = at[q], when[q] = t;\n  }",
+     "      if (at[q] > best[q]) best[q] = at[q];\n  }")]),
   ("lockstep: every lane gathered from the first lane's flight", [
     ("src/sim/lockstep_flights.cpp", "l.v[i] = value(*in[static_cast<std::size_t>(i)]);",
      "l.v[i] = value(*in[0]);")]),

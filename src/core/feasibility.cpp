@@ -338,28 +338,34 @@ FeasibilityReport report_from(const Sample& sample, const Kinematics& kinematics
   QuantityPeak accel{"acceleration",       "trajectory.max_accel_mps2", "m/s^2", -1.0, t0,
                      limits.max_accel_mps2};
   FeasibilityReport r;
-  double s_star = std::numeric_limits<double>::infinity();
   // In the order of Values (point_values), the rotors' last.
   QuantityPeak* const peaks[kQuantities] = {&thrust_max, &thrust_min, &tilt,  &yaw,
                                             &body,       &roll_pitch, &speed, &accel,
                                             &rotor_max,  &rotor_min};
-  Values at;
-  const double tan_max_tilt = std::tan(v.max_tilt_rad);
+  Values at, best;  // best: each peak as a value to maximise (a floor negated)
+  std::array<double, kQuantities> when;
+  for (std::size_t q = 0; q < kQuantities; ++q)
+    best[q] = peaks[q]->floor ? -peaks[q]->peak : peaks[q]->peak, when[q] = t0;
   for (long i = 0; i <= n; ++i) {
     if ((i & 4095) == 0) throw_if_cancelled();
     const double t = t0 + static_cast<double>(i) * dt;
     const FlatOutput y = sample(i);
     if (!point_values(kinematics(i, y), v, at) && !r.singular) r.singular = violation_at(y, t, v);
-    for (std::size_t q = 0; q < kQuantities; ++q) {
-      QuantityPeak& p = *peaks[q];
-      if (at[q] > (p.floor ? -p.peak : p.peak)) p.peak = p.floor ? -at[q] : at[q], p.t_s = t;
-    }
-    s_star = std::min(s_star, largest_acceleration_scale(y.a_ned_mps2, v, tan_max_tilt));
+    for (std::size_t q = 0; q < kQuantities; ++q)
+      if (at[q] > best[q]) best[q] = at[q], when[q] = t;
   }
+  for (std::size_t q = 0; q < kQuantities; ++q)
+    peaks[q]->peak = peaks[q]->floor ? -best[q] : best[q], peaks[q]->t_s = when[q];
   r.peaks = {thrust_max, thrust_min, tilt, yaw, body, roll_pitch, speed, accel};
   if (rotors) r.peaks.push_back(rotor_max), r.peaks.push_back(rotor_min);
   if (r.feasible() || !find_fix) return r;
 
+  // The largest acceleration scale every sample's thrust and tilt allow (a second pass: a
+  // feasible report, the common one, needs none).
+  double s_star = std::numeric_limits<double>::infinity();
+  const double tan_max_tilt = std::tan(v.max_tilt_rad);
+  for (long i = 0; i <= n; ++i)
+    s_star = std::min(s_star, largest_acceleration_scale(sample(i).a_ned_mps2, v, tan_max_tilt));
   const double hover_N = v.mass_kg * v.gravity_mps2;
   if (hover_N > v.max_thrust_N || hover_N < v.min_thrust_N) {
     r.time_scale = std::numeric_limits<double>::infinity();
@@ -573,6 +579,7 @@ FeasibilityReport sampled_report(const Trajectory& trajectory, const VehiclePara
 // the samples: one or two steps), so the fix is at most twice its last step too slow.
 void bound_report(const Trajectory& trajectory, const VehicleParams& v, double t0, double t1,
                   double dt, const PathLimits& limits, FeasibilityReport& r) {
+  if (!trajectory.enclose(t0, t0)) return;  // no bounds: the samples' report is the report
   const bool sampled_feasible = r.feasible();
   bound_peaks(trajectory, v, t0, t1, r);
   if (r.feasible() || !std::isfinite(r.time_scale)) return;
@@ -605,6 +612,7 @@ FeasibilityReport feasibility_report(const Trajectory& trajectory, const Vehicle
 }
 
 struct FeasibilityCache::Kept {
+  std::optional<std::string> identity;  ///< of the trajectory the samples are of, if it has one
   std::vector<FlatOutput> samples;
   std::vector<PointKinematics> kinematics;  ///< of samples, at the gravity of key[0]
   std::vector<double> sampling;             ///< gravity, t0, t1, dt
@@ -650,10 +658,13 @@ const FeasibilityReport& FeasibilityCache::report(const Trajectory& trajectory,
   key.insert(key.end(), alloc.data(), alloc.data() + alloc.size());
   static_assert(sizeof(FlatOutput) == 19 * sizeof(double), "FlatOutput is compared as 19 doubles");
   // Samples equal to the kept ones from the first on keep their kinematics; the rest are redone.
+  // A trajectory with the kept one's identity has its samples: they are not taken again.
   bool same_samples =
       equal(k.sampling, sampling) && k.samples.size() == static_cast<std::size_t>(n + 1);
   if (!same_samples) k.samples.clear(), k.kinematics.clear();
-  for (long i = 0; i <= n; ++i) {
+  std::optional<std::string> identity = trajectory.identity();
+  const bool same_trajectory = same_samples && identity && identity == k.identity;
+  for (long i = 0; i <= n && !same_trajectory; ++i) {
     const FlatOutput y = trajectory.sample(t0 + static_cast<double>(i) * dt);
     const auto j = static_cast<std::size_t>(i);
     if (same_samples && std::memcmp(&k.samples[j], &y, sizeof y) == 0) continue;
@@ -662,6 +673,7 @@ const FeasibilityReport& FeasibilityCache::report(const Trajectory& trajectory,
     k.kinematics.push_back(point_kinematics(y, v.gravity_mps2));
   }
   k.sampling = sampling;
+  k.identity = std::move(identity);
   if (same_samples && equal(k.key, key)) {
     ++reused_;
     return k.last;

@@ -2,12 +2,24 @@
 
 #include <array>
 #include <cmath>
+#include <cstring>
 
 #include "flatflight/core/errors.h"
 #include "flatflight/core/validation.h"
 
 namespace flatflight {
 namespace {
+
+// identity(): a name, then each parameter's bytes (bit for bit: -0 and NaN payloads too).
+void append_bits(std::string& key, double x) {
+  char bytes[sizeof x];
+  std::memcpy(bytes, &x, sizeof x);
+  key.append(bytes, sizeof x);
+}
+void append_bits(std::string& key, const HeadingProfile& h) {
+  key += static_cast<char>(h.mode);
+  for (const double x : {h.psi0_rad, h.rate_radps, h.min_speed_mps}) append_bits(key, x);
+}
 
 // k-th derivative (k = 0..4) of cos(c t) and sin(c t): c^k cos(c t + k pi/2), c^k sin(...).
 // The phase shift by k pi/2 cycles (cos, -sin, -cos, sin), so one cos and one sin suffice.
@@ -106,6 +118,15 @@ FlatOutput FigureEight::sample(double t) const {
   return y;
 }
 
+std::optional<std::string> FigureEight::identity() const {
+  std::string key = "figure_eight";
+  for (const double x :
+       {params_.alpha_m, params_.beta_m, params_.gamma_m, params_.eta_m, params_.lap_s})
+    append_bits(key, x);
+  append_bits(key, params_.heading);
+  return key;
+}
+
 std::string CircleParams::validate() const {
   if (!center_ned_m.allFinite()) return "center_ned_m must be finite";
   if (!finite_positive(radius_m)) return "radius_m must be a finite number > 0";
@@ -135,6 +156,15 @@ FlatOutput Circle::sample(double t) const {
   return y;
 }
 
+std::optional<std::string> Circle::identity() const {
+  std::string key = "circle";
+  for (const double x : {params_.center_ned_m.x(), params_.center_ned_m.y(),
+                         params_.center_ned_m.z(), params_.radius_m, params_.period_s})
+    append_bits(key, x);
+  append_bits(key, params_.heading);
+  return key;
+}
+
 std::string HoverParams::validate() const {
   if (!p_ned_m.allFinite()) return "p_ned_m must be finite";
   if (heading.mode == HeadingProfile::Mode::kRotating)
@@ -150,6 +180,14 @@ FlatOutput Hover::sample(double t) const {
   y.p_ned_m = params_.p_ned_m;
   apply_heading(y, params_.heading.psi0_rad, heading_rate(params_.heading, 0.0), t);
   return y;
+}
+
+std::optional<std::string> Hover::identity() const {
+  std::string key = "hover";
+  for (const double x : {params_.p_ned_m.x(), params_.p_ned_m.y(), params_.p_ned_m.z()})
+    append_bits(key, x);
+  append_bits(key, params_.heading);
+  return key;
 }
 
 }  // namespace flatflight

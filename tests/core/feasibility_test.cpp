@@ -124,6 +124,12 @@ TEST(FeasibilityReport, ReportsThePeakNotTheFirstViolationAndAFixThatWorks) {
   EXPECT_FALSE(feasibility_report(FigureEight(slower), v, 0.0, 2 * slower.lap_s, 0.01).feasible());
   EXPECT_NE(r.summary().find("times slower"), std::string::npos);
   EXPECT_NE(r.summary().find("beyond 35 deg (vehicle.max_tilt_deg)"), std::string::npos);
+  // The speed peaks where the north swing is fastest and the east and down ones too: a quarter
+  // lap in (and every half lap after), omega sqrt(alpha^2 / 4 + beta^2 + gamma^2), omega = pi.
+  const QuantityPeak& speed = r.peaks[6];
+  ASSERT_EQ(speed.quantity, "speed");
+  EXPECT_NEAR(speed.peak, kPi * std::sqrt(0.25 + 0.75 * 0.75 + 0.25), 1e-12);
+  EXPECT_NEAR(std::fmod(speed.t_s, 2.0), 1.0, 1e-9) << speed.t_s;
 }
 
 // Hovering at (0, 0, -1) while the heading spins up at a constant yaw acceleration for
@@ -285,6 +291,57 @@ TEST(FeasibilityCache, GivesTheReportOfItsInputsAndReusesItOnlyWhenEveryInputRep
   EXPECT_TRUE(testing::ThrowsWithMessage<InfeasibleTrajectoryError>(
       [&] { check_feasible(&cache, FigureEight(fast), v, 0.0, 30.0, 0.01); }, "tilt needs"));
   EXPECT_NO_THROW(check_feasible(&cache, FigureEight(FigureEightParams{}), v, 0.0, 30.0, 0.01));
+}
+
+// A trajectory that counts its samples and has its inner trajectory's identity, or another.
+class CountedSamples final : public Trajectory {
+ public:
+  CountedSamples(const Trajectory& t, std::optional<std::string> identity)
+      : t_(t), identity_(std::move(identity)) {}
+  FlatOutput sample(double t) const override {
+    ++samples;
+    return t_.sample(t);
+  }
+  double period_s() const override { return t_.period_s(); }
+  std::optional<std::string> identity() const override { return identity_; }
+  mutable long samples = 0;
+
+ private:
+  const Trajectory& t_;
+  std::optional<std::string> identity_;
+};
+
+// Trajectories with an identity (a campaign's, built again for each flight) are not sampled
+// again for a check after one of the same identity; the report is the fresh one, for another
+// vehicle too. Without an identity, or with another one, they are sampled.
+TEST(FeasibilityCache, ATrajectoryOfTheKeptIdentityIsNotSampledAgain) {
+  FigureEightParams brisk;
+  brisk.lap_s = 5.0;
+  const FigureEight a(brisk), b(brisk), paper{FigureEightParams{}};
+  const VehicleParams v = sim::default_hexacopter().controller_view({});
+  VehicleParams heavy = v;
+  heavy.mass_kg *= 1.3;
+  FeasibilityCache cache;
+  // The samples the cache takes (the check's report is the fresh one's, fix included).
+  const auto cached_samples = [&](const CountedSamples& t, const VehicleParams& vehicle) {
+    const long before = t.samples;
+    const std::string got = cache.report(t, vehicle, 0.0, 10.0, 0.01).table();
+    const long taken = t.samples - before;
+    EXPECT_EQ(got, feasibility_report(t, vehicle, 0.0, 10.0, 0.01).table());
+    return taken;
+  };
+  CountedSamples first(a, a.identity()), same(b, b.identity());
+  EXPECT_EQ(cached_samples(first, v), 1001);
+  EXPECT_EQ(cached_samples(same, heavy), 0);
+  // The paper's eight given the brisk one's identity (a wrong one): its report is the brisk
+  // eight's, which shows the samples were not taken.
+  CountedSamples lying(paper, a.identity());
+  EXPECT_NE(cache.report(lying, heavy, 0.0, 10.0, 0.01).table(),
+            feasibility_report(paper, heavy, 0.0, 10.0, 0.01).table());
+  EXPECT_EQ(lying.samples, 0);
+  CountedSamples none(b, std::nullopt), other(paper, paper.identity());
+  EXPECT_EQ(cached_samples(none, v), 1001);
+  EXPECT_EQ(cached_samples(other, v), 1001);
 }
 
 // A campaign's draws: one trajectory checked for many vehicles through one cache, which keeps

@@ -97,9 +97,10 @@ FeasibilityReport feasibility_report(const Trajectory& trajectory, const Vehicle
 /// feasibility_report for checks that mostly repeat (the flights of a campaign: one trajectory,
 /// one believed vehicle, or one trajectory for many drawn vehicles): the last report is given
 /// again when every input is the same, bit for bit: the vehicle's mass, gravity, inertia, limits
-/// and rotors, the interval, the path limits and the trajectory's samples. The samples are
-/// compared instead of the trajectories (two trajectory objects, built from the same
-/// configuration, are not otherwise known to be equal). With the same samples and gravity but
+/// and rotors, the interval, the path limits and the trajectory's samples. Two trajectory
+/// objects built from the same configuration are the same trajectory when they have the same
+/// Trajectory::identity (then the samples are not taken again); without one (planned paths)
+/// their samples are compared. With the same samples and gravity but
 /// another vehicle, what the maps give that depends on the gravity alone (the attitude, the
 /// rates and their derivatives: most of a check's cost) is kept from the last check and only
 /// the thrusts, torques and rotor speeds are redone, to the same bits as feasibility_report.

@@ -51,6 +51,7 @@ class FigureEight final : public Trajectory {
   explicit FigureEight(const FigureEightParams& params);
   FlatOutput sample(double t_s) const override;
   double period_s() const override { return params_.lap_s; }
+  std::optional<std::string> identity() const override;
   /// omega of eq. (29) [rad/s].
   double omega_radps() const { return omega_; }
 
@@ -74,6 +75,7 @@ class Circle final : public Trajectory {
   explicit Circle(const CircleParams& params);
   FlatOutput sample(double t_s) const override;
   double period_s() const override { return params_.period_s; }
+  std::optional<std::string> identity() const override;
 
  private:
   CircleParams params_;
@@ -93,6 +95,7 @@ class Hover final : public Trajectory {
   explicit Hover(const HoverParams& params);
   FlatOutput sample(double t_s) const override;
   double period_s() const override { return 0.0; }
+  std::optional<std::string> identity() const override;
 
  private:
   HoverParams params_;

@@ -3,6 +3,7 @@
 // checks that must not miss a peak between samples, bounded over an interval of time.
 
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "flatflight/core/flat_output.h"
@@ -32,6 +33,11 @@ class Trajectory {
   }
   /// Times where the trajectory changes piece [s], sorted: enclosures are tightest within one.
   virtual std::vector<double> breakpoints_s() const { return {}; }
+  /// A key that two trajectories share only when every sample of theirs is the same bit for bit
+  /// (the type and every parameter the samples read, as bytes), for checks that keep results
+  /// across trajectories built again from one configuration (FeasibilityCache); none where not
+  /// known (the default): the samples themselves are compared then.
+  virtual std::optional<std::string> identity() const { return std::nullopt; }
 };
 
 }  // namespace flatflight
