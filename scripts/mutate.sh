@@ -668,8 +668,8 @@ MUTATIONS = [
      "o.rfind(\"controller.\", 0) != 0 || o.rfind(\"controller.latency_compensation_s=\", 0) == 0)",
      "o.rfind(\"controller.\", 0) != 0)")]),
   ("trajectory identity: the figure eight's lap left out", [
-    ("src/core/trajectories.cpp", "params_.eta_m,\n                         params_.lap_s})",
-     "params_.eta_m})")]),
+    ("src/core/trajectories.cpp", "params_.gamma_m, params_.eta_m, params_.lap_s})",
+     "params_.gamma_m, params_.eta_m})")]),
   ("trajectory identity: the heading's rate left out", [
     ("src/core/trajectories.cpp", "for (const double x : {h.psi0_rad, h.rate_radps, h.min_speed_mps})",
      "for (const double x : {h.psi0_rad, h.min_speed_mps})")]),
