@@ -201,6 +201,7 @@ add_library(flatflight_io
   src/io/config_vehicle.cpp
   src/io/config_draws.cpp
   src/io/config_trajectory.cpp
+  src/io/config_waypoints.cpp
   src/io/config_controller.cpp
   src/io/flight_length.cpp
   src/io/input_file.cpp

@@ -17,6 +17,13 @@ done
 mapfile -t py < <(find examples python scripts tests setup.py -name node_modules -prune -o \
   -name '*.py' -print | sort)
 if ! pyflakes3 "${py[@]}"; then status=1; fi
+# The configuration's reader stays split by section: each part below 400 lines.
+for f in src/io/config*.cpp; do
+  if [ "$(wc -l <"$f")" -ge 400 ]; then
+    echo "lint: $f has $(wc -l <"$f") lines: split it by section (at most 399)"
+    status=1
+  fi
+done
 # Every seeded mutation still applies to the sources (scripts/mutate.sh; nothing is built).
 if ! MUTATE_CHECK=1 bash scripts/mutate.sh >/dev/null; then
   MUTATE_CHECK=1 bash scripts/mutate.sh | grep "^mutation" || true

@@ -58,13 +58,6 @@ constexpr HandKey kCorridor{"corridor_m", "",
 constexpr HandKey kPlanned{"planned", "text",
                            "written by the planner: what it did (replanning replaces it)"};
 
-// The keys of a waypoint given as a map (trajectory.waypoints_ned_m's entries).
-constexpr const char* kEntryPosition = "position_ned_m";
-constexpr const char* kEntryStop = "stop";
-constexpr const char* kEntryHold = "hold_s";
-constexpr const char* kEntryVelocity = "velocity_ned_mps";
-constexpr const char* kEntryPsi = "psi_rad";
-
 // trajectory.type's names: samples is a waypoint path whose points come from a file.
 struct TypeName {
   TrajectoryConfig::Type type;
@@ -99,56 +92,6 @@ std::string only_with(const HandKey& key, const std::string& value) {
 }
 std::string only_with_waypoints() {
   return only_with(kType, type_name(TrajectoryConfig::Type::kWaypoints, false));
-}
-
-// trajectory.waypoints_ned_m (or a waypoints_file's list) into w; list_key names it in errors.
-void parse_waypoint_list(const YAML::Node& list, const std::string& list_key, WaypointParams& w) {
-  // Each entry: [n, e, d], or {position_ned_m: [n, e, d], stop, hold_s, velocity_ned_mps,
-  // psi_rad}.
-  {
-    if (!list.IsSequence())
-      fail(list_key, scalar_text(list),
-           std::string("must be a list of [n, e, d] points or {") + kEntryPosition + ", " +
-               kEntryStop + ", " + kEntryHold + ", " + kEntryVelocity + ", " + kEntryPsi +
-               "} maps");
-    w.waypoints_ned_m.clear();
-    w.constraints.clear();
-    std::vector<WaypointConstraint> constraints;
-    bool any = false;
-    for (std::size_t i = 0; i < list.size(); ++i) {
-      const std::string key = list_key + "[" + std::to_string(i) + "]";
-      Vec3 p = Vec3::Zero();
-      WaypointConstraint wc;
-      if (list[i].IsMap()) {
-        Section e(list[i], key);
-        if (!e.has(kEntryPosition))
-          fail(key, scalar_text(list[i]), std::string("needs ") + kEntryPosition);
-        e.vec3(kEntryPosition, p);
-        e.boolean(kEntryStop, wc.stop);
-        e.number(kEntryHold, wc.hold_s);
-        if (e.has(kEntryVelocity)) {
-          Vec3 v;
-          e.vec3(kEntryVelocity, v);
-          wc.velocity_ned_mps = v;
-        }
-        if (e.has(kEntryPsi)) {
-          double psi = 0.0;
-          e.number(kEntryPsi, psi);
-          wc.psi_rad = psi;
-        }
-        e.finish();
-        any = true;
-      } else {
-        if (!list[i].IsSequence() || list[i].size() != 3)
-          fail(key, scalar_text(list[i]), "must be a list of 3 numbers");
-        for (std::size_t k = 0; k < 3; ++k)
-          p(static_cast<int>(k)) = parse_number(list[i][k], key + "[" + std::to_string(k) + "]");
-      }
-      w.waypoints_ned_m.push_back(p);
-      constraints.push_back(wc);
-    }
-    if (any) w.constraints = constraints;
-  }
 }
 
 }  // namespace

@@ -99,10 +99,13 @@ TEST(ConfigKeys, ThePresetKeyNamesEveryVehiclePreset) {
 }
 
 TEST(ConfigKeys, EachTrajectoryKeyIsSpelledOnceInItsSection) {
-  std::ifstream in(std::string(FLATFLIGHT_SOURCE_DIR) + "/src/io/config_trajectory.cpp");
-  ASSERT_TRUE(in);
+  // The section's sources: the section, its waypoint lists, the names they share.
   std::ostringstream text;
-  text << in.rdbuf();
+  for (const char* file : {"config_trajectory.cpp", "config_waypoints.cpp", "config_sections.h"}) {
+    std::ifstream in(std::string(FLATFLIGHT_SOURCE_DIR) + "/src/io/" + file);
+    ASSERT_TRUE(in) << file;
+    text << in.rdbuf();
+  }
   const std::string source = text.str();
   // A waypoint's own map (trajectory.waypoints_ned_m's entries) has a position_ned_m too.
   const std::set<std::string> entry_keys = {"position_ned_m"};
