@@ -226,12 +226,8 @@ std::string FeasibilityReport::summary() const {
   return s.str();
 }
 
-namespace {
-
-long sample_count(double t0, double t1, double dt) {
-  FF_DEMAND(dt > 0.0 && t1 >= t0);
-  return static_cast<long>(std::floor((t1 - t0) / dt + 1e-9));
-}
+// Named, not anonymous: FeasibilityCache::Kept (of external linkage) holds PointKinematics.
+namespace feasibility_internal {
 
 // The quantities of the report's peaks (in its order), each as a value to maximise: a floor
 // (smallest thrust, slowest rotor) negated.
@@ -249,6 +245,17 @@ struct PointKinematics {
   Vec3 omega_b_radps = Vec3::Zero(), omega_dot_b_radps2 = Vec3::Zero();  ///< the full map's
   bool regular = false;  ///< feed_forward not singular
 };
+
+}  // namespace feasibility_internal
+
+namespace {
+
+using namespace feasibility_internal;
+
+long sample_count(double t0, double t1, double dt) {
+  FF_DEMAND(dt > 0.0 && t1 >= t0);
+  return static_cast<long>(std::floor((t1 - t0) / dt + 1e-9));
+}
 
 // `full`: with the full map's part (the rotors' check needs it; a vehicle without known rotors
 // does not).
@@ -614,9 +621,10 @@ FeasibilityReport feasibility_report(const Trajectory& trajectory, const Vehicle
 struct FeasibilityCache::Kept {
   std::optional<std::string> identity;  ///< of the trajectory the samples are of, if it has one
   std::vector<FlatOutput> samples;
-  std::vector<PointKinematics> kinematics;  ///< of samples, at the gravity of key[0]
-  std::vector<double> sampling;             ///< gravity, t0, t1, dt
-  std::vector<double> key;                  ///< every other input of the last report
+  std::vector<feasibility_internal::PointKinematics>
+      kinematics;                ///< of samples, at the gravity of key[0]
+  std::vector<double> sampling;  ///< gravity, t0, t1, dt
+  std::vector<double> key;       ///< every other input of the last report
   FeasibilityReport last;
 };
 
