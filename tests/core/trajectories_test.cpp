@@ -2,6 +2,8 @@
 
 #include <functional>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "flatflight/core/errors.h"
 #include "support/matchers.h"
@@ -99,58 +101,51 @@ TEST(Trajectories, InvalidParametersAreRejected) {
   EXPECT_TRUE(testing::ThrowsWithMessage<ConfigError>([&] { Hover{h}; }, "rotating"));
 }
 
+// The identity of trajectory type T built from P{}: the same again, another for each of
+// `changed` (P{} with one parameter changed) and for each heading parameter changed alone.
+template <class T, class P>
+std::string expect_identity_per_parameter(std::vector<P> changed) {
+  const HeadingProfile h = P{}.heading;
+  std::vector<HeadingProfile> headings(4, h);
+  headings[0].mode = HeadingProfile::Mode::kRate;
+  headings[1].psi0_rad += 0.1;
+  headings[2].rate_radps += 0.1;
+  headings[3].min_speed_mps += 0.1;
+  for (const HeadingProfile& other : headings) {
+    changed.emplace_back();
+    changed.back().heading = other;
+  }
+  const std::string base = *T(P{}).identity();
+  EXPECT_EQ(*T(P{}).identity(), base);
+  for (const P& p : changed) EXPECT_NE(*T(p).identity(), base);
+  return base;
+}
+
 // identity(): equal for trajectories built from equal parameters, different when any parameter
 // a sample reads differs (each changed alone, the heading's too), and different between types
 // with the same numbers.
 TEST(Trajectories, TheIdentityIsTheParametersEveryOneOfThem) {
-  const auto heading_changes = [](HeadingProfile h) {
-    std::vector<HeadingProfile> out(4, h);
-    out[0].mode = HeadingProfile::Mode::kRate;
-    out[1].psi0_rad += 0.1;
-    out[2].rate_radps += 0.1;
-    out[3].min_speed_mps += 0.1;
-    return out;
-  };
-  std::vector<FigureEightParams> eights(5);
+  std::vector<FigureEightParams> eights(6);
   eights[0].alpha_m += 0.1;
   eights[1].beta_m += 0.1;
   eights[2].gamma_m += 0.1;
   eights[3].eta_m += 0.1;
   eights[4].lap_s += 0.1;
-  for (const HeadingProfile& h : heading_changes(FigureEightParams{}.heading)) {
-    eights.emplace_back();
-    eights.back().heading = h;
-  }
-  const std::string eight = *FigureEight(FigureEightParams{}).identity();
-  EXPECT_EQ(*FigureEight(FigureEightParams{}).identity(), eight);
-  for (const FigureEightParams& p : eights) EXPECT_NE(*FigureEight(p).identity(), eight);
-  FigureEightParams negative_zero;
-  negative_zero.heading.psi0_rad = -0.0;  // the same samples, but not the same bits
-  EXPECT_NE(*FigureEight(negative_zero).identity(), eight);
+  eights[5].heading.psi0_rad = -0.0;  // the same samples as 0, but not the same bits
+  const std::string eight = expect_identity_per_parameter<FigureEight>(eights);
 
   std::vector<CircleParams> circles(5);
   for (int i = 0; i < 3; ++i) circles[static_cast<std::size_t>(i)].center_ned_m[i] += 0.1;
   circles[3].radius_m += 0.1;
   circles[4].period_s += 0.1;
-  for (const HeadingProfile& h : heading_changes(CircleParams{}.heading)) {
-    circles.emplace_back();
-    circles.back().heading = h;
-  }
-  const std::string circle = *Circle(CircleParams{}).identity();
-  EXPECT_EQ(*Circle(CircleParams{}).identity(), circle);
-  for (const CircleParams& p : circles) EXPECT_NE(*Circle(p).identity(), circle);
+  const std::string circle = expect_identity_per_parameter<Circle>(circles);
 
   std::vector<HoverParams> hovers(3);
   for (int i = 0; i < 3; ++i) hovers[static_cast<std::size_t>(i)].p_ned_m[i] += 0.1;
-  for (const HeadingProfile& h : heading_changes(HoverParams{}.heading)) {
-    hovers.emplace_back();
-    hovers.back().heading = h;
-  }
-  const std::string hover = *Hover(HoverParams{}).identity();
-  EXPECT_EQ(*Hover(HoverParams{}).identity(), hover);
-  for (const HoverParams& p : hovers) EXPECT_NE(*Hover(p).identity(), hover);
+  const std::string hover = expect_identity_per_parameter<Hover>(hovers);
   EXPECT_NE(circle, hover);
   EXPECT_NE(circle, eight);
+  EXPECT_NE(eight, hover);
 }
 
 }  // namespace
