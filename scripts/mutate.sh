@@ -683,6 +683,12 @@ MUTATIONS = [
   ("feasibility: each peak's time left at the start", [
     ("src/core/feasibility.cpp", "      if (at[q] > best[q]) best[q] = at[q], when[q] = t;\n  }",
      "      if (at[q] > best[q]) best[q] = at[q];\n  }")]),
+  ("feasibility: the verdict alone skips the bounds of a path its samples find feasible", [
+    ("src/core/feasibility.cpp", "if (sampled_feasible || bound_infeasible) bound_peaks(",
+     "if (bound_infeasible) bound_peaks(")]),
+  ("time allocation: fastest sped up tenfold without the fix of the first path that breaks a limit", [
+    ("src/planning/time_allocation.cpp", "T = scaled(T, faster * k * kMargin);",
+     "T = scaled(T, faster * 10.0 * kMargin);")]),
   ("lockstep: every lane gathered from the first lane's flight", [
     ("src/sim/lockstep_flights.cpp", "l.v[i] = value(*in[static_cast<std::size_t>(i)]);",
      "l.v[i] = value(*in[0]);")]),

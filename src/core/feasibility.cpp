@@ -584,11 +584,14 @@ FeasibilityReport sampled_report(const Trajectory& trajectory, const VehiclePara
 // fix too: the samples' time scale (at least 1), grown by 1e-4, 2e-4, 4e-4, ... of itself until
 // the bounded report of the slowed path fits (a peak between samples is a little higher than
 // the samples: one or two steps), so the fix is at most twice its last step too slow.
+// bound_infeasible false: a report its samples find infeasible keeps the samples' peaks (its
+// fix, found on the slowed paths, is the same: the bounds of this path only add to its peaks).
 void bound_report(const Trajectory& trajectory, const VehicleParams& v, double t0, double t1,
-                  double dt, const PathLimits& limits, FeasibilityReport& r) {
+                  double dt, const PathLimits& limits, FeasibilityReport& r,
+                  bool bound_infeasible = true) {
   if (!trajectory.enclose(t0, t0)) return;  // no bounds: the samples' report is the report
   const bool sampled_feasible = r.feasible();
-  bound_peaks(trajectory, v, t0, t1, r);
+  if (sampled_feasible || bound_infeasible) bound_peaks(trajectory, v, t0, t1, r);
   if (r.feasible() || !std::isfinite(r.time_scale)) return;
   const auto fits = [&](double k) {
     const Slowed s(trajectory, k);
@@ -616,6 +619,13 @@ FeasibilityReport feasibility_report(const Trajectory& trajectory, const Vehicle
   FeasibilityReport r = sampled_report(trajectory, v, t0, t1, dt, limits);
   bound_report(trajectory, v, t0, t1, dt, limits, r);
   return r;
+}
+
+double feasible_time_scale(const Trajectory& trajectory, const VehicleParams& v, double t0,
+                           double t1, double dt, const PathLimits& limits) {
+  FeasibilityReport r = sampled_report(trajectory, v, t0, t1, dt, limits);
+  bound_report(trajectory, v, t0, t1, dt, limits, r, false);
+  return r.feasible() ? 1.0 : r.time_scale;
 }
 
 struct FeasibilityCache::Kept {

@@ -148,24 +148,34 @@ TimeAllocation allocate_times(const WaypointParams& path, const VehicleParams& v
   std::vector<double> T(m);
   for (std::size_t i = 0; i < m; ++i) T[i] = std::exp(best_x[i]);
 
-  // Step 2: the scale.
-  FeasibilityReport r = report_of(p, T, vehicle, params);
-  if (!std::isfinite(r.time_scale)) throw InfeasibleTrajectoryError(r.summary(), r.time_scale);
+  // Step 2: the scale, from the checks' verdicts and fixes alone (feasible_time_scale: 1 when
+  // feasible); a path no slower flight fixes is refused with its report's summary.
+  const auto scale_of = [&](const std::vector<double>& times) {
+    const MinSnapTrajectory traj(with_times(p, times));
+    const double k = feasible_time_scale(traj, vehicle, 0.0, traj.period_s(),
+                                         check_step(params, times), params.limits);
+    if (!std::isfinite(k)) {
+      const FeasibilityReport r = report_of(p, times, vehicle, params);
+      throw InfeasibleTrajectoryError(r.summary(), r.time_scale);
+    }
+    return k;
+  };
+  double k = scale_of(T);
   if (params.objective == TimeAllocationParams::Objective::kFastest) {
     double faster = 1.0;
-    while (r.feasible() && faster > 1e-6) {  // speed up until a limit is broken
+    while (k == 1.0 && faster > 1e-6) {  // speed up until a limit is broken
       faster *= 0.1;
-      r = report_of(p, scaled(T, faster), vehicle, params);
+      k = scale_of(scaled(T, faster));
     }
-    T = scaled(T, faster * (r.feasible() ? 1.0 : r.time_scale) * kMargin);
-  } else if (!r.feasible()) {
-    T = scaled(T, r.time_scale * kMargin);
+    T = scaled(T, faster * k * kMargin);
+  } else if (k != 1.0) {
+    T = scaled(T, k * kMargin);
   }
   // The check of the result as it will fly (its own heading, its holds).
   for (int attempt = 0;; ++attempt) {
     const MinSnapTrajectory traj(with_times(p, T));
-    r = feasibility_report(traj, vehicle, 0.0, traj.period_s(), check_step(params, T),
-                           params.limits);
+    const FeasibilityReport r = feasibility_report(traj, vehicle, 0.0, traj.period_s(),
+                                                   check_step(params, T), params.limits);
     if (r.feasible()) {
       out.segment_s = T;
       out.duration_s = traj.period_s();

@@ -220,5 +220,33 @@ TEST(ExactCheck, ASegmentShorterThanTheSamplingIsCaughtAndItsFixFits) {
   EXPECT_FALSE(feasibility_report(MinSnapTrajectory(p), v, 0.0, 5.0, 0.01).feasible());
 }
 
+// The verdict and fix alone (feasible_time_scale, what the time allocation asks) are the full
+// report's to the bit: 1 where it is feasible, its time_scale where not, on 30 random courses
+// (both verdicts) and the 1e-9 s jump, which only the bounds find infeasible.
+TEST(ExactCheck, TheVerdictAndFixAloneAreTheReportsToTheBit) {
+  std::mt19937_64 rng(99);
+  const VehicleParams racer =
+      io::parse_config("", {"vehicle.preset=racer_5in"}).vehicle.controller_view({});
+  int infeasible = 0;
+  const auto same = [&](const Trajectory& t, double end) {
+    const FeasibilityReport r = feasibility_report(t, racer, 0.0, end, 0.01);
+    const double k = feasible_time_scale(t, racer, 0.0, end, 0.01);
+    EXPECT_EQ(k, r.feasible() ? 1.0 : r.time_scale) << r.table();
+    infeasible += r.feasible() ? 0 : 1;
+  };
+  for (int trial = 0; trial < 30; ++trial) {
+    const MinSnapTrajectory traj(random_course(rng));
+    same(traj, traj.period_s());
+  }
+  EXPECT_GT(infeasible, 3);
+  EXPECT_LT(infeasible, 27);
+  WaypointParams p;
+  p.waypoints_ned_m = {Vec3(0, 0, -1), Vec3(1, 0, -1)};
+  p.segment_s = {1e-9};
+  const MinSnapTrajectory jump(p);
+  same(jump, 5.0);
+  EXPECT_GT(feasible_time_scale(jump, racer, 0.0, 5.0, 0.01), 1e8);
+}
+
 }  // namespace
 }  // namespace flatflight

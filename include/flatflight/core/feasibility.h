@@ -94,6 +94,13 @@ FeasibilityReport feasibility_report(const Trajectory& trajectory, const Vehicle
                                      double t0_s, double t1_s, double dt_s,
                                      const PathLimits& limits = {});
 
+/// feasibility_report's verdict and fix alone, for a planner that needs no peaks: 1 when it is
+/// feasible, else its time_scale (> 1, or infinity), the same to the bit. Quicker for a path
+/// its samples find infeasible: the bounds between them are not computed (they only add to
+/// peaks that are beyond a limit already; the fix is bounded on the slowed paths).
+double feasible_time_scale(const Trajectory& trajectory, const VehicleParams& vehicle, double t0_s,
+                           double t1_s, double dt_s, const PathLimits& limits = {});
+
 /// feasibility_report for checks that mostly repeat (the flights of a campaign: one trajectory,
 /// one believed vehicle, or one trajectory for many drawn vehicles): the last report is given
 /// again when every input is the same, bit for bit: the vehicle's mass, gravity, inertia, limits
