@@ -7,8 +7,9 @@
 // With every fixed derivative zero the optimal path is homogeneous in time (T -> k T gives
 // p(t / k)), so the distribution does not depend on rho; rho only matters for kWeighted.
 // Step 2, the scale: kFastest scales every free time by the one factor at which the first limit
-// (the vehicle's thrust, tilt, rates and rotors, and the PathLimits) is reached, computed by
-// feasibility_report from a much faster copy, times 1.001 (room for a peak between samples);
+// (the vehicle's thrust, tilt, rates and rotors, and the PathLimits) is reached, the fix of a
+// copy sped up tenfold until it breaks a limit (feasible_time_scale: the report's fix, bounded
+// between the samples), times 1.001 (room for a peak between samples);
 // kWeighted keeps step 1's times if they are feasible and slows them to the first limit
 // otherwise. Then the result is rebuilt and checked, bounded between its samples
 // (feasibility.h); if a rebuilt path (a fixed velocity or a hold makes it inhomogeneous) still
