@@ -17,6 +17,10 @@ CC=clang CXX=clang++ cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=RelWithD
   -DFLATFLIGHT_BUILD_TESTS=OFF -DFLATFLIGHT_FUZZ_SECONDS="$SECONDS_PER_TARGET" >/dev/null
 cmake --build "$BUILD" -j "$(nproc)" --target "${TARGETS[@]/%/_fuzzer}"
 F="$BUILD/tests/fuzz"
+# ASan still checks every access; these only skip recording each allocation's stack and filling
+# new blocks with a pattern, which took about a third of each input's time (path: 4,950 -> 7,290
+# inputs/s). A report then names the faulting access's stack but not the allocation's.
+export ASAN_OPTIONS="${ASAN_OPTIONS:-malloc_context_size=0:max_malloc_fill_size=0}"
 if [ -n "${FUZZ_RUNS:-}" ]; then LIMIT=(-runs="$FUZZ_RUNS"); else LIMIT=(-max_total_time="$SECONDS_PER_TARGET"); fi
 for t in "${TARGETS[@]}"; do
   seeds=()

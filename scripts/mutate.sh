@@ -613,7 +613,7 @@ MUTATIONS = [
     ("src/core/full_flatness_map.cpp", "const Interval p = dot(y_b, j) / c, q = -dot(x_b, j) / c;",
      "const Interval p = -dot(y_b, j) / c, q = -dot(x_b, j) / c;")]),
   ("bounds: no box refined (the check is the samples')", [
-    ("src/core/feasibility.cpp", "needed = needed || (ub[q] > best[q] + tol[q] &&", "needed = needed || (false &&")]),
+    ("src/core/feasibility.cpp", "needed = needed || (ub[q] > threshold(q) &&", "needed = needed || (false &&")]),
   ("bounds: the heading along the path left at psi0 in a box", [
     ("src/planning/min_snap_trajectory.cpp", "if (along_) along_->enclose(a, b, box);", "(void)along_;")]),
   ("sitl: PX4's GPS velocity error left out of the reported velocity", [
@@ -678,14 +678,21 @@ MUTATIONS = [
      "same_samples && identity && k.identity;")]),
   ("feasibility: a trajectory without bounds slowed and checked again for its fix", [
     ("src/core/feasibility.cpp",
-     "  if (!trajectory.enclose(t0, t0)) return;  // no bounds: the samples' report is the report\n",
+     "  if (!trajectory.enclose(t0, t0)) return sampled_feasible;  // no bounds: the samples' report\n",
      "")]),
   ("feasibility: each peak's time left at the start", [
     ("src/core/feasibility.cpp", "      if (at[q] > best[q]) best[q] = at[q], when[q] = t;\n  }",
      "      if (at[q] > best[q]) best[q] = at[q];\n  }")]),
   ("feasibility: the verdict alone skips the bounds of a path its samples find feasible", [
-    ("src/core/feasibility.cpp", "if (sampled_feasible || bound_infeasible) bound_peaks(",
-     "if (bound_infeasible) bound_peaks(")]),
+    ("src/core/feasibility.cpp", "if (sampled_feasible || mode == BoundMode::kPeaks) {",
+     "if (mode == BoundMode::kPeaks) {")]),
+  ("feasibility: the verdict alone accepts a peak 1% beyond its limit between the samples", [
+    ("src/core/feasibility.cpp", "return (verdict ? limit[q] : best[q]) + tol[q];",
+     "return (verdict ? limit[q] + 0.01 * std::abs(limit[q]) : best[q]) + tol[q];")]),
+  ("full flatness box: the tilt's corner with half the horizontal acceleration", [
+    ("src/core/full_flatness_map.cpp", "up / std::hypot(up, side)", "up / std::hypot(up, 0.5 * side)")]),
+  ("time allocation: the result's check skipped (a rebuilt path that breaks a limit returned)", [
+    ("src/planning/time_allocation.cpp", "    if (fix == 1.0) {\n", "    if (true) {\n")]),
   ("time allocation: fastest sped up tenfold without the fix of the first path that breaks a limit", [
     ("src/planning/time_allocation.cpp", "T = scaled(T, faster * k * kMargin);",
      "T = scaled(T, faster * 10.0 * kMargin);")]),

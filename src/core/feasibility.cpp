@@ -451,31 +451,46 @@ Values box_bounds(const FlatOutputBox& y, const VehicleParams& v, bool* regular)
 // its bound. The tolerance is 1e-4 of the peak for a limited quantity below its limit (the verdict
 // depends on it) and 1e-3 for one without a limit; a quantity found beyond its limit is not
 // refined further (its peak is then at least the one reported, its bound infinite).
+//
+// BoundMode::kVerdict asks only whether every limited quantity stays within its limit (the fix's
+// search on slowed paths): a box is dropped once every limited bound is within its limit plus
+// the tolerance, a quantity without a limit is not bounded, and the search stops at the first
+// sample beyond a limit or box left open. Returns whether the report is then feasible (kPeaks:
+// true).
+enum class BoundMode { kPeaks, kVerdict };
 constexpr double kBoundTolerance = 1e-4;
 constexpr double kInformativeTolerance = 1e-3;
 constexpr double kSingularWidth = 1e-6;
 constexpr long kBoxesPerReport = 200000;
 constexpr long kBoxesPerSegment = 1000;
-void bound_peaks(const Trajectory& trajectory, const VehicleParams& v, double t0, double t1,
-                 FeasibilityReport& r) {
-  if (!trajectory.enclose(t0, t0)) return;
+bool bound_peaks(const Trajectory& trajectory, const VehicleParams& v, double t0, double t1,
+                 FeasibilityReport& r, BoundMode mode = BoundMode::kPeaks) {
+  if (!trajectory.enclose(t0, t0)) return true;
+  const bool verdict = mode == BoundMode::kVerdict;
   const std::size_t n = r.peaks.size();
-  Values best, bound, tol;
+  Values best, bound, tol, limit;
   best.fill(-std::numeric_limits<double>::infinity());
   std::array<double, kQuantities> when{};
   for (std::size_t q = 0; q < n; ++q) {
     const QuantityPeak& p = r.peaks[q];
     best[q] = p.floor ? -p.peak : p.peak;
     when[q] = p.t_s;
+    limit[q] = std::isnan(p.limit) ? std::numeric_limits<double>::infinity()
+                                   : (p.floor ? -p.limit : p.limit);
     const double scale = std::max(std::abs(p.peak), std::isnan(p.limit) ? 0.0 : std::abs(p.limit));
     tol[q] = (std::isnan(p.limit) ? kInformativeTolerance : kBoundTolerance) * scale + 1e-12;
+    if (verdict)
+      tol[q] = std::isnan(p.limit) ? std::numeric_limits<double>::infinity()
+                                   : kBoundTolerance * std::abs(p.limit) + 1e-12;
   }
-  const auto beyond = [&](std::size_t q) {
-    const QuantityPeak& p = r.peaks[q];
-    return !std::isnan(p.limit) && best[q] > (p.floor ? -p.limit : p.limit);
-  };
+  const auto beyond = [&](std::size_t q) { return best[q] > limit[q]; };
   for (std::size_t q = 0; q < n; ++q)
-    if (beyond(q)) tol[q] = std::numeric_limits<double>::infinity();
+    if (beyond(q)) {
+      if (verdict) return false;
+      tol[q] = std::numeric_limits<double>::infinity();
+    }
+  // A box is done when no bound exceeds this (kVerdict: the limit, not the best sample).
+  const auto threshold = [&](std::size_t q) { return (verdict ? limit[q] : best[q]) + tol[q]; };
   bound = best;
   std::vector<double> cuts = {t0};
   for (double b : trajectory.breakpoints_s())
@@ -502,7 +517,7 @@ void bound_peaks(const Trajectory& trajectory, const VehicleParams& v, double t0
                                               true,  false, false, true, true};
     bool needed = false;
     for (std::size_t q = 0; q < n; ++q)
-      needed = needed || (ub[q] > best[q] + tol[q] &&
+      needed = needed || (ub[q] > threshold(q) &&
                           (regular || !kFromRates[q] || !std::isnan(r.peaks[q].limit)));
     if (!needed) {
       for (std::size_t q = 0; q < n; ++q) bound[q] = std::max(bound[q], ub[q]);
@@ -514,13 +529,18 @@ void bound_peaks(const Trajectory& trajectory, const VehicleParams& v, double t0
       for (std::size_t q = 0; q < n; ++q)
         if (at[q] > best[q]) {
           best[q] = at[q], when[q] = m;
-          if (beyond(q)) tol[q] = std::numeric_limits<double>::infinity();
+          if (beyond(q)) {
+            if (verdict) return false;
+            tol[q] = std::numeric_limits<double>::infinity();
+          }
         }
     } else if (!r.singular) {
       r.singular = violation_at(y, m, v);
+      if (verdict) return false;
     }
     if (++boxes > max_boxes || !(m > a && m < b) || b - a < 1e-12 * std::max(1.0, std::abs(m)) ||
         (!regular && b - a < kSingularWidth * segment)) {
+      if (verdict) return false;  // left open: not proven within
       for (std::size_t q = 0; q < n; ++q) bound[q] = std::max(bound[q], ub[q]);
       continue;
     }
@@ -531,9 +551,11 @@ void bound_peaks(const Trajectory& trajectory, const VehicleParams& v, double t0
     QuantityPeak& p = r.peaks[q];
     p.peak = p.floor ? -best[q] : best[q];
     p.t_s = when[q];
-    const double bq = std::max(bound[q], best[q]) + tol[q];
+    // kVerdict: every closed box's bound is within the limit plus tol, which within() allows.
+    const double bq = verdict ? std::max(bound[q], best[q]) : std::max(bound[q], best[q]) + tol[q];
     p.bound = p.floor ? -bq : bq;
   }
+  return true;
 }
 
 // A trajectory flown k times slower (feasibility.h), with its bounds.
@@ -582,34 +604,39 @@ FeasibilityReport sampled_report(const Trajectory& trajectory, const VehiclePara
 
 // The bounded peaks of the sampled report r; when they break a limit the samples did not, the
 // fix too: the samples' time scale (at least 1), grown by 1e-4, 2e-4, 4e-4, ... of itself until
-// the bounded report of the slowed path fits (a peak between samples is a little higher than
-// the samples: one or two steps), so the fix is at most twice its last step too slow.
-// bound_infeasible false: a report its samples find infeasible keeps the samples' peaks (its
-// fix, found on the slowed paths, is the same: the bounds of this path only add to its peaks).
-void bound_report(const Trajectory& trajectory, const VehicleParams& v, double t0, double t1,
+// the bounds of the slowed path (BoundMode::kVerdict) prove it within every limit (a peak between
+// samples is a little higher than the samples: one or two steps), so the fix is at most twice
+// its last step too slow. Returns the verdict. BoundMode::kVerdict (the verdict and fix alone):
+// a report its samples find infeasible keeps the samples' peaks (its fix, found on the slowed
+// paths, is the same: the bounds of this path only add to its peaks), and of a feasible one
+// only the verdict is bounded (its peaks are the samples').
+bool bound_report(const Trajectory& trajectory, const VehicleParams& v, double t0, double t1,
                   double dt, const PathLimits& limits, FeasibilityReport& r,
-                  bool bound_infeasible = true) {
-  if (!trajectory.enclose(t0, t0)) return;  // no bounds: the samples' report is the report
+                  BoundMode mode = BoundMode::kPeaks) {
   const bool sampled_feasible = r.feasible();
-  if (sampled_feasible || bound_infeasible) bound_peaks(trajectory, v, t0, t1, r);
-  if (r.feasible() || !std::isfinite(r.time_scale)) return;
+  if (!trajectory.enclose(t0, t0)) return sampled_feasible;  // no bounds: the samples' report
+  if (sampled_feasible || mode == BoundMode::kPeaks) {
+    if (bound_peaks(trajectory, v, t0, t1, r, mode) && r.feasible()) return true;
+  }
+  if (!std::isfinite(r.time_scale)) return false;
   const auto fits = [&](double k) {
     const Slowed s(trajectory, k);
-    FeasibilityReport x = sampled_report(s, v, t0 * k, t1 * k, dt * k, limits, false);
-    bound_peaks(s, v, t0 * k, t1 * k, x);
-    return x.feasible();
+    // The limits from one sample's report; the bounds cover every instant.
+    FeasibilityReport x = sampled_report(s, v, t0 * k, t0 * k, dt * k, limits, false);
+    return bound_peaks(s, v, t0 * k, t1 * k, x, BoundMode::kVerdict) && x.feasible();
   };
   const double k0 = sampled_feasible ? 1.0 : r.time_scale;
-  if (!sampled_feasible && fits(k0)) return;
+  if (!sampled_feasible && fits(k0)) return false;
   // A peak the samples missed altogether (a segment shorter than the sampling step) may need
   // any factor: the growth doubles each step, up to 2^60.
   for (double step = 1e-4; step < 1.2e18; step *= 2.0) {
     if (fits(k0 * (1.0 + step))) {
       r.time_scale = k0 * (1.0 + step);
-      return;
+      return false;
     }
   }
   r.time_scale = std::numeric_limits<double>::infinity();
+  return false;
 }
 
 }  // namespace
@@ -624,8 +651,8 @@ FeasibilityReport feasibility_report(const Trajectory& trajectory, const Vehicle
 double feasible_time_scale(const Trajectory& trajectory, const VehicleParams& v, double t0,
                            double t1, double dt, const PathLimits& limits) {
   FeasibilityReport r = sampled_report(trajectory, v, t0, t1, dt, limits);
-  bound_report(trajectory, v, t0, t1, dt, limits, r, false);
-  return r.feasible() ? 1.0 : r.time_scale;
+  return bound_report(trajectory, v, t0, t1, dt, limits, r, BoundMode::kVerdict) ? 1.0
+                                                                                 : r.time_scale;
 }
 
 struct FeasibilityCache::Kept {

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <sstream>
 #include <nlopt.hpp>
 
 #include "flatflight/core/cancellation.h"
@@ -36,6 +38,8 @@ std::vector<double> scaled(std::vector<double> T, double k) {
 // Scaled to a limit, 0.1% slower than the boundary found on the samples: between samples a
 // peak can sit a little higher (feasibility.h).
 constexpr double kMargin = 1.001;
+// How much a rebuilt path may be slowed beyond its scale before it is refused.
+constexpr double kMaxRegrowth = 4.0;
 
 }  // namespace
 
@@ -150,43 +154,62 @@ TimeAllocation allocate_times(const WaypointParams& path, const VehicleParams& v
 
   // Step 2: the scale, from the checks' verdicts and fixes alone (feasible_time_scale: 1 when
   // feasible); a path no slower flight fixes is refused with its report's summary.
+  // The refusal reports step 1's times (not a sped-up probe's).
   const auto scale_of = [&](const std::vector<double>& times) {
     const MinSnapTrajectory traj(with_times(p, times));
     const double k = feasible_time_scale(traj, vehicle, 0.0, traj.period_s(),
                                          check_step(params, times), params.limits);
     if (!std::isfinite(k)) {
-      const FeasibilityReport r = report_of(p, times, vehicle, params);
+      const FeasibilityReport r = report_of(p, T, vehicle, params);
       throw InfeasibleTrajectoryError(r.summary(), r.time_scale);
     }
     return k;
   };
-  double k = scale_of(T);
   if (params.objective == TimeAllocationParams::Objective::kFastest) {
-    double faster = 1.0;
-    while (k == 1.0 && faster > 1e-6) {  // speed up until a limit is broken
+    // Sped up until a limit is broken, from 10 times faster on: the fix of a broken path is the
+    // boundary (every slower flight fits), so step 1's own times need no check of their own.
+    double faster = 0.1;
+    double k = scale_of(scaled(T, faster));
+    while (k == 1.0 && faster > 1e-6) {
       faster *= 0.1;
       k = scale_of(scaled(T, faster));
     }
     T = scaled(T, faster * k * kMargin);
-  } else if (k != 1.0) {
+  } else if (const double k = scale_of(T); k != 1.0) {
     T = scaled(T, k * kMargin);
   }
-  // The check of the result as it will fly (its own heading, its holds).
+  // The check of the result as it will fly (its own heading, its holds). A path the scale
+  // leaves beyond a limit (fixed velocities at waypoints do not scale with the times) is slowed
+  // by its check's factor, then by 1% steps, at most kMaxRegrowth in all: beyond that the fixed
+  // velocities, not the timing, break the limit, and slowing further only grows the path.
+  double regrown = 1.0;
   for (int attempt = 0;; ++attempt) {
     const MinSnapTrajectory traj(with_times(p, T));
-    const FeasibilityReport r = feasibility_report(traj, vehicle, 0.0, traj.period_s(),
-                                                   check_step(params, T), params.limits);
-    if (r.feasible()) {
+    const double fix = feasible_time_scale(traj, vehicle, 0.0, traj.period_s(),
+                                           check_step(params, T), params.limits);
+    if (fix == 1.0) {
       out.segment_s = T;
       out.duration_s = traj.period_s();
       out.snap_cost = traj.snap_cost();
-      out.report = r;
       return out;
     }
-    if (!std::isfinite(r.time_scale) || attempt == 100)
-      throw InfeasibleTrajectoryError(r.summary(), r.time_scale);
     // The exact factor, unless the path is inhomogeneous enough to need more than a few tries.
-    T = scaled(T, std::max(attempt < 3 ? 1.0 + 1e-9 : 1.01, r.time_scale));
+    const double grow = std::max(attempt < 3 ? 1.0 + 1e-9 : 1.01, fix);
+    const double longest = *std::max_element(T.begin(), T.end());
+    if (!std::isfinite(fix) || regrown * grow > kMaxRegrowth ||
+        longest * grow > WaypointParams::kMaxSegment_s) {
+      const FeasibilityReport r = report_of(p, T, vehicle, params);
+      if (!std::isfinite(fix)) throw InfeasibleTrajectoryError(r.summary(), r.time_scale);
+      std::ostringstream m;
+      m.precision(3);
+      m << r.summary() << "; slowed " << regrown
+        << " times more it still did not fit: the waypoints' fixed velocities (velocity_ned_mps), "
+           "which do not slow with the times, keep it beyond the limit (lower them or raise the "
+           "limit)";
+      throw InfeasibleTrajectoryError(m.str(), std::numeric_limits<double>::infinity());
+    }
+    T = scaled(T, grow);
+    regrown *= grow;
   }
 }
 

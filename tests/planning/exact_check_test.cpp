@@ -120,6 +120,27 @@ TEST(FullFeedForwardBox, APointBoxIsTheMapAndABoxHoldsTheMapOfItsPoints) {
   }
 }
 
+// The tilt's bound over a box of accelerations is its steepest corner: the largest horizontal
+// and the least upward thrust acceleration, not the quotient of two intervals (which gave a
+// vertical path up to 58 deg of tilt in a box of +-3 m/s^2).
+TEST(ExactCheck, TheTiltBoundIsTheBoxsSteepestCorner) {
+  const double g = 9.81;
+  FlatOutputBox vertical;
+  vertical.a_ned_mps2 = {Interval(0.0), Interval(0.0), Interval(-3.0, 3.0)};
+  EXPECT_EQ(full_feed_forward_box(vertical, g, Mat3::Identity()).cos_tilt.lo, 1.0);
+  FlatOutputBox b;
+  b.a_ned_mps2 = {Interval(0.5, 1.0), Interval(-1.0, -0.5), Interval(-2.0, 1.0)};
+  const double lo = full_feed_forward_box(b, g, Mat3::Identity()).cos_tilt.lo;
+  EXPECT_NEAR(lo, (g - 1.0) / std::sqrt(2.0 + (g - 1.0) * (g - 1.0)), 1e-12);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int i = 0; i < 1000; ++i) {
+    const Vec3 a(0.5 + 0.5 * u(rng), -1.0 + 0.5 * u(rng), -2.0 + 3.0 * u(rng));
+    const double cos_tilt = (g - a.z()) / (a - Vec3(0, 0, g)).norm();
+    ASSERT_LE(lo, cos_tilt + 1e-15) << i;
+  }
+}
+
 // A random course: 3 to 5 waypoints in a 12 m x 12 m x 3 m hall, flown at 0.5 to 4 m/s, some
 // stops, every heading mode a path can have.
 WaypointParams random_course(std::mt19937_64& rng) {
@@ -246,6 +267,38 @@ TEST(ExactCheck, TheVerdictAndFixAloneAreTheReportsToTheBit) {
   const MinSnapTrajectory jump(p);
   same(jump, 5.0);
   EXPECT_GT(feasible_time_scale(jump, racer, 0.0, 5.0, 0.01), 1e8);
+}
+
+// A vertical step of 1 mm in 0.0537 s (no tilt, no rates: only the acceleration changes): a
+// 100 Hz sampling sees 6 instants of it and misses its acceleration peak. With the limit just
+// below the peak (0.2%), the samples pass and the verdict alone must find the peak between them
+// and fix it as the report does; just above it (0.2%), both verdicts are feasible.
+TEST(ExactCheck, TheVerdictAloneFindsAPeakBetweenTheSamplesAndItsFix) {
+  WaypointParams p;
+  p.waypoints_ned_m = {Vec3(0, 0, -1), Vec3(0, 0, -1.001)};
+  p.segment_s = {0.0537};
+  const MinSnapTrajectory step(p);
+  const VehicleParams v;
+  const auto accel = [](const FeasibilityReport& r) { return r.peaks[7].peak; };
+  const double dense = accel(feasibility_report(SamplesOnly(step), v, 0.0, 1.0, 1e-5));
+  const double sparse = accel(feasibility_report(SamplesOnly(step), v, 0.0, 1.0, 0.01));
+  ASSERT_LT(sparse, 0.99 * dense);  // the samples miss the peak by more than 1%
+  PathLimits limits;
+  limits.max_accel_mps2 = 0.998 * dense;
+  ASSERT_TRUE(feasibility_report(SamplesOnly(step), v, 0.0, 1.0, 0.01, limits).feasible());
+  const FeasibilityReport r = feasibility_report(step, v, 0.0, 1.0, 0.01, limits);
+  ASSERT_FALSE(r.feasible());
+  const double k = feasible_time_scale(step, v, 0.0, 1.0, 0.01, limits);
+  EXPECT_EQ(k, r.time_scale);
+  // The least factor for the acceleration is sqrt(1 / 0.998): the fix is at most twice as far
+  // beyond 1 (its steps double).
+  const double least = std::sqrt(1.0 / 0.998);
+  EXPECT_GT(k, least);
+  EXPECT_LE(k, 1.0 + 2.0 * (least - 1.0));
+  limits.max_accel_mps2 = 1.002 * dense;
+  EXPECT_EQ(feasible_time_scale(step, v, 0.0, 1.0, 0.01, limits), 1.0);
+  EXPECT_TRUE(feasibility_report(step, v, 0.0, 1.0, 0.01, limits).feasible())
+      << feasibility_report(step, v, 0.0, 1.0, 0.01, limits).table();
 }
 
 }  // namespace

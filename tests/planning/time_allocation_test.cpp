@@ -63,6 +63,40 @@ TEST(TimeAllocation, TheFastestPathIsFeasibleEverywhereAndAtALimit) {
       feasibility_report(faster, v, 0.0, faster.period_s(), 1e-3, params.limits).feasible());
 }
 
+// A velocity fixed at a waypoint does not scale with the times: the path found at the limit on
+// a sped-up copy changes shape when slowed, and the rebuilt result must be checked and slowed
+// again until it fits (without that check, 3.9 and 3.99 m/s broke the speed or acceleration
+// limit by 1-3%), or be refused naming the fixed velocities when slowing does not help.
+TEST(TimeAllocation, AFixedVelocityIsCheckedAgainAfterTheScale) {
+  int refused = 0;
+  for (const double through_mps : {1.0, 2.5, 3.5, 3.9, 3.99}) {
+    WaypointParams p = path_of({Vec3(0, 0, -1), Vec3(3, 1, -1.5), Vec3(5, -1, -1), Vec3(6, 2, -2)});
+    p.constraints.assign(4, WaypointConstraint{});
+    p.constraints[0].stop = p.constraints[3].stop = true;
+    p.constraints[1].velocity_ned_mps = Vec3(through_mps, 0.0, 0.0);
+    p.constraints[2].velocity_ned_mps = Vec3(0.0, through_mps, 0.0);
+    TimeAllocationParams params;
+    params.limits.max_speed_mps = 4.0;
+    params.limits.max_accel_mps2 = 6.0;
+    const VehicleParams v;
+    try {
+      const TimeAllocation a = allocate_times(p, v, params);
+      p.segment_s = a.segment_s;
+    } catch (const InfeasibleTrajectoryError& e) {
+      EXPECT_GE(through_mps, 3.9) << e.what();
+      EXPECT_NE(std::string(e.what()).find("fixed velocities (velocity_ned_mps)"),
+                std::string::npos);
+      ++refused;
+      continue;
+    }
+    const MinSnapTrajectory traj(p);
+    const FeasibilityReport r =
+        feasibility_report(traj, v, 0.0, traj.period_s(), 1e-3, params.limits);
+    EXPECT_TRUE(r.feasible()) << through_mps << "\n" << r.table();
+  }
+  EXPECT_LE(refused, 1);
+}
+
 TEST(TimeAllocation, TheDistributionMinimisesSnapForItsDuration) {
   // Any other distribution of the same total time has more snap (the optimum of step 1).
   const std::vector<Vec3> points = {Vec3(0, 0, -1), Vec3(3, 0, -1), Vec3(3, 0.5, -1),

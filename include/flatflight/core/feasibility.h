@@ -75,7 +75,9 @@ struct QuantityPeak {
 /// segment, however short) and halved wherever a bound exceeds the best sample by more than
 /// 1e-4 of the peak; the peak reported is the best sample found, attained, and QuantityPeak::
 /// bound what no instant exceeds. When the bounds break a limit the samples did not, the fix
-/// is found again by bisection on bounded reports of the slowed path. A trajectory without
+/// is found again: the samples' factor grown by 1e-4, 2e-4, 4e-4, ... of itself until the
+/// bounds of the slowed path prove every limited quantity within its limit (to 1e-4 of the
+/// limit; there the quantities without a limit are not bounded). A trajectory without
 /// bounds (the closed-form ones) is exact at the sampled instants only.
 struct FeasibilityReport {
   std::vector<QuantityPeak> peaks;
@@ -95,9 +97,11 @@ FeasibilityReport feasibility_report(const Trajectory& trajectory, const Vehicle
                                      const PathLimits& limits = {});
 
 /// feasibility_report's verdict and fix alone, for a planner that needs no peaks: 1 when it is
-/// feasible, else its time_scale (> 1, or infinity), the same to the bit. Quicker for a path
-/// its samples find infeasible: the bounds between them are not computed (they only add to
-/// peaks that are beyond a limit already; the fix is bounded on the slowed paths).
+/// feasible, else its time_scale (> 1, or infinity): the same to the bit, but where a peak
+/// between the samples is beyond its limit by less than 1e-4 of it (the bounds' resolution: the
+/// report may find it, this need not). Quicker: the bounds are not refined to the
+/// peaks, only until every limited quantity is within its limit (a path its samples find
+/// infeasible: not at all), and the quantities without a limit are not bounded.
 double feasible_time_scale(const Trajectory& trajectory, const VehicleParams& vehicle, double t0_s,
                            double t1_s, double dt_s, const PathLimits& limits = {});
 

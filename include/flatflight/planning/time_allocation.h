@@ -8,12 +8,12 @@
 // p(t / k)), so the distribution does not depend on rho; rho only matters for kWeighted.
 // Step 2, the scale: kFastest scales every free time by the one factor at which the first limit
 // (the vehicle's thrust, tilt, rates and rotors, and the PathLimits) is reached, the fix of a
-// copy sped up tenfold until it breaks a limit (feasible_time_scale: the report's fix, bounded
-// between the samples), times 1.001 (room for a peak between samples);
-// kWeighted keeps step 1's times if they are feasible and slows them to the first limit
-// otherwise. Then the result is rebuilt and checked, bounded between its samples
-// (feasibility.h); if a rebuilt path (a fixed velocity or a hold makes it inhomogeneous) still
-// breaks a limit, it is slowed by the report's factor, then by 1% steps, until it fits. So the
+// copy sped up tenfold (from step 1's times tenfold faster on) until it breaks a limit
+// (feasible_time_scale: the report's fix, bounded between the samples), times 1.001 (room for a
+// peak between samples); kWeighted keeps step 1's times if they are feasible and slows them to
+// the first limit otherwise. Then the result is rebuilt and checked, bounded between its samples
+// (feasible_time_scale); if a rebuilt path (a fixed velocity or a hold makes it inhomogeneous)
+// still breaks a limit, it is slowed by the check's factor, then by 1% steps, until it fits. So the
 // result is feasible at every instant (to the bounds' 1e-4), or allocate_times throws.
 //
 // "Fastest" is the fastest among uniformly scaled snap-optimal distributions, not the time-
@@ -56,7 +56,6 @@ struct TimeAllocation {
   double duration_s = 0.0;        ///< of the whole path, holds included [s]
   double snap_cost = 0.0;         ///< [m^2/s^7]
   int evaluations = 0;            ///< minimum-snap solves in step 1
-  FeasibilityReport report;       ///< of the result: feasible
 };
 
 /// path.segment_s and path.speed_mps are ignored (the initial guess is each segment's rest-to-

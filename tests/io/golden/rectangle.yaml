@@ -42,7 +42,7 @@ trajectory:
     - {position_ned_m: [2, 1, -1.5], stop: true, hold_s: 0}
     - {position_ned_m: [0, 1, -1.5], stop: true, hold_s: 0}
     - {position_ned_m: [0, 0, -1.5], stop: true, hold_s: 0}
-  segment_s: [4.3798061665809014, 3.6829633096725014, 4.3798061665809014, 3.6829633096725014]
+  segment_s: [4.3800442453591861, 3.6831635092639634, 4.3800442453591861, 3.6831635092639634]
   speed_mps: 0.5
   planned: segment_s chosen by time_allocation=fastest
 controller:
@@ -108,9 +108,9 @@ environment:
 simulation:
   physics_rate_hz: 1000
   control_rate_hz: 100
-  duration_s: 21.125538952506805
+  duration_s: 21.1264155092463
   metrics_start_s: 0
-  metrics_end_s: 16.125538952506805
+  metrics_end_s: 16.1264155092463
   seed: 1
   divergence_limit_m: 5
   force: false
