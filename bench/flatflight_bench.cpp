@@ -189,6 +189,21 @@ void BM_BoundedCheck50AtTheRotors(benchmark::State& state) {
 }
 BENCHMARK(BM_BoundedCheck50AtTheRotors)->Unit(benchmark::kMillisecond);
 
+// The exact check's verdict alone (feasible_time_scale: what the time allocation asks) of the
+// same plan: the bounds until every limited quantity is proven within its limit.
+void BM_VerdictCheck50AtTheRotors(benchmark::State& state) {
+  WaypointParams p = fifty_waypoints();
+  const VehicleParams v = sim::default_hexacopter().controller_view({});
+  TimeAllocationParams params;
+  params.limits.max_speed_mps = 4.0;
+  p.segment_s = allocate_times(p, v, params).segment_s;
+  const MinSnapTrajectory traj(p);
+  for (auto _ : state)
+    benchmark::DoNotOptimize(
+        feasible_time_scale(traj, v, 0.0, traj.period_s(), 0.01, params.limits));
+}
+BENCHMARK(BM_VerdictCheck50AtTheRotors)->Unit(benchmark::kMillisecond);
+
 void BM_MinSnapSolve50(benchmark::State& state) {
   WaypointParams p = fifty_waypoints();
   TimeAllocationParams params;

@@ -689,6 +689,9 @@ MUTATIONS = [
   ("feasibility: the verdict alone accepts a peak 1% beyond its limit between the samples", [
     ("src/core/feasibility.cpp", "return (verdict ? limit[q] : best[q]) + tol[q];",
      "return (verdict ? limit[q] + 0.01 * std::abs(limit[q]) : best[q]) + tol[q];")]),
+  ("feasibility: the verdict first takes a path it could not prove by its samples alone", [
+    ("src/core/feasibility.cpp", "  return bounded_fix(trajectory, v, t0, t1, dt, limits, r, r.feasible());\n",
+     "  return r.feasible() ? 1.0 : r.time_scale;\n")]),
   ("full flatness box: the tilt's corner with half the horizontal acceleration", [
     ("src/core/full_flatness_map.cpp", "up / std::hypot(up, side)", "up / std::hypot(up, 0.5 * side)")]),
   ("time allocation: the result's check skipped (a rebuilt path that breaks a limit returned)", [

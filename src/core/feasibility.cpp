@@ -602,23 +602,14 @@ FeasibilityReport sampled_report(const Trajectory& trajectory, const VehiclePara
   return report_from(sample, kinematics, sample_count(t0, t1, dt), v, t0, dt, limits, find_fix);
 }
 
-// The bounded peaks of the sampled report r; when they break a limit the samples did not, the
-// fix too: the samples' time scale (at least 1), grown by 1e-4, 2e-4, 4e-4, ... of itself until
-// the bounds of the slowed path (BoundMode::kVerdict) prove it within every limit (a peak between
+// The fix of a path whose bounds break a limit (r: its sampled report, time_scale finite):
+// the samples' time scale (at least 1), grown by 1e-4, 2e-4, 4e-4, ... of itself until the
+// bounds of the slowed path (BoundMode::kVerdict) prove it within every limit (a peak between
 // samples is a little higher than the samples: one or two steps), so the fix is at most twice
-// its last step too slow. Returns the verdict. BoundMode::kVerdict (the verdict and fix alone):
-// a report its samples find infeasible keeps the samples' peaks (its fix, found on the slowed
-// paths, is the same: the bounds of this path only add to its peaks), and of a feasible one
-// only the verdict is bounded (its peaks are the samples').
-bool bound_report(const Trajectory& trajectory, const VehicleParams& v, double t0, double t1,
-                  double dt, const PathLimits& limits, FeasibilityReport& r,
-                  BoundMode mode = BoundMode::kPeaks) {
-  const bool sampled_feasible = r.feasible();
-  if (!trajectory.enclose(t0, t0)) return sampled_feasible;  // no bounds: the samples' report
-  if (sampled_feasible || mode == BoundMode::kPeaks) {
-    if (bound_peaks(trajectory, v, t0, t1, r, mode) && r.feasible()) return true;
-  }
-  if (!std::isfinite(r.time_scale)) return false;
+// its last step too slow; infinity after 2^60.
+double bounded_fix(const Trajectory& trajectory, const VehicleParams& v, double t0, double t1,
+                   double dt, const PathLimits& limits, const FeasibilityReport& r,
+                   bool sampled_feasible) {
   const auto fits = [&](double k) {
     const Slowed s(trajectory, k);
     // The limits from one sample's report; the bounds cover every instant.
@@ -626,17 +617,23 @@ bool bound_report(const Trajectory& trajectory, const VehicleParams& v, double t
     return bound_peaks(s, v, t0 * k, t1 * k, x, BoundMode::kVerdict) && x.feasible();
   };
   const double k0 = sampled_feasible ? 1.0 : r.time_scale;
-  if (!sampled_feasible && fits(k0)) return false;
+  if (!sampled_feasible && fits(k0)) return k0;
   // A peak the samples missed altogether (a segment shorter than the sampling step) may need
-  // any factor: the growth doubles each step, up to 2^60.
-  for (double step = 1e-4; step < 1.2e18; step *= 2.0) {
-    if (fits(k0 * (1.0 + step))) {
-      r.time_scale = k0 * (1.0 + step);
-      return false;
-    }
-  }
-  r.time_scale = std::numeric_limits<double>::infinity();
-  return false;
+  // any factor: the growth doubles each step.
+  for (double step = 1e-4; step < 1.2e18; step *= 2.0)
+    if (fits(k0 * (1.0 + step))) return k0 * (1.0 + step);
+  return std::numeric_limits<double>::infinity();
+}
+
+// The bounded peaks of the sampled report r and, when they break a limit the samples did not,
+// the fix too (bounded_fix).
+void bound_report(const Trajectory& trajectory, const VehicleParams& v, double t0, double t1,
+                  double dt, const PathLimits& limits, FeasibilityReport& r) {
+  if (!trajectory.enclose(t0, t0)) return;  // no bounds: the samples' report is the report
+  const bool sampled_feasible = r.feasible();
+  bound_peaks(trajectory, v, t0, t1, r);
+  if (r.feasible() || !std::isfinite(r.time_scale)) return;
+  r.time_scale = bounded_fix(trajectory, v, t0, t1, dt, limits, r, sampled_feasible);
 }
 
 }  // namespace
@@ -650,9 +647,20 @@ FeasibilityReport feasibility_report(const Trajectory& trajectory, const Vehicle
 
 double feasible_time_scale(const Trajectory& trajectory, const VehicleParams& v, double t0,
                            double t1, double dt, const PathLimits& limits) {
-  FeasibilityReport r = sampled_report(trajectory, v, t0, t1, dt, limits);
-  return bound_report(trajectory, v, t0, t1, dt, limits, r, BoundMode::kVerdict) ? 1.0
-                                                                                 : r.time_scale;
+  // Verdict first: bounds that prove every limit need no samples between them.
+  const bool bounded = trajectory.enclose(t0, t0).has_value();
+  if (bounded) {
+    FeasibilityReport limits_only = sampled_report(trajectory, v, t0, t0, dt, limits, false);
+    if (bound_peaks(trajectory, v, t0, t1, limits_only, BoundMode::kVerdict) &&
+        limits_only.feasible())
+      return 1.0;
+  }
+  const FeasibilityReport r = sampled_report(trajectory, v, t0, t1, dt, limits);
+  if (!bounded) return r.feasible() ? 1.0 : r.time_scale;
+  if (!std::isfinite(r.time_scale)) return r.time_scale;
+  // Not proven within: a peak the samples see or one between them (then the samples' report
+  // is feasible and its fix grows from 1).
+  return bounded_fix(trajectory, v, t0, t1, dt, limits, r, r.feasible());
 }
 
 struct FeasibilityCache::Kept {

@@ -97,11 +97,13 @@ FeasibilityReport feasibility_report(const Trajectory& trajectory, const Vehicle
                                      const PathLimits& limits = {});
 
 /// feasibility_report's verdict and fix alone, for a planner that needs no peaks: 1 when it is
-/// feasible, else its time_scale (> 1, or infinity): the same to the bit, but where a peak
-/// between the samples is beyond its limit by less than 1e-4 of it (the bounds' resolution: the
-/// report may find it, this need not). Quicker: the bounds are not refined to the
-/// peaks, only until every limited quantity is within its limit (a path its samples find
-/// infeasible: not at all), and the quantities without a limit are not bounded.
+/// feasible, else its time_scale (> 1, or infinity): the same to the bit, but where a peak is
+/// beyond its limit by less than 1e-4 of it (the bounds' resolution: the report may find it,
+/// this need not). Verdict first: a trajectory with bounds is first bounded until every limited
+/// quantity is proven within its limit plus 1e-4 of it (the quantities without a limit not
+/// bounded, no samples but the boxes' midpoints, stopping at the first sample beyond a limit);
+/// only a path not proven so is sampled, and its fix found as the report's. A plan at its limits
+/// takes a few boxes per segment (a 50-waypoint plan: about 105 boxes, 1/14 of its report).
 double feasible_time_scale(const Trajectory& trajectory, const VehicleParams& vehicle, double t0_s,
                            double t1_s, double dt_s, const PathLimits& limits = {});
 
