@@ -678,14 +678,14 @@ MUTATIONS = [
      "same_samples && identity && k.identity;")]),
   ("feasibility: a trajectory without bounds slowed and checked again for its fix", [
     ("src/core/feasibility.cpp",
-     "  if (!trajectory.enclose(t0, t0)) return sampled_feasible;  // no bounds: the samples' report\n",
+     "  if (!trajectory.enclose(t0, t0)) return;  // no bounds: the samples' report is the report\n",
      "")]),
   ("feasibility: each peak's time left at the start", [
     ("src/core/feasibility.cpp", "      if (at[q] > best[q]) best[q] = at[q], when[q] = t;\n  }",
      "      if (at[q] > best[q]) best[q] = at[q];\n  }")]),
-  ("feasibility: the verdict alone skips the bounds of a path its samples find feasible", [
-    ("src/core/feasibility.cpp", "if (sampled_feasible || mode == BoundMode::kPeaks) {",
-     "if (mode == BoundMode::kPeaks) {")]),
+  ("feasibility: the verdict first never proves a path (every feasible one given a fix)", [
+    ("src/core/feasibility.cpp", "  if (bounded) {\n    FeasibilityReport limits_only",
+     "  if (false) {\n    FeasibilityReport limits_only")]),
   ("feasibility: the verdict alone accepts a peak 1% beyond its limit between the samples", [
     ("src/core/feasibility.cpp", "return (verdict ? limit[q] : best[q]) + tol[q];",
      "return (verdict ? limit[q] + 0.01 * std::abs(limit[q]) : best[q]) + tol[q];")]),

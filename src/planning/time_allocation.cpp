@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <sstream>
 #include <nlopt.hpp>
+#include <sstream>
 
 #include "flatflight/core/cancellation.h"
 #include "flatflight/core/errors.h"
