@@ -200,13 +200,13 @@ TimeAllocation allocate_times(const WaypointParams& path, const VehicleParams& v
         longest * grow > WaypointParams::kMaxSegment_s) {
       const FeasibilityReport r = report_of(p, T, vehicle, params);
       if (!std::isfinite(fix)) throw InfeasibleTrajectoryError(r.summary(), r.time_scale);
-      std::ostringstream m;
-      m.precision(3);
-      m << r.summary() << "; slowed " << regrown
-        << " times more it still did not fit: the waypoints' fixed velocities (velocity_ned_mps), "
-           "which do not slow with the times, keep it beyond the limit (lower them or raise the "
-           "limit)";
-      throw InfeasibleTrajectoryError(m.str(), std::numeric_limits<double>::infinity());
+      std::ostringstream message;
+      message.precision(3);
+      message << r.summary() << "; slowed " << regrown
+              << " times more it still did not fit: the waypoints' fixed velocities "
+                 "(velocity_ned_mps), which do not slow with the times, keep it beyond the "
+                 "limit (lower them or raise the limit)";
+      throw InfeasibleTrajectoryError(message.str(), std::numeric_limits<double>::infinity());
     }
     T = scaled(T, grow);
     regrown *= grow;

@@ -1,7 +1,6 @@
 #include "flatflight/io/config.h"
 
 #include <fmt/format.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -12,6 +11,7 @@
 #include "flatflight/flight/flight_config.h"
 #include "flatflight/flight/flight_setup.h"
 #include "support/matchers.h"
+#include "support/temp_dir.h"
 
 namespace flatflight::io {
 namespace {
@@ -462,11 +462,8 @@ TEST(Config, AnArmOrAnAirframeReshapesThePresetItsRotorsAndItsInertia) {
 }
 
 TEST(Config, SeveralFilesMergeInOrderLaterKeysWinAndSetComesLast) {
-  const auto dir = std::filesystem::temp_directory_path();
-  const std::string vehicle =
-      (dir / ("ff_vehicle_" + std::to_string(::getpid()) + ".yaml")).string();
-  const std::string mission =
-      (dir / ("ff_mission_" + std::to_string(::getpid()) + ".yaml")).string();
+  const flatflight::testing::TempDir dir;
+  const std::string vehicle = dir / "vehicle.yaml", mission = dir / "mission.yaml";
   std::ofstream(vehicle) << "vehicle:\n  preset: hummingbird\n  max_tilt_deg: 40\n"
                             "trajectory:\n  lap_s: 20\n"
                             "controller:\n  disturbance: {enabled: true, bandwidth_radps: 5}\n";

@@ -14,16 +14,18 @@
 #include "flatflight/io/config.h"
 #include "flatflight/io/input_file.h"
 #include "support/matchers.h"
+#include "support/temp_dir.h"
 
 namespace flatflight::io {
 namespace {
 using flatflight::testing::ThrowsWithMessage;
 
+// In one directory for the test binary, removed at its exit.
 std::string write_temp(const std::string& name, const std::string& text) {
-  const auto path = std::filesystem::temp_directory_path() /
-                    ("flatflight_path_" + std::to_string(::getpid()) + "_" + name);
+  static const flatflight::testing::TempDir dir("flatflight_path");
+  const std::string path = dir / name;
   std::ofstream(path) << text;
-  return path.string();
+  return path;
 }
 
 TEST(PathFile, WaypointsFromACsvWithHeaderCommentsAndHeadings) {
@@ -144,8 +146,8 @@ namespace {
 // A FIFO, a directory or a device named as an input file is refused by its type, before
 // anything could block on it; an oversized waypoint YAML before it is parsed.
 TEST(InputFile, OnlyARegularFileOfBoundedSizeIsRead) {
-  const std::string dir = ::testing::TempDir() + "/flatflight_input_" + std::to_string(::getpid());
-  std::filesystem::create_directories(dir);
+  const flatflight::testing::TempDir tmp("flatflight_input");
+  const std::string dir = tmp.path().string();
   const std::string fifo = dir + "/path.csv";
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
   EXPECT_TRUE(flatflight::testing::ThrowsWithMessage<ConfigError>([&] { read_waypoints_csv(fifo); },
@@ -177,7 +179,6 @@ TEST(InputFile, OnlyARegularFileOfBoundedSizeIsRead) {
   EXPECT_EQ(read_input_file(small, "f", 10), "0123456789");
   EXPECT_TRUE(flatflight::testing::ThrowsWithMessage<ConfigError>(
       [&] { read_input_file(small, "f", 9); }, "10 bytes; a file here may have at most 9 bytes"));
-  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
