@@ -174,42 +174,43 @@ void BM_TimeAllocation50AtTheRotors(benchmark::State& state) {
 }
 BENCHMARK(BM_TimeAllocation50AtTheRotors)->Unit(benchmark::kMillisecond);
 
-// The check of a planned 50-waypoint path at the rotors, bounded between its samples
-// (feasibility.h), against the solve of the same path (BM_MinSnapSolve50): the ratio.
-void BM_BoundedCheck50AtTheRotors(benchmark::State& state) {
-  WaypointParams p = fifty_waypoints();
-  const VehicleParams v = sim::default_hexacopter().controller_view({});
+// That path planned fastest at the rotors (4 m/s limit), for the checks and the solve below.
+struct FiftyAtTheRotors {
+  VehicleParams vehicle = sim::default_hexacopter().controller_view({});
   TimeAllocationParams params;
-  params.limits.max_speed_mps = 4.0;
-  p.segment_s = allocate_times(p, v, params).segment_s;
-  const MinSnapTrajectory traj(p);
+  WaypointParams path = fifty_waypoints();
+  FiftyAtTheRotors() {
+    params.limits.max_speed_mps = 4.0;
+    path.segment_s = allocate_times(path, vehicle, params).segment_s;
+  }
+};
+
+// The check of that plan at the rotors, bounded between its samples (feasibility.h), against
+// the solve of the same path (BM_MinSnapSolve50): the ratio.
+void BM_BoundedCheck50AtTheRotors(benchmark::State& state) {
+  const FiftyAtTheRotors f;
+  const MinSnapTrajectory traj(f.path);
   for (auto _ : state)
     benchmark::DoNotOptimize(
-        feasibility_report(traj, v, 0.0, traj.period_s(), 0.01, params.limits).feasible());
+        feasibility_report(traj, f.vehicle, 0.0, traj.period_s(), 0.01, f.params.limits)
+            .feasible());
 }
 BENCHMARK(BM_BoundedCheck50AtTheRotors)->Unit(benchmark::kMillisecond);
 
 // The exact check's verdict alone (feasible_time_scale: what the time allocation asks) of the
 // same plan: the bounds until every limited quantity is proven within its limit.
 void BM_VerdictCheck50AtTheRotors(benchmark::State& state) {
-  WaypointParams p = fifty_waypoints();
-  const VehicleParams v = sim::default_hexacopter().controller_view({});
-  TimeAllocationParams params;
-  params.limits.max_speed_mps = 4.0;
-  p.segment_s = allocate_times(p, v, params).segment_s;
-  const MinSnapTrajectory traj(p);
+  const FiftyAtTheRotors f;
+  const MinSnapTrajectory traj(f.path);
   for (auto _ : state)
     benchmark::DoNotOptimize(
-        feasible_time_scale(traj, v, 0.0, traj.period_s(), 0.01, params.limits));
+        feasible_time_scale(traj, f.vehicle, 0.0, traj.period_s(), 0.01, f.params.limits));
 }
 BENCHMARK(BM_VerdictCheck50AtTheRotors)->Unit(benchmark::kMillisecond);
 
 void BM_MinSnapSolve50(benchmark::State& state) {
-  WaypointParams p = fifty_waypoints();
-  TimeAllocationParams params;
-  params.limits.max_speed_mps = 4.0;
-  p.segment_s = allocate_times(p, sim::default_hexacopter().controller_view({}), params).segment_s;
-  for (auto _ : state) benchmark::DoNotOptimize(MinSnapTrajectory(p).period_s());
+  const FiftyAtTheRotors f;
+  for (auto _ : state) benchmark::DoNotOptimize(MinSnapTrajectory(f.path).period_s());
 }
 BENCHMARK(BM_MinSnapSolve50)->Unit(benchmark::kMillisecond);
 
