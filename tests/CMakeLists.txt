@@ -113,11 +113,11 @@ if(FLATFLIGHT_BUILD_APP)
               $<TARGET_FILE:flatflight> ${case})
     set_tests_properties(offboard_e2e_${case} PROPERTIES TIMEOUT 180 LABELS e2e)
   endforeach()
-  # The race flies 12 m/s in real time (1 ms late is 12 mm): never beside a fuzzer, which takes
-  # a whole core (each fuzzer holds its own lock, so the fuzzers still run beside each other).
-  # Beside one in the sanitizer suite it flew 0.0134 m rms against its 0.0092 m bound.
-  set_tests_properties(offboard_e2e_race PROPERTIES RESOURCE_LOCK
-    "fuzzer_config;fuzzer_mavlink;fuzzer_path;fuzzer_campaign;fuzzer_sitl")
+  # The race flies 12 m/s in real time (1 ms late is 12 mm) and the motion-capture flight
+  # checks the age of each state to a millisecond: both run alone. Beside other tests and a
+  # background fuzzer the race flew 0.0134 m rms against its 0.0092 m bound (0.0051 m alone),
+  # and the motion-capture flight's mean state age came out -1.9 ms.
+  set_tests_properties(offboard_e2e_race offboard_e2e_mocap PROPERTIES RUN_SERIAL TRUE)
   # The sitl's VRPN server read by a decoder written from VRPN's protocol, not flatflight's.
   add_test(NAME vrpn_independent_decoder
     COMMAND ${FLATFLIGHT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/mocap/vrpn_decode_test.py

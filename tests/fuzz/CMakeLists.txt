@@ -14,8 +14,6 @@ add_test(NAME config_fuzzer
   COMMAND config_fuzzer -max_total_time=${FLATFLIGHT_FUZZ_SECONDS} -rss_limit_mb=2048
           -max_len=4096 -timeout=10 -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/
           ${CMAKE_CURRENT_BINARY_DIR}/config_corpus ${CMAKE_CURRENT_SOURCE_DIR}/corpus)
-# Each fuzzer its own lock: the real-time race e2e test takes them all (tests/CMakeLists.txt).
-set_tests_properties(config_fuzzer PROPERTIES RESOURCE_LOCK fuzzer_config)
 
 add_executable(mavlink_fuzzer mavlink_fuzzer.cpp)
 target_link_libraries(mavlink_fuzzer PRIVATE flatflight_bridge)
@@ -27,7 +25,6 @@ add_test(NAME mavlink_fuzzer
   COMMAND mavlink_fuzzer -max_total_time=${FLATFLIGHT_FUZZ_SECONDS} -rss_limit_mb=2048
           -max_len=2048 -timeout=10 -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/mavlink-
           ${CMAKE_CURRENT_BINARY_DIR}/mavlink_corpus)
-set_tests_properties(mavlink_fuzzer PROPERTIES RESOURCE_LOCK fuzzer_mavlink)
 
 # The path files (waypoint CSV and YAML, samples CSV), campaign specs and the simulated
 # autopilot's command handling; committed seeds in corpus_path and corpus_campaign, none for
@@ -46,7 +43,6 @@ foreach(target path campaign sitl)
     COMMAND ${target}_fuzzer -max_total_time=${FLATFLIGHT_FUZZ_SECONDS} -rss_limit_mb=2048
             -max_len=4096 -timeout=10 -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/${target}-
             ${CMAKE_CURRENT_BINARY_DIR}/${target}_corpus ${seeds})
-  set_tests_properties(${target}_fuzzer PROPERTIES RESOURCE_LOCK fuzzer_${target})
 endforeach()
 target_link_libraries(path_fuzzer PRIVATE flatflight_io)
 target_link_libraries(campaign_fuzzer PRIVATE flatflight_campaign)
