@@ -477,11 +477,14 @@ bool bound_peaks(const Trajectory& trajectory, const VehicleParams& v, double t0
     when[q] = p.t_s;
     limit[q] = std::isnan(p.limit) ? std::numeric_limits<double>::infinity()
                                    : (p.floor ? -p.limit : p.limit);
-    const double scale = std::max(std::abs(p.peak), std::isnan(p.limit) ? 0.0 : std::abs(p.limit));
-    tol[q] = (std::isnan(p.limit) ? kInformativeTolerance : kBoundTolerance) * scale + 1e-12;
-    if (verdict)
+    if (verdict) {
       tol[q] = std::isnan(p.limit) ? std::numeric_limits<double>::infinity()
                                    : kBoundTolerance * std::abs(p.limit) + 1e-12;
+    } else {
+      const double scale =
+          std::max(std::abs(p.peak), std::isnan(p.limit) ? 0.0 : std::abs(p.limit));
+      tol[q] = (std::isnan(p.limit) ? kInformativeTolerance : kBoundTolerance) * scale + 1e-12;
+    }
   }
   const auto beyond = [&](std::size_t q) { return best[q] > limit[q]; };
   for (std::size_t q = 0; q < n; ++q)

@@ -78,11 +78,12 @@ FullFeedForwardBox full_feed_forward_box(const FlatOutputBox& y, double g, const
   const IVec3 t = {a[0], a[1], a[2] - Interval(g)};
   const Interval c = norm(t);
   out.thrust_accel_mps2 = c;
-  out.cos_tilt = (Interval(g) - a[2]) / c;
+  const Interval up_accel = Interval(g) - a[2];
+  out.cos_tilt = up_accel / c;
   // The same without the dependency of c on a_z (which leaves a vertical path tens of degrees of
   // tilt until its boxes are tiny): the tilt grows with |a_h| and falls with g - a_z, so while
   // g - a_z > 0 its cosine is least at the largest |a_h| and the smallest g - a_z.
-  const double up = (Interval(g) - a[2]).lo, side = sqrt(sq(a[0]) + sq(a[1])).hi;
+  const double up = up_accel.lo, side = sqrt(sq(a[0]) + sq(a[1])).hi;
   if (up > 0.0) out.cos_tilt.lo = std::max(out.cos_tilt.lo, up / std::hypot(up, side));
   if (!(c.lo >= kFreeFallAccel_mps2) || !c.bounded()) return out;
   const IVec3 z_b = Interval(-1.0) * t / c;

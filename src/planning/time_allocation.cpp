@@ -153,16 +153,17 @@ TimeAllocation allocate_times(const WaypointParams& path, const VehicleParams& v
   for (std::size_t i = 0; i < m; ++i) T[i] = std::exp(best_x[i]);
 
   // Step 2: the scale, from the checks' verdicts and fixes alone (feasible_time_scale: 1 when
-  // feasible); a path no slower flight fixes is refused with its report's summary.
-  // The refusal reports step 1's times (not a sped-up probe's).
+  // feasible); a path no slower flight fixes is refused with the report of the times held then
+  // (step 1's, not a sped-up probe's).
+  const auto refuse = [&] {
+    const FeasibilityReport r = report_of(p, T, vehicle, params);
+    throw InfeasibleTrajectoryError(r.summary(), r.time_scale);
+  };
   const auto scale_of = [&](const std::vector<double>& times) {
     const MinSnapTrajectory traj(with_times(p, times));
     const double k = feasible_time_scale(traj, vehicle, 0.0, traj.period_s(),
                                          check_step(params, times), params.limits);
-    if (!std::isfinite(k)) {
-      const FeasibilityReport r = report_of(p, T, vehicle, params);
-      throw InfeasibleTrajectoryError(r.summary(), r.time_scale);
-    }
+    if (!std::isfinite(k)) refuse();
     return k;
   };
   if (params.objective == TimeAllocationParams::Objective::kFastest) {
@@ -198,8 +199,8 @@ TimeAllocation allocate_times(const WaypointParams& path, const VehicleParams& v
     const double longest = *std::max_element(T.begin(), T.end());
     if (!std::isfinite(fix) || regrown * grow > kMaxRegrowth ||
         longest * grow > WaypointParams::kMaxSegment_s) {
+      if (!std::isfinite(fix)) refuse();
       const FeasibilityReport r = report_of(p, T, vehicle, params);
-      if (!std::isfinite(fix)) throw InfeasibleTrajectoryError(r.summary(), r.time_scale);
       std::ostringstream message;
       message.precision(3);
       message << r.summary() << "; slowed " << regrown
