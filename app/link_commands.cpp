@@ -102,7 +102,10 @@ int run_offboard(const CommonOptions& o, const OffboardOptions& opt) {
     mocap_link = bridge::open_link(mc.source, "link.mocap.source");
     mocap_receiver = std::make_unique<bridge::MessageReceiver>(*mocap_link);
   }
-  auto link = bridge::open_link(opt.connect);
+  const std::string connect = opt.connect.value_or(c.link.autopilot == bridge::Autopilot::kArduPilot
+                                                       ? "udpin://0.0.0.0:14550"
+                                                       : "udpin://0.0.0.0:14540");
+  auto link = bridge::open_link(connect);
   bridge::MessageSender sender(*link, c.link.system_id, c.link.component_id);
   bridge::MessageReceiver receiver(*link);
   std::vector<mocap::StampedPose> poses;
@@ -110,7 +113,7 @@ int run_offboard(const CommonOptions& o, const OffboardOptions& opt) {
   StopSignals signals;
   const double wall_start = wall_s();
   offboard::Phase shown = client.phase();
-  std::cout << "offboard: " << opt.connect << ", " << bridge::to_string(c.link.autopilot)
+  std::cout << "offboard: " << connect << ", " << bridge::to_string(c.link.autopilot)
             << (opt.arm ? ", arming" : ", the pilot arms")
             << (mc.enabled() ? ", motion capture " + mc.source : std::string()) << "\n"
             << std::flush;
@@ -153,7 +156,7 @@ int run_offboard(const CommonOptions& o, const OffboardOptions& opt) {
   s.wall_time_s = wall_s() - wall_start;
   s.realtime_factor = s.flown_s / std::max(s.wall_time_s, 1e-9);
   dir.write("log.csv", io::flight_log_csv(client.log()));
-  auto j = io::summary_json(s, "offboard " + opt.connect, io::to_string(c.controller.type),
+  auto j = io::summary_json(s, "offboard " + connect, io::to_string(c.controller.type),
                             to_string(c.trajectory.heading().mode), code != 0, client.message());
   const offboard::ClientStats& st = client.stats();
   j["offboard"] = {{"exit_code", code},
@@ -213,16 +216,29 @@ int run_sitl(const CommonOptions& o, const SitlOptions& opt) {
   if (!(opt.duration_s > 0.0 && opt.duration_s <= 1800.0))
     throw ConfigError(
         fmt::format("--duration = {} is not allowed: must be in (0, 1800] s", opt.duration_s));
-  sitl::SitlParams p;
+  const auto autopilot_kind = bridge::parse_autopilot(opt.autopilot);
+  if (!autopilot_kind)
+    throw ConfigError("--autopilot = '" + opt.autopilot.substr(0, 40) + "' is not allowed: use " +
+                      enum_choices<bridge::Autopilot>());
+  const bool ardupilot = *autopilot_kind == bridge::Autopilot::kArduPilot;
+  sitl::SitlParams p = ardupilot ? sitl::SitlParams::ardupilot() : sitl::SitlParams{};
+  if (ardupilot && (opt.failsafe || opt.thrust_curve_factor))
+    throw ConfigError(std::string(opt.failsafe ? "--failsafe" : "--thrust-curve") +
+                      " is not allowed with --autopilot ardupilot: ArduPilot's GUIDED has no "
+                      "setpoint-loss failsafe and linearises its motors itself (MOT_THST_EXPO)");
+  if (!ardupilot && opt.guid_options != 0)
+    throw ConfigError("--guid-options is not allowed with --autopilot px4: it is ArduPilot's");
   p.spawn_ned_m = parse_spawn(opt.spawn);
-  p.setpoint_timeout_s = opt.setpoint_timeout_s;
-  p.thrust_curve_factor = opt.thrust_curve_factor;
-  if (opt.failsafe == "hold")
+  if (opt.setpoint_timeout_s) p.setpoint_timeout_s = *opt.setpoint_timeout_s;
+  p.thrust_curve_factor = opt.thrust_curve_factor.value_or(0.0);
+  p.guid_options = opt.guid_options;
+  const std::string failsafe = opt.failsafe.value_or("hold");
+  if (failsafe == "hold")
     p.failsafe_mode = bridge::FlightMode::kHold;
-  else if (opt.failsafe == "land")
+  else if (failsafe == "land")
     p.failsafe_mode = bridge::FlightMode::kLand;
   else
-    throw ConfigError("--failsafe = '" + opt.failsafe.substr(0, 40) +
+    throw ConfigError("--failsafe = '" + failsafe.substr(0, 40) +
                       "' is not allowed: use hold or land");
   p.ev_ctrl = opt.ev_ctrl;
   if (opt.estimate == "gps") {
@@ -251,23 +267,29 @@ int run_sitl(const CommonOptions& o, const SitlOptions& opt) {
     io::RunDirectory probe(*opt.out_dir);  // refuses a directory it may not replace, first
   }
   sitl::SimulatedAutopilot autopilot(c.vehicle, c.scenario, simulation, p);
+  const std::string listen =
+      opt.listen.value_or(ardupilot ? "udpin://127.0.0.1:0" : "udpin://127.0.0.1:14580");
+  const std::string partner_url =
+      opt.partner.value_or(ardupilot ? "udpout://127.0.0.1:14550" : "udpout://127.0.0.1:14540");
   std::optional<bridge::UdpAddress> partner;
-  if (opt.partner != "none") {
-    partner = bridge::parse_udp_address(opt.partner);
+  if (partner_url != "none") {
+    partner = bridge::parse_udp_address(partner_url);
     if (!partner || partner->listen)
-      throw ConfigError("--partner = '" + opt.partner.substr(0, 80) +
+      throw ConfigError("--partner = '" + partner_url.substr(0, 80) +
                         "' is not allowed: use udpout://HOST:PORT (IPv4) or none");
   }
-  auto link = bridge::open_link(opt.listen, "--listen");
-  std::string where = opt.listen;
+  auto link = bridge::open_link(listen, "--listen");
+  std::string where = listen;
   if (auto* udp = dynamic_cast<bridge::UdpLink*>(link.get())) {
     if (partner) udp->set_default_peer(partner->host, partner->port);
     where = fmt::format("udp port {}{}", udp->local_port(),
-                        partner ? ", streaming to " + opt.partner + " until a peer speaks" : "");
+                        partner ? ", streaming to " + partner_url + " until a peer speaks" : "");
   }
   std::cout << fmt::format(
-                   "sitl: listening on {} ({}); vehicle {}, scenario {}, speed x{}, drop {}", where,
-                   opt.listen, c.vehicle.preset, c.scenario.name, opt.speed, opt.drop_fraction)
+                   "sitl: {} semantics, listening on {} ({}); vehicle {}, scenario {}, speed x{}, "
+                   "drop {}",
+                   opt.autopilot, where, listen, c.vehicle.preset, c.scenario.name, opt.speed,
+                   opt.drop_fraction)
             << "\n"
             << std::flush;
   std::unique_ptr<mocap::VrpnTrackerServer> vrpn;

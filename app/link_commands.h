@@ -11,8 +11,9 @@
 namespace flatflight::app {
 
 struct OffboardOptions {
-  /// MAVSDK's and PX4 SITL's offboard port: PX4 sends from 14580 to 14540.
-  std::string connect = "udpin://0.0.0.0:14540";
+  /// Unset: where the autopilot's SITL sends (link.autopilot): PX4's offboard link from 14580
+  /// to 14540 (MAVSDK's default), ArduPilot's (MAVProxy's --out) to 14550.
+  std::optional<std::string> connect;
   bool arm = false;
   std::string out_dir = "out/offboard";
 };
@@ -21,17 +22,21 @@ struct OffboardOptions {
 int run_offboard(const CommonOptions& o, const OffboardOptions& opt);
 
 struct SitlOptions {
-  /// As PX4 SITL's offboard link: bound to 14580, streaming to 127.0.0.1:14540 from boot
-  /// until a peer speaks; the first peer is kept ("none": wait for a peer).
-  std::string listen = "udpin://127.0.0.1:14580";
-  std::string partner = "udpout://127.0.0.1:14540";
+  /// px4 or ardupilot: whose semantics (sitl/simulated_autopilot.h).
+  std::string autopilot = "px4";
+  /// Unset: as PX4 SITL's offboard link, bound to 14580 and streaming to 127.0.0.1:14540 from
+  /// boot until a peer speaks; with ardupilot as ArduPilot SITL behind MAVProxy's --out, from a
+  /// free port to 127.0.0.1:14550. The first peer is kept ("none": wait for a peer).
+  std::optional<std::string> listen, partner;
   double speed = 1.0;          ///< simulated seconds per wall second
   double duration_s = 600.0;   ///< simulated time after which it stops
   double drop_fraction = 0.0;  ///< of datagrams, in and out
-  double setpoint_timeout_s = 1.0;
-  std::string failsafe = "hold";
-  double thrust_curve_factor = 0.0;
-  std::string spawn = "0,0,0";  ///< N,E,D [m], on the ground
+  /// PX4 COM_OF_LOSS_T (1 s) or ArduPilot GUID_TIMEOUT (3 s) when unset.
+  std::optional<double> setpoint_timeout_s;
+  std::optional<std::string> failsafe;        ///< PX4 only; hold when unset
+  std::optional<double> thrust_curve_factor;  ///< PX4 only; 0 when unset
+  std::uint32_t guid_options = 0;             ///< ArduPilot only
+  std::string spawn = "0,0,0";                ///< N,E,D [m], on the ground
   /// PX4 EKF2_EV_CTRL: the external vision fused into the estimate (0: none, PX4's default).
   std::uint32_t ev_ctrl = 0;
   /// The estimate: "gps" (PX4 SITL's GPS and barometer: a bias wandering by up to about a

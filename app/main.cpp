@@ -111,23 +111,30 @@ int main(int argc, char** argv) {
   auto* offboard = app.add_subcommand(
       "offboard", "fly the configured trajectory on a PX4 or ArduPilot vehicle over MAVLink");
   add_common(offboard);
-  offboard
-      ->add_option("--connect", offboard_opt.connect,
-                   "the autopilot: udpin://HOST:PORT (bind; udp:// the same), "
-                   "udpout://HOST:PORT (send to), serial:///DEV:BAUD")
-      ->capture_default_str();
+  offboard->add_option("--connect", offboard_opt.connect,
+                       "the autopilot: udpin://HOST:PORT (bind; udp:// the same), "
+                       "udpout://HOST:PORT (send to), serial:///DEV:BAUD (default: "
+                       "udpin://0.0.0.0:14540, PX4 SITL's; link.autopilot=ardupilot: "
+                       "udpin://0.0.0.0:14550, ArduPilot SITL's)");
   offboard->add_flag("--arm", offboard_opt.arm, "arm the vehicle (otherwise the pilot arms it)");
   offboard->add_option("--out", offboard_opt.out_dir, "output directory")->capture_default_str();
 
   SitlOptions sitl_opt;
   auto* sitl = app.add_subcommand(
-      "sitl", "run the simulator as a MAVLink vehicle with PX4's offboard semantics");
+      "sitl",
+      "run the simulator as a MAVLink vehicle with PX4's offboard (or ArduPilot's GUIDED) "
+      "semantics");
   add_common(sitl);
-  sitl->add_option("--listen", sitl_opt.listen, "bind here: udpin://HOST:PORT or serial:///DEV")
+  sitl->add_option("--autopilot", sitl_opt.autopilot,
+                   "whose semantics: px4 (PX4 v1.15+) or ardupilot (ArduPilot Copter 4.5)")
       ->capture_default_str();
+  sitl->add_option(
+      "--listen", sitl_opt.listen,
+      "bind here: udpin://HOST:PORT or serial:///DEV (default: udpin://127.0.0.1:14580, "
+      "PX4 SITL's; ardupilot: udpin://127.0.0.1:0, a free port)");
   sitl->add_option("--partner", sitl_opt.partner,
-                   "stream telemetry here until a peer speaks (udpout://HOST:PORT, or none)")
-      ->capture_default_str();
+                   "stream telemetry here until a peer speaks (udpout://HOST:PORT, or none; "
+                   "default: udpout://127.0.0.1:14540; ardupilot: udpout://127.0.0.1:14550)");
   sitl->add_option("--speed", sitl_opt.speed, "simulated seconds per wall-clock second")
       ->capture_default_str();
   sitl->add_option("--duration", sitl_opt.duration_s, "stop after this simulated time [s]")
@@ -136,12 +143,15 @@ int main(int argc, char** argv) {
                    "fraction of datagrams dropped, received and sent (seeded by simulation.seed)")
       ->capture_default_str();
   sitl->add_option("--setpoint-timeout", sitl_opt.setpoint_timeout_s,
-                   "offboard setpoints older than this start the failsafe [s] (PX4 COM_OF_LOSS_T)")
-      ->capture_default_str();
-  sitl->add_option("--failsafe", sitl_opt.failsafe, "failsafe mode: hold or land")
-      ->capture_default_str();
+                   "setpoints older than this: PX4's failsafe (COM_OF_LOSS_T, default 1), "
+                   "ArduPilot's level hover at the height (GUID_TIMEOUT, default 3) [s]");
+  sitl->add_option("--failsafe", sitl_opt.failsafe,
+                   "PX4's failsafe mode: hold or land (default hold)");
   sitl->add_option("--thrust-curve", sitl_opt.thrust_curve_factor,
-                   "the vehicle's thrust curve factor (PX4 THR_MDL_FAC)")
+                   "PX4's thrust curve factor THR_MDL_FAC (default 0)");
+  sitl->add_option("--guid-options", sitl_opt.guid_options,
+                   "ArduPilot's GUID_OPTIONS: bit 3 (8) takes the thrust as a thrust, without it "
+                   "a climb rate")
       ->capture_default_str();
   sitl->add_option("--spawn", sitl_opt.spawn, "where it stands on the ground: N,E,D [m]")
       ->capture_default_str();

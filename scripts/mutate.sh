@@ -447,8 +447,8 @@ MUTATIONS = [
      "  if (false) {")]),
   ("sitl: no telemetry until asked", [
     ("src/sitl/simulated_autopilot.cpp",
-     "    streams_.push_back({d.id, 1.0 / d.rate_hz, 1.0 / d.rate_hz, 0.0});",
-     "    streams_.push_back({d.id, 1.0 / d.rate_hz, 0.0, 0.0});")]),
+     "    streams_.push_back({d.id, interval_s, interval_s, 0.0});",
+     "    streams_.push_back({d.id, interval_s, 0.0, 0.0});")]),
   ("disturbance: the estimate added to the flat output's acceleration, not taken out", [
     ("src/core/tracking_controller.cpp", "y.a_ned_mps2 -= observer_.predicted(ahead);",
      "y.a_ned_mps2 += observer_.predicted(ahead);")]),
@@ -702,6 +702,68 @@ MUTATIONS = [
   ("lockstep: every lane gathered from the first lane's flight", [
     ("src/sim/lockstep_flights.cpp", "l.v[i] = value(*in[static_cast<std::size_t>(i)]);",
      "l.v[i] = value(*in[0]);")]),
+  ("sitl ardupilot: PX4's streams sent unasked", [
+    ("src/sitl/simulated_autopilot.cpp",
+     "ardupilot() ? std::span<const DefaultStream>(kArduPilotStreams)",
+     "!ardupilot() ? std::span<const DefaultStream>(kArduPilotStreams)")]),
+  ("sitl ardupilot: no angle boost", [
+    ("src/sitl/simulated_autopilot.cpp", "p_.angle_boost ? bridge::thrust_boost(",
+     "false ? bridge::thrust_boost(")]),
+  ("sitl ardupilot: GUID_OPTIONS ignored, the thrust always a thrust", [
+    ("src/sitl/simulated_autopilot.cpp", "  g.use_thrust = (p_.guid_options & 8u) != 0;",
+     "  g.use_thrust = true;")]),
+  ("sitl ardupilot: the climb rate at half its scale", [
+    ("src/sitl/simulated_autopilot.cpp", "(t - 0.5) * 2.0 * p_.climb_speed_up_mps",
+     "(t - 0.5) * p_.climb_speed_up_mps")]),
+  ("sitl ardupilot: the attitude target not turned by the rates between messages", [
+    ("src/sitl/simulated_autopilot.cpp", "    if (turn.norm() > 0.0)\n", "    if (false)\n")]),
+  ("sitl ardupilot: no guided timeout", [
+    ("src/sitl/simulated_autopilot.cpp",
+     "  if (t_ - t_setpoint_ > p_.setpoint_timeout_s) {\n    if (!told_guided_timeout_) {",
+     "  if (false) {\n    if (!told_guided_timeout_) {")]),
+  ("sitl ardupilot: setpoints taken outside GUIDED", [
+    ("src/sitl/simulated_autopilot.cpp",
+     "  if (mode_ != FlightMode::kOffboard) return;  // not in GUIDED", "  // not in GUIDED")]),
+  ("sitl ardupilot: arming allowed in LAND", [
+    ("src/sitl/simulated_autopilot.cpp",
+     "        if (mode_ == FlightMode::kLand &&\n            whole(c.param[1], 1e6) != std::optional<std::uint32_t>(kArduPilotForceArm)) {",
+     "        if (false) {")]),
+  ("sitl ardupilot: no auto-disarm idle on the ground", [
+    ("src/sitl/simulated_autopilot.cpp",
+     "p_.disarm_delay_s > 0.0 && t_ - t_idle_since_ >= p_.disarm_delay_s", "false")]),
+  ("sitl ardupilot: LAND never disarms", [
+    ("src/sitl/simulated_autopilot.cpp", "  if (mode_ == FlightMode::kLand && land_complete_) {",
+     "  if (false) {")]),
+  ("sitl ardupilot: a vision stamp taken as it is (no jitter correction)", [
+    ("src/sitl/simulated_autopilot.cpp",
+     "    t_b = stamp_s + *std::min_element(vision_offsets_s_.begin(), vision_offsets_s_.end()) -\n          p_.vision_delay_s;",
+     "    t_b = stamp_s;")]),
+  ("sitl ardupilot: VISO_DELAY_MS ignored", [
+    ("src/sitl/simulated_autopilot.cpp",
+     "vision_offsets_s_.end()) -\n          p_.vision_delay_s;", "vision_offsets_s_.end());")]),
+  ("sitl ardupilot: ODOMETRY of any frame fused", [
+    ("src/sitl/simulated_autopilot.cpp",
+     "      if (o->frame_id == kFrameLocalFrd && o->child_frame_id == kFrameBodyFrd)",
+     "      if (true)")]),
+  ("offboard: the thrust not divided by ArduPilot's angle boost", [
+    ("src/offboard/offboard_client.cpp", "  if (boost > 0.0)\n    sp.message.thrust =",
+     "  if (false)\n    sp.message.thrust =")]),
+  ("offboard: the landed state not asked of ArduPilot", [
+    ("src/offboard/offboard_client.cpp",
+     "      if (!bridge::dialect(p_.autopilot).streams_landed_state)",
+     "      if (false)")]),
+  ("offboard: a thrust curve allowed for ArduPilot", [
+    ("src/offboard/offboard_params.cpp",
+     "  if (autopilot == bridge::Autopilot::kArduPilot && thrust.curve_factor != 0.0)",
+     "  if (false)")]),
+  ("dialect: ArduPilot's heading rate in the yaw field alone, the roll and pitch rates masked", [
+    ("src/bridge/autopilot_dialect.cpp",
+     "      m.type_mask = 0;\n      rates = q.conjugate() * Vec3(0.0, 0.0, psi_rate);",
+     "      m.type_mask = kIgnoreRollRate | kIgnorePitchRate;\n      rates.z() = psi_rate;")]),
+  ("dialect: ArduPilot's attitude alone, no heading rate", [
+    ("src/bridge/autopilot_dialect.cpp",
+     "      rates = q.conjugate() * Vec3(0.0, 0.0, psi_rate);  // psi' about world z, in the body",
+     "")]),
 ]
 if os.environ.get("MUTATE_CHECK"):
     stale = [(name, f) for name, edits in MUTATIONS for f, old, _ in edits

@@ -82,6 +82,7 @@ flatflight_test(bridge_tests bridge/mavlink_attitude_target_test.cpp bridge/mavl
 flatflight_test(mocap_tests mocap/pose_filter_test.cpp mocap/vrpn_protocol_test.cpp
   mocap/vrpn_tracker_test.cpp)
 flatflight_test(offboard_tests offboard/offboard_client_test.cpp sitl/simulated_autopilot_test.cpp
+  sitl/simulated_autopilot_ardupilot_test.cpp
   LIBS flatflight_sitl)  # flatflight_flight has offboard
 target_compile_definitions(offboard_tests PRIVATE FLATFLIGHT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 flatflight_test(flight_tests flight/belief_test.cpp flight/race_course_test.cpp
@@ -107,7 +108,7 @@ if(FLATFLIGHT_BUILD_APP)
   add_test(NAME cli_tests COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh
                                   $<TARGET_FILE:flatflight>)
   # `flatflight sitl` and `flatflight offboard` as two processes over loopback UDP.
-  foreach(case nominal drop diverted race offboard_killed telemetry_stopped mocap)
+  foreach(case nominal drop diverted race offboard_killed telemetry_stopped mocap ardupilot)
     add_test(NAME offboard_e2e_${case}
       COMMAND ${FLATFLIGHT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/offboard/offboard_e2e_test.py
               $<TARGET_FILE:flatflight> ${case})

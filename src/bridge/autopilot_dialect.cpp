@@ -1,6 +1,7 @@
 #include "flatflight/bridge/autopilot_dialect.h"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
@@ -18,8 +19,10 @@ constexpr DialectTraits kDialects[] = {
      {kPx4MainModeAuto, kPx4AutoSubModeLoiter},
      {kPx4MainModeAuto, kPx4AutoSubModeLand},
      true,
+     false,
      true,
      true,
+     false,
      true},
     {Autopilot::kArduPilot,
      "ardupilot",
@@ -27,8 +30,10 @@ constexpr DialectTraits kDialects[] = {
      {kArduCopterModeLoiter, 0},
      {kArduCopterModeLand, 0},
      false,
+     true,
      false,
      false,
+     true,
      false},
 };
 }  // namespace
@@ -87,6 +92,11 @@ const char* to_string(Autopilot a) { return enum_name(a); }
 
 std::optional<Autopilot> parse_autopilot(const std::string& s) { return parse_enum<Autopilot>(s); }
 
+double thrust_boost(Autopilot a, double cos_tilt) {
+  if (!dialect(a).boosts_thrust_by_tilt) return 1.0;
+  return std::clamp(10.0 * cos_tilt, 0.0, 1.0) / std::clamp(cos_tilt, 0.1, 1.0);
+}
+
 double heading_rate_from_yaw_rate(double r, double roll, double pitch) {
   const double c_tilt = std::cos(roll) * std::cos(pitch);
   return c_tilt > 0.1 ? r / c_tilt : r;
@@ -112,11 +122,12 @@ Setpoint attitude_setpoint(Autopilot a, const Command& c, double psi, double psi
     m.type_mask = kIgnoreRollRate | kIgnorePitchRate | kIgnoreYawRate;  // level, no rates
   } else if (c.mode == CommandMode::kAttitudeYawRate) {
     q = Eigen::Quaterniond(rotation_ib({c.roll_rad, c.pitch_rad, psi}));
-    if (dialect(a).yaw_rate_with_attitude) {
+    if (dialect(a).heading_rate_as_body_rates) {
+      m.type_mask = 0;
+      rates = q.conjugate() * Vec3(0.0, 0.0, psi_rate);  // psi' about world z, in the body
+    } else {
       m.type_mask = kIgnoreRollRate | kIgnorePitchRate;
       rates.z() = psi_rate;  // PX4 turns the yaw setpoint at this rate about world z
-    } else {
-      m.type_mask = kIgnoreRollRate | kIgnorePitchRate | kIgnoreYawRate;
     }
   } else if (c.mode == CommandMode::kAttitudeRates) {
     q = c.q_ib;

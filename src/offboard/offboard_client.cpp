@@ -17,6 +17,7 @@ using bridge::FlightMode;
 
 constexpr double kRepeat_s = 0.5;  // mode, arm and interval requests are repeated this often
 constexpr double kEstimatorWindow_s = 0.05;
+constexpr double kLandedStateRate_hz = 5.0;
 
 bridge::ThrustCurveParams thrust_params(const OffboardParams& p, const VehicleParams& v) {
   bridge::ThrustCurveParams t = p.thrust;
@@ -174,6 +175,11 @@ void OffboardClient::on_tick(double now, Outbox& out) {
         ask(bridge::AttitudeQuaternion::kId);
         ask(bridge::LocalPositionNed::kId);
       }
+      // The landed state (ArduPilot sends it only when asked), at the rate PX4 streams it.
+      if (!bridge::dialect(p_.autopilot).streams_landed_state)
+        send(pack(bridge::set_message_interval(bridge::ExtendedSysState::kId, kLandedStateRate_hz,
+                                               target_system_, target_component_)),
+             out);
       t_request_ = now;
     }
     if (now - t_phase_ > p_.connect_timeout_s)
@@ -618,19 +624,17 @@ void OffboardClient::stream_setpoint(const VehicleState& s, Outbox& out) {
     cmd.q_ib = Eigen::Quaterniond(Eigen::AngleAxisd(s.x(6), Vec3::UnitZ()));
     cmd.omega_b_radps.setZero();
   }
-  // PX4 flies the heading of the quaternion plus psi' about world z: the measured heading and
-  // the r of the command as psi' = r / (cos phi cos theta) (level turn) leave the heading loop
-  // to this controller, as in the paper. ArduPilot flies the quaternion's heading: the
-  // reference's.
-  const bool own_heading_loop = bridge::dialect(p_.autopilot).yaw_rate_with_attitude;
-  const double psi = own_heading_loop ? s.x(6) : o.x_ref(6);
+  // Both autopilots turn the quaternion's heading at psi' about world z: the measured heading
+  // and the r of the command as psi' = r / (cos phi cos theta) (level turn) leave the heading
+  // loop to this controller, as in the paper.
+  const double psi = s.x(6);
   const double psi_rate =
       bridge::heading_rate_from_yaw_rate(cmd.yaw_rate_radps, cmd.roll_rad, cmd.pitch_rad);
   // The autopilot's boot time (a motion-capture stamp is on another clock).
   const double boot_s = p_.mocap.enabled() ? vehicle_time_s_ : s.time_s;
   const auto time_ms = static_cast<std::uint32_t>(std::clamp(boot_s, 0.0, 4.0e6) * 1e3);
-  const bridge::Setpoint sp = bridge::attitude_setpoint(p_.autopilot, cmd, psi, psi_rate, thrust_,
-                                                        time_ms, target_system_, target_component_);
+  bridge::Setpoint sp = bridge::attitude_setpoint(p_.autopilot, cmd, psi, psi_rate, thrust_,
+                                                  time_ms, target_system_, target_component_);
   if (sp.thrust_flags & bridge::kThrottleClamped) ++stats_.throttle_clamped;
   if (sp.thrust_flags & bridge::kThrottleInvalid) ++stats_.throttle_invalid;
   rotor_thrust_.sent(s.time_s, thrust_.fraction(sp.message.thrust));
@@ -638,6 +642,12 @@ void OffboardClient::stream_setpoint(const VehicleState& s, Outbox& out) {
     above_hover_since_s_ = -1.0;
   else if (above_hover_since_s_ < 0.0)
     above_hover_since_s_ = s.time_s;
+  // ArduPilot multiplies the thrust by its angle boost at the tilt it has: sent divided by it,
+  // the rotors make the thrust wanted (a boost of 0, beyond 90 deg, leaves it as it is).
+  const double boost = bridge::thrust_boost(
+      p_.autopilot, std::cos(s.attitude.roll_rad) * std::cos(s.attitude.pitch_rad));
+  if (boost > 0.0)
+    sp.message.thrust = static_cast<float>(std::clamp(sp.message.thrust / boost, 0.0, 1.0));
   send(pack(sp.message), out);
   ++stats_.setpoints;
   if (!flying) return;

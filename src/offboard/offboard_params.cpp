@@ -32,6 +32,10 @@ std::string OffboardParams::validate() const {
   if (failsafe_mode != FlightMode::kHold && failsafe_mode != FlightMode::kLand)
     return "failsafe is not allowed: use hold or land";
   if (auto m = thrust.validate(); !m.empty()) return "thrust." + m;
+  if (autopilot == bridge::Autopilot::kArduPilot && thrust.curve_factor != 0.0)
+    return rule_broken("thrust.curve_factor", thrust.curve_factor,
+                       "must be 0 with autopilot = ardupilot: ArduPilot takes a thrust and "
+                       "linearises its motors itself (MOT_THST_EXPO)");
   if (auto m = estimator.validate(); !m.empty()) return "hover_estimator." + m;
   if (auto m = mocap.validate(); !m.empty()) return "mocap." + m;
   return {};

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
+#include <span>
 #include <sstream>
 
 #include "flatflight/core/errors.h"
@@ -32,7 +33,24 @@ constexpr DefaultStream kPx4OnboardStreams[] = {
     {bridge::ExtendedSysState::kId, 5.0},
     {bridge::Timesync::kId, 10.0},
 };
+// ArduPilot Copter streams nothing unasked (its SRx_* rates default to 0) but a TIMESYNC
+// request every 10 s; these are the messages it has (mavlink_id_to_ap_message_id) that this
+// double sends.
+constexpr DefaultStream kArduPilotStreams[] = {
+    {bridge::Attitude::kId, 0.0},         {bridge::AttitudeQuaternion::kId, 0.0},
+    {bridge::LocalPositionNed::kId, 0.0}, {bridge::AttitudeTargetReport::kId, 0.0},
+    {bridge::ExtendedSysState::kId, 0.0}, {bridge::Timesync::kId, 0.1},
+};
 constexpr double kLandedDisarm_s = 1.0;
+constexpr std::uint16_t kArduPilotForceArm = 2989;
+constexpr std::uint8_t kIgnoreThrottle = 0x40;
+// ArduPilot's land detector: LAND_DETECTOR_TRIGGER_SEC; the non-take-off throttle (half the
+// hover throttle) below which an armed vehicle on the ground counts as landed.
+constexpr double kArduPilotLandTrigger_s = 1.0;
+constexpr double kArduPilotNonTakeoffFraction = 0.5;
+// ArduPilot's height controller in GUIDED's climb-rate mode (PSC_POSZ_P, PSC_VELZ_P).
+constexpr double kPosZGain_per_s = 1.0, kVelZGain_per_s = 5.0;
+constexpr std::size_t kJitterWindow = 100;  // ArduPilot's JitterCorrection minimum window
 
 // Straight down at a constant speed from p0 to below the ground (the ground stops it).
 class Descent final : public Trajectory {
@@ -87,7 +105,25 @@ std::string SitlParams::validate() const {
                      : "ev_ctrl = " + std::to_string(ev_ctrl) + " is not allowed: bits 0-3 (<= 15)",
        failsafe_mode == FlightMode::kHold || failsafe_mode == FlightMode::kLand
            ? std::string()
-           : std::string("failsafe_mode must be hold or land")});
+           : std::string("failsafe_mode must be hold or land"),
+       guid_options <= 255 ? std::string()
+                           : "guid_options = " + std::to_string(guid_options) +
+                                 " is not allowed: bits 0-7 (<= 255)",
+       check_positive("climb_speed_up_mps", climb_speed_up_mps),
+       check_positive("climb_speed_down_mps", climb_speed_down_mps),
+       check_range("vision_delay_s", vision_delay_s, 0.0, 0.25, "must be in [0, 0.25] s"),
+       check_range("disarm_delay_s", disarm_delay_s, 0.0, 127.0,
+                   "must be in [0, 127] s (0: never)")});
+}
+
+SitlParams SitlParams::ardupilot() {
+  SitlParams p;
+  p.autopilot = bridge::Autopilot::kArduPilot;
+  p.setpoint_timeout_s = 3.0;  // GUID_TIMEOUT
+  p.stream_required_s = 0.0;
+  p.land_speed_mps = 0.5;  // LAND_SPEED
+  p.odometry_age_s = 0.0;
+  return p;
 }
 
 EstimateDrift EstimateDrift::px4_gps(std::uint64_t seed) {
@@ -128,9 +164,12 @@ SimulatedAutopilot::SimulatedAutopilot(const sim::VehicleModel& vehicle,
   session_ = std::make_unique<sim::FlightSession>(*simulator_, *spawn_);
   session_->set_ground(p_.spawn_ned_m.z());
   session_->set_logging(false);
-  for (const DefaultStream& d : kPx4OnboardStreams)
-    streams_.push_back({d.id, 1.0 / d.rate_hz, 1.0 / d.rate_hz, 0.0});
-  set_mode(FlightMode::kHold, "boot");
+  for (const DefaultStream& d : ardupilot() ? std::span<const DefaultStream>(kArduPilotStreams)
+                                            : std::span<const DefaultStream>(kPx4OnboardStreams)) {
+    const double interval_s = d.rate_hz > 0.0 ? 1.0 / d.rate_hz : 0.0;
+    streams_.push_back({d.id, interval_s, interval_s, 0.0});
+  }
+  set_mode(ardupilot() ? FlightMode::kOther : FlightMode::kHold, "boot");
 }
 
 void SimulatedAutopilot::event(const std::string& text) { events_.push_back({t_, text}); }
@@ -138,11 +177,15 @@ void SimulatedAutopilot::event(const std::string& text) { events_.push_back({t_,
 void SimulatedAutopilot::set_mode(FlightMode m, const std::string& why) {
   if (m != mode_ || !own_) event(std::string("mode ") + bridge::to_string(m) + " (" + why + ")");
   mode_ = m;
-  if (m == FlightMode::kOffboard) return;
+  if (m == FlightMode::kOther) return;  // ArduPilot's STABILIZE: no pilot, the throttle at zero
+  if (m == FlightMode::kOffboard) {
+    if (!ardupilot()) return;
+    guided_angle_ = false;  // ArduPilot's GUIDED holds its position until a target comes
+  }
   // Hold where it is now; land from there.
   const sim::Measurement s = estimate();
   const Vec3 p = s.x.head<3>();
-  if (m == FlightMode::kHold) {
+  if (m != FlightMode::kLand) {
     HoverParams h;
     h.p_ned_m = p;
     h.heading.psi0_rad = s.x(6);
@@ -171,16 +214,27 @@ void SimulatedAutopilot::on_frame(const bridge::MavlinkFrame& f,
     ack.command = c->command;
     ack.target_system = f.system_id;
     ack.target_component = f.component_id;
-    ack.result = on_command(*c);
+    ack.result = ardupilot() ? on_command_ardupilot(*c) : on_command(*c);
     out.push_back(pack(ack));
     return;
   }
   if (auto s = unpack<SetAttitudeTarget>(f)) {
-    if (s->target_system != p_.system_id) return;
-    on_setpoint(*s);
+    if (s->target_system != p_.system_id && s->target_system != 0) return;
+    if (ardupilot())
+      on_setpoint_ardupilot(*s);
+    else if (s->target_system == p_.system_id)
+      on_setpoint(*s);
     return;
   }
   if (auto o = unpack<Odometry>(f)) {
+    if (ardupilot()) {
+      // AP_VisualOdom_MAV: only a pose in LOCAL_FRD of a body in BODY_FRD is taken.
+      if (o->frame_id == kFrameLocalFrd && o->child_frame_id == kFrameBodyFrd)
+        on_vision(o->time_usec, Vec3(o->x_m, o->y_m, o->z_m));
+      else
+        ++vision_ignored_;
+      return;
+    }
     // mavlink_receiver.cpp: UNKNOWN, NAIVE, VISION and VIO go to vehicle_visual_odometry, EKF2's
     // external vision; MOCAP to vehicle_mocap_odometry, which EKF2 does not read; others nowhere.
     if (o->estimator_type > kEstimatorVio ||
@@ -288,6 +342,225 @@ std::uint8_t SimulatedAutopilot::on_command(const bridge::CommandLong& c) {
   }
 }
 
+std::uint8_t SimulatedAutopilot::on_command_ardupilot(const bridge::CommandLong& c) {
+  using namespace bridge;
+  switch (c.command) {
+    case kCmdDoSetMode: {
+      // GCS_MAVLINK::_set_mode_common: the custom-mode bit, then Copter::set_mode.
+      const auto base = whole(c.param[0], 255), number = whole(c.param[1], 1e6);
+      if (!base || !(*base & kModeFlagCustomModeEnabled)) return kResultDenied;
+      if (!number) return kResultFailed;
+      FlightMode m = FlightMode::kOther;
+      if (*number == kArduCopterModeGuided)
+        m = FlightMode::kOffboard;
+      else if (*number == kArduCopterModeLoiter)
+        m = FlightMode::kHold;
+      else if (*number == kArduCopterModeLand)
+        m = FlightMode::kLand;
+      else if (*number != kArduCopterModeStabilize)
+        return kResultFailed;  // a mode this double does not fly
+      set_mode(m, "commanded");
+      return kResultAccepted;
+    }
+    case kCmdNavLand:
+      set_mode(FlightMode::kLand, "MAV_CMD_NAV_LAND");
+      return kResultAccepted;
+    case kCmdComponentArmDisarm: {
+      const bool arm = c.param[0] > 0.5f;
+      if (arm && !armed_) {
+        // Mode::allows_arming: not in LAND (unless forced, which skips arm_checks).
+        if (mode_ == FlightMode::kLand &&
+            whole(c.param[1], 1e6) != std::optional<std::uint32_t>(kArduPilotForceArm)) {
+          event("arming refused: LAND does not allow arming");
+          return kResultFailed;
+        }
+        armed_ = true;
+        t_idle_since_ = t_;
+        if (mode_ != FlightMode::kOther) set_mode(mode_, "armed");
+        event("armed");
+      } else if (!arm && armed_) {
+        if (!land_complete_ &&
+            whole(c.param[1], 1e6) != std::optional<std::uint32_t>(kPx4ForceDisarm)) {
+          event("disarm refused: in the air");
+          return kResultFailed;
+        }
+        armed_ = false;
+        event("disarmed (commanded)");
+      }
+      return kResultAccepted;
+    }
+    case kCmdSetMessageInterval: {
+      const auto id = whole(c.param[0], 16777215);
+      if (!id) return kResultDenied;
+      const double us = c.param[1];
+      auto it = std::find_if(streams_.begin(), streams_.end(),
+                             [&](const Stream& s) { return s.id == *id; });
+      if (it == streams_.end()) return kResultDenied;  // "No ap_message for mavlink id"
+      if (!std::isfinite(us) || (us < 0.0 && us != -1.0)) return kResultDenied;
+      // At most one per 3 ms (its 400 Hz loop), here at most one a tick.
+      it->interval_s = us < 0.0    ? 0.0
+                       : us == 0.0 ? it->default_interval_s
+                                   : std::max({us * 1e-6, 0.003, tick_s_});
+      it->next_s = t_;
+      return kResultAccepted;
+    }
+    default:
+      return kResultUnsupported;
+  }
+}
+
+void SimulatedAutopilot::on_setpoint_ardupilot(const bridge::SetAttitudeTarget& s) {
+  using namespace bridge;
+  if (mode_ != FlightMode::kOffboard) return;  // not in GUIDED: dropped without a word
+  const auto reject = [&](const std::string& why) {
+    ++rejected_;
+    event("setpoint rejected: " + why);
+  };
+  if (s.type_mask & kIgnoreThrottle) return reject("the throttle-ignore bit");
+  GuidedTarget g;
+  g.attitude = !(s.type_mask & kIgnoreAttitude);
+  const Eigen::Quaterniond q(s.q[0], s.q[1], s.q[2], s.q[3]);
+  if (g.attitude) {
+    // Quaternion::is_unit_length: |norm^2 - 1| < 1e-3.
+    if (!(std::abs(q.squaredNorm() - 1.0) < 1e-3)) return reject("quaternion not of unit length");
+    g.q = q.normalized();
+  } else if (vehicle_.attitude.type != sim::AttitudeControllerParams::Type::kQuaternion) {
+    return reject("body rates only, but this vehicle has no rate-loop interface");
+  }
+  for (int i = 0; i < 3; ++i) {
+    const float r = i == 0   ? s.body_roll_rate_radps
+                    : i == 1 ? s.body_pitch_rate_radps
+                             : s.body_yaw_rate_radps;
+    if (!(s.type_mask & (1u << i))) g.rates_radps(i) = r;  // a masked rate is zero
+  }
+  if (!g.rates_radps.allFinite()) return reject("body rates not finite");
+  // ArduPilot's constrain_float takes a NaN to the middle of the range.
+  const auto constrain = [](double x, double lo, double hi) {
+    return std::isnan(x) ? 0.5 * (lo + hi) : std::clamp(x, lo, hi);
+  };
+  g.use_thrust = (p_.guid_options & 8u) != 0;
+  if (g.use_thrust) {
+    g.thrust = constrain(s.thrust, -1.0, 1.0);
+  } else {
+    const double t = constrain(s.thrust, 0.0, 1.0);
+    g.climb_mps = t >= 0.5 ? (t - 0.5) * 2.0 * p_.climb_speed_up_mps
+                           : -(0.5 - t) * 2.0 * p_.climb_speed_down_mps;
+  }
+  // angle_control_start: the height controller starts where the vehicle is.
+  if (!guided_angle_ || (guided_.use_thrust && !g.use_thrust)) z_target_m_ = estimate().x(2);
+  guided_ = g;
+  guided_angle_ = true;
+  told_guided_timeout_ = false;
+  t_setpoint_ = t_;
+  ++setpoints_;
+}
+
+Command SimulatedAutopilot::guided_command() {
+  const sim::Measurement m = estimate();
+  Command c;
+  c.mode = CommandMode::kAttitudeRates;
+  const auto level = [&] {
+    c.q_ib = Eigen::Quaterniond(Eigen::AngleAxisd(m.x(6), Vec3::UnitZ()));
+    c.roll_rad = c.pitch_rad = 0.0;
+  };
+  if (!guided_angle_) {  // GUIDED's position hold: on the ground the motors idle
+    if (land_complete_) {
+      level();
+      c.thrust_N = 0.0;
+      return c;
+    }
+    return own_controller_command();
+  }
+  if (t_ - t_setpoint_ > p_.setpoint_timeout_s) {
+    if (!told_guided_timeout_) {
+      std::ostringstream s;
+      s.precision(3);
+      s << "guided timeout: no attitude target for " << t_ - t_setpoint_
+        << " s (setpoint_timeout_s = " << p_.setpoint_timeout_s
+        << "): level at the heading, holding the height";
+      event(s.str());
+      told_guided_timeout_ = true;
+    }
+    const EulerAngles e = euler_from_rotation(guided_.q.toRotationMatrix());
+    guided_.q =
+        Eigen::Quaterniond(Eigen::AngleAxisd(guided_.attitude ? e.yaw_rad : m.x(6), Vec3::UnitZ()));
+    guided_.attitude = true;
+    guided_.rates_radps.setZero();
+    if (guided_.use_thrust) {
+      guided_.use_thrust = false;
+      z_target_m_ = m.x(2);
+    }
+    guided_.climb_mps = 0.0;
+  }
+  const bool positive = guided_.use_thrust ? guided_.thrust > 0.0 : guided_.climb_mps > 0.0;
+  if (land_complete_ && !positive) {  // make_safe_ground_handling: idle on the ground
+    level();
+    c.thrust_N = 0.0;
+    return c;
+  }
+  const double cos_tilt = std::cos(m.attitude.roll_rad) * std::cos(m.attitude.pitch_rad);
+  if (guided_.attitude) {
+    c.q_ib = guided_.q;
+    // input_quaternion: the target turns by the body rates every loop until the next message.
+    const Vec3 turn = guided_.rates_radps * tick_s_;
+    if (turn.norm() > 0.0)
+      guided_.q =
+          (guided_.q * Eigen::Quaterniond(Eigen::AngleAxisd(turn.norm(), turn.normalized())))
+              .normalized();
+    const EulerAngles e = euler_from_rotation(c.q_ib.toRotationMatrix());
+    c.roll_rad = e.roll_rad;
+    c.pitch_rad = e.pitch_rad;
+    const double heading_error = wrap_angle(e.yaw_rad - m.x(6));
+    c.yaw_rate_radps = guided_.rates_radps.z() + p_.yaw_gain_per_s * heading_error *
+                                                     std::cos(e.roll_rad) * std::cos(e.pitch_rad);
+  } else {
+    c.mode = CommandMode::kRates;
+    c.q_ib = Eigen::Quaterniond(rotation_ib(m.attitude));
+  }
+  c.omega_b_radps = guided_.rates_radps;
+  if (vehicle_.attitude.type != sim::AttitudeControllerParams::Type::kQuaternion)
+    c.mode = CommandMode::kAttitudeYawRate;
+  if (guided_.use_thrust) {
+    // set_throttle_out with the angle boost; the motors take [0, 1] of the largest thrust.
+    const double boost =
+        p_.angle_boost ? bridge::thrust_boost(bridge::Autopilot::kArduPilot, cos_tilt) : 1.0;
+    c.thrust_N = believed_max_thrust_N_ * std::clamp(guided_.thrust * boost, 0.0, 1.0);
+  } else {
+    // set_pos_target_z_from_climb_rate_cm and the height controller (P on the height, P on the
+    // climb rate, the weight fed forward, divided by the tilt's cosine).
+    z_target_m_ -= guided_.climb_mps * tick_s_;
+    const double v_down = -guided_.climb_mps + kPosZGain_per_s * (z_target_m_ - m.x(2));
+    const double a_down = kVelZGain_per_s * (v_down - m.x(5));
+    c.thrust_N = std::clamp(
+        vehicle_.body.mass_kg * (vehicle_.body.gravity_mps2 - a_down) / std::max(cos_tilt, 0.1),
+        0.0, believed_max_thrust_N_);
+  }
+  return c;
+}
+
+void SimulatedAutopilot::update_land_detector() {
+  const double weight_N = vehicle_.body.mass_kg * vehicle_.body.gravity_mps2;
+  if (!armed_) {
+    land_complete_ = true;
+    t_land_maybe_ = -1.0;
+    return;
+  }
+  const bool low = thrust_N_ < kArduPilotNonTakeoffFraction * weight_N;
+  if (land_complete_) {
+    if (!low) land_complete_ = false;  // the throttle above the non-take-off throttle
+    t_land_maybe_ = -1.0;
+    return;
+  }
+  if (!(session_->on_ground() && low)) {
+    t_land_maybe_ = -1.0;
+  } else if (t_land_maybe_ < 0.0) {
+    t_land_maybe_ = t_;
+  } else if (t_ - t_land_maybe_ >= kArduPilotLandTrigger_s) {
+    land_complete_ = true;
+    event("landed (land detector)");
+  }
+}
+
 void SimulatedAutopilot::on_setpoint(const bridge::SetAttitudeTarget& s) {
   using namespace bridge;
   const Eigen::Quaterniond q = Eigen::Quaterniond(s.q[0], s.q[1], s.q[2], s.q[3]);
@@ -363,6 +636,10 @@ Command SimulatedAutopilot::own_controller_command() {
 
 void SimulatedAutopilot::step(std::vector<bridge::Payload>& out) {
   if (session_->done()) return;
+  if (ardupilot()) {
+    step_ardupilot(out);
+    return;
+  }
   if (mode_ == FlightMode::kOffboard && armed_ && t_ - t_setpoint_ > p_.setpoint_timeout_s) {
     std::ostringstream s;
     s.precision(3);
@@ -393,6 +670,10 @@ void SimulatedAutopilot::step(std::vector<bridge::Payload>& out) {
       event("landed: disarmed");
     }
   }
+  fly(o, fresh, out);
+}
+
+void SimulatedAutopilot::fly(ControlOutput& o, bool fresh, std::vector<bridge::Payload>& out) {
   o.x_ref = session_->measurement().x;  // the reference is the offboard side's, not known here
   thrust_N_ = armed_ ? o.command.thrust_N : 0.0;
   telemetry(out);
@@ -401,6 +682,39 @@ void SimulatedAutopilot::step(std::vector<bridge::Payload>& out) {
   if (session_->done())
     event(session_->divergence().empty() ? "simulation ended: its duration flown"
                                          : "simulation ended: " + session_->divergence());
+}
+
+void SimulatedAutopilot::step_ardupilot(std::vector<bridge::Payload>& out) {
+  ControlOutput o;
+  const auto idle = [&] {
+    o.command.thrust_N = 0.0;
+    o.command.q_ib = Eigen::Quaterniond(Eigen::AngleAxisd(estimate().x(6), Vec3::UnitZ()));
+  };
+  if (!armed_ || mode_ == FlightMode::kOther) {
+    idle();  // disarmed, or STABILIZE with no pilot's throttle
+  } else if (mode_ == FlightMode::kOffboard) {
+    o.command = guided_command();
+  } else if (land_complete_ || (mode_ == FlightMode::kLand && session_->on_ground())) {
+    idle();  // LOITER and LAND on the ground: ground idle (LAND: touched down, throttle cut)
+  } else {
+    o.command = own_controller_command();
+  }
+  setpoint_ = o.command;
+  fly(o, true, out);
+  update_land_detector();
+  if (!armed_) return;
+  if (mode_ == FlightMode::kLand && land_complete_) {
+    armed_ = false;
+    event("landed: disarmed");
+    return;
+  }
+  // Copter::auto_disarm_check: landed with the motors idle for DISARM_DELAY.
+  if (!(land_complete_ && thrust_N_ <= 0.0)) {
+    t_idle_since_ = t_;
+  } else if (p_.disarm_delay_s > 0.0 && t_ - t_idle_since_ >= p_.disarm_delay_s) {
+    armed_ = false;
+    event("disarmed: idle on the ground for disarm_delay_s");
+  }
 }
 
 void SimulatedAutopilot::on_timesync_reply(const bridge::Timesync& ts) {
@@ -433,8 +747,18 @@ void SimulatedAutopilot::on_vision(std::uint64_t time_usec, const Vec3& p) {
     ++vision_ignored_;
     return;
   }
-  // The estimate at the pose's time: the measurement then, with today's bias.
-  const double t_b = std::min(sync_stamp(static_cast<double>(time_usec) * 1e-6), t_);
+  // The estimate at the pose's time: the measurement then, with today's bias. PX4 places a pose
+  // at its stamp through TIMESYNC; ArduPilot maps the stamp by the least offset of the recent
+  // arrivals (JitterCorrection: a pose's clock may be any) and takes VISO_DELAY_MS off.
+  const double stamp_s = static_cast<double>(time_usec) * 1e-6;
+  double t_b = sync_stamp(stamp_s);
+  if (ardupilot()) {
+    vision_offsets_s_.push_back(t_ - stamp_s);
+    if (vision_offsets_s_.size() > kJitterWindow) vision_offsets_s_.pop_front();
+    t_b = stamp_s + *std::min_element(vision_offsets_s_.begin(), vision_offsets_s_.end()) -
+          p_.vision_delay_s;
+  }
+  t_b = std::min(t_b, t_);
   auto it =
       std::lower_bound(measured_.begin(), measured_.end(), t_b,
                        [](const std::pair<double, Vec3>& m, double t) { return m.first < t; });
@@ -502,10 +826,21 @@ void SimulatedAutopilot::telemetry(std::vector<bridge::Payload>& out) {
     Heartbeat hb;
     const int n = static_cast<int>(vehicle_.airframe.rotors.size());
     hb.type = n == 4 ? 2 : n == 6 ? 13 : n == 8 ? 14 : 2;
-    hb.autopilot = 12;  // MAV_AUTOPILOT_PX4
     hb.base_mode = kModeFlagCustomModeEnabled | (armed_ ? kModeFlagArmed : 0);
-    hb.custom_mode = custom_mode(Autopilot::kPx4, mode_);
-    hb.system_status = armed_ ? 4 : 3;  // ACTIVE, STANDBY
+    if (ardupilot()) {
+      hb.autopilot = 3;  // MAV_AUTOPILOT_ARDUPILOTMEGA
+      // GCS_MAVLINK_Copter::base_mode: stabilize (16) and manual input (64) always, guided (8)
+      // in the modes that take guided commands.
+      hb.base_mode |= 16 | 64;
+      if (mode_ == FlightMode::kOffboard || mode_ == FlightMode::kHold) hb.base_mode |= 8;
+      hb.custom_mode = mode_ == FlightMode::kOther ? kArduCopterModeStabilize
+                                                   : custom_mode(Autopilot::kArduPilot, mode_);
+      hb.system_status = land_complete_ ? 3 : 4;  // STANDBY while landed
+    } else {
+      hb.autopilot = 12;  // MAV_AUTOPILOT_PX4
+      hb.custom_mode = custom_mode(Autopilot::kPx4, mode_);
+      hb.system_status = armed_ ? 4 : 3;  // ACTIVE, STANDBY
+    }
     out.push_back(pack(hb));
     heartbeat_next_ += 1.0;
   }
@@ -548,12 +883,14 @@ void SimulatedAutopilot::telemetry(std::vector<bridge::Payload>& out) {
       // reads in air, as PX4 SITL reported while the vehicle still stood (issue 21).
       const bool low_thrust =
           thrust_N_ < kLowThrustFraction * vehicle_.body.mass_kg * vehicle_.body.gravity_mps2;
-      e.landed_state = !armed_ || (session_->on_ground() && low_thrust) ? LandedState::kOnGround
-                       : mode_ == FlightMode::kLand                     ? LandedState::kLanding
-                                                                        : LandedState::kInAir;
+      const bool landed =
+          ardupilot() ? land_complete_ : !armed_ || (session_->on_ground() && low_thrust);
+      e.landed_state = landed                       ? LandedState::kOnGround
+                       : mode_ == FlightMode::kLand ? LandedState::kLanding
+                                                    : LandedState::kInAir;
       out.push_back(pack(e));
     } else if (s.id == Timesync::kId) {
-      Timesync request;  // as PX4 does, to learn the peer's clock (the reply is not used here)
+      Timesync request;  // as PX4 (10 Hz) and ArduPilot (every 10 s) do; the reply maps clocks
       request.ts1_ns = static_cast<std::int64_t>(usec) * 1000;
       out.push_back(pack(request));
     } else if (s.id == LocalPositionNed::kId) {

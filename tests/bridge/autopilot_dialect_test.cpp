@@ -18,16 +18,22 @@ ThrustCurve curve() {
   return ThrustCurve(p, 1.5, 9.81);
 }
 
-TEST(AutopilotDialect, Px4GetsTheHeadingRateAndArduPilotAFullMask) {
+TEST(AutopilotDialect, Px4GetsTheHeadingRateAndArduPilotItsBodyRates) {
   // At 33 deg of roll a heading rate of 1 rad/s is a body yaw rate r = psi' cos(phi) of 0.84:
-  // PX4 wants psi' itself (it turns its yaw setpoint about world z).
+  // PX4 wants psi' itself (it turns its yaw setpoint about world z); ArduPilot all three body
+  // rates of that turn, (0, psi' sin phi, psi' cos phi), with no rate masked (4.6 refuses a
+  // partial mask).
   Command c{1.5 * 9.81, 33.0 * kDegToRad, 0.0, std::cos(33.0 * kDegToRad)};
   const Setpoint px4 = attitude_setpoint(Autopilot::kPx4, c, 0.5, 1.0, curve(), 7);
   EXPECT_EQ(px4.message.type_mask, kIgnoreRollRate | kIgnorePitchRate);
   EXPECT_FLOAT_EQ(px4.message.body_yaw_rate_radps, 1.0f);
   EXPECT_NEAR(px4.message.thrust, 0.4, 1e-6);  // the weight at the hover throttle
   const Setpoint ardu = attitude_setpoint(Autopilot::kArduPilot, c, 0.5, 1.0, curve(), 7);
-  EXPECT_EQ(ardu.message.type_mask, kIgnoreRollRate | kIgnorePitchRate | kIgnoreYawRate);
+  EXPECT_EQ(ardu.message.type_mask, 0);
+  EXPECT_NEAR(ardu.message.body_roll_rate_radps, 0.0, 1e-6);
+  EXPECT_NEAR(ardu.message.body_pitch_rate_radps, std::sin(33.0 * kDegToRad), 1e-6);
+  EXPECT_NEAR(ardu.message.body_yaw_rate_radps, std::cos(33.0 * kDegToRad), 1e-6);
+  EXPECT_EQ(ardu.message.q, px4.message.q);
   // The attitude carries roll, pitch and the heading in both.
   const auto& q = px4.message.q;
   const EulerAngles e =

@@ -274,6 +274,14 @@ expect_error "sitl: a listen URL of no known scheme is named as --listen" "--lis
 expect_error "sitl: a partner that is not a destination" "--partner = 'udpin://0.0.0.0:5' is not allowed: use udpout://HOST:PORT" \
   sitl --partner udpin://0.0.0.0:5
 expect_error "sitl: --spawn with four values" "--spawn = '1,2,3,4' is not allowed" sitl --spawn 1,2,3,4
+expect_error "sitl: an autopilot of no known name" "--autopilot = 'betaflight' is not allowed: use px4, ardupilot" \
+  sitl --autopilot betaflight
+expect_error "sitl: PX4's failsafe asked of ArduPilot" "--failsafe is not allowed with --autopilot ardupilot" \
+  sitl --autopilot ardupilot --failsafe land
+expect_error "sitl: ArduPilot's GUID_OPTIONS asked of PX4" "--guid-options is not allowed with --autopilot px4" \
+  sitl --guid-options 8
+expect_error "offboard: a thrust curve for ArduPilot" "link.thrust.curve_factor = 0.65 is not allowed: must be 0 with autopilot = ardupilot" \
+  offboard --set link.autopilot=ardupilot --set link.thrust.curve_factor=0.65
 # Motion capture: its keys and the sitl's VRPN options, named with what is allowed.
 expect_error "offboard: a mocap source of no known kind" \
   "link.mocap.source = 'tcp://1.2.3.4' is not allowed: use none, vrpn://TRACKER@HOST[:PORT] or udpin://HOST:PORT" \

@@ -1,9 +1,10 @@
-// libFuzzer target for the simulated autopilot's command handling: the input is a sequence of
-// operations (each a byte choosing it, then its bytes): a COMMAND_LONG of any command and any
-// float parameters (NaN, inf, huge), a SET_ATTITUDE_TARGET of any floats and type mask, a
-// TIMESYNC of any times, a raw frame of any message the autopilot reads with any payload, or
-// some ticks of flight (at most 200 per input). Nothing may crash or reach undefined behaviour (the
-// sanitizers), every reply is a message the autopilot sends, and its telemetry stays finite.
+// libFuzzer target for the simulated autopilot's command handling, with PX4's or ArduPilot's
+// semantics (the input's first byte): the rest is a sequence of operations (each a byte choosing
+// it, then its bytes): a COMMAND_LONG of any command and any float parameters (NaN, inf, huge), a
+// SET_ATTITUDE_TARGET of any floats and type mask, a TIMESYNC of any times, a raw frame of any
+// message the autopilot reads with any payload, or some ticks of flight (at most 200 per input).
+// Nothing may crash or reach undefined behaviour (the sanitizers), every reply is a message the
+// autopilot sends, and its telemetry stays finite.
 
 #include <cmath>
 #include <cstddef>
@@ -70,11 +71,17 @@ void check_replies(const std::vector<bridge::Payload>& out) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   // A short session: the autopilot checks its whole flight's feasibility when it starts.
   static const io::Config c = io::parse_config("", {"simulation.duration_s=2"});
-  sitl::SimulatedAutopilot ap(c.vehicle, c.scenario, c.simulation, sitl::SitlParams{});
   Bytes in{data, size};
+  // The first byte: PX4's or ArduPilot's semantics, ArduPilot's GUID_OPTIONS bit 3, the vision
+  // fused (EKF2_EV_CTRL's position bits).
+  const std::uint8_t setup = in.byte();
+  sitl::SitlParams params = setup & 1 ? sitl::SitlParams::ardupilot() : sitl::SitlParams{};
+  params.guid_options = setup & 1 ? setup & 8u : 0u;
+  params.ev_ctrl = (setup >> 1) & 3u;
+  sitl::SimulatedAutopilot ap(c.vehicle, c.scenario, c.simulation, params);
   std::vector<bridge::Payload> out;
   int ticks = 0;
-  static const std::uint32_t kRead[] = {0, 11, 76, 82, 111, 138, 331};
+  static const std::uint32_t kRead[] = {0, 11, 76, 82, 102, 111, 138, 331};
   while (in.size > 0 && ticks < 200) {  // 0.8 s of flight: some thousand inputs a second
     out.clear();
     switch (in.byte() % 5) {
@@ -108,7 +115,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       }
       case 3: {
         bridge::MavlinkFrame f;
-        f.message_id = kRead[in.byte() % 7];
+        f.message_id = kRead[in.byte() % 8];
         // At most the message's length, as the parser delivers frames.
         const bridge::MessageSpec* spec = bridge::message_spec(f.message_id);
         f.length = static_cast<std::uint8_t>(in.byte() % (1 + (spec ? spec->max_length : 0)));

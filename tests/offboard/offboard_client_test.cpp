@@ -8,6 +8,7 @@
 #include <cmath>
 #include <iostream>
 #include <numbers>
+#include <set>
 
 #include "flatflight/core/rotation.h"
 #include "flatflight/core/trajectories.h"
@@ -1010,6 +1011,116 @@ TEST(OffboardClient, OnPx4sGpsEstimateTheVelocityOfThePositionsFliesCloser) {
             << " m, on its positions' " << rms[1] << " m\n";
   EXPECT_GT(rms[0], 0.12);
   EXPECT_LT(rms[1], 1.3 * 0.0142);
+}
+
+}  // namespace
+}  // namespace flatflight::offboard
+
+namespace flatflight::offboard {
+namespace {
+
+// ArduPilot Copter in GUIDED (the sitl's ardupilot semantics, GUID_OPTIONS 8 as docs/offboard.md
+// says to set): the same mission, through its other rules. What differs from PX4 and would fail
+// without the client's handling: it streams nothing unasked (the state, and the landed state,
+// are asked for), takes GUIDED with no stream before it, and divides the thrust by the cosine of
+// its tilt (angle boost) before the motors, which the client's thrust leaves out again.
+sitl::SitlParams ardupilot_params(std::uint32_t guid_options = 8, bool angle_boost = true) {
+  sitl::SitlParams sp = sitl::SitlParams::ardupilot();
+  sp.guid_options = guid_options;
+  sp.angle_boost = angle_boost;
+  return sp;
+}
+
+TEST(OffboardArduPilot, FliesThePapersEightInGuidedAndHandsOverToLoiter) {
+  Rig rig({"link.autopilot=ardupilot"}, true, ardupilot_params());
+  std::set<std::uint32_t> asked;  // the message ids the client asked intervals for
+  rig.lose_to_autopilot = [&](const bridge::MavlinkFrame& f) {
+    if (auto c = bridge::unpack<bridge::CommandLong>(f))
+      if (c->command == bridge::kCmdSetMessageInterval)
+        asked.insert(static_cast<std::uint32_t>(c->param[0]));
+    return false;
+  };
+  ASSERT_TRUE(rig.run(80.0));
+  EXPECT_EQ(rig.client->exit_code(), 0) << rig.client->message();
+  EXPECT_EQ(rig.autopilot->mode(), FlightMode::kHold);  // LOITER
+  // The state in two messages, and the landed state ArduPilot would not send unasked.
+  EXPECT_EQ(asked,
+            (std::set<std::uint32_t>{bridge::AttitudeQuaternion::kId, bridge::LocalPositionNed::kId,
+                                     bridge::ExtendedSysState::kId}));
+  EXPECT_TRUE(rig.autopilot->armed());
+  const Rig::Errors err = rig.trajectory_errors(rig.config.simulation.metrics_start_s);
+  double heading_sum = 0.0;
+  std::size_t heading_n = 0;
+  for (const LogRow& row : rig.client->log())
+    if (row.t_s >= rig.client->mission()->trajectory_start_s())
+      heading_sum += row.error(3) * row.error(3), ++heading_n;
+  const double heading_rms = std::sqrt(heading_sum / static_cast<double>(heading_n));
+  std::cout << "ardupilot lockstep: rms " << err.rms_m << " m, max " << err.max_m << " m, heading "
+            << heading_rms << " rad rms\n";
+  // The heading turned by the body rates of psi' (type_mask 0): with the attitude alone
+  // (0x07, as sent before) the paper's turning heading trailed by 0.152 rad rms (over UDP).
+  EXPECT_LT(heading_rms, 1.3 * 0.0098);
+  EXPECT_EQ(err.n, 2500u);
+  // Measured 0.0127 m rms, 0.0223 m max: as on PX4's semantics (0.0126 / 0.0234).
+  EXPECT_LT(err.rms_m, 1.3 * 0.0127);
+  EXPECT_LT(err.max_m, 1.3 * 0.0223);
+  EXPECT_FALSE(rig.saw("rejected"));
+  EXPECT_FALSE(rig.saw("guided timeout"));
+  EXPECT_GT(rig.client->stats().timesync_replies, 30u);
+}
+
+TEST(OffboardArduPilot, WithoutGuidOptionsBit3ItsClimbRateReadingOfTheThrustFailsTheFlight) {
+  // ArduPilot's default GUID_OPTIONS (0) reads the hover throttle as a slow descent: what a user
+  // who skips the parameter sees. The double must fail so, not fly.
+  Rig rig({"link.autopilot=ardupilot"}, true, ardupilot_params(0));
+  rig.run(80.0);
+  const Rig::Errors err = rig.trajectory_errors(rig.config.simulation.metrics_start_s);
+  std::cout << "ardupilot without GUID_OPTIONS 8: exit " << rig.client->exit_code() << ", rms "
+            << err.rms_m << " m, " << rig.client->message() << "\n";
+  // Measured: exit 0, 0.187 m rms, 15 times the flight with it set.
+  EXPECT_TRUE(rig.client->exit_code() != 0 || err.rms_m > 10.0 * 0.0127);
+}
+
+TEST(OffboardArduPilot, TheThrustIsSentLessArduPilotsAngleBoost) {
+  // The client divides the thrust by the boost ArduPilot will multiply it by: against a vehicle
+  // without the boost (ATC_ANGLE_BOOST 0) the same client flies short of thrust in every bank.
+  Rig boosted({"link.autopilot=ardupilot", "trajectory.lap_s=6", "simulation.duration_s=12",
+               "trajectory.eta_m=1.5"},
+              true, ardupilot_params());
+  Rig plain({"link.autopilot=ardupilot", "trajectory.lap_s=6", "simulation.duration_s=12",
+             "trajectory.eta_m=1.5"},
+            true, ardupilot_params(8, false));
+  ASSERT_TRUE(boosted.run(80.0));
+  ASSERT_TRUE(plain.run(80.0));
+  ASSERT_EQ(boosted.client->exit_code(), 0) << boosted.client->message();
+  ASSERT_EQ(plain.client->exit_code(), 0) << plain.client->message();
+  // The height error over the trajectory: where a thrust short in the banks shows.
+  const auto down_rms = [](const Rig& r) {
+    double sum = 0.0;
+    std::size_t n = 0;
+    for (const LogRow& row : r.client->log())
+      if (row.t_s >= r.client->mission()->trajectory_start_s())
+        sum += row.error(2) * row.error(2), ++n;
+    return std::sqrt(sum / static_cast<double>(std::max<std::size_t>(n, 1)));
+  };
+  const double matched = down_rms(boosted), unmatched = down_rms(plain);
+  std::cout << "angle boost matched " << matched << " m rms down, unmatched " << unmatched << "\n";
+  // Measured 0.0141 against 0.0189 m (lap 6 s).
+  EXPECT_LT(matched, 1.15 * 0.0141);
+  EXPECT_GT(unmatched, 1.25 * matched);
+}
+
+TEST(OffboardArduPilot, ACurveFactorIsRefusedForArduPilot) {
+  try {
+    flight::parse_config("", {"link.autopilot=ardupilot", "link.thrust.curve_factor=0.65"});
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("link.thrust.curve_factor = 0.65 is not allowed: must "
+                                         "be 0 with autopilot = ardupilot"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_NO_THROW(flight::parse_config("", {"link.thrust.curve_factor=0.65"}));  // PX4
 }
 
 }  // namespace

@@ -3,7 +3,8 @@
 and `flatflight offboard` as two processes.
 
   offboard_e2e_test.py FLATFLIGHT CASE
-  CASE: nominal | drop | diverted | race | offboard_killed | telemetry_stopped | mocap
+  CASE: nominal | drop | diverted | race | offboard_killed | telemetry_stopped | mocap |
+        ardupilot
 
 Each case runs the sitl as PX4 SITL runs its offboard link (bound to one port, streaming to
 another from boot) and offboard listening on that other port (udpin), as against PX4;
@@ -11,6 +12,8 @@ nominal does it on PX4's own ports (14580 and 14540) with neither program told a
 the README's commands do. mocap gives the sitl PX4 SITL's drifting estimate on GPS and a
 barometer and its motion capture over VRPN (TCP over loopback), flies offboard on that, and
 forwards each pose to the sitl's estimator, which fuses it as EKF2 does with EKF2_EV_CTRL = 3.
+ardupilot runs the sitl with ArduPilot Copter's semantics (GUID_OPTIONS 8) and offboard with
+link.autopilot = ardupilot, both on ArduPilot SITL's default port (14550) with no address given.
 
 The errors are those of the true state (the sitl's truth.csv, on the telemetry's clock)
 against the offboard side's reference (its log.csv), over the trajectory part after the
@@ -187,11 +190,12 @@ def true_errors(log_dir, truth_dir, mocap_epoch_s=0.0):
     return rms3d, max3d, n, summary
 
 
-def fly_case(binary, name, sitl_extra=(), ports="free", mocap=False):
+def fly_case(binary, name, sitl_extra=(), ports="free", mocap=False, ob_extra=(),
+             state_age_s=0.004):
     ports = free_ports() if ports == "free" else ports
     with tempfile.TemporaryDirectory() as tmp:
         sitl_out, ob_out = os.path.join(tmp, "sitl"), os.path.join(tmp, "ob")
-        ob_extra = tuple(os.environ.get("FF_OB_EXTRA", "").split())
+        ob_extra = (*ob_extra, *os.environ.get("FF_OB_EXTRA", "").split())
         epoch = 0.0
         if mocap:
             sitl_extra = (*sitl_extra, "--vrpn", "0", "--estimate", "gps", "--ev-ctrl", "3")
@@ -244,8 +248,9 @@ def fly_case(binary, name, sitl_extra=(), ports="free", mocap=False):
               f"rate {ob['clock_rate']:.4f}, round trip up to {ob['max_rtt_s'] * 1e3:.2f} ms")
         if not abs(ob["clock_rate"] - SPEED) <= 0.01:
             fail(f"clock rate {ob['clock_rate']} is not the sitl's speed {SPEED}")
-        if not 0.004 / SPEED - 0.001 <= ob["state_age_mean_s"] <= 0.004 / SPEED + 0.010:
-            fail(f"state age {ob['state_age_mean_s']} s is not the sitl's 4 ms and the link's")
+        if not state_age_s / SPEED - 0.001 <= ob["state_age_mean_s"] <= state_age_s / SPEED + 0.010:
+            fail(f"state age {ob['state_age_mean_s']} s is not the sitl's {state_age_s} s and the "
+                 "link's")
         if mocap:
             fused = int(re.search(r"vision fused (\d+)", sitl_text).group(1))
             print(f"mocap: {ob['mocap_poses']} poses, {ob['mocap_forwarded']} forwarded, {fused} "
@@ -406,6 +411,10 @@ def main():
         telemetry_stopped(binary)
     elif case == "mocap":
         fly_case(binary, "mocap", mocap=True)
+    elif case == "ardupilot":
+        # ArduPilot publishes its estimate's present state (no age), stamped in ms.
+        fly_case(binary, "ardupilot", ("--autopilot", "ardupilot", "--guid-options", "8"),
+                 ports=None, ob_extra=("--set", "link.autopilot=ardupilot"), state_age_s=0.0)
     else:
         fail("unknown case " + case)
     print("PASS")

@@ -5,14 +5,20 @@
 // SET_ATTITUDE_TARGET per command mode (type_mask bits: 0x01 / 0x02 / 0x04 ignore the body
 // roll / pitch / yaw rate, 0x80 ignore the attitude):
 //   mode               PX4 (offboard)                         ArduPilot Copter (guided)
-//   attitude_yaw_rate  0x03: attitude + yaw rate, the rate    0x07: attitude only (a partial
-//                      given as psi' (PX4 applies it about    rate mask makes it fall back);
-//                      the world z axis, yaw_sp_move_rate)    the heading is in the quaternion
+//   attitude_yaw_rate  0x03: attitude + yaw rate, the rate    0x00: attitude + the body rates
+//                      given as psi' (PX4 applies it about    R^T (0, 0, psi') of that heading
+//                      the world z axis, yaw_sp_move_rate)    rate (4.6+ rejects a partial
+//                                                             mask; it turns its target by
+//                                                             the body rates every loop)
 //   attitude_rates     0x00: attitude + body rates p, q, r    0x00: attitude + all three rates
 //   rates              0x80: body rates only (CTBR)           0x80: body rates only
+// In attitude_yaw_rate mode the quaternion carries the measured heading: both autopilots turn
+// it at psi', so their heading loops have nothing to correct and the LQR closes the heading.
 // Thrust: the newtons of the command through the vehicle's thrust curve (thrust_model.h) to
-// the normalised thrust both take. On ArduPilot `thrust` is a throttle only with GUID_OPTIONS
-// bit 3 set (otherwise it is read as a climb rate): the user must set it (README).
+// the normalised thrust both take. On ArduPilot `thrust` is a thrust only with GUID_OPTIONS
+// bit 3 set (otherwise it is read as a climb rate): the user must set it (docs/offboard.md); it
+// is a fraction of the largest thrust (ArduPilot linearises its motors: curve factor 0), and
+// ArduPilot multiplies it by its angle boost (thrust_boost), which the sender divides out.
 // Modes: MAV_CMD_DO_SET_MODE (176) with base mode MAV_MODE_FLAG_CUSTOM_MODE_ENABLED (1) and
 // custom mode PX4 main mode 6 (OFFBOARD) or ArduPilot Copter mode 4 (GUIDED); arming:
 // MAV_CMD_COMPONENT_ARM_DISARM (400); telemetry rates: MAV_CMD_SET_MESSAGE_INTERVAL (511).
@@ -51,8 +57,8 @@ struct Setpoint {
 double heading_rate_from_yaw_rate(double r_radps, double roll_rad, double pitch_rad);
 
 /// The setpoint for a command. psi_rad: the heading of the attitude in attitude_yaw_rate mode
-/// (the command carries roll and pitch only); psi_rate_radps: the heading rate psi' PX4 wants
-/// for its yaw feed-forward in that mode. A non-finite thrust sends the hover throttle and
+/// (the command carries roll and pitch only); psi_rate_radps: the heading rate psi' the
+/// autopilot turns it at in that mode. A non-finite thrust sends the hover throttle and
 /// says so in thrust_flags; non-finite angles or rates are sent as a level hover.
 Setpoint attitude_setpoint(Autopilot a, const Command& c, double psi_rad, double psi_rate_radps,
                            const ThrustCurve& thrust, std::uint32_t time_boot_ms,
@@ -76,11 +82,10 @@ struct DialectTraits {
   ModeNumbers offboard, hold, land;  ///< the FlightMode values' numbers
   /// HEARTBEAT custom_mode as main << 16 | sub << 24 (PX4), else the mode number (ArduPilot).
   bool packs_sub_mode;
-  /// In attitude_yaw_rate mode the body yaw-rate field carries the heading rate PX4 turns its
-  /// yaw setpoint at (ArduPilot ignores the rates there: they are masked off).
-  /// With it the autopilot flies the quaternion's heading plus psi' (PX4): the offboard program
-  /// sends the measured heading and keeps the heading loop; without it the reference's.
-  bool yaw_rate_with_attitude;
+  /// In attitude_yaw_rate mode the heading rate psi' goes as the body rates R^T (0, 0, psi')
+  /// with type_mask 0 (ArduPilot: body-frame rates, all or none), or in the body yaw-rate field
+  /// with 0x03 (PX4: it turns its yaw setpoint about world z at that rate).
+  bool heading_rate_as_body_rates;
   /// The vehicle state to ask for: ODOMETRY (PX4) or LOCAL_POSITION_NED and
   /// ATTITUDE_QUATERNION (ArduPilot).
   bool streams_odometry;
@@ -88,6 +93,13 @@ struct DialectTraits {
   /// estimator_type VISION: PX4 routes MOCAP to a topic EKF2 does not read) or as
   /// VISION_POSITION_ESTIMATE (ArduPilot's EKF3).
   bool vision_as_odometry;
+  /// The autopilot divides SET_ATTITUDE_TARGET's thrust by the cosine of its current tilt
+  /// (ArduPilot's angle boost, ATC_ANGLE_BOOST = 1 by default: AC_AttitudeControl_Multi::
+  /// get_throttle_boosted); the offboard program sends the thrust times that cosine.
+  bool boosts_thrust_by_tilt;
+  /// The autopilot streams the landed state (EXTENDED_SYS_STATE) unasked (PX4), or it must be
+  /// asked for (ArduPilot streams nothing by default).
+  bool streams_landed_state;
 };
 std::span<const DialectTraits> dialect_traits();
 const DialectTraits& dialect(Autopilot a);
@@ -119,6 +131,10 @@ CommandLong set_mode(Autopilot a, FlightMode m, std::uint8_t target_system = 1,
 FlightMode flight_mode(Autopilot a, const Heartbeat& hb);
 /// The custom_mode a vehicle in mode m reports (the simulated autopilot's heartbeat).
 std::uint32_t custom_mode(Autopilot a, FlightMode m);
+/// The factor ArduPilot's angle boost multiplies the thrust by at a tilt whose cosine is
+/// cos_tilt = cos(roll) cos(pitch): 1 / max(cos_tilt, 0.1), faded to 0 between 84 and 90 deg
+/// (clamp(10 cos_tilt, 0, 1)); 1 for an autopilot without it.
+double thrust_boost(Autopilot a, double cos_tilt);
 inline bool is_armed(const Heartbeat& hb) { return (hb.base_mode & 0x80) != 0; }
 /// MAV_MODE_FLAG_SAFETY_ARMED, MAV_MODE_FLAG_CUSTOM_MODE_ENABLED.
 constexpr std::uint8_t kModeFlagArmed = 0x80;
@@ -136,6 +152,7 @@ constexpr std::uint32_t kPx4MainModeAuto = 4;
 constexpr std::uint32_t kPx4MainModeOffboard = 6;
 constexpr std::uint32_t kPx4AutoSubModeLoiter = 3;
 constexpr std::uint32_t kPx4AutoSubModeLand = 6;
+constexpr std::uint32_t kArduCopterModeStabilize = 0;  ///< its boot mode (INITIAL_MODE)
 constexpr std::uint32_t kArduCopterModeGuided = 4;
 constexpr std::uint32_t kArduCopterModeLoiter = 5;
 constexpr std::uint32_t kArduCopterModeLand = 9;
@@ -144,5 +161,6 @@ constexpr std::uint8_t kResultAccepted = 0;
 constexpr std::uint8_t kResultTemporarilyRejected = 1;
 constexpr std::uint8_t kResultDenied = 2;
 constexpr std::uint8_t kResultUnsupported = 3;
+constexpr std::uint8_t kResultFailed = 4;
 
 }  // namespace flatflight::bridge

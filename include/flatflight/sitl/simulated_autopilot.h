@@ -44,6 +44,34 @@
 //  - Hold and land fly its own position controller (PID with feed-forward, core/); land
 //    descends at land_speed_mps and disarms after 1 s on the ground.
 // The vehicle spawns disarmed on a ground plane at spawn_ned_m.
+//
+// With autopilot = ardupilot, ArduPilot Copter 4.5's semantics instead (read in its sources:
+// ArduCopter/GCS_Mavlink.cpp, mode_guided.cpp, mode.cpp, AP_Arming_Copter.cpp,
+// land_detector.cpp, libraries/GCS_MAVLink/GCS_Common.cpp, AC_AttitudeControl):
+//  - HEARTBEAT: MAV_AUTOPILOT_ARDUPILOTMEGA, base_mode custom | stabilize | manual input (| guided
+//    in GUIDED and LOITER, | armed), custom_mode the Copter mode number (boot: STABILIZE 0),
+//    system_status STANDBY while landed, else ACTIVE.
+//  - Nothing streamed unasked but the heartbeat and a TIMESYNC request every 10 s (SRx_* are 0);
+//    SET_MESSAGE_INTERVAL for ATTITUDE, ATTITUDE_QUATERNION, LOCAL_POSITION_NED,
+//    ATTITUDE_TARGET and EXTENDED_SYS_STATE, DENIED for ids it has no message for (ODOMETRY);
+//    every state message of the current estimate, stamped with the time it is sent in ms.
+//  - DO_SET_MODE: param1 with the custom-mode bit (else DENIED), param2 the mode number; GUIDED
+//    4, LOITER 5 (hold), LAND 9, STABILIZE 0, any other FAILED; no stream needed. Arming in
+//    GUIDED, LOITER or STABILIZE (LAND: FAILED); disarming in the air FAILED unless forced
+//    (21196); DISARM_DELAY after arming with idle motors on the ground: disarmed.
+//  - SET_ATTITUDE_TARGET only in GUIDED (elsewhere silently dropped; kept while disarmed);
+//    dropped with the throttle-ignore bit (0x40) or a quaternion off unit length by 1e-3;
+//    0x80: body rates only; otherwise the attitude with each rate not masked as feed-forward,
+//    the attitude target turned by those rates every tick until the next message. The thrust:
+//    with guid_options bit 3 a fraction of the largest thrust (ArduPilot linearises the motors
+//    with MOT_THST_EXPO), divided by the cosine of the tilt (angle_boost); without it a climb
+//    rate its own height controller flies. No new target for setpoint_timeout_s (GUID_TIMEOUT):
+//    level at the heading, the height held, still GUIDED (no failsafe: FS_GCS_ENABLE is 0).
+//  - Take-off on a positive thrust (or climb); landed (its land detector) after 1 s on the
+//    ground below half the hover thrust, in the air again above it; LAND disarms once landed.
+//  - VISION_POSITION_ESTIMATE fused (ev_ctrl's bits as EK3_SRC1_POSXY / POSZ = 6 with VISO_TYPE
+//    1), ODOMETRY only in LOCAL_FRD with child BODY_FRD; a pose's stamp mapped by the least
+//    offset of the last 100 arrivals (ArduPilot's jitter correction), vision_delay_s earlier.
 
 #include <deque>
 #include <memory>
@@ -84,6 +112,8 @@ struct EstimateDrift {
 };
 
 struct SitlParams {
+  /// Whose semantics: PX4's (above) or ArduPilot Copter's (4.5, GUIDED; below).
+  bridge::Autopilot autopilot = bridge::Autopilot::kPx4;
   std::uint8_t system_id = 1, component_id = 1;
   Vec3 spawn_ned_m = Vec3::Zero();  ///< on the ground (the ground is at its depth) [m]
   double spawn_heading_rad = 0.0;
@@ -105,7 +135,22 @@ struct SitlParams {
   /// How fast fused vision pulls the estimate to itself (about EKF2's response with its default
   /// EKF2_EVP_NOISE 0.1 m and EKF2_ACC_NOISE 0.35 m/s^2) [s].
   double ev_time_constant_s = 0.25;
+  /// ArduPilot GUID_OPTIONS: bit 3 (8) takes SET_ATTITUDE_TARGET's thrust as a thrust, else it
+  /// is a climb rate (0.5: none; 1: WPNAV_SPEED_UP, 0: WPNAV_SPEED_DN).
+  std::uint32_t guid_options = 0;
+  /// ArduPilot ATC_ANGLE_BOOST: the thrust divided by the cosine of the tilt.
+  bool angle_boost = true;
+  double climb_speed_up_mps = 2.5, climb_speed_down_mps = 1.5;  ///< WPNAV_SPEED_UP / _DN
+  /// ArduPilot VISO_DELAY_MS: how much older than its (jitter-corrected) arrival a vision pose
+  /// is taken to be [s].
+  double vision_delay_s = 0.01;
+  /// ArduPilot DISARM_DELAY: armed on the ground with the motors idle this long disarms [s].
+  double disarm_delay_s = 10.0;
   std::string validate() const;
+  /// ArduPilot Copter's defaults: GUID_TIMEOUT 3 s as the setpoint timeout (no mode change:
+  /// level at the current heading, holding the height), no stream needed before GUIDED,
+  /// LAND_SPEED 0.5 m/s, an estimate published without age.
+  static SitlParams ardupilot();
 };
 
 struct SitlEvent {
@@ -217,6 +262,30 @@ class SimulatedAutopilot {
   std::size_t vision_fused_ = 0, vision_ignored_ = 0;
   double t_vision_ = -1e9;
   bool told_mocap_type_ = false;
+
+  // ArduPilot (autopilot = ardupilot).
+  bool ardupilot() const { return p_.autopilot == bridge::Autopilot::kArduPilot; }
+  std::uint8_t on_command_ardupilot(const bridge::CommandLong& c);
+  void on_setpoint_ardupilot(const bridge::SetAttitudeTarget& s);
+  /// GUIDED's attitude target flown this tick (its timeout, the take-off, the thrust or climb).
+  Command guided_command();
+  void step_ardupilot(std::vector<bridge::Payload>& out);
+  /// Flies one tick of o and sends the telemetry due.
+  void fly(ControlOutput& o, bool fresh, std::vector<bridge::Payload>& out);
+  void update_land_detector();
+  struct GuidedTarget {
+    Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+    bool attitude = true;  // false: body rates only
+    Vec3 rates_radps = Vec3::Zero();
+    bool use_thrust = false;
+    double thrust = 0.0, climb_mps = 0.0;
+  } guided_;
+  bool guided_angle_ = false;  // GUIDED flies an attitude target (else it holds its position)
+  bool told_guided_timeout_ = false;
+  double z_target_m_ = 0.0;  // the climb-rate controller's height target
+  bool land_complete_ = true;
+  double t_land_maybe_ = -1.0, t_idle_since_ = -1.0;
+  std::deque<double> vision_offsets_s_;  // arrival minus stamp, the last 100 poses
 };
 
 }  // namespace flatflight::sitl

@@ -128,7 +128,7 @@ link:
   state_delay_s: auto
   thrust:
     hover_throttle: 0.45000000000000001
-    curve_factor: 0.29999999999999999
+    curve_factor: 0
     lag_s: auto
   mocap:
     source: none
