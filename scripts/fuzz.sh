@@ -2,6 +2,10 @@
 # Runs the libFuzzer targets longer than the test suite does. Usage:
 #   bash scripts/fuzz.sh [SECONDS_PER_TARGET (600)] [BUILD_DIR (build-fuzz)] [TARGET...]
 #   FUZZ_RUNS=10000000 bash scripts/fuzz.sh   (a number of inputs per target instead of a time)
+#   FUZZ_TIMEOUT=S: an input running S wall-clock seconds is a hang (default 10). A fuzzer run
+#   at low priority beside builds is starved for seconds at a time (at nice 19 beside an LTO
+#   build three targets "timed out" on inputs that take 0.15 s): give it 120 there; inputs over
+#   10 s are still written as <target>-slow-unit-* to be run again.
 # Targets: config, mavlink, path, campaign, sitl (default all). Crashes are written to
 # BUILD_DIR/tests/fuzz/<target>-crash-*; new inputs to BUILD_DIR/tests/fuzz/<target>_corpus.
 # Each target's last line says how many inputs it ran ("Done N runs in S second(s)").
@@ -32,7 +36,8 @@ for t in "${TARGETS[@]}"; do
   mkdir -p "$F/${t}_corpus"
   echo "== ${t}_fuzzer"
   rc=0
-  "$F/${t}_fuzzer" "${LIMIT[@]}" -rss_limit_mb=2048 -max_len="$max_len" -timeout=10 \
+  "$F/${t}_fuzzer" "${LIMIT[@]}" -rss_limit_mb=2048 -max_len="$max_len" \
+    -timeout="${FUZZ_TIMEOUT:-10}" -report_slow_units=10 \
     -print_final_stats=1 -artifact_prefix="$F/$t-" "$F/${t}_corpus" "${seeds[@]}" \
     >"$F/$t.log" 2>&1 || rc=$?
   grep -E "^Done|stat::number_of_executed_units|ERROR|SUMMARY|Test unit written" "$F/$t.log" || true
