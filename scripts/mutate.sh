@@ -603,12 +603,13 @@ MUTATIONS = [
   ("rotor feasibility: the allocation of the true kf, not the believed one", [
     ("src/sim/simulator.cpp", "v.rotors.kf_N_per_radps2 = kf;", "v.rotors.kf_N_per_radps2 = airframe.kf_N_per_radps2;")]),
   ("bounds: a polynomial's range from its coefficients, not its Bernstein coefficients", [
-    ("include/flatflight/core/interval.h", "for (std::size_t i = 0; i <= k; ++i) b += ratio[n][k][i] * q[i];",
-     "b = q[k];")]),
+    ("include/flatflight/core/interval.h", "for (std::size_t i = 0; i <= k; ++i) sum += ratio[k][i] * q[i];",
+     "sum = q[k];")]),
   ("bounds: the Taylor shift the wrong way", [
     ("include/flatflight/core/interval.h", "q[i - 1] += u0 * q[i];", "q[i - 1] -= u0 * q[i];")]),
   ("bounds: a derivative's range not divided by the segment time", [
-    ("src/planning/min_snap_trajectory.cpp", "for (int i = 0; i < k; ++i) Tk *= T;", "(void)T;")]),
+    ("src/planning/min_snap_trajectory.cpp", "for (int i = 0; i < k0; ++i) Tk *= T;\n  for (int k = 0; k < count; ++k, Tk *= T)",
+     "(void)T;\n  for (int k = 0; k < count; ++k)")]),
   ("bounds: the roll rate of the box map with the wrong sign", [
     ("src/core/full_flatness_map.cpp", "const Interval p = dot(y_b, j) / c, q = -dot(x_b, j) / c;",
      "const Interval p = -dot(y_b, j) / c, q = -dot(x_b, j) / c;")]),
@@ -764,6 +765,13 @@ MUTATIONS = [
     ("src/bridge/autopilot_dialect.cpp",
      "      rates = q.conjugate() * Vec3(0.0, 0.0, psi_rate);  // psi' about world z, in the body",
      "")]),
+  ("interval: a derivative's range scaled without 1 / h", [
+    ("include/flatflight/core/interval.h", "    scale *= static_cast<double>(n - k) / h;",
+     "    scale *= static_cast<double>(n - k);")]),
+  ("interval: the derivatives' differences taken one coefficient short", [
+    ("include/flatflight/core/interval.h",
+     "    for (std::size_t i = 1; i + k <= n; ++i) lo = std::min(lo, b[i]), hi = std::max(hi, b[i]);",
+     "    for (std::size_t i = 1; i + k < n; ++i) lo = std::min(lo, b[i]), hi = std::max(hi, b[i]);")]),
 ]
 if os.environ.get("MUTATE_CHECK"):
     stale = [(name, f) for name, edits in MUTATIONS for f, old, _ in edits

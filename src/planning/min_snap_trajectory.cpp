@@ -319,18 +319,21 @@ FlatOutputBox hull(const FlatOutputBox& a, const FlatOutputBox& b) {
   return h;
 }
 
-// The range over tau in [u0, u1] of d^k/dtau^k of column `col` of a septic, divided by T^k.
-Interval derivative_range(const SegmentCoeffs& c, int col, int k, double u0, double u1, double T) {
-  std::array<double, 8> d{};
-  for (int m = 0; m + k <= 7; ++m) {
-    double f = 1.0;  // (m + k)! / m!
-    for (int i = 1; i <= k; ++i) f *= m + i;
-    d[static_cast<std::size_t>(m)] = c(m + k, col) * f;
+// The ranges over tau in [u0, u1] of d^k/dtau^k of column `col` of a septic, divided by T^k, for
+// k = k0 .. k0 + count - 1 (out[k - k0]).
+void derivative_ranges(const SegmentCoeffs& c, int col, int k0, int count, double u0, double u1,
+                       double T, Interval* out) {
+  std::array<double, 8> d{};  // the k0-th derivative's coefficients
+  for (int m = 0; m + k0 <= 7; ++m) {
+    double f = 1.0;  // (m + k0)! / m!
+    for (int i = 1; i <= k0; ++i) f *= m + i;
+    d[static_cast<std::size_t>(m)] = c(m + k0, col) * f;
   }
+  flatflight::derivative_ranges(d, static_cast<std::size_t>(8 - k0), u0, u1,
+                                static_cast<std::size_t>(count - 1), out);
   double Tk = 1.0;
-  for (int i = 0; i < k; ++i) Tk *= T;
-  const Interval r = polynomial_range(d, static_cast<std::size_t>(8 - k), u0, u1);
-  return {r.lo / Tk, r.hi / Tk};
+  for (int i = 0; i < k0; ++i) Tk *= T;
+  for (int k = 0; k < count; ++k, Tk *= T) out[k] = {out[k].lo / Tk, out[k].hi / Tk};
 }
 
 }  // namespace
@@ -351,10 +354,11 @@ std::optional<FlatOutputBox> MinSnapTrajectory::enclose(double t0, double t1) co
       b.psi_rate_radps = Interval(heading.rate_radps);
     }
     if (!heading_coeffs_.empty()) {
-      const SegmentCoeffs& h = heading_coeffs_[seg];
-      psi = derivative_range(h, 0, 0, u0, u1, 1.0);
-      b.psi_rate_radps = derivative_range(h, 0, 1, u0, u1, segment_s_[seg]);
-      b.psi_accel_radps2 = derivative_range(h, 0, 2, u0, u1, segment_s_[seg]);
+      Interval r[3];  // psi, psi', psi'' (the angle itself is not divided by T)
+      derivative_ranges(heading_coeffs_[seg], 0, 0, 3, u0, u1, segment_s_[seg], r);
+      psi = r[0];
+      b.psi_rate_radps = r[1];
+      b.psi_accel_radps2 = r[2];
     }
     b.cos_psi = cos(psi);
     b.sin_psi = sin(psi);
@@ -383,9 +387,11 @@ std::optional<FlatOutputBox> MinSnapTrajectory::enclose(double t0, double t1) co
       const SegmentCoeffs& c = solution_.coeffs[seg];
       FlatOutputBox box;
       IVec3* d[4] = {&box.v_ned_mps, &box.a_ned_mps2, &box.j_ned_mps3, &box.s_ned_mps4};
-      for (int k = 1; k <= 4; ++k)
-        for (int col = 0; col < 3; ++col)
-          (*d[k - 1])[static_cast<std::size_t>(col)] = derivative_range(c, col, k, u0, u1, T);
+      for (int col = 0; col < 3; ++col) {
+        Interval r[4];  // velocity .. snap from one conversion of the velocity
+        derivative_ranges(c, col, 1, 4, u0, u1, T, r);
+        for (int k = 0; k < 4; ++k) (*d[k])[static_cast<std::size_t>(col)] = r[k];
+      }
       set_heading(box, seg, a, u0, u1);
       if (along_) along_->enclose(a, b, box);
       add(box);

@@ -62,6 +62,42 @@ TEST(Interval, ThePolynomialRangeHoldsEverySampleAndItsEndsExactly) {
   EXPECT_DOUBLE_EQ(c.lo, -1.0);
 }
 
+TEST(Interval, TheDerivativesRangesFromOneConversionAreEachDerivativesOwn) {
+  // derivative_ranges takes the derivatives' Bernstein coefficients as differences of the
+  // polynomial's: the same bounds as converting each derivative (to 1e-8 of their size: a third
+  // difference on 1/64 of the interval loses about 2^20 ulps, measured 6e-12), on wide intervals
+  // and on the narrow ones it converts one by one, and each holds the derivative's samples.
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> coeff(-3.0, 3.0), at(0.0, 1.0);
+  for (int trial = 0; trial < 300; ++trial) {
+    std::array<double, 7> c{};
+    for (double& x : c) x = coeff(rng);
+    double u0 = at(rng), u1 = at(rng);
+    if (u0 > u1) std::swap(u0, u1);
+    if (trial % 3 == 0) u1 = std::min(1.0, u0 + 1e-3);  // below kMinDifferenceWidth
+    Interval r[5];
+    derivative_ranges(c, 7, u0, u1, 4, r);
+    std::array<double, 7> d = c;  // the k-th derivative's coefficients
+    for (std::size_t k = 0; k <= 4; ++k) {
+      const Interval own = polynomial_range(d, 7 - k, u0, u1);
+      const double scale = 1.0 + std::max(std::abs(own.lo), std::abs(own.hi));
+      ASSERT_NEAR(r[k].lo, own.lo, 1e-8 * scale) << trial << " k " << k;
+      ASSERT_NEAR(r[k].hi, own.hi, 1e-8 * scale) << trial << " k " << k;
+      for (int i = 0; i <= 200; ++i) {
+        const double u = u0 + (u1 - u0) * i / 200.0;
+        double v = 0.0;
+        for (std::size_t m = 7 - k; m-- > 0;) v = v * u + d[m];
+        ASSERT_LE(r[k].lo, v + 1e-9 * scale)
+            << trial << " k " << k << " u0 " << u0 << " u1 " << u1 << " own " << own.lo << " i "
+            << i << " diff " << r[k].lo - v;
+        ASSERT_GE(r[k].hi, v - 1e-9 * scale);
+      }
+      for (std::size_t m = 0; m + 1 < 7; ++m) d[m] = d[m + 1] * static_cast<double>(m + 1);
+      d[6 - k] = 0.0;
+    }
+  }
+}
+
 TEST(FullFeedForwardBox, APointBoxIsTheMapAndABoxHoldsTheMapOfItsPoints) {
   const Mat3 J = Vec3(0.03, 0.032, 0.058).asDiagonal();
   FlatOutput y;

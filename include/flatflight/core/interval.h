@@ -11,6 +11,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 namespace flatflight {
 
@@ -99,16 +100,31 @@ inline IVec3 hull(const IVec3& a, const IVec3& b) {
   return {hull(a[0], b[0]), hull(a[1], b[1]), hull(a[2], b[2])};
 }
 
-/// The range of the polynomial sum_i c[i] u^i (degree n = size - 1) over u in [u0, u1]: the
-/// least and greatest of its Bernstein coefficients on that interval, which hold the curve
-/// (convex hull property) and converge to its range quadratically as the interval shrinks.
-/// Precondition: n <= 15.
+namespace detail {
+// C(k, i) / C(n, i) for i <= k <= n < N: [n][k][i].
 template <std::size_t N>
-Interval polynomial_range(const std::array<double, N>& c, std::size_t n_coeffs, double u0,
-                          double u1) {
-  static_assert(N <= 16);
-  const std::size_t n1 = std::min(n_coeffs, N);
-  if (n1 == 0) return {0.0, 0.0};
+using BernsteinTable = std::array<std::array<std::array<double, N>, N>, N>;
+template <std::size_t N>
+constexpr BernsteinTable<N> bernstein_table() {
+  BernsteinTable<N> t{};
+  for (std::size_t n = 0; n < N; ++n)
+    for (std::size_t k = 0; k <= n; ++k) {
+      double ck_i = 1.0, cn_i = 1.0;  // C(k, i), C(n, i)
+      for (std::size_t i = 0; i <= k; ++i) {
+        t[n][k][i] = ck_i / cn_i;
+        ck_i = ck_i * static_cast<double>(k - i) / static_cast<double>(i + 1);
+        cn_i = cn_i * static_cast<double>(n - i) / static_cast<double>(i + 1);
+      }
+    }
+  return t;
+}
+template <std::size_t N>
+inline constexpr BernsteinTable<N> kBernsteinTable = bernstein_table<N>();
+
+// bernstein_coefficients for n1 coefficients known to the compiler (its loops unrolled).
+template <std::size_t N, std::size_t n1>
+std::array<double, N> bernstein_fixed(const std::array<double, N>& c, double u0, double u1) {
+  static_assert(n1 >= 1 && n1 <= N);
   // q(x) = p(u0 + h x): the Taylor shift to u0 (repeated synthetic division), then scaling.
   std::array<double, N> q{};
   for (std::size_t i = 0; i < n1; ++i) q[i] = c[i];
@@ -117,29 +133,100 @@ Interval polynomial_range(const std::array<double, N>& c, std::size_t n_coeffs, 
   const double h = u1 - u0;
   double hp = 1.0;
   for (std::size_t i = 0; i < n1; ++i, hp *= h) q[i] *= hp;
-  // Bernstein coefficients b_k = sum_{i <= k} C(k, i) / C(n, i) q_i (a table per degree).
-  using Table = std::array<std::array<std::array<double, N>, N>, N>;  // [n][k][i]
-  static const Table ratio = [] {
-    Table t{};
-    for (std::size_t n = 0; n < N; ++n)
-      for (std::size_t k = 0; k <= n; ++k) {
-        double ck_i = 1.0, cn_i = 1.0;  // C(k, i), C(n, i)
-        for (std::size_t i = 0; i <= k; ++i) {
-          t[n][k][i] = ck_i / cn_i;
-          ck_i = ck_i * static_cast<double>(k - i) / static_cast<double>(i + 1);
-          cn_i = cn_i * static_cast<double>(n - i) / static_cast<double>(i + 1);
-        }
-      }
-    return t;
-  }();
-  const std::size_t n = n1 - 1;
-  double lo = q[0], hi = q[0];
+  // b_k = sum_{i <= k} C(k, i) / C(n, i) q_i.
+  constexpr std::size_t n = n1 - 1;
+  const auto& ratio = kBernsteinTable<N>[n];
+  std::array<double, N> b{};
+  b[0] = q[0];
   for (std::size_t k = 1; k <= n; ++k) {
-    double b = 0.0;
-    for (std::size_t i = 0; i <= k; ++i) b += ratio[n][k][i] * q[i];
-    lo = std::min(lo, b), hi = std::max(hi, b);
+    double sum = 0.0;
+    for (std::size_t i = 0; i <= k; ++i) sum += ratio[k][i] * q[i];
+    b[k] = sum;
   }
+  return b;
+}
+
+template <std::size_t N, std::size_t... I>
+std::array<double, N> bernstein_dispatch(const std::array<double, N>& c, std::size_t n1, double u0,
+                                         double u1, std::index_sequence<I...>) {
+  using Fn = std::array<double, N> (*)(const std::array<double, N>&, double, double);
+  static constexpr Fn kFns[] = {&bernstein_fixed<N, I + 1>...};
+  return kFns[n1 - 1](c, u0, u1);
+}
+}  // namespace detail
+
+/// The Bernstein coefficients on [u0, u1] of the polynomial sum_i c[i] u^i, i < n_coeffs (degree
+/// n = n_coeffs - 1): b[k], k <= n, the coefficients of q(x) = p(u0 + (u1 - u0) x) in the
+/// Bernstein basis of degree n on x in [0, 1]. Precondition: 1 <= n_coeffs <= N <= 16.
+template <std::size_t N>
+std::array<double, N> bernstein_coefficients(const std::array<double, N>& c, std::size_t n_coeffs,
+                                             double u0, double u1) {
+  static_assert(N <= 16);
+  return detail::bernstein_dispatch(c, n_coeffs, u0, u1, std::make_index_sequence<N>());
+}
+
+/// The range of the polynomial sum_i c[i] u^i (degree n = size - 1) over u in [u0, u1]: the
+/// least and greatest of its Bernstein coefficients on that interval, which hold the curve
+/// (convex hull property) and converge to its range quadratically as the interval shrinks.
+/// Precondition: n <= 15.
+template <std::size_t N>
+Interval polynomial_range(const std::array<double, N>& c, std::size_t n_coeffs, double u0,
+                          double u1) {
+  const std::size_t n1 = std::min(n_coeffs, N);
+  if (n1 == 0) return {0.0, 0.0};
+  const std::array<double, N> b = bernstein_coefficients(c, n1, u0, u1);
+  double lo = b[0], hi = b[0];
+  for (std::size_t k = 1; k < n1; ++k) lo = std::min(lo, b[k]), hi = std::max(hi, b[k]);
   return {lo, hi};
+}
+
+/// The ranges over u in [u0, u1] of the polynomial sum_i c[i] u^i (i < n_coeffs) and its
+/// derivatives: out[k] holds d^k p / du^k for k <= kmax (out has kmax + 1 elements). The
+/// same bounds as polynomial_range of each derivative's coefficients (a derivative's Bernstein
+/// coefficients are n (n-1) ... (n-k+1) / h^k times the k-th differences of p's, h = u1 - u0),
+/// from one Taylor shift and one conversion instead of one per derivative. The differences of
+/// nearly equal coefficients lose digits as 2^k / h^k: each bound is widened by that rounding
+/// (about 2^k + n ulps of the largest coefficient, times the scale, times 4), and on an interval
+/// narrower than kMinDifferenceWidth (where a fourth difference would lose 2^24 ulps) each
+/// derivative is converted on its own.
+inline constexpr double kMinDifferenceWidth = 1.0 / 8.0;
+template <std::size_t N>
+void derivative_ranges(const std::array<double, N>& c, std::size_t n_coeffs, double u0, double u1,
+                       std::size_t kmax, Interval* out) {
+  const std::size_t n1 = std::min(n_coeffs, N);
+  const double h = u1 - u0;
+  if (n1 == 0 || !(h >= kMinDifferenceWidth)) {
+    for (std::size_t k = 0; k <= kmax; ++k) {
+      std::array<double, N> d{};
+      for (std::size_t m = 0; m + k < n1; ++m) {
+        double f = 1.0;  // (m + k)! / m!
+        for (std::size_t i = 1; i <= k; ++i) f *= static_cast<double>(m + i);
+        d[m] = c[m + k] * f;
+      }
+      out[k] = polynomial_range(d, n1 > k ? n1 - k : 0, u0, u1);
+    }
+    return;
+  }
+  std::array<double, N> b = bernstein_coefficients(c, n1, u0, u1);
+  const std::size_t n = n1 - 1;
+  double largest = 0.0;
+  for (std::size_t i = 0; i <= n; ++i) largest = std::max(largest, std::abs(b[i]));
+  double scale = 1.0;                        // n! / (n - k)! / h^k
+  double ulps = static_cast<double>(n + 2);  // 2^k + n + 1
+  for (std::size_t k = 0; k <= kmax; ++k) {
+    if (k > n) {
+      out[k] = {0.0, 0.0};
+      continue;
+    }
+    double lo = b[0], hi = b[0];
+    for (std::size_t i = 1; i + k <= n; ++i) lo = std::min(lo, b[i]), hi = std::max(hi, b[i]);
+    const double pad =
+        k == 0 ? 0.0 : 4.0 * ulps * std::numeric_limits<double>::epsilon() * largest * scale;
+    out[k] = {lo * scale - pad, hi * scale + pad};
+    for (std::size_t i = 0; i + k < n; ++i) b[i] = b[i + 1] - b[i];
+    scale *= static_cast<double>(n - k) / h;
+    ulps += static_cast<double>(std::size_t{1} << k);
+  }
 }
 
 }  // namespace flatflight
