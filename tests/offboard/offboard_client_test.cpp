@@ -1110,6 +1110,29 @@ TEST(OffboardArduPilot, TheThrustIsSentLessArduPilotsAngleBoost) {
   EXPECT_GT(unmatched, 1.25 * matched);
 }
 
+TEST(OffboardArduPilot, MotionCaptureGoesToEkf3AsVisionPositionEstimates) {
+  // On ArduPilot's drifting GPS estimate (the sitl's PX4-measured drift) the vehicle flies on
+  // the motion capture, and the forwarded VISION_POSITION_ESTIMATEs, placed by ArduPilot's
+  // jitter correction at their arrival less VISO_DELAY_MS, pull its estimate there
+  // (EK3_SRC1_POSXY / POSZ = 6: ev_ctrl 3).
+  sitl::SitlParams sp = ardupilot_params();
+  sp.estimate = gps_estimate(3).estimate;
+  sp.ev_ctrl = 3;
+  Rig rig({"link.autopilot=ardupilot", "link.mocap.source=vrpn://quad@127.0.0.1"}, true, sp);
+  rig.mocap_every = 5;  // 100 Hz
+  ASSERT_TRUE(rig.run(80.0));
+  ASSERT_EQ(rig.client->exit_code(), 0) << rig.client->message();
+  const Rig::Errors mc = rig.trajectory_errors(rig.config.simulation.metrics_start_s);
+  const ClientStats& st = rig.client->stats();
+  std::cout << "ardupilot on motion capture: rms " << mc.rms_m << " m (max " << mc.max_m
+            << "); its estimate " << st.estimate_offset_mean_m << " m from the motion capture, "
+            << rig.autopilot->vision_fused() << " fused\n";
+  EXPECT_LT(mc.rms_m, 1.3 * 0.0173);
+  EXPECT_GT(rig.autopilot->vision_fused(), 1500u);
+  EXPECT_EQ(rig.autopilot->vision_ignored(), 0u);
+  EXPECT_LT(st.estimate_offset_mean_m, 0.01);
+}
+
 TEST(OffboardArduPilot, ACurveFactorIsRefusedForArduPilot) {
   try {
     flight::parse_config("", {"link.autopilot=ardupilot", "link.thrust.curve_factor=0.65"});
