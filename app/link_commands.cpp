@@ -334,6 +334,7 @@ int run_sitl(const CommonOptions& o, const SitlOptions& opt) {
         if (wall_s() >= due) break;
         continue;
       }
+      autopilot.set_steady_clock_s((wall_s() - start) * opt.speed);
       receiver.receive([&](const bridge::MavlinkFrame& f) { autopilot.on_frame(f, out); }, drop);
       if (wall_s() >= due) break;
     }

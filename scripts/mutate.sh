@@ -772,6 +772,8 @@ MUTATIONS = [
     ("include/flatflight/core/interval.h",
      "    for (std::size_t i = 1; i + k <= n; ++i) lo = std::min(lo, b[i]), hi = std::max(hi, b[i]);",
      "    for (std::size_t i = 1; i + k < n; ++i) lo = std::min(lo, b[i]), hi = std::max(hi, b[i]);")]),
+  ("sitl: TIMESYNC answered with the stalled simulated clock", [
+    ("src/sitl/simulated_autopilot.cpp", "std::max(t_, steady_clock_s_) * 1e9", "t_ * 1e9")]),
 ]
 if os.environ.get("MUTATE_CHECK"):
     stale = [(name, f) for name, edits in MUTATIONS for f, old, _ in edits

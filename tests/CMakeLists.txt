@@ -117,7 +117,8 @@ if(FLATFLIGHT_BUILD_APP)
   # The race flies 12 m/s in real time (1 ms late is 12 mm) and the motion-capture flight
   # checks the age of each state to a millisecond: both run alone. Beside other tests and a
   # background fuzzer the race flew 0.0134 m rms against its 0.0092 m bound (0.0051 m alone),
-  # and the motion-capture flight's mean state age came out -1.9 ms.
+  # and the motion-capture flight's mean state age came out -1.9 and -1.8 ms (the sitl, behind
+  # its schedule, answered TIMESYNC with its stalled clock; it answers with the steady one now).
   set_tests_properties(offboard_e2e_race offboard_e2e_mocap PROPERTIES RUN_SERIAL TRUE)
   # The sitl's VRPN server read by a decoder written from VRPN's protocol, not flatflight's.
   add_test(NAME vrpn_independent_decoder

@@ -346,7 +346,8 @@ void visit_fields(V& v, offboard::OffboardParams& p) {
     s.field("hover_throttle", AutoNumber{p.thrust.hover_throttle, p.hover_throttle_auto, true},
             "throttle that hovers, in (0, 1); auto: from the vehicle's description");
     s.field("curve_factor", p.thrust.curve_factor,
-            "thrust curve: 0 linear in throttle, 1 quadratic");
+            "thrust curve: 0 linear in throttle, 1 quadratic (PX4 THR_MDL_FAC; 0 on ArduPilot, "
+            "which linearises its motors itself)");
     s.field("lag_s", AutoNumber{p.thrust_lag_s, p.thrust_lag_auto, true},
             "the motors' time constant, by which the hover estimator delays the thrust sent [s]; "
             "auto: vehicle.motor_tau_s");

@@ -259,7 +259,10 @@ void SimulatedAutopilot::on_frame(const bridge::MavlinkFrame& f,
       return;
     }
     Timesync reply;
-    reply.tc1_ns = static_cast<std::int64_t>(t_ * 1e9);
+    // A flight controller's clock runs on steadily; a simulation behind its schedule (a loaded
+    // machine) has not yet reached the time it stands for, and answering with it would map the
+    // peer's clock onto the stall.
+    reply.tc1_ns = static_cast<std::int64_t>(std::max(t_, steady_clock_s_) * 1e9);
     reply.ts1_ns = ts->ts1_ns;
     reply.target_system = f.system_id;
     reply.target_component = f.component_id;

@@ -399,3 +399,30 @@ TEST(SimulatedAutopilot, ItsGpsEstimatesVelocityDisagreesWithItsPositionAsPx4s) 
 
 }  // namespace
 }  // namespace flatflight::sitl
+
+namespace flatflight::sitl {
+namespace {
+
+TEST(SimulatedAutopilot, TimesyncIsAnsweredWithTheSteadyClockWhenTheSimulationLags) {
+  // A flight controller's clock runs on under load; the simulation, 2 s behind its schedule,
+  // answers with the time it stands for (else the peer maps its clock onto the stall and takes
+  // later states for states from the future), never with less than its own time.
+  Vehicle v;
+  v.fly(1.0);
+  const auto answer = [&](double steady_s) {
+    v.ap.set_steady_clock_s(steady_s);
+    bridge::Timesync request;
+    request.ts1_ns = 123;
+    v.out.clear();
+    v.ap.on_frame(v.frame(pack(request)), v.out);
+    for (const Payload& p : v.out)
+      if (auto t = unpack<Timesync>(v.frame(p))) return static_cast<double>(t->tc1_ns) * 1e-9;
+    ADD_FAILURE() << "no answer";
+    return 0.0;
+  };
+  EXPECT_NEAR(answer(3.0), 3.0, 1e-9);
+  EXPECT_NEAR(answer(0.0), v.ap.t_s(), 1e-9);  // lockstep: the simulated time
+}
+
+}  // namespace
+}  // namespace flatflight::sitl

@@ -170,6 +170,11 @@ class SimulatedAutopilot {
   /// Flies one tick (1 / attitude.rate_hz) and appends the telemetry that falls due.
   void step(std::vector<bridge::Payload>& out);
   double t_s() const { return t_; }
+  /// The time its clock stands for now when it runs behind schedule in wall time (`flatflight
+  /// sitl`: the wall time since start times the speed): TIMESYNC is answered with it, as a
+  /// flight controller's steady clock would, while the telemetry keeps the stamps of the
+  /// simulated samples (older by the lag). Unset (lockstep), the simulated time.
+  void set_steady_clock_s(double t_s) { steady_clock_s_ = t_s; }
   double tick_s() const { return tick_s_; }
   bool armed() const { return armed_; }
   bridge::FlightMode mode() const { return mode_; }
@@ -224,6 +229,7 @@ class SimulatedAutopilot {
   std::unique_ptr<PositionController> own_;
   std::unique_ptr<sim::FlightSession> session_;
   double t_ = 0.0;
+  double steady_clock_s_ = 0.0;
   bool armed_ = false;
   bridge::FlightMode mode_ = bridge::FlightMode::kHold;
   Command setpoint_;
