@@ -315,34 +315,42 @@ std::uint8_t SimulatedAutopilot::on_command(const bridge::CommandLong& c) {
         set_mode(mode_, "armed");  // the hold target becomes where it is now
         event("armed");
       } else if (!arm && armed_) {
-        if (!session_->on_ground() &&
-            whole(c.param[1], 1e6) != std::optional<std::uint32_t>(kPx4ForceDisarm)) {
-          event("disarm refused: in the air");
-          return kResultDenied;
-        }
-        armed_ = false;
-        event("disarmed (commanded)");
+        return disarm(c, !session_->on_ground(), kResultDenied);
       }
       return kResultAccepted;
     }
-    case kCmdSetMessageInterval: {
-      // param2: the interval [us]; -1 stops the stream, 0 restores its default (MAVLink).
-      const auto id = whole(c.param[0], 16777215);  // a 24-bit message id
-      if (!id) return kResultDenied;
-      const double us = c.param[1];
-      auto it = std::find_if(streams_.begin(), streams_.end(),
-                             [&](const Stream& s) { return s.id == *id; });
-      if (it == streams_.end() || !std::isfinite(us) || (us < 0.0 && us != -1.0))
-        return kResultUnsupported;
-      it->interval_s = us < 0.0    ? 0.0
-                       : us == 0.0 ? it->default_interval_s
-                                   : std::max(us * 1e-6, tick_s_);
-      it->next_s = t_;
-      return kResultAccepted;
-    }
+    case kCmdSetMessageInterval:
+      return set_interval(c, kResultUnsupported, tick_s_);
     default:
       return kResultUnsupported;
   }
+}
+
+std::uint8_t SimulatedAutopilot::disarm(const bridge::CommandLong& c, bool in_air,
+                                        std::uint8_t refused) {
+  if (in_air && whole(c.param[1], 1e6) != std::optional<std::uint32_t>(kPx4ForceDisarm)) {
+    event("disarm refused: in the air");
+    return refused;  // both take 21196 as the force code
+  }
+  armed_ = false;
+  event("disarmed (commanded)");
+  return bridge::kResultAccepted;
+}
+
+std::uint8_t SimulatedAutopilot::set_interval(const bridge::CommandLong& c,
+                                              std::uint8_t not_streamed, double min_interval_s) {
+  // param2: the interval [us]; -1 stops the stream, 0 restores its default (MAVLink).
+  const auto id = whole(c.param[0], 16777215);  // a 24-bit message id
+  if (!id) return bridge::kResultDenied;
+  const double us = c.param[1];
+  auto it =
+      std::find_if(streams_.begin(), streams_.end(), [&](const Stream& s) { return s.id == *id; });
+  if (it == streams_.end() || !std::isfinite(us) || (us < 0.0 && us != -1.0)) return not_streamed;
+  it->interval_s = us < 0.0    ? 0.0
+                   : us == 0.0 ? it->default_interval_s
+                               : std::max(us * 1e-6, min_interval_s);
+  it->next_s = t_;
+  return bridge::kResultAccepted;
 }
 
 std::uint8_t SimulatedAutopilot::on_command_ardupilot(const bridge::CommandLong& c) {
@@ -382,31 +390,13 @@ std::uint8_t SimulatedAutopilot::on_command_ardupilot(const bridge::CommandLong&
         if (mode_ != FlightMode::kOther) set_mode(mode_, "armed");
         event("armed");
       } else if (!arm && armed_) {
-        if (!land_complete_ &&
-            whole(c.param[1], 1e6) != std::optional<std::uint32_t>(kPx4ForceDisarm)) {
-          event("disarm refused: in the air");
-          return kResultFailed;
-        }
-        armed_ = false;
-        event("disarmed (commanded)");
+        return disarm(c, !land_complete_, kResultFailed);
       }
       return kResultAccepted;
     }
-    case kCmdSetMessageInterval: {
-      const auto id = whole(c.param[0], 16777215);
-      if (!id) return kResultDenied;
-      const double us = c.param[1];
-      auto it = std::find_if(streams_.begin(), streams_.end(),
-                             [&](const Stream& s) { return s.id == *id; });
-      if (it == streams_.end()) return kResultDenied;  // "No ap_message for mavlink id"
-      if (!std::isfinite(us) || (us < 0.0 && us != -1.0)) return kResultDenied;
-      // At most one per 3 ms (its 400 Hz loop), here at most one a tick.
-      it->interval_s = us < 0.0    ? 0.0
-                       : us == 0.0 ? it->default_interval_s
-                                   : std::max({us * 1e-6, 0.003, tick_s_});
-      it->next_s = t_;
-      return kResultAccepted;
-    }
+    case kCmdSetMessageInterval:
+      // "No ap_message for mavlink id": DENIED; at most one per 3 ms (its 400 Hz loop).
+      return set_interval(c, kResultDenied, std::max(0.003, tick_s_));
     default:
       return kResultUnsupported;
   }

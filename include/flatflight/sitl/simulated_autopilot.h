@@ -200,6 +200,11 @@ class SimulatedAutopilot {
   void set_mode(bridge::FlightMode m, const std::string& why);
   /// Carries out a command; its MAV_RESULT.
   std::uint8_t on_command(const bridge::CommandLong& c);
+  /// COMPONENT_ARM_DISARM's disarm: refused (that result) in the air unless forced.
+  std::uint8_t disarm(const bridge::CommandLong& c, bool in_air, std::uint8_t refused);
+  /// SET_MESSAGE_INTERVAL: not_streamed for a message it does not send or a bad interval.
+  std::uint8_t set_interval(const bridge::CommandLong& c, std::uint8_t not_streamed,
+                            double min_interval_s);
   void on_setpoint(const bridge::SetAttitudeTarget& s);
   bool streaming() const;
   Command own_controller_command();
