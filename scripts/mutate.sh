@@ -774,6 +774,9 @@ MUTATIONS = [
      "    for (std::size_t i = 1; i + k < n; ++i) lo = std::min(lo, b[i]), hi = std::max(hi, b[i]);")]),
   ("sitl: TIMESYNC answered with the stalled simulated clock", [
     ("src/sitl/simulated_autopilot.cpp", "std::max(t_, steady_clock_s_) * 1e9", "t_ * 1e9")]),
+  ("sitl ardupilot: no spool-up from ground idle", [
+    ("src/sitl/simulated_autopilot.cpp",
+     "spool_cap_ = std::min(1.0, spool_cap_ + tick_s_ / p_.spool_up_s);", "spool_cap_ = 1.0;")]),
 ]
 if os.environ.get("MUTATE_CHECK"):
     stale = [(name, f) for name, edits in MUTATIONS for f, old, _ in edits

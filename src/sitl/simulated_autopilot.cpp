@@ -113,7 +113,8 @@ std::string SitlParams::validate() const {
        check_positive("climb_speed_down_mps", climb_speed_down_mps),
        check_range("vision_delay_s", vision_delay_s, 0.0, 0.25, "must be in [0, 0.25] s"),
        check_range("disarm_delay_s", disarm_delay_s, 0.0, 127.0,
-                   "must be in [0, 127] s (0: never)")});
+                   "must be in [0, 127] s (0: never)"),
+       check_range("spool_up_s", spool_up_s, 0.05, 2.0, "must be in [0.05, 2] s")});
 }
 
 SitlParams SitlParams::ardupilot() {
@@ -489,6 +490,7 @@ Command SimulatedAutopilot::guided_command() {
   if (land_complete_ && !positive) {  // make_safe_ground_handling: idle on the ground
     level();
     c.thrust_N = 0.0;
+    spool_cap_ = 0.0;
     return c;
   }
   const double cos_tilt = std::cos(m.attitude.roll_rad) * std::cos(m.attitude.pitch_rad);
@@ -513,20 +515,29 @@ Command SimulatedAutopilot::guided_command() {
   c.omega_b_radps = guided_.rates_radps;
   if (vehicle_.attitude.type != sim::AttitudeControllerParams::Type::kQuaternion)
     c.mode = CommandMode::kAttitudeYawRate;
+  const auto spooled = [&](double thrust_N) {
+    // SPOOLING_UP: the largest thrust ramps by tick / spool_up_s until it reaches the thrust
+    // asked for, then the motors are unlimited.
+    if (spool_cap_ < 1.0) {
+      spool_cap_ = std::min(1.0, spool_cap_ + tick_s_ / p_.spool_up_s);
+      if (spool_cap_ * believed_max_thrust_N_ >= thrust_N) spool_cap_ = 1.0;
+    }
+    return std::min(thrust_N, spool_cap_ * believed_max_thrust_N_);
+  };
   if (guided_.use_thrust) {
     // set_throttle_out with the angle boost; the motors take [0, 1] of the largest thrust.
     const double boost =
         p_.angle_boost ? bridge::thrust_boost(bridge::Autopilot::kArduPilot, cos_tilt) : 1.0;
-    c.thrust_N = believed_max_thrust_N_ * std::clamp(guided_.thrust * boost, 0.0, 1.0);
+    c.thrust_N = spooled(believed_max_thrust_N_ * std::clamp(guided_.thrust * boost, 0.0, 1.0));
   } else {
     // set_pos_target_z_from_climb_rate_cm and the height controller (P on the height, P on the
     // climb rate, the weight fed forward, divided by the tilt's cosine).
     z_target_m_ -= guided_.climb_mps * tick_s_;
     const double v_down = -guided_.climb_mps + kPosZGain_per_s * (z_target_m_ - m.x(2));
     const double a_down = kVelZGain_per_s * (v_down - m.x(5));
-    c.thrust_N = std::clamp(
+    c.thrust_N = spooled(std::clamp(
         vehicle_.body.mass_kg * (vehicle_.body.gravity_mps2 - a_down) / std::max(cos_tilt, 0.1),
-        0.0, believed_max_thrust_N_);
+        0.0, believed_max_thrust_N_));
   }
   return c;
 }
@@ -682,6 +693,7 @@ void SimulatedAutopilot::step_ardupilot(std::vector<bridge::Payload>& out) {
   const auto idle = [&] {
     o.command.thrust_N = 0.0;
     o.command.q_ib = Eigen::Quaterniond(Eigen::AngleAxisd(estimate().x(6), Vec3::UnitZ()));
+    spool_cap_ = 0.0;  // ground idle: the next take-off spools up again
   };
   if (!armed_ || mode_ == FlightMode::kOther) {
     idle();  // disarmed, or STABILIZE with no pilot's throttle

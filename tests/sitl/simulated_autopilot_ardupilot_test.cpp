@@ -91,6 +91,7 @@ struct Copter {
     ASSERT_EQ(command(mode(kArduCopterModeGuided)), kResultAccepted);
     ASSERT_EQ(command(arm_disarm(true)), kResultAccepted);
     const Eigen::Quaterniond level = Eigen::Quaterniond::Identity();
+    fly(0.5, target(level, 0.2 * hover()));  // spooled up at an idle thrust, as offboard does
     fly(1.0, target(level, 1.3 * hover()));  // up at about 0.3 g
     fly(1.0, target(level, 0.7 * hover()));  // and braked
     fly(0.5, target(level, hover()));
@@ -206,6 +207,24 @@ TEST(SimulatedArduPilot, WithoutGuidOptionsBit3TheThrustIsAClimbRate) {
   thrust.fly(1.0, Copter::target(level, 1.1 * thrust.hover()));
   // 0.1 g up for 1 s, less the motors' lag: about 0.9 m/s faster upwards.
   EXPECT_NEAR(vz0 - thrust.v().z(), 0.1 * 9.81, 0.2);
+}
+
+TEST(SimulatedArduPilot, FromGroundIdleTheMotorsSpoolUpBeforeTheyLift) {
+  // MOT_SPOOL_TIME (0.5 s): asked for 1.3 times the hover thrust straight from ground idle, the
+  // largest thrust ramps from 0 and passes the weight only after hover x 0.5 s; a vehicle first
+  // spooled up at an idle thrust lifts at once.
+  for (const bool spooled : {false, true}) {
+    SCOPED_TRACE(spooled);
+    Copter a;
+    ASSERT_EQ(a.command(a.mode(kArduCopterModeGuided)), kResultAccepted);
+    ASSERT_EQ(a.command(arm_disarm(true)), kResultAccepted);
+    const Eigen::Quaterniond level = Eigen::Quaterniond::Identity();
+    if (spooled) a.fly(0.5, Copter::target(level, 0.2 * a.hover()));
+    a.fly(0.9 * 0.5 * a.hover(), Copter::target(level, 1.3 * a.hover()));
+    EXPECT_EQ(a.ap.session().on_ground(), !spooled);
+    a.fly(0.5, Copter::target(level, 1.3 * a.hover()));
+    EXPECT_FALSE(a.ap.session().on_ground());
+  }
 }
 
 TEST(SimulatedArduPilot, ItsAngleBoostDividesTheThrustByTheTiltsCosine) {

@@ -67,8 +67,10 @@
 //    with MOT_THST_EXPO), divided by the cosine of the tilt (angle_boost); without it a climb
 //    rate its own height controller flies. No new target for setpoint_timeout_s (GUID_TIMEOUT):
 //    level at the heading, the height held, still GUIDED (no failsafe: FS_GCS_ENABLE is 0).
-//  - Take-off on a positive thrust (or climb); landed (its land detector) after 1 s on the
-//    ground below half the hover thrust, in the air again above it; LAND disarms once landed.
+//  - Take-off on a positive thrust (or climb), the motors spooling up over spool_up_s (the
+//    largest thrust ramps up until it reaches the one asked for); landed (its land detector) after
+//    1 s on the ground below half the hover thrust, in the air again above it; LAND disarms once
+//    landed.
 //  - VISION_POSITION_ESTIMATE fused (ev_ctrl's bits as EK3_SRC1_POSXY / POSZ = 6 with VISO_TYPE
 //    1), ODOMETRY only in LOCAL_FRD with child BODY_FRD; a pose's stamp mapped by the least
 //    offset of the last 100 arrivals (ArduPilot's jitter correction), vision_delay_s earlier.
@@ -146,6 +148,9 @@ struct SitlParams {
   double vision_delay_s = 0.01;
   /// ArduPilot DISARM_DELAY: armed on the ground with the motors idle this long disarms [s].
   double disarm_delay_s = 10.0;
+  /// ArduPilot MOT_SPOOL_TIME: from ground idle the largest thrust ramps from 0 to all of it in
+  /// this time, until it reaches the thrust asked for (AP_MotorsMulticopter::output_logic) [s].
+  double spool_up_s = 0.5;
   std::string validate() const;
   /// ArduPilot Copter's defaults: GUID_TIMEOUT 3 s as the setpoint timeout (no mode change:
   /// level at the current heading, holding the height), no stream needed before GUIDED,
@@ -295,6 +300,7 @@ class SimulatedAutopilot {
   bool told_guided_timeout_ = false;
   double z_target_m_ = 0.0;  // the climb-rate controller's height target
   bool land_complete_ = true;
+  double spool_cap_ = 0.0;  // the thrust fraction the spool-up allows (1: spooled up)
   double t_land_maybe_ = -1.0, t_idle_since_ = -1.0;
   std::deque<double> vision_offsets_s_;  // arrival minus stamp, the last 100 poses
 };
