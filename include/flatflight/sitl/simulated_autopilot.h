@@ -1,6 +1,7 @@
 #pragma once
-// The simulator as a MAVLink vehicle with PX4's offboard semantics, for `flatflight sitl`: the
-// other end of `flatflight offboard` on one machine, over real sockets.
+// The simulator as a MAVLink vehicle with PX4's offboard semantics (or ArduPilot Copter's
+// GUIDED, below), for `flatflight sitl`: the other end of `flatflight offboard` on one machine,
+// over real sockets.
 //
 // What it does, as PX4 does (docs/offboard.md lists what it leaves out):
 //  - HEARTBEAT at 1 Hz: MAV_TYPE quadrotor/hexarotor/octorotor, MAV_AUTOPILOT_PX4, the armed
