@@ -727,8 +727,8 @@ MUTATIONS = [
      "  if (mode_ != FlightMode::kOffboard) return;  // not in GUIDED", "  // not in GUIDED")]),
   ("sitl ardupilot: arming allowed in LAND", [
     ("src/sitl/simulated_autopilot.cpp",
-     "        if (mode_ == FlightMode::kLand &&\n            whole(c.param[1], 1e6) != std::optional<std::uint32_t>(kArduPilotForceArm)) {",
-     "        if (false) {")]),
+     "          if (mode_ == FlightMode::kLand &&\n              whole(c.param[1], 1e6) != std::optional<std::uint32_t>(kArduPilotForceArm)) {",
+     "          if (false) {")]),
   ("sitl ardupilot: no auto-disarm idle on the ground", [
     ("src/sitl/simulated_autopilot.cpp",
      "p_.disarm_delay_s > 0.0 && t_ - t_idle_since_ >= p_.disarm_delay_s", "false")]),

@@ -323,13 +323,10 @@ FlatOutputBox hull(const FlatOutputBox& a, const FlatOutputBox& b) {
 // k = k0 .. k0 + count - 1 (out[k - k0]).
 void derivative_ranges(const SegmentCoeffs& c, int col, int k0, int count, double u0, double u1,
                        double T, Interval* out) {
-  std::array<double, 8> d{};  // the k0-th derivative's coefficients
-  for (int m = 0; m + k0 <= 7; ++m) {
-    double f = 1.0;  // (m + k0)! / m!
-    for (int i = 1; i <= k0; ++i) f *= m + i;
-    d[static_cast<std::size_t>(m)] = c(m + k0, col) * f;
-  }
-  flatflight::derivative_ranges(d, static_cast<std::size_t>(8 - k0), u0, u1,
+  std::array<double, 8> p{};
+  for (int m = 0; m < 8; ++m) p[static_cast<std::size_t>(m)] = c(m, col);
+  const auto k = static_cast<std::size_t>(k0);
+  flatflight::derivative_ranges(derivative_coefficients(p, 8, k), 8 - k, u0, u1,
                                 static_cast<std::size_t>(count - 1), out);
   double Tk = 1.0;
   for (int i = 0; i < k0; ++i) Tk *= T;

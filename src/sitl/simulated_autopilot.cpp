@@ -215,7 +215,7 @@ void SimulatedAutopilot::on_frame(const bridge::MavlinkFrame& f,
     ack.command = c->command;
     ack.target_system = f.system_id;
     ack.target_component = f.component_id;
-    ack.result = ardupilot() ? on_command_ardupilot(*c) : on_command(*c);
+    ack.result = on_command(*c);
     out.push_back(pack(ack));
     return;
   }
@@ -285,122 +285,102 @@ std::optional<std::uint32_t> whole(float p, double hi) {
 std::uint8_t SimulatedAutopilot::on_command(const bridge::CommandLong& c) {
   using namespace bridge;
   switch (c.command) {
-    case kCmdDoSetMode: {
-      const auto base = whole(c.param[0], 255), main = whole(c.param[1], 255),
-                 sub = whole(c.param[2], 255);
-      if (!base || !main || !sub) return kResultDenied;
-      Heartbeat probe;
-      probe.custom_mode = (*main << 16) | (*sub << 24);
-      const FlightMode m = flight_mode(Autopilot::kPx4, probe);
-      if (m == FlightMode::kOther || !(*base & kModeFlagCustomModeEnabled))
-        return kResultUnsupported;
-      if (m == FlightMode::kOffboard && !streaming()) {
-        event("offboard refused: no setpoint stream (" +
-              std::string(has_setpoint_ ? "stream too short or stale" : "none received") + ")");
-        return kResultTemporarilyRejected;
-      }
-      set_mode(m, "commanded");
-      return kResultAccepted;
-    }
+    case kCmdDoSetMode:
+      return ardupilot() ? set_mode_ardupilot(c) : set_mode_px4(c);
     case kCmdNavLand:
       set_mode(FlightMode::kLand, "MAV_CMD_NAV_LAND");
       return kResultAccepted;
     case kCmdComponentArmDisarm: {
       const bool arm = c.param[0] > 0.5f;
       if (arm && !armed_) {
-        if (mode_ == FlightMode::kOffboard && !streaming()) {
+        if (ardupilot()) {
+          // Mode::allows_arming: not in LAND (unless forced, which skips arm_checks).
+          if (mode_ == FlightMode::kLand &&
+              whole(c.param[1], 1e6) != std::optional<std::uint32_t>(kArduPilotForceArm)) {
+            event("arming refused: LAND does not allow arming");
+            return kResultFailed;
+          }
+        } else if (mode_ == FlightMode::kOffboard && !streaming()) {
           event("arming refused: offboard without a setpoint stream");
           return kResultTemporarilyRejected;
         }
         armed_ = true;
-        set_mode(mode_, "armed");  // the hold target becomes where it is now
-        event("armed");
-      } else if (!arm && armed_) {
-        return disarm(c, !session_->on_ground(), kResultDenied);
-      }
-      return kResultAccepted;
-    }
-    case kCmdSetMessageInterval:
-      return set_interval(c, kResultUnsupported, tick_s_);
-    default:
-      return kResultUnsupported;
-  }
-}
-
-std::uint8_t SimulatedAutopilot::disarm(const bridge::CommandLong& c, bool in_air,
-                                        std::uint8_t refused) {
-  if (in_air && whole(c.param[1], 1e6) != std::optional<std::uint32_t>(kPx4ForceDisarm)) {
-    event("disarm refused: in the air");
-    return refused;  // both take 21196 as the force code
-  }
-  armed_ = false;
-  event("disarmed (commanded)");
-  return bridge::kResultAccepted;
-}
-
-std::uint8_t SimulatedAutopilot::set_interval(const bridge::CommandLong& c,
-                                              std::uint8_t not_streamed, double min_interval_s) {
-  // param2: the interval [us]; -1 stops the stream, 0 restores its default (MAVLink).
-  const auto id = whole(c.param[0], 16777215);  // a 24-bit message id
-  if (!id) return bridge::kResultDenied;
-  const double us = c.param[1];
-  auto it =
-      std::find_if(streams_.begin(), streams_.end(), [&](const Stream& s) { return s.id == *id; });
-  if (it == streams_.end() || !std::isfinite(us) || (us < 0.0 && us != -1.0)) return not_streamed;
-  it->interval_s = us < 0.0    ? 0.0
-                   : us == 0.0 ? it->default_interval_s
-                               : std::max(us * 1e-6, min_interval_s);
-  it->next_s = t_;
-  return bridge::kResultAccepted;
-}
-
-std::uint8_t SimulatedAutopilot::on_command_ardupilot(const bridge::CommandLong& c) {
-  using namespace bridge;
-  switch (c.command) {
-    case kCmdDoSetMode: {
-      // GCS_MAVLINK::_set_mode_common: the custom-mode bit, then Copter::set_mode.
-      const auto base = whole(c.param[0], 255), number = whole(c.param[1], 1e6);
-      if (!base || !(*base & kModeFlagCustomModeEnabled)) return kResultDenied;
-      if (!number) return kResultFailed;
-      FlightMode m = FlightMode::kOther;
-      if (*number == kArduCopterModeGuided)
-        m = FlightMode::kOffboard;
-      else if (*number == kArduCopterModeLoiter)
-        m = FlightMode::kHold;
-      else if (*number == kArduCopterModeLand)
-        m = FlightMode::kLand;
-      else if (*number != kArduCopterModeStabilize)
-        return kResultFailed;  // a mode this double does not fly
-      set_mode(m, "commanded");
-      return kResultAccepted;
-    }
-    case kCmdNavLand:
-      set_mode(FlightMode::kLand, "MAV_CMD_NAV_LAND");
-      return kResultAccepted;
-    case kCmdComponentArmDisarm: {
-      const bool arm = c.param[0] > 0.5f;
-      if (arm && !armed_) {
-        // Mode::allows_arming: not in LAND (unless forced, which skips arm_checks).
-        if (mode_ == FlightMode::kLand &&
-            whole(c.param[1], 1e6) != std::optional<std::uint32_t>(kArduPilotForceArm)) {
-          event("arming refused: LAND does not allow arming");
-          return kResultFailed;
-        }
-        armed_ = true;
         t_idle_since_ = t_;
+        // The hold target becomes where it is now (ArduPilot's STABILIZE has none).
         if (mode_ != FlightMode::kOther) set_mode(mode_, "armed");
         event("armed");
       } else if (!arm && armed_) {
-        return disarm(c, !land_complete_, kResultFailed);
+        // Both refuse in the air (PX4 DENIED by its land detector, ArduPilot FAILED while not
+        // land_complete) unless forced with 21196.
+        const bool in_air = ardupilot() ? !land_complete_ : !session_->on_ground();
+        if (in_air && whole(c.param[1], 1e6) != std::optional<std::uint32_t>(kPx4ForceDisarm)) {
+          event("disarm refused: in the air");
+          return ardupilot() ? kResultFailed : kResultDenied;
+        }
+        armed_ = false;
+        event("disarmed (commanded)");
       }
       return kResultAccepted;
     }
-    case kCmdSetMessageInterval:
-      // "No ap_message for mavlink id": DENIED; at most one per 3 ms (its 400 Hz loop).
-      return set_interval(c, kResultDenied, std::max(0.003, tick_s_));
+    case kCmdSetMessageInterval: {
+      // param2: the interval [us]; -1 stops the stream, 0 restores its default (MAVLink).
+      const auto id = whole(c.param[0], 16777215);  // a 24-bit message id
+      if (!id) return kResultDenied;
+      const double us = c.param[1];
+      auto it = std::find_if(streams_.begin(), streams_.end(),
+                             [&](const Stream& s) { return s.id == *id; });
+      // A message it does not send, or a bad interval: PX4 UNSUPPORTED, ArduPilot DENIED ("No
+      // ap_message for mavlink id").
+      if (it == streams_.end() || !std::isfinite(us) || (us < 0.0 && us != -1.0))
+        return ardupilot() ? kResultDenied : kResultUnsupported;
+      // At most one a tick (ArduPilot: one per 3 ms, its 400 Hz loop).
+      const double min_interval_s = ardupilot() ? std::max(0.003, tick_s_) : tick_s_;
+      it->interval_s = us < 0.0    ? 0.0
+                       : us == 0.0 ? it->default_interval_s
+                                   : std::max(us * 1e-6, min_interval_s);
+      it->next_s = t_;
+      return kResultAccepted;
+    }
     default:
       return kResultUnsupported;
   }
+}
+
+std::uint8_t SimulatedAutopilot::set_mode_px4(const bridge::CommandLong& c) {
+  using namespace bridge;
+  const auto base = whole(c.param[0], 255), main = whole(c.param[1], 255),
+             sub = whole(c.param[2], 255);
+  if (!base || !main || !sub) return kResultDenied;
+  Heartbeat probe;
+  probe.custom_mode = (*main << 16) | (*sub << 24);
+  const FlightMode m = flight_mode(Autopilot::kPx4, probe);
+  if (m == FlightMode::kOther || !(*base & kModeFlagCustomModeEnabled)) return kResultUnsupported;
+  if (m == FlightMode::kOffboard && !streaming()) {
+    event("offboard refused: no setpoint stream (" +
+          std::string(has_setpoint_ ? "stream too short or stale" : "none received") + ")");
+    return kResultTemporarilyRejected;
+  }
+  set_mode(m, "commanded");
+  return kResultAccepted;
+}
+
+std::uint8_t SimulatedAutopilot::set_mode_ardupilot(const bridge::CommandLong& c) {
+  using namespace bridge;
+  // GCS_MAVLINK::_set_mode_common: the custom-mode bit, then Copter::set_mode.
+  const auto base = whole(c.param[0], 255), number = whole(c.param[1], 1e6);
+  if (!base || !(*base & kModeFlagCustomModeEnabled)) return kResultDenied;
+  if (!number) return kResultFailed;
+  FlightMode m = FlightMode::kOther;
+  if (*number == kArduCopterModeGuided)
+    m = FlightMode::kOffboard;
+  else if (*number == kArduCopterModeLoiter)
+    m = FlightMode::kHold;
+  else if (*number == kArduCopterModeLand)
+    m = FlightMode::kLand;
+  else if (*number != kArduCopterModeStabilize)
+    return kResultFailed;  // a mode this double does not fly
+  set_mode(m, "commanded");
+  return kResultAccepted;
 }
 
 void SimulatedAutopilot::on_setpoint_ardupilot(const bridge::SetAttitudeTarget& s) {
@@ -450,21 +430,11 @@ void SimulatedAutopilot::on_setpoint_ardupilot(const bridge::SetAttitudeTarget& 
 }
 
 Command SimulatedAutopilot::guided_command() {
+  // GUIDED's position hold: on the ground the motors idle.
+  if (!guided_angle_) return land_complete_ ? ground_idle() : own_controller_command();
   const sim::Measurement m = estimate();
   Command c;
   c.mode = CommandMode::kAttitudeRates;
-  const auto level = [&] {
-    c.q_ib = Eigen::Quaterniond(Eigen::AngleAxisd(m.x(6), Vec3::UnitZ()));
-    c.roll_rad = c.pitch_rad = 0.0;
-  };
-  if (!guided_angle_) {  // GUIDED's position hold: on the ground the motors idle
-    if (land_complete_) {
-      level();
-      c.thrust_N = 0.0;
-      return c;
-    }
-    return own_controller_command();
-  }
   if (t_ - t_setpoint_ > p_.setpoint_timeout_s) {
     if (!told_guided_timeout_) {
       std::ostringstream s;
@@ -487,12 +457,7 @@ Command SimulatedAutopilot::guided_command() {
     guided_.climb_mps = 0.0;
   }
   const bool positive = guided_.use_thrust ? guided_.thrust > 0.0 : guided_.climb_mps > 0.0;
-  if (land_complete_ && !positive) {  // make_safe_ground_handling: idle on the ground
-    level();
-    c.thrust_N = 0.0;
-    spool_cap_ = 0.0;
-    return c;
-  }
+  if (land_complete_ && !positive) return ground_idle();  // make_safe_ground_handling
   const double cos_tilt = std::cos(m.attitude.roll_rad) * std::cos(m.attitude.pitch_rad);
   if (guided_.attitude) {
     c.q_ib = guided_.q;
@@ -688,19 +653,22 @@ void SimulatedAutopilot::fly(ControlOutput& o, bool fresh, std::vector<bridge::P
                                          : "simulation ended: " + session_->divergence());
 }
 
+Command SimulatedAutopilot::ground_idle() {
+  Command c;
+  c.thrust_N = 0.0;
+  c.q_ib = Eigen::Quaterniond(Eigen::AngleAxisd(estimate().x(6), Vec3::UnitZ()));
+  spool_cap_ = 0.0;  // the next take-off spools up again
+  return c;
+}
+
 void SimulatedAutopilot::step_ardupilot(std::vector<bridge::Payload>& out) {
   ControlOutput o;
-  const auto idle = [&] {
-    o.command.thrust_N = 0.0;
-    o.command.q_ib = Eigen::Quaterniond(Eigen::AngleAxisd(estimate().x(6), Vec3::UnitZ()));
-    spool_cap_ = 0.0;  // ground idle: the next take-off spools up again
-  };
   if (!armed_ || mode_ == FlightMode::kOther) {
-    idle();  // disarmed, or STABILIZE with no pilot's throttle
+    o.command = ground_idle();  // disarmed, or STABILIZE with no pilot's throttle
   } else if (mode_ == FlightMode::kOffboard) {
     o.command = guided_command();
   } else if (land_complete_ || (mode_ == FlightMode::kLand && session_->on_ground())) {
-    idle();  // LOITER and LAND on the ground: ground idle (LAND: touched down, throttle cut)
+    o.command = ground_idle();  // LOITER and LAND on the ground (LAND: touched down)
   } else {
     o.command = own_controller_command();
   }
@@ -756,12 +724,14 @@ void SimulatedAutopilot::on_vision(std::uint64_t time_usec, const Vec3& p) {
   // at its stamp through TIMESYNC; ArduPilot maps the stamp by the least offset of the recent
   // arrivals (JitterCorrection: a pose's clock may be any) and takes VISO_DELAY_MS off.
   const double stamp_s = static_cast<double>(time_usec) * 1e-6;
-  double t_b = sync_stamp(stamp_s);
+  double t_b;
   if (ardupilot()) {
     vision_offsets_s_.push_back(t_ - stamp_s);
     if (vision_offsets_s_.size() > kJitterWindow) vision_offsets_s_.pop_front();
     t_b = stamp_s + *std::min_element(vision_offsets_s_.begin(), vision_offsets_s_.end()) -
           p_.vision_delay_s;
+  } else {
+    t_b = sync_stamp(stamp_s);
   }
   t_b = std::min(t_b, t_);
   auto it =

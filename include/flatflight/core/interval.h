@@ -165,6 +165,20 @@ std::array<double, N> bernstein_coefficients(const std::array<double, N>& c, std
   return detail::bernstein_dispatch(c, n_coeffs, u0, u1, std::make_index_sequence<N>());
 }
 
+/// The coefficients of the k-th derivative of sum_i c[i] u^i (i < n_coeffs): (m + k)! / m!
+/// c[m + k] for m < n_coeffs - k, zero above.
+template <std::size_t N>
+std::array<double, N> derivative_coefficients(const std::array<double, N>& c, std::size_t n_coeffs,
+                                              std::size_t k) {
+  std::array<double, N> d{};
+  for (std::size_t m = 0; m + k < std::min(n_coeffs, N); ++m) {
+    double f = 1.0;  // (m + k)! / m!
+    for (std::size_t i = 1; i <= k; ++i) f *= static_cast<double>(m + i);
+    d[m] = c[m + k] * f;
+  }
+  return d;
+}
+
 /// The range of the polynomial sum_i c[i] u^i (degree n = size - 1) over u in [u0, u1]: the
 /// least and greatest of its Bernstein coefficients on that interval, which hold the curve
 /// (convex hull property) and converge to its range quadratically as the interval shrinks.
@@ -196,15 +210,8 @@ void derivative_ranges(const std::array<double, N>& c, std::size_t n_coeffs, dou
   const std::size_t n1 = std::min(n_coeffs, N);
   const double h = u1 - u0;
   if (n1 == 0 || !(h >= kMinDifferenceWidth)) {
-    for (std::size_t k = 0; k <= kmax; ++k) {
-      std::array<double, N> d{};
-      for (std::size_t m = 0; m + k < n1; ++m) {
-        double f = 1.0;  // (m + k)! / m!
-        for (std::size_t i = 1; i <= k; ++i) f *= static_cast<double>(m + i);
-        d[m] = c[m + k] * f;
-      }
-      out[k] = polynomial_range(d, n1 > k ? n1 - k : 0, u0, u1);
-    }
+    for (std::size_t k = 0; k <= kmax; ++k)
+      out[k] = polynomial_range(derivative_coefficients(c, n1, k), n1 > k ? n1 - k : 0, u0, u1);
     return;
   }
   std::array<double, N> b = bernstein_coefficients(c, n1, u0, u1);

@@ -204,13 +204,11 @@ class SimulatedAutopilot {
  private:
   void event(const std::string& text);
   void set_mode(bridge::FlightMode m, const std::string& why);
-  /// Carries out a command; its MAV_RESULT.
+  /// Carries out a command (in the dialect's semantics); its MAV_RESULT.
   std::uint8_t on_command(const bridge::CommandLong& c);
-  /// COMPONENT_ARM_DISARM's disarm: refused (that result) in the air unless forced.
-  std::uint8_t disarm(const bridge::CommandLong& c, bool in_air, std::uint8_t refused);
-  /// SET_MESSAGE_INTERVAL: not_streamed for a message it does not send or a bad interval.
-  std::uint8_t set_interval(const bridge::CommandLong& c, std::uint8_t not_streamed,
-                            double min_interval_s);
+  /// DO_SET_MODE: PX4's main and sub mode, or ArduPilot's mode number.
+  std::uint8_t set_mode_px4(const bridge::CommandLong& c);
+  std::uint8_t set_mode_ardupilot(const bridge::CommandLong& c);
   void on_setpoint(const bridge::SetAttitudeTarget& s);
   bool streaming() const;
   Command own_controller_command();
@@ -282,10 +280,11 @@ class SimulatedAutopilot {
 
   // ArduPilot (autopilot = ardupilot).
   bool ardupilot() const { return p_.autopilot == bridge::Autopilot::kArduPilot; }
-  std::uint8_t on_command_ardupilot(const bridge::CommandLong& c);
   void on_setpoint_ardupilot(const bridge::SetAttitudeTarget& s);
   /// GUIDED's attitude target flown this tick (its timeout, the take-off, the thrust or climb).
   Command guided_command();
+  /// The motors at ground idle: no thrust, level at the estimate's heading, spooled down.
+  Command ground_idle();
   void step_ardupilot(std::vector<bridge::Payload>& out);
   /// Flies one tick of o and sends the telemetry due.
   void fly(ControlOutput& o, bool fresh, std::vector<bridge::Payload>& out);
