@@ -281,6 +281,12 @@ if(FLATFLIGHT_BUILD_TESTS)
 endif()
 
 if(FLATFLIGHT_BUILD_FUZZERS)
+  # The numerical libraries keep their edge coverage but not libFuzzer's comparison tracing:
+  # their integer comparisons are of loop indices and sizes, not of input bytes, and tracing
+  # them was a quarter of the sitl fuzzer's time (in the physics).
+  foreach(numeric flatflight_core flatflight_planning flatflight_sim)
+    target_compile_options(${numeric} PRIVATE -fno-sanitize-coverage=trace-cmp)
+  endforeach()
   add_subdirectory(tests/fuzz)
 endif()
 

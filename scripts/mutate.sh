@@ -21,6 +21,13 @@ import os, subprocess, sys, pathlib
 build = sys.argv[1]
 # (name, [(file, original text, mutated text), ...]); each original must occur exactly once.
 MUTATIONS = [
+  ("planning: the corridor's position from the wrong column (east read as north)", [
+    ("src/planning/min_snap_trajectory.cpp",
+     "  return {septic_derivative(c, 0, 0, tau), septic_derivative(c, 1, 0, tau),",
+     "  return {septic_derivative(c, 1, 0, tau), septic_derivative(c, 1, 0, tau),")]),
+  ("planning: a time before the start read in the first segment's polynomial, not at rest", [
+    ("src/planning/min_snap_trajectory.cpp", "  if (!(t > 0.0)) return {0, 0.0};",
+     "  if (std::isnan(t)) return {0, 0.0};")]),
   ("offboard: hover thrust armed on the ground before the mission", [
     ("include/flatflight/offboard/offboard_client.h",
      "  static constexpr double kGroundThrustFraction = 0.2;",
@@ -608,8 +615,8 @@ MUTATIONS = [
   ("bounds: the Taylor shift the wrong way", [
     ("include/flatflight/core/interval.h", "q[i - 1] += u0 * q[i];", "q[i - 1] -= u0 * q[i];")]),
   ("bounds: a derivative's range not divided by the segment time", [
-    ("src/planning/min_snap_trajectory.cpp", "for (int i = 0; i < k0; ++i) Tk *= T;\n  for (int k = 0; k < count; ++k, Tk *= T)",
-     "(void)T;\n  for (int k = 0; k < count; ++k)")]),
+    ("src/planning/min_snap_trajectory.cpp", "for (int i = 0; i < k0; ++i) Tk *= T;\n  for (int j = 0; j < count; ++j, Tk *= T)",
+     "(void)T;\n  for (int j = 0; j < count; ++j)")]),
   ("bounds: the roll rate of the box map with the wrong sign", [
     ("src/core/full_flatness_map.cpp", "const Interval p = dot(y_b, j) / c, q = -dot(x_b, j) / c;",
      "const Interval p = -dot(y_b, j) / c, q = -dot(x_b, j) / c;")]),

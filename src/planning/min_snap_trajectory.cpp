@@ -263,6 +263,22 @@ void MinSnapTrajectory::verify(const std::vector<MinSnapKnot>& knots_in) const {
   }
 }
 
+std::pair<std::size_t, double> MinSnapTrajectory::locate(double t) const {
+  // Before 0 and after the end: at rest at the first / last point (tau clamped).
+  if (t >= knots_.back()) return {solution_.coeffs.size() - 1, 1.0};
+  if (!(t > 0.0)) return {0, 0.0};
+  const auto it = std::upper_bound(knots_.begin(), knots_.end(), t);
+  const auto seg = static_cast<std::size_t>(it - knots_.begin()) - 1;
+  return {seg, (t - knots_[seg]) / segment_s_[seg]};
+}
+
+Vec3 MinSnapTrajectory::position_ned_m(double t) const {
+  const auto [seg, tau] = locate(t);
+  const SegmentCoeffs& c = solution_.coeffs[seg];
+  return {septic_derivative(c, 0, 0, tau), septic_derivative(c, 1, 0, tau),
+          septic_derivative(c, 2, 0, tau)};
+}
+
 FlatOutput MinSnapTrajectory::sample(double t) const {
   FlatOutput y;
   y.t_s = t;
@@ -271,18 +287,7 @@ FlatOutput MinSnapTrajectory::sample(double t) const {
     y.psi_rad += params_.heading.rate_radps * t;
     y.psi_rate_radps = params_.heading.rate_radps;
   }
-  const std::size_t last = solution_.coeffs.size() - 1;
-  // Before 0 and after the end: at rest at the first / last point (tau clamped).
-  std::size_t seg = 0;
-  double tau = 0.0;
-  if (t >= knots_.back()) {
-    seg = last;
-    tau = 1.0;
-  } else if (t > 0.0) {
-    const auto it = std::upper_bound(knots_.begin(), knots_.end(), t);
-    seg = static_cast<std::size_t>(it - knots_.begin()) - 1;
-    tau = (t - knots_[seg]) / segment_s_[seg];
-  }
+  const auto [seg, tau] = locate(t);
   const SegmentCoeffs& c = solution_.coeffs[seg];
   const double Ti = segment_s_[seg];
   Vec3* out[5] = {&y.p_ned_m, &y.v_ned_mps, &y.a_ned_mps2, &y.j_ned_mps3, &y.s_ned_mps4};
@@ -330,7 +335,7 @@ void derivative_ranges(const SegmentCoeffs& c, int col, int k0, int count, doubl
                                 static_cast<std::size_t>(count - 1), out);
   double Tk = 1.0;
   for (int i = 0; i < k0; ++i) Tk *= T;
-  for (int k = 0; k < count; ++k, Tk *= T) out[k] = {out[k].lo / Tk, out[k].hi / Tk};
+  for (int j = 0; j < count; ++j, Tk *= T) out[j] = {out[j].lo / Tk, out[j].hi / Tk};
 }
 
 }  // namespace

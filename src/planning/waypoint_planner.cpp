@@ -38,7 +38,7 @@ std::vector<Excursion> excursions(const MinSnapTrajectory& traj, double dt) {
     const int n = std::max(20, static_cast<int>(std::ceil(T / dt)));
     for (int j = 1; j < n; ++j) {
       const double t = knots[s] + T * j / n;
-      const double d = distance_to_segment(traj.sample(t).p_ned_m, w[kw[s]], w[kw[s + 1]]);
+      const double d = distance_to_segment(traj.position_ned_m(t), w[kw[s]], w[kw[s + 1]]);
       if (d > e.distance_m) e.distance_m = d, e.t_s = t;
     }
     out.push_back(e);

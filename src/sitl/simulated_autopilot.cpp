@@ -143,6 +143,7 @@ SimulatedAutopilot::SimulatedAutopilot(const sim::VehicleModel& vehicle,
                                        const sim::ScenarioParams& scenario,
                                        sim::SimulationParams simulation, const SitlParams& params)
     : vehicle_(vehicle),
+      own_view_(vehicle.controller_view({})),
       p_(params),
       tick_s_(1.0 / vehicle.attitude.rate_hz),
       believed_max_thrust_N_(vehicle.airframe.max_thrust_N() *
@@ -197,7 +198,7 @@ void SimulatedAutopilot::set_mode(FlightMode m, const std::string& why) {
   PidParams pid = PidParams::tuned(PidParams::kDefaultBandwidth_radps,
                                    PidParams::kDefaultIntegratorAuthority_mps2);
   pid.feed_forward = true;
-  own_ = std::make_unique<PidPositionController>(vehicle_.controller_view({}), pid, *target_);
+  own_ = std::make_unique<PidPositionController>(own_view_, pid, *target_);
   own_t0_ = t_;
 }
 

@@ -1,6 +1,8 @@
 #include "flatflight/planning/min_snap_trajectory.h"
 
 #include <Eigen/LU>
+#include <bit>
+#include <limits>
 #include <numbers>
 #include <optional>
 #include <random>
@@ -63,6 +65,23 @@ TEST(MinSnap, PassesThroughWaypointsAtRestAtBothEndsAndSmoothAtKnots) {
       EXPECT_TRUE(AllNear(a.s_ned_mps4, b.s_ned_mps4, 1e-5));
     }
   }
+}
+
+TEST(MinSnap, ThePositionAloneIsTheSamplesPosition) {
+  // The corridor check reads position_ned_m: bit for bit sample's, at the knots, inside every
+  // segment, before the start and after the end (at rest there), and for a NaN time.
+  const WaypointParams p = random_path(7, 6);
+  const MinSnapTrajectory traj(p);
+  std::vector<double> times = traj.knot_times_s();
+  for (int i = -20; i <= 520; ++i) times.push_back(traj.period_s() * i / 500.0);
+  times.push_back(std::numeric_limits<double>::quiet_NaN());
+  for (double t : times) {
+    const Vec3 a = traj.position_ned_m(t), b = traj.sample(t).p_ned_m;
+    for (int k = 0; k < 3; ++k)
+      EXPECT_EQ(std::bit_cast<std::uint64_t>(a(k)), std::bit_cast<std::uint64_t>(b(k))) << t;
+  }
+  EXPECT_TRUE(AllNear(traj.position_ned_m(-1.0), p.waypoints_ned_m.front(), kKnotTol));
+  EXPECT_TRUE(AllNear(traj.position_ned_m(1e9), p.waypoints_ned_m.back(), kKnotTol));
 }
 
 TEST(MinSnap, DerivativesMatchFiniteDifferences) {

@@ -15,6 +15,7 @@
 #include <array>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "flatflight/core/trajectories.h"
@@ -60,6 +61,9 @@ class MinSnapTrajectory final : public Trajectory {
   explicit MinSnapTrajectory(const WaypointParams& params);
   /// Before 0 and after the last waypoint the vehicle rests at the first / last waypoint.
   FlatOutput sample(double t_s) const override;
+  /// sample(t_s).p_ned_m alone (the same numbers), for checks that need no derivative: the
+  /// corridor's dense sampling.
+  Vec3 position_ned_m(double t_s) const;
   /// Total duration [s].
   double period_s() const override { return knots_.back(); }
   /// Bounds from each segment's polynomials (their Bernstein coefficients over the part of the
@@ -85,6 +89,8 @@ class MinSnapTrajectory final : public Trajectory {
   /// Checks the solution against the knots it was solved for (their positions and fixed
   /// derivatives); throws ConfigError when it misses them.
   void verify(const std::vector<MinSnapKnot>& knots) const;
+  /// The segment holding t_s and the fraction tau in [0, 1] through it (clamped outside).
+  std::pair<std::size_t, double> locate(double t_s) const;
   WaypointParams params_;
   std::vector<std::size_t> knot_waypoint_;
   std::vector<double> segment_s_, knots_;

@@ -230,6 +230,9 @@ class SimulatedAutopilot {
   std::deque<Sample> samples_;
 
   sim::VehicleModel vehicle_;
+  // The firmware's own model of its vehicle (no mismatch), for its hold and land: one mixer
+  // pseudo-inverse per session, not one per mode change.
+  VehicleParams own_view_;
   SitlParams p_;
   double tick_s_;
   double believed_max_thrust_N_;  // the simulated firmware's, with the scenario's mismatch
