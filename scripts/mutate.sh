@@ -21,6 +21,23 @@ import os, subprocess, sys, pathlib
 build = sys.argv[1]
 # (name, [(file, original text, mutated text), ...]); each original must occur exactly once.
 MUTATIONS = [
+  ("bounds: the sum of squares without the degree-2n weights", [
+    ("include/flatflight/core/interval.h", "    sum /= C[2 * n][k];\n", "")]),
+  ("bounds: the speed from the velocity's box alone (its corner)", [
+    ("src/core/feasibility.cpp",
+     "  ub[6] = std::min(norm(y.v_ned_mps).hi, std::sqrt(y.speed_sq_m2ps2.hi));",
+     "  ub[6] = norm(y.v_ned_mps).hi;")]),
+  ("bounds: the tilt from the acceleration's box alone (its corner)", [
+    ("src/core/full_flatness_map.cpp",
+     "std::sqrt(std::min((sq(a[0]) + sq(a[1])).hi, y.horizontal_accel_sq_m2ps4.hi))",
+     "std::sqrt((sq(a[0]) + sq(a[1])).hi)")]),
+  ("bounds: the horizontal acceleration's coefficients from the speed's (k = 0 for k = 1)", [
+    ("include/flatflight/core/interval.h",
+     "      for (std::size_t i = 0; i + k <= n; ++i) bernstein[k][i] = b[i] * scale;",
+     "      for (std::size_t i = 0; i + k <= n; ++i) bernstein[k][i] = b[i] * (k == 0 ? scale : 1.0);")]),
+  ("bounds: a slowed path keeps its speed bound (not divided by k^2)", [
+    ("src/core/feasibility.cpp",
+     "    b->speed_sq_m2ps2 = Interval(1.0 / (k_ * k_)) * b->speed_sq_m2ps2;\n", "")]),
   ("planning: the corridor's position from the wrong column (east read as north)", [
     ("src/planning/min_snap_trajectory.cpp",
      "  return {septic_derivative(c, 0, 0, tau), septic_derivative(c, 1, 0, tau),",
@@ -698,7 +715,7 @@ MUTATIONS = [
     ("src/core/feasibility.cpp", "return (verdict ? limit[q] : best[q]) + tol[q];",
      "return (verdict ? limit[q] + 0.01 * std::abs(limit[q]) : best[q]) + tol[q];")]),
   ("feasibility: the verdict first takes a path it could not prove by its samples alone", [
-    ("src/core/feasibility.cpp", "  return bounded_fix(trajectory, v, t0, t1, dt, limits, r, r.feasible());\n",
+    ("src/core/feasibility.cpp", "  return bounded_fix(trajectory, v, t0, t1, dt, limits, r, r.feasible(), *boxes);\n",
      "  return r.feasible() ? 1.0 : r.time_scale;\n")]),
   ("full flatness box: the tilt's corner with half the horizontal acceleration", [
     ("src/core/full_flatness_map.cpp", "up / std::hypot(up, side)", "up / std::hypot(up, 0.5 * side)")]),

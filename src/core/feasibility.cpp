@@ -412,12 +412,16 @@ FeasibilityReport report_from(const Sample& sample, const Kinematics& kinematics
 }
 
 // Upper bounds of the same values over a box (full_feed_forward_box); infinite where the box
-// may hold a singular point (then *regular is false).
-Values box_bounds(const FlatOutputBox& y, const VehicleParams& v, bool* regular) {
+// may hold a singular point (then *regular is false). With stop_above (the verdict's
+// thresholds), a box whose speed or acceleration is already above its threshold is returned
+// without the map's bounds (infinite): it is halved whatever they are.
+Values box_bounds(const FlatOutputBox& y, const VehicleParams& v, bool* regular,
+                  const Values* stop_above = nullptr) {
   Values ub;
   ub.fill(std::numeric_limits<double>::infinity());
-  ub[6] = norm(y.v_ned_mps).hi;
+  ub[6] = std::min(norm(y.v_ned_mps).hi, std::sqrt(y.speed_sq_m2ps2.hi));
   ub[7] = norm(y.a_ned_mps2).hi;
+  if (stop_above != nullptr && (ub[6] > (*stop_above)[6] || ub[7] > (*stop_above)[7])) return ub;
   const FullFeedForwardBox f = full_feed_forward_box(y, v.gravity_mps2, v.inertia_b_kgm2);
   const Interval T = Interval(v.mass_kg) * f.thrust_accel_mps2;
   ub[0] = T.hi;
@@ -495,6 +499,9 @@ bool bound_peaks(const Trajectory& trajectory, const VehicleParams& v, double t0
   // A box is done when no bound exceeds this (kVerdict: the limit, not the best sample).
   const auto threshold = [&](std::size_t q) { return (verdict ? limit[q] : best[q]) + tol[q]; };
   bound = best;
+  Values thresholds;
+  thresholds.fill(std::numeric_limits<double>::infinity());
+  for (std::size_t q = 0; q < n; ++q) thresholds[q] = threshold(q);
   std::vector<double> cuts = {t0};
   for (double b : trajectory.breakpoints_s())
     if (b > t0 && b < t1) cuts.push_back(b);
@@ -512,8 +519,10 @@ bool bound_peaks(const Trajectory& trajectory, const VehicleParams& v, double t0
     if ((boxes & 1023) == 0) throw_if_cancelled();  // a long path's bounds take seconds
     const auto [a, b, segment] = open.back();
     open.pop_back();
+    ++r.boxes;
     bool regular = true;
-    const Values ub = box_bounds(*trajectory.enclose(a, b), v, &regular);
+    const Values ub =
+        box_bounds(*trajectory.enclose(a, b), v, &regular, verdict ? &thresholds : nullptr);
     // A box that may hold a singular point leaves the rates and rotors unbounded: there only
     // the limited ones (the verdict) split it.
     constexpr bool kFromRates[kQuantities] = {false, false, false, true, true,
@@ -581,6 +590,9 @@ class Slowed final : public Trajectory {
     scale(b->s_ned_mps4, 1.0 / (k_ * k_ * k_ * k_));
     b->psi_rate_radps = Interval(1.0 / k_) * b->psi_rate_radps;
     b->psi_accel_radps2 = Interval(1.0 / (k_ * k_)) * b->psi_accel_radps2;
+    b->speed_sq_m2ps2 = Interval(1.0 / (k_ * k_)) * b->speed_sq_m2ps2;
+    b->horizontal_accel_sq_m2ps4 =
+        Interval(1.0 / (k_ * k_ * k_ * k_)) * b->horizontal_accel_sq_m2ps4;
     return b;
   }
   std::vector<double> breakpoints_s() const override {
@@ -612,12 +624,14 @@ FeasibilityReport sampled_report(const Trajectory& trajectory, const VehiclePara
 // its last step too slow; infinity after 2^60.
 double bounded_fix(const Trajectory& trajectory, const VehicleParams& v, double t0, double t1,
                    double dt, const PathLimits& limits, const FeasibilityReport& r,
-                   bool sampled_feasible) {
+                   bool sampled_feasible, long& boxes) {
   const auto fits = [&](double k) {
     const Slowed s(trajectory, k);
     // The limits from one sample's report; the bounds cover every instant.
     FeasibilityReport x = sampled_report(s, v, t0 * k, t0 * k, dt * k, limits, false);
-    return bound_peaks(s, v, t0 * k, t1 * k, x, BoundMode::kVerdict) && x.feasible();
+    const bool within = bound_peaks(s, v, t0 * k, t1 * k, x, BoundMode::kVerdict);
+    boxes += x.boxes;
+    return within && x.feasible();
   };
   const double k0 = sampled_feasible ? 1.0 : r.time_scale;
   if (!sampled_feasible && fits(k0)) return k0;
@@ -636,7 +650,7 @@ void bound_report(const Trajectory& trajectory, const VehicleParams& v, double t
   const bool sampled_feasible = r.feasible();
   bound_peaks(trajectory, v, t0, t1, r);
   if (r.feasible() || !std::isfinite(r.time_scale)) return;
-  r.time_scale = bounded_fix(trajectory, v, t0, t1, dt, limits, r, sampled_feasible);
+  r.time_scale = bounded_fix(trajectory, v, t0, t1, dt, limits, r, sampled_feasible, r.boxes);
 }
 
 }  // namespace
@@ -649,21 +663,24 @@ FeasibilityReport feasibility_report(const Trajectory& trajectory, const Vehicle
 }
 
 double feasible_time_scale(const Trajectory& trajectory, const VehicleParams& v, double t0,
-                           double t1, double dt, const PathLimits& limits) {
+                           double t1, double dt, const PathLimits& limits, long* boxes) {
+  long count = 0;
+  if (boxes == nullptr) boxes = &count;
+  *boxes = 0;
   // Verdict first: bounds that prove every limit need no samples between them.
   const bool bounded = trajectory.enclose(t0, t0).has_value();
   if (bounded) {
     FeasibilityReport limits_only = sampled_report(trajectory, v, t0, t0, dt, limits, false);
-    if (bound_peaks(trajectory, v, t0, t1, limits_only, BoundMode::kVerdict) &&
-        limits_only.feasible())
-      return 1.0;
+    const bool within = bound_peaks(trajectory, v, t0, t1, limits_only, BoundMode::kVerdict);
+    *boxes += limits_only.boxes;
+    if (within && limits_only.feasible()) return 1.0;
   }
   const FeasibilityReport r = sampled_report(trajectory, v, t0, t1, dt, limits);
   if (!bounded) return r.feasible() ? 1.0 : r.time_scale;
   if (!std::isfinite(r.time_scale)) return r.time_scale;
   // Not proven within: a peak the samples see or one between them (then the samples' report
   // is feasible and its fix grows from 1).
-  return bounded_fix(trajectory, v, t0, t1, dt, limits, r, r.feasible());
+  return bounded_fix(trajectory, v, t0, t1, dt, limits, r, r.feasible(), *boxes);
 }
 
 struct FeasibilityCache::Kept {

@@ -83,7 +83,10 @@ FullFeedForwardBox full_feed_forward_box(const FlatOutputBox& y, double g, const
   // The same without the dependency of c on a_z (which leaves a vertical path tens of degrees of
   // tilt until its boxes are tiny): the tilt grows with |a_h| and falls with g - a_z, so while
   // g - a_z > 0 its cosine is least at the largest |a_h| and the smallest g - a_z.
-  const double up = up_accel.lo, side = sqrt(sq(a[0]) + sq(a[1])).hi;
+  // The horizontal part's bound from the trajectory's own, where it has one (its axes' peaks
+  // apart: a turn).
+  const double up = up_accel.lo,
+               side = std::sqrt(std::min((sq(a[0]) + sq(a[1])).hi, y.horizontal_accel_sq_m2ps4.hi));
   if (up > 0.0) out.cos_tilt.lo = std::max(out.cos_tilt.lo, up / std::hypot(up, side));
   if (!(c.lo >= kFreeFallAccel_mps2) || !c.bounded()) return out;
   const IVec3 z_b = Interval(-1.0) * t / c;

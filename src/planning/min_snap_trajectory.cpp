@@ -128,7 +128,10 @@ std::string WaypointParams::validate(bool times_allocated) const {
   return {};
 }
 
-MinSnapTrajectory::MinSnapTrajectory(const WaypointParams& params) : params_(params) {
+MinSnapTrajectory::MinSnapTrajectory(const WaypointParams& params)
+    : params_(params),
+      cos_psi0_(cos(Interval(params.heading.psi0_rad))),
+      sin_psi0_(sin(Interval(params.heading.psi0_rad))) {
   if (auto m = params.validate(); !m.empty()) throw ConfigError("waypoints: " + m);
   const auto& w = params_.waypoints_ned_m;
   const bool per_waypoint = params_.heading.mode == HeadingProfile::Mode::kWaypoints;
@@ -321,18 +324,23 @@ FlatOutputBox hull(const FlatOutputBox& a, const FlatOutputBox& b) {
   h.sin_psi = flatflight::hull(a.sin_psi, b.sin_psi);
   h.psi_rate_radps = flatflight::hull(a.psi_rate_radps, b.psi_rate_radps);
   h.psi_accel_radps2 = flatflight::hull(a.psi_accel_radps2, b.psi_accel_radps2);
+  h.speed_sq_m2ps2 = flatflight::hull(a.speed_sq_m2ps2, b.speed_sq_m2ps2);
+  h.horizontal_accel_sq_m2ps4 =
+      flatflight::hull(a.horizontal_accel_sq_m2ps4, b.horizontal_accel_sq_m2ps4);
   return h;
 }
 
 // The ranges over tau in [u0, u1] of d^k/dtau^k of column `col` of a septic, divided by T^k, for
-// k = k0 .. k0 + count - 1 (out[k - k0]).
+// k = k0 .. k0 + count - 1 (out[k - k0]); bernstein, when given, receives the Bernstein
+// coefficients on [u0, u1] of d^k/dtau^k for k = k0 .. k0 + kb - 1 (not divided by T^k).
 void derivative_ranges(const SegmentCoeffs& c, int col, int k0, int count, double u0, double u1,
-                       double T, Interval* out) {
+                       double T, Interval* out, std::array<double, 8>* bernstein = nullptr,
+                       std::size_t kb = 0) {
   std::array<double, 8> p{};
   for (int m = 0; m < 8; ++m) p[static_cast<std::size_t>(m)] = c(m, col);
   const auto k = static_cast<std::size_t>(k0);
   flatflight::derivative_ranges(derivative_coefficients(p, 8, k), 8 - k, u0, u1,
-                                static_cast<std::size_t>(count - 1), out);
+                                static_cast<std::size_t>(count - 1), out, bernstein, kb);
   double Tk = 1.0;
   for (int i = 0; i < k0; ++i) Tk *= T;
   for (int j = 0; j < count; ++j, Tk *= T) out[j] = {out[j].lo / Tk, out[j].hi / Tk};
@@ -342,12 +350,33 @@ void derivative_ranges(const SegmentCoeffs& c, int col, int k0, int count, doubl
 
 std::optional<FlatOutputBox> MinSnapTrajectory::enclose(double t0, double t1) const {
   FF_DEMAND(t0 <= t1);
+  if (t0 == t1) {  // an instant: its sample is its box (and the checks' probe for bounds)
+    const FlatOutput y = sample(t0);
+    FlatOutputBox b;
+    const auto point = [](const Vec3& x) { return IVec3{x.x(), x.y(), x.z()}; };
+    b.v_ned_mps = point(y.v_ned_mps);
+    b.a_ned_mps2 = point(y.a_ned_mps2);
+    b.j_ned_mps3 = point(y.j_ned_mps3);
+    b.s_ned_mps4 = point(y.s_ned_mps4);
+    b.cos_psi = Interval(std::cos(y.psi_rad));
+    b.sin_psi = Interval(std::sin(y.psi_rad));
+    b.psi_rate_radps = Interval(y.psi_rate_radps);
+    b.psi_accel_radps2 = Interval(y.psi_accel_radps2);
+    b.speed_sq_m2ps2 = Interval(y.v_ned_mps.squaredNorm());
+    b.horizontal_accel_sq_m2ps4 = Interval(y.a_ned_mps2.head<2>().squaredNorm());
+    return b;
+  }
   std::optional<FlatOutputBox> out;
+  FlatOutputBox scratch;
   const auto add = [&](const FlatOutputBox& b) { out = out ? hull(*out, b) : b; };
   const double end = knots_.back();
   const HeadingProfile& heading = params_.heading;
   // Heading bounds from the heading's own profile (along the path: from the box's velocity).
   const auto set_heading = [&](FlatOutputBox& b, std::size_t seg, double a, double u0, double u1) {
+    if (heading.mode == HeadingProfile::Mode::kConstant) {
+      b.cos_psi = cos_psi0_, b.sin_psi = sin_psi0_;
+      return;
+    }
     Interval psi(heading.psi0_rad);
     if (heading.mode == HeadingProfile::Mode::kRate) {
       psi = Interval(heading.psi0_rad + heading.rate_radps * a,
@@ -373,6 +402,7 @@ std::optional<FlatOutputBox> MinSnapTrajectory::enclose(double t0, double t1) co
       b.cos_psi = Interval(std::cos(y.psi_rad));
       b.sin_psi = Interval(std::sin(y.psi_rad));
       b.psi_rate_radps = Interval(y.psi_rate_radps);
+      b.speed_sq_m2ps2 = b.horizontal_accel_sq_m2ps4 = Interval(0.0);
       add(b);
     }
   const double lo = std::max(t0, 0.0), hi = std::min(t1, end);
@@ -383,20 +413,32 @@ std::optional<FlatOutputBox> MinSnapTrajectory::enclose(double t0, double t1) co
     for (; seg < segment_s_.size() && knots_[seg] <= hi; ++seg) {
       const double T = segment_s_[seg];
       const double a = std::max(lo, knots_[seg]), b = std::min(hi, knots_[seg + 1]);
-      if (a > b) continue;
+      // Not the next segment's first instant when the interval ends at its knot: an instant is
+      // taken above, and a wider interval has its part of positive length (before 0 and after
+      // the end: the rest's box).
+      if (!(a < b)) continue;
       const double u0 = std::clamp((a - knots_[seg]) / T, 0.0, 1.0);
       const double u1 = std::clamp((b - knots_[seg]) / T, 0.0, 1.0);
       const SegmentCoeffs& c = solution_.coeffs[seg];
-      FlatOutputBox box;
+      // The first segment's box is built in place (the usual case: one segment), the others
+      // beside it and joined.
+      FlatOutputBox& box = out ? scratch : out.emplace();
       IVec3* d[4] = {&box.v_ned_mps, &box.a_ned_mps2, &box.j_ned_mps3, &box.s_ned_mps4};
+      // d/dtau and d^2/dtau^2 of each axis in Bernstein form on [u0, u1], for |v|^2 and |a_h|^2
+      std::array<double, 8> bern[3][2];
       for (int col = 0; col < 3; ++col) {
         Interval r[4];  // velocity .. snap from one conversion of the velocity
-        derivative_ranges(c, col, 1, 4, u0, u1, T, r);
+        derivative_ranges(c, col, 1, 4, u0, u1, T, r, bern[col], 2);
         for (int k = 0; k < 4; ++k) (*d[k])[static_cast<std::size_t>(col)] = r[k];
       }
+      const double T2 = T * T;
+      const Interval speed_sq = bernstein_sum_of_squares(&bern[0][0], 3, 7, 2);
+      box.speed_sq_m2ps2 = {speed_sq.lo / T2, speed_sq.hi / T2};
+      const Interval side_sq = bernstein_sum_of_squares(&bern[0][1], 2, 6, 2);
+      box.horizontal_accel_sq_m2ps4 = {side_sq.lo / (T2 * T2), side_sq.hi / (T2 * T2)};
       set_heading(box, seg, a, u0, u1);
       if (along_) along_->enclose(a, b, box);
-      add(box);
+      if (&box == &scratch) *out = hull(*out, scratch);
     }
   }
   FF_DEMAND(out.has_value());

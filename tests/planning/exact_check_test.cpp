@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 #include <random>
 
 #include "flatflight/core/feasibility.h"
@@ -98,6 +99,145 @@ TEST(Interval, TheDerivativesRangesFromOneConversionAreEachDerivativesOwn) {
   }
 }
 
+TEST(Interval, TheSumOfSquaresHoldsItsSamplesAndIsTheSpeedNotTheBoxsCorner) {
+  // Three random sextics (a septic's velocity): the range of p0^2 + p1^2 + p2^2 from their
+  // Bernstein coefficients holds every sample, is no wider than the box's (the squares' hull),
+  // and on a narrow interval is the samples' own range.
+  std::mt19937_64 rng(13);
+  std::uniform_real_distribution<double> coeff(-3.0, 3.0), at(0.0, 1.0);
+  const auto sqd = [](double x) { return x * x; };
+  const auto value = [](const std::array<double, 8>& c, double u) {
+    double v = 0.0;
+    for (std::size_t m = 7; m-- > 0;) v = v * u + c[m];
+    return v;
+  };
+  for (int trial = 0; trial < 200; ++trial) {
+    std::array<double, 8> c[3]{}, b[3];
+    for (auto& p : c)
+      for (std::size_t m = 0; m < 7; ++m) p[m] = coeff(rng);
+    double u0 = at(rng), u1 = at(rng);
+    if (u0 > u1) std::swap(u0, u1);
+    Interval box_sq(0.0);
+    for (int a = 0; a < 3; ++a) {
+      b[a] = bernstein_coefficients(c[a], 7, u0, u1);
+      box_sq = box_sq + sq(polynomial_range(c[a], 7, u0, u1));
+    }
+    const Interval r = bernstein_sum_of_squares(b, 3, 7);
+    EXPECT_LE(r.hi, box_sq.hi * (1.0 + 1e-12)) << trial;
+    EXPECT_GE(r.lo, 0.0);
+    double lo = 1e300, hi = 0.0;
+    for (int i = 0; i <= 2000; ++i) {
+      const double u = u0 + (u1 - u0) * i / 2000.0;
+      const double v = sqd(value(c[0], u)) + sqd(value(c[1], u)) + sqd(value(c[2], u));
+      ASSERT_LE(r.lo, v * (1.0 + 1e-12) + 1e-12) << trial;
+      ASSERT_GE(r.hi, v * (1.0 - 1e-12) - 1e-12) << trial;
+      lo = std::min(lo, v), hi = std::max(hi, v);
+    }
+    // The ends are attained exactly (the first and last coefficients are the values there).
+    EXPECT_NEAR(std::min(r.lo, lo), r.lo, 1e-12 * (1.0 + hi));
+    for (int a = 0; a < 3; ++a) b[a] = bernstein_coefficients(c[a], 7, u0, u0 + 1e-3);
+    const Interval narrow = bernstein_sum_of_squares(b, 3, 7);
+    const double s0 = sqd(value(c[0], u0)) + sqd(value(c[1], u0)) + sqd(value(c[2], u0));
+    const double s1 =
+        sqd(value(c[0], u0 + 1e-3)) + sqd(value(c[1], u0 + 1e-3)) + sqd(value(c[2], u0 + 1e-3));
+    EXPECT_NEAR(narrow.width(), std::abs(s1 - s0), 1e-4 * (1.0 + s0)) << trial;
+  }
+  // A turn from north to east, v = (1 - u, u): |v|^2 <= 1, while the box [0, 1]^2 has a corner
+  // at |v|^2 = 2 (each axis at its peak at another end).
+  std::array<double, 8> turn[2]{};
+  turn[0][0] = 1.0, turn[0][1] = -1.0;  // 1 - u
+  turn[1][1] = 1.0;                     // u
+  std::array<double, 8> bt[2] = {bernstein_coefficients(turn[0], 2, 0.0, 1.0),
+                                 bernstein_coefficients(turn[1], 2, 0.0, 1.0)};
+  const Interval t = bernstein_sum_of_squares(bt, 2, 2);
+  EXPECT_DOUBLE_EQ(t.hi, 1.0);  // the ends: |(1, 0)|^2 = |(0, 1)|^2 = 1, not the corner's 2
+  EXPECT_DOUBLE_EQ(t.lo, 0.0);  // the middle coefficient (b0 . b1 = 0): below the least, 1/2
+}
+
+TEST(ExactCheck, ThePathsSpeedBoundHoldsItsSamplesAndAnInstantIsItsSample) {
+  // A turning path: the speed bound of each box holds every 1 ms sample's speed, lies at or
+  // below the norm of the velocity's box, and an instant's box is its sample's values.
+  WaypointParams p;
+  p.waypoints_ned_m = {Vec3(0, 0, -1), Vec3(3, 0, -1), Vec3(3, 3, -1.5), Vec3(0, 3, -1)};
+  p.speed_mps = 3.0;
+  const MinSnapTrajectory traj(p);
+  int tighter = 0;
+  for (double t0 = 0.0; t0 < traj.period_s(); t0 += 0.25) {
+    const double t1 = std::min(t0 + 0.25, traj.period_s());
+    const FlatOutputBox b = *traj.enclose(t0, t1);
+    EXPECT_LE(b.speed_sq_m2ps2.hi, squared_norm(b.v_ned_mps).hi * (1.0 + 1e-12));
+    tighter += b.speed_sq_m2ps2.hi < 0.99 * squared_norm(b.v_ned_mps).hi;
+    EXPECT_LE(b.horizontal_accel_sq_m2ps4.hi,
+              (sq(b.a_ned_mps2[0]) + sq(b.a_ned_mps2[1])).hi * (1.0 + 1e-12));
+    double a2_peak = 0.0;
+    for (double t = t0; t <= t1; t += 1e-3) {
+      const FlatOutput y = traj.sample(t);
+      const double v2 = y.v_ned_mps.squaredNorm(), a2 = y.a_ned_mps2.head<2>().squaredNorm();
+      ASSERT_LE(v2, b.speed_sq_m2ps2.hi * (1.0 + 1e-12) + 1e-12) << t;
+      ASSERT_GE(v2, b.speed_sq_m2ps2.lo * (1.0 - 1e-12) - 1e-12) << t;
+      ASSERT_LE(a2, b.horizontal_accel_sq_m2ps4.hi * (1.0 + 1e-12) + 1e-12) << t;
+      ASSERT_GE(a2, b.horizontal_accel_sq_m2ps4.lo * (1.0 - 1e-12) - 1e-12) << t;
+      a2_peak = std::max(a2_peak, a2);
+    }
+    // Tight too: on a quarter of a second the bound is near the samples' peak.
+    EXPECT_LE(b.horizontal_accel_sq_m2ps4.hi, 1.1 * a2_peak + 1e-3) << t0;
+  }
+  EXPECT_GE(tighter, 3);  // where the path turns, the axes peak apart
+  for (double t : {-1.0, 0.0, 0.7, traj.knot_times_s()[1], 2.3, traj.period_s(), 99.0}) {
+    const FlatOutput y = traj.sample(t);
+    const FlatOutputBox b = *traj.enclose(t, t);
+    for (int i = 0; i < 3; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      EXPECT_EQ(b.v_ned_mps[k].lo, y.v_ned_mps(i));
+      EXPECT_EQ(b.v_ned_mps[k].hi, y.v_ned_mps(i));
+      EXPECT_EQ(b.s_ned_mps4[k].hi, y.s_ned_mps4(i));
+    }
+    EXPECT_EQ(b.speed_sq_m2ps2.hi, y.v_ned_mps.squaredNorm());
+    EXPECT_EQ(b.cos_psi.lo, std::cos(y.psi_rad));
+  }
+}
+
+// A quarter turn, north then east: the speed's and the horizontal acceleration's axes peak at
+// other times, so the box of the velocity (or of the acceleration) has a corner the path never
+// reaches. With the limits just above the path's own peaks (3e-4 of them), the bounds of |v|^2
+// and a_n^2 + a_e^2 prove both within in a few boxes; the corners alone took many more.
+TEST(ExactCheck, ATurnsSpeedAndTiltAreBoundedAsTheVehicleFliesThem) {
+  WaypointParams p;
+  p.waypoints_ned_m = {Vec3(0, 0, -1), Vec3(4, 0, -1), Vec3(4, 4, -1)};
+  p.speed_mps = 1.5;
+  const MinSnapTrajectory traj(p);
+  const VehicleParams hexa = sim::default_hexacopter().controller_view({});
+  const FeasibilityReport free = feasibility_report(traj, hexa, 0.0, traj.period_s(), 0.01);
+  double speed = 0.0, tilt = 0.0;
+  for (const QuantityPeak& q : free.peaks) {
+    if (q.quantity == "speed") speed = q.peak;
+    if (q.quantity == "tilt") tilt = q.peak;
+  }
+  ASSERT_GT(speed, 2.0);
+  ASSERT_GT(tilt, 5.0);
+  PathLimits limits;
+  limits.max_speed_mps = speed * (1.0 + 3e-4);
+  VehicleParams v = hexa;
+  v.max_tilt_rad = tilt * (1.0 + 3e-4) * std::numbers::pi / 180.0;
+  const FeasibilityReport r = feasibility_report(traj, v, 0.0, traj.period_s(), 0.01, limits);
+  EXPECT_TRUE(r.feasible()) << r.table();
+  long boxes = 0;
+  EXPECT_EQ(feasible_time_scale(traj, v, 0.0, traj.period_s(), 0.01, limits, &boxes), 1.0);
+  // Twice too fast for a limit of half the speed: the fix is the factor 2 (the slowed path's
+  // speed bound a half of the path's), to the fix's resolution.
+  PathLimits half;
+  half.max_speed_mps = 0.5 * speed;
+  long fix_boxes = 0;
+  const double k = feasible_time_scale(traj, hexa, 0.0, traj.period_s(), 0.01, half, &fix_boxes);
+  EXPECT_GE(k, 2.0);
+  EXPECT_LE(k, 2.0 * (1.0 + 1e-3));
+  EXPECT_LE(fix_boxes, 30);  // measured 23; 83 when the slowed path kept the path's speed bound
+  // Measured: 18 boxes; 62 with the speed from the velocity's box, 122 with the tilt from the
+  // acceleration's box (the report, every quantity to 1e-3 of its peak: 468).
+  EXPECT_LE(boxes, 24);
+  EXPECT_GE(boxes, 3);  // at least one a segment
+}
+
 TEST(FullFeedForwardBox, APointBoxIsTheMapAndABoxHoldsTheMapOfItsPoints) {
   const Mat3 J = Vec3(0.03, 0.032, 0.058).asDiagonal();
   FlatOutput y;
@@ -175,6 +315,22 @@ TEST(ExactCheck, TheTiltBoundIsTheBoxsSteepestCorner) {
     const double cos_tilt = (g - a.z()) / (a - Vec3(0, 0, g)).norm();
     ASSERT_LE(lo, cos_tilt + 1e-15) << i;
   }
+}
+
+// The tilt's horizontal part from the trajectory's own a_n^2 + a_e^2 where it has one: a box
+// of a_n and a_e in [0, 3] each has a corner at 3 sqrt(2) m/s^2 that a turn with |a_h| <= 3
+// never reaches.
+TEST(ExactCheck, TheTiltBoundTakesTheTrajectorysHorizontalAcceleration) {
+  const double g = 9.81;
+  FlatOutputBox b;
+  b.a_ned_mps2 = {Interval(0.0, 3.0), Interval(0.0, 3.0), Interval(0.0)};
+  const double corner = full_feed_forward_box(b, g, Mat3::Identity()).cos_tilt.lo;
+  EXPECT_NEAR(corner, g / std::hypot(g, 3.0 * std::sqrt(2.0)), 1e-12);
+  b.horizontal_accel_sq_m2ps4 = Interval(0.0, 9.0);
+  EXPECT_NEAR(full_feed_forward_box(b, g, Mat3::Identity()).cos_tilt.lo, g / std::hypot(g, 3.0),
+              1e-12);
+  b.horizontal_accel_sq_m2ps4 = Interval(0.0, 100.0);  // looser than the box: the box's
+  EXPECT_NEAR(full_feed_forward_box(b, g, Mat3::Identity()).cos_tilt.lo, corner, 1e-12);
 }
 
 // A random course: 3 to 5 waypoints in a 12 m x 12 m x 3 m hall, flown at 0.5 to 4 m/s, some

@@ -85,6 +85,9 @@ struct FeasibilityReport {
   /// k >= 1 as above (1 when feasible); infinity when no slower flight fits (hover itself
   /// needs more thrust than the vehicle has, or the path is singular).
   double time_scale = 1.0;
+  /// The boxes of time the bounds between the samples took (0 for a trajectory without bounds):
+  /// the check's cost, a few per segment for a plan at its limits.
+  long boxes = 0;
   bool feasible() const;
   /// A table of the peaks, limits and the fix, one line each.
   std::string table() const;
@@ -103,9 +106,11 @@ FeasibilityReport feasibility_report(const Trajectory& trajectory, const Vehicle
 /// quantity is proven within its limit plus 1e-4 of it (the quantities without a limit not
 /// bounded, no samples but the boxes' midpoints, stopping at the first sample beyond a limit);
 /// only a path not proven so is sampled, and its fix found as the report's. A plan at its limits
-/// takes a few boxes per segment (a 50-waypoint plan: about 105 boxes, 1/14 of its report).
+/// takes a few boxes per segment (a 50-waypoint plan at its rotors' limits: 59 boxes for 48
+/// segments); boxes, when given, receives how many it took (FeasibilityReport::boxes).
 double feasible_time_scale(const Trajectory& trajectory, const VehicleParams& vehicle, double t0_s,
-                           double t1_s, double dt_s, const PathLimits& limits = {});
+                           double t1_s, double dt_s, const PathLimits& limits = {},
+                           long* boxes = nullptr);
 
 /// feasibility_report for checks that mostly repeat (the flights of a campaign: one trajectory,
 /// one believed vehicle, or one trajectory for many drawn vehicles): the last report is given

@@ -13,6 +13,8 @@
 #include <limits>
 #include <utility>
 
+#include "flatflight/core/assert.h"
+
 namespace flatflight {
 
 struct Interval {
@@ -38,6 +40,11 @@ inline Interval operator-(Interval a, Interval b) { return {a.lo - b.hi, a.hi - 
 inline Interval operator-(Interval a) { return {-a.hi, -a.lo}; }
 inline Interval operator*(Interval a, Interval b) {
   const double p[4] = {a.lo * b.lo, a.lo * b.hi, a.hi * b.lo, a.hi * b.hi};
+  // Finite products (the sum is a NaN only with one, or with both infinities): the least and
+  // greatest, without the per-product test below (the bounds' inner loop multiplies).
+  if (!std::isnan(p[0] + p[1] + p[2] + p[3]))
+    return {std::min(std::min(p[0], p[1]), std::min(p[2], p[3])),
+            std::max(std::max(p[0], p[1]), std::max(p[2], p[3]))};
   // 0 * inf (a point 0 times the whole line) is 0, not NaN.
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   for (double x : p) {
@@ -87,7 +94,12 @@ inline IVec3 operator-(const IVec3& a, const IVec3& b) {
   return {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
 }
 inline IVec3 operator*(Interval s, const IVec3& a) { return {s * a[0], s * a[1], s * a[2]}; }
-inline IVec3 operator/(const IVec3& a, Interval s) { return {a[0] / s, a[1] / s, a[2] / s}; }
+inline IVec3 operator/(const IVec3& a, Interval s) {
+  if (s.lo <= 0.0 && s.hi >= 0.0)
+    return {Interval::entire(), Interval::entire(), Interval::entire()};
+  const Interval inverse(1.0 / s.hi, 1.0 / s.lo);  // once for the three (as a / s does it)
+  return {a[0] * inverse, a[1] * inverse, a[2] * inverse};
+}
 inline Interval dot(const IVec3& a, const IVec3& b) {
   return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
 }
@@ -126,13 +138,17 @@ template <std::size_t N, std::size_t n1>
 std::array<double, N> bernstein_fixed(const std::array<double, N>& c, double u0, double u1) {
   static_assert(n1 >= 1 && n1 <= N);
   // q(x) = p(u0 + h x): the Taylor shift to u0 (repeated synthetic division), then scaling.
+  // A whole segment (u0 = 0, u1 = 1: the first box of each) needs neither.
   std::array<double, N> q{};
   for (std::size_t i = 0; i < n1; ++i) q[i] = c[i];
-  for (std::size_t k = 0; k + 1 < n1; ++k)
-    for (std::size_t i = n1 - 1; i > k; --i) q[i - 1] += u0 * q[i];
+  if (u0 != 0.0)
+    for (std::size_t k = 0; k + 1 < n1; ++k)
+      for (std::size_t i = n1 - 1; i > k; --i) q[i - 1] += u0 * q[i];
   const double h = u1 - u0;
-  double hp = 1.0;
-  for (std::size_t i = 0; i < n1; ++i, hp *= h) q[i] *= hp;
+  if (h != 1.0) {
+    double hp = 1.0;
+    for (std::size_t i = 0; i < n1; ++i, hp *= h) q[i] *= hp;
+  }
   // b_k = sum_{i <= k} C(k, i) / C(n, i) q_i.
   constexpr std::size_t n = n1 - 1;
   const auto& ratio = kBernsteinTable<N>[n];
@@ -203,13 +219,23 @@ Interval polynomial_range(const std::array<double, N>& c, std::size_t n_coeffs, 
 /// (about 2^k + n ulps of the largest coefficient, times the scale, times 4), and on an interval
 /// narrower than kMinDifferenceWidth (where a fourth difference would lose 2^24 ulps) each
 /// derivative is converted on its own.
+/// bernstein, when given, receives for k < kb <= kmax + 1 the Bernstein coefficients on [u0, u1]
+/// of the k-th derivative (bernstein[k][i], i <= n - k; zeros above, and all zeros for
+/// n_coeffs = 0), for bounds of products of them (bernstein_sum_of_squares). They are unpadded:
+/// a first difference on an interval of at least kMinDifferenceWidth loses at most 2 (n + 2) / h
+/// ulps of the largest coefficient, as the ranges' padding allows.
 inline constexpr double kMinDifferenceWidth = 1.0 / 8.0;
 template <std::size_t N>
 void derivative_ranges(const std::array<double, N>& c, std::size_t n_coeffs, double u0, double u1,
-                       std::size_t kmax, Interval* out) {
+                       std::size_t kmax, Interval* out, std::array<double, N>* bernstein = nullptr,
+                       std::size_t kb = 0) {
   const std::size_t n1 = std::min(n_coeffs, N);
   const double h = u1 - u0;
   if (n1 == 0 || !(h >= kMinDifferenceWidth)) {
+    for (std::size_t k = 0; k < kb; ++k)
+      bernstein[k] = n1 > k
+                         ? bernstein_coefficients(derivative_coefficients(c, n1, k), n1 - k, u0, u1)
+                         : std::array<double, N>{};
     for (std::size_t k = 0; k <= kmax; ++k)
       out[k] = polynomial_range(derivative_coefficients(c, n1, k), n1 > k ? n1 - k : 0, u0, u1);
     return;
@@ -230,10 +256,58 @@ void derivative_ranges(const std::array<double, N>& c, std::size_t n_coeffs, dou
     const double pad =
         k == 0 ? 0.0 : 4.0 * ulps * std::numeric_limits<double>::epsilon() * largest * scale;
     out[k] = {lo * scale - pad, hi * scale + pad};
+    if (k < kb) {
+      bernstein[k] = {};
+      for (std::size_t i = 0; i + k <= n; ++i) bernstein[k][i] = b[i] * scale;
+    }
     for (std::size_t i = 0; i + k < n; ++i) b[i] = b[i + 1] - b[i];
     scale *= static_cast<double>(n - k) / h;
     ulps += static_cast<double>(std::size_t{1} << k);
   }
+}
+
+namespace detail {
+// C(n, k) for n < M.
+template <std::size_t M>
+constexpr std::array<std::array<double, M>, M> binomial_table() {
+  std::array<std::array<double, M>, M> t{};
+  for (std::size_t n = 0; n < M; ++n) {
+    t[n][0] = 1.0;
+    for (std::size_t k = 1; k <= n; ++k) t[n][k] = t[n - 1][k - 1] + (k < n ? t[n - 1][k] : 0.0);
+  }
+  return t;
+}
+inline constexpr auto kBinomial = binomial_table<31>();
+}  // namespace detail
+
+/// The range over x in [0, 1] of sum_a p_a(x)^2 for the `count` polynomials p_a of degree n =
+/// n_coeffs - 1 given by their Bernstein coefficients b[a * stride] (as bernstein_coefficients
+/// returns them): the least and greatest Bernstein coefficients of the sum in degree 2n,
+///   c_k = sum_a sum_{i + j = k} C(n, i) C(n, j) / C(2n, k) b[a][i] b[a][j].
+/// The weights of each c_k add up to 1 (Vandermonde), so c_k lies within the squares' hull, and
+/// the range is that of the components' box at worst, and exact where the sum's extremes are
+/// (the speed |v|^2 of a path: each axis's peak at another time does not add up as in the
+/// box's norm). Precondition: n_coeffs <= N <= 16, count <= 3.
+template <std::size_t N>
+Interval bernstein_sum_of_squares(const std::array<double, N>* b, std::size_t count,
+                                  std::size_t n_coeffs, std::size_t stride = 1) {
+  static_assert(N <= 16);
+  if (n_coeffs == 0) return {0.0, 0.0};
+  const std::size_t n = n_coeffs - 1;
+  const auto& C = detail::kBinomial;
+  std::array<std::array<double, N>, 3> w{};  // C(n, i) b[a][i]
+  FF_DEMAND(count <= 3);
+  for (std::size_t a = 0; a < count; ++a)
+    for (std::size_t i = 0; i <= n; ++i) w[a][i] = C[n][i] * b[a * stride][i];
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (std::size_t k = 0; k <= 2 * n; ++k) {
+    double sum = 0.0;
+    for (std::size_t i = k > n ? k - n : 0; i <= std::min(k, n); ++i)
+      for (std::size_t a = 0; a < count; ++a) sum += w[a][i] * w[a][k - i];
+    sum /= C[2 * n][k];
+    lo = std::min(lo, sum), hi = std::max(hi, sum);
+  }
+  return {std::max(lo, 0.0), hi};
 }
 
 }  // namespace flatflight

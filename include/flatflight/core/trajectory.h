@@ -2,6 +2,7 @@
 // Interface of a flat-output trajectory: anything that can be sampled at a time t, and, for the
 // checks that must not miss a peak between samples, bounded over an interval of time.
 
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -17,6 +18,12 @@ namespace flatflight {
 struct FlatOutputBox {
   IVec3 v_ned_mps, a_ned_mps2, j_ned_mps3, s_ned_mps4;
   Interval cos_psi, sin_psi, psi_rate_radps, psi_accel_radps2;
+  /// The speed squared, |v|^2, over the interval where the trajectory bounds it directly
+  /// (tighter than the norm of v_ned_mps's box, whose axes may peak at different times); else
+  /// [0, inf] (the box's norm is the bound).
+  Interval speed_sq_m2ps2{0.0, std::numeric_limits<double>::infinity()};
+  /// The same for the horizontal acceleration squared, a_n^2 + a_e^2 (the tilt's).
+  Interval horizontal_accel_sq_m2ps4{0.0, std::numeric_limits<double>::infinity()};
 };
 
 class Trajectory {

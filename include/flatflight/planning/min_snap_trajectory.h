@@ -97,6 +97,7 @@ class MinSnapTrajectory final : public Trajectory {
   MinSnapSolution solution_;
   std::vector<SegmentCoeffs> heading_coeffs_;  ///< kWaypoints: 8 x 1 per segment
   std::optional<AlongPathHeading> along_;
+  Interval cos_psi0_, sin_psi0_;  ///< the constant heading's, for its bounds
 };
 
 }  // namespace flatflight
