@@ -10,6 +10,8 @@
 #   run recorded in BUILD_DIR/tests/fuzz/<target>.ledger with the fuzzer binary's SHA-256, so
 #   that a run stopped (the machine shut down) goes on where it stopped: only the finished runs
 #   of this very binary count, and a rebuilt one (any change to the code it links) starts at 0.
+#   FUZZ_NO_BUILD=1: the binaries in BUILD_DIR as they are (a long run of one commit's code
+#   going on after the sources moved on).
 # Targets: config, mavlink, path, campaign, sitl (default all). Crashes are written to
 # BUILD_DIR/tests/fuzz/<target>-crash-*; new inputs to BUILD_DIR/tests/fuzz/<target>_corpus.
 # Each target's last line says how many inputs it ran ("Done N runs in S second(s)").
@@ -20,10 +22,12 @@ BUILD="${2:-build-fuzz}"
 shift $(( $# < 2 ? $# : 2 ))
 TARGETS=("$@")
 [ ${#TARGETS[@]} -gt 0 ] || TARGETS=(config mavlink path campaign sitl)
-CC=clang CXX=clang++ cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DFLATFLIGHT_BUILD_FUZZERS=ON -DFLATFLIGHT_BUILD_PYTHON=OFF -DFLATFLIGHT_BUILD_BENCHMARKS=OFF \
-  -DFLATFLIGHT_BUILD_TESTS=OFF -DFLATFLIGHT_FUZZ_SECONDS="$SECONDS_PER_TARGET" >/dev/null
-cmake --build "$BUILD" -j "$(nproc)" --target "${TARGETS[@]/%/_fuzzer}"
+if [ -z "${FUZZ_NO_BUILD:-}" ]; then
+  CC=clang CXX=clang++ cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DFLATFLIGHT_BUILD_FUZZERS=ON -DFLATFLIGHT_BUILD_PYTHON=OFF -DFLATFLIGHT_BUILD_BENCHMARKS=OFF \
+    -DFLATFLIGHT_BUILD_TESTS=OFF -DFLATFLIGHT_FUZZ_SECONDS="$SECONDS_PER_TARGET" >/dev/null
+  cmake --build "$BUILD" -j "$(nproc)" --target "${TARGETS[@]/%/_fuzzer}"
+fi
 F="$BUILD/tests/fuzz"
 # ASan still checks every access; these only skip recording each allocation's stack and filling
 # new blocks with a pattern, which took about a third of each input's time (path: 4,950 -> 7,290

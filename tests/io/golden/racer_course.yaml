@@ -43,7 +43,7 @@ trajectory:
     - [0, 12, -2]
     - [-6, 6, -3]
     - [0, 0, -2]
-  segment_s: [2.5841633474153709, 1.1493025811116973, 1.0491746578597128, 1.050788477827806, 1.1654664768925109, 2.603206479631504]
+  segment_s: [2.5839049569196786, 1.1491876623454627, 1.0490697508846243, 1.0506834094868573, 1.1653499418983211, 2.6029461850130029]
   speed_mps: 0.5
   planned: segment_s chosen by time_allocation=fastest
 controller:
@@ -109,9 +109,9 @@ environment:
 simulation:
   physics_rate_hz: 1000
   control_rate_hz: 100
-  duration_s: 14.602102020738602
+  duration_s: 14.601141906547946
   metrics_start_s: 0
-  metrics_end_s: 9.6021020207386023
+  metrics_end_s: 9.6011419065479462
   seed: 1
   divergence_limit_m: 5
   force: false
