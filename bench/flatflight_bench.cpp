@@ -204,8 +204,8 @@ void BM_VerdictCheck50AtTheRotors(benchmark::State& state) {
   const MinSnapTrajectory traj(f.path);
   long boxes = 0;
   for (auto _ : state)
-    benchmark::DoNotOptimize(feasible_time_scale(traj, f.vehicle, 0.0, traj.period_s(), 0.01,
-                                                 f.params.limits, &boxes));
+    benchmark::DoNotOptimize(
+        feasible_time_scale(traj, f.vehicle, 0.0, traj.period_s(), 0.01, f.params.limits, &boxes));
   state.counters["boxes"] = static_cast<double>(boxes);
 }
 BENCHMARK(BM_VerdictCheck50AtTheRotors)->Unit(benchmark::kMillisecond);
