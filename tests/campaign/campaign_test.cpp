@@ -446,7 +446,9 @@ TEST(ShippedCampaigns, EveryDrawOfEachShippedCampaignGoesOntoTheResolvedBase) {
       }
     EXPECT_EQ(valid, 8 * s.controllers.size()) << name;
     EXPECT_EQ(base.drawn_onto_resolved(), attempts) << name;
-    if (std::string(name) == "robustness.yaml") EXPECT_GT(attempts, valid + 8) << name;
+    if (std::string(name) == "robustness.yaml") {
+      EXPECT_GT(attempts, valid + 8) << name;
+    }
   }
 }
 

@@ -94,8 +94,9 @@ TEST(ConfigKeys, TheReferenceInDocsIsTheFieldLists) {
 // The preset key's description lists the presets by hand: it must name every compiled one.
 TEST(ConfigKeys, ThePresetKeyNamesEveryVehiclePreset) {
   for (const ConfigKey& k : config_keys())
-    if (k.path == "vehicle.preset")
+    if (k.path == "vehicle.preset") {
       EXPECT_NE(k.doc.find(vehicle_preset_names()), std::string::npos) << k.doc;
+    }
 }
 
 TEST(ConfigKeys, EachTrajectoryKeyIsSpelledOnceInItsSection) {
