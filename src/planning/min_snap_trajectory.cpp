@@ -314,6 +314,23 @@ FlatOutput MinSnapTrajectory::sample(double t) const {
 
 namespace {
 
+// The box of one instant: its sample's values.
+FlatOutputBox point_box(const FlatOutput& y) {
+  const auto point = [](const Vec3& x) { return IVec3{x.x(), x.y(), x.z()}; };
+  FlatOutputBox b;
+  b.v_ned_mps = point(y.v_ned_mps);
+  b.a_ned_mps2 = point(y.a_ned_mps2);
+  b.j_ned_mps3 = point(y.j_ned_mps3);
+  b.s_ned_mps4 = point(y.s_ned_mps4);
+  b.cos_psi = Interval(std::cos(y.psi_rad));
+  b.sin_psi = Interval(std::sin(y.psi_rad));
+  b.psi_rate_radps = Interval(y.psi_rate_radps);
+  b.psi_accel_radps2 = Interval(y.psi_accel_radps2);
+  b.speed_sq_m2ps2 = Interval(y.v_ned_mps.squaredNorm());
+  b.horizontal_accel_sq_m2ps4 = Interval(y.a_ned_mps2.head<2>().squaredNorm());
+  return b;
+}
+
 FlatOutputBox hull(const FlatOutputBox& a, const FlatOutputBox& b) {
   FlatOutputBox h;
   h.v_ned_mps = flatflight::hull(a.v_ned_mps, b.v_ned_mps);
@@ -350,22 +367,8 @@ void derivative_ranges(const SegmentCoeffs& c, int col, int k0, int count, doubl
 
 std::optional<FlatOutputBox> MinSnapTrajectory::enclose(double t0, double t1) const {
   FF_DEMAND(t0 <= t1);
-  if (t0 == t1) {  // an instant: its sample is its box (and the checks' probe for bounds)
-    const FlatOutput y = sample(t0);
-    FlatOutputBox b;
-    const auto point = [](const Vec3& x) { return IVec3{x.x(), x.y(), x.z()}; };
-    b.v_ned_mps = point(y.v_ned_mps);
-    b.a_ned_mps2 = point(y.a_ned_mps2);
-    b.j_ned_mps3 = point(y.j_ned_mps3);
-    b.s_ned_mps4 = point(y.s_ned_mps4);
-    b.cos_psi = Interval(std::cos(y.psi_rad));
-    b.sin_psi = Interval(std::sin(y.psi_rad));
-    b.psi_rate_radps = Interval(y.psi_rate_radps);
-    b.psi_accel_radps2 = Interval(y.psi_accel_radps2);
-    b.speed_sq_m2ps2 = Interval(y.v_ned_mps.squaredNorm());
-    b.horizontal_accel_sq_m2ps4 = Interval(y.a_ned_mps2.head<2>().squaredNorm());
-    return b;
-  }
+  // An instant: its sample is its box (and the checks' probe for bounds).
+  if (t0 == t1) return point_box(sample(t0));
   std::optional<FlatOutputBox> out;
   FlatOutputBox scratch;
   const auto add = [&](const FlatOutputBox& b) { out = out ? hull(*out, b) : b; };
@@ -396,15 +399,7 @@ std::optional<FlatOutputBox> MinSnapTrajectory::enclose(double t0, double t1) co
   };
   // At rest before 0 and after the end: the samples there, whose derivatives are zero.
   for (const double t : {t0, t1})
-    if (t <= 0.0 || t >= end) {
-      const FlatOutput y = sample(t <= 0.0 ? 0.0 : end);
-      FlatOutputBox b;
-      b.cos_psi = Interval(std::cos(y.psi_rad));
-      b.sin_psi = Interval(std::sin(y.psi_rad));
-      b.psi_rate_radps = Interval(y.psi_rate_radps);
-      b.speed_sq_m2ps2 = b.horizontal_accel_sq_m2ps4 = Interval(0.0);
-      add(b);
-    }
+    if (t <= 0.0 || t >= end) add(point_box(sample(t <= 0.0 ? 0.0 : end)));
   const double lo = std::max(t0, 0.0), hi = std::min(t1, end);
   if (lo <= hi) {
     auto first = std::upper_bound(knots_.begin(), knots_.end(), lo);
